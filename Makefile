@@ -1,0 +1,206 @@
+# weldtrack — top-level build.  `make help` lists the targets.
+#
+# Layout of the build (all out of tree, under $(BUILD)):
+#   $(BUILD)/bin/weldtrack        the host command line
+#   $(BUILD)/lib/libwtfw.a        firmware/ built for the host (float core)
+#   $(BUILD)/lib/libwthost.a      host/ helpers (robot files, CLI pieces), minus main
+#   $(BUILD)/tests/<name>         unit tests (CMocka), $(BUILD)/asan/tests/<name> sanitized
+#   $(BUILD)/arm/                 Cortex-M4F (and M3) cross builds
+# Modules add themselves through fragments (see "fragments" below)
+# (sim/sim.mk, lcmtypes/lcmtypes.mk, hal/<backend>/backend.mk, ...).
+
+BUILD ?= build
+VENV  ?= .venv
+CC    ?= gcc
+CXX   ?= g++
+ARM_PREFIX ?= arm-none-eabi-
+PYTHON ?= python3
+
+ifeq ($(origin CC),default)
+CC := gcc
+endif
+ifeq ($(origin CXX),default)
+CXX := g++
+endif
+
+FW_WARN   := -std=c11 -Wall -Wextra -Werror -Wconversion -Wdouble-promotion -Wshadow -Wfloat-equal
+HOST_WARN := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Wshadow
+CXX_WARN  := -std=c++17 -Wall -Wextra -Werror -Wno-deprecated-copy
+OPT       := -O2 -g
+SAN       := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+INC       := -Ifirmware -Ihost -Ihal -I$(BUILD)/gen
+
+KDL_CFLAGS := $(shell pkg-config --cflags orocos-kdl eigen3 2>/dev/null)
+KDL_LIBS   := $(shell pkg-config --libs orocos-kdl 2>/dev/null)
+
+# ---------------------------------------------------------------- sources
+FW_SRC      := $(sort $(wildcard firmware/*.c))
+HOST_SRC    := $(filter-out host/main.c,$(sort $(wildcard host/*.c)))
+TESTLIB_SRC := $(sort $(wildcard tests/support/*.c))
+UNIT_C      := $(sort $(wildcard tests/unit/test_*.c))
+UNIT_CXX    := $(sort $(wildcard tests/unit/test_*.cpp))
+ROBOTS      := $(sort $(wildcard robots/*.robot))
+
+# Fragments append to these.
+HOST_EXTRA_OBJS      :=  # extra objects linked into weldtrack and the unit tests
+HOST_EXTRA_OBJS_asan :=  # the same, sanitized, for the ASan unit tests
+HOST_EXTRA_LIBS      :=  # extra -l flags for weldtrack and tests
+ALL_TARGETS          :=  # built by `make all`
+TEST_STEPS           :=  # phony targets run by `make test` after the unit tests
+BENCH_STEPS          :=  # phony targets run by `make bench`
+
+# objects of a variant: $(call objs,VARIANT,SOURCES)
+objs = $(patsubst %.c,$(BUILD)/obj/$(1)/%.o,$(filter %.c,$(2))) \
+       $(patsubst %.cpp,$(BUILD)/obj/$(1)/%.o,$(filter %.cpp,$(2)))
+
+# ---------------------------------------------------------------- fragments
+# Each module folder may add a fragment: sim/sim.mk, lcmtypes/lcmtypes.mk,
+# hal/<backend>/backend.mk, tests/<kind>/tests.mk.  They are read here, before
+# the rules below expand the lists above.
+include $(sort $(wildcard sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk))
+
+.PHONY: all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
+.DEFAULT_GOAL := all
+
+# ---------------------------------------------------------------- generated
+$(BUILD)/gen/presets.c: $(ROBOTS) scripts/embed-robots.sh
+	@mkdir -p $(@D)
+	scripts/embed-robots.sh $(ROBOTS) > $@.tmp && mv $@.tmp $@
+
+# ---------------------------------------------------------------- object rules
+
+VAR_CFLAGS_rel  := $(OPT)
+VAR_CFLAGS_asan := -O1 -g $(SAN)
+
+define variant_rules
+$(BUILD)/obj/$(1)/firmware/%.o: firmware/%.c | $(BUILD)/gen/presets.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(FW_WARN) $$(VAR_CFLAGS_$(1)) $$(INC) -MMD -MP -c $$< -o $$@
+$(BUILD)/obj/$(1)/host/%.o: host/%.c | $(BUILD)/gen/presets.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(HOST_WARN) $$(VAR_CFLAGS_$(1)) $$(INC) -MMD -MP -c $$< -o $$@
+$(BUILD)/obj/$(1)/tests/%.o: tests/%.c | $(BUILD)/gen/presets.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(HOST_WARN) -Wno-unused-parameter $$(VAR_CFLAGS_$(1)) $$(INC) -Itests/support -MMD -MP -c $$< -o $$@
+$(BUILD)/obj/$(1)/tests/%.o: tests/%.cpp | $(BUILD)/gen/presets.c
+	@mkdir -p $$(@D)
+	$$(CXX) $$(CXX_WARN) $$(VAR_CFLAGS_$(1)) $$(INC) -Itests/support $$(KDL_CFLAGS) -MMD -MP -c $$< -o $$@
+$(BUILD)/obj/$(1)/gen/%.o: $(BUILD)/gen/%.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(HOST_WARN) $$(VAR_CFLAGS_$(1)) $$(INC) -c $$< -o $$@
+endef
+$(eval $(call variant_rules,rel))
+$(eval $(call variant_rules,asan))
+
+FW_OBJS_rel    := $(call objs,rel,$(FW_SRC))
+FW_OBJS_asan   := $(call objs,asan,$(FW_SRC))
+HOST_OBJS_rel  := $(call objs,rel,$(HOST_SRC)) $(BUILD)/obj/rel/gen/presets.o
+HOST_OBJS_asan := $(call objs,asan,$(HOST_SRC)) $(BUILD)/obj/asan/gen/presets.o
+TLIB_OBJS_rel  := $(call objs,rel,$(TESTLIB_SRC))
+TLIB_OBJS_asan := $(call objs,asan,$(TESTLIB_SRC))
+
+$(BUILD)/lib/libwtfw.a: $(FW_OBJS_rel)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+$(BUILD)/lib/libwtfw-asan.a: $(FW_OBJS_asan)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+$(BUILD)/lib/libwthost.a: $(HOST_OBJS_rel)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+$(BUILD)/lib/libwthost-asan.a: $(HOST_OBJS_asan)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
+LIBS_rel  = $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtfw.a
+LIBS_asan = $(BUILD)/lib/libwthost-asan.a $(BUILD)/lib/libwtfw-asan.a
+
+# ---------------------------------------------------------------- programs
+$(BUILD)/bin/weldtrack: $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_rel)
+	@mkdir -p $(@D)
+	$(CXX) $(OPT) -o $@ $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_rel) $(HOST_EXTRA_LIBS) -lm -lpthread
+
+ALL_TARGETS += $(BUILD)/bin/weldtrack
+
+# ---------------------------------------------------------------- unit tests
+UNIT_NAMES := $(notdir $(basename $(UNIT_C) $(UNIT_CXX)))
+UNIT_BINS_rel  := $(addprefix $(BUILD)/tests/,$(UNIT_NAMES))
+UNIT_BINS_asan := $(addprefix $(BUILD)/asan/tests/,$(UNIT_NAMES))
+
+define unit_rule
+$(BUILD)/tests/$(1): $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(LIBS_rel) $$(HOST_EXTRA_OBJS)
+	@mkdir -p $$(@D)
+	$$(CXX) $$(OPT) -o $$@ $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(HOST_EXTRA_OBJS) $$(LIBS_rel) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+$(BUILD)/asan/tests/$(1): $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(LIBS_asan) $$(HOST_EXTRA_OBJS_asan)
+	@mkdir -p $$(@D)
+	$$(CXX) $$(SAN) -o $$@ $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(HOST_EXTRA_OBJS_asan) $$(LIBS_asan) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+endef
+$(foreach t,$(UNIT_C) $(UNIT_CXX),$(eval $(call unit_rule,$(notdir $(basename $(t))),$(t))))
+
+# Run a list of test binaries; report every failure, fail if any failed.
+define run_tests
+	@fails=""; for t in $(1); do \
+	  echo "== $$t"; \
+	  if ! ( cd $(CURDIR) && $$t ); then fails="$$fails $$t"; fi; \
+	done; \
+	if [ -n "$$fails" ]; then echo "FAILED:$$fails"; exit 1; else echo "all $(words $(1)) passed: $(2)"; fi
+endef
+
+unit: $(UNIT_BINS_rel) $(BUILD)/bin/weldtrack
+	$(call run_tests,$(UNIT_BINS_rel),unit tests)
+
+unit-asan: $(UNIT_BINS_asan) $(BUILD)/bin/weldtrack
+	$(call run_tests,$(UNIT_BINS_asan),unit tests under ASan+UBSan)
+
+# Command-line tests: every tests/cli/*.sh gets the binary in $WELDTRACK.
+CLI_TESTS := $(sort $(wildcard tests/cli/test_*.sh))
+cli-tests: $(BUILD)/bin/weldtrack
+	@fails=""; for t in $(CLI_TESTS); do echo "== $$t"; \
+	  WELDTRACK=$(CURDIR)/$(BUILD)/bin/weldtrack BUILD=$(BUILD) bash $$t || fails="$$fails $$t"; done; \
+	if [ -n "$$fails" ]; then echo "FAILED:$$fails"; exit 1; else echo "all $(words $(CLI_TESTS)) command-line tests passed"; fi
+
+# The firmware must not allocate or do stdio: check the objects, not the sources.
+fw-symbols: $(FW_OBJS_rel)
+	scripts/check-fw-symbols.sh $(FW_OBJS_rel)
+	scripts/check-fw-symbols.sh --self-test
+
+# ---------------------------------------------------------------- top-level
+all: $(ALL_TARGETS)
+
+deps:
+	scripts/deps.sh install
+
+deps-check:
+	@scripts/deps.sh check >/dev/null 2>&1 || scripts/deps.sh install
+
+test: deps-check
+	$(MAKE) --no-print-directory all
+	$(MAKE) --no-print-directory firmware-arm
+	$(MAKE) --no-print-directory fw-symbols
+	$(MAKE) --no-print-directory unit
+	$(MAKE) --no-print-directory unit-asan
+	$(MAKE) --no-print-directory cli-tests
+	$(if $(strip $(TEST_STEPS)),$(MAKE) --no-print-directory $(TEST_STEPS))
+	@echo "make test: all green"
+
+demo: deps-check
+	$(MAKE) --no-print-directory all
+	scripts/demo.sh $(BUILD)/bin/weldtrack
+
+bench: deps-check
+	$(MAKE) --no-print-directory all
+	$(if $(strip $(BENCH_STEPS)),$(MAKE) --no-print-directory $(BENCH_STEPS),@echo "no benchmarks yet")
+
+clean:
+	rm -rf $(BUILD)
+
+help:
+	@echo "make            build every host program into $(BUILD)/"
+	@echo "make demo       the main job (installs missing dependencies first)"
+	@echo "make test       build and run every test (installs missing dependencies first)"
+	@echo "make deps       install what a fresh Debian 12 lacks (apt-get; PyPI into $(VENV))"
+	@echo "make firmware-arm  cross-compile firmware/ for Cortex-M4F (and M3), print sizes"
+	@echo "make bench      benchmarks (speed and memory targets)"
+	@echo "make clean      remove $(BUILD)/"
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

@@ -1,0 +1,91 @@
+/*
+ * wt_linalg.h — the small dense linear algebra the control core needs.
+ *
+ * Every routine exists as _f32 (what the firmware runs; the Cortex-M4F FPU is
+ * single precision) and _f64 (same source instantiated in double, used by the
+ * host for references and by the simulator's validation). One template,
+ * firmware/wt_linalg_impl.inc, so the two cannot drift apart.
+ *
+ * Storage: matrices are row-major arrays, A[r*cols + c]. Sizes are bounded by
+ * WT_LA_MAX (= 6); every routine is O(n³) or less in that bound, loop counts
+ * fixed by the arguments, no allocation, no recursion. Outputs may not alias
+ * inputs unless a routine says so.
+ *
+ * Transforms: 4×4 homogeneous, row-major, last row (0 0 0 1) (see wt_robot.h).
+ * Rotation vector r: axis·angle, |r| = angle in [0, π].
+ */
+#ifndef WT_LINALG_H
+#define WT_LINALG_H
+
+#include "wt_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WT_LA_MAX 6
+
+/* C = A·B for 4×4 homogeneous transforms (general 4×4 product). C may not alias. */
+void wt_tf_mul_f32(const float A[16], const float B[16], float C[16]);
+void wt_tf_mul_f64(const double A[16], const double B[16], double C[16]);
+
+/* Ti = T⁻¹ for a rigid transform: [Rᵀ, −Rᵀp]. Ti may not alias T. */
+void wt_tf_inv_f32(const float T[16], float Ti[16]);
+void wt_tf_inv_f64(const double T[16], double Ti[16]);
+
+/* T = identity. */
+void wt_tf_identity_f32(float T[16]);
+void wt_tf_identity_f64(double T[16]);
+
+/* Rigid transform from position p and rotation vector r (Rodrigues). Exact
+ * at r = 0 (series for small angles). */
+void wt_tf_from_pose_f32(const float p[3], const float r[3], float T[16]);
+void wt_tf_from_pose_f64(const double p[3], const double r[3], double T[16]);
+
+/* Rotation vector of the rotation part of T (log map). Stable near 0 and
+ * near π (uses the symmetric part there). |r| <= π. */
+void wt_rotvec_from_tf_f32(const float T[16], float r[3]);
+void wt_rotvec_from_tf_f64(const double T[16], double r[3]);
+
+/* 3-vectors. */
+void wt_cross3_f32(const float a[3], const float b[3], float c[3]);
+void wt_cross3_f64(const double a[3], const double b[3], double c[3]);
+float wt_dot3_f32(const float a[3], const float b[3]);
+double wt_dot3_f64(const double a[3], const double b[3]);
+float wt_norm3_f32(const float a[3]);
+double wt_norm3_f64(const double a[3]);
+
+/* Solve A x = b (n×n, n <= WT_LA_MAX) by LU with partial pivoting.
+ * A and b are not modified. A pivot smaller than rel_tol · max|A_ij| (or an
+ * all-zero A) returns WT_E_SINGULAR and leaves x unspecified; rel_tol <= 0
+ * uses 16·eps·n. Non-finite input returns WT_E_NONFINITE. */
+wt_status wt_lu_solve_f32(const float *A, int n, const float *b, float *x, float rel_tol);
+wt_status wt_lu_solve_f64(const double *A, int n, const double *b, double *x, double rel_tol);
+
+/* Solve A x = b for symmetric positive-definite A (n <= WT_LA_MAX) by
+ * Cholesky. Returns WT_E_SINGULAR when A is not numerically PD. */
+wt_status wt_chol_solve_f32(const float *A, int n, const float *b, float *x);
+wt_status wt_chol_solve_f64(const double *A, int n, const double *b, double *x);
+
+/* Damped least squares for J (m×n, m, n <= WT_LA_MAX):
+ *     dq = argmin |J dq − e|² + λ²|dq|²  = (JᵀJ + λ²I)⁻¹ Jᵀ e
+ * solved in whichever of the m×m / n×n forms is smaller. λ = 0 gives the
+ * least-squares / minimum-norm solution and can return WT_E_SINGULAR. */
+wt_status wt_dls_solve_f32(const float *J, int m, int n, const float *e, float lambda, float *dq);
+wt_status wt_dls_solve_f64(const double *J, int m, int n, const double *e, double lambda, double *dq);
+
+/* Smallest singular value estimate of J (m×n): sqrt of the smallest
+ * eigenvalue of the smaller Gram matrix, by Jacobi sweeps (fixed count).
+ * Used to decide damping near singularities. */
+float wt_sigma_min_f32(const float *J, int m, int n);
+double wt_sigma_min_f64(const double *J, int m, int n);
+
+/* Eigenvalues of a symmetric n×n matrix (n <= WT_LA_MAX) by cyclic Jacobi,
+ * at most 12 sweeps; ascending order in w. */
+void wt_sym_eig_f32(const float *A, int n, float *w);
+void wt_sym_eig_f64(const double *A, int n, double *w);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,303 @@
+/* wt_linalg_impl.inc — template body of wt_linalg.h; instantiated by
+ * wt_linalg_f32.c and wt_linalg_f64.c (see wt_real_f32.h). Not a header. */
+#include "wt_linalg.h"
+
+typedef WT_REAL real;
+
+void WT_SFX(wt_tf_mul)(const real A[16], const real B[16], real C[16])
+{
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+            real s = WT_C(0.0);
+            for (int k = 0; k < 4; ++k) s += A[4 * r + k] * B[4 * k + c];
+            C[4 * r + c] = s;
+        }
+}
+
+void WT_SFX(wt_tf_identity)(real T[16])
+{
+    for (int i = 0; i < 16; ++i) T[i] = (i % 5 == 0) ? WT_C(1.0) : WT_C(0.0);
+}
+
+void WT_SFX(wt_tf_inv)(const real T[16], real Ti[16])
+{
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) Ti[4 * r + c] = T[4 * c + r];
+    for (int r = 0; r < 3; ++r)
+        Ti[4 * r + 3] = -(Ti[4 * r + 0] * T[3] + Ti[4 * r + 1] * T[7] + Ti[4 * r + 2] * T[11]);
+    Ti[12] = WT_C(0.0); Ti[13] = WT_C(0.0); Ti[14] = WT_C(0.0); Ti[15] = WT_C(1.0);
+}
+
+void WT_SFX(wt_tf_from_pose)(const real p[3], const real r[3], real T[16])
+{
+    const real th2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    const real th = WT_SQRT(th2);
+    real a, b; /* R = I + a[r]x + b[r]x² */
+    if (th < WT_C(1e-4)) {
+        a = WT_C(1.0) - th2 / WT_C(6.0);
+        b = WT_C(0.5) - th2 / WT_C(24.0);
+    } else {
+        a = WT_SIN(th) / th;
+        b = (WT_C(1.0) - WT_COS(th)) / th2;
+    }
+    const real x = r[0], y = r[1], z = r[2];
+    T[0] = WT_C(1.0) - b * (y * y + z * z);
+    T[1] = -a * z + b * x * y;
+    T[2] = a * y + b * x * z;
+    T[4] = a * z + b * x * y;
+    T[5] = WT_C(1.0) - b * (x * x + z * z);
+    T[6] = -a * x + b * y * z;
+    T[8] = -a * y + b * x * z;
+    T[9] = a * x + b * y * z;
+    T[10] = WT_C(1.0) - b * (x * x + y * y);
+    T[3] = p[0]; T[7] = p[1]; T[11] = p[2];
+    T[12] = WT_C(0.0); T[13] = WT_C(0.0); T[14] = WT_C(0.0); T[15] = WT_C(1.0);
+}
+
+void WT_SFX(wt_rotvec_from_tf)(const real T[16], real r[3])
+{
+    const real R00 = T[0], R01 = T[1], R02 = T[2];
+    const real R10 = T[4], R11 = T[5], R12 = T[6];
+    const real R20 = T[8], R21 = T[9], R22 = T[10];
+    real c = (R00 + R11 + R22 - WT_C(1.0)) * WT_C(0.5);
+    if (c > WT_C(1.0)) c = WT_C(1.0);
+    if (c < WT_C(-1.0)) c = WT_C(-1.0);
+    const real vx = R21 - R12, vy = R02 - R20, vz = R10 - R01; /* 2 sin θ · axis */
+    const real s2 = WT_SQRT(vx * vx + vy * vy + vz * vz);     /* 2 sin θ */
+    const real th = WT_ATAN2(s2, WT_C(2.0) * c);
+    if (th < WT_C(1e-3)) {
+        /* θ/(2 sin θ) ≈ 1/2 + θ²/12 */
+        const real k = WT_C(0.5) + th * th / WT_C(12.0);
+        r[0] = k * vx; r[1] = k * vy; r[2] = k * vz;
+        return;
+    }
+    if (th < WT_C(3.14159265358979323846) - WT_C(1e-2)) {
+        const real k = th / s2;
+        r[0] = k * vx; r[1] = k * vy; r[2] = k * vz;
+        return;
+    }
+    /* Near π: axis from the symmetric part, R + Rᵀ = 2cI + 2(1−c) a aᵀ.
+     * Take the largest diagonal for the stable column, sign from the skew part. */
+    const real omc = WT_C(1.0) - c;
+    real ax, ay, az;
+    if (R00 >= R11 && R00 >= R22) {
+        ax = WT_SQRT(WT_FMAX((R00 - c) / omc, WT_C(0.0)));
+        ay = (R01 + R10) / (WT_C(2.0) * omc * ax);
+        az = (R02 + R20) / (WT_C(2.0) * omc * ax);
+        if (vx < WT_C(0.0)) { ax = -ax; ay = -ay; az = -az; }
+    } else if (R11 >= R22) {
+        ay = WT_SQRT(WT_FMAX((R11 - c) / omc, WT_C(0.0)));
+        ax = (R01 + R10) / (WT_C(2.0) * omc * ay);
+        az = (R12 + R21) / (WT_C(2.0) * omc * ay);
+        if (vy < WT_C(0.0)) { ax = -ax; ay = -ay; az = -az; }
+    } else {
+        az = WT_SQRT(WT_FMAX((R22 - c) / omc, WT_C(0.0)));
+        ax = (R02 + R20) / (WT_C(2.0) * omc * az);
+        ay = (R12 + R21) / (WT_C(2.0) * omc * az);
+        if (vz < WT_C(0.0)) { ax = -ax; ay = -ay; az = -az; }
+    }
+    const real n = WT_SQRT(ax * ax + ay * ay + az * az);
+    r[0] = th * ax / n; r[1] = th * ay / n; r[2] = th * az / n;
+}
+
+void WT_SFX(wt_cross3)(const real a[3], const real b[3], real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+real WT_SFX(wt_dot3)(const real a[3], const real b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+real WT_SFX(wt_norm3)(const real a[3])
+{
+    return WT_SQRT(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+
+wt_status WT_SFX(wt_lu_solve)(const real *A, int n, const real *b, real *x, real rel_tol)
+{
+    if (!A || !b || !x || n < 1 || n > WT_LA_MAX) return WT_E_ARG;
+    real M[WT_LA_MAX * WT_LA_MAX], y[WT_LA_MAX];
+    real amax = WT_C(0.0);
+    for (int i = 0; i < n; ++i) {
+        if (!WT_ISFINITE(b[i])) return WT_E_NONFINITE;
+        y[i] = b[i];
+        for (int j = 0; j < n; ++j) {
+            const real v = A[i * n + j];
+            if (!WT_ISFINITE(v)) return WT_E_NONFINITE;
+            M[i * n + j] = v;
+            if (WT_FABS(v) > amax) amax = WT_FABS(v);
+        }
+    }
+    if (rel_tol <= WT_C(0.0)) rel_tol = WT_C(16.0) * WT_EPS * (real)n;
+    if (!(amax > WT_C(0.0))) return WT_E_SINGULAR;
+    const real tiny = rel_tol * amax;
+    for (int k = 0; k < n; ++k) {
+        int p = k;
+        for (int i = k + 1; i < n; ++i)
+            if (WT_FABS(M[i * n + k]) > WT_FABS(M[p * n + k])) p = i;
+        if (!(WT_FABS(M[p * n + k]) > tiny)) return WT_E_SINGULAR;
+        if (p != k) {
+            for (int j = 0; j < n; ++j) {
+                const real t = M[k * n + j]; M[k * n + j] = M[p * n + j]; M[p * n + j] = t;
+            }
+            const real t = y[k]; y[k] = y[p]; y[p] = t;
+        }
+        for (int i = k + 1; i < n; ++i) {
+            const real f = M[i * n + k] / M[k * n + k];
+            for (int j = k; j < n; ++j) M[i * n + j] -= f * M[k * n + j];
+            y[i] -= f * y[k];
+        }
+    }
+    for (int i = n - 1; i >= 0; --i) {
+        real s = y[i];
+        for (int j = i + 1; j < n; ++j) s -= M[i * n + j] * x[j];
+        x[i] = s / M[i * n + i];
+    }
+    return WT_OK;
+}
+
+wt_status WT_SFX(wt_chol_solve)(const real *A, int n, const real *b, real *x)
+{
+    if (!A || !b || !x || n < 1 || n > WT_LA_MAX) return WT_E_ARG;
+    real L[WT_LA_MAX * WT_LA_MAX];
+    real dmax = WT_C(0.0);
+    for (int i = 0; i < n; ++i) {
+        if (!WT_ISFINITE(b[i])) return WT_E_NONFINITE;
+        for (int j = 0; j < n; ++j)
+            if (!WT_ISFINITE(A[i * n + j])) return WT_E_NONFINITE;
+        if (WT_FABS(A[i * n + i]) > dmax) dmax = WT_FABS(A[i * n + i]);
+    }
+    const real tiny = WT_C(64.0) * WT_EPS * dmax;
+    for (int j = 0; j < n; ++j) {
+        real s = A[j * n + j];
+        for (int k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
+        if (!(s > tiny)) return WT_E_SINGULAR;
+        const real d = WT_SQRT(s);
+        L[j * n + j] = d;
+        for (int i = j + 1; i < n; ++i) {
+            real t = A[i * n + j];
+            for (int k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
+            L[i * n + j] = t / d;
+        }
+    }
+    real y[WT_LA_MAX];
+    for (int i = 0; i < n; ++i) {
+        real s = b[i];
+        for (int k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
+        y[i] = s / L[i * n + i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+        real s = y[i];
+        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * x[k];
+        x[i] = s / L[i * n + i];
+    }
+    return WT_OK;
+}
+
+wt_status WT_SFX(wt_dls_solve)(const real *J, int m, int n, const real *e, real lambda, real *dq)
+{
+    if (!J || !e || !dq || m < 1 || n < 1 || m > WT_LA_MAX || n > WT_LA_MAX) return WT_E_ARG;
+    real G[WT_LA_MAX * WT_LA_MAX], y[WT_LA_MAX];
+    const real l2 = lambda * lambda;
+    wt_status st;
+    if (n <= m) {
+        /* (JᵀJ + λ²I) dq = Jᵀ e */
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) {
+                real s = WT_C(0.0);
+                for (int k = 0; k < m; ++k) s += J[k * n + i] * J[k * n + j];
+                G[i * n + j] = s + (i == j ? l2 : WT_C(0.0));
+            }
+            real s = WT_C(0.0);
+            for (int k = 0; k < m; ++k) s += J[k * n + i] * e[k];
+            y[i] = s;
+        }
+        st = WT_SFX(wt_lu_solve)(G, n, y, dq, WT_C(0.0));
+        return st;
+    }
+    /* dq = Jᵀ (JJᵀ + λ²I)⁻¹ e */
+    real w[WT_LA_MAX];
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) {
+            real s = WT_C(0.0);
+            for (int k = 0; k < n; ++k) s += J[i * n + k] * J[j * n + k];
+            G[i * m + j] = s + (i == j ? l2 : WT_C(0.0));
+        }
+    st = WT_SFX(wt_lu_solve)(G, m, e, w, WT_C(0.0));
+    if (st != WT_OK) return st;
+    for (int k = 0; k < n; ++k) {
+        real s = WT_C(0.0);
+        for (int i = 0; i < m; ++i) s += J[i * n + k] * w[i];
+        dq[k] = s;
+    }
+    return WT_OK;
+}
+
+void WT_SFX(wt_sym_eig)(const real *A, int n, real *w)
+{
+    real M[WT_LA_MAX * WT_LA_MAX];
+    if (n < 1 || n > WT_LA_MAX) return;
+    for (int i = 0; i < n * n; ++i) M[i] = A[i];
+    for (int sweep = 0; sweep < 12; ++sweep) {
+        real off = WT_C(0.0), diag = WT_C(0.0);
+        for (int p = 0; p < n; ++p) {
+            diag += M[p * n + p] * M[p * n + p];
+            for (int q = p + 1; q < n; ++q) off += M[p * n + q] * M[p * n + q];
+        }
+        if (!(off > WT_EPS * WT_EPS * diag)) break;
+        for (int p = 0; p < n; ++p)
+            for (int q = p + 1; q < n; ++q) {
+                const real apq = M[p * n + q];
+                if (!(WT_FABS(apq) > WT_C(0.0))) continue;
+                const real theta = (M[q * n + q] - M[p * n + p]) / (WT_C(2.0) * apq);
+                const real t = (theta >= WT_C(0.0) ? WT_C(1.0) : WT_C(-1.0)) /
+                               (WT_FABS(theta) + WT_SQRT(theta * theta + WT_C(1.0)));
+                const real c = WT_C(1.0) / WT_SQRT(t * t + WT_C(1.0)), s = t * c;
+                for (int k = 0; k < n; ++k) {
+                    const real mkp = M[k * n + p], mkq = M[k * n + q];
+                    M[k * n + p] = c * mkp - s * mkq;
+                    M[k * n + q] = s * mkp + c * mkq;
+                }
+                for (int k = 0; k < n; ++k) {
+                    const real mpk = M[p * n + k], mqk = M[q * n + k];
+                    M[p * n + k] = c * mpk - s * mqk;
+                    M[q * n + k] = s * mpk + c * mqk;
+                }
+            }
+    }
+    for (int i = 0; i < n; ++i) w[i] = M[i * n + i];
+    for (int i = 1; i < n; ++i) { /* insertion sort, n <= 6 */
+        const real v = w[i];
+        int j = i - 1;
+        while (j >= 0 && w[j] > v) { w[j + 1] = w[j]; --j; }
+        w[j + 1] = v;
+    }
+}
+
+real WT_SFX(wt_sigma_min)(const real *J, int m, int n)
+{
+    if (!J || m < 1 || n < 1 || m > WT_LA_MAX || n > WT_LA_MAX) return WT_C(0.0);
+    real G[WT_LA_MAX * WT_LA_MAX], w[WT_LA_MAX];
+    const int k = m < n ? m : n;
+    if (n <= m) {
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                real s = WT_C(0.0);
+                for (int r = 0; r < m; ++r) s += J[r * n + i] * J[r * n + j];
+                G[i * n + j] = s;
+            }
+    } else {
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < m; ++j) {
+                real s = WT_C(0.0);
+                for (int c = 0; c < n; ++c) s += J[i * n + c] * J[j * n + c];
+                G[i * m + j] = s;
+            }
+    }
+    WT_SFX(wt_sym_eig)(G, k, w);
+    return w[0] > WT_C(0.0) ? WT_SQRT(w[0]) : WT_C(0.0);
+}
