@@ -1,0 +1,64 @@
+#include "wt_obs.h"
+
+#include <math.h>
+
+#define TWO_PI 6.28318530717958647692f
+
+wt_status wt_enc_to_q_f32(const wt_robot *r, int j, int32_t counts, float *q)
+{
+    if (!r || !q || j < 0 || j >= r->n) return WT_E_ARG;
+    const wt_motor *m = &r->j[j].motor;
+    if (!(fabsf(m->gear) > 0.0f) || !(m->encoder_cpr > 0.0f)) return WT_E_ARG;
+    /* (counts + ½) in double-free float: counts up to 2^24 are exact in
+     * float; beyond that the error is below one count, still ±1 count. */
+    *q = ((float)counts + 0.5f) * (TWO_PI / (m->encoder_cpr * m->gear));
+    return WT_OK;
+}
+
+int32_t wt_q_to_enc(const wt_robot *r, int j, double q)
+{
+    const wt_motor *m = &r->j[j].motor;
+    const double c = floor((double)m->gear * q * (double)m->encoder_cpr / 6.283185307179586476925);
+    if (!(c > -2147483648.0)) return INT32_MIN;
+    if (!(c < 2147483647.0)) return INT32_MAX;
+    return (int32_t)c;
+}
+
+void wt_obs_reset(wt_obs_state *s)
+{
+    s->init = 0;
+    s->T_cached = 0.0f;
+}
+
+wt_status wt_obs_step_f32(const wt_obs_cfg *cfg, wt_obs_state *s, int n, const float q_meas[],
+                          const float qdd_ff[], float T_s)
+{
+    if (!cfg || !s || !q_meas || n < 1 || n > WT_MAX_JOINTS || !(T_s > 0.0f) || !isfinite(T_s))
+        return WT_E_ARG;
+    if (!(cfg->bandwidth_hz > 0.0f) || !(cfg->bandwidth_hz * T_s < 0.5f)) return WT_E_ARG;
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(q_meas[i]) || (qdd_ff && !isfinite(qdd_ff[i]))) return WT_E_NONFINITE;
+    if (!s->init) {
+        for (int i = 0; i < n; ++i) {
+            s->q[i] = q_meas[i];
+            s->qd[i] = 0.0f;
+        }
+        s->init = 1;
+        return WT_OK;
+    }
+    if (fabsf(T_s - s->T_cached) > 0.0f) {
+        const float p = expf(-TWO_PI * cfg->bandwidth_hz * T_s);
+        s->alpha = 1.0f - p * p;
+        s->beta = (1.0f - p) * (1.0f - p);
+        s->T_cached = T_s;
+    }
+    for (int i = 0; i < n; ++i) {
+        const float a = qdd_ff ? qdd_ff[i] : 0.0f;
+        const float qp = s->q[i] + T_s * s->qd[i] + 0.5f * T_s * T_s * a;
+        const float vp = s->qd[i] + T_s * a;
+        const float res = q_meas[i] - qp;
+        s->q[i] = qp + s->alpha * res;
+        s->qd[i] = vp + s->beta / T_s * res;
+    }
+    return WT_OK;
+}

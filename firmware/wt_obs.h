@@ -1,0 +1,61 @@
+/*
+ * wt_obs.h — joint state from encoder counts: position decoding and a
+ * velocity observer.
+ *
+ * Decoding. Encoders count on the motor side, before the gear, with `cpr`
+ * counts per motor revolution; the simulator and the drives report
+ * floor(gear·q·cpr/2π) (absolute, multi-turn). The decoded joint position is
+ * the centre of the count's interval,
+ *     q = (counts + ½) · 2π / (cpr · gear),
+ * so the quantisation error is uniform in ±½ count (unbiased).
+ *
+ * Velocity. Differencing counts at 1 kHz is useless at welding speeds (one
+ * count per cycle is already 0.03 rad/s for rtt's axis 1, more than the helix
+ * needs). A per-joint α-β tracking observer with an optional acceleration
+ * feed-forward (the controller passes the q̈ it commanded) estimates q and q̇:
+ *     predict  q⁻ = q + T q̇ + ½T² a,   q̇⁻ = q̇ + T a
+ *     correct  r = q_meas − q⁻,  q = q⁻ + α r,  q̇ = q̇⁻ + (β/T) r
+ * with both error poles at z = p = e^(−ωT) (critically damped, ω = 2π·bw):
+ *     α = 1 − p²,  β = (1 − p)².
+ * The first sample initialises q = q_meas, q̇ = 0.
+ *
+ * Cost: O(n), ~15 flops per joint; one expf per call (cached per period).
+ * Errors: WT_E_ARG (NULL, n, T <= 0, bandwidth <= 0 or >= the Nyquist rate),
+ * WT_E_NONFINITE (a measurement or feed-forward is not finite; the state is
+ * left unchanged).
+ */
+#ifndef WT_OBS_H
+#define WT_OBS_H
+
+#include <stdint.h>
+#include "wt_robot.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* counts -> joint position for joint j of r (needs gear != 0, cpr > 0). */
+wt_status wt_enc_to_q_f32(const wt_robot *r, int j, int32_t counts, float *q);
+/* The inverse the simulator uses: floor(gear·q·cpr/2π), saturated to int32. */
+int32_t wt_q_to_enc(const wt_robot *r, int j, double q);
+
+typedef struct {
+    float bandwidth_hz;   /* observer bandwidth, 0 < bw < 1/(2T) */
+} wt_obs_cfg;
+
+typedef struct {
+    float q[WT_MAX_JOINTS];
+    float qd[WT_MAX_JOINTS];
+    float T_cached, alpha, beta; /* gains for the last period seen */
+    uint8_t init;
+} wt_obs_state;
+
+void wt_obs_reset(wt_obs_state *s);
+/* One observer step for n joints. qdd_ff may be NULL (no feed-forward). */
+wt_status wt_obs_step_f32(const wt_obs_cfg *cfg, wt_obs_state *s, int n, const float q_meas[],
+                          const float qdd_ff[], float T_s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
