@@ -1,0 +1,771 @@
+/* wt_ik.c — see wt_ik.h and docs/kinematics.md. */
+#include "wt_ik.h"
+
+#include <float.h>
+#include <math.h>
+#include <stddef.h>
+
+#include "wt_kin.h"
+#include "wt_linalg.h"
+
+#define NJ WT_MAX_JOINTS
+/* Damping of the Gauss–Newton retry at a stall, relative to max diag(JᵀJ). */
+#define GN_MU 1e-7f
+
+
+
+void wt_ik_default_config(wt_ik_config *cfg)
+{
+    if (!cfg) return;
+    cfg->method = WT_IK_DLS;
+    cfg->paper.tol_dq = 1e-3f;
+    cfg->paper.tol_task = 1e-3f;
+    cfg->paper.pivot_rel_tol = 0.0f;
+    cfg->paper.max_iter = 50;
+    cfg->dls.tol_pos_m = 1e-5f;
+    cfg->dls.tol_rot_rad = 1e-5f;
+    cfg->dls.rot_weight_m = 0.2f;
+    cfg->dls.lambda0 = 1e-2f;
+    cfg->dls.probe_rad = 0.1f;
+    cfg->dls.probe_m = 0.01f;
+    cfg->dls.max_step_rad = 1.0f;
+    cfg->dls.max_step_m = 0.1f;
+    cfg->dls.max_iter = 300;
+    cfg->dls.restarts = 8;
+    cfg->dls.respect_limits = 1;
+}
+
+void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
+{
+    if (!cfg) return;
+    wt_ik_default_config(cfg);
+    cfg->dls.restarts = 0;
+    cfg->dls.max_iter = max_iter < 1 ? 1 : max_iter > WT_IK_MAX_ITER ? WT_IK_MAX_ITER : max_iter;
+}
+
+/* ------------------------------------------------------------- helpers */
+
+static int finite_pos(float v) { return isfinite(v) && v > 0.0f; }
+
+static wt_status check_common(const wt_robot *r, const float T[16], const float q0[], const wt_ik_result *res,
+                              float trace[][NJ], int trace_cap)
+{
+    if (!r || !T || !q0 || !res || r->n < 1 || r->n > NJ) return WT_E_ARG;
+    if (r->task_dim < 1 || r->task_dim > 6) return WT_E_ARG;
+    for (int k = 0; k < r->task_dim; ++k)
+        if (r->task_rows[k] > 5) return WT_E_ARG;
+    if (trace_cap < 0 || (trace_cap > 0 && !trace)) return WT_E_ARG;
+    for (int i = 0; i < 16; ++i)
+        if (!isfinite(T[i])) return WT_E_NONFINITE;
+    for (int i = 0; i < r->n; ++i)
+        if (!isfinite(q0[i])) return WT_E_NONFINITE;
+    return WT_OK;
+}
+
+/* Position error p* − p and rotation error log(R* Rᵀ) (world axes). */
+static void pose_error(const float Tt[16], const float T[16], float dp[3], float rv[3])
+{
+    dp[0] = Tt[3] - T[3];
+    dp[1] = Tt[7] - T[7];
+    dp[2] = Tt[11] - T[11];
+    float E[16];
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            float s = 0.0f;
+            for (int c = 0; c < 3; ++c) s += Tt[4 * a + c] * T[4 * b + c];
+            E[4 * a + b] = s;
+        }
+        E[4 * a + 3] = 0.0f;
+    }
+    E[12] = E[13] = E[14] = 0.0f;
+    E[15] = 1.0f;
+    wt_rotvec_from_tf_f32(E, rv);
+}
+
+/* Norms of the task's position and rotation parts of (dp, rv). */
+static void task_norms(const wt_robot *r, const float dp[3], const float rv[3], float *ep, float *er)
+{
+    float sp = 0.0f, sr = 0.0f;
+    for (int k = 0; k < r->task_dim; ++k) {
+        const int row = r->task_rows[k];
+        if (row < 3) sp += dp[row] * dp[row];
+        else sr += rv[row - 3] * rv[row - 3];
+    }
+    *ep = sqrtf(sp);
+    *er = sqrtf(sr);
+}
+
+static void write_trace(float trace[][NJ], int cap, int *len, const float q[], int n)
+{
+    if (!trace || *len >= cap) return;
+    for (int i = 0; i < n; ++i) trace[*len][i] = q[i];
+    for (int i = n; i < NJ; ++i) trace[*len][i] = 0.0f;
+    ++*len;
+}
+
+/* Fill the diagnostic fields of res for configuration q. */
+static void finish_result(const wt_robot *r, const float Tt[16], const float q[], wt_ik_result *res)
+{
+    float T[16], dp[3], rv[3];
+    for (int i = 0; i < NJ; ++i) res->q[i] = i < r->n ? q[i] : 0.0f;
+    if (wt_fk_f32(r, q, T) != WT_OK) { /* q is finite by construction; keep the fields defined */
+        res->err_pos_m = res->err_rot_rad = FLT_MAX;
+        res->p_m[0] = res->p_m[1] = res->p_m[2] = 0.0f;
+        res->in_limits = 0;
+        return;
+    }
+    pose_error(Tt, T, dp, rv);
+    task_norms(r, dp, rv, &res->err_pos_m, &res->err_rot_rad);
+    res->p_m[0] = T[3];
+    res->p_m[1] = T[7];
+    res->p_m[2] = T[11];
+    res->in_limits = (uint8_t)wt_robot_within_limits(r, q);
+}
+
+wt_status wt_ik_task_error_f32(const wt_robot *r, const float T_target[16], const float q[],
+                               float *err_pos_m, float *err_rot_rad, float p_m[3])
+{
+    if (!r || !T_target || !q || !err_pos_m || !err_rot_rad || r->n < 1 || r->n > NJ) return WT_E_ARG;
+    if (r->task_dim < 1 || r->task_dim > 6) return WT_E_ARG;
+    for (int k = 0; k < r->task_dim; ++k)
+        if (r->task_rows[k] > 5) return WT_E_ARG;
+    for (int i = 0; i < 16; ++i)
+        if (!isfinite(T_target[i])) return WT_E_NONFINITE;
+    float T[16], dp[3], rv[3];
+    const wt_status st = wt_fk_f32(r, q, T);
+    if (st != WT_OK) return st;
+    pose_error(T_target, T, dp, rv);
+    task_norms(r, dp, rv, err_pos_m, err_rot_rad);
+    if (p_m) { p_m[0] = T[3]; p_m[1] = T[7]; p_m[2] = T[11]; }
+    return WT_OK;
+}
+
+/* ------------------------------------------------------- paper's method */
+
+/* The T elements the paper matches: index into T[16]. Returns m or 0. */
+static int paper_elements(const wt_robot *r, int idx[6])
+{
+    if (r->task_dim == 6) {
+        /* t12 t13 t23 t14 t24 t34 (eq. 9) */
+        idx[0] = 1; idx[1] = 2; idx[2] = 6; idx[3] = 3; idx[4] = 7; idx[5] = 11;
+        return 6;
+    }
+    for (int k = 0; k < r->task_dim; ++k) {
+        const int row = r->task_rows[k];
+        if (row > 2) return 0;
+        idx[k] = 4 * row + 3; /* t14 t24 t34 */
+    }
+    return r->task_dim;
+}
+
+wt_status wt_ik_paper_f32(const wt_robot *r, const wt_ik_paper_config *cfg, const float T_target[16],
+                          const float q0[], wt_ik_result *res, float trace[][WT_MAX_JOINTS], int trace_cap)
+{
+    wt_status st = check_common(r, T_target, q0, res, trace, trace_cap);
+    if (st != WT_OK) return st;
+    if (!cfg || !finite_pos(cfg->tol_dq) || !finite_pos(cfg->tol_task) || !isfinite(cfg->pivot_rel_tol) ||
+        cfg->max_iter < 1 || cfg->max_iter > WT_IK_MAX_ITER)
+        return WT_E_ARG;
+    int idx[6];
+    const int m = paper_elements(r, idx), n = r->n;
+    if (m == 0) return WT_E_ARG;
+
+    float q[NJ] = { 0.0f };
+    for (int i = 0; i < n; ++i) q[i] = q0[i];
+    int len = 0, iters = 0;
+    float resid = FLT_MAX;
+    int measured = 0;
+    wt_status out = WT_E_MAXITER;
+    for (int k = 1; k <= cfg->max_iter; ++k) {
+        float dT[NJ][16], T[16], A[36], b[6], dq[NJ];
+        st = wt_fk_dq_f32(r, q, dT, T);
+        if (st != WT_OK) { out = st; break; }
+        for (int i = 0; i < m; ++i) {
+            b[i] = T_target[idx[i]] - T[idx[i]];
+            for (int j = 0; j < n; ++j) A[i * n + j] = dT[j][idx[i]];
+        }
+        if (m == n) st = wt_lu_solve_f32(A, n, b, dq, cfg->pivot_rel_tol);
+        else st = wt_dls_solve_f32(A, m, n, b, 0.0f, dq);
+        if (st != WT_OK) { out = WT_E_SINGULAR; break; }
+        float qn[NJ] = { 0.0f }, step = 0.0f;
+        int ok = 1;
+        for (int j = 0; j < n; ++j) {
+            qn[j] = q[j] + dq[j];
+            if (!isfinite(qn[j])) ok = 0;
+            if (fabsf(dq[j]) > step) step = fabsf(dq[j]);
+        }
+        if (!ok) { out = WT_E_RANGE; break; } /* the step overflowed: keep the last finite iterate */
+        for (int j = 0; j < n; ++j) q[j] = qn[j];
+        iters = k;
+        write_trace(trace, trace_cap, &len, q, n);
+        if (step <= cfg->tol_dq) {
+            float Tq[16];
+            st = wt_fk_f32(r, q, Tq);
+            if (st != WT_OK) { out = st; break; }
+            resid = 0.0f;
+            measured = 1;
+            for (int i = 0; i < m; ++i) {
+                const float d = fabsf(T_target[idx[i]] - Tq[idx[i]]);
+                if (d > resid) resid = d;
+            }
+            out = resid <= cfg->tol_task ? WT_OK : WT_E_UNREACHABLE;
+            break;
+        }
+    }
+    if (!measured) { /* not measured at the stop: measure now */
+        float Tq[16];
+        if (wt_fk_f32(r, q, Tq) == WT_OK) {
+            resid = 0.0f;
+            for (int i = 0; i < m; ++i) {
+                const float d = fabsf(T_target[idx[i]] - Tq[idx[i]]);
+                if (d > resid) resid = d;
+            }
+        }
+    }
+    finish_result(r, T_target, q, res);
+    res->iterations = iters;
+    res->trace_len = len;
+    res->err_task = resid;
+    res->at_limit = 0;
+    return out;
+}
+
+/* ------------------------------------------------------------ DLS / LM */
+
+typedef struct {
+    float e[6];       /* weighted task error */
+    float J[36];      /* weighted task Jacobian, m×n */
+    float c;          /* |e|² */
+    float ep, er;     /* position / rotation error norms */
+} lm_eval;
+
+static wt_status lm_evaluate(const wt_robot *r, const float Tt[16], float w, const float q[], lm_eval *ev,
+                             int want_J)
+{
+    float J6[36], T[16], dp[3], rv[3];
+    const int n = r->n, m = r->task_dim;
+    wt_status st = want_J ? wt_jacobian_f32(r, q, J6, T) : wt_fk_f32(r, q, T);
+    if (st != WT_OK) return st;
+    pose_error(Tt, T, dp, rv);
+    task_norms(r, dp, rv, &ev->ep, &ev->er);
+    float c = 0.0f;
+    for (int k = 0; k < m; ++k) {
+        const int row = r->task_rows[k];
+        const float s = row < 3 ? 1.0f : w;
+        ev->e[k] = row < 3 ? dp[row] : w * rv[row - 3];
+        c += ev->e[k] * ev->e[k];
+        if (want_J)
+            for (int j = 0; j < n; ++j) ev->J[k * n + j] = s * J6[row * n + j];
+    }
+    ev->c = c;
+    return WT_OK;
+}
+
+/* H = JᵀJ, g = Jᵀe */
+static void lm_normal(const lm_eval *ev, int m, int n, float H[36], float g[6], float *dmax)
+{
+    *dmax = 0.0f;
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            float s = 0.0f;
+            for (int k = 0; k < m; ++k) s += ev->J[k * n + i] * ev->J[k * n + j];
+            H[i * n + j] = s;
+        }
+        float s = 0.0f;
+        for (int k = 0; k < m; ++k) s += ev->J[k * n + i] * ev->e[k];
+        g[i] = s;
+        if (H[i * n + i] > *dmax) *dmax = H[i * n + i];
+    }
+}
+
+static int lm_converged(const lm_eval *ev, const wt_ik_dls_config *cfg)
+{
+    return ev->ep <= cfg->tol_pos_m && ev->er <= cfg->tol_rot_rad;
+}
+
+/* Solve (H_F + μI) d_F = g_F over the free joints F (mask); d = 0 elsewhere. */
+static wt_status lm_solve_free(const float H[36], const float g[6], int n, unsigned mask, float mu, float d[6])
+{
+    int map[NJ], nf = 0;
+    for (int j = 0; j < n; ++j) {
+        d[j] = 0.0f;
+        if (mask & (1u << j)) map[nf++] = j;
+    }
+    if (nf == 0) return WT_OK;
+    float A[36], b[6], x[6];
+    for (int a = 0; a < nf; ++a) {
+        for (int c = 0; c < nf; ++c) A[a * nf + c] = H[map[a] * n + map[c]] + (a == c ? mu : 0.0f);
+        b[a] = g[map[a]];
+    }
+    const wt_status st = wt_chol_solve_f32(A, nf, b, x);
+    if (st != WT_OK) return st;
+    for (int a = 0; a < nf; ++a) d[map[a]] = x[a];
+    return WT_OK;
+}
+
+static int at_lo(float q, float lo) { return q <= lo + 4.0f * FLT_EPSILON * (1.0f + fabsf(lo)); }
+static int at_hi(float q, float hi) { return q >= hi - 4.0f * FLT_EPSILON * (1.0f + fabsf(hi)); }
+
+/* The LM step d over the free joints: joints at a limit that the step
+ * would push outward are frozen (*blocked) and the step re-solved, at most
+ * n + 1 solves. */
+static wt_status lm_step(const float H[36], const float g[6], int n, float mu, const float q[], const float lo[],
+                         const float hi[], float d[6], unsigned *blocked)
+{
+    unsigned free_mask = (1u << n) - 1u;
+    *blocked = 0;
+    for (int pass = 0; pass <= n; ++pass) {
+        const wt_status st = lm_solve_free(H, g, n, free_mask, mu, d);
+        if (st != WT_OK) return st;
+        unsigned newly = 0;
+        for (int j = 0; j < n; ++j)
+            if ((free_mask & (1u << j)) &&
+                ((d[j] < 0.0f && at_lo(q[j], lo[j])) || (d[j] > 0.0f && at_hi(q[j], hi[j]))))
+                newly |= 1u << j;
+        if (!newly) break;
+        free_mask &= ~newly;
+        *blocked |= newly;
+    }
+    return WT_OK;
+}
+
+/* Everything one LM attempt needs. */
+typedef struct {
+    const wt_robot *r;
+    const wt_ik_dls_config *cfg;
+    const float *Tt;
+    float lo[NJ], hi[NJ];
+    float (*trace)[NJ];
+    int trace_cap, trace_len;
+    int iters; /* used so far, all attempts */
+} lm_ctx;
+
+/* Cost decrease |e|² − |e'|², summed per component as (e − e')(e + e') so
+ * that a small improvement next to a large residual that cannot change
+ * (a row held by a joint limit) is not lost to rounding of |e|². */
+static float lm_decrease(const lm_eval *a, const lm_eval *b, int m)
+{
+    float s = 0.0f;
+    for (int k = 0; k < m; ++k) s += (a->e[k] - b->e[k]) * (a->e[k] + b->e[k]);
+    return s;
+}
+
+/* Eigenvector of the smallest eigenvalue of the symmetric n×n H (cyclic
+ * Jacobi with vectors, at most 12 sweeps), unit length. */
+static void smallest_eigvec(const float H[36], int n, float v[6])
+{
+    float M[36], V[36];
+    for (int i = 0; i < n * n; ++i) M[i] = H[i];
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) V[i * n + j] = i == j ? 1.0f : 0.0f;
+    for (int sweep = 0; sweep < 12; ++sweep) {
+        float off = 0.0f, diag = 0.0f;
+        for (int p = 0; p < n; ++p) {
+            diag += M[p * n + p] * M[p * n + p];
+            for (int q = p + 1; q < n; ++q) off += M[p * n + q] * M[p * n + q];
+        }
+        if (!(off > FLT_EPSILON * FLT_EPSILON * diag)) break;
+        for (int p = 0; p < n; ++p)
+            for (int q = p + 1; q < n; ++q) {
+                const float apq = M[p * n + q];
+                if (!(fabsf(apq) > 0.0f)) continue;
+                const float theta = (M[q * n + q] - M[p * n + p]) / (2.0f * apq);
+                const float t = (theta >= 0.0f ? 1.0f : -1.0f) / (fabsf(theta) + sqrtf(theta * theta + 1.0f));
+                const float c = 1.0f / sqrtf(t * t + 1.0f), sn = t * c;
+                for (int k = 0; k < n; ++k) {
+                    const float mkp = M[k * n + p], mkq = M[k * n + q];
+                    M[k * n + p] = c * mkp - sn * mkq;
+                    M[k * n + q] = sn * mkp + c * mkq;
+                }
+                for (int k = 0; k < n; ++k) {
+                    const float mpk = M[p * n + k], mqk = M[q * n + k];
+                    M[p * n + k] = c * mpk - sn * mqk;
+                    M[q * n + k] = sn * mpk + c * mqk;
+                }
+                for (int k = 0; k < n; ++k) {
+                    const float vkp = V[k * n + p], vkq = V[k * n + q];
+                    V[k * n + p] = c * vkp - sn * vkq;
+                    V[k * n + q] = sn * vkp + c * vkq;
+                }
+            }
+    }
+    int kmin = 0;
+    for (int k = 1; k < n; ++k)
+        if (M[k * n + k] < M[kmin * n + kmin]) kmin = k;
+    for (int i = 0; i < n; ++i) v[i] = V[i * n + kmin];
+}
+
+static float probe_size(const wt_robot *r, const wt_ik_dls_config *cfg, const float lo[], const float hi[], int j)
+{
+    const float base = r->j[j].type == WT_JOINT_REVOLUTE ? cfg->probe_rad : cfg->probe_m;
+    const float range = hi[j] - lo[j];
+    return range < 4.0f * base ? 0.25f * range : base;
+}
+
+/* Saddle probe at a stationary point: ± each joint by its probe size, and ±
+ * the weakest direction of JᵀJ (the null space at a singular configuration,
+ * where a combination of joints is needed: a stretched elbow whose shoulder
+ * must turn back), scaled to the probe sizes. 2n + 2 FK evaluations.
+ * Returns 1 and the best probe in q_out if it lowers the cost by > 0.1 %. */
+static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const float H[36], float q_out[NJ])
+{
+    const wt_robot *r = cx->r;
+    const int n = r->n, m = r->task_dim;
+    float dirs[NJ + 1][NJ], size[NJ + 1];
+    for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) dirs[j][i] = i == j ? 1.0f : 0.0f;
+        size[j] = probe_size(r, cx->cfg, cx->lo, cx->hi, j);
+    }
+    smallest_eigvec(H, n, dirs[n]);
+    size[n] = FLT_MAX;
+    for (int i = 0; i < n; ++i)
+        if (fabsf(dirs[n][i]) > 0.0f) size[n] = fminf(size[n], probe_size(r, cx->cfg, cx->lo, cx->hi, i) / fabsf(dirs[n][i]));
+    float best = 1e-3f * ev->c;
+    int found = 0;
+    for (int k = 0; k <= n; ++k) {
+        if (!(size[k] > 0.0f) || !(size[k] < FLT_MAX)) continue;
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            float qp[NJ] = { 0.0f };
+            for (int i = 0; i < n; ++i)
+                qp[i] = fminf(fmaxf(q[i] + (float)sgn * size[k] * dirs[k][i], cx->lo[i]), cx->hi[i]);
+            lm_eval t;
+            if (lm_evaluate(r, cx->Tt, cx->cfg->rot_weight_m, qp, &t, 0) != WT_OK) continue;
+            const float dec = lm_decrease(ev, &t, m);
+            if (dec > best) {
+                best = dec;
+                for (int i = 0; i < n; ++i) q_out[i] = qp[i];
+                found = 1;
+            }
+        }
+    }
+    return found;
+}
+
+/* One Levenberg–Marquardt run from q (projected into the limits by the
+ * caller) until convergence, a classified stall, or cx->iters reaches
+ * cfg->max_iter. q is updated to the best point; *cost_out its |e|². */
+static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *blocked_out)
+{
+    const wt_robot *r = cx->r;
+    const wt_ik_dls_config *cfg = cx->cfg;
+    const int n = r->n, m = r->task_dim;
+    const float w = cfg->rot_weight_m;
+    const float *lo = cx->lo, *hi = cx->hi;
+    lm_eval ev, trial;
+    wt_status st = lm_evaluate(r, cx->Tt, w, q, &ev, 1);
+    if (st != WT_OK) return st;
+    float H[36], g[6], dmax;
+    lm_normal(&ev, m, n, H, g, &dmax);
+    float mu = cfg->lambda0 * dmax, nu = 2.0f;
+    unsigned blocked = 0; /* joints held by a limit in the last step */
+    int probes_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, gn_tried = 0;
+    wt_status out = WT_E_MAXITER;
+
+    if (lm_converged(&ev, cfg)) {
+        out = WT_OK;
+        goto done;
+    }
+    while (cx->iters < cfg->max_iter) {
+        ++cx->iters;
+        float d[6] = { 0.0f };
+        int stationary = 0;
+        blocked = 0;
+        if (!(dmax > 0.0f)) {
+            stationary = 1;
+        } else if (lm_step(H, g, n, mu, q, lo, hi, d, &blocked) != WT_OK) {
+            /* H_F + μI not numerically positive definite: damp more */
+            mu *= nu;
+            nu = fminf(nu * 2.0f, 1e6f);
+            if (!(mu < 1e30f)) stationary = 1;
+            else continue;
+        }
+        if (!stationary) {
+            /* scale the whole step back (direction kept) so that no joint
+             * moves more than the step cap and every joint stays inside */
+            float alpha = 1.0f;
+            int hit = -1;
+            for (int j = 0; j < n; ++j) {
+                const float cap = r->j[j].type == WT_JOINT_REVOLUTE ? cfg->max_step_rad : cfg->max_step_m;
+                if (fabsf(d[j]) * alpha > cap) alpha = cap / fabsf(d[j]);
+            }
+            for (int j = 0; j < n; ++j) {
+                const float sj = alpha * d[j];
+                if (sj > 0.0f && q[j] + sj > hi[j]) {
+                    alpha = (hi[j] - q[j]) / d[j];
+                    hit = j;
+                } else if (sj < 0.0f && q[j] + sj < lo[j]) {
+                    alpha = (lo[j] - q[j]) / d[j];
+                    hit = j;
+                }
+            }
+            if (alpha < 0.0f) alpha = 0.0f;
+            int tiny = 1;
+            float qn[NJ] = { 0.0f }, s[6] = { 0.0f };
+            for (int j = 0; j < n; ++j) {
+                s[j] = alpha * d[j];
+                if (fabsf(s[j]) > 4.0f * FLT_EPSILON * (1.0f + fabsf(q[j]))) tiny = 0;
+                qn[j] = fminf(fmaxf(q[j] + s[j], lo[j]), hi[j]);
+            }
+            if (hit >= 0) qn[hit] = d[hit] > 0.0f ? hi[hit] : lo[hit];
+            if (tiny) {
+                stationary = 1;
+            } else {
+                st = lm_evaluate(r, cx->Tt, w, qn, &trial, 1);
+                if (st != WT_OK) { out = st; goto done; }
+                /* model decrease of |e − J s|²: 2 gᵀs − sᵀHs */
+                float gs = 0.0f, sHs = 0.0f;
+                for (int i = 0; i < n; ++i) {
+                    gs += g[i] * s[i];
+                    for (int j = 0; j < n; ++j) sHs += s[i] * H[i * n + j] * s[j];
+                }
+                const float pred = 2.0f * gs - sHs, dec = lm_decrease(&ev, &trial, m);
+                if (dec > 0.0f) {
+                    const float rho = pred > 0.0f ? dec / pred : 1.0f;
+                    const float t = 2.0f * rho - 1.0f;
+                    mu *= fmaxf(1.0f / 3.0f, 1.0f - t * t * t);
+                    nu = 2.0f;
+                    for (int j = 0; j < n; ++j) q[j] = qn[j];
+                    ev = trial;
+                    lm_normal(&ev, m, n, H, g, &dmax);
+                    if (mu < FLT_MIN) mu = cfg->lambda0 * dmax * 1e-6f;
+                    write_trace(cx->trace, cx->trace_cap, &cx->trace_len, q, n);
+                    if (lm_converged(&ev, cfg)) { out = WT_OK; goto done; }
+                } else {
+                    mu *= nu;
+                    nu = fminf(nu * 2.0f, 1e6f);
+                    if (!(mu < 1e30f)) stationary = 1;
+                }
+            }
+        }
+        if (!stationary) continue;
+
+        /* Stationary above tolerance. First retry with almost no damping:
+         * near a singular configuration the damping itself stops progress
+         * along the weak direction (a Gauss–Newton step, within the caps). */
+        if (!gn_tried && dmax > 0.0f) {
+            gn_tried = 1;
+            mu = GN_MU * dmax;
+            nu = 2.0f;
+            continue;
+        }
+        /* Then probe for a saddle, else classify. */
+        float qp[NJ] = { 0.0f };
+        if (probes_left > 0 && (--probes_left, lm_probe(cx, q, &ev, H, qp))) {
+            for (int j = 0; j < n; ++j) q[j] = qp[j];
+            st = lm_evaluate(r, cx->Tt, w, q, &ev, 1);
+            if (st != WT_OK) { out = st; goto done; }
+            lm_normal(&ev, m, n, H, g, &dmax);
+            mu = cfg->lambda0 * dmax;
+            nu = 2.0f;
+            gn_tried = 0;
+            write_trace(cx->trace, cx->trace_cap, &cx->trace_len, q, n);
+            if (lm_converged(&ev, cfg)) { out = WT_OK; goto done; }
+            continue;
+        }
+        if (blocked) out = WT_E_LIMIT;
+        else if (!(dmax > 64.0f * FLT_MIN) || sqrtf(dmax) <= 8.0f * FLT_EPSILON * sqrtf(ev.c)) out = WT_E_SINGULAR;
+        else out = WT_E_UNREACHABLE;
+        goto done;
+    }
+done:
+    *cost_out = ev.c;
+    *blocked_out = (uint8_t)blocked;
+    return out;
+}
+
+/* Restart seed k >= 1: an additive-recurrence (Roberts' R_6) low-discrepancy
+ * point in the joint ranges (revolute ranges wider than 2π: the 2π window
+ * centred on the middle of the limits). Deterministic. */
+static void restart_seed(const wt_robot *r, int k, float q[NJ])
+{
+    static const float alpha[NJ] = { 0.898653713f, 0.807578495f, 0.725733413f,
+                                     0.652183026f, 0.586086698f, 0.526688987f };
+    for (int j = 0; j < r->n; ++j) {
+        float lo = r->j[j].q_min, hi = r->j[j].q_max;
+        if (r->j[j].type == WT_JOINT_REVOLUTE && hi - lo > 6.28318531f) {
+            const float c = 0.5f * (lo + hi);
+            lo = c - 3.14159265f;
+            hi = c + 3.14159265f;
+        }
+        float u = 0.5f + (float)k * alpha[j];
+        u -= floorf(u);
+        q[j] = lo + u * (hi - lo);
+    }
+}
+
+wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const float T_target[16],
+                        const float q0[], wt_ik_result *res, float trace[][WT_MAX_JOINTS], int trace_cap)
+{
+    wt_status st = check_common(r, T_target, q0, res, trace, trace_cap);
+    if (st != WT_OK) return st;
+    if (!cfg || !finite_pos(cfg->tol_pos_m) || !finite_pos(cfg->tol_rot_rad) || !finite_pos(cfg->rot_weight_m) ||
+        !finite_pos(cfg->lambda0) || !finite_pos(cfg->max_step_rad) || !finite_pos(cfg->max_step_m) ||
+        !isfinite(cfg->probe_rad) || cfg->probe_rad < 0.0f || !isfinite(cfg->probe_m) || cfg->probe_m < 0.0f ||
+        cfg->max_iter < 1 || cfg->max_iter > WT_IK_MAX_ITER || cfg->restarts < 0 || cfg->restarts > WT_IK_MAX_ITER)
+        return WT_E_ARG;
+    const int n = r->n;
+    lm_ctx cx;
+    cx.r = r;
+    cx.cfg = cfg;
+    cx.Tt = T_target;
+    cx.trace = trace;
+    cx.trace_cap = trace_cap;
+    cx.trace_len = 0;
+    cx.iters = 0;
+    for (int j = 0; j < n; ++j) {
+        cx.lo[j] = cfg->respect_limits ? r->j[j].q_min : -FLT_MAX;
+        cx.hi[j] = cfg->respect_limits ? r->j[j].q_max : FLT_MAX;
+    }
+    float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f }, best_c = FLT_MAX;
+    wt_status best_st = WT_E_MAXITER;
+    for (int j = 0; j < n; ++j) q[j] = q0[j];
+    int k = 0, bounces_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, first = 1;
+    for (;;) {
+        for (int j = 0; j < n; ++j) q[j] = fminf(fmaxf(q[j], cx.lo[j]), cx.hi[j]); /* project into the limits */
+        float c = FLT_MAX;
+        uint8_t blocked = 0;
+        st = lm_attempt(&cx, q, &c, &blocked);
+        if (st == WT_E_ARG || st == WT_E_NONFINITE) return st; /* cannot happen for checked input */
+        if (first || st == WT_OK || (best_st != WT_OK && c < best_c)) {
+            best_c = c;
+            best_st = st;
+            for (int j = 0; j < n; ++j) best_q[j] = q[j];
+        }
+        first = 0;
+        if (st == WT_OK || cx.iters >= cfg->max_iter) break;
+        if (st == WT_E_LIMIT && blocked && bounces_left > 0) {
+            /* held at a limit: step the held joints back inside by a probe
+             * and try again from there (a local retry, not a new branch) */
+            --bounces_left;
+            for (int j = 0; j < n; ++j) {
+                if (!(blocked & (1u << j))) continue;
+                const float base = r->j[j].type == WT_JOINT_REVOLUTE ? cfg->probe_rad : cfg->probe_m;
+                const float range = cx.hi[j] - cx.lo[j];
+                const float delta = range < 4.0f * base ? 0.25f * range : base;
+                q[j] = at_hi(q[j], cx.hi[j]) ? q[j] - delta : q[j] + delta;
+            }
+            continue;
+        }
+        if (k >= cfg->restarts) break;
+        ++k;
+        restart_seed(r, k, q);
+    }
+    finish_result(r, T_target, best_q, res);
+    res->iterations = cx.iters;
+    res->trace_len = cx.trace_len;
+    res->err_task = sqrtf(best_c);
+    res->at_limit = 0;
+    if (cfg->respect_limits)
+        for (int j = 0; j < n; ++j)
+            if (at_lo(best_q[j], cx.lo[j]) || at_hi(best_q[j], cx.hi[j])) res->at_limit |= (uint8_t)(1u << j);
+    return best_st;
+}
+
+wt_status wt_ik_solve_f32(const wt_robot *r, const wt_ik_config *cfg, const float T_target[16],
+                          const float q0[], wt_ik_result *res, float trace[][WT_MAX_JOINTS], int trace_cap)
+{
+    if (!cfg) return WT_E_ARG;
+    switch (cfg->method) {
+    case WT_IK_PAPER: return wt_ik_paper_f32(r, &cfg->paper, T_target, q0, res, trace, trace_cap);
+    case WT_IK_DLS: return wt_ik_dls_f32(r, &cfg->dls, T_target, q0, res, trace, trace_cap);
+    }
+    return WT_E_ARG;
+}
+
+/* ----------------------------------------------------------------- path */
+
+static int dt_ok(float dt) { return isfinite(dt) && dt > 0.0f; }
+
+wt_status wt_ik_path_start(wt_ik_path *p, int n, const float q_t0[])
+{
+    if (!p || !q_t0 || n < 1 || n > NJ) return WT_E_ARG;
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(q_t0[i])) return WT_E_NONFINITE;
+    p->n = n;
+    p->count = 1;
+    p->dt_last_s = 0.0f;
+    for (int i = 0; i < NJ; ++i) {
+        p->q1[i] = i < n ? q_t0[i] : 0.0f;
+        p->q2[i] = p->q1[i];
+    }
+    return WT_OK;
+}
+
+wt_status wt_ik_path_predict(const wt_ik_path *p, float dt_s, float q_pred[])
+{
+    if (!p || !q_pred || p->n < 1 || p->n > NJ || p->count < 1) return WT_E_ARG;
+    if (!dt_ok(dt_s)) return isfinite(dt_s) ? WT_E_ARG : WT_E_NONFINITE;
+    if (p->count < 2) {
+        for (int i = 0; i < p->n; ++i) q_pred[i] = p->q1[i];
+        return WT_OK;
+    }
+    const float ratio = dt_s / p->dt_last_s; /* (t_l − t_{l−1}) / (t_{l−1} − t_{l−2}) */
+    for (int i = 0; i < p->n; ++i) {
+        q_pred[i] = p->q1[i] + (p->q1[i] - p->q2[i]) * ratio;
+        if (!isfinite(q_pred[i])) return WT_E_RANGE;
+    }
+    return WT_OK;
+}
+
+wt_status wt_ik_path_push(wt_ik_path *p, float dt_s, const float q[])
+{
+    if (!p || !q || p->n < 1 || p->n > NJ || p->count < 1) return WT_E_ARG;
+    if (!dt_ok(dt_s)) return isfinite(dt_s) ? WT_E_ARG : WT_E_NONFINITE;
+    for (int i = 0; i < p->n; ++i)
+        if (!isfinite(q[i])) return WT_E_NONFINITE;
+    for (int i = 0; i < p->n; ++i) {
+        p->q2[i] = p->q1[i];
+        p->q1[i] = q[i];
+    }
+    p->dt_last_s = dt_s;
+    if (p->count < 65535) ++p->count;
+    return WT_OK;
+}
+
+wt_status wt_ik_path_step(wt_ik_path *p, const wt_robot *r, const wt_ik_config *cfg, float dt_s,
+                          const float T_target[16], float q_pred[], wt_ik_result *res,
+                          float trace[][WT_MAX_JOINTS], int trace_cap)
+{
+    if (!p || !r || p->n != r->n) return WT_E_ARG;
+    float qp[NJ] = { 0.0f };
+    wt_status st = wt_ik_path_predict(p, dt_s, qp);
+    if (st != WT_OK) return st;
+    if (q_pred)
+        for (int i = 0; i < p->n; ++i) q_pred[i] = qp[i];
+    st = wt_ik_solve_f32(r, cfg, T_target, qp, res, trace, trace_cap);
+    if (st != WT_OK) return st;
+    return wt_ik_path_push(p, dt_s, res->q);
+}
+
+wt_status wt_ik_path_solve_f32(const wt_robot *r, const wt_ik_config *cfg, const wt_ik_target targets[],
+                               int count, const float q_seed[], wt_ik_point out[],
+                               float traces[][WT_MAX_JOINTS], int trace_cap, int *done)
+{
+    if (done) *done = 0;
+    if (!r || !cfg || !targets || !out || !q_seed || count < 1 || count > 65535 || r->n < 1 || r->n > NJ ||
+        trace_cap < 0 || (trace_cap > 0 && !traces))
+        return WT_E_ARG;
+    for (int l = 0; l < count; ++l) {
+        if (!isfinite(targets[l].t_s)) return WT_E_NONFINITE;
+        if (l > 0 && !(targets[l].t_s > targets[l - 1].t_s)) return WT_E_ARG;
+    }
+    const int n = r->n;
+    wt_ik_path path;
+    for (int l = 0; l < count; ++l) {
+        float (*tr)[NJ] = trace_cap > 0 ? traces + (long)l * trace_cap : NULL;
+        wt_status st;
+        if (l == 0) {
+            for (int i = 0; i < NJ; ++i) out[0].q_pred[i] = i < n ? q_seed[i] : 0.0f;
+            st = wt_ik_solve_f32(r, cfg, targets[0].T, q_seed, &out[0].res, tr, trace_cap);
+            if (st == WT_OK) st = wt_ik_path_start(&path, n, out[0].res.q);
+        } else {
+            for (int i = 0; i < NJ; ++i) out[l].q_pred[i] = 0.0f;
+            st = wt_ik_path_step(&path, r, cfg, targets[l].t_s - targets[l - 1].t_s, targets[l].T,
+                                 out[l].q_pred, &out[l].res, tr, trace_cap);
+        }
+        out[l].status = st;
+        if (st != WT_OK) return st;
+        if (done) *done = l + 1;
+    }
+    return WT_OK;
+}
