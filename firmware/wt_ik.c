@@ -30,8 +30,8 @@ void wt_ik_default_config(wt_ik_config *cfg)
     cfg->dls.probe_m = 0.01f;
     cfg->dls.max_step_rad = 1.0f;
     cfg->dls.max_step_m = 0.1f;
-    cfg->dls.max_iter = 300;
-    cfg->dls.restarts = 8;
+    cfg->dls.max_iter = 500;
+    cfg->dls.restarts = 16;
     cfg->dls.respect_limits = 1;
 }
 
@@ -751,16 +751,24 @@ wt_status wt_ik_path_solve_f32(const wt_robot *r, const wt_ik_config *cfg, const
     }
     const int n = r->n;
     wt_ik_path path;
+    wt_ik_config along = *cfg; /* after point 0: no restarts (they could jump to another branch) */
+    along.dls.restarts = 0;
     for (int l = 0; l < count; ++l) {
         float (*tr)[NJ] = trace_cap > 0 ? traces + (long)l * trace_cap : NULL;
         wt_status st;
+        wt_ik_result *rs = &out[l].res; /* defined even if a solver rejects its arguments */
+        for (int i = 0; i < NJ; ++i) rs->q[i] = 0.0f;
+        rs->iterations = rs->trace_len = 0;
+        rs->err_pos_m = rs->err_rot_rad = rs->err_task = 0.0f;
+        rs->p_m[0] = rs->p_m[1] = rs->p_m[2] = 0.0f;
+        rs->in_limits = rs->at_limit = 0;
         if (l == 0) {
             for (int i = 0; i < NJ; ++i) out[0].q_pred[i] = i < n ? q_seed[i] : 0.0f;
             st = wt_ik_solve_f32(r, cfg, targets[0].T, q_seed, &out[0].res, tr, trace_cap);
             if (st == WT_OK) st = wt_ik_path_start(&path, n, out[0].res.q);
         } else {
             for (int i = 0; i < NJ; ++i) out[l].q_pred[i] = 0.0f;
-            st = wt_ik_path_step(&path, r, cfg, targets[l].t_s - targets[l - 1].t_s, targets[l].T,
+            st = wt_ik_path_step(&path, r, &along, targets[l].t_s - targets[l - 1].t_s, targets[l].T,
                                  out[l].q_pred, &out[l].res, tr, trace_cap);
         }
         out[l].status = st;

@@ -36,30 +36,48 @@
  *   Levenberg–Marquardt on the weighted task error
  *     e = [p* − p ; w·log(R* Rᵀ)]  (task rows only; w = rot_weight_m, m/rad;
  *     log = rotation vector, world axes, matching the Jacobian's ω rows)
- *   cost c = |e|², step (JᵀJ + μI) dq = Jᵀe over the free joints (Cholesky),
- *   μ₀ = lambda0·max diag(JᵀJ). Gain ratio ρ = (c − c_new)/(model decrease):
- *   accept if c_new < c and μ ← μ·max(1/3, 1 − (2ρ − 1)³); else reject,
- *   μ ← μ·ν, ν ← 2ν (Nielsen's schedule; ν = 2 after each accepted step).
- *   Joint limits (respect_limits = 1): the seed is projected into the limits;
- *   a joint at a limit whose step would push it out is frozen for that step
- *   (its column removed, the step re-solved), then the whole step is scaled
- *   by the largest α <= 1 that keeps every joint inside — the direction is
- *   kept, no blind clamping (which bends the step and makes joints flip).
- *   Converged when |p* − p| <= tol_pos_m and |log(R* Rᵀ)| <= tol_rot_rad over
- *   the task rows. At a stationary point (no step of at least float
- *   resolution lowers the cost) with the error above tolerance, the solver
- *   first probes each free joint by ±min(probe, range/4) (probe_rad |
- *   probe_m; at most 2 probe rounds per call) to leave saddles such as a
- *   stretched elbow; if no probe lowers the cost it stops with
- *     WT_E_LIMIT       a joint is held at its limit by the step (the
- *                      unconstrained solution lies outside the limits),
+ *   cost c = |e|², step (JᵀJ + μI) d = Jᵀe over the free joints (Cholesky),
+ *   μ₀ = lambda0·max diag(JᵀJ). Gain ratio ρ = (c − c_new)/(2gᵀs − sᵀJᵀJs),
+ *   the decrease summed per row as (e − e')(e + e') (a small gain beside a
+ *   large residual held by a limit is not lost to rounding): accept if it is
+ *   positive and μ ← μ·max(1/3, 1 − (2ρ − 1)³), ν ← 2; else reject and
+ *   μ ← μ·ν, ν ← 2ν (Nielsen's schedule).
+ *   Step scaling: the whole step is scaled by one α <= 1 (direction kept, no
+ *   blind per-joint clamping, which bends the step and makes joints flip) so
+ *   that no revolute joint moves more than max_step_rad, no prismatic joint
+ *   more than max_step_m, and no joint leaves its limits. A joint sitting at a
+ *   limit that the step would push outward is frozen for that step (its
+ *   column removed, the step re-solved, <= n + 1 solves). The seed is
+ *   projected into the limits. (respect_limits = 0 drops the limits — only
+ *   for the paper's unit-free example.)
+ *   Converged (WT_OK) when |p* − p| <= tol_pos_m and |log(R* Rᵀ)| <=
+ *   tol_rot_rad over the task rows.
+ *   Stationary point above tolerance (no step of float resolution lowers the
+ *   cost): (a) one retry with μ = 1e-7·max diag (near a singular
+ *   configuration the damping itself stops the weak direction); (b) a saddle
+ *   probe, at most 2 per attempt: ± each joint by min(probe, range/4)
+ *   (probe_rad | probe_m) and ± the weakest direction of JᵀJ (a stretched
+ *   elbow needs the shoulder to turn back with it), taken if it lowers the
+ *   cost by > 0.1 %; (c) held by a limit: up to 2 times per call, the held
+ *   joints are stepped back inside by their probe size and the attempt is
+ *   repeated; (d) up to `restarts` further attempts from fixed
+ *   low-discrepancy seeds in the joint ranges (deterministic; 0 in a control
+ *   loop, where a restart could jump to another arm branch). All attempts
+ *   share max_iter; the best (lowest cost) point is returned. Statuses:
+ *     WT_E_LIMIT       a joint is held at its limit (the unconstrained
+ *                      solution lies outside the limits),
  *     WT_E_SINGULAR    no joint moves the task at all (JᵀJ numerically 0),
- *     WT_E_UNREACHABLE otherwise — a local minimum of the distance, e.g. a
- *                      target outside the workspace;
- *   res->q is then the best point found (within the limits), res->p_m its TCP
- *   position and res->err_pos_m / err_rot_rad its distance to the target.
- *   WT_E_MAXITER: the iteration cap was hit while still improving (res->q is
- *   the best so far — the normal outcome of a small per-cycle cap).
+ *     WT_E_UNREACHABLE otherwise — a local minimum of the distance: a target
+ *                      outside the workspace, or (rarely, after all restarts)
+ *                      a reachable one that was not found;
+ *     WT_E_MAXITER     the cap was hit while still improving (the normal
+ *                      outcome of a small per-cycle cap);
+ *   res->q is the best point found (inside the limits), res->p_m its TCP
+ *   position, res->err_pos_m / err_rot_rad its distance to the target.
+ *   Measured on 1000 random reachable ur5 poses (tests/unit/test_ik.c):
+ *   100 % from a seed within 0.1 rad (tracking config, ~5 iterations),
+ *   >= 99.9 % from the mid-limit seed with the defaults (~20 iterations),
+ *   88 % from the mid-limit seed without restarts.
  *
  * 3. Along a path (§4.1, corrected eq. 19)
  *   q⁽⁰⁾(t_l) = q(t_{l−1}) + (q(t_{l−1}) − q(t_{l−2}))·(t_l − t_{l−1})/(t_{l−1} − t_{l−2}).
@@ -72,20 +90,25 @@
  *   array of targets with times.
  *
  * Iterations, traces
- *   res->iterations counts linear solves: for the paper method every
- *   iterate; for DLS accepted and rejected steps (a probe round counts as
- *   one). The optional trace (trace != NULL, trace_cap rows of
- *   WT_MAX_JOINTS floats, first r->n used) receives the accepted iterates
- *   q⁽¹⁾, q⁽²⁾, … in order, at most trace_cap of them; res->trace_len says
- *   how many were written.
+ *   res->iterations: for the paper method the number of iterates (a
+ *   singular first system gives 0); for DLS the steps tried, accepted or
+ *   rejected, over all attempts (a probe counts as one). The optional trace
+ *   (trace != NULL, trace_cap rows of WT_MAX_JOINTS floats, first r->n used,
+ *   the rest zero) receives the accepted iterates q⁽¹⁾, q⁽²⁾, … in order
+ *   (DLS: of every attempt in turn, probes included), at most trace_cap of
+ *   them; res->trace_len says how many were written.
  *
  * Bounded work (n <= 6, m <= 6)
  *   paper: <= max_iter × (one wt_fk_dq_f32 ≈ 64(n+2) + 64n multiply-adds, one
  *   m×m or n×n LU ≈ n³/3).
  *   dls: <= max_iter × (one wt_jacobian_f32 ≈ 64(n+2) + 20n, JᵀJ ≈ m·n²,
- *   <= n+1 Cholesky solves ≈ n³/6 each) + <= 2 probe rounds × 2n wt_fk_f32.
+ *   <= n+1 Cholesky solves ≈ n³/6 each) + per attempt <= 2 probes × (2n + 2)
+ *   wt_fk_f32 and one 6×6 Jacobi eigenvector (<= 12 sweeps), attempts <=
+ *   restarts + 3. With the defaults (max_iter 500, restarts 16) the worst case
+ *   is ~2·10⁶ flops (a far, unreachable target); a warm start per control
+ *   cycle (wt_ik_tracking_config, e.g. max_iter 3) is ~10⁴.
  *   No allocation, no recursion, no wall clock: the same input gives the same
- *   output and the same iteration count. Stack < 2 KiB.
+ *   output and the same iteration count. Stack < 3 KiB.
  *   max_iter must be in 1..WT_IK_MAX_ITER.
  *
  * Errors (all functions): WT_E_ARG (NULL, robot invalid n, bad config, task
@@ -149,10 +172,12 @@ typedef struct {
     uint8_t at_limit;       /* bit j: joint j sits at a limit (dls) */
 } wt_ik_result;
 
-/* Defaults. paper: tol_dq 1e-3, tol_task 1e-3, pivot 0 (16·eps·n),
- * max_iter 50. dls: tol_pos 1e-5 m, tol_rot 1e-5 rad (≈ 10× the float FK
- * noise of a 1 m arm; docs/kinematics.md), rot_weight 0.5 m/rad, lambda0
- * 1e-3, probe 0.1 rad / 0.01 m, max_iter 200, respect_limits 1. */
+/* Defaults (method WT_IK_DLS). paper: tol_dq 1e-3 (the paper's), tol_task
+ * 1e-3, pivot 0 (16·eps·n), max_iter 50. dls: tol_pos 1e-5 m and tol_rot
+ * 1e-5 rad (5× the float FK error of a 1 m arm, ~2e-6, and 10–50× finer than
+ * a weld needs; docs/kinematics.md), rot_weight 0.2 m/rad, lambda0 1e-2,
+ * max_step 1 rad / 0.1 m, probe 0.1 rad / 0.01 m, max_iter 500, restarts 16,
+ * respect_limits 1 — a cold solve from anywhere (CLI, path start). */
 void wt_ik_default_config(wt_ik_config *cfg);
 
 /* The defaults for a warm-started solve once per control cycle: restarts 0
@@ -222,8 +247,10 @@ typedef struct {
     wt_status status;
 } wt_ik_point;
 
-/* Solve targets[0..count-1]: point 0 from q_seed (a plain solve), point 1
- * from q(t₀), points l >= 2 from the corrected eq. 19. out[] gets count
+/* Solve targets[0..count-1]: point 0 from q_seed (a plain solve with cfg),
+ * point 1 from q(t₀), points l >= 2 from the corrected eq. 19 — these with
+ * cfg but no restarts (a restart mid-path could jump to another arm branch;
+ * callers of wt_ik_path_step should likewise pass wt_ik_tracking_config). out[] gets count
  * entries; traces (may be NULL) is count × trace_cap rows (point l's rows
  * start at traces[l·trace_cap]). Stops at the first failed point: returns
  * its status, *done (may be NULL) = points solved (the failed point's entry

@@ -1,0 +1,162 @@
+/* weldtrack ik — inverse kinematics of one target (firmware/wt_ik.h). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ik_cli.h"
+#include "wt_kin.h"
+#include "wt_linalg.h"
+
+static void help(FILE *f)
+{
+    fprintf(f,
+            "usage: weldtrack ik (--robot NAME | --robot-file F) (--target x,y,z | --pose x,y,z,rx,ry,rz)\n"
+            "                    [--q0 q1,...] [--method paper|dls] [--tol T] [--max-iter N] [--trace] [--json]\n\n"
+            "Solve the inverse kinematics for one target and print the joint values.\n\n"
+            "  --target x,y,z   a TCP position (m). The robot's position task rows are matched: x,y for\n"
+            "                   rr_planar and pp_gantry (z ignored; \"x,y\" alone also works), x,y,z for\n"
+            "                   rtt and rp_helix (which has 2 joints: least squares), x,y,z only for ur5.\n"
+            "  --pose x,y,z,rx,ry,rz  position and rotation vector (rad, axis*angle) of the TCP, for a\n"
+            "                   robot that tracks orientation (ur5).\n"
+            "  --q0 q1,...      initial guess (rad | m); default: the robot's home configuration.\n"
+            "  --method dls     (default) damped least squares / Levenberg-Marquardt: respects joint\n"
+            "                   limits, tolerance 1e-5 m and 1e-5 rad, restarts from fixed seeds if stuck.\n"
+            "  --method paper   the paper's successive approximation (Newton on T elements: x y z, or\n"
+            "                   t12 t13 t23 t14 t24 t34 for 6 axes); stops when every |dq| <= T (default\n"
+            "                   1e-3). It IGNORES JOINT LIMITS, so the paper's unit-free example runs on\n"
+            "                   the rtt preset as printed (the answer lies outside its limits, noted):\n"
+            "                     weldtrack ik --robot rtt --target 30,100,120 --q0 0,0,50 --method paper --trace\n"
+            "                   From --q0 0,0,0 the system is singular and reported as such. The same\n"
+            "                   target with --method dls reports joint-limit (the rtt reaches 1 m).\n"
+            "  --tol T          paper: |dq| tolerance; dls: position (m) and rotation (rad) tolerance.\n"
+            "  --max-iter N     iteration cap, 1..%d (default: paper 50, dls 500).\n"
+            "  --trace          print every iterate q(1), q(2), ... (always in --json as \"trace\").\n"
+            "  --json           one JSON object: {\"status\", \"q\", \"iterations\", \"error\", \"trace\", ...}.\n\n"
+            "exit: 0 converged; 1 the solver failed (status printed: singular, max-iterations,\n"
+            "unreachable, joint-limit; the best point is still printed); 2 bad usage.\n"
+            "robots: %s\n",
+            WT_IK_MAX_ITER, cli_robot_list());
+}
+
+int cmd_ik(int argc, char **argv)
+{
+    static const char *C = "ik";
+    ikcli_args a;
+    memset(&a, 0, sizeof a);
+    const char *target = NULL, *pose = NULL;
+    for (int i = 1; i < argc; ++i) {
+        const char *s = argv[i];
+        if (!strcmp(s, "--help") || !strcmp(s, "-h")) { help(stdout); return WT_EXIT_OK; }
+        const int c = ikcli_common_arg(C, &a, argc, argv, &i);
+        if (c < 0) return WT_EXIT_USAGE;
+        if (c > 0) continue;
+        if ((!strcmp(s, "--target") || !strcmp(s, "--pose")) && i + 1 >= argc) {
+            cli_err(C, "%s needs a value", s);
+            return WT_EXIT_USAGE;
+        }
+        if (!strcmp(s, "--target")) target = argv[++i];
+        else if (!strcmp(s, "--pose")) pose = argv[++i];
+        else { cli_err(C, "unknown argument '%s' (see --help)", s); return WT_EXIT_USAGE; }
+    }
+    wt_robot_desc d;
+    wt_ik_config cfg;
+    float q0[WT_MAX_JOINTS];
+    if (ikcli_setup(C, &a, &d, &cfg, q0)) return WT_EXIT_USAGE;
+    if (!!target == !!pose) {
+        cli_err(C, "give exactly one of --target x,y,z or --pose x,y,z,rx,ry,rz");
+        return WT_EXIT_USAGE;
+    }
+    wt_robot r = d.robot;
+    float T[16];
+    if (target) {
+        if (ikcli_position_task(&r) == 0) {
+            cli_err(C, "--target: robot %s tracks no position rows (task %s)", d.name, ikcli_task_str(&d.robot));
+            return WT_EXIT_USAGE;
+        }
+        double p[3];
+        if (ikcli_parse_position(C, "--target", target, &r, p)) return WT_EXIT_USAGE;
+        wt_tf_identity_f32(T);
+        T[3] = (float)p[0];
+        T[7] = (float)p[1];
+        T[11] = (float)p[2];
+    } else {
+        if (!ikcli_has_rot_rows(&r)) {
+            cli_err(C, "--pose: robot %s tracks only %s (no orientation); use --target", d.name, ikcli_task_str(&r));
+            return WT_EXIT_USAGE;
+        }
+        double v[6];
+        char why[256];
+        if (cli_parse_vec(pose, v, 6, 6, NULL, why, sizeof why)) {
+            cli_err(C, "--pose: %s", why);
+            return WT_EXIT_USAGE;
+        }
+        const float p[3] = { (float)v[0], (float)v[1], (float)v[2] }, rv[3] = { (float)v[3], (float)v[4], (float)v[5] };
+        wt_tf_from_pose_f32(p, rv, T);
+    }
+
+    const int cap = cfg.method == WT_IK_PAPER ? cfg.paper.max_iter : cfg.dls.max_iter;
+    float (*trace)[WT_MAX_JOINTS] = calloc((size_t)cap, sizeof *trace);
+    if (!trace) { cli_err(C, "out of memory"); return WT_EXIT_FAIL; }
+    wt_ik_result res;
+    const wt_status st = wt_ik_solve_f32(&r, &cfg, T, q0, &res, trace, cap);
+    if (st == WT_E_ARG || st == WT_E_NONFINITE) { /* the inputs were checked: cannot happen */
+        cli_err(C, "%s", wt_status_str(st));
+        free(trace);
+        return WT_EXIT_USAGE;
+    }
+    const int n = r.n;
+    if (a.json) {
+        jw_t w;
+        jw_init(&w, stdout);
+        jw_obj(&w);
+        jw_key(&w, "robot"); jw_str(&w, d.name);
+        jw_key(&w, "method"); jw_str(&w, ikcli_method_name(cfg.method));
+        jw_key(&w, "task"); jw_str(&w, ikcli_task_str(&r));
+        jw_key(&w, "status"); jw_str(&w, wt_status_str(st));
+        jw_key(&w, "q0"); ikcli_json_floats(&w, q0, n);
+        jw_key(&w, "q"); ikcli_json_floats(&w, res.q, n);
+        jw_key(&w, "iterations"); jw_int(&w, res.iterations);
+        jw_key(&w, "error"); jw_num(&w, (double)res.err_pos_m);
+        jw_key(&w, "error_rot"); jw_num(&w, (double)res.err_rot_rad);
+        jw_key(&w, "tcp"); ikcli_json_floats(&w, res.p_m, 3);
+        jw_key(&w, "in_limits"); jw_bool(&w, res.in_limits);
+        jw_key(&w, "trace"); ikcli_json_trace(&w, trace, res.trace_len, n);
+        jw_end(&w);
+        jw_finish(&w);
+    } else {
+        printf("ik %s, method %s, task %s\n", d.name,
+               cfg.method == WT_IK_PAPER ? "paper (successive approximation, joint limits ignored)"
+                                         : "dls (damped least squares, joint limits respected)",
+               ikcli_task_str(&r));
+        printf("  target  (%.6g, %.6g, %.6g)", (double)T[3], (double)T[7], (double)T[11]);
+        if (pose) {
+            float rv[3];
+            wt_rotvec_from_tf_f32(T, rv);
+            printf(" rotvec (%.6g, %.6g, %.6g)", (double)rv[0], (double)rv[1], (double)rv[2]);
+        }
+        printf("\n  q(0)    ");
+        ikcli_print_q(stdout, q0, n);
+        printf("\n");
+        if (a.trace)
+            for (int k = 0; k < res.trace_len; ++k) {
+                printf("  q(%d)%*s", k + 1, k + 1 < 10 ? 4 : k + 1 < 100 ? 3 : 2, "");
+                ikcli_print_q(stdout, trace[k], n);
+                printf("\n");
+            }
+        printf("  status  %s after %d iteration%s\n", wt_status_str(st), res.iterations,
+               res.iterations == 1 ? "" : "s");
+        printf("  q       ");
+        ikcli_print_q(stdout, res.q, n);
+        printf("\n  TCP     (%.6g, %.6g, %.6g), position error %.3g", (double)res.p_m[0], (double)res.p_m[1],
+               (double)res.p_m[2], (double)res.err_pos_m);
+        if (ikcli_has_rot_rows(&r)) printf(", rotation error %.3g rad", (double)res.err_rot_rad);
+        printf("\n");
+        if (!res.in_limits) printf("  note: q is outside the joint limits of %s (the paper's method ignores limits)\n", d.name);
+    }
+    free(trace);
+    if (st != WT_OK) {
+        cli_err(C, "%s: %s", wt_status_str(st), ikcli_status_hint(st, cfg.method));
+        return WT_EXIT_FAIL;
+    }
+    return WT_EXIT_OK;
+}
