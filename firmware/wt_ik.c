@@ -234,6 +234,7 @@ wt_status wt_ik_paper_f32(const wt_robot *r, const wt_ik_paper_config *cfg, cons
 
 typedef struct {
     float e[6];       /* weighted task error */
+    float p[3];       /* TCP position (for accurate decreases of the position rows) */
     float J[36];      /* weighted task Jacobian, m×n */
     float c;          /* |e|² */
     float ep, er;     /* position / rotation error norms */
@@ -248,6 +249,9 @@ static wt_status lm_evaluate(const wt_robot *r, const float Tt[16], float w, con
     if (st != WT_OK) return st;
     pose_error(Tt, T, dp, rv);
     task_norms(r, dp, rv, &ev->ep, &ev->er);
+    ev->p[0] = T[3];
+    ev->p[1] = T[7];
+    ev->p[2] = T[11];
     float c = 0.0f;
     for (int k = 0; k < m; ++k) {
         const int row = r->task_rows[k];
@@ -340,13 +344,19 @@ typedef struct {
     int iters; /* used so far, all attempts */
 } lm_ctx;
 
-/* Cost decrease |e|² − |e'|², summed per component as (e − e')(e + e') so
- * that a small improvement next to a large residual that cannot change
- * (a row held by a joint limit) is not lost to rounding of |e|². */
-static float lm_decrease(const lm_eval *a, const lm_eval *b, int m)
+/* Cost decrease |e|² − |e'|², summed per row as (e − e')(e + e') so that a
+ * small improvement next to a large residual that cannot change (a row held
+ * by a joint limit, a far target) is not lost to rounding of |e|²; for the
+ * position rows e − e' = p' − p, the difference of the two TCP positions
+ * (rounding eps·|p| instead of eps·|e|). */
+static float lm_decrease(const wt_robot *r, const lm_eval *a, const lm_eval *b)
 {
     float s = 0.0f;
-    for (int k = 0; k < m; ++k) s += (a->e[k] - b->e[k]) * (a->e[k] + b->e[k]);
+    for (int k = 0; k < r->task_dim; ++k) {
+        const int row = r->task_rows[k];
+        const float de = row < 3 ? b->p[row] - a->p[row] : a->e[k] - b->e[k];
+        s += de * (a->e[k] + b->e[k]);
+    }
     return s;
 }
 
@@ -410,7 +420,7 @@ static float probe_size(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
 static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const float H[36], float q_out[NJ])
 {
     const wt_robot *r = cx->r;
-    const int n = r->n, m = r->task_dim;
+    const int n = r->n;
     float dirs[NJ + 1][NJ], size[NJ + 1];
     for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) dirs[j][i] = i == j ? 1.0f : 0.0f;
@@ -430,7 +440,7 @@ static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const 
                 qp[i] = fminf(fmaxf(q[i] + (float)sgn * size[k] * dirs[k][i], cx->lo[i]), cx->hi[i]);
             lm_eval t;
             if (lm_evaluate(r, cx->Tt, cx->cfg->rot_weight_m, qp, &t, 0) != WT_OK) continue;
-            const float dec = lm_decrease(ev, &t, m);
+            const float dec = lm_decrease(r, ev, &t);
             if (dec > best) {
                 best = dec;
                 for (int i = 0; i < n; ++i) q_out[i] = qp[i];
@@ -518,7 +528,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
                     gs += g[i] * s[i];
                     for (int j = 0; j < n; ++j) sHs += s[i] * H[i * n + j] * s[j];
                 }
-                const float pred = 2.0f * gs - sHs, dec = lm_decrease(&ev, &trial, m);
+                const float pred = 2.0f * gs - sHs, dec = lm_decrease(r, &ev, &trial);
                 if (dec > 0.0f) {
                     const float rho = pred > 0.0f ? dec / pred : 1.0f;
                     const float t = 2.0f * rho - 1.0f;

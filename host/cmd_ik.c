@@ -155,6 +155,7 @@ int cmd_ik(int argc, char **argv)
     }
     free(trace);
     if (st != WT_OK) {
+        fflush(stdout); /* the result block first, then the error line */
         cli_err(C, "%s: %s", wt_status_str(st), ikcli_status_hint(st, cfg.method));
         return WT_EXIT_FAIL;
     }

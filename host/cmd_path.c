@@ -1,5 +1,6 @@
 /* weldtrack path — inverse kinematics along a straight line (§4.1), with the
  * predictor of the corrected eq. 19 (firmware/wt_ik.h). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -120,7 +121,12 @@ int cmd_path(int argc, char **argv)
     for (int l = 0; l < count; ++l) {
         tg[l].t_s = (float)l; /* equal intervals: the predictor uses only their ratio */
         memcpy(tg[l].T, R, sizeof R);
-        for (int k = 0; k < 3; ++k) tg[l].T[4 * k + 3] = (float)(A[k] + (double)l * (B[k] - A[k]) / (double)N);
+        const double u = (double)l / (double)N;
+        for (int k = 0; k < 3; ++k) {
+            double v = (1.0 - u) * A[k] + u * B[k];
+            if (fabs(v) < 1e-12 * (fabs(A[k]) + fabs(B[k]))) v = 0.0; /* print 0, not 1e-17 */
+            tg[l].T[4 * k + 3] = (float)v;
+        }
     }
     int done = 0;
     const wt_status st = wt_ik_path_solve_f32(&r, &cfg, tg, count, q0, pt, tr, cap, &done);
@@ -186,6 +192,7 @@ int cmd_path(int argc, char **argv)
     }
     free(tg); free(pt); free(tr);
     if (st != WT_OK) {
+        fflush(stdout); /* the result block first, then the error line */
         cli_err(C, "point l=%d: %s: %s", done, wt_status_str(st), ikcli_status_hint(st, cfg.method));
         return WT_EXIT_FAIL;
     }

@@ -170,6 +170,9 @@ static void test_paper_singular_start(void **state)
     assert_int_equal(res.in_limits, 1);
     assert_true(res.q[1] == d.robot.j[1].q_max && res.q[2] == d.robot.j[2].q_max);
     assert_true(res.at_limit == 6); /* joints 2 and 3 */
+    /* the best point inside the limits: q2 = q3 = 1 and q1 pointing at the
+     * target, atan2(−30, 100) (to float resolution next to a 158 residual) */
+    check_near("best q1", res.q[0], atan2(-30.0, 100.0), 1e-4);
 }
 
 /* ------------------------------------------------------------- Table 1 */
