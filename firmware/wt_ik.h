@@ -108,7 +108,9 @@
  *   is ~2·10⁶ flops (a far, unreachable target); a warm start per control
  *   cycle (wt_ik_tracking_config, e.g. max_iter 3) is ~10⁴.
  *   No allocation, no recursion, no wall clock: the same input gives the same
- *   output and the same iteration count. Stack < 3 KiB.
+ *   output and the same iteration count. Stack < 3.5 KiB (Cortex-M4F,
+ *   gcc -O2 -fstack-usage: ≈ 3.0 KiB from wt_ik_path_solve_f32 down to
+ *   wt_fk_frames_f32, ≈ 2.7 KiB from wt_ik_dls_f32).
  *   max_iter must be in 1..WT_IK_MAX_ITER.
  *
  * Errors (all functions): WT_E_ARG (NULL, robot invalid n, bad config, task
