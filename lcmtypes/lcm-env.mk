@@ -12,6 +12,9 @@ LCM_INC    := $(LCM_SP)/include
 LCM_LIBA   := $(LCM_SP)/lib/liblcm.a
 LCM_JAVA   := $(LCM_SP)/share/java
 LCM_JAR    := $(LCM_JAVA)/lcm.jar
+# the tools themselves (bin/lcm-logger etc. in the venv are Python wrappers
+# that do not pass signals on)
+LCM_BIN    := $(LCM_SP)/bin
 # The wheel's liblcm needs GLib, which it does not carry (manylinux allows
 # libglib-2.0.so.0 from the system: Debian's libglib2.0-0). Link the runtime
 # soname directly, so no -dev package is needed.

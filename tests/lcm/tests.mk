@@ -1,0 +1,23 @@
+# tests/lcm/tests.mk — LCM integration tests (tests/lcm/run.sh), run by
+# `make test` as the step lcm-tests, inside a private network namespace
+# (scripts/netns-run.sh): the C test tool, the Java decoder that works like
+# lcm-spy (SpyCheck), the generated Python and Java types.
+include lcmtypes/lcm-env.mk
+
+LCM_TOOL := $(BUILD)/lcm/wt_lcm_tool
+$(LCM_TOOL): $(BUILD)/obj/rel/tests/lcm/wt_lcm_tool.o $(TLIB_OBJS_rel) $(HOST_EXTRA_OBJS) $(LIBS_rel)
+	@mkdir -p $(@D)
+	$(CXX) $(OPT) -o $@ $< $(TLIB_OBJS_rel) $(HOST_EXTRA_OBJS) $(LIBS_rel) $(HOST_EXTRA_LIBS) -lcmocka -lm -lpthread
+
+SPYCHECK := $(BUILD)/lcm/spycheck/SpyCheck.class
+$(SPYCHECK): tests/lcm/SpyCheck.java | $(LCM_GEN)
+	@mkdir -p $(@D)
+	javac -nowarn -encoding UTF-8 -cp $(LCM_JAR) -d $(@D) $<
+
+.PHONY: lcm-tests
+lcm-tests: $(LCM_TOOL) $(SPYCHECK) $(LCM_TYPES_JAR) $(LCM_PY_STAMP)
+	@echo "== LCM integration tests (private network namespace)"
+	BUILD=$(BUILD) VENV=$(VENV) LCM_JAR=$(abspath $(LCM_JAR)) LCM_JAVA=$(abspath $(LCM_JAVA)) LCM_BIN=$(abspath $(LCM_BIN)) \
+	  scripts/netns-run.sh bash tests/lcm/run.sh
+
+TEST_STEPS += lcm-tests
