@@ -18,6 +18,7 @@ libode-dev
 gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 python3 python3-venv python3-pip
 default-jdk
+libglib2.0-0
 can-utils iproute2 kmod
 qemu-system-x86 linux-image-amd64 busybox-static
 valgrind
