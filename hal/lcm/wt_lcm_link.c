@@ -265,6 +265,8 @@ static int wait_for(wt_lcm_link *l, int64_t deadline_us, bool (*done)(const wt_l
             if (r == 0) break;
         }
         if (done(l)) return 0;
+        /* a steady stream of other messages must not extend the wait */
+        if (wt_lcm_mono_us() >= deadline_us) return -ETIMEDOUT;
         const int w = wait_readable(l, deadline_us);
         if (w < 0) return w;
         if (w == 0) {

@@ -61,7 +61,7 @@ else
   bad "SpyCheck on the log: $(tail -3 "$T/spy_log.out")"
 fi
 # negative controls: the check must notice a missing type and a changed fingerprint
-mkdir -p "$T/jar_missing" && (cd "$T/jar_missing" && unzip -q "$TYPES_JAR" && rm weldtrack/heartbeat_t.class && jar cf ../missing.jar weldtrack)
+mkdir -p "$T/jar_missing" && (cd "$T/jar_missing" && jar xf "$TYPES_JAR" && rm weldtrack/heartbeat_t.class && jar cf ../missing.jar weldtrack)
 if CLASSPATH=$T/missing.jar $JAVA -cp "$SPY_CP" SpyCheck --log "$T/a.lcmlog" "$T/spy_missing.jsonl" >"$T/spy_missing.out" 2>&1; then
   bad "SpyCheck passed with heartbeat_t missing from the jar"
 elif grep -q "WELDTRACK_HEARTBEAT: Undecodable" "$T/spy_missing.out"; then

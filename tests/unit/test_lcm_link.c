@@ -351,6 +351,40 @@ static void test_lockstep_early_reply_ignored(void **state)
     wt_lcm_link_close(l);
 }
 
+/* A stream of messages that never answers (here: every joint state handled
+ * makes the hook send another, so the queue is never empty) does not extend
+ * the bounded wait. */
+static void flood(void *user, wt_lcm_kind kind, const void *msg)
+{
+    wt_lcm_link *l = user;
+    if (kind != WT_LCM_JOINT_STATE) return;
+    wt_lcm_joint_state js = *(const wt_lcm_joint_state *)msg;
+    js.cmd_seq = 0;
+    assert_int_equal(wt_lcm_publish(l, WT_LCM_JOINT_STATE, &js, NULL), 0);
+}
+
+static void test_lockstep_flood_bounded(void **state)
+{
+    (void)state;
+    wt_lcm_link *l = open_memq(WT_LCM_BIT(WT_LCM_JOINT_STATE));
+    wt_lcm_joint_state js;
+    memset(&js, 0, sizeof js);
+    js.n_joints = 1;
+    assert_int_equal(wt_lcm_publish(l, WT_LCM_JOINT_STATE, &js, NULL), 0);
+    wt_lcm_link_set_rx_hook(l, flood, l);
+    wt_lcm_motor_cmd c;
+    memset(&c, 0, sizeof c);
+    c.n_joints = 1;
+    const int64_t t0 = wt_lcm_mono_us();
+    assert_int_equal(wt_lcm_lockstep_exchange(l, &c, &js, 30000, NULL), -ETIMEDOUT);
+    const int64_t dt = wt_lcm_mono_us() - t0;
+    assert_true(dt >= 30000 && dt < 530000); /* bounds as in test_poll_timeout */
+    wt_lcm_lockstep_stats ls;
+    wt_lcm_lockstep_stats_get(l, &ls);
+    assert_true(ls.stale > 10); /* the stream did flow meanwhile */
+    wt_lcm_link_close(l);
+}
+
 /* The simulator's side: take each command once, answer with its seq. */
 static void test_lockstep_sim_side(void **state)
 {
@@ -518,6 +552,7 @@ int main(void)
         cmocka_unit_test(test_poll_bound),
         cmocka_unit_test(test_lockstep_exchange),
         cmocka_unit_test(test_lockstep_early_reply_ignored),
+        cmocka_unit_test(test_lockstep_flood_bounded),
         cmocka_unit_test(test_lockstep_sim_side),
         cmocka_unit_test(test_link_log_tap),
         cmocka_unit_test(test_log_writer),
