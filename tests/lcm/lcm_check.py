@@ -10,7 +10,7 @@ it sent (JSON lines from tests/lcm/wt_lcm_tool).
   lcm_check.py json GOT EXPECT           compare JSON lines (e.g. from SpyCheck)
 
 The generated types live in $WT_LCM_PY (build/gen/python). Every event must be
-on a weldtrack channel, decode with the type of its channel (the decoder checks
+on a weldtrack channel (the test's probe channel WT_TEST_PROBE aside), decode with the type of its channel (the decoder checks
 the fingerprint), and equal the expected message exactly (doubles bit for bit).
 Exit 0 if all match, 1 otherwise (each mismatch printed).
 """
@@ -24,6 +24,9 @@ import time
 sys.path.insert(0, os.environ.get("WT_LCM_PY", "build/gen/python"))
 import lcm  # noqa: E402
 import weldtrack  # noqa: E402
+
+# The integration test's readiness probe for lcm-logger; skipped in logs.
+PROBE = "WT_TEST_PROBE"
 
 CHANNEL_TYPE = {
     "WELDTRACK_JOINT_STATE": weldtrack.joint_state_t,
@@ -97,6 +100,8 @@ def cmd_log(path, expect):
     got, bad = [], 0
     last_t = None
     for n, ev in enumerate(lcm.EventLog(path, "r")):
+        if ev.channel == PROBE:
+            continue
         if ev.eventnum != n:
             print(f"log: event {n} numbered {ev.eventnum}")
             bad += 1

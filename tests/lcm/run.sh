@@ -110,7 +110,14 @@ fi
 echo "== lcm-logger records live C traffic; the log decodes"
 "$LCM_BIN/lcm-logger" --lcm-url="$URL" -f -q "$T/c.lcmlog" >"$T/logger.out" 2>&1 &
 logger=$!; pids="$pids $logger"
-sleep 1   # lcm-logger has no ready signal; it subscribes within milliseconds
+# lcm-logger has no ready signal: probe until it records (the probe channel is
+# skipped by the checkers)
+for i in $(seq 1 100); do
+  "$PY" -c 'import lcm, sys; lcm.LCM(sys.argv[1]).publish("WT_TEST_PROBE", b"probe")' "$URL"
+  sleep 0.2
+  [ -s "$T/c.lcmlog" ] && break
+done
+[ -s "$T/c.lcmlog" ] || bad "lcm-logger records nothing after 20 s"
 run "C publishes $NMSG messages" "$TOOL" publish "$URL" "$T/c.jsonl" $N
 sleep 0.5
 kill -INT "$logger"; wait "$logger" 2>/dev/null

@@ -223,6 +223,7 @@ static int cmd_read_log(const char *path, const char *expect)
     wt_lcm_log_event ev;
     int n = 0;
     while ((st = wt_lcm_logr_next(r, &ev)) == 1) {
+        if (!strcmp(ev.channel, "WT_TEST_PROBE")) continue; /* run.sh's readiness probe */
         if (ev.kind < 0 || ev.decode_status != 0) {
             fprintf(stderr, "wt_lcm_tool: event %d on %s: kind %d, decode %d\n", n, ev.channel, ev.kind,
                     ev.decode_status);
