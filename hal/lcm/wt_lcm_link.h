@@ -19,12 +19,13 @@
  * Receiving: the link subscribes to the kinds in rx_mask. wt_lcm_link_poll
  * receives what is pending (waiting at most its timeout for the first
  * message); each message is decoded and validated (wt_lcm_decode) and, by
- * its seq against the previous one of its kind:
+ * its seq against the previous one of its kind (the first one of a kind is
+ * stored whatever its seq >= 1):
  *   seq == prev+1         stored                     (normal)
  *   seq >  prev+1         stored, lost += gap         (messages lost)
  *   seq == 1 <= prev      stored, restarts += 1       (the sender restarted)
  *   otherwise (<= prev)   dropped, out_of_order += 1  (duplicate or late)
- *   undecodable/invalid   dropped, invalid += 1
+ *   undecodable/invalid   dropped, invalid += 1     (also seq < 1)
  * The mailbox keeps only the newest stored message of each kind together with
  * its local receive time; wt_lcm_take reports whether it is new since the
  * previous take. Only one sender per channel is assumed (seq counting is
@@ -138,8 +139,9 @@ int wt_lcm_lockstep_exchange(wt_lcm_link *l, const wt_lcm_motor_cmd *cmd, wt_lcm
                              int64_t timeout_us, int64_t *seq_out);
 
 /* Simulator side: wait up to timeout_us for a motor command not taken before
- * (receive WT_LCM_MOTOR_CMD); *cmd gets it. If several arrived, the newest
- * counts (the older are in rx lost/… counters only if seq skipped).
+ * (receive WT_LCM_MOTOR_CMD); *cmd gets it. If several arrived since the
+ * previous take, the newest is returned (the others are superseded, as in
+ * every mailbox).
  * Returns 0, -ETIMEDOUT, -EINVAL, -EIO. */
 int wt_lcm_lockstep_wait_cmd(wt_lcm_link *l, wt_lcm_motor_cmd *cmd, int64_t timeout_us);
 /* Simulator side: publish state as the answer to the command last taken by
