@@ -49,6 +49,10 @@ echo "== network namespace: $(ip -o link | awk -F': ' '{print $2}' | tr '\n' ' '
 
 echo "== a log of every message type, written in C"
 run "write-log: $NMSG events" "$TOOL" write-log "$T/a.lcmlog" "$T/a.jsonl" $N
+ntypes=$(ls lcmtypes/*.lcm | wc -l)
+nlogged=$(grep -o '"type":"[^"]*"' "$T/a.jsonl" | sort -u | wc -l)
+if [ "$ntypes" -eq "$nlogged" ]; then ok "the log covers all $ntypes types of lcmtypes/"
+else bad "lcmtypes/ has $ntypes types, the C side knows $nlogged"; fi
 run "C reader (wt_lcm_logr) decodes every event, data round-trips" "$TOOL" read-log "$T/a.lcmlog" "$T/a.jsonl"
 run "Python lcm.EventLog + lcm-gen -p types decode every event, data round-trips" \
     "$PY" tests/lcm/lcm_check.py log "$T/a.lcmlog" "$T/a.jsonl"
