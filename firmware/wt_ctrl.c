@@ -1,0 +1,196 @@
+/* wt_ctrl.c — see wt_ctrl.h. The arithmetic is in wt_ctrl_impl.inc. */
+#include "wt_real_f32.h"
+#include "wt_ctrl_impl.inc"
+
+#include <stddef.h>
+
+#include "wt_ctrl.h"
+
+#define WT_CTRL_MAGIC 0x57435431u /* "WCT1" */
+
+static int finite_n(const float *v, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+static int track_ok(const wt_track_cfg *c)
+{
+    return c && isfinite(c->lambda1_per_s) && isfinite(c->lambda2_per_s) && isfinite(c->sigma_damp) &&
+           isfinite(c->damp_max) && c->lambda1_per_s > 0.0f && c->lambda2_per_s > 0.0f &&
+           c->sigma_damp > 0.0f && c->damp_max > 0.0f;
+}
+
+static int rows_ok(int n, int m, const uint8_t rows[])
+{
+    if (n < 1 || n > WT_MAX_JOINTS || m < 1 || m > 6 || !rows) return 0;
+    for (int k = 0; k < m; ++k) {
+        if (rows[k] > 5) return 0;
+        for (int l = 0; l < k; ++l)
+            if (rows[l] == rows[k]) return 0;
+    }
+    return 1;
+}
+
+wt_status wt_track_cart_f32(const wt_track_cfg *c, int n, int task_dim, const uint8_t task_rows[],
+                            const float T[16], const float J[], const float jdqd[6], const float qd[],
+                            const wt_cart_ref *ref, float qdd_cmd[], wt_track_info *info)
+{
+    if (!track_ok(c) || !rows_ok(n, task_dim, task_rows) || !T || !J || !jdqd || !qd || !ref || !qdd_cmd)
+        return WT_E_ARG;
+    if (!finite_n(T, 16) || !finite_n(J, 6 * n) || !finite_n(jdqd, 6) || !finite_n(qd, n) ||
+        !finite_n(ref->p_m, 3) || !finite_n(ref->R, 9) || !finite_n(ref->v_m_s, 3) ||
+        !finite_n(ref->w_rad_s, 3) || !finite_n(ref->a_m_s2, 3) || !finite_n(ref->wd_rad_s2, 3))
+        return WT_E_NONFINITE;
+    const float v6[6] = { ref->v_m_s[0], ref->v_m_s[1], ref->v_m_s[2],
+                          ref->w_rad_s[0], ref->w_rad_s[1], ref->w_rad_s[2] };
+    const float a6[6] = { ref->a_m_s2[0], ref->a_m_s2[1], ref->a_m_s2[2],
+                          ref->wd_rad_s2[0], ref->wd_rad_s2[1], ref->wd_rad_s2[2] };
+    float e[6], ed[6], sigma, damp, qdd[WT_MAX_JOINTS];
+    const wt_status st = ctrl_track_cart_f32(c->lambda1_per_s, c->lambda2_per_s, c->sigma_damp, c->damp_max,
+                                             n, task_dim, task_rows, T, J, jdqd, qd, ref->p_m, ref->R, v6,
+                                             a6, qdd, e, ed, &sigma, &damp);
+    if (st != WT_OK) return st;
+    for (int i = 0; i < n; ++i) qdd_cmd[i] = qdd[i];
+    if (info) {
+        for (int r = 0; r < 6; ++r) {
+            info->e[r] = e[r];
+            info->ed[r] = ed[r];
+        }
+        info->sigma_min = sigma;
+        info->damping = damp;
+    }
+    return WT_OK;
+}
+
+wt_status wt_track_joint_f32(const wt_track_cfg *c, int n, const float q[], const float qd[],
+                             const float q_ref[], const float qd_ref[], const float qdd_ref[],
+                             float qdd_cmd[])
+{
+    if (!track_ok(c) || n < 1 || n > WT_MAX_JOINTS || !q || !qd || !q_ref || !qd_ref || !qdd_ref || !qdd_cmd)
+        return WT_E_ARG;
+    if (!finite_n(q, n) || !finite_n(qd, n) || !finite_n(q_ref, n) || !finite_n(qd_ref, n) ||
+        !finite_n(qdd_ref, n))
+        return WT_E_NONFINITE;
+    ctrl_track_joint_f32(c->lambda1_per_s, c->lambda2_per_s, n, q, qd, q_ref, qd_ref, qdd_ref, qdd_cmd);
+    return WT_OK;
+}
+
+wt_status wt_computed_torque_f32(const wt_dyn_model_f32 *m, const wt_dyn_ws_f32 *ws,
+                                 const float qdd_cmd[], float tau[])
+{
+    if (!qdd_cmd) return WT_E_ARG;
+    return wt_dyn_inverse_f32(m, ws, qdd_cmd, WT_DYN_VELOCITY | WT_DYN_GRAVITY, tau);
+}
+
+void wt_ctrl_params_default(wt_ctrl_params *p)
+{
+    if (!p) return;
+    p->mode = WT_CTRL_CARTESIAN;
+    p->track.lambda1_per_s = 15.0f;
+    p->track.lambda2_per_s = 25.0f;
+    p->track.sigma_damp = 0.02f;
+    p->track.damp_max = 0.05f;
+    p->model_ee = 1u;
+    p->qd_band = 0.01f;
+    p->delay_periods = 1.0f;
+}
+
+wt_status wt_ctrl_cfg_init(wt_ctrl_cfg *c, const wt_robot *r, const wt_ctrl_params *p)
+{
+    if (!c || !r || !p) return WT_E_ARG;
+    c->magic = 0u;
+    if (p->mode != WT_CTRL_CARTESIAN && p->mode != WT_CTRL_JOINT) return WT_E_ARG;
+    if (!track_ok(&p->track) || !(p->qd_band >= 0.0f) || !isfinite(p->qd_band)) return WT_E_ARG;
+    if (!(p->delay_periods >= 0.0f) || !(p->delay_periods <= 10.0f)) return WT_E_ARG;
+    if (wt_robot_validate(r, NULL) != WT_OK) return WT_E_ARG;
+    if (!rows_ok(r->n, r->task_dim, r->task_rows)) return WT_E_ARG;
+    const unsigned flags = WT_DYN_ROTOR | (p->model_ee ? WT_DYN_EE : 0u);
+    wt_status st = wt_dyn_model_init_f32(&c->model, r, flags);
+    if (st != WT_OK) return st;
+    for (int i = 0; i < r->n; ++i) {
+        st = wt_drive_cfg_from_motor(&r->j[i].motor, p->qd_band, &c->drive[i]);
+        if (st != WT_OK) return st;
+    }
+    c->p = *p;
+    c->n = r->n;
+    c->task_dim = r->task_dim;
+    for (int k = 0; k < 6; ++k) c->task_rows[k] = r->task_rows[k];
+    c->magic = WT_CTRL_MAGIC;
+    return WT_OK;
+}
+
+void wt_ctrl_state_init(wt_ctrl_state *s)
+{
+    if (!s) return;
+    s->steps = s->faults = s->damped_steps = 0u;
+    for (int i = 0; i < WT_MAX_JOINTS; ++i) {
+        s->sat_steps[i] = 0u;
+        s->sat_time_s[i] = 0.0f;
+        s->qdd_prev[i] = 0.0f;
+    }
+    s->last = WT_OK;
+}
+
+/* On any failure: no voltage the law did not compute. */
+static wt_status fault(int n, wt_ctrl_state *s, wt_ctrl_out *o, wt_status st)
+{
+    if (o)
+        for (int i = 0; i < n; ++i) {
+            o->qdd_cmd[i] = o->tau[i] = o->u_V[i] = 0.0f;
+            o->saturated[i] = 1u;
+        }
+    if (s) {
+        ++s->faults;
+        s->last = st;
+    }
+    return st;
+}
+
+wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q[], const float qd[],
+                           const wt_ctrl_ref *ref, float dt_s, wt_ctrl_out *o)
+{
+    if (!c || c->magic != WT_CTRL_MAGIC) return fault(0, s, o, WT_E_ARG);
+    const int n = c->n;
+    if (!s || !q || !qd || !ref || !o || !isfinite(dt_s) || !(dt_s > 0.0f)) return fault(n, s, o, WT_E_ARG);
+    ++s->steps;
+    wt_dyn_ws_f32 ws;
+    wt_status st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
+    if (st != WT_OK) return fault(n, s, o, st);
+    if (c->p.mode == WT_CTRL_CARTESIAN) {
+        float T[16], J[6 * WT_MAX_JOINTS], jdqd[6];
+        st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
+        if (st == WT_OK)
+            st = wt_track_cart_f32(&c->p.track, n, c->task_dim, c->task_rows, T, J, jdqd, qd, &ref->cart,
+                                   o->qdd_cmd, &o->info);
+        if (st != WT_OK) return fault(n, s, o, st);
+        if (o->info.damping > 0.0f) ++s->damped_steps;
+    } else {
+        st = wt_track_joint_f32(&c->p.track, n, q, qd, ref->q, ref->qd, ref->qdd, o->qdd_cmd);
+        if (st != WT_OK) return fault(n, s, o, st);
+        for (int r = 0; r < 6; ++r) o->info.e[r] = o->info.ed[r] = 0.0f;
+        for (int i = 0; i < n; ++i) {
+            o->info.e[i] = ref->q[i] - q[i];
+            o->info.ed[i] = ref->qd[i] - qd[i];
+        }
+        o->info.sigma_min = o->info.damping = 0.0f;
+    }
+    st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
+    if (st != WT_OK) return fault(n, s, o, st);
+    /* Back-EMF and friction at the joint rate predicted for the middle of the
+     * period in which this voltage will act (wt_ctrl.h, "delay"). */
+    float qdp[WT_MAX_JOINTS];
+    const float dly = c->p.delay_periods * dt_s, half = 0.5f * dt_s;
+    for (int i = 0; i < n; ++i) qdp[i] = qd[i] + dly * s->qdd_prev[i] + half * o->qdd_cmd[i];
+    st = wt_drive_voltage_f32(c->drive, n, o->tau, qdp, o->u_V, o->saturated);
+    for (int i = 0; i < n; ++i) s->qdd_prev[i] = o->qdd_cmd[i];
+    if (st != WT_OK) return fault(n, s, o, st);
+    for (int i = 0; i < n; ++i)
+        if (o->saturated[i]) {
+            ++s->sat_steps[i];
+            s->sat_time_s[i] += dt_s;
+        }
+    s->last = WT_OK;
+    return WT_OK;
+}

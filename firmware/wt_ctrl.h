@@ -1,0 +1,183 @@
+/*
+ * wt_ctrl.h — trajectory tracking with computed torque and the DC-motor
+ * voltage law (paper §4.3–4.4, corrected per ERRATA; derivations in
+ * docs/dynamics.md §3–4).
+ *
+ * Three laws, each a pure function, and one step that chains them:
+ *
+ * 1. Cartesian tracking (eq. 23–26 corrected). With e = x* − x,
+ *        ẍ_cmd = ẍ* + (λ1+λ2)(ẋ* − ẋ) + λ1λ2 (x* − x),       λ1, λ2 > 0
+ *        q̈_cmd = J⁺(ẍ_cmd − J̇q̇)
+ *    so that, where the model is exact, ë + (λ1+λ2)ė + λ1λ2 e = 0 and
+ *    e(t) = C1 e^(−λ1 t) + C2 e^(−λ2 t). Only the robot's task rows
+ *    (wt_robot.task_rows: x y for a planar arm, x y z for RTT, the full pose
+ *    for six axes) are tracked. Orientation rows use the rotation-vector
+ *    error e_R = log(R* Rᵀ)^∨ (world axes), ė_R ≈ ω* − ω and ë_R ≈ ω̇* − ω̇:
+ *    exact to first order in |e_R| (docs/dynamics.md §3.2 gives the exact
+ *    relation and why it is enough). J⁺ is the damped least-squares inverse
+ *    (wt_dls_solve_f32): no damping while σ_min(J_task) ≥ sigma_damp,
+ *    damping damp_max·sqrt(1 − (σ_min/sigma_damp)²) below, least squares /
+ *    minimum norm when J_task is not square.
+ *    Joint-space variant (for comparison, q* from IK):
+ *        q̈_cmd = q̈* + (λ1+λ2)(q̇* − q̇) + λ1λ2 (q* − q).
+ * 2. Computed torque: τ = M̂(q) q̈_cmd + ĉ(q, q̇) + Ĝ(q), ONE RNEA pass of the
+ *    controller's model (wt_dyn_inverse). `model_ee = 0` builds that model
+ *    without the torch and payload (the paper's point is that they matter).
+ * 3. Voltage (eq. 21/27 corrected, wt_drive.h): u = R_a/(k k_M)(τ + τ_f(q̇_p)) +
+ *    k k_ω q̇_p, saturated at ± supply, flagged per joint. None of these laws
+ *    integrates, so saturation cannot wind anything up; the state counts
+ *    saturated steps and time per joint.
+ *
+ * Delay. The voltage computed from the state sampled at t acts from
+ * t + d·dt to t + (d+1)·dt (d = delay_periods, 1 for a sample–compute–write
+ * cycle). The back-EMF it must cancel is k k_ω q̇ at THAT time; using the
+ * sampled q̇ leaves k k_ω (q̇(t') − q̇(t)) ≈ k k_ω (d + ½) dt q̈ uncancelled,
+ * which acts like an extra inertia (d + ½) dt · k² k_M k_ω / R_a — about
+ * 10 kg on the RTT's lead-screw axes, 0.15 kg·m² on the UR5 wrists, as much
+ * as the modelled inertia — and the error rates miss λ by 10–60 %. So the
+ * back-EMF and friction terms use the rate predicted from the commanded
+ * accelerations (no measured signal is differentiated):
+ *     q̇_p = q̇ + d·dt·q̈_cmd(previous step) + ½·dt·q̈_cmd(this step).
+ * With it the closed-loop error follows C1 e^(−λ1 t) + C2 e^(−λ2 t) to < 1 %
+ * of the initial error (tests/unit/test_ctrl.c).
+ *
+ * Config/State split (moteus style): wt_ctrl_cfg is built once and never
+ * written by the step; wt_ctrl_state is the only thing the step mutates;
+ * the period is an argument.
+ *
+ * Cost of wt_ctrl_step_f32, float multiply-adds (counted by
+ * tests/unit/test_dyn_count.cpp with a counting scalar; the test fails if
+ * they grow past these bounds; Cartesian mode, σ_min by Jacobi sweeps
+ * included, which is the larger part):
+ *     n = 3 (rtt):   ≤ 2 600 multiplies, 3 sin/cos pairs, ~6 square roots
+ *     n = 6 (ur5):   ≤ 9 000 multiplies, 6 sin/cos pairs, ~20 square roots
+ * Joint mode skips the Jacobian, σ_min and the solve: ≤ 230 n multiplies.
+ * At 1 kHz on a 168 MHz Cortex-M4F that is well under 20 % of the period.
+ * Stack: ≈ 2 KiB (one wt_dyn_ws_f32, a 6×6 Jacobian, the solver's scratch).
+ *
+ * Errors (the step never returns a voltage it did not compute: on any error
+ * every u is 0 V and flagged saturated, and the fault is counted):
+ *   WT_E_ARG        NULL, dt not finite and > 0, a config not built by init
+ *   WT_E_NONFINITE  q, q̇ or the reference contains NaN/Inf
+ *   WT_E_SINGULAR   the damped solve failed (cannot happen with damp_max > 0
+ *                   unless J has non-finite entries)
+ */
+#ifndef WT_CTRL_H
+#define WT_CTRL_H
+
+#include <stdint.h>
+#include "wt_drive.h"
+#include "wt_dyn.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { WT_CTRL_CARTESIAN = 0, WT_CTRL_JOINT = 1 } wt_ctrl_mode;
+
+/* The tracking law's gains. */
+typedef struct {
+    float lambda1_per_s; /* > 0 */
+    float lambda2_per_s; /* > 0 */
+    float sigma_damp;    /* σ_min(J_task) below which the solve is damped, > 0 (m/rad | 1) */
+    float damp_max;      /* damping at σ_min = 0, > 0 */
+} wt_track_cfg;
+
+/* Cartesian reference at the current instant: TCP pose and its first two
+ * derivatives, world axes. R and the angular parts are read only when a task
+ * row is an orientation row (3..5). */
+typedef struct {
+    float p_m[3];
+    float R[9];          /* world <- tool, row-major */
+    float v_m_s[3];
+    float w_rad_s[3];
+    float a_m_s2[3];
+    float wd_rad_s2[3];
+} wt_cart_ref;
+
+/* What the Cartesian law reports besides q̈_cmd. */
+typedef struct {
+    float e[6];       /* x* − x: position (m), rotation vector (rad); all 6 rows */
+    float ed[6];      /* ẋ* − ẋ */
+    float sigma_min;  /* of J_task */
+    float damping;    /* the DLS damping used */
+} wt_track_info;
+
+/* Law 1, Cartesian. T, J (6×n), jdqd = J̇q̇ at the current state (e.g. from
+ * wt_dyn_tcp_f32), qd the joint rates. task_rows[0..task_dim-1] ⊂ 0..5.
+ * Writes qdd_cmd[0..n-1]; info may be NULL. O(n·m + m³), m = task_dim. */
+wt_status wt_track_cart_f32(const wt_track_cfg *c, int n, int task_dim, const uint8_t task_rows[],
+                            const float T[16], const float J[], const float jdqd[6], const float qd[],
+                            const wt_cart_ref *ref, float qdd_cmd[], wt_track_info *info);
+
+/* Law 1, joint space. O(n). */
+wt_status wt_track_joint_f32(const wt_track_cfg *c, int n, const float q[], const float qd[],
+                             const float q_ref[], const float qd_ref[], const float qdd_ref[],
+                             float qdd_cmd[]);
+
+/* Law 2: τ = M̂ q̈_cmd + ĉ + Ĝ at the (q, q̇) of ws. One RNEA pass, O(n). */
+wt_status wt_computed_torque_f32(const wt_dyn_model_f32 *m, const wt_dyn_ws_f32 *ws,
+                                 const float qdd_cmd[], float tau[]);
+
+/* ---------------------------------------------------------------- the step */
+
+typedef struct {
+    wt_ctrl_mode mode;
+    wt_track_cfg track;
+    uint8_t model_ee;  /* 1: the controller's model includes torch + payload; 0: leaves them out */
+    float qd_band;     /* Coulomb-compensation ramp of the voltage law (wt_drive.h), >= 0 */
+    float delay_periods; /* actuation delay d in periods, 0..10 (see "Delay" above) */
+} wt_ctrl_params;
+
+/* λ1 = 15/s, λ2 = 25/s, σ_damp = 0.02, damp_max = 0.05, model_ee = 1,
+ * qd_band = 0.01, delay_periods = 1, Cartesian. */
+void wt_ctrl_params_default(wt_ctrl_params *p);
+
+typedef struct {
+    wt_ctrl_params p;
+    uint8_t n, task_dim, task_rows[6];
+    wt_dyn_model_f32 model;                 /* the controller's model */
+    wt_drive_cfg drive[WT_MAX_JOINTS];
+    uint32_t magic;                         /* set by init */
+} wt_ctrl_cfg;
+
+typedef struct {
+    uint32_t steps;
+    uint32_t faults;                        /* steps that returned an error */
+    uint32_t damped_steps;                  /* steps with DLS damping > 0 */
+    uint32_t sat_steps[WT_MAX_JOINTS];      /* steps with joint j's voltage clamped */
+    float sat_time_s[WT_MAX_JOINTS];        /* time joint j spent saturated */
+    float qdd_prev[WT_MAX_JOINTS];          /* last q̈_cmd (delay compensation) */
+    wt_status last;
+} wt_ctrl_state;
+
+/* Reference for either mode. */
+typedef struct {
+    wt_cart_ref cart;                       /* WT_CTRL_CARTESIAN */
+    float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], qdd[WT_MAX_JOINTS]; /* WT_CTRL_JOINT */
+} wt_ctrl_ref;
+
+typedef struct {
+    float qdd_cmd[WT_MAX_JOINTS];
+    float tau[WT_MAX_JOINTS];               /* N·m | N */
+    float u_V[WT_MAX_JOINTS];
+    uint8_t saturated[WT_MAX_JOINTS];
+    wt_track_info info;                     /* Cartesian mode; joint mode: e = q* − q */
+} wt_ctrl_out;
+
+/* Build the config from a validated robot: every joint must have a motor
+ * (gear != 0), gains positive and finite. WT_E_ARG otherwise. */
+wt_status wt_ctrl_cfg_init(wt_ctrl_cfg *c, const wt_robot *r, const wt_ctrl_params *p);
+
+/* Zero the counters. */
+void wt_ctrl_state_init(wt_ctrl_state *s);
+
+/* One control period: state (q, q̇) measured now, reference for now, dt the
+ * period (s, > 0). Laws 1–3 with one wt_dyn_prepare and one RNEA pass. */
+wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q[], const float qd[],
+                           const wt_ctrl_ref *ref, float dt_s, wt_ctrl_out *o);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
