@@ -27,8 +27,24 @@ static int rigid(const float T[16])
     return det > 0.0f;
 }
 
-/* Inertia about the COM: symmetric PSD (Sylvester on the 3×3 with a small
- * tolerance) and the principal-moment triangle inequality. */
+/* A symmetric 3×3 (xx yy zz xy xz yz) is positive semi-definite iff ALL its
+ * principal minors are >= 0 (the leading ones suffice only for definiteness:
+ * diag(0, 1, 1) with yz = 2 passes them and is indefinite). tol is absolute,
+ * scale the magnitude of the entries. */
+static int sym3_psd(float xx, float yy, float zz, float xy, float xz, float yz, float tol, float scale)
+{
+    if (xx < -tol || yy < -tol || zz < -tol) return 0;
+    const float t2 = tol * scale;
+    if (xx * yy - xy * xy < -t2 || xx * zz - xz * xz < -t2 || yy * zz - yz * yz < -t2) return 0;
+    const float det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    return !(det < -t2 * scale);
+}
+
+/* Inertia about the COM (tensor elements). A real body's inertia is
+ * I = tr(Σ)·1 − Σ with Σ = ∫ r rᵀ dm positive semi-definite, i.e.
+ * Σ = ½ tr(I)·1 − I must be PSD: that is I PSD AND the triangle inequality
+ * on the PRINCIPAL moments (the diagonal in arbitrary axes is not enough).
+ * A body without mass has no inertia. Tolerance 1e-6 of the largest moment. */
 static int inertial_ok(const wt_inertial *in)
 {
     if (!isfinite(in->mass_kg) || !finite_all(in->com_m, 3) || !finite_all(in->inertia_kg_m2, 6))
@@ -36,14 +52,13 @@ static int inertial_ok(const wt_inertial *in)
     if (in->mass_kg < 0.0f) return 0;
     const float xx = in->inertia_kg_m2[0], yy = in->inertia_kg_m2[1], zz = in->inertia_kg_m2[2];
     const float xy = in->inertia_kg_m2[3], xz = in->inertia_kg_m2[4], yz = in->inertia_kg_m2[5];
-    const float scale = fmaxf(fmaxf(fabsf(xx), fabsf(yy)), fabsf(zz));
+    float scale = 0.0f;
+    for (int k = 0; k < 6; ++k) scale = fmaxf(scale, fabsf(in->inertia_kg_m2[k]));
+    if (!(in->mass_kg > 0.0f)) return !(scale > 0.0f);
     const float tol = 1e-6f * scale;
-    if (xx < -tol || yy < -tol || zz < -tol) return 0;
-    if (xx * yy - xy * xy < -tol * scale) return 0;
-    const float det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
-    if (det < -tol * scale * scale) return 0;
-    if (xx + yy < zz - tol || yy + zz < xx - tol || xx + zz < yy - tol) return 0;
-    return 1;
+    if (!sym3_psd(xx, yy, zz, xy, xz, yz, tol, scale)) return 0;
+    const float h = 0.5f * (xx + yy + zz);
+    return sym3_psd(h - xx, h - yy, h - zz, -xy, -xz, -yz, tol, scale);
 }
 
 static int motor_ok(const wt_motor *m)

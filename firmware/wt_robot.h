@@ -50,7 +50,7 @@ typedef enum {
 typedef struct {
     float mass_kg;          /* >= 0 */
     float com_m[3];
-    float inertia_kg_m2[6]; /* positive semi-definite, triangle inequality */
+    float inertia_kg_m2[6]; /* PSD, triangle inequality on the principal moments; 0 if mass is 0 */
 } wt_inertial;
 
 /* Armature-controlled DC motor with a gear, joint side.

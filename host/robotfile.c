@@ -87,6 +87,32 @@ static int nums(ctx_t *c, char **tok, int ntok, int want, const char *what, doub
     return 0;
 }
 
+/* A physical inertia about the COM: positive semi-definite and the triangle
+ * inequality on the principal moments (docs/robot-file.md). Same tolerance as
+ * wt_robot_validate: 1e-6 of the largest entry. */
+static int inertia_check(ctx_t *c, const char *key, const double v[6])
+{
+    const double A[9] = { v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2] };
+    double w[3], scale = 0;
+    for (int k = 0; k < 6; ++k) scale = fmax(scale, fabs(v[k]));
+    wt_sym_eig_f64(A, 3, w); /* ascending */
+    const double tol = 1e-6 * scale;
+    if (w[0] < -tol)
+        return fail(c, "'%s' is not positive semi-definite (principal moments %g %g %g kg m^2)", key, w[0],
+                    w[1], w[2]);
+    if (w[2] > w[0] + w[1] + tol)
+        return fail(c, "'%s' violates the triangle inequality: principal moment %g exceeds the sum of the "
+                       "other two (%g + %g); no body has that inertia", key, w[2], w[0], w[1]);
+    return 0;
+}
+
+static int nonzero6(const float v[6])
+{
+    for (int k = 0; k < 6; ++k)
+        if (fabsf(v[k]) > 0.0f) return 1;
+    return 0;
+}
+
 static void pose_to_tf(const double v[6], float T[16])
 {
     double Td[16];
@@ -119,6 +145,7 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
            JK_INER = 64, JK_MOTOR = 128, JK_FRIC = 256, JK_ROTOR = 512, JK_SUPPLY = 1024,
            JK_ENC = 2048 };
     unsigned home_set = 0;
+    int iner_line[WT_MAX_JOINTS] = { 0 }, ee_iner_line[2] = { 0, 0 };
     const char *p = text;
     while (*p) {
         char line[512];
@@ -200,7 +227,9 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
                     for (int i = 0; i < 3; ++i) in->com_m[i] = (float)v[i];
                 } else {
                     if (nums(&c, tok, ntok, 6, "Ixx Iyy Izz Ixy Ixz Iyz in kg m^2", v)) return -1;
+                    if (inertia_check(&c, k, v)) return -1;
                     for (int i = 0; i < 6; ++i) in->inertia_kg_m2[i] = (float)v[i];
+                    ee_iner_line[ri <= 7 ? 0 : 1] = c.line;
                 }
             }
             continue;
@@ -275,7 +304,9 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
             break;
         case 6:
             if (nums(&c, tok, ntok, 6, "Ixx Iyy Izz Ixy Ixz Iyz in kg m^2", v)) return -1;
+            if (inertia_check(&c, "inertia", v)) return -1;
             for (int i = 0; i < 6; ++i) j->link.inertia_kg_m2[i] = (float)v[i];
+            iner_line[nj - 1] = c.line;
             break;
         case 7:
             if (nums(&c, tok, ntok, 5, "R_ohm L_H kM_Nm_per_A kw_V_s_per_rad gear", v)) return -1;
@@ -330,10 +361,22 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
             return fail(&c, "joint %d home %g is outside its limits [%g, %g]", i + 1, (double)j->q_home,
                         (double)j->q_min, (double)j->q_max);
         }
+        if (!(j->link.mass_kg > 0.0f) && nonzero6(j->link.inertia_kg_m2)) {
+            c.line = iner_line[i];
+            return fail(&c, "joint %d has an inertia but no mass (a body without mass has no inertia)", i + 1);
+        }
         const wt_motor *m = &j->motor;
         if (fabsf(m->gear) > 0.0f && !(m->supply_V > 0.0f)) {
             c.line = out->joint_line[i];
             return fail(&c, "joint %d has a motor but no 'supply'", i + 1);
+        }
+    }
+    for (int e = 0; e < 2; ++e) {
+        const wt_inertial *in = e ? &r->payload : &r->torch;
+        if (!(in->mass_kg > 0.0f) && nonzero6(in->inertia_kg_m2)) {
+            c.line = ee_iner_line[e];
+            return fail(&c, "'%s_inertia' given but %s_mass is 0 (a body without mass has no inertia)",
+                        e ? "payload" : "torch", e ? "payload" : "torch");
         }
     }
     if (!have_task) {

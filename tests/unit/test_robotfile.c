@@ -85,8 +85,8 @@ static void test_errors(void **state)
     expect_error("robot r\njoint spherical\n", "t.robot:2: joint type 'spherical'");
     expect_error("robot r\n dh 0 0 0 0\n", "t.robot:2: 'dh' belongs to a joint");
     expect_error("robot r\n" J1 " mass -1\n", "t.robot:5: mass is negative");
-    expect_error("robot r\n" J1 " inertia 1 1 5 0 0 0\n", "t.robot:2: joint 1 is invalid");   /* triangle inequality */
-    expect_error("robot r\n" J1 " inertia 1 1 1 2 0 0\n", "t.robot:2: joint 1 is invalid");   /* not PSD */
+    expect_error("robot r\n" J1 " inertia 1 1 5 0 0 0\n", "t.robot:5: 'inertia' violates the triangle inequality");
+    expect_error("robot r\n" J1 " inertia 1 1 1 2 0 0\n", "t.robot:5: 'inertia' is not positive semi-definite");
     expect_error("robot r\n" J1 " motor 1 0 0.1 0.1 0\n", "t.robot:5: motor gear ratio must not be zero");
     expect_error("robot r\n" J1 " motor 1 0 0.1 0.1 10\n", "t.robot:2: joint 1 has a motor but no 'supply'");
     expect_error("robot r\n" J1 " home 2\n", "t.robot:2: joint 1 home 2 is outside its limits");
