@@ -45,14 +45,20 @@
  * written by the step; wt_ctrl_state is the only thing the step mutates;
  * the period is an argument.
  *
- * Cost of wt_ctrl_step_f32, float multiply-adds (counted by
- * tests/unit/test_dyn_count.cpp with a counting scalar; the test fails if
- * they grow past these bounds; Cartesian mode, σ_min by Jacobi sweeps
- * included, which is the larger part):
- *     n = 3 (rtt):   ≤ 2 600 multiplies, 3 sin/cos pairs, ~6 square roots
- *     n = 6 (ur5):   ≤ 9 000 multiplies, 6 sin/cos pairs, ~20 square roots
- * Joint mode skips the Jacobian, σ_min and the solve: ≤ 230 n multiplies.
- * At 1 kHz on a 168 MHz Cortex-M4F that is well under 20 % of the period.
+ * Cost of wt_ctrl_step_f32 in float operations, measured by
+ * tests/unit/test_dyn_count.cpp (the templates instantiated with a counting
+ * scalar; worst of 100 random states; the test fails past these bounds):
+ *                      multiplies  adds   divides  sqrt  sin/cos
+ *   n = 3 (rtt)  Cart.     ≤ 900    660     12      1      6
+ *   n = 6 (ur5)  Cart.   ≤ 6 500  4 000    260    153     13
+ *   joint mode           ≤ 230 n  170 n    2 n      0     2 n
+ * Of the n = 6 Cartesian step, σ_min (Jacobi sweeps on the 6×6 Gram matrix,
+ * wt_sigma_min_f32) is ≈ 4 300 multiplies; the dynamics (prepare + one
+ * RNEA pass) 1 250; the Jacobian and J̇q̇ 110; the damped solve ≈ 350. With
+ * Jacobi's 12-sweep cap the worst case is ≈ 12 000 multiplies. On a
+ * Cortex-M4F (1-cycle VMUL/VADD, 14-cycle VDIV/VSQRT, ~2 cycles of load/store
+ * per operation) that is ≈ 40 000 cycles, 0.25 ms at 168 MHz, a quarter of a
+ * 1 kHz period; n = 3 is ≈ 5 000 cycles.
  * Stack: ≈ 2 KiB (one wt_dyn_ws_f32, a 6×6 Jacobian, the solver's scratch).
  *
  * Errors (the step never returns a voltage it did not compute: on any error

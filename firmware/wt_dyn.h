@@ -41,12 +41,12 @@
  * 1.1 KiB; the convenience functions put one ws on the stack (≈ 1.1 KiB f32,
  * 2.2 KiB f64).
  *
- * Cost (float multiplies; additions are about as many; n ≤ 6, counted by
+ * Cost in float multiplies (adds are ~80 % of that), n ≤ 6, measured by
  * tests/unit/test_dyn_count.cpp, which instantiates this template with a
- * counting scalar and fails if the numbers grow past what is written here):
- *   wt_dyn_model_init   O(n), ≈ 60 n + 2 sin/cos per joint  (not per step)
- *   wt_dyn_prepare      O(n), ≤ 160 n, and one sin/cos per joint
- *   wt_dyn_inverse      O(n), ≤ 80 n
+ * counting scalar and fails if the numbers grow past what is written here:
+ *   wt_dyn_model_init   O(n), ≈ 40 n and one sin/cos pair per joint (not per step)
+ *   wt_dyn_prepare      O(n), ≤ 160 n (measured 140 n) and one sin/cos pair per joint
+ *   wt_dyn_inverse      O(n), ≤ 80 n (measured 70 n)
  *   wt_dyn_tcp          O(n), ≤ 90 + 6 n
  *   wt_dyn_mass         O(n²): prepare + n passes of ≤ 80 n
  * Errors: WT_E_ARG (NULL, n out of range, a robot that fails
