@@ -478,18 +478,22 @@ static void test_saturation_reported(void **state)
     memset(&ref, 0, sizeof ref);
     ref.cart.p_m[0] = -0.5f; ref.cart.p_m[1] = 0.3f; ref.cart.p_m[2] = 0.9f;
     wt_ctrl_out o;
-    for (int k = 0; k < 10; ++k) assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
+    uint32_t flagged[3] = { 0, 0, 0 };
+    for (int k = 0; k < 10; ++k) {
+        assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
+        for (int i = 0; i < 3; ++i) {
+            assert_true(fabsf(o.u_V[i]) <= r->j[i].motor.supply_V);
+            if (o.saturated[i]) {
+                ++flagged[i];
+                assert_true(fabsf(fabsf(o.u_V[i]) - r->j[i].motor.supply_V) < 1e-6f);
+            }
+        }
+    }
     int any = 0;
     for (int i = 0; i < 3; ++i) {
-        assert_true(fabsf(o.u_V[i]) <= r->j[i].motor.supply_V);
-        if (o.saturated[i]) {
-            any = 1;
-            assert_int_equal(st.sat_steps[i], 10);
-            assert_true(fabsf(st.sat_time_s[i] - 0.010f) < 1e-6f);
-            assert_true(fabsf(fabsf(o.u_V[i]) - r->j[i].motor.supply_V) < 1e-6f);
-        } else {
-            assert_int_equal(st.sat_steps[i], 0);
-        }
+        assert_int_equal(st.sat_steps[i], flagged[i]);
+        assert_true(fabsf(st.sat_time_s[i] - 1e-3f * (float)flagged[i]) < 1e-6f);
+        if (flagged[i] == 10) any = 1;
     }
     assert_true(any);
 }
