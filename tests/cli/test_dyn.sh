@@ -4,6 +4,7 @@
 set -u
 . "$(dirname "$0")/lib.sh"
 PY=python3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 expect_exit 0 "$WELDTRACK" dyn --help
 for r in rtt rr_planar pp_gantry rp_helix ur5; do
@@ -31,34 +32,60 @@ for i in range(n):
         assert abs(o["M"][i][j] - o["M"][j][i]) < 1e-12
 ' "$WELDTRACK"
 
-# pp_gantry at rest: the y axis carries link 1 (6 kg), link 2 (3 kg), torch
-# (2.5 kg) and payload (0.2 kg) against 9.81 m/s²; M11 adds gear²·J_rotor.
-check "pp_gantry gravity and mass by hand" $PY -c '
-import json, subprocess, sys, math
+# Hand checks against the numbers in the robot files themselves (parsed here,
+# independently of the C reader).
+cat > "$tmp/wt_robot_values.py" <<'PYEOF'
+import re
+def values(path):
+    """robot-level keys and a list of per-joint dicts, numbers only"""
+    top, joints = {}, []
+    for line in open(path):
+        line = line.split("#")[0].split()
+        if not line: continue
+        k, v = line[0], line[1:]
+        if k == "joint": joints.append({}); continue
+        try: nums = [float(x) for x in v]
+        except ValueError: continue
+        (joints[-1] if joints else top)[k] = nums
+    return top, joints
+PYEOF
+
+# pp_gantry at rest: the y axis carries link 1, link 2, torch and payload
+# against gravity; M11 adds gear²·J_rotor.
+check "pp_gantry gravity and mass by hand" env PYTHONPATH="$tmp" $PY -c '
+import json, subprocess, sys
+from wt_robot_values import values
+top, j = values("robots/pp_gantry.robot")
+m1, m2 = j[0]["mass"][0], j[1]["mass"][0]
+mee = top["torch_mass"][0] + top["payload_mass"][0]
+g = -top["gravity"][1]
 o = json.loads(subprocess.check_output([sys.argv[1], "dyn", "--robot", "pp_gantry", "--json"]))
-assert abs(o["tau"][0] - 11.7 * 9.81) < 1e-4, o["tau"]
-# not exactly 0: alpha = pi/2 as a float is off by 4.4e-8 rad, times 55.9 N
+assert abs(o["tau"][0] - (m1 + m2 + mee) * g) < 1e-4, o["tau"]
+# not exactly 0: alpha = pi/2 as a float is off by 4.4e-8 rad, times ~60 N
 assert abs(o["tau"][1]) < 1e-5, o["tau"]
-J = 628.3185 ** 2 * 6e-5
-assert abs(o["M"][0][0] - (11.7 + J)) < 1e-3, o["M"]
-assert abs(o["M"][1][1] - (5.7 + J)) < 1e-3, o["M"]
+Jr = [jj["motor"][4] ** 2 * jj["rotor_inertia"][0] for jj in j]
+assert abs(o["M"][0][0] - (m1 + m2 + mee + Jr[0])) < 1e-3, o["M"]
+assert abs(o["M"][1][1] - (m2 + mee + Jr[1])) < 1e-3, o["M"]
 n = json.loads(subprocess.check_output([sys.argv[1], "dyn", "--robot", "pp_gantry", "--json", "--no-ee"]))
-assert abs(n["tau"][0] - 9.0 * 9.81) < 1e-4, n["tau"]
+assert abs(n["tau"][0] - (m1 + m2) * g) < 1e-4, n["tau"]
 assert n["model_ee"] is False
 ' "$WELDTRACK"
 
-# rtt at rest: the carriage holds 4 + 2.5 + 3 + 0.3 kg; the voltage is R/(k kM)·τ
-check "rtt voltage by hand" $PY -c '
+# rtt at rest: the carriage holds itself, the arm, the torch and the wire; the
+# voltage is R/(k kM)·τ; moving, back-EMF k·kw·q̇ and friction join in.
+check "rtt voltage by hand" env PYTHONPATH="$tmp" $PY -c '
 import json, subprocess, sys
+from wt_robot_values import values
+top, j = values("robots/rtt.robot")
+R, L, kM, kw, k = j[1]["motor"]
+kv, tc = j[1]["friction"]
+tau = (j[1]["mass"][0] + j[2]["mass"][0] + top["torch_mass"][0] + top["payload_mass"][0]) * 9.81
 o = json.loads(subprocess.check_output([sys.argv[1], "dyn", "--robot", "rtt", "--json"]))
-tau = 9.8 * 9.81
 assert abs(o["tau"][1] - tau) < 1e-4, o["tau"]
-u = 0.8 / (628.3185 * 0.12) * tau
-assert abs(o["u"][1] - u) < 1e-4, (o["u"], u)
+assert abs(o["u"][1] - R / (k * kM) * tau) < 1e-4, o["u"]
 assert o["saturated"] == [False, False, False]
-# moving: back-EMF k·kw·qd and viscous friction join in
 o = json.loads(subprocess.check_output([sys.argv[1], "dyn", "--robot", "rtt", "--json", "--qd", "0,0.02,0"]))
-u = 0.8 / (628.3185 * 0.12) * (o["tau"][1] + 20 * 0.02 + 4) + 628.3185 * 0.12 * 0.02
+u = R / (k * kM) * (o["tau"][1] + kv * 0.02 + tc) + k * kw * 0.02
 assert abs(o["u"][1] - u) < 1e-4, (o["u"], u)
 ' "$WELDTRACK"
 
@@ -78,7 +105,6 @@ expect_exit 2 "$WELDTRACK" dyn --robot rtt --bogus
 expect_err "unknown argument '--bogus'" "$WELDTRACK" dyn --robot rtt --bogus
 expect_exit 2 "$WELDTRACK" dyn --robot rtt --robot-file robots/rtt.robot
 
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 printf 'robot bad\njoint revolute\n dh 0 0 0 0\n limits -1 1\n mass -2\n' > "$tmp/bad.robot"
 expect_exit 2 "$WELDTRACK" dyn --robot-file "$tmp/bad.robot"
 expect_err "$tmp/bad.robot:5: mass is negative" "$WELDTRACK" dyn --robot-file "$tmp/bad.robot"
