@@ -55,10 +55,12 @@
  * Of the n = 6 Cartesian step, σ_min (Jacobi sweeps on the 6×6 Gram matrix,
  * wt_sigma_min_f32) is ≈ 4 300 multiplies; the dynamics (prepare + one
  * RNEA pass) 1 250; the Jacobian and J̇q̇ 110; the damped solve ≈ 350. With
- * Jacobi's 12-sweep cap the worst case is ≈ 12 000 multiplies. On a
- * Cortex-M4F (1-cycle VMUL/VADD, 14-cycle VDIV/VSQRT, ~2 cycles of load/store
- * per operation) that is ≈ 40 000 cycles, 0.25 ms at 168 MHz, a quarter of a
- * 1 kHz period; n = 3 is ≈ 5 000 cycles.
+ * Jacobi's 12-sweep cap the worst case is ≈ 12 000 multiplies.
+ * On the Cortex-M4F instruction set (`make bench`: the step compiled for the
+ * M4F and run under QEMU with -icount) a step is ≈ 7 500 instructions for
+ * rtt and ≈ 35 000 for ur5 — ≈ 0.05 ms and ≈ 0.25 ms at 168 MHz (most
+ * instructions take one cycle; VDIV/VSQRT 14), within a quarter of a 1 kHz
+ * period. The bench fails above 10 000 / 42 000.
  * Stack: ≈ 2 KiB (one wt_dyn_ws_f32, a 6×6 Jacobian, the solver's scratch).
  *
  * Errors (the step never returns a voltage it did not compute: on any error
