@@ -61,7 +61,9 @@
  * rtt and ≈ 35 000 for ur5 — ≈ 0.05 ms and ≈ 0.25 ms at 168 MHz (most
  * instructions take one cycle; VDIV/VSQRT 14), within a quarter of a 1 kHz
  * period. The bench fails above 10 000 / 42 000.
- * Stack: ≈ 2 KiB (one wt_dyn_ws_f32, a 6×6 Jacobian, the solver's scratch).
+ * Stack: ≈ 2.0 KiB deepest (the step's 1.1 KiB frame — a wt_dyn_ws_f32 and
+ * the 6×6 Jacobian — plus the law, σ_min and the eigen-solver; -fstack-usage
+ * on the M4F). sizeof(wt_ctrl_cfg) = 740 B, sizeof(wt_ctrl_state) = 88 B.
  *
  * Errors (the step never returns a voltage it did not compute: on any error
  * every u is 0 V and flagged saturated, and the fault is counted):

@@ -37,9 +37,9 @@
  * (wt_dyn_rnea, wt_dyn_mass, …) run prepare on a stack workspace.
  *
  * Storage: every object is caller-provided; nothing is static, nothing is
- * allocated. sizeof(wt_dyn_model_f32) ≈ 0.7 KiB, sizeof(wt_dyn_ws_f32) ≈
- * 1.1 KiB; the convenience functions put one ws on the stack (≈ 1.1 KiB f32,
- * 2.2 KiB f64).
+ * allocated. sizeof(wt_dyn_model_f32) = 504 B, sizeof(wt_dyn_ws_f32) = 820 B
+ * (f64: 1000 B, 1640 B); the convenience functions put one ws on the stack
+ * (≈ 0.85 KiB frame on the M4F, -fstack-usage).
  *
  * Cost in float multiplies (adds are ~80 % of that), n ≤ 6, measured by
  * tests/unit/test_dyn_count.cpp, which instantiates this template with a
