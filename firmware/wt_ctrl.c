@@ -133,11 +133,13 @@ void wt_ctrl_state_init(wt_ctrl_state *s)
     s->last = WT_OK;
 }
 
-/* On any failure: no voltage the law did not compute. */
+/* On any failure: no voltage the law did not compute (every slot, so a
+ * caller with a broken config still reads 0 V). */
 static wt_status fault(int n, wt_ctrl_state *s, wt_ctrl_out *o, wt_status st)
 {
+    (void)n;
     if (o)
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; i < WT_MAX_JOINTS; ++i) {
             o->qdd_cmd[i] = o->tau[i] = o->u_V[i] = 0.0f;
             o->saturated[i] = 1u;
         }
