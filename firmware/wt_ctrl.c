@@ -135,9 +135,8 @@ void wt_ctrl_state_init(wt_ctrl_state *s)
 
 /* On any failure: no voltage the law did not compute (every slot, so a
  * caller with a broken config still reads 0 V). */
-static wt_status fault(int n, wt_ctrl_state *s, wt_ctrl_out *o, wt_status st)
+static wt_status fault(wt_ctrl_state *s, wt_ctrl_out *o, wt_status st)
 {
-    (void)n;
     if (o)
         for (int i = 0; i < WT_MAX_JOINTS; ++i) {
             o->qdd_cmd[i] = o->tau[i] = o->u_V[i] = 0.0f;
@@ -153,24 +152,24 @@ static wt_status fault(int n, wt_ctrl_state *s, wt_ctrl_out *o, wt_status st)
 wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q[], const float qd[],
                            const wt_ctrl_ref *ref, float dt_s, wt_ctrl_out *o)
 {
-    if (!c || c->magic != WT_CTRL_MAGIC) return fault(0, s, o, WT_E_ARG);
+    if (!c || c->magic != WT_CTRL_MAGIC) return fault(s, o, WT_E_ARG);
     const int n = c->n;
-    if (!s || !q || !qd || !ref || !o || !isfinite(dt_s) || !(dt_s > 0.0f)) return fault(n, s, o, WT_E_ARG);
+    if (!s || !q || !qd || !ref || !o || !isfinite(dt_s) || !(dt_s > 0.0f)) return fault(s, o, WT_E_ARG);
     ++s->steps;
     wt_dyn_ws_f32 ws;
     wt_status st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
-    if (st != WT_OK) return fault(n, s, o, st);
+    if (st != WT_OK) return fault(s, o, st);
     if (c->p.mode == WT_CTRL_CARTESIAN) {
         float T[16], J[6 * WT_MAX_JOINTS], jdqd[6];
         st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
         if (st == WT_OK)
             st = wt_track_cart_f32(&c->p.track, n, c->task_dim, c->task_rows, T, J, jdqd, qd, &ref->cart,
                                    o->qdd_cmd, &o->info);
-        if (st != WT_OK) return fault(n, s, o, st);
+        if (st != WT_OK) return fault(s, o, st);
         if (o->info.damping > 0.0f) ++s->damped_steps;
     } else {
         st = wt_track_joint_f32(&c->p.track, n, q, qd, ref->q, ref->qd, ref->qdd, o->qdd_cmd);
-        if (st != WT_OK) return fault(n, s, o, st);
+        if (st != WT_OK) return fault(s, o, st);
         for (int r = 0; r < 6; ++r) o->info.e[r] = o->info.ed[r] = 0.0f;
         for (int i = 0; i < n; ++i) {
             o->info.e[i] = ref->q[i] - q[i];
@@ -179,7 +178,7 @@ wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q
         o->info.sigma_min = o->info.damping = 0.0f;
     }
     st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
-    if (st != WT_OK) return fault(n, s, o, st);
+    if (st != WT_OK) return fault(s, o, st);
     /* Back-EMF and friction at the joint rate predicted for the middle of the
      * period in which this voltage will act (wt_ctrl.h, "delay"). */
     float qdp[WT_MAX_JOINTS];
@@ -187,7 +186,7 @@ wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q
     for (int i = 0; i < n; ++i) qdp[i] = qd[i] + dly * s->qdd_prev[i] + half * o->qdd_cmd[i];
     st = wt_drive_voltage_f32(c->drive, n, o->tau, qdp, o->u_V, o->saturated);
     for (int i = 0; i < n; ++i) s->qdd_prev[i] = o->qdd_cmd[i];
-    if (st != WT_OK) return fault(n, s, o, st);
+    if (st != WT_OK) return fault(s, o, st);
     for (int i = 0; i < n; ++i)
         if (o->saturated[i]) {
             ++s->sat_steps[i];
