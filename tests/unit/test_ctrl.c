@@ -332,6 +332,40 @@ static void test_cartesian_decay_ur5(void **state)
     assert_true(g_last_dev > TOL_DEV && fabs(g_last_rate - 10) > 0.1 * 10); /* measured 5 % and 15 % */
 }
 
+/* Least squares (3 task rows, 2 joints): rp_helix on a helix of its own
+ * radius, (0.05 cos φ, bφ/2π, 0.05 sin φ) with q1 = −φ, started off it in
+ * both joints. The error stays on the robot's 2-D manifold, where the law's
+ * rates hold to first order in the error (curvature of the manifold). */
+static void test_cartesian_least_squares(void **state)
+{
+    (void)state;
+    wt_robot_desc desc;
+    wt_test_preset("rp_helix", &desc);
+    const wt_robot *r = &desc.robot;
+    ref_t h = { 0 };
+    h.kind = 1;
+    /* pitch 0.1 m at 30 mm/s, so the slide moves at 9 mm/s, well outside the
+     * friction-compensation ramp (at the 10 mm pitch it would creep at 0.3 mm/s) */
+    h.Rh = 0.05; h.b = 0.1;
+    h.phid = 2 * M_PI * 0.030 / sqrt(4 * M_PI * M_PI * h.Rh * h.Rh + h.b * h.b);
+    ident(h.R);
+    const double q0[2] = { 0.04, -0.003 };
+    double p[3], v[3], a[3], qd0[2];
+    ref_eval(&h, 0, p, v, a);
+    const double v6[6] = { v[0], v[1], v[2], 0, 0, 0 };
+    qd_for(r, q0, v6, qd0);
+    wt_ctrl_cfg cfg;
+    make_cfg(r, 10, 40, 1, WT_CTRL_CARTESIAN, &cfg);
+    simulate(r, &cfg, &h, q0, qd0, 600, &g_run);
+    const double dev = pred_dev(&g_run, r, 10, 40);
+    const double rate = fit_rate(&g_run, r, 160, 410);
+    print_message("rp_helix (least squares, 3 rows, 2 joints): deviation %.2f %% of |e0|, fitted rate %.3f/s\n",
+                  100 * dev, rate);
+    assert_true(dev < TOL_DEV);
+    assert_true(fabs(rate - 10) < TOL_RATE * 10);
+    assert_int_equal(g_run.st.faults, 0);
+}
+
 /* Joint-space law on rr_planar and rtt: q*(t) = q_a + A sin(ωt). */
 static void joint_case(const char *name, const double qa[], const double A[], double w, const double e0[],
                        double l1, double l2)
@@ -562,6 +596,7 @@ int main(void)
         cmocka_unit_test(test_cartesian_decay_rtt),
         cmocka_unit_test(test_cartesian_decay_rr),
         cmocka_unit_test(test_cartesian_decay_ur5),
+        cmocka_unit_test(test_cartesian_least_squares),
         cmocka_unit_test(test_joint_decay),
         cmocka_unit_test(test_ee_mass_matters),
         cmocka_unit_test(test_saturation_reported),
