@@ -151,7 +151,7 @@ wt_status wt_contact_step_f32(const wt_contact_cfg *c, wt_contact_state *s, wt_c
     /* speed and path laws -> desired acceleration. The speed law acts on the
      * speed predicted for the middle of the period this command will act in,
      * v_p = t·(ẋ + (d + ½) dt ẍ_d(previous step)), so the loop's delay does
-     * not slow it (wt_ctrl.h, "Delay"). */
+     * not slow it (wt_law.h, "Delay"). */
     const float dly = p->delay_periods * dt_s, half = 0.5f * dt_s;
     const float v = t[0] * xd[0] + t[1] * xd[1];
     const float v_p = v + (dly + half) * (t[0] * s->xdd_prev[0] + t[1] * s->xdd_prev[1]);

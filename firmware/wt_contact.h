@@ -32,7 +32,7 @@
  * Anti-windup: while any joint's voltage is saturated N_c is not integrated.
  * The voltage goes through wt_drive_voltage_f32 with τ = Q + (L/R) Q̇ (same
  * thing as k1 Q̇ + k2 Q), the back-EMF/friction rate predicted as in
- * wt_ctrl.h (delay_periods).
+ * wt_law.h (delay_periods).
  *
  * Coordinates: x, y are the TCP's world coordinates on the robot's two task
  * rows (pp_gantry: world x and y, gravity along −y); the curve callback
@@ -70,7 +70,7 @@ typedef struct {
     int8_t dir;          /* +1: along (−n_y, n_x); −1: the other way */
     float N_max_N;       /* N_c is clamped to [0, N_max], N_max > N_pr */
     float qd_band;       /* Coulomb-compensation ramp (wt_drive.h), >= 0 */
-    float delay_periods; /* actuation delay in periods, 0..10 (wt_ctrl.h) */
+    float delay_periods; /* actuation delay in periods, 0..10 (wt_law.h) */
     uint8_t model_ee;    /* 1: torch + payload in M and G (default) */
 } wt_contact_params;
 

@@ -1,12 +1,12 @@
 // Operation counts of the control step, measured rather than estimated: the
-// numeric templates (wt_linalg_impl.inc, wt_dyn_impl.inc, wt_ctrl_impl.inc)
+// numeric templates (wt_linalg_impl.inc, wt_dyn_impl.inc, wt_law_impl.inc)
 // are instantiated here with a scalar type that counts every multiply,
 // add/subtract, divide, square root and sin/cos. The step is composed exactly
-// as wt_ctrl_step_f32 composes it (prepare, tcp, Cartesian law, one RNEA pass,
+// as wt_law_step_f32 composes it (prepare, tcp, Cartesian law, one RNEA pass,
 // the voltage law with the delay-compensated rate). The voltage law itself
 // (wt_drive.c, float-only) is re-counted from its formula below.
 //
-// The figures printed are the ones stated in wt_ctrl.h and wt_dyn.h; the test
+// The figures printed are the ones stated in wt_law.h and wt_dyn.h; the test
 // fails if the code grows past those bounds (keep the hot path lean) or if a
 // redundant pass appears. Seed 77, 100 random states per robot.
 #include <cfloat>
@@ -79,7 +79,7 @@ WT_DYN_DECLARE_TYPES(cnt, _cnt)
 
 #include "wt_linalg_impl.inc"
 #include "wt_dyn_impl.inc"
-#include "wt_ctrl_impl.inc"
+#include "wt_law_impl.inc"
 
 extern "C" {
 #include "wt_test.h"
@@ -90,7 +90,7 @@ static tally take() { tally t = { cnt::mul, cnt::add, cnt::dvd, cnt::sq, cnt::tr
 static void addto(tally &a, const tally &b) { a.mul += b.mul; a.add += b.add; a.dvd += b.dvd; a.sq += b.sq; a.trig += b.trig; }
 
 /* wt_drive_voltage_f32's arithmetic per joint, plus the predicted rate of
- * wt_ctrl_step_f32: q̇_p = q̇ + d·dt·q̈_prev + ½dt·q̈ (2 mul, 2 add);
+ * wt_law_step_f32: q̇_p = q̇ + d·dt·q̈_prev + ½dt·q̈ (2 mul, 2 add);
  * s = q̇_p/band (1 div); τ_f = kv q̇_p + c s (2 mul, 1 add);
  * u = R/(k kM)·(τ + τ_f) + k kw q̇_p (1 mul + 1 div, 1 add + 1 mul, 2 mul, 1 add). */
 static tally drive_count(int n)
@@ -171,7 +171,7 @@ static stepcount worst_of(const wt_robot *r, int cart)
     return w;
 }
 
-/* The bounds written in wt_dyn.h and wt_ctrl.h. */
+/* The bounds written in wt_dyn.h and wt_law.h. */
 static void test_counts(void **)
 {
     wt_robot_desc rtt, ur5;
@@ -191,7 +191,7 @@ static void test_counts(void **)
      * error (atan2 in the log map, 6 axes only) */
     assert_true(c3.total.trig == 2 * 3);
     assert_true(c6.total.trig <= 2 * 6 + 1);
-    /* wt_ctrl.h: the whole Cartesian step */
+    /* wt_law.h: the whole Cartesian step */
     assert_true(c3.total.mul <= 900);
     assert_true(c6.total.mul <= 6500);
     /* joint mode: ≤ 230 n */

@@ -1,5 +1,5 @@
 /*
- * wt_ctrl.h — trajectory tracking with computed torque and the DC-motor
+ * wt_law.h — trajectory tracking with computed torque and the DC-motor
  * voltage law (paper §4.3–4.4, corrected per ERRATA; derivations in
  * docs/dynamics.md §3–4).
  *
@@ -39,13 +39,13 @@
  * accelerations (no measured signal is differentiated):
  *     q̇_p = q̇ + d·dt·q̈_cmd(previous step) + ½·dt·q̈_cmd(this step).
  * With it the closed-loop error follows C1 e^(−λ1 t) + C2 e^(−λ2 t) to < 1 %
- * of the initial error (tests/unit/test_ctrl.c).
+ * of the initial error (tests/unit/test_law.c).
  *
- * Config/State split (moteus style): wt_ctrl_cfg is built once and never
- * written by the step; wt_ctrl_state is the only thing the step mutates;
+ * Config/State split (moteus style): wt_law_cfg is built once and never
+ * written by the step; wt_law_state is the only thing the step mutates;
  * the period is an argument.
  *
- * Cost of wt_ctrl_step_f32 in float operations, measured by
+ * Cost of wt_law_step_f32 in float operations, measured by
  * tests/unit/test_dyn_count.cpp (the templates instantiated with a counting
  * scalar; worst of 100 random states; the test fails past these bounds):
  *                      multiplies  adds   divides  sqrt  sin/cos
@@ -63,7 +63,7 @@
  * period. The bench fails above 10 000 / 42 000.
  * Stack: ≈ 2.0 KiB deepest (the step's 1.1 KiB frame — a wt_dyn_ws_f32 and
  * the 6×6 Jacobian — plus the law, σ_min and the eigen-solver; -fstack-usage
- * on the M4F). sizeof(wt_ctrl_cfg) = 740 B, sizeof(wt_ctrl_state) = 88 B.
+ * on the M4F). sizeof(wt_law_cfg) = 740 B, sizeof(wt_law_state) = 88 B.
  *
  * Errors (the step never returns a voltage it did not compute: on any error
  * every u is 0 V and flagged saturated, and the fault is counted):
@@ -72,8 +72,8 @@
  *   WT_E_SINGULAR   the damped solve failed (cannot happen with damp_max > 0
  *                   unless J has non-finite entries)
  */
-#ifndef WT_CTRL_H
-#define WT_CTRL_H
+#ifndef WT_LAW_H
+#define WT_LAW_H
 
 #include <stdint.h>
 #include "wt_drive.h"
@@ -83,7 +83,7 @@
 extern "C" {
 #endif
 
-typedef enum { WT_CTRL_CARTESIAN = 0, WT_CTRL_JOINT = 1 } wt_ctrl_mode;
+typedef enum { WT_LAW_CARTESIAN = 0, WT_LAW_JOINT = 1 } wt_law_mode;
 
 /* The tracking law's gains. */
 typedef struct {
@@ -132,24 +132,24 @@ wt_status wt_computed_torque_f32(const wt_dyn_model_f32 *m, const wt_dyn_ws_f32 
 /* ---------------------------------------------------------------- the step */
 
 typedef struct {
-    wt_ctrl_mode mode;
+    wt_law_mode mode;
     wt_track_cfg track;
     uint8_t model_ee;  /* 1: the controller's model includes torch + payload; 0: leaves them out */
     float qd_band;     /* Coulomb-compensation ramp of the voltage law (wt_drive.h), >= 0 */
     float delay_periods; /* actuation delay d in periods, 0..10 (see "Delay" above) */
-} wt_ctrl_params;
+} wt_law_params;
 
 /* λ1 = 15/s, λ2 = 25/s, σ_damp = 0.02, damp_max = 0.05, model_ee = 1,
  * qd_band = 0.01, delay_periods = 1, Cartesian. */
-void wt_ctrl_params_default(wt_ctrl_params *p);
+void wt_law_params_default(wt_law_params *p);
 
 typedef struct {
-    wt_ctrl_params p;
+    wt_law_params p;
     uint8_t n, task_dim, task_rows[6];
     wt_dyn_model_f32 model;                 /* the controller's model */
     wt_drive_cfg drive[WT_MAX_JOINTS];
     uint32_t magic;                         /* set by init */
-} wt_ctrl_cfg;
+} wt_law_cfg;
 
 typedef struct {
     uint32_t steps;
@@ -159,13 +159,13 @@ typedef struct {
     float sat_time_s[WT_MAX_JOINTS];        /* time joint j spent saturated */
     float qdd_prev[WT_MAX_JOINTS];          /* last q̈_cmd (delay compensation) */
     wt_status last;
-} wt_ctrl_state;
+} wt_law_state;
 
 /* Reference for either mode. */
 typedef struct {
-    wt_cart_ref cart;                       /* WT_CTRL_CARTESIAN */
-    float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], qdd[WT_MAX_JOINTS]; /* WT_CTRL_JOINT */
-} wt_ctrl_ref;
+    wt_cart_ref cart;                       /* WT_LAW_CARTESIAN */
+    float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], qdd[WT_MAX_JOINTS]; /* WT_LAW_JOINT */
+} wt_law_ref;
 
 typedef struct {
     float qdd_cmd[WT_MAX_JOINTS];
@@ -173,19 +173,19 @@ typedef struct {
     float u_V[WT_MAX_JOINTS];
     uint8_t saturated[WT_MAX_JOINTS];
     wt_track_info info;                     /* Cartesian mode; joint mode: e = q* − q */
-} wt_ctrl_out;
+} wt_law_out;
 
 /* Build the config from a validated robot: every joint must have a motor
  * (gear != 0), gains positive and finite. WT_E_ARG otherwise. */
-wt_status wt_ctrl_cfg_init(wt_ctrl_cfg *c, const wt_robot *r, const wt_ctrl_params *p);
+wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params *p);
 
 /* Zero the counters. */
-void wt_ctrl_state_init(wt_ctrl_state *s);
+void wt_law_state_init(wt_law_state *s);
 
 /* One control period: state (q, q̇) measured now, reference for now, dt the
  * period (s, > 0). Laws 1–3 with one wt_dyn_prepare and one RNEA pass. */
-wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q[], const float qd[],
-                           const wt_ctrl_ref *ref, float dt_s, wt_ctrl_out *o);
+wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[], const float qd[],
+                           const wt_law_ref *ref, float dt_s, wt_law_out *o);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,5 @@
-/* wt_ctrl_impl.inc — the numeric cores of wt_ctrl.h's tracking laws, written
- * once over WT_REAL. The firmware instantiates them in float (wt_ctrl.c); the
+/* wt_law_impl.inc — the numeric cores of wt_law.h's tracking laws, written
+ * once over WT_REAL. The firmware instantiates them in float (wt_law.c); the
  * operation-count test instantiates them with a counting scalar. Not a header.
  * Callers have validated every pointer, size and gain. */
 #include <stdint.h>
@@ -8,7 +8,7 @@
 
 typedef WT_REAL real;
 
-/* Cartesian law (wt_ctrl.h, law 1). v_ref/a_ref are 6-vectors (linear,
+/* Cartesian law (wt_law.h, law 1). v_ref/a_ref are 6-vectors (linear,
  * angular). e, ed: the 6-row error and its rate (rows not computed are 0). */
 static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, int n, int m,
                                          const uint8_t rows[], const real T[16], const real J[],

@@ -1,4 +1,4 @@
-/* Tracking, computed torque and voltage laws (wt_ctrl.h) in closed loop with
+/* Tracking, computed torque and voltage laws (wt_law.h) in closed loop with
  * the plant of tests/support/wt_dynref.h: rigid-body dynamics of the TRUE
  * model (torch and payload included), Coulomb + viscous friction, DC motors
  * with inductance, control at 1 kHz, one control period of actuation delay
@@ -25,7 +25,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "wt_ctrl.h"
+#include "wt_law.h"
 #include "wt_dynref.h"
 #include "wt_kin.h"
 #include "wt_linalg.h"
@@ -69,7 +69,7 @@ static void ref_eval(const ref_t *rf, double t, double p[3], double v[3], double
     }
 }
 
-static void ref_fill(const ref_t *rf, double t, wt_ctrl_ref *out)
+static void ref_fill(const ref_t *rf, double t, wt_law_ref *out)
 {
     double p[3], v[3], a[3];
     ref_eval(rf, t, p, v, a);
@@ -147,12 +147,12 @@ typedef struct {
     double e[2001][6];   /* task error at each control instant */
     double ed0[6];
     double max_u_frac;   /* max |u| / supply over the run */
-    wt_ctrl_state st;
+    wt_law_state st;
 } run_t;
 
 /* Closed loop from (q0, qd0) for `steps` periods; the plant starts with the
  * currents and voltages of steady motion (so no artificial electrical step). */
-static void simulate(const wt_robot *r, const wt_ctrl_cfg *cfg, const ref_t *rf, const double q0[],
+static void simulate(const wt_robot *r, const wt_law_cfg *cfg, const ref_t *rf, const double q0[],
                      const double qd0[], int steps, run_t *out)
 {
     const int n = r->n;
@@ -168,7 +168,7 @@ static void simulate(const wt_robot *r, const wt_ctrl_cfg *cfg, const ref_t *rf,
         pl.i_A[i] = (tau0[i] + tf) / ((double)m->gear * m->kM_Nm_per_A);
         u_prev[i] = m->R_ohm * pl.i_A[i] + (double)m->kw_V_s_per_rad * m->gear * qd0[i];
     }
-    wt_ctrl_state_init(&out->st);
+    wt_law_state_init(&out->st);
     out->steps = steps;
     out->max_u_frac = 0;
     for (int k = 0; k < steps; ++k) {
@@ -178,10 +178,10 @@ static void simulate(const wt_robot *r, const wt_ctrl_cfg *cfg, const ref_t *rf,
         if (k == 0) memcpy(out->ed0, ed, sizeof ed);
         float qf[6], qdf[6];
         for (int i = 0; i < n; ++i) { qf[i] = (float)pl.q[i]; qdf[i] = (float)pl.qd[i]; }
-        wt_ctrl_ref ref;
+        wt_law_ref ref;
         ref_fill(rf, t, &ref);
-        wt_ctrl_out o;
-        assert_int_equal(wt_ctrl_step_f32(cfg, &out->st, qf, qdf, &ref, (float)DT, &o), WT_OK);
+        wt_law_out o;
+        assert_int_equal(wt_law_step_f32(cfg, &out->st, qf, qdf, &ref, (float)DT, &o), WT_OK);
         /* the plant applies last period's voltage (one period of delay) */
         assert_int_equal(wt_plant_run(&pl, u_prev, DT, SUB), 0);
         for (int i = 0; i < n; ++i) {
@@ -225,17 +225,17 @@ static double fit_rate(const run_t *run, const wt_robot *r, int a, int b)
 static run_t g_run; /* large; one at a time */
 static float g_delay = 1.0f; /* the controller's delay_periods (the plant's delay is 1) */
 
-static void make_cfg(const wt_robot *r, double l1, double l2, int model_ee, wt_ctrl_mode mode, wt_ctrl_cfg *c)
+static void make_cfg(const wt_robot *r, double l1, double l2, int model_ee, wt_law_mode mode, wt_law_cfg *c)
 {
-    wt_ctrl_params p;
-    wt_ctrl_params_default(&p);
+    wt_law_params p;
+    wt_law_params_default(&p);
     p.track.lambda1_per_s = (float)l1;
     p.track.lambda2_per_s = (float)l2;
     p.model_ee = (uint8_t)model_ee;
     p.mode = mode;
     p.qd_band = 1e-3f; /* close to the plant's pure sign(q̇) */
     p.delay_periods = g_delay;
-    assert_int_equal(wt_ctrl_cfg_init(c, r, &p), WT_OK);
+    assert_int_equal(wt_law_cfg_init(c, r, &p), WT_OK);
 }
 
 static void ident(double R[9]) { for (int k = 0; k < 9; ++k) R[k] = (k % 4 == 0); }
@@ -270,8 +270,8 @@ static void line_case(const char *name, const double qs[], const double v[3], co
     const double v6[6] = { v[0], v[1], v[2], 0, 0, 0 };
     double qd0[6];
     qd_for(r, q0, v6, qd0);
-    wt_ctrl_cfg cfg;
-    make_cfg(r, l1, l2, 1, WT_CTRL_CARTESIAN, &cfg);
+    wt_law_cfg cfg;
+    make_cfg(r, l1, l2, 1, WT_LAW_CARTESIAN, &cfg);
     /* late window where the λ2 mode is below 1 % of the λ1 mode */
     const int a = (int)(log(100.0) / (l2 - l1) / DT) + 1, b = a + 250;
     simulate(r, &cfg, &rf, q0, qd0, b > 600 ? b : 600, &g_run);
@@ -354,8 +354,8 @@ static void test_cartesian_least_squares(void **state)
     ref_eval(&h, 0, p, v, a);
     const double v6[6] = { v[0], v[1], v[2], 0, 0, 0 };
     qd_for(r, q0, v6, qd0);
-    wt_ctrl_cfg cfg;
-    make_cfg(r, 10, 40, 1, WT_CTRL_CARTESIAN, &cfg);
+    wt_law_cfg cfg;
+    make_cfg(r, 10, 40, 1, WT_LAW_CARTESIAN, &cfg);
     simulate(r, &cfg, &h, q0, qd0, 600, &g_run);
     const double dev = pred_dev(&g_run, r, 10, 40);
     const double rate = fit_rate(&g_run, r, 160, 410);
@@ -374,8 +374,8 @@ static void joint_case(const char *name, const double qa[], const double A[], do
     wt_test_preset(name, &desc);
     const wt_robot *r = &desc.robot;
     const int n = r->n;
-    wt_ctrl_cfg cfg;
-    make_cfg(r, l1, l2, 1, WT_CTRL_JOINT, &cfg);
+    wt_law_cfg cfg;
+    make_cfg(r, l1, l2, 1, WT_LAW_JOINT, &cfg);
     wt_plant pl;
     double q0[6], qd0[6];
     for (int i = 0; i < n; ++i) { q0[i] = qa[i] - e0[i]; qd0[i] = A[i] * w; }
@@ -387,13 +387,13 @@ static void joint_case(const char *name, const double qa[], const double A[], do
         pl.i_A[i] = (tau0[i] + m->kv * qd0[i] + m->coulomb * (qd0[i] > 0 ? 1 : -1)) / ((double)m->gear * m->kM_Nm_per_A);
         u_prev[i] = m->R_ohm * pl.i_A[i] + (double)m->kw_V_s_per_rad * m->gear * qd0[i];
     }
-    wt_ctrl_state st;
-    wt_ctrl_state_init(&st);
+    wt_law_state st;
+    wt_law_state_init(&st);
     double dev = 0, emax = 0;
     for (int i = 0; i < n; ++i) emax = fmax(emax, fabs(e0[i]));
     for (int k = 0; k < 400; ++k) {
         const double t = k * DT;
-        wt_ctrl_ref ref;
+        wt_law_ref ref;
         memset(&ref, 0, sizeof ref);
         for (int i = 0; i < n; ++i) {
             ref.q[i] = (float)(qa[i] + A[i] * sin(w * t));
@@ -406,8 +406,8 @@ static void joint_case(const char *name, const double qa[], const double A[], do
         }
         float qf[6], qdf[6];
         for (int i = 0; i < n; ++i) { qf[i] = (float)pl.q[i]; qdf[i] = (float)pl.qd[i]; }
-        wt_ctrl_out o;
-        assert_int_equal(wt_ctrl_step_f32(&cfg, &st, qf, qdf, &ref, (float)DT, &o), WT_OK);
+        wt_law_out o;
+        assert_int_equal(wt_law_step_f32(&cfg, &st, qf, qdf, &ref, (float)DT, &o), WT_OK);
         assert_int_equal(wt_plant_run(&pl, u_prev, DT, SUB), 0);
         for (int i = 0; i < n; ++i) u_prev[i] = o.u_V[i];
     }
@@ -442,8 +442,8 @@ static void ee_case(const char *name, const ref_t *rf, const double qguess[], do
     const double v6[6] = { v[0], v[1], v[2], 0, 0, 0 };
     qd_for(r, q0, v6, qd0);
     for (int ee = 1; ee >= 0; --ee) {
-        wt_ctrl_cfg cfg;
-        make_cfg(r, 15, 25, ee, WT_CTRL_CARTESIAN, &cfg);
+        wt_law_cfg cfg;
+        make_cfg(r, 15, 25, ee, WT_LAW_CARTESIAN, &cfg);
         simulate(r, &cfg, rf, q0, qd0, 2000, &g_run);
         double s2 = 0, pk = 0;
         int cnt = 0;
@@ -503,18 +503,18 @@ static void test_saturation_reported(void **state)
     wt_robot_desc desc;
     wt_test_preset("rtt", &desc);
     const wt_robot *r = &desc.robot;
-    wt_ctrl_cfg cfg;
-    make_cfg(r, 15, 25, 1, WT_CTRL_CARTESIAN, &cfg);
-    wt_ctrl_state st;
-    wt_ctrl_state_init(&st);
+    wt_law_cfg cfg;
+    make_cfg(r, 15, 25, 1, WT_LAW_CARTESIAN, &cfg);
+    wt_law_state st;
+    wt_law_state_init(&st);
     const float q[3] = { 0.0f, 0.4f, 0.6f }, qd[3] = { 0, 0, 0 };
-    wt_ctrl_ref ref;
+    wt_law_ref ref;
     memset(&ref, 0, sizeof ref);
     ref.cart.p_m[0] = -0.5f; ref.cart.p_m[1] = 0.3f; ref.cart.p_m[2] = 0.9f;
-    wt_ctrl_out o;
+    wt_law_out o;
     uint32_t flagged[3] = { 0, 0, 0 };
     for (int k = 0; k < 10; ++k) {
-        assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
+        assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
         for (int i = 0; i < 3; ++i) {
             assert_true(fabsf(o.u_V[i]) <= r->j[i].motor.supply_V);
             if (o.saturated[i]) {
@@ -539,38 +539,38 @@ static void test_bad_input_and_singularity(void **state)
     wt_robot_desc desc;
     wt_test_preset("ur5", &desc);
     const wt_robot *r = &desc.robot;
-    wt_ctrl_cfg cfg;
-    make_cfg(r, 15, 25, 1, WT_CTRL_CARTESIAN, &cfg);
-    wt_ctrl_state st;
-    wt_ctrl_state_init(&st);
+    wt_law_cfg cfg;
+    make_cfg(r, 15, 25, 1, WT_LAW_CARTESIAN, &cfg);
+    wt_law_state st;
+    wt_law_state_init(&st);
     float q[6] = { 0.3f, -1.3f, 1.6f, -1.9f, -1.4f, 0.2f }, qd[6] = { 0 };
     double qw[6], T[16];
     for (int i = 0; i < 6; ++i) qw[i] = q[i];
     wt_fk_f64(r, qw, T);
-    wt_ctrl_ref ref;
+    wt_law_ref ref;
     memset(&ref, 0, sizeof ref);
     for (int k = 0; k < 3; ++k) ref.cart.p_m[k] = (float)T[4 * k + 3];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) ref.cart.R[3 * i + j] = (float)T[4 * i + j];
-    wt_ctrl_out o;
-    assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
+    wt_law_out o;
+    assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
     /* at the reference, at rest: the torque is the gravity torque */
     assert_true(o.info.damping == 0.0f);
     q[2] = NAN;
-    assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_E_NONFINITE);
+    assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_E_NONFINITE);
     for (int i = 0; i < 6; ++i) { assert_true(o.u_V[i] == 0.0f); assert_int_equal(o.saturated[i], 1); }
     assert_int_equal(st.faults, 1);
     assert_int_equal(st.last, WT_E_NONFINITE);
     q[2] = 1.6f;
     ref.cart.a_m_s2[1] = INFINITY;
-    assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_E_NONFINITE);
+    assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_E_NONFINITE);
     ref.cart.a_m_s2[1] = 0;
-    assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 0.0f, &o), WT_E_ARG);
-    assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, NAN, &o), WT_E_ARG);
+    assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, 0.0f, &o), WT_E_ARG);
+    assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, NAN, &o), WT_E_ARG);
     /* wrist singularity: q5 = 0 aligns the axes of joints 4 and 6 */
     q[4] = 0.0f;
     ref.cart.p_m[0] += 0.01f;
-    assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
+    assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_OK);
     assert_true(o.info.sigma_min < 1e-3f);
     assert_true(o.info.damping > 0.9f * cfg.p.track.damp_max);
     for (int i = 0; i < 6; ++i) {
@@ -579,15 +579,15 @@ static void test_bad_input_and_singularity(void **state)
     }
     assert_int_equal(st.damped_steps, 1);
     /* config errors */
-    wt_ctrl_params p;
-    wt_ctrl_params_default(&p);
+    wt_law_params p;
+    wt_law_params_default(&p);
     p.track.lambda1_per_s = -1.0f;
-    assert_int_equal(wt_ctrl_cfg_init(&cfg, r, &p), WT_E_ARG);
-    assert_int_equal(wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_E_ARG); /* not built */
-    wt_ctrl_params_default(&p);
+    assert_int_equal(wt_law_cfg_init(&cfg, r, &p), WT_E_ARG);
+    assert_int_equal(wt_law_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o), WT_E_ARG); /* not built */
+    wt_law_params_default(&p);
     wt_robot nomotor = *r;
     nomotor.j[3].motor.gear = 0.0f;
-    assert_int_equal(wt_ctrl_cfg_init(&cfg, &nomotor, &p), WT_E_ARG);
+    assert_int_equal(wt_law_cfg_init(&cfg, &nomotor, &p), WT_E_ARG);
 }
 
 int main(void)

@@ -1,12 +1,12 @@
-/* wt_ctrl.c — see wt_ctrl.h. The arithmetic is in wt_ctrl_impl.inc. */
+/* wt_law.c — see wt_law.h. The arithmetic is in wt_law_impl.inc. */
 #include "wt_real_f32.h"
-#include "wt_ctrl_impl.inc"
+#include "wt_law_impl.inc"
 
 #include <stddef.h>
 
-#include "wt_ctrl.h"
+#include "wt_law.h"
 
-#define WT_CTRL_MAGIC 0x57435431u /* "WCT1" */
+#define WT_LAW_MAGIC 0x57435431u /* "WCT1" */
 
 static int finite_n(const float *v, int n)
 {
@@ -84,10 +84,10 @@ wt_status wt_computed_torque_f32(const wt_dyn_model_f32 *m, const wt_dyn_ws_f32 
     return wt_dyn_inverse_f32(m, ws, qdd_cmd, WT_DYN_VELOCITY | WT_DYN_GRAVITY, tau);
 }
 
-void wt_ctrl_params_default(wt_ctrl_params *p)
+void wt_law_params_default(wt_law_params *p)
 {
     if (!p) return;
-    p->mode = WT_CTRL_CARTESIAN;
+    p->mode = WT_LAW_CARTESIAN;
     p->track.lambda1_per_s = 15.0f;
     p->track.lambda2_per_s = 25.0f;
     p->track.sigma_damp = 0.02f;
@@ -97,11 +97,11 @@ void wt_ctrl_params_default(wt_ctrl_params *p)
     p->delay_periods = 1.0f;
 }
 
-wt_status wt_ctrl_cfg_init(wt_ctrl_cfg *c, const wt_robot *r, const wt_ctrl_params *p)
+wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params *p)
 {
     if (!c || !r || !p) return WT_E_ARG;
     c->magic = 0u;
-    if (p->mode != WT_CTRL_CARTESIAN && p->mode != WT_CTRL_JOINT) return WT_E_ARG;
+    if (p->mode != WT_LAW_CARTESIAN && p->mode != WT_LAW_JOINT) return WT_E_ARG;
     if (!track_ok(&p->track) || !(p->qd_band >= 0.0f) || !isfinite(p->qd_band)) return WT_E_ARG;
     if (!(p->delay_periods >= 0.0f) || !(p->delay_periods <= 10.0f)) return WT_E_ARG;
     if (wt_robot_validate(r, NULL) != WT_OK) return WT_E_ARG;
@@ -117,11 +117,11 @@ wt_status wt_ctrl_cfg_init(wt_ctrl_cfg *c, const wt_robot *r, const wt_ctrl_para
     c->n = r->n;
     c->task_dim = r->task_dim;
     for (int k = 0; k < 6; ++k) c->task_rows[k] = r->task_rows[k];
-    c->magic = WT_CTRL_MAGIC;
+    c->magic = WT_LAW_MAGIC;
     return WT_OK;
 }
 
-void wt_ctrl_state_init(wt_ctrl_state *s)
+void wt_law_state_init(wt_law_state *s)
 {
     if (!s) return;
     s->steps = s->faults = s->damped_steps = 0u;
@@ -135,7 +135,7 @@ void wt_ctrl_state_init(wt_ctrl_state *s)
 
 /* On any failure: no voltage the law did not compute (every slot, so a
  * caller with a broken config still reads 0 V). */
-static wt_status fault(wt_ctrl_state *s, wt_ctrl_out *o, wt_status st)
+static wt_status fault(wt_law_state *s, wt_law_out *o, wt_status st)
 {
     if (o)
         for (int i = 0; i < WT_MAX_JOINTS; ++i) {
@@ -149,17 +149,17 @@ static wt_status fault(wt_ctrl_state *s, wt_ctrl_out *o, wt_status st)
     return st;
 }
 
-wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q[], const float qd[],
-                           const wt_ctrl_ref *ref, float dt_s, wt_ctrl_out *o)
+wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[], const float qd[],
+                           const wt_law_ref *ref, float dt_s, wt_law_out *o)
 {
-    if (!c || c->magic != WT_CTRL_MAGIC) return fault(s, o, WT_E_ARG);
+    if (!c || c->magic != WT_LAW_MAGIC) return fault(s, o, WT_E_ARG);
     const int n = c->n;
     if (!s || !q || !qd || !ref || !o || !isfinite(dt_s) || !(dt_s > 0.0f)) return fault(s, o, WT_E_ARG);
     ++s->steps;
     wt_dyn_ws_f32 ws;
     wt_status st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
     if (st != WT_OK) return fault(s, o, st);
-    if (c->p.mode == WT_CTRL_CARTESIAN) {
+    if (c->p.mode == WT_LAW_CARTESIAN) {
         float T[16], J[6 * WT_MAX_JOINTS], jdqd[6];
         st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
         if (st == WT_OK)
@@ -180,7 +180,7 @@ wt_status wt_ctrl_step_f32(const wt_ctrl_cfg *c, wt_ctrl_state *s, const float q
     st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
     if (st != WT_OK) return fault(s, o, st);
     /* Back-EMF and friction at the joint rate predicted for the middle of the
-     * period in which this voltage will act (wt_ctrl.h, "delay"). */
+     * period in which this voltage will act (wt_law.h, "delay"). */
     float qdp[WT_MAX_JOINTS];
     const float dly = c->p.delay_periods * dt_s, half = 0.5f * dt_s;
     for (int i = 0; i < n; ++i) qdp[i] = qd[i] + dly * s->qdd_prev[i] + half * o->qdd_cmd[i];

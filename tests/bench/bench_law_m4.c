@@ -1,4 +1,4 @@
-/* bench_ctrl_m4.c — the control step (wt_ctrl_step_f32) on the Cortex-M4F
+/* bench_law_m4.c — the control step (wt_law_step_f32) on the Cortex-M4F
  * instruction set: run under QEMU (mps2-an386) with `-icount shift=0`, where
  * every instruction advances virtual time by 1 ns, and timed with SysTick,
  * whose virtual clock is calibrated here against a loop of known length. The
@@ -10,7 +10,7 @@
 #include <stdint.h>
 
 #include "semihost.h"
-#include "wt_ctrl.h"
+#include "wt_law.h"
 #include "wt_kin.h"
 
 extern const wt_robot wt_robot_rtt, wt_robot_ur5;
@@ -38,15 +38,15 @@ static int fails;
 
 static void bench(const char *name, const wt_robot *r, const float q0[], float ticks_per_insn, long budget)
 {
-    wt_ctrl_params p;
-    wt_ctrl_params_default(&p);
-    wt_ctrl_cfg cfg;
-    wt_ctrl_state st;
-    if (wt_ctrl_cfg_init(&cfg, r, &p) != WT_OK) { semihost_write0("bench: cfg init failed\n"); ++fails; return; }
-    wt_ctrl_state_init(&st);
+    wt_law_params p;
+    wt_law_params_default(&p);
+    wt_law_cfg cfg;
+    wt_law_state st;
+    if (wt_law_cfg_init(&cfg, r, &p) != WT_OK) { semihost_write0("bench: cfg init failed\n"); ++fails; return; }
+    wt_law_state_init(&st);
     float T[16];
     wt_fk_f32(r, q0, T);
-    wt_ctrl_ref ref = { 0 };
+    wt_law_ref ref = { 0 };
     for (int k = 0; k < 3; ++k) {
         ref.cart.p_m[k] = T[4 * k + 3] + 0.003f;
         ref.cart.v_m_s[k] = 0.01f;
@@ -55,13 +55,13 @@ static void bench(const char *name, const wt_robot *r, const float q0[], float t
         for (int b = 0; b < 3; ++b) ref.cart.R[3 * a + b] = T[4 * a + b];
     float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
     for (int i = 0; i < r->n; ++i) { q[i] = q0[i]; qd[i] = 0.05f; }
-    wt_ctrl_out o;
+    wt_law_out o;
     uint32_t worst = 0, total = 0;
     const int N = 200;
     for (int k = 0; k < N; ++k) {
         q[k % r->n] += 1e-3f; /* a moving state: the solver's work varies */
         const uint32_t t0 = SYST_CVR;
-        const wt_status s = wt_ctrl_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o);
+        const wt_status s = wt_law_step_f32(&cfg, &st, q, qd, &ref, 1e-3f, &o);
         const uint32_t d = elapsed(t0, SYST_CVR);
         if (s != WT_OK) { semihost_write0("bench: step failed\n"); ++fails; return; }
         total += d;
