@@ -30,6 +30,7 @@
 #define WT_DRIVE_H
 
 #include <stdint.h>
+#include "wt_q.h"
 #include "wt_robot.h"
 
 #ifdef __cplusplus
@@ -54,6 +55,52 @@ wt_status wt_drive_cfg_from_motor(const wt_motor *m, float qd_band, wt_drive_cfg
 /* u[i] for joints 0..n-1 (n <= WT_MAX_JOINTS). saturated may be NULL. */
 wt_status wt_drive_voltage_f32(const wt_drive_cfg cfg[], int n, const float tau[], const float qd[],
                                float u_V[], uint8_t saturated[]);
+
+/* ---------------------------------------------------------------- fixed point
+ * wt_drive_voltage_q31 (firmware/wt_drive_q31.c): the same law, integer only
+ * (Cortex-M3 without FPU), same argument list with Q types.
+ *
+ * Formats (wt_q.h), per joint, chosen by wt_drive_cfg_q31_init:
+ *   τ  Q31, exp tau_exp: τ = tau·2^(tau_exp−31) N·m | N; 2^tau_exp is the
+ *      smallest power of two >= 2·τ_stall, τ_stall = supply·|k|·k_M/R (the
+ *      force that needs the full supply at rest): any τ that does not
+ *      saturate u below twice the no-load speed fits.
+ *   q̇  Q31, exp qd_exp: 2^qd_exp >= 2·q̇_0, q̇_0 = supply/(|k|·k_ω) (no-load).
+ *   u  Q31, exp u_exp: the smallest power of two > supply_V (48 V -> 64 V,
+ *      LSB 3.0e-8 V).
+ * The constants are block floating point (mantissa in [2^30, 2^31), shift):
+ *   u = A·τ + B·q̇ + C·s(q̇),  A = R/(k·k_M), B = A·k_v + k·k_ω, C = A·τ_c,
+ *   s = clamp(q̇/q̇_band, −1, 1) (q̇_band = 0: the sign; s(0) = 0).
+ * Each term is one 32×32→64 multiply and a rounding shift, clamped to
+ * ±2^40 in the u format, summed in 64 bits, then clamped to ±supply:
+ * saturated[i] = 1 exactly when the unclamped sum exceeds supply (as in the
+ * float version). Nothing overflows or wraps for any input, INT32_MIN and
+ * INT32_MAX included. Error against the exact law at the dequantised inputs:
+ * <= 2 LSB of u plus the float rounding of the constants (~1e-7 relative),
+ * i.e. < 10 µV at 48 V (tests/unit/test_fixed_drive.c).
+ * There is no NaN in Q31: a float input is converted with wt_q31_from_f32,
+ * whose WT_E_NONFINITE the caller must treat like the float law does (all
+ * outputs 0 V and flagged; the host helper in host/ikfixed.h does).
+ * Cost: O(n), ~30 instructions per joint, no division, no float.
+ * Errors: WT_E_ARG (NULL, n out of range, a cfg with supply <= 0). */
+typedef struct {
+    int tau_exp, qd_exp, u_exp;  /* formats, see above */
+    q31_t a_m, b_m, c_m, f_m;    /* mantissas: A, B, C (u format per input LSB) and F (s per q̇ LSB, Q31) */
+    int a_sh, b_sh, c_sh, f_sh;  /* value = mantissa · 2^−shift */
+    uint8_t pure_sign;           /* q̇_band == 0 */
+    q31_t supply;                /* supply_V in the u format, > 0 */
+} wt_drive_cfg_q31;
+
+/* Build from a float config (init time, float arithmetic): formats chosen as
+ * above. WT_E_ARG for an invalid float config (the rules of wt_drive_cfg). */
+wt_status wt_drive_cfg_q31_init(const wt_drive_cfg *c, wt_drive_cfg_q31 *q);
+
+/* Same with explicit input formats (tau_exp, qd_exp in [−30, 40]). */
+wt_status wt_drive_cfg_q31_init_exp(const wt_drive_cfg *c, int tau_exp, int qd_exp, wt_drive_cfg_q31 *q);
+
+/* u[i] (u format of cfg[i]) for joints 0..n-1. saturated may be NULL. */
+wt_status wt_drive_voltage_q31(const wt_drive_cfg_q31 cfg[], int n, const q31_t tau[], const q31_t qd[],
+                               q31_t u[], uint8_t saturated[]);
 
 #ifdef __cplusplus
 }
