@@ -2,8 +2,11 @@
 # semihosting console, and the firmware cross builds.
 #
 #   make firmware-arm   static library + linked self-test ELF for Cortex-M4F,
-#                       arm-none-eabi-size of both
-#   make test           also runs the ELF under qemu-system-arm (mps2-an386)
+#                       and for Cortex-M3 (no FPU) the fixed-point library and
+#                       self-test; arm-none-eabi-size of all
+#   make test           also runs the ELFs under qemu-system-arm (mps2-an386,
+#                       and mps2-an385 for the M3)
+#   make bench          instruction counts of the fixed-point kernels (M3, M4F)
 
 ARM_CC   := $(ARM_PREFIX)gcc
 ARM_AR   := $(ARM_PREFIX)ar
@@ -44,11 +47,85 @@ $(BUILD)/arm/m4f/weldtrack-selftest.elf: $(CM_M4F_OBJS) $(BUILD)/arm/m4f/gen/rob
 	  -T hal/cortexm/mps2_an386.ld -o $@ $(CM_M4F_OBJS) $(BUILD)/arm/m4f/gen/robot_rtt.o \
 	  $(BUILD)/arm/m4f/libwtfw.a -lm -lc -lgcc
 
-ARM_IMAGES := $(BUILD)/arm/m4f/libwtfw.a $(BUILD)/arm/m4f/weldtrack-selftest.elf
+# ---------------------------------------------------------------- Cortex-M3 (fixed point)
+# A drive controller without FPU runs the integer path (docs/fixed-point.md):
+# the q31 kernels, plus the init-time code that builds their configs from a
+# wt_robot (validation, the float FK used by the structural fit, the float
+# drive config) — compiled soft-float, run once at start-up. The float
+# per-cycle kernels (wt_ikx_*_f32, the float IK and dynamics of other
+# modules) are NOT in the M3 library: the image carries only what it uses,
+# and --gc-sections drops the unused functions of the objects it does pull
+# in (checked below: no float kernel symbol in the M3 self-test image).
+M3_FLAGS := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+FW_M3_KERNEL_SRC := firmware/wt_q.c firmware/wt_ikx_q31.c firmware/wt_drive_q31.c
+FW_M3_INIT_SRC := firmware/wt_ikx_cfg.c firmware/wt_drive_q31_cfg.c firmware/wt_drive.c firmware/wt_robot.c \
+                  firmware/wt_status.c firmware/wt_kin_f32.c firmware/wt_linalg_f32.c
+FW_M3_SRC := $(FW_M3_KERNEL_SRC) $(FW_M3_INIT_SRC)
+FW_M3_OBJS := $(patsubst firmware/%.c,$(BUILD)/arm/m3/obj/%.o,$(FW_M3_SRC))
+FW_M3_KERNEL_OBJS := $(patsubst firmware/%.c,$(BUILD)/arm/m3/obj/%.o,$(FW_M3_KERNEL_SRC))
+CM_BASE_SRC := hal/cortexm/startup.c hal/cortexm/semihost.c
+FX_ROBOTS := rtt rr_planar pp_gantry
+
+$(BUILD)/arm/m3/obj/%.o: firmware/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/arm/m3/hal/%.o: hal/cortexm/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/arm/m3/hal/fixed/%.o: hal/cortexm/fixed/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/arm/m4f/hal/fixed/%.o: hal/cortexm/fixed/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/arm/m3/gen/%.o: $(BUILD)/arm/gen/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -c $< -o $@
+
+$(BUILD)/arm/m3/libwtfw.a: $(FW_M3_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && $(ARM_AR) rcs $@ $^
+
+# fixed-point self-test (and benchmark) images: $(call fx_elf,ARCH,FLAGS,MAIN,EXTRA_OBJS)
+define fx_elf
+$(BUILD)/arm/$(1)/weldtrack-$(3).elf: $(patsubst hal/cortexm/%.c,$(BUILD)/arm/$(1)/hal/%.o,$(CM_BASE_SRC)) \
+    $(BUILD)/arm/$(1)/hal/fixed/$(3).o $(foreach r,$(FX_ROBOTS),$(BUILD)/arm/$(1)/gen/robot_$(r).o) $(4) \
+    $(BUILD)/arm/$(1)/libwtfw.a hal/cortexm/mps2_an386.ld
+	$$(ARM_CC) $(2) -nostartfiles -Wl,--gc-sections -Wl,-Map,$$@.map -T hal/cortexm/mps2_an386.ld -o $$@ \
+	  $$(filter %.o,$$^) $(BUILD)/arm/$(1)/libwtfw.a -lm -lc -lgcc
+endef
+$(eval $(call fx_elf,m3,$(M3_FLAGS),selftest_fixed,))
+$(eval $(call fx_elf,m4f,$(M4F_FLAGS),selftest_fixed,))
+$(eval $(call fx_elf,m3,$(M3_FLAGS),minimal_fixed,))
+$(eval $(call fx_elf,m3,$(M3_FLAGS),bench_fixed,$(BUILD)/arm/m3/obj/wt_ikx_f32.o))
+$(eval $(call fx_elf,m4f,$(M4F_FLAGS),bench_fixed,))
+
+M3_IMAGES := $(BUILD)/arm/m3/libwtfw.a $(BUILD)/arm/m3/weldtrack-selftest_fixed.elf \
+             $(BUILD)/arm/m3/weldtrack-minimal_fixed.elf
+ARM_IMAGES := $(BUILD)/arm/m4f/libwtfw.a $(BUILD)/arm/m4f/weldtrack-selftest.elf $(M3_IMAGES) \
+              $(BUILD)/arm/m4f/weldtrack-selftest_fixed.elf
+
+# The per-cycle fixed-point kernels must be integer-only: their M3 objects
+# may reference nothing but other wt_ functions (no soft-float helper, no
+# libm, no 64-bit division helper __aeabi_[u]ldivmod).
+.PHONY: fw-m3-intonly
+fw-m3-intonly: $(FW_M3_KERNEL_OBJS) $(BUILD)/arm/m3/weldtrack-selftest_fixed.elf
+	@bad=0; for o in $(FW_M3_KERNEL_OBJS); do \
+	  u=$$($(ARM_PREFIX)nm -u $$o | awk '{print $$NF}' | grep -v '^wt_' || true); \
+	  if [ -n "$$u" ]; then echo "integer-only kernel $$o references:" $$u >&2; bad=1; fi; \
+	done; \
+	f=$$($(ARM_PREFIX)nm $(BUILD)/arm/m3/weldtrack-selftest_fixed.elf | awk '{print $$NF}' | grep -E '^wt_(ikx_[a-z]+_f32|drive_voltage_f32|ik_|dyn_)' || true); \
+	if [ -n "$$f" ]; then echo "M3 image contains float kernels:" $$f >&2; bad=1; fi; \
+	[ $$bad -eq 0 ] && echo "M3 fixed-point kernels integer-only ($(words $(FW_M3_KERNEL_OBJS)) objects: no float, libm or 64-bit division); no float kernel in the M3 image"
 
 firmware-arm: $(ARM_IMAGES)
 	$(ARM_SIZE) $(ARM_IMAGES)
-	NM=$(ARM_PREFIX)nm scripts/check-fw-symbols.sh $(FW_M4F_OBJS)
+	@echo "Cortex-M3 fixed-point kernels (text/data/bss per object):"
+	@$(ARM_SIZE) $(FW_M3_KERNEL_OBJS)
+	@echo "Cortex-M3 minimal fixed-point image (init from wt_robot + q31 IK + q31 voltage law), flash bytes by origin:"
+	@scripts/arm-map-sizes.sh $(BUILD)/arm/m3/weldtrack-minimal_fixed.elf.map
+	NM=$(ARM_PREFIX)nm scripts/check-fw-symbols.sh $(FW_M4F_OBJS) $(FW_M3_OBJS)
+	$(MAKE) --no-print-directory fw-m3-intonly
 
 QEMU_ARM := qemu-system-arm -machine mps2-an386 -nographic -monitor none -serial none \
             -semihosting-config enable=on,target=native
@@ -61,5 +138,36 @@ arm-selftest: $(BUILD)/arm/m4f/weldtrack-selftest.elf
 
 TEST_STEPS += arm-selftest
 
+QEMU_ARM_M3 := qemu-system-arm -machine mps2-an385 -nographic -monitor none -serial none \
+               -semihosting-config enable=on,target=native
+
+.PHONY: arm-selftest-fixed
+arm-selftest-fixed: $(BUILD)/arm/m3/weldtrack-selftest_fixed.elf $(BUILD)/arm/m4f/weldtrack-selftest_fixed.elf \
+                    $(BUILD)/arm/m3/weldtrack-minimal_fixed.elf
+	@echo "== fixed-point self-test, Cortex-M3 (no FPU) under qemu-system-arm (mps2-an385)"
+	timeout 120 $(QEMU_ARM_M3) -kernel $(BUILD)/arm/m3/weldtrack-selftest_fixed.elf 2>&1 | tee $(BUILD)/arm/m3/selftest_fixed.log
+	grep -q '^selftest-fixed: ok' $(BUILD)/arm/m3/selftest_fixed.log
+	@echo "== fixed-point self-test, Cortex-M4F under qemu-system-arm (mps2-an386)"
+	timeout 120 $(QEMU_ARM) -kernel $(BUILD)/arm/m4f/weldtrack-selftest_fixed.elf 2>&1 | tee $(BUILD)/arm/m4f/selftest_fixed.log
+	grep -q '^selftest-fixed: ok' $(BUILD)/arm/m4f/selftest_fixed.log
+	@echo "== minimal fixed-point image, Cortex-M3 (exit status)"
+	timeout 60 $(QEMU_ARM_M3) -kernel $(BUILD)/arm/m3/weldtrack-minimal_fixed.elf
+
+TEST_STEPS += arm-selftest-fixed
+
+# Instruction counts (bench_fixed.c explains the method): -icount shift=0
+# makes the virtual clock 1 ns per instruction, SysTick at 25 MHz counts
+# one tick per 40 instructions.
+.PHONY: arm-bench-fixed
+arm-bench-fixed: $(BUILD)/arm/m3/weldtrack-bench_fixed.elf $(BUILD)/arm/m4f/weldtrack-bench_fixed.elf
+	@echo "== fixed-point benchmark (instructions, QEMU -icount shift=0): Cortex-M3 (mps2-an385)"
+	timeout 300 $(QEMU_ARM_M3) -icount shift=0 -kernel $(BUILD)/arm/m3/weldtrack-bench_fixed.elf 2>&1 | tee $(BUILD)/arm/m3/bench_fixed.log
+	grep -q '^bench: done' $(BUILD)/arm/m3/bench_fixed.log
+	@echo "== Cortex-M4F (mps2-an386)"
+	timeout 300 $(QEMU_ARM) -icount shift=0 -kernel $(BUILD)/arm/m4f/weldtrack-bench_fixed.elf 2>&1 | tee $(BUILD)/arm/m4f/bench_fixed.log
+	grep -q '^bench: done' $(BUILD)/arm/m4f/bench_fixed.log
+
+BENCH_STEPS += arm-bench-fixed
+
 -include $(shell find $(BUILD)/arm -name '*.d' 2>/dev/null)
-.SECONDARY: $(BUILD)/arm/gen/robot_rtt.c
+.SECONDARY: $(BUILD)/arm/gen/robot_rtt.c $(foreach r,$(FX_ROBOTS),$(BUILD)/arm/gen/robot_$(r).c)
