@@ -81,7 +81,8 @@ wt_status wt_drive_voltage_f32(const wt_drive_cfg cfg[], int n, const float tau[
  * There is no NaN in Q31: a float input is converted with wt_q31_from_f32,
  * whose WT_E_NONFINITE the caller must treat like the float law does (all
  * outputs 0 V and flagged; the host helper in host/ikfixed.h does).
- * Cost: O(n), ~30 instructions per joint, no division, no float.
+ * Cost: O(n), 212 instructions per joint on the Cortex-M3 (make bench; the
+ * float law there, soft-float, ~1400), no division, no float.
  * Errors: WT_E_ARG (NULL, n out of range, a cfg with supply <= 0). */
 typedef struct {
     int tau_exp, qd_exp, u_exp;  /* formats, see above */

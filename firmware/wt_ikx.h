@@ -32,9 +32,14 @@
  * Iteration (all kernels): r = target − p(q); if |r| <= tol: done (WT_OK, or
  * WT_E_LIMIT if the converged q violates a joint limit); else if max_iter
  * updates were made: WT_E_MAXITER; else if singular: WT_E_SINGULAR; else
- * q += Δq with every revolute step clamped to ±max_step_rad (damped Newton
- * far from the solution). At most max_iter+1 residual evaluations.
- * *iters (may be NULL) gets the number of updates made.
+ * q += Δq, damped far from the solution: rtt clamps Δq1 to ±max_step_rad
+ * and keeps the sign of ρ (a step that would take ρ through the axis halves
+ * ρ instead, so a target behind the arm is reached by turning, not by
+ * landing on the negative-radius branch); rr shortens (Δq1, Δq2) to
+ * max_step_rad keeping its direction. Near the solution these never act and
+ * the step is plain Newton (the paper's iterates are reproduced exactly).
+ * At most max_iter+1 residual evaluations. *iters (may be NULL) gets the
+ * number of updates made.
  *
  * Reachability, checked before iterating (WT_E_UNREACHABLE, q untouched):
  * rtt: z outside [q2_min, q2_max], or the distance from the axis outside the
@@ -47,6 +52,11 @@
  * WT_E_SINGULAR it is the last iterate (bounded: never NaN, never wrapped) —
  * do not command it. On WT_E_ARG, WT_E_NONFINITE, WT_E_UNREACHABLE (rtt, rr)
  * it is unchanged.
+ *
+ * Errors: WT_E_ARG for NULL, an invalid cfg (max_iter outside
+ * 1..WT_IKX_MAX_ITER, non-positive tolerances), and in the f32 kernels a
+ * target or prismatic seed beyond 1e6 m (keeps every square finite);
+ * WT_E_NONFINITE for NaN/Inf inputs (f32; Q31 has none).
  *
  * Angles are wrapped to [−π, π) (float) / Q31 of π (fixed); revolute limits
  * must lie in [−π, π] (a joint whose range is >= 2π is not limit-checked).
@@ -67,9 +77,12 @@
  * gives a bounded iterate and a status, never a wrapped value. Angles are
  * modular by design (the circle).
  *
- * Cost per iteration (instructions, Cortex-M3, docs/fixed-point.md): one
- * (rtt) or two (rr) sincos, one (rtt) or two (rr) divisions, ~20
- * multiplies. No 64-bit division, no float, no tables.
+ * Cost per Newton iteration (residual + step), measured in instructions on
+ * the Cortex-M3 image (make bench): rtt 512, rr 767 (one/two sincos, one/two
+ * divisions); pp 329 per converged call. The f32 twins on the M3 (soft
+ * float): 2790 and 5664; on the M4F (FPU): 213 and 512. A tracking call
+ * (2 updates) is ~1600 (rtt) / ~2000 (rr) instructions. Time per call is
+ * bounded by max_iter+1 iterations. No 64-bit division, no float, no tables.
  *
  * Accuracy: the fixed-point FK residual is within a few LSB of the exact
  * one, so a converged answer is within tol + ~10 nm of the target (measured

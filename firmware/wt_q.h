@@ -36,7 +36,8 @@
  * input range (docs/fixed-point.md, tests/unit/test_fixed_q.c):
  *  - wt_q31_sincos: angle Q31 of π -> sin, cos in Q31. Exact octant reduction
  *    on the integer angle, then minimax polynomials (sin: degree 9 odd, cos:
- *    degree 10 even) by Horner in Q31. Max error <= 4 LSB (1.9e-9); sin(0),
+ *    degree 10 even) by Horner in Q31. Max error <= 4 LSB (1.9e-9; measured
+ *    3.36 LSB over all 2^32 angles); sin(0),
  *    cos(±π/2), sin(±π) are exactly 0; 1 saturates to INT32_MAX.
  *  - wt_u64_isqrt / wt_q31_sqrt: exact floor / rounded square root, digit by
  *    digit (no multiply, no divide), 32 fixed iterations.
@@ -44,9 +45,12 @@
  *    32-bit hardware UDIV seeds a reciprocal, one Newton step and an exact
  *    remainder fix-up finish it: no 64-bit division anywhere.
  *
- * Cost (instructions on Cortex-M3, see docs/fixed-point.md): add/sub/mul are
- * 1–4 instructions; sincos ≈ 60; div ≈ 50; isqrt ≈ 200; conversions ≈ 20.
- * All loops have fixed bounds; no allocation, no recursion, no tables.
+ * Cost, measured in instructions per call on the Cortex-M3 image (make
+ * bench, docs/fixed-point.md; call overhead included): add/sub/mul inline,
+ * 1–6 instructions; sincos 115; div 171; isqrt 515; from_f32 67; to_f32 75.
+ * All loops have fixed bounds (sincos 5+5 Horner steps, isqrt 32, div
+ * 2 Newton steps and <= 8+8 fix-ups); no allocation, no recursion; the
+ * only table is the 10 polynomial coefficients.
  */
 #ifndef WT_Q_H
 #define WT_Q_H

@@ -63,6 +63,8 @@ static void report(const char *what, float insn, const char *per)
 /* ---------------------------------------------------------------- workloads */
 
 static q31_t angles[REPS], nums[REPS], dens[REPS];
+static float fvals2[REPS];
+static volatile float fsink2;
 static wt_ikx_rtt_cfg rtt_f, rtt_f1, rtt_fk;
 static wt_ikx_rtt_cfg_q31 rtt_q, rtt_q1, rtt_qk;
 static wt_ikx_rr_cfg rr_f, rr_f1, rr_fk;
@@ -81,6 +83,10 @@ static int last_it;
 static void w_empty(int k) { sink += k; }
 static void w_sincos(int k) { q31_t s, c; wt_q31_sincos(angles[k], &s, &c); sink += s + c; }
 static void w_div(int k) { q31_t y; (void)wt_q31_div(nums[k], dens[k], 30, &y); sink += y; }
+static float fvals[REPS];
+static void w_from_f32(int k) { q31_t y; (void)wt_q31_from_f32(fvals[k], 1, &y); sink += y; }
+static volatile float fsink;
+static void w_to_f32(int k) { fsink = wt_q31_to_f32(nums[k], 1); }
 static void w_sqrt(int k) { sink += (int32_t)wt_u64_isqrt((uint64_t)(uint32_t)nums[k] * (uint32_t)dens[k]); }
 
 #define IK_Q31(NAME, FN, CFG, T, S, N)                                                                              \
@@ -154,6 +160,7 @@ static void cordic_sincos(q31_t a, q31_t *s, q31_t *c)
     *c = co;
 }
 
+static void w_sincosf(int k) { fsink2 = sinf(fvals2[k]) + cosf(fvals2[k]); }
 static void w_cordic(int k) { q31_t s, c; cordic_sincos(angles[k], &s, &c); sink += s + c; }
 
 /* worst |error| in Q31 LSB of a sincos over 8192 angles spread over the circle */
@@ -216,6 +223,8 @@ static void setup(void)
         nums[k] = (q31_t)(fx_rng() >> 1);
         dens[k] = (q31_t)(fx_rng() >> 1) | 1;
         if (nums[k] > dens[k]) { const q31_t t = nums[k]; nums[k] = dens[k]; dens[k] = t; } /* no saturation */
+        fvals[k] = (float)fx_uniform(-1.9, 1.9);
+        fvals2[k] = (float)fx_q31_to_rad(angles[k]);
     }
     /* rtt: the paper's target; a far seed for the per-iteration figure
      * (tolerance 0: never converges), a tracking seed for the per-call one */
@@ -293,8 +302,11 @@ int main(void)
     semihost_write0("bench      CORDIC sincos worst error ");
     semihost_write_float(sincos_err(cordic_sincos));
     semihost_write0(" LSB over 8192 angles\n");
+    report("sinf + cosf (newlib, comparison)", measure(w_sincosf, w_empty), "call");
     report("wt_q31_div", measure(w_div, w_empty), "call");
     report("wt_u64_isqrt", measure(w_sqrt, w_empty), "call");
+    report("wt_q31_from_f32", measure(w_from_f32, w_empty), "call");
+    report("wt_q31_to_f32", measure(w_to_f32, w_empty), "call");
     per_iteration("wt_ikx_rtt_q31", w_rtt_q1, w_rtt_qk);
     per_iteration("wt_ikx_rtt_f32", w_rtt_f1, w_rtt_fk);
     per_iteration("wt_ikx_rr_q31 ", w_rr_q1, w_rr_qk);
