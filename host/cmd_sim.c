@@ -1,0 +1,319 @@
+/* weldtrack sim — run the simulated arm (sim/sim.h).
+ *
+ * Structure: options are parsed into `sim_opts`, the sim is built, then one
+ * I/O mode runs it. The only mode today is `none` (open loop: the --volts are
+ * held for --duration and the trajectory is printed); a transport (LCM, CAN)
+ * is one more entry in io_modes[] with its own run function. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "sim.h"
+
+#define MAX_VOLT_ARGS 64
+
+typedef struct {
+    const char *robot, *robot_file, *q0, *io;
+    const char *volt_args[MAX_VOLT_ARGS];
+    int n_volt_args;
+    double duration_s, period_s, dt_s;
+    long every;
+    int csv, no_gravity;
+} sim_opts;
+
+typedef struct {
+    const sim_opts *o;
+    const wt_robot_desc *d;
+    wt_sim *s;
+    double u_V[WT_MAX_JOINTS];
+} sim_ctx;
+
+typedef struct {
+    const char *name;
+    const char *summary;
+    int (*run)(sim_ctx *c);
+} io_mode;
+
+static int run_open_loop(sim_ctx *c);
+
+static const io_mode io_modes[] = {
+    { "none", "open loop: hold the --volts for --duration, print the trajectory", run_open_loop },
+};
+#define N_IO_MODES (sizeof io_modes / sizeof io_modes[0])
+
+static void help(FILE *f)
+{
+    fprintf(f,
+            "usage: weldtrack sim (--robot NAME | --robot-file F) [--volts J=V ...] [--duration T]\n"
+            "                     [--csv] [--every N] [--period S] [--dt S] [--q0 q1,...] [--no-gravity]\n"
+            "                     [--io MODE]\n\n"
+            "Run the simulated arm (ODE rigid bodies, DC motors, friction, encoders) and print\n"
+            "the joint trajectories: t, and per joint q, qd, motor current i and encoder counts.\n\n"
+            "  --volts J=V ...  motor voltage per joint, held constant (J: 1-based index or\n"
+            "                   joint name; several J=V after one --volts, or comma-separated);\n"
+            "                   other joints get 0 V (the motor brakes by its back-EMF)\n"
+            "  --duration T     simulated time in s, (0, 3600], default 1\n"
+            "  --csv            CSV with a header row instead of the table\n"
+            "  --every N        print every N control periods, default 10\n"
+            "  --period S       control period in s, default 0.001\n"
+            "  --dt S           physics step in s, default 0.0001 (period must be a multiple)\n"
+            "  --q0 q1,...      initial joint positions (default: home), within the limits\n"
+            "  --no-gravity     switch gravity off\n"
+            "  --io MODE        how the sim is driven:");
+    for (size_t i = 0; i < N_IO_MODES; ++i) fprintf(f, " %s (%s)", io_modes[i].name, io_modes[i].summary);
+    fprintf(f, "\n\nrobots: %s\n", cli_robot_list());
+}
+
+/* Joint by 1-based number or name; -1 if none. */
+static int find_joint(const wt_robot_desc *d, const char *s, size_t len)
+{
+    char buf[64];
+    if (len == 0 || len >= sizeof buf) return -1;
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    long k;
+    if (cli_parse_int(buf, 1, d->robot.n, &k) == 0) return (int)k - 1;
+    for (int i = 0; i < d->robot.n; ++i)
+        if (!strcmp(d->joint_name[i], buf)) return i;
+    return -1;
+}
+
+static int parse_volts(const sim_opts *o, const wt_robot_desc *d, double u[])
+{
+    for (int i = 0; i < d->robot.n; ++i) u[i] = 0;
+    for (int a = 0; a < o->n_volt_args; ++a) {
+        char buf[512];
+        if (strlen(o->volt_args[a]) >= sizeof buf) {
+            cli_err("sim", "--volts: '%s' is too long", o->volt_args[a]);
+            return -1;
+        }
+        strcpy(buf, o->volt_args[a]);
+        char *save = NULL;
+        if (buf[0] == '\0') {
+            cli_err("sim", "--volts: empty value (want J=V)");
+            return -1;
+        }
+        for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+            const char *eq = strchr(t, '=');
+            if (!eq) {
+                cli_err("sim", "--volts: '%s' is not J=V", t);
+                return -1;
+            }
+            const int j = find_joint(d, t, (size_t)(eq - t));
+            if (j < 0) {
+                cli_err("sim", "--volts: '%.*s' is not a joint of %s (1..%d or a joint name)", (int)(eq - t), t,
+                        d->name, d->robot.n);
+                return -1;
+            }
+            double v;
+            if (cli_parse_num(eq + 1, &v)) {
+                cli_err("sim", "--volts: '%s' is not a finite number", eq + 1);
+                return -1;
+            }
+            const wt_motor *m = &d->robot.j[j].motor;
+            if (m->gear == 0.0f) {
+                cli_err("sim", "--volts: joint %s has no motor", d->joint_name[j]);
+                return -1;
+            }
+            if (v > m->supply_V || v < -m->supply_V) {
+                cli_err("sim", "--volts: %g V on joint %s exceeds its supply of %g V", v, d->joint_name[j],
+                        (double)m->supply_V);
+                return -1;
+            }
+            u[j] = v;
+        }
+    }
+    return 0;
+}
+
+static void print_header(const sim_ctx *c)
+{
+    const wt_robot_desc *d = c->d;
+    const int n = d->robot.n;
+    if (c->o->csv) {
+        printf("t_s");
+        for (int i = 0; i < n; ++i) {
+            const int rev = d->robot.j[i].type == WT_JOINT_REVOLUTE;
+            const char *nm = d->joint_name[i];
+            printf(",%s_q_%s,%s_qd_%s,%s_i_A,%s_counts", nm, rev ? "rad" : "m", nm, rev ? "rad_s" : "m_s", nm, nm);
+        }
+        printf("\n");
+        return;
+    }
+    printf("# sim %s: %d joints, period %g s, step %g s, lockstep, io none; volts:", d->name, n, c->o->period_s,
+           c->o->dt_s);
+    for (int i = 0; i < n; ++i) printf(" %s=%g", d->joint_name[i], c->u_V[i]);
+    printf("\n%9s", "t_s");
+    for (int i = 0; i < n; ++i) printf(" | %-42s", d->joint_name[i]);
+    printf("\n%9s", "");
+    for (int i = 0; i < n; ++i) {
+        const int rev = d->robot.j[i].type == WT_JOINT_REVOLUTE;
+        printf(" | %10s %10s %9s %10s", rev ? "q_rad" : "q_m", rev ? "qd_rad_s" : "qd_m_s", "i_A", "counts");
+    }
+    printf("\n");
+}
+
+static void print_row(const sim_ctx *c)
+{
+    wt_sim_truth t;
+    wt_sim_sensors se;
+    wt_sim_truth_get(c->s, &t);
+    wt_sim_read(c->s, &se);
+    const int n = c->d->robot.n;
+    if (c->o->csv) {
+        printf("%.6f", t.t_s);
+        for (int i = 0; i < n; ++i)
+            printf(",%.9g,%.9g,%.9g,%lld", t.q[i], t.qd[i], t.i_A[i], (long long)se.counts[i]);
+        printf("\n");
+        return;
+    }
+    printf("%9.4f", t.t_s);
+    for (int i = 0; i < n; ++i)
+        printf(" | %10.5f %10.5f %9.4f %10lld", t.q[i], t.qd[i], t.i_A[i], (long long)se.counts[i]);
+    printf("\n");
+}
+
+static int run_open_loop(sim_ctx *c)
+{
+    const sim_opts *o = c->o;
+    const int n = c->d->robot.n;
+    if (wt_sim_set_voltages(c->s, c->u_V, n)) return WT_EXIT_FAIL;
+    const long periods = (long)(o->duration_s / o->period_s + 0.5);
+    print_header(c);
+    print_row(c);
+    for (long k = 1; k <= periods; ++k) {
+        const int rc = wt_sim_step_period(c->s);
+        if (rc) {
+            fflush(stdout);
+            cli_err("sim", "simulation failed at period %ld: %s", k, wt_sim_strerror(rc));
+            return WT_EXIT_FAIL;
+        }
+        if (k % o->every == 0 || k == periods) print_row(c);
+    }
+    return WT_EXIT_OK;
+}
+
+static int want_value(const char *a, int i, int argc)
+{
+    if (i + 1 >= argc) {
+        cli_err("sim", "%s needs a value", a);
+        return -1;
+    }
+    return 0;
+}
+
+int cmd_sim(int argc, char **argv)
+{
+    sim_opts o;
+    memset(&o, 0, sizeof o);
+    o.duration_s = 1.0;
+    o.period_s = 1e-3;
+    o.dt_s = 1e-4;
+    o.every = 10;
+    o.io = "none";
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
+        if (!strcmp(a, "--csv")) { o.csv = 1; continue; }
+        if (!strcmp(a, "--no-gravity")) { o.no_gravity = 1; continue; }
+        if (!strcmp(a, "--volts")) {
+            if (i + 1 >= argc || !strncmp(argv[i + 1], "--", 2)) {
+                cli_err("sim", "--volts needs J=V values");
+                return WT_EXIT_USAGE;
+            }
+            while (i + 1 < argc && strncmp(argv[i + 1], "--", 2)) {
+                if (o.n_volt_args >= MAX_VOLT_ARGS) { cli_err("sim", "--volts: too many values"); return WT_EXIT_USAGE; }
+                o.volt_args[o.n_volt_args++] = argv[++i];
+            }
+            continue;
+        }
+        const int valued = !strcmp(a, "--robot") || !strcmp(a, "--robot-file") || !strcmp(a, "--duration") ||
+                           !strcmp(a, "--every") || !strcmp(a, "--period") || !strcmp(a, "--dt") ||
+                           !strcmp(a, "--q0") || !strcmp(a, "--io");
+        if (!valued) { cli_err("sim", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
+        if (want_value(a, i, argc)) return WT_EXIT_USAGE;
+        const char *v = argv[++i];
+        if (!strcmp(a, "--robot")) o.robot = v;
+        else if (!strcmp(a, "--robot-file")) o.robot_file = v;
+        else if (!strcmp(a, "--q0")) o.q0 = v;
+        else if (!strcmp(a, "--io")) o.io = v;
+        else if (!strcmp(a, "--every")) {
+            if (cli_parse_int(v, 1, 1000000, &o.every)) {
+                cli_err("sim", "--every: '%s' is not an integer in 1..1000000", v);
+                return WT_EXIT_USAGE;
+            }
+        } else {
+            double x;
+            if (cli_parse_num(v, &x)) { cli_err("sim", "%s: '%s' is not a finite number", a, v); return WT_EXIT_USAGE; }
+            if (!strcmp(a, "--duration")) {
+                if (!(x > 0 && x <= 3600)) { cli_err("sim", "--duration: %g s is not in (0, 3600]", x); return WT_EXIT_USAGE; }
+                o.duration_s = x;
+            } else if (!strcmp(a, "--period")) {
+                if (!(x > 0 && x <= 1)) { cli_err("sim", "--period: %g s is not in (0, 1]", x); return WT_EXIT_USAGE; }
+                o.period_s = x;
+            } else {
+                if (!(x > 0 && x <= 0.01)) { cli_err("sim", "--dt: %g s is not in (0, 0.01]", x); return WT_EXIT_USAGE; }
+                o.dt_s = x;
+            }
+        }
+    }
+    {
+        const double r = o.period_s / o.dt_s;
+        if (r < 1 - 1e-9 || fabs(r - floor(r + 0.5)) > 1e-9 * r) {
+            cli_err("sim", "--period: %g s is not a whole number of physics steps (--dt %g s)", o.period_s, o.dt_s);
+            return WT_EXIT_USAGE;
+        }
+    }
+    const io_mode *mode = NULL;
+    for (size_t k = 0; k < N_IO_MODES; ++k)
+        if (!strcmp(o.io, io_modes[k].name)) mode = &io_modes[k];
+    if (!mode) {
+        cli_err("sim", "--io: unknown mode '%s' (known: none)", o.io);
+        return WT_EXIT_USAGE;
+    }
+    wt_robot_desc d;
+    if (cli_load_robot("sim", o.robot, o.robot_file, &d)) return WT_EXIT_USAGE;
+    const int n = d.robot.n;
+    sim_ctx c;
+    memset(&c, 0, sizeof c);
+    c.o = &o;
+    c.d = &d;
+    if (parse_volts(&o, &d, c.u_V)) return WT_EXIT_USAGE;
+    double q0[WT_MAX_JOINTS];
+    if (o.q0) {
+        char why[256];
+        if (cli_parse_vec(o.q0, q0, n, n, NULL, why, sizeof why)) {
+            cli_err("sim", "--q0: %s", why);
+            return WT_EXIT_USAGE;
+        }
+        for (int i = 0; i < n; ++i)
+            if (q0[i] < d.robot.j[i].q_min || q0[i] > d.robot.j[i].q_max) {
+                cli_err("sim", "--q0: %g for joint %s is outside its limits [%g, %g]", q0[i], d.joint_name[i],
+                        (double)d.robot.j[i].q_min, (double)d.robot.j[i].q_max);
+                return WT_EXIT_USAGE;
+            }
+    }
+    wt_sim_config cfg;
+    wt_sim_config_default(&cfg);
+    cfg.dt_s = o.dt_s;
+    cfg.period_s = o.period_s;
+    cfg.gravity_on = !o.no_gravity;
+    char err[512];
+    const int rc = wt_sim_create(&d, &cfg, &c.s, err, sizeof err);
+    if (rc) {
+        /* A bad --dt/--period combination is the user's; anything else is a failure. */
+        cli_err("sim", "%s", err);
+        return rc == -EINVAL ? WT_EXIT_USAGE : WT_EXIT_FAIL;
+    }
+    if (o.q0 && wt_sim_set_state(c.s, q0, NULL, NULL, n)) {
+        cli_err("sim", "--q0: cannot set the state");
+        wt_sim_destroy(c.s);
+        return WT_EXIT_USAGE;
+    }
+    const int ex = mode->run(&c);
+    wt_sim_destroy(c.s);
+    return ex;
+}

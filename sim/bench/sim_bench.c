@@ -1,0 +1,53 @@
+/* sim_bench — real-time factor of lockstep simulation for every preset at
+ * 1 kHz control with 0.1 ms physics steps (the defaults), the arm driven by
+ * slow sinusoidal voltages (motors, friction and rotor inertia on).
+ * Targets (issue 5): >= 50x real time for the 2-3 axis robots, >= 10x for ur5.
+ * A benchmark, not a test: it prints numbers and always exits 0 unless the
+ * simulator fails. */
+#include <math.h>
+#include <stdio.h>
+#include <time.h>
+
+#include "sim.h"
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int main(void)
+{
+    printf("sim benchmark: lockstep, period 1 ms, physics step 0.1 ms (machine may be shared)\n");
+    printf("  %-10s %6s %10s %10s %10s %8s\n", "robot", "joints", "sim_s", "wall_s", "us/step", "RTF");
+    int fails = 0;
+    for (int p = 0; wt_robot_preset_names[p]; ++p) {
+        const char *name = wt_robot_preset_names[p];
+        wt_robot_desc d;
+        char err[512];
+        if (wt_robot_preset(name, &d, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+        wt_sim *s;
+        if (wt_sim_create(&d, NULL, &s, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+        const int n = d.robot.n;
+        const double T = n > 3 ? 1.0 : 2.0;
+        const long periods = (long)(T / 1e-3);
+        double best = 1e30;
+        for (int rep = 0; rep < 3; ++rep) {
+            const double t0 = now_s();
+            for (long k = 0; k < periods; ++k) {
+                double u[WT_MAX_JOINTS];
+                const double t = (double)k * 1e-3;
+                for (int i = 0; i < n; ++i) u[i] = 0.05 * d.robot.j[i].motor.supply_V * sin(2 * M_PI * 0.5 * t + i);
+                wt_sim_set_voltages(s, u, n);
+                if (wt_sim_step_period(s)) { fprintf(stderr, "%s: step failed\n", name); ++fails; break; }
+            }
+            const double w = now_s() - t0;
+            if (w < best) best = w;
+        }
+        printf("  %-10s %6d %10.2f %10.3f %10.2f %7.1fx\n", name, n, T, best, best / ((double)periods * 10) * 1e6, T / best);
+        wt_sim_destroy(s);
+    }
+    printf("  targets: >= 50x (2-3 axes), >= 10x (ur5); best of 3 runs each\n");
+    return fails ? 1 : 0;
+}

@@ -1,0 +1,1172 @@
+// sim.cpp — the simulated arm (see sim.h and docs/sim.md).
+//
+// ODE (double precision) integrates the bodies; this file builds them from
+// the robot file, adds the motor circuits, the joint-space rows (stops,
+// Coulomb friction, viscous friction + reflected rotor inertia), the tool
+// contact, the sensors and the clocks.
+
+#include "sim.h"
+
+#include <ode/ode.h>
+
+#include <Eigen/Dense>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <mutex>
+#include <new>
+#include <vector>
+
+#include "wt_kin.h"
+
+#ifndef dDOUBLE
+#error "the simulator needs ODE built in double precision (dDOUBLE)"
+#endif
+static_assert(sizeof(dReal) == sizeof(double), "ODE must be double precision");
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+constexpr double kTwoPi = 2.0 * M_PI;
+
+std::once_flag g_ode_once;
+
+void ode_init()
+{
+    std::call_once(g_ode_once, [] { dInitODE2(0); });
+    dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+// Mass properties in some body frame: mass, COM, inertia about the COM.
+struct MassProps {
+    double m = 0;
+    Vec3 c = Vec3::Zero();
+    Mat3 I = Mat3::Zero();
+};
+
+MassProps from_inertial(const wt_inertial &in)
+{
+    MassProps p;
+    p.m = in.mass_kg;
+    p.c = Vec3(in.com_m[0], in.com_m[1], in.com_m[2]);
+    const float *t = in.inertia_kg_m2; // Ixx Iyy Izz Ixy Ixz Iyz (tensor elements)
+    p.I << t[0], t[3], t[4], t[3], t[1], t[5], t[4], t[5], t[2];
+    return p;
+}
+
+// Inertia of a point mass m at offset r about the origin (parallel-axis term).
+Mat3 steiner(double m, const Vec3 &r) { return m * (r.squaredNorm() * Mat3::Identity() - r * r.transpose()); }
+
+// Two rigidly joined bodies, both expressed in the same frame.
+MassProps combine(const MassProps &a, const MassProps &b)
+{
+    MassProps s;
+    s.m = a.m + b.m;
+    if (s.m <= 0) return s;
+    s.c = (a.m * a.c + b.m * b.c) / s.m;
+    s.I = a.I + steiner(a.m, a.c - s.c) + b.I + steiner(b.m, b.c - s.c);
+    return s;
+}
+
+// What ODE can take: m > 0, I positive definite (see sim.h).
+MassProps regularize(MassProps p)
+{
+    if (p.m < WT_SIM_MIN_MASS_KG) p.m = WT_SIM_MIN_MASS_KG;
+    const double floor_I = 0.4 * p.m * WT_SIM_MIN_RADIUS_M * WT_SIM_MIN_RADIUS_M;
+    Eigen::SelfAdjointEigenSolver<Mat3> es(p.I);
+    const double lmin = es.eigenvalues().minCoeff();
+    if (lmin < floor_I) p.I += (floor_I - lmin) * Mat3::Identity();
+    return p;
+}
+
+bool finite_all(const double *v, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(v[i])) return false;
+    return true;
+}
+
+// Row-major 4x4 helpers.
+Mat3 rot_of(const double T[16])
+{
+    Mat3 R;
+    R << T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10];
+    return R;
+}
+Vec3 pos_of(const double T[16]) { return Vec3(T[3], T[7], T[11]); }
+
+void set_body_rotation(dBodyID b, const Mat3 &R)
+{
+    dMatrix3 m;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) m[4 * r + c] = R(r, c);
+        m[4 * r + 3] = 0;
+    }
+    dBodySetRotation(b, m);
+}
+
+Mat3 body_rotation(dBodyID b)
+{
+    const dReal *m = dBodyGetRotation(b);
+    Mat3 R;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) R(r, c) = m[4 * r + c];
+    return R;
+}
+
+Vec3 v3(const dReal *p) { return Vec3(p[0], p[1], p[2]); }
+
+// Seeded PRNG (splitmix64) and normal deviates (Box–Muller, one per call).
+struct Rng {
+    uint64_t s = 1;
+    uint64_t next()
+    {
+        uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform01() { return ((double)(next() >> 11) + 0.5) * (1.0 / 9007199254740992.0); } // (0, 1)
+    double normal()
+    {
+        const double u1 = uniform01(), u2 = uniform01();
+        return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+    }
+};
+
+void set_err(char *err, size_t len, const char *fmt, const char *a = "", double x = 0)
+{
+    if (err && len) snprintf(err, len, fmt, a, x);
+}
+
+} // namespace
+
+struct wt_sim {
+    wt_robot_desc desc;
+    wt_sim_config cfg;
+    int n = 0;
+    long spp = 10; // physics steps per control period
+
+    // ODE objects (rebuilt by build())
+    dWorldID world = nullptr;
+    dJointGroupID contacts = nullptr;
+    dBodyID link[WT_MAX_JOINTS] = {};
+    dBodyID ee = nullptr;               // torch + payload body (null if merged or massless)
+    dJointID joint[WT_MAX_JOINTS] = {}; // hinge / slider
+    dJointID rows[WT_MAX_JOINTS] = {};  // AMotor (revolute: stop, damper) / LMotor (damper)
+    dJointID coul[WT_MAX_JOINTS] = {};  // AMotor / LMotor with the Coulomb row alone (its own feedback)
+    dJointFeedback coul_fb[WT_MAX_JOINTS] = {};
+    double q_stick[WT_MAX_JOINTS] = {}; // stiction anchor (see step_once)
+    double w_rotor[WT_MAX_JOINTS] = {}; // rotor speed, joint side (see step_once)
+    dJointID eefix = nullptr;
+    dJointFeedback fb{};
+
+    MassProps link_mp[WT_MAX_JOINTS]; // as simulated (regularised), frame of link i
+    MassProps ee_mp;                  // flange frame
+    dBodyID tip = nullptr;            // body carrying the TCP
+    Vec3 tcp_in_tip = Vec3::Zero();   // TCP position in the tip body's frame
+    Mat3 tcp_rot_in_tip = Mat3::Identity();
+
+    wt_inertial payload{};
+
+    // joint state
+    double q[WT_MAX_JOINTS] = {}, qd[WT_MAX_JOINTS] = {}, qdd[WT_MAX_JOINTS] = {};
+    double i_A[WT_MAX_JOINTS] = {}, u_V[WT_MAX_JOINTS] = {}, tau_ext[WT_MAX_JOINTS] = {};
+    double tau_motor[WT_MAX_JOINTS] = {};
+    double D[WT_MAX_JOINTS] = {}; // reflected rotor inertia as simulated
+
+    // contact
+    int has_wp = 0;
+    wt_sim_workpiece wp{};
+    int contact_now = 0;
+    double depth = 0;
+    Vec3 contact_n = Vec3::Zero();
+
+    // sensors
+    wt_sim_sensors frame{};
+    int64_t frozen[WT_MAX_JOINTS] = {};
+    uint32_t dropout_mask = 0;
+    int frames_stop = 0;
+    Rng rng;
+
+    // time
+    uint64_t steps = 0;
+    uint64_t periods = 0;
+    int rt_started = 0;
+    struct timespec rt_next {};
+
+    wt_sim_stats stats{};
+};
+
+namespace {
+
+const wt_joint &J(const wt_sim *s, int k) { return s->desc.robot.j[k]; }
+bool has_motor(const wt_joint &j) { return j.motor.gear != 0.0f; }
+
+void destroy_world(wt_sim *s)
+{
+    if (s->contacts) dJointGroupDestroy(s->contacts);
+    if (s->world) dWorldDestroy(s->world); // destroys bodies and joints
+    s->contacts = nullptr;
+    s->world = nullptr;
+    for (int k = 0; k < WT_MAX_JOINTS; ++k)
+        s->link[k] = nullptr, s->joint[k] = nullptr, s->rows[k] = nullptr, s->coul[k] = nullptr;
+    s->ee = nullptr;
+    s->eefix = nullptr;
+    s->tip = nullptr;
+}
+
+void body_mass(dBodyID b, const MassProps &p)
+{
+    dMass m;
+    dMassSetParameters(&m, p.m, 0, 0, 0, p.I(0, 0), p.I(1, 1), p.I(2, 2), p.I(0, 1), p.I(0, 2), p.I(1, 2));
+    dBodySetMass(b, &m);
+}
+
+// Joint rate exactly as the joint-space rows see it (hinge: axis·(ω1 − ω2);
+// slider: axis·(v1 − v2 − ω2 × (p1 − p2)), the slide rate in the parent).
+double joint_rate(const wt_sim *s, int k)
+{
+    const dJointID j = s->joint[k];
+    if (J(s, k).type == WT_JOINT_REVOLUTE) return dJointGetHingeAngleRate(j);
+    dVector3 ax;
+    dJointGetSliderAxis(j, ax);
+    const Vec3 a = v3(ax);
+    const dBodyID b1 = s->link[k];
+    Vec3 rel = v3(dBodyGetLinearVel(b1));
+    if (k > 0) {
+        const dBodyID b2 = s->link[k - 1];
+        rel -= v3(dBodyGetLinearVel(b2)) +
+               v3(dBodyGetAngularVel(b2)).cross(v3(dBodyGetPosition(b1)) - v3(dBodyGetPosition(b2)));
+    }
+    return a.dot(rel);
+}
+
+// The geometry a joint-space row is built from at the start of a step: the
+// axis and (prismatic) the two body origins.
+struct RowGeom {
+    Vec3 ax, p1, p2;
+};
+
+RowGeom row_geom(const wt_sim *s, int k)
+{
+    RowGeom g;
+    dVector3 ax;
+    if (J(s, k).type == WT_JOINT_REVOLUTE)
+        dJointGetHingeAxis(s->joint[k], ax);
+    else
+        dJointGetSliderAxis(s->joint[k], ax);
+    g.ax = v3(ax);
+    g.p1 = v3(dBodyGetPosition(s->link[k]));
+    g.p2 = k ? v3(dBodyGetPosition(s->link[k - 1])) : Vec3::Zero();
+    return g;
+}
+
+// The velocity a row of that geometry measures for the current body
+// velocities — ODE's Jacobian row for an AMotor axis, and for an LMotor axis
+// with its linear-torque decoupling: ax·(v1 − v2) + (c × ax)·(ω1 + ω2),
+// c = (p2 − p1)/2.
+double row_rate(const wt_sim *s, int k, const RowGeom &g)
+{
+    const dBodyID b1 = s->link[k], b2 = k ? s->link[k - 1] : nullptr;
+    if (J(s, k).type == WT_JOINT_REVOLUTE) {
+        Vec3 w = v3(dBodyGetAngularVel(b1));
+        if (b2) w -= v3(dBodyGetAngularVel(b2));
+        return g.ax.dot(w);
+    }
+    Vec3 v = v3(dBodyGetLinearVel(b1));
+    if (!b2) return g.ax.dot(v);
+    v -= v3(dBodyGetLinearVel(b2));
+    const Vec3 c = 0.5 * (g.p2 - g.p1);
+    return g.ax.dot(v) + c.cross(g.ax).dot(v3(dBodyGetAngularVel(b1)) + v3(dBodyGetAngularVel(b2)));
+}
+
+// Place every body at (q, qd): poses from the firmware FK, velocities from
+// the joint rates through the chain.
+void place(wt_sim *s, const double q[], const double qd[])
+{
+    const wt_robot *r = &s->desc.robot;
+    const int n = s->n;
+    double F[WT_MAX_JOINTS + 2][16];
+    wt_fk_frames_f64(r, q, F);
+    Vec3 z[WT_MAX_JOINTS], o[WT_MAX_JOINTS];
+    for (int k = 0; k < n; ++k) {
+        z[k] = rot_of(F[k]).col(2);
+        o[k] = pos_of(F[k]);
+    }
+    auto put = [&](dBodyID b, const double *T, const MassProps &mp, int upto) {
+        const Mat3 R = rot_of(T);
+        const Vec3 c = pos_of(T) + R * mp.c;
+        Vec3 w = Vec3::Zero(), v = Vec3::Zero();
+        for (int j = 0; j <= upto; ++j) {
+            if (J(s, j).type == WT_JOINT_REVOLUTE) {
+                w += z[j] * qd[j];
+                v += z[j].cross(c - o[j]) * qd[j];
+            } else {
+                v += z[j] * qd[j];
+            }
+        }
+        dBodySetPosition(b, c.x(), c.y(), c.z());
+        set_body_rotation(b, R);
+        dBodySetLinearVel(b, v.x(), v.y(), v.z());
+        dBodySetAngularVel(b, w.x(), w.y(), w.z());
+        dBodySetForce(b, 0, 0, 0);
+        dBodySetTorque(b, 0, 0, 0);
+    };
+    for (int k = 0; k < n; ++k) put(s->link[k], F[k + 1], s->link_mp[k], k);
+    if (s->ee) put(s->ee, F[n], s->ee_mp, n - 1);
+    for (int k = 0; k < n; ++k) {
+        s->q[k] = q[k];
+        s->qd[k] = qd[k];
+        s->qdd[k] = 0;
+        s->q_stick[k] = q[k];
+        s->w_rotor[k] = qd[k];
+    }
+}
+
+// Create the world, bodies and joints at q = 0 (so every joint's zero is the
+// DH zero), then place them at the current state.
+int build(wt_sim *s)
+{
+    destroy_world(s);
+    const wt_robot *r = &s->desc.robot;
+    const wt_sim_config &c = s->cfg;
+    const int n = s->n;
+    s->world = dWorldCreate();
+    s->contacts = dJointGroupCreate(0);
+    if (!s->world || !s->contacts) return -ENOMEM;
+    const double gs = c.gravity_on ? 1.0 : 0.0;
+    dWorldSetGravity(s->world, gs * r->gravity_m_s2[0], gs * r->gravity_m_s2[1], gs * r->gravity_m_s2[2]);
+    dWorldSetERP(s->world, c.erp);
+    dWorldSetCFM(s->world, c.cfm);
+    dWorldSetAutoDisableFlag(s->world, 0);
+    dWorldSetContactSurfaceLayer(s->world, 0);
+
+    // Mass properties: links in their DH frames; torch ⊕ payload in the flange frame.
+    MassProps ee = combine(from_inertial(r->torch), from_inertial(s->payload));
+    for (int k = 0; k < n; ++k) s->link_mp[k] = from_inertial(r->j[k].link);
+    const bool ee_body = !c.merge_end_effector && ee.m > 0;
+    if (!ee_body) s->link_mp[n - 1] = combine(s->link_mp[n - 1], ee);
+    for (int k = 0; k < n; ++k) s->link_mp[k] = regularize(s->link_mp[k]);
+    s->ee_mp = ee_body ? regularize(ee) : MassProps();
+
+    for (int k = 0; k < n; ++k) {
+        s->link[k] = dBodyCreate(s->world);
+        body_mass(s->link[k], s->link_mp[k]);
+    }
+    if (ee_body) {
+        s->ee = dBodyCreate(s->world);
+        body_mass(s->ee, s->ee_mp);
+    }
+    const double zero[WT_MAX_JOINTS] = {0};
+    place(s, zero, zero);
+
+    double F[WT_MAX_JOINTS + 2][16];
+    wt_fk_frames_f64(r, zero, F);
+    for (int k = 0; k < n; ++k) {
+        const wt_joint &j = r->j[k];
+        const dBodyID parent = k ? s->link[k - 1] : nullptr;
+        const Vec3 z = rot_of(F[k]).col(2), o = pos_of(F[k]);
+        if (j.type == WT_JOINT_REVOLUTE) {
+            dJointID h = dJointCreateHinge(s->world, nullptr);
+            dJointAttach(h, s->link[k], parent);
+            dJointSetHingeAnchor(h, o.x(), o.y(), o.z());
+            dJointSetHingeAxis(h, z.x(), z.y(), z.z());
+            s->joint[k] = h;
+            // AMotor in user mode, two rows on the joint axis:
+            // 0 = stop (angle supplied unwrapped), 1 = viscous + rotor.
+            dJointID a = dJointCreateAMotor(s->world, nullptr);
+            dJointAttach(a, s->link[k], parent);
+            dJointSetAMotorMode(a, dAMotorUser);
+            dJointSetAMotorNumAxes(a, 2);
+            for (int ax = 0; ax < 2; ++ax) dJointSetAMotorAxis(a, ax, 1, z.x(), z.y(), z.z());
+            dJointSetAMotorParam(a, dParamLoStop, j.q_min);
+            dJointSetAMotorParam(a, dParamHiStop, j.q_max);
+            dJointSetAMotorParam(a, dParamStopERP, c.stop_erp);
+            dJointSetAMotorParam(a, dParamStopCFM, c.stop_cfm);
+            dJointSetAMotorParam(a, dParamBounce, 0);
+            dJointSetAMotorParam(a, dParamFMax, 0);
+            dJointSetAMotorParam(a, dParamFMax2, 0);
+            s->rows[k] = a;
+            // The Coulomb row alone, so its force can be read back.
+            dJointID cr = dJointCreateAMotor(s->world, nullptr);
+            dJointAttach(cr, s->link[k], parent);
+            dJointSetAMotorMode(cr, dAMotorUser);
+            dJointSetAMotorNumAxes(cr, 1);
+            dJointSetAMotorAxis(cr, 0, 1, z.x(), z.y(), z.z());
+            dJointSetAMotorParam(cr, dParamFMax, 0);
+            dJointSetFeedback(cr, &s->coul_fb[k]);
+            s->coul[k] = cr;
+        } else {
+            dJointID sl = dJointCreateSlider(s->world, nullptr);
+            dJointAttach(sl, s->link[k], parent);
+            dJointSetSliderAxis(sl, z.x(), z.y(), z.z());
+            dJointSetSliderParam(sl, dParamLoStop, j.q_min);
+            dJointSetSliderParam(sl, dParamHiStop, j.q_max);
+            dJointSetSliderParam(sl, dParamStopERP, c.stop_erp);
+            dJointSetSliderParam(sl, dParamStopCFM, c.stop_cfm);
+            dJointSetSliderParam(sl, dParamBounce, 0);
+            dJointSetSliderParam(sl, dParamFMax, 0);
+            s->joint[k] = sl;
+            // LMotor rows along the axis (ODE adds the linear-torque decoupling,
+            // so the row measures the slide rate in the parent): viscous + rotor,
+            // and separately the Coulomb row.
+            dJointID l = dJointCreateLMotor(s->world, nullptr);
+            dJointAttach(l, s->link[k], parent);
+            dJointSetLMotorNumAxes(l, 1);
+            dJointSetLMotorAxis(l, 0, 1, z.x(), z.y(), z.z());
+            dJointSetLMotorParam(l, dParamFMax, 0);
+            s->rows[k] = l;
+            dJointID cr = dJointCreateLMotor(s->world, nullptr);
+            dJointAttach(cr, s->link[k], parent);
+            dJointSetLMotorNumAxes(cr, 1);
+            dJointSetLMotorAxis(cr, 0, 1, z.x(), z.y(), z.z());
+            dJointSetLMotorParam(cr, dParamFMax, 0);
+            dJointSetFeedback(cr, &s->coul_fb[k]);
+            s->coul[k] = cr;
+        }
+        const wt_motor &m = j.motor;
+        s->D[k] = (has_motor(j) && c.rotor_inertia_on) ? (double)m.gear * m.gear * m.rotor_inertia_kg_m2 : 0.0;
+    }
+    if (ee_body) {
+        s->eefix = dJointCreateFixed(s->world, nullptr);
+        dJointAttach(s->eefix, s->ee, s->link[n - 1]);
+        dJointSetFixed(s->eefix);
+    }
+    // The TCP in the tip body's frame (the body's axes are the flange's).
+    s->tip = ee_body ? s->ee : s->link[n - 1];
+    const MassProps &tm = ee_body ? s->ee_mp : s->link_mp[n - 1];
+    double tool[16];
+    for (int i = 0; i < 16; ++i) tool[i] = r->tool[i];
+    s->tcp_in_tip = pos_of(tool) - tm.c;
+    s->tcp_rot_in_tip = rot_of(tool);
+    return 0;
+}
+
+// TCP pose from the tip body (what is simulated, not FK of q).
+void tcp_pose(const wt_sim *s, Mat3 &R, Vec3 &p)
+{
+    const Mat3 Rb = body_rotation(s->tip);
+    p = v3(dBodyGetPosition(s->tip)) + Rb * s->tcp_in_tip;
+    R = Rb * s->tcp_rot_in_tip;
+}
+
+int wp_distance(const wt_sim *s, const Vec3 &pw, double *dist, Vec3 &nw, Vec3 &cw)
+{
+    const wt_sim_workpiece &w = s->wp;
+    const Mat3 R = rot_of(w.pose);
+    const Vec3 t = pos_of(w.pose);
+    const Vec3 p = R.transpose() * (pw - t);
+    Vec3 nl, cl;
+    double d;
+    switch (w.kind) {
+    case WT_SIM_WP_PLANE:
+        d = p.z();
+        nl = Vec3(0, 0, 1);
+        cl = Vec3(p.x(), p.y(), 0);
+        break;
+    case WT_SIM_WP_CYLINDER: {
+        const double rr = std::hypot(p.x(), p.y());
+        nl = rr > 0 ? Vec3(p.x() / rr, p.y() / rr, 0) : Vec3(1, 0, 0);
+        d = rr - w.radius_m;
+        cl = Vec3(nl.x() * w.radius_m, nl.y() * w.radius_m, p.z());
+        break;
+    }
+    case WT_SIM_WP_CURVE: {
+        // Foot of the perpendicular from (px, py) onto f = 0: alternate Newton
+        // projections onto the curve with tangential steps toward p.
+        double x = p.x(), y = p.y(), f = 0, g[2] = {0, 0};
+        for (int outer = 0; outer < 8; ++outer) {
+            for (int it = 0; it < 8; ++it) {
+                if (w.curve(x, y, w.user, &f, g) || !std::isfinite(f) || !std::isfinite(g[0]) || !std::isfinite(g[1]))
+                    return -EDOM;
+                const double gg = g[0] * g[0] + g[1] * g[1];
+                if (!(gg > 0)) return -EDOM;
+                x -= f * g[0] / gg;
+                y -= f * g[1] / gg;
+                if (std::fabs(f) < 1e-12 * std::sqrt(gg)) break;
+            }
+            if (w.curve(x, y, w.user, &f, g)) return -EDOM;
+            const double gn = std::hypot(g[0], g[1]);
+            if (!(gn > 0) || !std::isfinite(gn)) return -EDOM;
+            const double tx = -g[1] / gn, ty = g[0] / gn;
+            const double st = (p.x() - x) * tx + (p.y() - y) * ty;
+            if (std::fabs(st) < 1e-12) break;
+            x += st * tx;
+            y += st * ty;
+        }
+        if (w.curve(x, y, w.user, &f, g) || !std::isfinite(f)) return -EDOM;
+        const double gn = std::hypot(g[0], g[1]);
+        if (!(gn > 0) || !std::isfinite(gn)) return -EDOM;
+        nl = Vec3(g[0] / gn, g[1] / gn, 0);
+        cl = Vec3(x, y, p.z());
+        d = (p - cl).dot(nl);
+        break;
+    }
+    default:
+        return -EINVAL;
+    }
+    *dist = d;
+    nw = R * nl;
+    cw = R * cl + t;
+    return 0;
+}
+
+int64_t encoder_counts(const wt_joint &j, double q, double noise)
+{
+    const double g = has_motor(j) ? (double)j.motor.gear : 1.0;
+    const double cpr = j.motor.encoder_cpr;
+    if (!(cpr > 0)) return 0;
+    double x = (g * q) * cpr / (2.0 * M_PI);
+    x += noise;
+    x = std::floor(x);
+    if (x > 9.0e18) x = 9.0e18;
+    if (x < -9.0e18) x = -9.0e18;
+    return (int64_t)x;
+}
+
+// Sample a sensor frame (a new one unless frames are stopped).
+void sample_frame(wt_sim *s, bool new_seq)
+{
+    if (s->frames_stop) return;
+    wt_sim_sensors &f = s->frame;
+    if (new_seq) f.seq += 1;
+    f.t_s = (double)s->steps * s->cfg.dt_s;
+    for (int k = 0; k < s->n; ++k) {
+        const wt_joint &j = J(s, k);
+        const double noise = (s->cfg.encoder_noise_counts > 0 && j.motor.encoder_cpr > 0)
+                                 ? s->cfg.encoder_noise_counts * s->rng.normal()
+                                 : 0.0;
+        const int64_t c = encoder_counts(j, s->q[k], noise);
+        f.counts[k] = (s->dropout_mask >> k & 1u) ? s->frozen[k] : c;
+        f.current_A[k] = s->i_A[k];
+    }
+    Vec3 F = Vec3::Zero();
+    if (s->contact_now) F = v3(s->fb.f1);
+    Mat3 R;
+    Vec3 p;
+    tcp_pose(s, R, p);
+    const Vec3 Ft = R.transpose() * F;
+    for (int i = 0; i < 3; ++i) f.force_N[i] = F[i], f.force_tcp_N[i] = Ft[i];
+    f.normal_force_N = s->contact_now ? std::max(0.0, F.dot(s->contact_n)) : 0.0;
+    f.in_contact = s->contact_now;
+    f.dropout_mask = s->dropout_mask;
+    f.stale = 0;
+}
+
+// One physics step.
+int step_once(wt_sim *s)
+{
+    const wt_sim_config &c = s->cfg;
+    const double h = c.dt_s;
+    const int n = s->n;
+    double i_next[WT_MAX_JOINTS];
+    RowGeom geom[WT_MAX_JOINTS];
+    bool on_stop = false;
+    for (int k = 0; k < n; ++k) {
+        const wt_joint &j = J(s, k);
+        const wt_motor &m = j.motor;
+        const double qd = s->qd[k];
+        double tau_m = 0;
+        i_next[k] = 0;
+        if (has_motor(j) && c.motors_on) {
+            // L di/dt = u − R i − kw·gear·q̇ with q̇ held over the step: exact.
+            const double R = m.R_ohm, L = m.L_H, g = m.gear;
+            const double iss = (s->u_V[k] - (double)m.kw_V_s_per_rad * g * qd) / R;
+            double imean;
+            if (L > 0) {
+                const double tau_e = L / R, e = std::exp(-h / tau_e);
+                i_next[k] = iss + (s->i_A[k] - iss) * e;
+                imean = iss + (s->i_A[k] - iss) * (1.0 - e) * tau_e / h;
+            } else {
+                i_next[k] = imean = iss;
+            }
+            tau_m = g * (double)m.kM_Nm_per_A * imean;
+        }
+        s->tau_motor[k] = tau_m;
+        const double tau = tau_m + s->tau_ext[k];
+        // Joint-space rows. Viscous + rotor: force −kv·q̇' − D·(q̇' − q̇)/h, an
+        // implicit damper c_tot·(v_e − q̇') with c_tot = D/h + kv.
+        const double kv = c.friction_on ? (double)m.kv : 0.0;
+        const double tc = c.friction_on ? (double)m.coulomb : 0.0;
+        // The rotor's speed is its own state w_rotor: the joint rate the row
+        // saw at the end of the previous step (same geometry as the row). Using
+        // the joint rate read at the new geometry instead would hand the rotor
+        // the geometric part of q̈ (a prismatic joint in a rotating parent)
+        // without the arm paying for it.
+        const double ctot = s->D[k] / h + kv;
+        const double ve = ctot > 0 ? (s->D[k] / h) * s->w_rotor[k] / ctot : 0.0;
+        geom[k] = row_geom(s, k);
+        // Coulomb: a row with target velocity 0 and |force| <= τc. While it
+        // sticks (force inside the bounds) the target pulls back to the
+        // anchor where sticking began, so ODE's O(h) geometric drift of a
+        // joint in a rotating parent cannot creep; while it slips the anchor
+        // follows q and the target is 0.
+        const double vc = -c.stop_erp * (s->q[k] - s->q_stick[k]) / h;
+        if (j.type == WT_JOINT_REVOLUTE) {
+            dJointAddHingeTorque(s->joint[k], tau);
+            const dJointID a = s->rows[k];
+            dJointSetAMotorAngle(a, 0, s->q[k]);
+            dJointSetAMotorParam(a, dParamFMax2, ctot > 0 ? dInfinity : 0.0);
+            dJointSetAMotorParam(a, dParamVel2, ve);
+            dJointSetAMotorParam(a, dParamCFM2, ctot > 0 ? 1.0 / ctot : c.cfm);
+            const dJointID cr = s->coul[k];
+            dJointSetAMotorParam(cr, dParamFMax, tc);
+            dJointSetAMotorParam(cr, dParamVel, vc);
+            dJointSetAMotorParam(cr, dParamCFM, c.coulomb_cfm);
+        } else {
+            dJointAddSliderForce(s->joint[k], tau);
+            const dJointID l = s->rows[k];
+            dJointSetLMotorParam(l, dParamFMax, ctot > 0 ? dInfinity : 0.0);
+            dJointSetLMotorParam(l, dParamVel, ve);
+            dJointSetLMotorParam(l, dParamCFM, ctot > 0 ? 1.0 / ctot : c.cfm);
+            const dJointID cr = s->coul[k];
+            dJointSetLMotorParam(cr, dParamFMax, tc);
+            dJointSetLMotorParam(cr, dParamVel, vc);
+            dJointSetLMotorParam(cr, dParamCFM, c.coulomb_cfm);
+        }
+        if (s->q[k] <= j.q_min || s->q[k] >= j.q_max) on_stop = true;
+    }
+    if (on_stop) s->stats.stop_steps++;
+
+    // Tool contact.
+    s->contact_now = 0;
+    s->depth = 0;
+    if (s->has_wp) {
+        Mat3 R;
+        Vec3 p, nw, cw;
+        tcp_pose(s, R, p);
+        double d;
+        const int rc = wp_distance(s, p, &d, nw, cw);
+        if (rc) {
+            s->stats.curve_errors++;
+        } else if (d < c.tip_radius_m) {
+            dContact ct;
+            std::memset(&ct, 0, sizeof ct);
+            const double kc = c.contact_k_N_per_m, cc = c.contact_c_N_s_per_m;
+            ct.surface.mode = dContactSoftERP | dContactSoftCFM | (c.contact_mu > 0 ? dContactApprox1 : 0);
+            ct.surface.mu = c.contact_mu;
+            ct.surface.soft_erp = h * kc / (h * kc + cc);
+            ct.surface.soft_cfm = 1.0 / (h * kc + cc);
+            const Vec3 at = p - c.tip_radius_m * nw;
+            for (int i = 0; i < 3; ++i) ct.geom.pos[i] = at[i], ct.geom.normal[i] = nw[i];
+            ct.geom.depth = c.tip_radius_m - d;
+            dJointID cj = dJointCreateContact(s->world, s->contacts, &ct);
+            dJointAttach(cj, s->tip, nullptr);
+            dJointSetFeedback(cj, &s->fb);
+            s->contact_now = 1;
+            s->depth = ct.geom.depth;
+            s->contact_n = nw;
+            s->stats.contact_steps++;
+        }
+    }
+
+    dWorldStep(s->world, h);
+    dJointGroupEmpty(s->contacts);
+
+    bool ok = true;
+    for (int k = 0; k < n; ++k) {
+        double q;
+        if (J(s, k).type == WT_JOINT_REVOLUTE) {
+            const double th = dJointGetHingeAngle(s->joint[k]);
+            double d = th - s->q[k];
+            d -= kTwoPi * std::nearbyint(d / kTwoPi);
+            q = s->q[k] + d;
+        } else {
+            q = dJointGetSliderPosition(s->joint[k]);
+        }
+        const double qd = joint_rate(s, k);
+        if (!std::isfinite(q) || !std::isfinite(qd) || !std::isfinite(i_next[k])) ok = false;
+        s->qdd[k] = (qd - s->qd[k]) / h;
+        // Stick or slip: the Coulomb row's force (feedback on the link, along the axis).
+        const double tc = c.friction_on ? (double)J(s, k).motor.coulomb : 0.0;
+        bool slip = true;
+        if (tc > 0) {
+            const dJointFeedback &fb = s->coul_fb[k];
+            const Vec3 ax = J(s, k).type == WT_JOINT_REVOLUTE ? v3(fb.t1) : v3(fb.f1);
+            double axw[4];
+            if (J(s, k).type == WT_JOINT_REVOLUTE)
+                dJointGetHingeAxis(s->joint[k], axw);
+            else
+                dJointGetSliderAxis(s->joint[k], axw);
+            const double lam = ax.dot(v3(axw));
+            slip = std::fabs(lam) >= tc * (1.0 - 1e-9);
+        }
+        if (slip) s->q_stick[k] = q;
+        s->w_rotor[k] = row_rate(s, k, geom[k]);
+        s->q[k] = q;
+        s->qd[k] = qd;
+        s->i_A[k] = i_next[k];
+    }
+    s->steps++;
+    if (!ok) {
+        s->stats.diverged = 1;
+        return -EIO;
+    }
+    if (s->steps % (uint64_t)s->spp == 0) {
+        s->periods++;
+        sample_frame(s, true);
+    }
+    return 0;
+}
+
+bool rigid(const double T[16])
+{
+    if (!finite_all(T, 16)) return false;
+    const Mat3 R = rot_of(T);
+    if ((R * R.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9) return false;
+    if (R.determinant() < 0) return false;
+    return std::fabs(T[12]) + std::fabs(T[13]) + std::fabs(T[14]) + std::fabs(T[15] - 1) < 1e-12;
+}
+
+int check_config(const wt_sim_config &c, long *spp, char *err, size_t len)
+{
+    auto bad = [&](const char *what) {
+        set_err(err, len, "sim config: %s", what);
+        return -EINVAL;
+    };
+    const double v[] = {c.dt_s, c.period_s, c.encoder_noise_counts, c.erp, c.cfm, c.stop_erp, c.stop_cfm,
+                        c.coulomb_cfm, c.contact_k_N_per_m, c.contact_c_N_s_per_m, c.contact_mu, c.tip_radius_m};
+    if (!finite_all(v, (int)(sizeof v / sizeof v[0]))) return bad("a parameter is not a finite number");
+    if (!(c.dt_s > 0 && c.dt_s <= 0.01)) return bad("dt_s must be in (0, 0.01] s");
+    if (!(c.period_s >= c.dt_s && c.period_s <= 1.0)) return bad("period_s must be in [dt_s, 1] s");
+    const double r = c.period_s / c.dt_s;
+    const long k = std::lround(r);
+    if (std::fabs(k * c.dt_s - c.period_s) > 1e-9 * c.period_s) return bad("period_s must be a whole number of dt_s");
+    if (c.clock != WT_SIM_LOCKSTEP && c.clock != WT_SIM_REALTIME) return bad("unknown clock");
+    if (c.erp < 0 || c.erp > 1 || c.stop_erp < 0 || c.stop_erp > 1) return bad("erp and stop_erp must be in [0, 1]");
+    if (c.cfm < 0 || c.stop_cfm < 0 || c.coulomb_cfm < 0) return bad("cfm values must be >= 0");
+    if (!(c.contact_k_N_per_m > 0)) return bad("contact_k_N_per_m must be > 0");
+    if (c.contact_c_N_s_per_m < 0 || c.contact_mu < 0 || c.tip_radius_m < 0 || c.encoder_noise_counts < 0)
+        return bad("contact_c, contact_mu, tip_radius_m and encoder_noise_counts must be >= 0");
+    *spp = k;
+    return 0;
+}
+
+bool inertial_ok(const wt_inertial &p)
+{
+    const float *t = p.inertia_kg_m2;
+    const double v[] = {p.mass_kg, p.com_m[0], p.com_m[1], p.com_m[2], t[0], t[1], t[2], t[3], t[4], t[5]};
+    if (!finite_all(v, 10)) return false;
+    if (p.mass_kg < 0) return false;
+    Eigen::SelfAdjointEigenSolver<Mat3> es(from_inertial(p).I);
+    return es.eigenvalues().minCoeff() >= -1e-12 * (1.0 + es.eigenvalues().cwiseAbs().maxCoeff());
+}
+
+void put_bytes(std::vector<unsigned char> &b, const void *p, size_t n)
+{
+    const unsigned char *c = static_cast<const unsigned char *>(p);
+    b.insert(b.end(), c, c + n);
+}
+template <class T> void put(std::vector<unsigned char> &b, const T &v) { put_bytes(b, &v, sizeof v); }
+
+void timespec_add(struct timespec &t, double s)
+{
+    const long ns = (long)std::llround(s * 1e9);
+    t.tv_sec += ns / 1000000000L;
+    t.tv_nsec += ns % 1000000000L;
+    if (t.tv_nsec >= 1000000000L) {
+        t.tv_sec += 1;
+        t.tv_nsec -= 1000000000L;
+    }
+}
+
+bool timespec_after(const struct timespec &a, const struct timespec &b)
+{
+    return a.tv_sec > b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec > b.tv_nsec);
+}
+
+} // namespace
+
+// ==================================================================== C API
+
+extern "C" {
+
+void wt_sim_config_default(wt_sim_config *c)
+{
+    if (!c) return;
+    std::memset(c, 0, sizeof *c);
+    c->dt_s = 1e-4;
+    c->period_s = 1e-3;
+    c->clock = WT_SIM_LOCKSTEP;
+    c->gravity_on = 1;
+    c->friction_on = 1;
+    c->motors_on = 1;
+    c->rotor_inertia_on = 1;
+    c->merge_end_effector = 0;
+    c->encoder_noise_counts = 0;
+    c->seed = 1;
+    c->erp = 0.2;
+    c->cfm = 1e-10;
+    c->stop_erp = 0.2;
+    c->stop_cfm = 1e-10;
+    c->coulomb_cfm = 1e-10;
+    c->contact_k_N_per_m = 2e5;
+    c->contact_c_N_s_per_m = 2e3;
+    c->contact_mu = 0;
+    c->tip_radius_m = 1e-3;
+}
+
+int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out, char *err, size_t errlen)
+{
+    if (out) *out = nullptr;
+    if (!d || !out) {
+        set_err(err, errlen, "sim: NULL argument%s");
+        return -EINVAL;
+    }
+    int bad_joint = -1;
+    if (wt_robot_validate(&d->robot, &bad_joint) != WT_OK) {
+        if (bad_joint >= 0)
+            set_err(err, errlen, "sim: robot '%s' is invalid (joint %g)", d->name, bad_joint + 1);
+        else
+            set_err(err, errlen, "sim: robot '%s' is invalid", d->name);
+        return -EINVAL;
+    }
+    wt_sim_config c;
+    if (cfg)
+        c = *cfg;
+    else
+        wt_sim_config_default(&c);
+    long spp = 0;
+    const int rc = check_config(c, &spp, err, errlen);
+    if (rc) return rc;
+    ode_init();
+    wt_sim *s = new (std::nothrow) wt_sim;
+    if (!s) return -ENOMEM;
+    s->desc = *d;
+    s->cfg = c;
+    s->n = d->robot.n;
+    s->spp = spp;
+    s->payload = d->robot.payload;
+    s->rng.s = c.seed;
+    const int b = build(s);
+    if (b) {
+        set_err(err, errlen, "sim: cannot create the ODE world%s");
+        wt_sim_destroy(s);
+        return b;
+    }
+    double q[WT_MAX_JOINTS], z[WT_MAX_JOINTS] = {0};
+    for (int k = 0; k < s->n; ++k) q[k] = d->robot.j[k].q_home;
+    place(s, q, z);
+    sample_frame(s, false);
+    *out = s;
+    return 0;
+}
+
+int wt_sim_create_from_file(const char *path, const wt_sim_config *cfg, wt_sim **out, char *err, size_t errlen)
+{
+    if (out) *out = nullptr;
+    if (!path || !out) return -EINVAL;
+    wt_robot_desc d;
+    char e[512];
+    if (wt_robotfile_load(path, &d, e, sizeof e)) {
+        set_err(err, errlen, "%s", e);
+        return -EINVAL;
+    }
+    return wt_sim_create(&d, cfg, out, err, errlen);
+}
+
+void wt_sim_destroy(wt_sim *s)
+{
+    if (!s) return;
+    destroy_world(s);
+    delete s;
+}
+
+const wt_robot_desc *wt_sim_robot(const wt_sim *s) { return s ? &s->desc : nullptr; }
+const wt_sim_config *wt_sim_get_config(const wt_sim *s) { return s ? &s->cfg : nullptr; }
+
+int wt_sim_set_voltages(wt_sim *s, const double u_V[], int n)
+{
+    if (!s || !u_V || n != s->n) return -EINVAL;
+    for (int k = 0; k < n; ++k) {
+        const wt_motor &m = J(s, k).motor;
+        double u = u_V[k];
+        if (!std::isfinite(u)) {
+            s->stats.nan_inputs++;
+            u = 0;
+        }
+        if (J(s, k).motor.gear == 0.0f) u = 0;
+        const double lim = m.supply_V;
+        if (u > lim || u < -lim) {
+            s->stats.clipped_inputs++;
+            u = u > 0 ? lim : -lim;
+        }
+        s->u_V[k] = u;
+    }
+    return 0;
+}
+
+int wt_sim_set_joint_force(wt_sim *s, const double tau[], int n)
+{
+    if (!s || !tau || n != s->n) return -EINVAL;
+    if (!finite_all(tau, n)) return -EDOM;
+    for (int k = 0; k < n; ++k) s->tau_ext[k] = tau[k];
+    return 0;
+}
+
+int wt_sim_step(wt_sim *s, long n_steps)
+{
+    if (!s || n_steps < 0) return -EINVAL;
+    if (s->stats.diverged) return -EIO;
+    for (long i = 0; i < n_steps; ++i) {
+        const int rc = step_once(s);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+void wt_sim_clock_restart(wt_sim *s)
+{
+    if (!s) return;
+    clock_gettime(CLOCK_MONOTONIC, &s->rt_next);
+    s->rt_started = 1;
+}
+
+int wt_sim_step_period(wt_sim *s)
+{
+    if (!s) return -EINVAL;
+    if (s->stats.diverged) return -EIO;
+    const bool rt = s->cfg.clock == WT_SIM_REALTIME;
+    if (rt && !s->rt_started) wt_sim_clock_restart(s);
+    // Advance to the next period boundary (a whole period after aligned steps).
+    const long todo = s->spp - (long)(s->steps % (uint64_t)s->spp);
+    const int rc = wt_sim_step(s, todo);
+    if (rc) return rc;
+    if (rt) {
+        timespec_add(s->rt_next, s->cfg.period_s);
+        struct timespec now;
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        if (timespec_after(now, s->rt_next)) {
+            s->stats.rt_overruns++;
+            s->rt_next = now;
+        } else {
+            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &s->rt_next, nullptr) == EINTR) {
+            }
+        }
+    }
+    return 0;
+}
+
+int wt_sim_read(const wt_sim *s, wt_sim_sensors *out)
+{
+    if (!s || !out) return -EINVAL;
+    *out = s->frame;
+    out->dropout_mask = s->dropout_mask;
+    out->stale = s->frames_stop ? 1 : 0;
+    return 0;
+}
+
+int wt_sim_truth_get(const wt_sim *s, wt_sim_truth *out)
+{
+    if (!s || !out) return -EINVAL;
+    std::memset(out, 0, sizeof *out);
+    out->t_s = (double)s->steps * s->cfg.dt_s;
+    out->steps = s->steps;
+    for (int k = 0; k < s->n; ++k) {
+        out->q[k] = s->q[k];
+        out->qd[k] = s->qd[k];
+        out->qdd[k] = s->qdd[k];
+        out->u_V[k] = s->u_V[k];
+        out->i_A[k] = s->i_A[k];
+        out->tau_motor[k] = s->tau_motor[k];
+    }
+    Mat3 R;
+    Vec3 p;
+    tcp_pose(s, R, p);
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) out->tcp[4 * r + c] = R(r, c);
+        out->tcp[4 * r + 3] = p[r];
+    }
+    out->tcp[15] = 1;
+    // Energy of what is simulated.
+    dVector3 g;
+    dWorldGetGravity(s->world, g);
+    const Vec3 gv = v3(g);
+    double ke = 0, pe = 0;
+    auto body = [&](dBodyID b) {
+        if (!b) return;
+        dMass m;
+        dBodyGetMass(b, &m);
+        Mat3 I;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) I(r, c) = m.I[4 * r + c];
+        const Mat3 Rb = body_rotation(b);
+        const Vec3 w = v3(dBodyGetAngularVel(b)), v = v3(dBodyGetLinearVel(b));
+        ke += 0.5 * m.mass * v.squaredNorm() + 0.5 * w.dot(Rb * I * Rb.transpose() * w);
+        pe -= m.mass * gv.dot(v3(dBodyGetPosition(b)));
+    };
+    for (int k = 0; k < s->n; ++k) body(s->link[k]);
+    body(s->ee);
+    for (int k = 0; k < s->n; ++k) ke += 0.5 * s->D[k] * s->qd[k] * s->qd[k];
+    out->kinetic_J = ke;
+    out->potential_J = pe;
+    out->contact_depth_m = s->depth;
+    return 0;
+}
+
+int wt_sim_get_stats(const wt_sim *s, wt_sim_stats *out)
+{
+    if (!s || !out) return -EINVAL;
+    *out = s->stats;
+    return 0;
+}
+
+int wt_sim_set_state(wt_sim *s, const double q[], const double qd[], const double i_A[], int n)
+{
+    if (!s || !q || n != s->n) return -EINVAL;
+    if (!finite_all(q, n) || (qd && !finite_all(qd, n)) || (i_A && !finite_all(i_A, n))) return -EDOM;
+    for (int k = 0; k < n; ++k)
+        if (q[k] < J(s, k).q_min || q[k] > J(s, k).q_max) return -ERANGE;
+    double z[WT_MAX_JOINTS] = {0};
+    if (s->stats.diverged) {
+        const int rc = build(s);
+        if (rc) return rc;
+        s->stats.diverged = 0;
+    }
+    place(s, q, qd ? qd : z);
+    for (int k = 0; k < n; ++k) s->i_A[k] = (i_A && has_motor(J(s, k))) ? i_A[k] : 0.0;
+    s->contact_now = 0;
+    s->depth = 0;
+    sample_frame(s, false);
+    return 0;
+}
+
+size_t wt_sim_state_bytes(const wt_sim *s, void *buf, size_t len)
+{
+    if (!s) return 0;
+    std::vector<unsigned char> b;
+    b.reserve(1024);
+    put(b, s->steps);
+    put(b, s->periods);
+    auto body = [&](dBodyID bd) {
+        if (!bd) return;
+        put_bytes(b, dBodyGetPosition(bd), 3 * sizeof(dReal));
+        put_bytes(b, dBodyGetQuaternion(bd), 4 * sizeof(dReal));
+        put_bytes(b, dBodyGetLinearVel(bd), 3 * sizeof(dReal));
+        put_bytes(b, dBodyGetAngularVel(bd), 3 * sizeof(dReal));
+    };
+    for (int k = 0; k < s->n; ++k) body(s->link[k]);
+    body(s->ee);
+    for (int k = 0; k < s->n; ++k) {
+        put(b, s->q[k]);
+        put(b, s->qd[k]);
+        put(b, s->qdd[k]);
+        put(b, s->i_A[k]);
+        put(b, s->u_V[k]);
+        put(b, s->tau_motor[k]);
+        put(b, s->frozen[k]);
+        put(b, s->q_stick[k]);
+        put(b, s->w_rotor[k]);
+    }
+    put(b, s->rng.s);
+    put(b, s->contact_now);
+    put(b, s->depth);
+    const wt_sim_sensors &f = s->frame;
+    put(b, f.seq);
+    put(b, f.t_s);
+    for (int k = 0; k < s->n; ++k) {
+        put(b, f.counts[k]);
+        put(b, f.current_A[k]);
+    }
+    for (int i = 0; i < 3; ++i) put(b, f.force_N[i]);
+    put(b, f.normal_force_N);
+    if (buf && len >= b.size()) std::memcpy(buf, b.data(), b.size());
+    return b.size();
+}
+
+int wt_sim_set_workpiece(wt_sim *s, const wt_sim_workpiece *w)
+{
+    if (!s) return -EINVAL;
+    if (!w || w->kind == WT_SIM_WP_NONE) {
+        s->has_wp = 0;
+        std::memset(&s->wp, 0, sizeof s->wp);
+        return 0;
+    }
+    if (w->kind != WT_SIM_WP_PLANE && w->kind != WT_SIM_WP_CYLINDER && w->kind != WT_SIM_WP_CURVE) return -EINVAL;
+    if (!finite_all(w->pose, 16)) return -EDOM;
+    if (!rigid(w->pose)) return -EINVAL;
+    if (w->kind == WT_SIM_WP_CYLINDER) {
+        if (!std::isfinite(w->radius_m)) return -EDOM;
+        if (!(w->radius_m > 0)) return -EINVAL;
+    }
+    if (w->kind == WT_SIM_WP_CURVE && !w->curve) return -EINVAL;
+    s->wp = *w;
+    s->has_wp = 1;
+    return 0;
+}
+
+int wt_sim_workpiece_distance(const wt_sim *s, const double p[3], double *dist_m, double n[3], double closest[3])
+{
+    if (!s || !p || !dist_m) return -EINVAL;
+    if (!s->has_wp) return -EINVAL;
+    if (!finite_all(p, 3)) return -EDOM;
+    Vec3 nw, cw;
+    double d;
+    const int rc = wp_distance(s, Vec3(p[0], p[1], p[2]), &d, nw, cw);
+    if (rc) return rc;
+    *dist_m = d;
+    for (int i = 0; i < 3; ++i) {
+        if (n) n[i] = nw[i];
+        if (closest) closest[i] = cw[i];
+    }
+    return 0;
+}
+
+int wt_sim_set_payload(wt_sim *s, const wt_inertial *payload)
+{
+    if (!s || !payload) return -EINVAL;
+    const float *t = payload->inertia_kg_m2;
+    const double v[] = {payload->mass_kg, payload->com_m[0], payload->com_m[1], payload->com_m[2],
+                        t[0], t[1], t[2], t[3], t[4], t[5]};
+    if (!finite_all(v, 10)) return -EDOM;
+    if (!inertial_ok(*payload)) return -ERANGE;
+    double q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
+    for (int k = 0; k < s->n; ++k) q[k] = s->q[k], qd[k] = s->qd[k];
+    s->payload = *payload;
+    const int rc = build(s);
+    if (rc) return rc;
+    place(s, q, qd);
+    return 0;
+}
+
+int wt_sim_offset_workpiece(wt_sim *s, const double d_m[3])
+{
+    if (!s || !d_m) return -EINVAL;
+    if (!finite_all(d_m, 3)) return -EDOM;
+    if (!s->has_wp) return -EINVAL;
+    s->wp.pose[3] += d_m[0];
+    s->wp.pose[7] += d_m[1];
+    s->wp.pose[11] += d_m[2];
+    return 0;
+}
+
+int wt_sim_set_encoder_dropout(wt_sim *s, uint32_t joint_mask, int frames_stop)
+{
+    if (!s) return -EINVAL;
+    if (joint_mask >> s->n) return -EINVAL;
+    for (int k = 0; k < s->n; ++k)
+        if ((joint_mask >> k & 1u) && !(s->dropout_mask >> k & 1u)) s->frozen[k] = s->frame.counts[k];
+    s->dropout_mask = joint_mask;
+    s->frames_stop = (joint_mask && frames_stop) ? 1 : 0;
+    return 0;
+}
+
+const char *wt_sim_strerror(int rc)
+{
+    switch (rc) {
+    case 0: return "ok";
+    case -EINVAL: return "invalid argument";
+    case -EDOM: return "not a finite number";
+    case -ERANGE: return "out of range";
+    case -ENOMEM: return "out of memory";
+    case -EIO: return "integration diverged";
+    default: return "unknown error";
+    }
+}
+
+} // extern "C"
