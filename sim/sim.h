@@ -103,7 +103,7 @@ typedef enum { WT_SIM_LOCKSTEP = 0, WT_SIM_REALTIME = 1 } wt_sim_clock;
 typedef struct {
     double dt_s;                 /* physics step, (0, 0.01], default 1e-4 */
     double period_s;             /* control period, a whole multiple of dt_s, default 1e-3 */
-    wt_sim_clock clock;          /* default WT_SIM_LOCKSTEP */
+    int clock;                   /* a wt_sim_clock, default WT_SIM_LOCKSTEP */
     int gravity_on;              /* 1 (default): the robot file's gravity; 0: none */
     int friction_on;             /* 1 (default): viscous + Coulomb from the file; 0: none */
     int motors_on;               /* 1 (default): motor circuits; 0: open circuit, i = 0 */
@@ -246,7 +246,7 @@ typedef enum {
 typedef int (*wt_sim_curve_fn)(double x_m, double y_m, void *user, double *f, double grad[2]);
 
 typedef struct {
-    wt_sim_wp_kind kind;
+    int kind;               /* a wt_sim_wp_kind */
     double pose[16];        /* world <- workpiece frame, row-major, rigid */
     double radius_m;        /* cylinder radius, > 0 */
     wt_sim_curve_fn curve;  /* WT_SIM_WP_CURVE */

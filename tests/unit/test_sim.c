@@ -1,0 +1,1005 @@
+/* The simulated arm (sim/sim.h): motor against the closed-form solution of
+ * the armature + joint equations, energy conservation, encoder quantisation,
+ * contact force, determinism, disturbances, clocks and bad input.
+ * (Forward dynamics against KDL: test_sim_dyn.cpp.) */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sim.h"
+#include "wt_test.h"
+
+static wt_sim *make_sim(const wt_robot_desc *d, const wt_sim_config *c)
+{
+    wt_sim *s = NULL;
+    char err[512];
+    const int rc = wt_sim_create(d, c, &s, err, sizeof err);
+    if (rc) fail_msg("wt_sim_create(%s): %d %s", d->name, rc, err);
+    return s;
+}
+
+static void parse_robot(const char *text, wt_robot_desc *d)
+{
+    char err[512];
+    if (wt_robotfile_parse(text, "test", d, err, sizeof err)) fail_msg("robot text: %s", err);
+}
+
+static wt_sim_truth truth(const wt_sim *s)
+{
+    wt_sim_truth t;
+    assert_int_equal(wt_sim_truth_get(s, &t), 0);
+    return t;
+}
+
+/* ------------------------------------------------------------------ motor */
+
+/* x(t) = x_ss + e^{At}(x0 − x_ss) for a 2×2 A, in closed form:
+ * e^{At} = e^{mt}[c(t) I + s(t) (A − mI)], m = tr/2, Δ² = m² − det,
+ * c = cosh Δt, s = sinh(Δt)/Δ (cos/sin for Δ² < 0, t for Δ = 0). */
+static void expm2_apply(const double A[4], double t, const double v[2], double out[2])
+{
+    const double m = 0.5 * (A[0] + A[3]);
+    const double det = A[0] * A[3] - A[1] * A[2];
+    const double d2 = m * m - det;
+    double c, sf;
+    if (d2 > 1e-12 * m * m) {
+        const double dd = sqrt(d2);
+        c = cosh(dd * t);
+        sf = sinh(dd * t) / dd;
+    } else if (d2 < -1e-12 * m * m) {
+        const double dd = sqrt(-d2);
+        c = cos(dd * t);
+        sf = sin(dd * t) / dd;
+    } else {
+        c = 1;
+        sf = t;
+    }
+    const double e = exp(m * t);
+    const double B[4] = { A[0] - m, A[1], A[2], A[3] - m };
+    out[0] = e * (c * v[0] + sf * (B[0] * v[0] + B[1] * v[1]));
+    out[1] = e * (c * v[1] + sf * (B[2] * v[0] + B[3] * v[1]));
+}
+
+/* The armature + joint model of one free joint with effective inertia J
+ * (link + reflected rotor), state (i, ω):
+ *   L di/dt = u − R i − K ω,   J dω/dt = K i − b ω − τc      (ω > 0)
+ * with K = gear·kM = gear·kw here. From rest the joint sticks until K i = τc
+ * (i(t) = u/R (1 − e^{−tR/L}), t0 = −(L/R) ln(1 − τc R/(K u))), then the
+ * linear system runs from (i(t0), 0). */
+typedef struct {
+    double R, L, K, J, b, tc, u, t0, i0;
+    double A[4], xss[2];
+} motor_model;
+
+static void motor_model_init(motor_model *m)
+{
+    m->A[0] = -m->R / m->L;
+    m->A[1] = -m->K / m->L;
+    m->A[2] = m->K / m->J;
+    m->A[3] = -m->b / m->J;
+    /* steady state: R i + K ω = u, K i − b ω = τc */
+    const double det = m->R * m->b + m->K * m->K;
+    m->xss[0] = (m->u * m->b + m->K * m->tc) / det;
+    m->xss[1] = (m->K * m->u - m->R * m->tc) / det;
+    m->t0 = -(m->L / m->R) * log(1 - m->tc * m->R / (m->K * m->u));
+    m->i0 = m->tc / m->K;
+}
+
+static void motor_model_at(const motor_model *m, double t, double *i, double *w)
+{
+    if (t <= m->t0) {
+        *i = m->u / m->R * (1 - exp(-t * m->R / m->L));
+        *w = 0;
+        return;
+    }
+    const double d[2] = { m->i0 - m->xss[0], -m->xss[1] };
+    double e[2];
+    expm2_apply(m->A, t - m->t0, d, e);
+    *i = m->xss[0] + e[0];
+    *w = m->xss[1] + e[1];
+}
+
+/* Time at which the model's speed first reaches frac·ω_ss (bisection). */
+static double motor_model_rise(const motor_model *m, double frac, double tmax)
+{
+    double lo = 0, hi = tmax;
+    for (int k = 0; k < 100; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        double i, w;
+        motor_model_at(m, mid, &i, &w);
+        if (w < frac * m->xss[1]) lo = mid; else hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* One revolute joint about the vertical z axis (gravity along the axis does
+ * no work on it), a link with its COM off the axis, every motor term on. */
+static const char *k_motor_robot =
+    "robot motor1\n"
+    "gravity 0 0 -9.81\n"
+    "joint revolute\n"
+    "  dh 0 0 0 0\n"
+    "  limits -100 100\n"
+    "  home 0\n"
+    "  mass 2.0\n"
+    "  com 0.1 0 0\n"
+    "  inertia 0.004 0.012 0.010 0 0 0\n"
+    "  motor 1.0 0.001 0.05 0.05 20\n"
+    "  friction 0.01 0.05\n"
+    "  rotor_inertia 1e-5\n"
+    "  supply 24\n"
+    "  encoder 1000\n";
+
+/* Constant voltage on a free joint: the speed and current follow the closed
+ * form; the no-load speed and the 63.2 % rise time are within 2 % (issue 5).
+ * The trajectory is also checked to 1 % of the final values: the simulator
+ * holds q̇ constant over each 0.1 ms step in the armature equation, an O(h)
+ * coupling error of about h/τ_e = 10 % of one step's change, well below 1 %
+ * of the final values (measured: see docs/sim.md). */
+static void test_motor_free_revolute(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    parse_robot(k_motor_robot, &d);
+    const wt_joint *j = &d.robot.j[0];
+    wt_sim *s = make_sim(&d, NULL);
+    motor_model m;
+    m.R = j->motor.R_ohm;
+    m.L = j->motor.L_H;
+    m.K = (double)j->motor.gear * j->motor.kM_Nm_per_A;
+    assert_true(fabs((double)j->motor.gear * j->motor.kw_V_s_per_rad - m.K) < 1e-12);
+    const double D = (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
+    const double cx = j->link.com_m[0], cy = j->link.com_m[1];
+    m.J = j->link.inertia_kg_m2[2] + j->link.mass_kg * (cx * cx + cy * cy) + D;
+    m.b = j->motor.kv;
+    m.tc = j->motor.coulomb;
+    m.u = 12.0;
+    motor_model_init(&m);
+    const double u = m.u;
+    assert_int_equal(wt_sim_set_voltages(s, &u, 1), 0);
+    const double T = 0.3; /* ~9 mechanical time constants */
+    const long steps = (long)(T / 1e-4 + 0.5);
+    double worst_i = 0, worst_w = 0, t63 = -1, wprev = 0, tprev = 0;
+    for (long k = 1; k <= steps; ++k) {
+        assert_int_equal(wt_sim_step(s, 1), 0);
+        const wt_sim_truth t = truth(s);
+        double ia, wa;
+        motor_model_at(&m, t.t_s, &ia, &wa);
+        worst_i = fmax(worst_i, fabs(t.i_A[0] - ia));
+        worst_w = fmax(worst_w, fabs(t.qd[0] - wa));
+        const double w63 = 0.632 * m.xss[1];
+        if (t63 < 0 && t.qd[0] >= w63) t63 = tprev + (w63 - wprev) / (t.qd[0] - wprev) * (t.t_s - tprev);
+        wprev = t.qd[0];
+        tprev = t.t_s;
+    }
+    const wt_sim_truth t = truth(s);
+    const double w_rel = fabs(t.qd[0] - m.xss[1]) / m.xss[1];
+    const double t63a = motor_model_rise(&m, 0.632, T);
+    print_message("motor revolute: no-load %.6f vs %.6f rad/s (%.2e rel), rise %.6f vs %.6f s, "
+                  "max |Δi| %.3g A, max |Δω| %.3g rad/s\n",
+                  t.qd[0], m.xss[1], w_rel, t63, t63a, worst_i, worst_w);
+    assert_true(w_rel < 0.02);
+    assert_true(t63 > 0 && fabs(t63 - t63a) / t63a < 0.02);
+    assert_true(worst_w < 0.01 * m.xss[1]);
+    assert_true(worst_i < 0.01 * (m.u / m.R));
+    wt_sim_destroy(s);
+}
+
+/* Locked rotor (the joint held on its stop): the current rises with the
+ * armature time constant L/R to u/R; the 63.2 % point is found by
+ * interpolating ln(1 − i/i_∞), which is linear in t for this response. */
+static void test_motor_current_time_constant(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    parse_robot(k_motor_robot, &d);
+    d.robot.j[0].q_max = 0.5f; /* a stop to push against */
+    const wt_joint *j = &d.robot.j[0];
+    wt_sim *s = make_sim(&d, NULL);
+    const double q = j->q_max;
+    assert_int_equal(wt_sim_set_state(s, &q, NULL, NULL, 1), 0);
+    const double u = 6.0, R = j->motor.R_ohm, tau_e = (double)j->motor.L_H / R;
+    assert_int_equal(wt_sim_set_voltages(s, &u, 1), 0);
+    double yprev = 0, tprev = 0, t1 = -1;
+    for (int k = 0; k < 100; ++k) { /* 10 τ_e */
+        assert_int_equal(wt_sim_step(s, 1), 0);
+        const wt_sim_truth t = truth(s);
+        const double y = log(1 - t.i_A[0] / (u / R));
+        if (t1 < 0 && y <= -1) t1 = tprev + (-1 - yprev) / (y - yprev) * (t.t_s - tprev);
+        yprev = y;
+        tprev = t.t_s;
+        assert_true(fabs(t.qd[0]) < 1e-6); /* held by the stop */
+    }
+    const wt_sim_truth t = truth(s);
+    print_message("locked rotor: τ_e %.9g s vs L/R %.9g s, i %.6f vs u/R %.6f A\n", t1, tau_e, t.i_A[0], u / R);
+    assert_true(t1 > 0 && fabs(t1 - tau_e) / tau_e < 0.02);
+    assert_true(fabs(t.i_A[0] - u / R) < 0.02 * u / R);
+    wt_sim_destroy(s);
+}
+
+/* The prismatic branch: pp_gantry's x axis (gravity off, so nothing but the
+ * motor acts along x; the Cartesian robot's mass matrix is diagonal). Its
+ * armature/mechanical poles are complex, so there is no single time
+ * constant: the whole trajectory is compared with the closed form, and the
+ * no-load speed within 2 %. */
+static void test_motor_free_prismatic(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("pp_gantry", &d);
+    const wt_robot *r = &d.robot;
+    const wt_joint *j = &r->j[1];
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.gravity_on = 0;
+    wt_sim *s = make_sim(&d, &c);
+    motor_model m;
+    m.R = j->motor.R_ohm;
+    m.L = j->motor.L_H;
+    m.K = (double)j->motor.gear * j->motor.kM_Nm_per_A;
+    m.J = (double)j->link.mass_kg + r->torch.mass_kg + r->payload.mass_kg +
+          (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
+    m.b = j->motor.kv;
+    m.tc = j->motor.coulomb;
+    m.u = 10.0;
+    motor_model_init(&m);
+    const double u[2] = { 0, m.u };
+    assert_int_equal(wt_sim_set_voltages(s, u, 2), 0);
+    double worst_w = 0, worst_i = 0;
+    for (int k = 1; k <= 2000; ++k) {
+        assert_int_equal(wt_sim_step(s, 1), 0);
+        const wt_sim_truth t = truth(s);
+        double ia, wa;
+        motor_model_at(&m, t.t_s, &ia, &wa);
+        worst_w = fmax(worst_w, fabs(t.qd[1] - wa));
+        worst_i = fmax(worst_i, fabs(t.i_A[1] - ia));
+        assert_true(fabs(t.qd[0]) < 1e-9); /* the other axis is not disturbed */
+    }
+    const wt_sim_truth t = truth(s);
+    const double rel = fabs(t.qd[1] - m.xss[1]) / m.xss[1];
+    print_message("motor prismatic: no-load %.6f vs %.6f m/s (%.2e rel), max |Δv| %.3g m/s, max |Δi| %.3g A\n",
+                  t.qd[1], m.xss[1], rel, worst_w, worst_i);
+    assert_true(rel < 0.02);
+    assert_true(worst_w < 0.01 * m.xss[1]);
+    assert_true(worst_i < 0.01 * m.u / m.R);
+    wt_sim_destroy(s);
+}
+
+/* ------------------------------------------------------------------ energy */
+
+/* Free swing of rr_planar with friction and motors off (rotor inertia on: it
+ * is conservative): the total energy (kinetic incl. the rotors, potential)
+ * stays within 0.5 % of the swing's peak kinetic energy over 10 s. The start
+ * keeps the swing off the joint stops (asserted: a stop impact dissipates). */
+static void test_energy_free_swing(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rr_planar", &d);
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.friction_on = 0;
+    c.motors_on = 0;
+    wt_sim *s = make_sim(&d, &c);
+    const double q0[2] = { -0.97, 0.8 };
+    assert_int_equal(wt_sim_set_state(s, q0, NULL, NULL, 2), 0);
+    wt_sim_truth t = truth(s);
+    const double E0 = t.kinetic_J + t.potential_J;
+    double dev = 0, kmax = 0;
+    for (int k = 0; k < 10000; ++k) {
+        assert_int_equal(wt_sim_step_period(s), 0);
+        t = truth(s);
+        dev = fmax(dev, fabs(t.kinetic_J + t.potential_J - E0));
+        kmax = fmax(kmax, t.kinetic_J);
+    }
+    wt_sim_stats st;
+    wt_sim_get_stats(s, &st);
+    print_message("energy: max |E − E0| %.4g J over 10 s, peak kinetic %.4g J (%.3g %%), t = %.3f s\n", dev, kmax,
+                  100 * dev / kmax, t.t_s);
+    assert_true(fabs(t.t_s - 10.0) < 1e-9);
+    assert_true(st.stop_steps == 0);
+    assert_true(kmax > 5.0); /* it really swung */
+    assert_true(dev < 0.005 * kmax);
+    wt_sim_destroy(s);
+}
+
+/* ------------------------------------------------------------------ encoder */
+
+static int64_t expect_counts(const wt_joint *j, double q)
+{
+    const double g = j->motor.gear != 0.0f ? (double)j->motor.gear : 1.0;
+    return (int64_t)floor((g * q) * (double)j->motor.encoder_cpr / (2.0 * M_PI));
+}
+
+/* counts = floor(gear·q·cpr/2π) exactly, for random states of every preset,
+ * including negative angles (floor, not truncation) and both sides of a
+ * count boundary. Seed 515. */
+static void test_encoder_quantisation(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 515);
+    for (int p = 0; wt_robot_preset_names[p]; ++p) {
+        wt_robot_desc d;
+        wt_test_preset(wt_robot_preset_names[p], &d);
+        const wt_robot *r = &d.robot;
+        const int n = r->n;
+        wt_sim *s = make_sim(&d, NULL);
+        for (int k = 0; k < 300; ++k) {
+            double q[WT_MAX_JOINTS];
+            for (int i = 0; i < n; ++i) {
+                q[i] = wt_rng_uniform(&g, r->j[i].q_min, r->j[i].q_max);
+                if (k % 3 == 1) { /* just around a count boundary */
+                    const double step = 2 * M_PI / ((double)r->j[i].motor.gear * r->j[i].motor.encoder_cpr);
+                    const double b = floor(q[i] / step) * step;
+                    q[i] = b + (k % 2 ? 1e-9 : -1e-9) * step;
+                    if (q[i] < r->j[i].q_min || q[i] > r->j[i].q_max) q[i] = b;
+                }
+            }
+            assert_int_equal(wt_sim_set_state(s, q, NULL, NULL, n), 0);
+            wt_sim_sensors se;
+            assert_int_equal(wt_sim_read(s, &se), 0);
+            const wt_sim_truth t = truth(s);
+            for (int i = 0; i < n; ++i) {
+                assert_true(t.q[i] == q[i]);
+                if (se.counts[i] != expect_counts(&r->j[i], q[i]))
+                    fail_msg("%s joint %d q=%.17g: counts %lld, want %lld", d.name, i + 1, q[i],
+                             (long long)se.counts[i], (long long)expect_counts(&r->j[i], q[i]));
+            }
+            /* and after moving: the counts follow the true q */
+            if (k % 50 == 0) {
+                assert_int_equal(wt_sim_step_period(s), 0);
+                assert_int_equal(wt_sim_read(s, &se), 0);
+                const wt_sim_truth t2 = truth(s);
+                for (int i = 0; i < n; ++i) assert_true(se.counts[i] == expect_counts(&r->j[i], t2.q[i]));
+            }
+        }
+        wt_sim_destroy(s);
+    }
+    /* negative angles floor downwards */
+    wt_robot_desc d;
+    wt_test_preset("rr_planar", &d);
+    wt_sim *s = make_sim(&d, NULL);
+    const double q[2] = { -1e-9, 0 };
+    assert_int_equal(wt_sim_set_state(s, q, NULL, NULL, 2), 0);
+    wt_sim_sensors se;
+    wt_sim_read(s, &se);
+    assert_int_equal(se.counts[0], -1);
+    assert_int_equal(se.counts[1], 0);
+    wt_sim_destroy(s);
+}
+
+/* With σ = 2 counts of noise: a joint at rest reads floor(x + N(0, σ²));
+ * mean and spread match (5000 frames: the mean's standard error is 0.03
+ * count, the spread's about 1 %; bounds at > 5 standard errors), and the
+ * same seed gives the same sequence. */
+static void test_encoder_noise(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    parse_robot(k_motor_robot, &d);
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.encoder_noise_counts = 2.0;
+    c.seed = 77;
+    wt_sim *a = make_sim(&d, &c), *b = make_sim(&d, &c);
+    const double q = 0.123;
+    wt_sim_set_state(a, &q, NULL, NULL, 1);
+    wt_sim_set_state(b, &q, NULL, NULL, 1);
+    const double x = 20.0 * q * 1000 / (2 * M_PI);
+    double sum = 0, sum2 = 0;
+    const int N = 5000;
+    for (int k = 0; k < N; ++k) {
+        wt_sim_step_period(a);
+        wt_sim_step_period(b);
+        wt_sim_sensors sa, sb;
+        wt_sim_read(a, &sa);
+        wt_sim_read(b, &sb);
+        assert_true(sa.counts[0] == sb.counts[0]);
+        const double e = (double)sa.counts[0] - x;
+        sum += e;
+        sum2 += e * e;
+    }
+    const double mean = sum / N, sd = sqrt(sum2 / N - mean * mean);
+    /* floor(x + n) − x has mean −0.5 + O(e^{-σ²}) and variance σ² + 1/12 */
+    print_message("encoder noise: mean %.3f (want -0.5), sd %.3f (want %.3f)\n", mean, sd, sqrt(4 + 1.0 / 12));
+    assert_true(fabs(mean + 0.5) < 0.15);
+    assert_true(fabs(sd - sqrt(4 + 1.0 / 12)) < 0.1);
+    wt_sim_destroy(a);
+    wt_sim_destroy(b);
+}
+
+/* ------------------------------------------------------------------ contact */
+
+static int parabola(double x, double y, void *user, double *f, double g[2])
+{
+    const double *p = user; /* y0, a: f = y − y0 − a x², material below */
+    *f = y - p[0] - p[1] * x * x;
+    g[0] = -2 * p[1] * x;
+    g[1] = 1;
+    return 0;
+}
+
+static void identity(double T[16])
+{
+    memset(T, 0, 16 * sizeof T[0]);
+    T[0] = T[5] = T[10] = T[15] = 1;
+}
+
+/* Settle for `periods` and return the sensor frame. */
+static wt_sim_sensors settle(wt_sim *s, int periods)
+{
+    for (int k = 0; k < periods; ++k) assert_int_equal(wt_sim_step_period(s), 0);
+    wt_sim_sensors se;
+    wt_sim_read(s, &se);
+    return se;
+}
+
+/* A tool pressed with a known force reads it within 2 % at rest:
+ *  (a) pp_gantry resting on a floor under its own weight (motors shorted at
+ *      rest carry no current): F = (m1 + m2 + torch + payload)·g;
+ *  (b) the same on the vertex of a parabolic valley (the curve code path);
+ *  (c) the x axis pressed against a wall by its motor, gravity off: at rest
+ *      i = u/R, F = gear·kM·u/R.
+ * Friction is off: Coulomb stiction makes a static force indeterminate by up
+ * to ±τc (4 N here), which is physics, not sensor error. The penetration is
+ * F/k within 2 % (the ERP/CFM mapping of the stiffness). */
+static void test_contact_force(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("pp_gantry", &d);
+    const wt_robot *r = &d.robot;
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.friction_on = 0;
+    const double g = fabs(r->gravity_m_s2[1]);
+    const double m_tot = (double)r->j[0].link.mass_kg + r->j[1].link.mass_kg + r->torch.mass_kg + r->payload.mass_kg;
+    const double y_floor = 0.3;
+    for (int variant = 0; variant < 2; ++variant) {
+        wt_sim *s = make_sim(&d, &c);
+        wt_sim_workpiece w;
+        memset(&w, 0, sizeof w);
+        identity(w.pose);
+        static double par[2];
+        if (variant == 0) {
+            /* plane z' = 0 with z' = world +y: rotate the frame about x by −90° */
+            w.kind = WT_SIM_WP_PLANE;
+            w.pose[5] = 0; w.pose[6] = 1; w.pose[9] = -1; w.pose[10] = 0;
+            w.pose[7] = y_floor;
+        } else {
+            par[0] = y_floor;
+            par[1] = 2.0;
+            w.kind = WT_SIM_WP_CURVE;
+            w.curve = parabola;
+            w.user = par;
+        }
+        assert_int_equal(wt_sim_set_workpiece(s, &w), 0);
+        const double q0[2] = { y_floor + c.tip_radius_m + 1e-4, 0 };
+        assert_int_equal(wt_sim_set_state(s, q0, NULL, NULL, 2), 0);
+        const wt_sim_sensors se = settle(s, 500);
+        const wt_sim_truth t = truth(s);
+        const double F = m_tot * g;
+        print_message("contact %s: N %.4f N vs m·g %.4f N, depth %.4g vs F/k %.4g m\n", variant ? "curve" : "plane",
+                      se.normal_force_N, F, t.contact_depth_m, F / c.contact_k_N_per_m);
+        assert_true(se.in_contact);
+        assert_true(fabs(se.normal_force_N - F) < 0.02 * F);
+        assert_true(fabs(se.force_N[1] - F) < 0.02 * F); /* pushes the tool up */
+        assert_true(fabs(t.contact_depth_m - F / c.contact_k_N_per_m) < 0.02 * F / c.contact_k_N_per_m);
+        assert_true(fabs(t.qd[0]) < 1e-6);
+        /* disturbance: a heavier payload weighs more */
+        wt_inertial pl = r->payload;
+        pl.mass_kg += 1.5f;
+        assert_int_equal(wt_sim_set_payload(s, &pl), 0);
+        const wt_sim_sensors se2 = settle(s, 500);
+        const double F2 = (m_tot + 1.5) * g;
+        assert_true(fabs(se2.normal_force_N - F2) < 0.02 * F2);
+        /* disturbance: the workpiece moves 1 cm down — the tool follows it */
+        const double before = truth(s).q[0];
+        const double off[3] = { 0, -0.01, 0 };
+        assert_int_equal(wt_sim_offset_workpiece(s, off), 0);
+        const wt_sim_sensors se3 = settle(s, 1000);
+        assert_true(fabs(truth(s).q[0] - (before - 0.01)) < 1e-4);
+        assert_true(fabs(se3.normal_force_N - F2) < 0.02 * F2);
+        wt_sim_destroy(s);
+    }
+    /* (c) the motor presses the x axis against a wall at x = 0.1 (material x > 0.1) */
+    c.gravity_on = 0;
+    wt_sim *s = make_sim(&d, &c);
+    wt_sim_workpiece w;
+    memset(&w, 0, sizeof w);
+    identity(w.pose);
+    w.kind = WT_SIM_WP_PLANE; /* frame z' = world −x: rotate about y by −90° */
+    w.pose[0] = 0; w.pose[2] = -1; w.pose[8] = 1; w.pose[10] = 0;
+    w.pose[3] = 0.1;
+    assert_int_equal(wt_sim_set_workpiece(s, &w), 0);
+    const double q0[2] = { 0.4, 0.1 - c.tip_radius_m - 1e-4 };
+    assert_int_equal(wt_sim_set_state(s, q0, NULL, NULL, 2), 0);
+    const wt_motor *m = &r->j[1].motor;
+    const double u[2] = { 0, 0.5 };
+    wt_sim_set_voltages(s, u, 2);
+    const wt_sim_sensors se = settle(s, 1000);
+    const double F = (double)m->gear * m->kM_Nm_per_A * u[1] / m->R_ohm;
+    print_message("contact motor press: N %.4f N vs gear·kM·u/R %.4f N, i %.5f A\n", se.normal_force_N, F,
+                  se.current_A[1]);
+    assert_true(fabs(se.normal_force_N - F) < 0.02 * F);
+    assert_true(fabs(se.force_N[0] + F) < 0.02 * F); /* the wall pushes back along −x */
+    assert_true(fabs(se.force_tcp_N[0] * se.force_tcp_N[0] + se.force_tcp_N[1] * se.force_tcp_N[1] +
+                     se.force_tcp_N[2] * se.force_tcp_N[2] - F * F) < 0.04 * F * F);
+    wt_sim_destroy(s);
+}
+
+static int circle(double x, double y, void *user, double *f, double gr[2])
+{
+    const double R = *(const double *)user;
+    *f = x * x + y * y - R * R;
+    gr[0] = 2 * x;
+    gr[1] = 2 * y;
+    return 0;
+}
+
+/* Distances to each workpiece kind against the analytic values, with a
+ * rotated, offset workpiece frame. Seed 31. */
+static void test_workpiece_geometry(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rtt", &d);
+    wt_sim *s = make_sim(&d, NULL);
+    double p[3] = { 0, 0, 0 }, dist, n[3], cl[3];
+    assert_int_equal(wt_sim_workpiece_distance(s, p, &dist, n, cl), -EINVAL); /* none yet */
+    /* frame: rotation about z by 30°, origin (0.1, 0.2, 0.3) */
+    const double a = M_PI / 6, ca = cos(a), sa = sin(a);
+    wt_sim_workpiece w;
+    memset(&w, 0, sizeof w);
+    const double T[16] = { ca, -sa, 0, 0.1, sa, ca, 0, 0.2, 0, 0, 1, 0.3, 0, 0, 0, 1 };
+    memcpy(w.pose, T, sizeof T);
+    wt_rng g;
+    wt_rng_seed(&g, 31);
+    static double circ_r = 0.25;
+    for (int kind = 0; kind < 3; ++kind) {
+        w.kind = kind == 0 ? WT_SIM_WP_PLANE : kind == 1 ? WT_SIM_WP_CYLINDER : WT_SIM_WP_CURVE;
+        w.radius_m = 0.25;
+        /* kind 2: a circle of radius 0.25 as f = x² + y² − R², the cylinder's surface */
+        w.curve = kind == 2 ? circle : NULL;
+        w.user = &circ_r;
+        assert_int_equal(wt_sim_set_workpiece(s, &w), 0);
+        for (int k = 0; k < 200; ++k) {
+            const double lx = wt_rng_uniform(&g, -0.5, 0.5), ly = wt_rng_uniform(&g, -0.5, 0.5),
+                         lz = wt_rng_uniform(&g, -0.5, 0.5);
+            if (kind > 0 && hypot(lx, ly) < 0.05) continue;
+            for (int i = 0; i < 3; ++i) p[i] = T[4 * i] * lx + T[4 * i + 1] * ly + T[4 * i + 2] * lz + T[4 * i + 3];
+            assert_int_equal(wt_sim_workpiece_distance(s, p, &dist, n, cl), 0);
+            double want, nl[3];
+            if (kind == 0) {
+                want = lz;
+                nl[0] = 0; nl[1] = 0; nl[2] = 1;
+            } else {
+                const double rr = hypot(lx, ly);
+                want = rr - 0.25;
+                nl[0] = lx / rr; nl[1] = ly / rr; nl[2] = 0;
+            }
+            if (fabs(dist - want) > 1e-9) fail_msg("kind %d: distance %.12g, want %.12g", kind, dist, want);
+            for (int i = 0; i < 3; ++i) {
+                const double nw = T[4 * i] * nl[0] + T[4 * i + 1] * nl[1] + T[4 * i + 2] * nl[2];
+                assert_true(fabs(n[i] - nw) < 1e-9);
+                /* p = closest + dist·n */
+                assert_true(fabs(cl[i] + dist * n[i] - p[i]) < 1e-9);
+            }
+        }
+    }
+    wt_sim_destroy(s);
+}
+
+static int failing_curve(double x, double y, void *user, double *f, double g[2])
+{
+    (void)x; (void)y; (void)user; (void)g;
+    *f = NAN;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ determinism */
+
+static void drive(wt_sim *s, int n, uint64_t seed, int periods, int tweak)
+{
+    wt_rng g;
+    wt_rng_seed(&g, seed);
+    for (int k = 0; k < periods; ++k) {
+        double u[WT_MAX_JOINTS];
+        for (int i = 0; i < n; ++i) u[i] = wt_rng_uniform(&g, -20, 20);
+        if (tweak && k == periods / 2) u[0] += 1e-9;
+        wt_sim_set_voltages(s, u, n);
+        assert_int_equal(wt_sim_step_period(s), 0);
+    }
+}
+
+/* Two lockstep runs with the same inputs (noise, contact and all) give
+ * identical state bytes and sensor frames; a 1e-9 V change gives different
+ * bytes (so the comparison can fail). Seed 4242. */
+static void test_lockstep_repeatable(void **state)
+{
+    (void)state;
+    for (int p = 0; wt_robot_preset_names[p]; ++p) {
+        wt_robot_desc d;
+        wt_test_preset(wt_robot_preset_names[p], &d);
+        wt_sim_config c;
+        wt_sim_config_default(&c);
+        c.encoder_noise_counts = 0.7;
+        wt_sim *s[3];
+        for (int k = 0; k < 3; ++k) {
+            s[k] = make_sim(&d, &c);
+            drive(s[k], d.robot.n, 4242, 300, k == 2);
+        }
+        unsigned char b[3][4096];
+        size_t len[3];
+        for (int k = 0; k < 3; ++k) {
+            len[k] = wt_sim_state_bytes(s[k], NULL, 0);
+            assert_true(len[k] > 0 && len[k] <= sizeof b[k]);
+            assert_int_equal(wt_sim_state_bytes(s[k], b[k], sizeof b[k]), len[k]);
+        }
+        assert_true(len[0] == len[1] && memcmp(b[0], b[1], len[0]) == 0);
+        assert_true(memcmp(b[0], b[2], len[0]) != 0);
+        wt_sim_sensors f0, f1;
+        wt_sim_read(s[0], &f0);
+        wt_sim_read(s[1], &f1);
+        assert_true(memcmp(&f0, &f1, sizeof f0) == 0);
+        for (int k = 0; k < 3; ++k) wt_sim_destroy(s[k]);
+    }
+}
+
+/* ------------------------------------------------------------------ behaviour */
+
+/* The end-effector body on a fixed joint moves like the torch and payload
+ * merged into link n: same accelerations for the same random states and
+ * forces (after 50 steps, when the fixed joint's stabilisation transient
+ * from the state reset has decayed: ERP 0.2 per step → 0.8⁵⁰ ≈ 1e-5).
+ * Tolerance 1e-4 of the largest acceleration: the two differ only by the
+ * fixed joint's constraint stabilisation, measured <= 2e-5 (rtt). Seed 808. */
+static void test_end_effector_body_is_merged(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 808);
+    for (int p = 0; wt_robot_preset_names[p]; ++p) {
+        wt_robot_desc d;
+        wt_test_preset(wt_robot_preset_names[p], &d);
+        const wt_robot *r = &d.robot;
+        const int n = r->n;
+        wt_sim_config c;
+        wt_sim_config_default(&c);
+        c.friction_on = 0;
+        c.motors_on = 0;
+        wt_sim *a = make_sim(&d, &c);
+        c.merge_end_effector = 1;
+        wt_sim *b = make_sim(&d, &c);
+        double worst = 0;
+        for (int k = 0; k < 20; ++k) {
+            double q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], tau[WT_MAX_JOINTS];
+            for (int i = 0; i < n; ++i) {
+                double lo = r->j[i].q_min, hi = r->j[i].q_max;
+                if (hi - lo > 2 * M_PI) { lo = -M_PI; hi = M_PI; }
+                const double mg = 0.1 * (hi - lo);
+                q[i] = wt_rng_uniform(&g, lo + mg, hi - mg);
+                qd[i] = wt_rng_uniform(&g, -0.3, 0.3) * r->j[i].qd_max;
+                tau[i] = wt_rng_uniform(&g, -10, 10);
+            }
+            double qdd[2][WT_MAX_JOINTS], amax = 0;
+            wt_sim *ss[2] = { a, b };
+            for (int v = 0; v < 2; ++v) {
+                assert_int_equal(wt_sim_set_state(ss[v], q, qd, NULL, n), 0);
+                assert_int_equal(wt_sim_set_joint_force(ss[v], tau, n), 0);
+                assert_int_equal(wt_sim_step(ss[v], 51), 0);
+                const wt_sim_truth t = truth(ss[v]);
+                for (int i = 0; i < n; ++i) qdd[v][i] = t.qdd[i], amax = fmax(amax, fabs(t.qdd[i]));
+            }
+            for (int i = 0; i < n; ++i) worst = fmax(worst, fabs(qdd[0][i] - qdd[1][i]) / amax);
+        }
+        print_message("%s: end-effector body vs merged: max rel Δq̈ %.3g\n", d.name, worst);
+        assert_true(worst < 1e-4);
+        wt_sim_destroy(a);
+        wt_sim_destroy(b);
+    }
+}
+
+/* Stiction: rtt's radial arm S3 with its column spinning stays where it is
+ * (the centrifugal pull, ~1.3 N, is below τc = 4 N) — the stick anchor keeps
+ * ODE's O(h) geometric drift of a slider in a rotating parent from creeping.
+ * Without friction it does move outwards. Stops: a joint driven into its
+ * limit stays there. */
+static void test_stiction_and_stops(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rtt", &d);
+    for (int fr = 1; fr >= 0; --fr) {
+        wt_sim_config c;
+        wt_sim_config_default(&c);
+        c.friction_on = fr;
+        wt_sim *s = make_sim(&d, &c);
+        const double q0[3] = { 0, 0.4, 0.6 };
+        const double qd0[3] = { 0.7, 0, 0 };
+        assert_int_equal(wt_sim_set_state(s, q0, qd0, NULL, 3), 0);
+        const double u[3] = { 5.1, 0, 0 }; /* about the voltage that keeps 0.7 rad/s */
+        wt_sim_set_voltages(s, u, 3);
+        for (int k = 0; k < 500; ++k) assert_int_equal(wt_sim_step_period(s), 0);
+        const wt_sim_truth t = truth(s);
+        print_message("rtt S3 after 0.5 s spinning at %.3f rad/s, friction %d: Δq3 = %.3g m\n", t.qd[0], fr,
+                      t.q[2] - q0[2]);
+        if (fr)
+            assert_true(fabs(t.q[2] - q0[2]) < 1e-7);
+        else
+            assert_true(t.q[2] - q0[2] > 1e-6);
+        wt_sim_destroy(s);
+    }
+    /* stops */
+    wt_robot_desc rr;
+    wt_test_preset("rr_planar", &rr);
+    wt_sim *s = make_sim(&rr, NULL);
+    const double q0[2] = { 0, 2.7 };
+    wt_sim_set_state(s, q0, NULL, NULL, 2);
+    const double u[2] = { 0, 24 };
+    wt_sim_set_voltages(s, u, 2);
+    for (int k = 0; k < 1000; ++k) assert_int_equal(wt_sim_step_period(s), 0);
+    wt_sim_stats st;
+    wt_sim_get_stats(s, &st);
+    const wt_sim_truth t = truth(s);
+    print_message("rr_planar q2 driven into its 2.8 rad stop: q2 = %.6f, qd2 = %.3g\n", t.q[1], t.qd[1]);
+    assert_true(st.stop_steps > 0);
+    assert_true(t.q[1] < 2.8 + 1e-3 && t.q[1] > 2.79);
+    assert_true(fabs(t.qd[1]) < 1e-3);
+    /* a wide-range revolute joint (rp_helix, ±4π) unwraps past ±π */
+    wt_robot_desc rp;
+    wt_test_preset("rp_helix", &rp);
+    wt_sim *h = make_sim(&rp, NULL);
+    const double uh[2] = { 10, 0 };
+    wt_sim_set_voltages(h, uh, 2);
+    for (int k = 0; k < 3000; ++k) assert_int_equal(wt_sim_step_period(h), 0);
+    const wt_sim_truth th = truth(h);
+    print_message("rp_helix after 3 s at 10 V: q1 = %.4f rad\n", th.q[0]);
+    assert_true(th.q[0] > M_PI);
+    wt_sim_sensors se;
+    wt_sim_read(h, &se);
+    assert_true(se.counts[0] == expect_counts(&rp.robot.j[0], th.q[0]));
+    wt_sim_destroy(h);
+    wt_sim_destroy(s);
+}
+
+/* Encoder dropout: masked counts freeze (flagged) while the joint moves;
+ * with frames_stop the whole frame freezes (seq too) and is marked stale;
+ * mask 0 restores live frames. */
+static void test_encoder_dropout(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rr_planar", &d);
+    wt_sim *s = make_sim(&d, NULL);
+    const double u[2] = { 10, -10 };
+    wt_sim_set_voltages(s, u, 2);
+    wt_sim_sensors a, b;
+    settle(s, 10);
+    wt_sim_read(s, &a);
+    assert_int_equal(a.seq, 10);
+    assert_int_equal(wt_sim_set_encoder_dropout(s, 1u, 0), 0);
+    b = settle(s, 50);
+    assert_int_equal(b.seq, 60);
+    assert_true(b.counts[0] == a.counts[0]);
+    assert_true(b.counts[1] != a.counts[1]);
+    assert_true(b.dropout_mask == 1u && !b.stale);
+    assert_true(b.counts[0] != expect_counts(&d.robot.j[0], truth(s).q[0])); /* it did move */
+    assert_int_equal(wt_sim_set_encoder_dropout(s, 3u, 1), 0);
+    wt_sim_sensors c1 = settle(s, 20);
+    assert_int_equal(c1.seq, 60);
+    assert_true(c1.stale && c1.dropout_mask == 3u);
+    assert_true(c1.counts[1] == b.counts[1]);
+    assert_int_equal(wt_sim_set_encoder_dropout(s, 0, 0), 0);
+    wt_sim_sensors c2 = settle(s, 1);
+    assert_int_equal(c2.seq, 61);
+    assert_true(!c2.stale && c2.dropout_mask == 0);
+    assert_true(c2.counts[0] == expect_counts(&d.robot.j[0], truth(s).q[0]));
+    assert_int_equal(wt_sim_set_encoder_dropout(s, 4u, 0), -EINVAL);
+    wt_sim_destroy(s);
+}
+
+static double mono_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Real-time clock: 30 periods of 2 ms take at least 30·2 ms of wall time
+ * (each period ends no earlier than its absolute deadline — a lower bound
+ * that holds however loaded the machine is), and the results equal a
+ * lockstep run's (the clock only paces). */
+static void test_realtime_clock(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rr_planar", &d);
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.period_s = 2e-3;
+    wt_sim *lock = make_sim(&d, &c);
+    c.clock = WT_SIM_REALTIME;
+    wt_sim *rt = make_sim(&d, &c);
+    const double t0 = mono_s();
+    for (int k = 0; k < 30; ++k) {
+        assert_int_equal(wt_sim_step_period(rt), 0);
+        assert_int_equal(wt_sim_step_period(lock), 0);
+    }
+    const double wall = mono_s() - t0;
+    print_message("real time: 30 periods of 2 ms in %.4f s wall\n", wall);
+    assert_true(wall >= 0.060 - 1e-4);
+    unsigned char a[2048], b[2048];
+    const size_t la = wt_sim_state_bytes(lock, a, sizeof a), lb = wt_sim_state_bytes(rt, b, sizeof b);
+    assert_true(la == lb && memcmp(a, b, la) == 0);
+    wt_sim_destroy(lock);
+    wt_sim_destroy(rt);
+}
+
+/* ------------------------------------------------------------------ bad input */
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rtt", &d);
+    wt_sim *s = NULL;
+    char err[256];
+    assert_int_equal(wt_sim_create(NULL, NULL, &s, err, sizeof err), -EINVAL);
+    assert_int_equal(wt_sim_create(&d, NULL, NULL, err, sizeof err), -EINVAL);
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.dt_s = 0;
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
+    assert_non_null(strstr(err, "dt_s"));
+    assert_null(s);
+    wt_sim_config_default(&c);
+    c.period_s = 1.05e-3;
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
+    assert_non_null(strstr(err, "whole number"));
+    wt_sim_config_default(&c);
+    c.contact_k_N_per_m = NAN;
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
+    wt_sim_config_default(&c);
+    c.clock = 7;
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
+    wt_robot_desc bad = d;
+    bad.robot.n = 0;
+    assert_int_equal(wt_sim_create(&bad, NULL, &s, err, sizeof err), -EINVAL);
+    bad = d;
+    bad.robot.j[1].link.mass_kg = NAN;
+    assert_int_equal(wt_sim_create(&bad, NULL, &s, err, sizeof err), -EINVAL);
+    assert_int_equal(wt_sim_create_from_file("/nonexistent/x.robot", NULL, &s, err, sizeof err), -EINVAL);
+    assert_non_null(strstr(err, "cannot open"));
+
+    s = make_sim(&d, NULL);
+    /* voltages: NaN → 0 V and counted; beyond the supply → clipped and counted */
+    const double u[3] = { NAN, 1e3, -INFINITY };
+    assert_int_equal(wt_sim_set_voltages(s, u, 3), 0);
+    assert_int_equal(wt_sim_step_period(s), 0);
+    wt_sim_truth t = truth(s);
+    assert_true(t.u_V[0] == 0 && t.u_V[1] == d.robot.j[1].motor.supply_V && t.u_V[2] == 0);
+    wt_sim_stats st;
+    wt_sim_get_stats(s, &st);
+    assert_int_equal(st.nan_inputs, 2);
+    assert_int_equal(st.clipped_inputs, 1);
+    assert_int_equal(wt_sim_set_voltages(s, u, 2), -EINVAL);
+    assert_int_equal(wt_sim_set_voltages(s, NULL, 3), -EINVAL);
+    assert_int_equal(wt_sim_set_voltages(NULL, u, 3), -EINVAL);
+    /* states */
+    double q[3] = { 0, 0.4, 0.6 };
+    q[1] = NAN;
+    assert_int_equal(wt_sim_set_state(s, q, NULL, NULL, 3), -EDOM);
+    q[1] = 5.0;
+    assert_int_equal(wt_sim_set_state(s, q, NULL, NULL, 3), -ERANGE);
+    q[1] = 0.4;
+    assert_int_equal(wt_sim_set_state(s, q, NULL, NULL, 2), -EINVAL);
+    const double qd_bad[3] = { 0, INFINITY, 0 };
+    assert_int_equal(wt_sim_set_state(s, q, qd_bad, NULL, 3), -EDOM);
+    assert_int_equal(wt_sim_set_joint_force(s, qd_bad, 3), -EDOM);
+    assert_int_equal(wt_sim_step(s, -1), -EINVAL);
+    assert_int_equal(wt_sim_step(NULL, 1), -EINVAL);
+    assert_int_equal(wt_sim_step_period(NULL), -EINVAL);
+    wt_sim_sensors se;
+    assert_int_equal(wt_sim_read(NULL, &se), -EINVAL);
+    assert_int_equal(wt_sim_read(s, NULL), -EINVAL);
+    assert_int_equal(wt_sim_truth_get(s, NULL), -EINVAL);
+    /* payload */
+    wt_inertial pl = d.robot.payload;
+    pl.mass_kg = -1;
+    assert_int_equal(wt_sim_set_payload(s, &pl), -ERANGE);
+    pl.mass_kg = NAN;
+    assert_int_equal(wt_sim_set_payload(s, &pl), -EDOM);
+    pl = d.robot.payload;
+    pl.inertia_kg_m2[0] = -1;
+    assert_int_equal(wt_sim_set_payload(s, &pl), -ERANGE);
+    /* workpieces */
+    wt_sim_workpiece w;
+    memset(&w, 0, sizeof w);
+    w.kind = WT_SIM_WP_PLANE;
+    identity(w.pose);
+    w.pose[0] = 2; /* not a rotation */
+    assert_int_equal(wt_sim_set_workpiece(s, &w), -EINVAL);
+    identity(w.pose);
+    w.pose[3] = NAN;
+    assert_int_equal(wt_sim_set_workpiece(s, &w), -EDOM);
+    identity(w.pose);
+    w.kind = WT_SIM_WP_CYLINDER;
+    w.radius_m = 0;
+    assert_int_equal(wt_sim_set_workpiece(s, &w), -EINVAL);
+    w.kind = WT_SIM_WP_CURVE;
+    assert_int_equal(wt_sim_set_workpiece(s, &w), -EINVAL); /* no callback */
+    w.kind = 99;
+    assert_int_equal(wt_sim_set_workpiece(s, &w), -EINVAL);
+    const double off[3] = { 0, 0, 0.1 };
+    assert_int_equal(wt_sim_offset_workpiece(s, off), -EINVAL); /* none installed */
+    /* a callback that returns NaN: counted, no contact, no crash */
+    w.kind = WT_SIM_WP_CURVE;
+    w.curve = failing_curve;
+    assert_int_equal(wt_sim_set_workpiece(s, &w), 0);
+    assert_int_equal(wt_sim_step_period(s), 0);
+    wt_sim_get_stats(s, &st);
+    assert_true(st.curve_errors == 10);
+    const double p[3] = { 0, 0, 0 };
+    double dist;
+    assert_int_equal(wt_sim_workpiece_distance(s, p, &dist, NULL, NULL), -EDOM);
+    assert_int_equal(wt_sim_set_workpiece(s, NULL), 0);
+    assert_int_equal(wt_sim_state_bytes(NULL, NULL, 0), 0);
+    assert_string_equal(wt_sim_strerror(-EIO), "integration diverged");
+    wt_sim_destroy(s);
+    wt_sim_destroy(NULL);
+}
+
+/* A link with no mass gets WT_SIM_MIN_MASS_KG and still simulates; the
+ * initial state is q_home, at rest, zero current. */
+static void test_massless_link_and_initial_state(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    parse_robot("robot light\n"
+                "joint revolute\n  dh 0.3 0 0 0\n  limits -3 3\n  home 0.5\n"
+                "  motor 1 0.001 0.05 0.05 10\n  supply 24\n  encoder 500\n"
+                "joint revolute\n  dh 0.2 0 0 0\n  limits -3 3\n  home -0.2\n  mass 1\n  com -0.1 0 0\n",
+                &d);
+    wt_sim *s = make_sim(&d, NULL);
+    wt_sim_truth t = truth(s);
+    assert_true(t.q[0] == 0.5 && t.q[1] == -0.2f);
+    assert_true(t.qd[0] == 0 && t.qd[1] == 0 && t.i_A[0] == 0 && t.i_A[1] == 0);
+    const double u[2] = { 2, 0 };
+    wt_sim_set_voltages(s, u, 2);
+    for (int k = 0; k < 100; ++k) assert_int_equal(wt_sim_step_period(s), 0);
+    t = truth(s);
+    assert_true(isfinite(t.q[0]) && isfinite(t.q[1]) && t.q[0] > 0.5);
+    assert_true(t.i_A[1] == 0); /* no motor on joint 2 */
+    wt_sim_destroy(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_motor_free_revolute),
+        cmocka_unit_test(test_motor_current_time_constant),
+        cmocka_unit_test(test_motor_free_prismatic),
+        cmocka_unit_test(test_energy_free_swing),
+        cmocka_unit_test(test_encoder_quantisation),
+        cmocka_unit_test(test_encoder_noise),
+        cmocka_unit_test(test_contact_force),
+        cmocka_unit_test(test_workpiece_geometry),
+        cmocka_unit_test(test_lockstep_repeatable),
+        cmocka_unit_test(test_end_effector_body_is_merged),
+        cmocka_unit_test(test_stiction_and_stops),
+        cmocka_unit_test(test_encoder_dropout),
+        cmocka_unit_test(test_realtime_clock),
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_massless_link_and_initial_state),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
