@@ -606,7 +606,12 @@ int step_once(wt_sim *s)
         // anchor where sticking began, so ODE's O(h) geometric drift of a
         // joint in a rotating parent cannot creep; while it slips the anchor
         // follows q and the target is 0.
-        const double vc = -c.stop_erp * (s->q[k] - s->q_stick[k]) / h;
+        // (A 1 pm | 1 prad deadband: the angle read back from ODE's quaternions
+        // differs from the one set by roundoff, and chasing that would keep a
+        // resting arm moving at ever smaller, eventually subnormal, speeds.)
+        double stick_err = s->q[k] - s->q_stick[k];
+        if (std::fabs(stick_err) < 1e-12) stick_err = 0;
+        const double vc = -c.stop_erp * stick_err / h;
         if (j.type == WT_JOINT_REVOLUTE) {
             dJointAddHingeTorque(s->joint[k], tau);
             const dJointID a = s->rows[k];
