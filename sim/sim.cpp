@@ -162,6 +162,7 @@ struct wt_sim {
     dJointFeedback coul_fb[WT_MAX_JOINTS] = {};
     double q_stick[WT_MAX_JOINTS] = {}; // stiction anchor (see step_once)
     double w_rotor[WT_MAX_JOINTS] = {}; // rotor speed, joint side (see step_once)
+    bool slipping[WT_MAX_JOINTS] = {};  // the Coulomb force was at its bound in the last step
     dJointID eefix = nullptr;
     dJointFeedback fb{};
 
@@ -325,6 +326,7 @@ void place(wt_sim *s, const double q[], const double qd[])
         s->qdd[k] = 0;
         s->q_stick[k] = q[k];
         s->w_rotor[k] = qd[k];
+        s->slipping[k] = false;
     }
 }
 
@@ -558,15 +560,77 @@ void sample_frame(wt_sim *s, bool new_seq)
     f.stale = 0;
 }
 
+// Body states, to redo a step (see step_once).
+struct Saved {
+    dReal pos[3], quat[4], lvel[3], avel[3];
+};
+
+void save_body(dBodyID b, Saved &v)
+{
+    std::memcpy(v.pos, dBodyGetPosition(b), sizeof v.pos);
+    std::memcpy(v.quat, dBodyGetQuaternion(b), sizeof v.quat);
+    std::memcpy(v.lvel, dBodyGetLinearVel(b), sizeof v.lvel);
+    std::memcpy(v.avel, dBodyGetAngularVel(b), sizeof v.avel);
+}
+
+void restore_body(dBodyID b, const Saved &v)
+{
+    dBodySetPosition(b, v.pos[0], v.pos[1], v.pos[2]);
+    dBodySetQuaternion(b, v.quat);
+    dBodySetLinearVel(b, v.lvel[0], v.lvel[1], v.lvel[2]);
+    dBodySetAngularVel(b, v.avel[0], v.avel[1], v.avel[2]);
+    dBodySetForce(b, 0, 0, 0);
+    dBodySetTorque(b, 0, 0, 0);
+}
+
+// Create the tool contact for this step, if the tip touches the workpiece.
+void make_contact(wt_sim *s)
+{
+    const wt_sim_config &c = s->cfg;
+    const double h = c.dt_s;
+    s->contact_now = 0;
+    s->depth = 0;
+    if (!s->has_wp) return;
+    Mat3 R;
+    Vec3 p, nw, cw;
+    tcp_pose(s, R, p);
+    double d;
+    if (wp_distance(s, p, &d, nw, cw)) {
+        s->stats.curve_errors++;
+        return;
+    }
+    if (!(d < c.tip_radius_m)) return;
+    dContact ct;
+    std::memset(&ct, 0, sizeof ct);
+    const double kc = c.contact_k_N_per_m, cc = c.contact_c_N_s_per_m;
+    ct.surface.mode = dContactSoftERP | dContactSoftCFM | (c.contact_mu > 0 ? dContactApprox1 : 0);
+    ct.surface.mu = c.contact_mu;
+    // spring-damper (k, c) as ODE's ERP/CFM: at rest the force is k·depth
+    ct.surface.soft_erp = h * kc / (h * kc + cc);
+    ct.surface.soft_cfm = 1.0 / (h * kc + cc);
+    const Vec3 at = p - c.tip_radius_m * nw;
+    for (int i = 0; i < 3; ++i) ct.geom.pos[i] = at[i], ct.geom.normal[i] = nw[i];
+    ct.geom.depth = c.tip_radius_m - d;
+    dJointID cj = dJointCreateContact(s->world, s->contacts, &ct);
+    dJointAttach(cj, s->tip, nullptr);
+    dJointSetFeedback(cj, &s->fb);
+    s->contact_now = 1;
+    s->depth = ct.geom.depth;
+    s->contact_n = nw;
+}
+
 // One physics step.
 int step_once(wt_sim *s)
 {
     const wt_sim_config &c = s->cfg;
     const double h = c.dt_s;
     const int n = s->n;
-    double i_next[WT_MAX_JOINTS];
+    double i_next[WT_MAX_JOINTS], tau[WT_MAX_JOINTS], tc[WT_MAX_JOINTS];
     RowGeom geom[WT_MAX_JOINTS];
-    bool on_stop = false;
+    // Coulomb treatment per joint: 0 = the LCP row, ±1 = sliding in that
+    // direction, friction applied as the force −τc·sign (see below).
+    int slide[WT_MAX_JOINTS];
+    bool on_stop = false, any_slide = false;
     for (int k = 0; k < n; ++k) {
         const wt_joint &j = J(s, k);
         const wt_motor &m = j.motor;
@@ -588,90 +652,94 @@ int step_once(wt_sim *s)
             tau_m = g * (double)m.kM_Nm_per_A * imean;
         }
         s->tau_motor[k] = tau_m;
-        const double tau = tau_m + s->tau_ext[k];
-        // Joint-space rows. Viscous + rotor: force −kv·q̇' − D·(q̇' − q̇)/h, an
-        // implicit damper c_tot·(v_e − q̇') with c_tot = D/h + kv.
-        const double kv = c.friction_on ? (double)m.kv : 0.0;
-        const double tc = c.friction_on ? (double)m.coulomb : 0.0;
-        // The rotor's speed is its own state w_rotor: the joint rate the row
-        // saw at the end of the previous step (same geometry as the row). Using
-        // the joint rate read at the new geometry instead would hand the rotor
-        // the geometric part of q̈ (a prismatic joint in a rotating parent)
-        // without the arm paying for it.
-        const double ctot = s->D[k] / h + kv;
-        const double ve = ctot > 0 ? (s->D[k] / h) * s->w_rotor[k] / ctot : 0.0;
+        tau[k] = tau_m + s->tau_ext[k];
+        tc[k] = c.friction_on ? (double)m.coulomb : 0.0;
+        // A joint that slipped in the last step and is still moving slides on
+        // with friction −τc·sign(q̇): exactly what the saturated row gives, as
+        // long as the step does not reverse it (checked after the step).
+        slide[k] = 0;
+        if (tc[k] > 0 && s->slipping[k] && s->w_rotor[k] != 0.0 && !c.coulomb_rows_always)
+            slide[k] = s->w_rotor[k] > 0 ? 1 : -1;
+        if (slide[k]) any_slide = true;
         geom[k] = row_geom(s, k);
-        // Coulomb: a row with target velocity 0 and |force| <= τc. While it
-        // sticks (force inside the bounds) the target pulls back to the
-        // anchor where sticking began, so ODE's O(h) geometric drift of a
-        // joint in a rotating parent cannot creep; while it slips the anchor
-        // follows q and the target is 0.
-        // (A 1 pm | 1 prad deadband: the angle read back from ODE's quaternions
-        // differs from the one set by roundoff, and chasing that would keep a
-        // resting arm moving at ever smaller, eventually subnormal, speeds.)
-        double stick_err = s->q[k] - s->q_stick[k];
-        if (std::fabs(stick_err) < 1e-12) stick_err = 0;
-        const double vc = -c.stop_erp * stick_err / h;
-        if (j.type == WT_JOINT_REVOLUTE) {
-            dJointAddHingeTorque(s->joint[k], tau);
-            const dJointID a = s->rows[k];
-            dJointSetAMotorAngle(a, 0, s->q[k]);
-            dJointSetAMotorParam(a, dParamFMax2, ctot > 0 ? dInfinity : 0.0);
-            dJointSetAMotorParam(a, dParamVel2, ve);
-            dJointSetAMotorParam(a, dParamCFM2, ctot > 0 ? 1.0 / ctot : c.cfm);
-            const dJointID cr = s->coul[k];
-            dJointSetAMotorParam(cr, dParamFMax, tc);
-            dJointSetAMotorParam(cr, dParamVel, vc);
-            dJointSetAMotorParam(cr, dParamCFM, c.coulomb_cfm);
-        } else {
-            dJointAddSliderForce(s->joint[k], tau);
-            const dJointID l = s->rows[k];
-            dJointSetLMotorParam(l, dParamFMax, ctot > 0 ? dInfinity : 0.0);
-            dJointSetLMotorParam(l, dParamVel, ve);
-            dJointSetLMotorParam(l, dParamCFM, ctot > 0 ? 1.0 / ctot : c.cfm);
-            const dJointID cr = s->coul[k];
-            dJointSetLMotorParam(cr, dParamFMax, tc);
-            dJointSetLMotorParam(cr, dParamVel, vc);
-            dJointSetLMotorParam(cr, dParamCFM, c.coulomb_cfm);
-        }
         if (s->q[k] <= j.q_min || s->q[k] >= j.q_max) on_stop = true;
     }
     if (on_stop) s->stats.stop_steps++;
 
-    // Tool contact.
-    s->contact_now = 0;
-    s->depth = 0;
-    if (s->has_wp) {
-        Mat3 R;
-        Vec3 p, nw, cw;
-        tcp_pose(s, R, p);
-        double d;
-        const int rc = wp_distance(s, p, &d, nw, cw);
-        if (rc) {
-            s->stats.curve_errors++;
-        } else if (d < c.tip_radius_m) {
-            dContact ct;
-            std::memset(&ct, 0, sizeof ct);
-            const double kc = c.contact_k_N_per_m, cc = c.contact_c_N_s_per_m;
-            ct.surface.mode = dContactSoftERP | dContactSoftCFM | (c.contact_mu > 0 ? dContactApprox1 : 0);
-            ct.surface.mu = c.contact_mu;
-            ct.surface.soft_erp = h * kc / (h * kc + cc);
-            ct.surface.soft_cfm = 1.0 / (h * kc + cc);
-            const Vec3 at = p - c.tip_radius_m * nw;
-            for (int i = 0; i < 3; ++i) ct.geom.pos[i] = at[i], ct.geom.normal[i] = nw[i];
-            ct.geom.depth = c.tip_radius_m - d;
-            dJointID cj = dJointCreateContact(s->world, s->contacts, &ct);
-            dJointAttach(cj, s->tip, nullptr);
-            dJointSetFeedback(cj, &s->fb);
-            s->contact_now = 1;
-            s->depth = ct.geom.depth;
-            s->contact_n = nw;
-            s->stats.contact_steps++;
-        }
+    Saved saved[WT_MAX_JOINTS + 1];
+    if (any_slide) {
+        for (int k = 0; k < n; ++k) save_body(s->link[k], saved[k]);
+        if (s->ee) save_body(s->ee, saved[n]);
     }
-
-    dWorldStep(s->world, h);
-    dJointGroupEmpty(s->contacts);
+    for (int attempt = 0;; ++attempt) {
+        for (int k = 0; k < n; ++k) {
+            const wt_joint &j = J(s, k);
+            const wt_motor &m = j.motor;
+            // Joint-space rows. Viscous + rotor: force −kv·q̇' − D·(q̇' − w)/h,
+            // an implicit damper c_tot·(v_e − q̇') with c_tot = D/h + kv. The
+            // rotor's speed w is its own state (w_rotor): the joint rate the
+            // row saw at the end of the previous step, on that step's
+            // geometry. Using the joint rate read at the new geometry instead
+            // would hand the rotor the geometric part of q̈ (a prismatic joint
+            // in a rotating parent) without the arm paying for it.
+            const double kv = c.friction_on ? (double)m.kv : 0.0;
+            const double ctot = s->D[k] / h + kv;
+            const double ve = ctot > 0 ? (s->D[k] / h) * s->w_rotor[k] / ctot : 0.0;
+            // Coulomb row: target velocity 0, |force| <= τc. While it sticks
+            // (force inside the bounds) the target pulls back to the anchor
+            // where sticking began, so ODE's O(h) geometric drift of a joint
+            // in a rotating parent cannot creep; while it slips the anchor
+            // follows q. (A 1 pm | 1 prad deadband: the angle read back from
+            // ODE's quaternions differs from the one set by roundoff, and
+            // chasing that would keep a resting arm moving at ever smaller,
+            // eventually subnormal, speeds.)
+            double stick_err = s->q[k] - s->q_stick[k];
+            if (std::fabs(stick_err) < 1e-12) stick_err = 0;
+            const double vc = -c.stop_erp * stick_err / h;
+            const double f = tau[k] - tc[k] * slide[k];
+            const double fmax_c = slide[k] ? 0.0 : tc[k];
+            if (j.type == WT_JOINT_REVOLUTE) {
+                dJointAddHingeTorque(s->joint[k], f);
+                const dJointID a = s->rows[k];
+                dJointSetAMotorAngle(a, 0, s->q[k]);
+                dJointSetAMotorParam(a, dParamFMax2, ctot > 0 ? dInfinity : 0.0);
+                dJointSetAMotorParam(a, dParamVel2, ve);
+                dJointSetAMotorParam(a, dParamCFM2, ctot > 0 ? 1.0 / ctot : c.cfm);
+                const dJointID cr = s->coul[k];
+                dJointSetAMotorParam(cr, dParamFMax, fmax_c);
+                dJointSetAMotorParam(cr, dParamVel, vc);
+                dJointSetAMotorParam(cr, dParamCFM, c.coulomb_cfm);
+            } else {
+                dJointAddSliderForce(s->joint[k], f);
+                const dJointID l = s->rows[k];
+                dJointSetLMotorParam(l, dParamFMax, ctot > 0 ? dInfinity : 0.0);
+                dJointSetLMotorParam(l, dParamVel, ve);
+                dJointSetLMotorParam(l, dParamCFM, ctot > 0 ? 1.0 / ctot : c.cfm);
+                const dJointID cr = s->coul[k];
+                dJointSetLMotorParam(cr, dParamFMax, fmax_c);
+                dJointSetLMotorParam(cr, dParamVel, vc);
+                dJointSetLMotorParam(cr, dParamCFM, c.coulomb_cfm);
+            }
+        }
+        make_contact(s);
+        dWorldStep(s->world, h);
+        dJointGroupEmpty(s->contacts);
+        // A sliding joint whose row velocity (same geometry as the row would
+        // have had) kept its sign: (v', −τc·sign) satisfies the row's
+        // complementarity conditions, so it is the LCP's (unique) solution.
+        // Otherwise restore the bodies and redo the step with the row.
+        bool redo = false;
+        for (int k = 0; k < n; ++k)
+            if (slide[k] && !(row_rate(s, k, geom[k]) * slide[k] > 0)) {
+                slide[k] = 0;
+                redo = true;
+            }
+        if (!redo || attempt >= n) break;
+        for (int k = 0; k < n; ++k) restore_body(s->link[k], saved[k]);
+        if (s->ee) restore_body(s->ee, saved[n]);
+        s->stats.redone_steps++;
+    }
+    if (s->contact_now) s->stats.contact_steps++;
 
     bool ok = true;
     for (int k = 0; k < n; ++k) {
@@ -688,19 +756,19 @@ int step_once(wt_sim *s)
         if (!std::isfinite(q) || !std::isfinite(qd) || !std::isfinite(i_next[k])) ok = false;
         s->qdd[k] = (qd - s->qd[k]) / h;
         // Stick or slip: the Coulomb row's force (feedback on the link, along the axis).
-        const double tc = c.friction_on ? (double)J(s, k).motor.coulomb : 0.0;
+        // The feedback is λ·axis with the axis the row had at the start of
+        // the step (not the axis now: a wrist joint's axis turns by h·|ω|
+        // during the step, which would hide a saturated row).
         bool slip = true;
-        if (tc > 0) {
+        if (tc[k] > 0 && !slide[k]) {
             const dJointFeedback &fb = s->coul_fb[k];
-            const Vec3 ax = J(s, k).type == WT_JOINT_REVOLUTE ? v3(fb.t1) : v3(fb.f1);
-            double axw[4];
-            if (J(s, k).type == WT_JOINT_REVOLUTE)
-                dJointGetHingeAxis(s->joint[k], axw);
-            else
-                dJointGetSliderAxis(s->joint[k], axw);
-            const double lam = ax.dot(v3(axw));
-            slip = std::fabs(lam) >= tc * (1.0 - 1e-9);
+            const Vec3 f = J(s, k).type == WT_JOINT_REVOLUTE ? v3(fb.t1) : v3(fb.f1);
+            slip = std::fabs(f.dot(geom[k].ax)) >= tc[k] * (1.0 - 1e-9);
         }
+        // A sticking joint cannot move beyond roundoff and the row's creep;
+        // if it has, it slipped (a guard: the anchor must never go stale).
+        if (std::fabs(q - s->q_stick[k]) > 1e-6) slip = true;
+        s->slipping[k] = slip;
         if (slip) s->q_stick[k] = q;
         s->w_rotor[k] = row_rate(s, k, geom[k]);
         s->q[k] = q;
@@ -1067,6 +1135,7 @@ size_t wt_sim_state_bytes(const wt_sim *s, void *buf, size_t len)
         put(b, s->frozen[k]);
         put(b, s->q_stick[k]);
         put(b, s->w_rotor[k]);
+        put(b, (unsigned char)s->slipping[k]);
     }
     put(b, s->rng.s);
     put(b, s->contact_now);

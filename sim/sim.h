@@ -114,6 +114,8 @@ typedef struct {
     double erp, cfm;             /* world joint error reduction / constraint mixing, default 0.2, 1e-10 */
     double stop_erp, stop_cfm;   /* joint stops, default 0.2, 1e-10 */
     double coulomb_cfm;          /* Coulomb row softness (velocity per force), default 1e-10 */
+    int coulomb_rows_always;     /* 0 (default): a sliding joint gets −τc·sign(q̇) as a force (exact,
+                                    see docs/sim.md); 1: the LCP row every step (validation, slower) */
     double contact_k_N_per_m;    /* contact stiffness, > 0, default 2e5 N/m */
     double contact_c_N_s_per_m;  /* contact damping, >= 0, default 2e3 N·s/m */
     double contact_mu;           /* tangential (Coulomb) friction coefficient at the tip, >= 0, default 0 */
@@ -213,6 +215,7 @@ typedef struct {
     uint64_t stop_steps;      /* physics steps with at least one joint on a stop */
     uint64_t contact_steps;   /* physics steps with the tip in contact */
     uint64_t curve_errors;    /* steps where the curve callback failed (no contact made) */
+    uint64_t redone_steps;    /* steps redone because a sliding joint reversed (Coulomb row) */
     int diverged;             /* 1 after a non-finite state (then steps return -EIO) */
 } wt_sim_stats;
 

@@ -10,17 +10,18 @@
 
 #include "sim.h"
 
-static double now_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(id, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 int main(void)
 {
     printf("sim benchmark: lockstep, period 1 ms, physics step 0.1 ms (machine may be shared)\n");
-    printf("  %-10s %6s %10s %10s %10s %8s\n", "robot", "joints", "sim_s", "wall_s", "us/step", "RTF");
+    printf("  %-10s %6s %8s %8s %9s %8s %8s %9s\n", "robot", "joints", "sim_s", "wall_s", "us/step", "RTF",
+           "cpu_s", "RTF(cpu)");
     int fails = 0;
     for (int p = 0; wt_robot_preset_names[p]; ++p) {
         const char *name = wt_robot_preset_names[p];
@@ -32,9 +33,9 @@ int main(void)
         const int n = d.robot.n;
         const double T = n > 3 ? 1.0 : 2.0;
         const long periods = (long)(T / 1e-3);
-        double best = 1e30;
+        double best = 1e30, best_cpu = 1e30;
         for (int rep = 0; rep < 3; ++rep) {
-            const double t0 = now_s();
+            const double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
             for (long k = 0; k < periods; ++k) {
                 double u[WT_MAX_JOINTS];
                 const double t = (double)k * 1e-3;
@@ -42,12 +43,15 @@ int main(void)
                 wt_sim_set_voltages(s, u, n);
                 if (wt_sim_step_period(s)) { fprintf(stderr, "%s: step failed\n", name); ++fails; break; }
             }
-            const double w = now_s() - t0;
+            const double w = clock_s(CLOCK_MONOTONIC) - t0, cpu = clock_s(CLOCK_THREAD_CPUTIME_ID) - c0;
             if (w < best) best = w;
+            if (cpu < best_cpu) best_cpu = cpu;
         }
-        printf("  %-10s %6d %10.2f %10.3f %10.2f %7.1fx\n", name, n, T, best, best / ((double)periods * 10) * 1e6, T / best);
+        printf("  %-10s %6d %8.2f %8.3f %9.2f %7.1fx %8.3f %8.1fx\n", name, n, T, best,
+               best / ((double)periods * 10) * 1e6, T / best, best_cpu, T / best_cpu);
         wt_sim_destroy(s);
     }
-    printf("  targets: >= 50x (2-3 axes), >= 10x (ur5); best of 3 runs each\n");
+    printf("  targets: >= 50x (2-3 axes), >= 10x (ur5); best of 3 runs each; RTF(cpu) uses this\n"
+           "  thread's CPU time, less sensitive to other load on a shared machine\n");
     return fails ? 1 : 0;
 }

@@ -708,6 +708,102 @@ static void test_end_effector_body_is_merged(void **state)
     }
 }
 
+/* Coulomb friction on one free joint (the motor robot, motor open):
+ * a force below τc leaves it at rest (stiction, no creep); above τc it
+ * accelerates at (τ − τc − kv·q̇)/J; coasting, it decelerates at
+ * (τc + kv·q̇)/J, stops and stays stopped (friction never reverses it).
+ * Tolerance 1e-3 relative on accelerations: forward difference over one
+ * 0.1 ms step of a smooth motion. */
+static void test_coulomb_friction(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    parse_robot(k_motor_robot, &d);
+    const wt_joint *j = &d.robot.j[0];
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.motors_on = 0;
+    wt_sim *s = make_sim(&d, &c);
+    const double tc = j->motor.coulomb, kv = j->motor.kv;
+    const double cx = j->link.com_m[0];
+    const double J = j->link.inertia_kg_m2[2] + j->link.mass_kg * cx * cx +
+                     (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
+    double tau = 0.9 * tc;
+    wt_sim_set_joint_force(s, &tau, 1);
+    for (int k = 0; k < 1000; ++k) assert_int_equal(wt_sim_step_period(s), 0);
+    wt_sim_truth t = truth(s);
+    assert_true(fabs(t.q[0]) < 1e-12 && fabs(t.qd[0]) < 1e-9);
+    tau = 1.1 * tc;
+    wt_sim_set_joint_force(s, &tau, 1);
+    assert_int_equal(wt_sim_step(s, 200), 0);
+    t = truth(s);
+    const double a_want = (tau - tc - kv * t.qd[0]) / J;
+    print_message("coulomb: breakaway q̈ %.6g vs %.6g rad/s²\n", t.qdd[0], a_want);
+    assert_true(t.qd[0] > 0 && fabs(t.qdd[0] - a_want) < 1e-3 * a_want);
+    tau = 0;
+    wt_sim_set_joint_force(s, &tau, 1);
+    const double v0 = t.qd[0];
+    assert_int_equal(wt_sim_step(s, 1), 0);
+    t = truth(s);
+    const double d_want = -(tc + kv * t.qd[0]) / J;
+    assert_true(fabs(t.qdd[0] - d_want) < 1e-3 * fabs(d_want));
+    for (int k = 0; k < 100; ++k) assert_int_equal(wt_sim_step_period(s), 0); /* v0/|a| ≈ 8 ms to stop */
+    t = truth(s);
+    print_message("coulomb: coasting from %.4g rad/s stopped at q = %.6g, q̇ = %.3g\n", v0, t.q[0], t.qd[0]);
+    assert_true(fabs(t.qd[0]) < 1e-9);
+    const double q_stop = t.q[0];
+    for (int k = 0; k < 500; ++k) assert_int_equal(wt_sim_step_period(s), 0);
+    assert_true(fabs(truth(s).q[0] - q_stop) < 1e-12);
+    wt_sim_destroy(s);
+}
+
+/* Sliding joints get their Coulomb friction as the force −τc·sign(q̇)
+ * instead of the LCP row, with the step redone whenever a joint reverses
+ * (sim.h). That is the same LCP solution, so trajectories agree with the
+ * always-row solver to roundoff: 1e-9 rad | m after 2 s of reversing
+ * voltages (measured <= 2.5e-14: damped systems keep roundoff small). This
+ * test found a real bug: the slip test read the row's force along the
+ * joint axis of the end of the step, which on a wrist had turned enough to
+ * hide a saturated row.
+ * Seed 99 for the voltage phases. */
+static void test_sliding_friction_shortcut_exact(void **state)
+{
+    (void)state;
+    for (int p = 0; wt_robot_preset_names[p]; ++p) {
+        wt_robot_desc d;
+        wt_test_preset(wt_robot_preset_names[p], &d);
+        const int n = d.robot.n;
+        wt_sim_config c;
+        wt_sim_config_default(&c);
+        wt_sim *a = make_sim(&d, &c);
+        c.coulomb_rows_always = 1;
+        wt_sim *b = make_sim(&d, &c);
+        wt_rng g;
+        wt_rng_seed(&g, 99);
+        double ph[WT_MAX_JOINTS];
+        for (int i = 0; i < n; ++i) ph[i] = wt_rng_uniform(&g, 0, 2 * M_PI);
+        double worst = 0;
+        for (int k = 0; k < 2000; ++k) {
+            double u[WT_MAX_JOINTS];
+            for (int i = 0; i < n; ++i) u[i] = 0.08 * d.robot.j[i].motor.supply_V * sin(2 * M_PI * 1.5 * k * 1e-3 + ph[i]);
+            wt_sim_set_voltages(a, u, n);
+            wt_sim_set_voltages(b, u, n);
+            assert_int_equal(wt_sim_step_period(a), 0);
+            assert_int_equal(wt_sim_step_period(b), 0);
+            const wt_sim_truth ta = truth(a), tb = truth(b);
+            for (int i = 0; i < n; ++i) worst = fmax(worst, fabs(ta.q[i] - tb.q[i]));
+        }
+        wt_sim_stats st;
+        wt_sim_get_stats(a, &st);
+        print_message("%s: sliding-friction shortcut vs LCP row every step: max |Δq| %.3g, %llu steps redone\n", d.name,
+                      worst, (unsigned long long)st.redone_steps);
+        assert_true(worst < 1e-9);
+        assert_true(st.redone_steps > 0); /* the reversal path was exercised */
+        wt_sim_destroy(a);
+        wt_sim_destroy(b);
+    }
+}
+
 /* Stiction: rtt's radial arm S3 with its column spinning stays where it is
  * (the centrifugal pull, ~1.3 N, is below τc = 4 N) — the stick anchor keeps
  * ODE's O(h) geometric drift of a slider in a rotating parent from creeping.
@@ -995,6 +1091,8 @@ int main(void)
         cmocka_unit_test(test_workpiece_geometry),
         cmocka_unit_test(test_lockstep_repeatable),
         cmocka_unit_test(test_end_effector_body_is_merged),
+        cmocka_unit_test(test_coulomb_friction),
+        cmocka_unit_test(test_sliding_friction_shortcut_exact),
         cmocka_unit_test(test_stiction_and_stops),
         cmocka_unit_test(test_encoder_dropout),
         cmocka_unit_test(test_realtime_clock),
