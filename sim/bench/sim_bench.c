@@ -3,9 +3,14 @@
  * slow sinusoidal voltages (motors, friction and rotor inertia on).
  * Targets (issue 5): >= 50x real time for the 2-3 axis robots, >= 10x for ur5.
  * A benchmark, not a test: it prints numbers and always exits 0 unless the
- * simulator fails. */
+ * simulator fails.
+ *
+ *   sim_bench [--dt S] [--merged]   other physics steps / the end effector
+ *                                   merged into link n, for comparison */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "sim.h"
@@ -17,9 +22,18 @@ static double clock_s(clockid_t id)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
-    printf("sim benchmark: lockstep, period 1 ms, physics step 0.1 ms (machine may be shared)\n");
+    wt_sim_config cfg;
+    wt_sim_config_default(&cfg);
+    for (int i = 1; i < argc; ++i) {
+        if (!strcmp(argv[i], "--merged")) cfg.merge_end_effector = 1;
+        else if (!strcmp(argv[i], "--dt") && i + 1 < argc) cfg.dt_s = atof(argv[++i]);
+        else { fprintf(stderr, "usage: sim_bench [--dt S] [--merged]\n"); return 2; }
+    }
+    const long spp = (long)(cfg.period_s / cfg.dt_s + 0.5);
+    printf("sim benchmark: lockstep, period 1 ms, physics step %g ms%s (machine may be shared)\n", cfg.dt_s * 1e3,
+           cfg.merge_end_effector ? ", end effector merged into link n" : "");
     printf("  %-10s %6s %8s %8s %9s %8s %8s %9s\n", "robot", "joints", "sim_s", "wall_s", "us/step", "RTF",
            "cpu_s", "RTF(cpu)");
     int fails = 0;
@@ -29,7 +43,7 @@ int main(void)
         char err[512];
         if (wt_robot_preset(name, &d, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
         wt_sim *s;
-        if (wt_sim_create(&d, NULL, &s, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+        if (wt_sim_create(&d, &cfg, &s, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
         const int n = d.robot.n;
         const double T = n > 3 ? 1.0 : 2.0;
         const long periods = (long)(T / 1e-3);
@@ -48,7 +62,7 @@ int main(void)
             if (cpu < best_cpu) best_cpu = cpu;
         }
         printf("  %-10s %6d %8.2f %8.3f %9.2f %7.1fx %8.3f %8.1fx\n", name, n, T, best,
-               best / ((double)periods * 10) * 1e6, T / best, best_cpu, T / best_cpu);
+               best / ((double)periods * (double)spp) * 1e6, T / best, best_cpu, T / best_cpu);
         wt_sim_destroy(s);
     }
     printf("  targets: >= 50x (2-3 axes), >= 10x (ur5); best of 3 runs each; RTF(cpu) uses this\n"
