@@ -66,7 +66,11 @@ MassProps combine(const MassProps &a, const MassProps &b)
 {
     MassProps s;
     s.m = a.m + b.m;
-    if (s.m <= 0) return s;
+    if (s.m <= 0) { // massless (an inertia without mass is still kept)
+        s.c = a.c;
+        s.I = a.I + b.I;
+        return s;
+    }
     s.c = (a.m * a.c + b.m * b.c) / s.m;
     s.I = a.I + steiner(a.m, a.c - s.c) + b.I + steiner(b.m, b.c - s.c);
     return s;

@@ -160,9 +160,11 @@ int wt_sim_set_joint_force(wt_sim *s, const double tau[], int n);
 
 /* ---------------------------------------------------------------- time */
 
-/* Advance one control period (period_s/dt_s physics steps). In
- * WT_SIM_REALTIME mode, then wait for the period's wall-clock deadline.
- * -EIO if the integration diverged. */
+/* Advance to the next control-period boundary: one whole period
+ * (period_s/dt_s physics steps) unless wt_sim_step left the time between
+ * boundaries, then the rest of that period. In WT_SIM_REALTIME mode, then
+ * wait for the period's wall-clock deadline. -EIO if the integration
+ * diverged. */
 int wt_sim_step_period(wt_sim *s);
 
 /* Advance n_steps >= 0 physics steps, never sleeping. -EINVAL (n < 0), -EIO. */
