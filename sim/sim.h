@@ -37,7 +37,9 @@
  *    kv is an implicit viscous row, Coulomb is a velocity-zero row with force
  *    bounded by ±τc, solved exactly by ODE's LCP (dWorldStep), so a joint
  *    whose net load is below τc stays at rest (no creep beyond
- *    cfg.coulomb_cfm·τc).
+ *    cfg.coulomb_cfm·τc; a stick anchor stops geometric drift). A sliding
+ *    joint gets −τc·sign(q̇) as a force instead of the row, and the step is
+ *    redone with the row if the joint reverses: the same LCP solution.
  *  - Workpiece contact at the tool tip (a sphere of cfg.tip_radius_m at the
  *    TCP) with a plane, a cylinder or an extruded curve f(x, y) = 0, through an
  *    ODE contact whose ERP/CFM come from the stiffness cfg.contact_k and
@@ -76,9 +78,11 @@
  *
  * Threads: a wt_sim is not thread-safe; use each from one thread at a time.
  * Separate sims are independent. Cost per physics step: one dWorldStep over
- * n + 1 bodies and about 5n + 6 + 2n constraint rows (O(rows³) LCP); see the
- * benchmark in docs/sim.md. Creation allocates; stepping does not (beyond
- * ODE's internal arena, reserved on the first step).
+ * n + 1 bodies and 6n + 6 constraint rows, plus one per sticking joint, per
+ * joint on a stop and for a contact (O(rows³) LCP): 2.3–3 µs for two axes,
+ * ~14 µs for ur5 (docs/sim.md); rarely a step is redone (a sliding joint
+ * reversing). Creation allocates; stepping does not (beyond ODE's internal
+ * arena, reserved on the first step).
  */
 #ifndef WT_SIM_H
 #define WT_SIM_H

@@ -850,6 +850,22 @@ static void test_stiction_and_stops(void **state)
     assert_true(st.stop_steps > 0);
     assert_true(t.q[1] < 2.8 + 1e-3 && t.q[1] > 2.79);
     assert_true(fabs(t.qd[1]) < 1e-3);
+    /* a prismatic joint falling onto its stop with friction on (the stop and
+     * the Coulomb row are both rigid rows on that axis): pp_gantry's y axis,
+     * motors open, drops from 0.05 m onto q_min = 0 and rests there */
+    wt_robot_desc pp;
+    wt_test_preset("pp_gantry", &pp);
+    wt_sim_config cp;
+    wt_sim_config_default(&cp);
+    cp.motors_on = 0;
+    wt_sim *g = make_sim(&pp, &cp);
+    const double qp[2] = { 0.05, 0 };
+    wt_sim_set_state(g, qp, NULL, NULL, 2);
+    for (int k = 0; k < 1000; ++k) assert_int_equal(wt_sim_step_period(g), 0);
+    const wt_sim_truth tg = truth(g);
+    print_message("pp_gantry y dropped onto its stop: q1 = %.3g m, qd1 = %.3g m/s\n", tg.q[0], tg.qd[0]);
+    assert_true(tg.q[0] > -1e-3 && tg.q[0] <= 1e-9 && fabs(tg.qd[0]) < 1e-6);
+    wt_sim_destroy(g);
     /* a wide-range revolute joint (rp_helix, ±4π) unwraps past ±π */
     wt_robot_desc rp;
     wt_test_preset("rp_helix", &rp);
