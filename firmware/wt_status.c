@@ -14,6 +14,7 @@ const char *wt_status_str(wt_status st)
     case WT_E_NO_INTERSECTION: return "no-intersection";
     case WT_E_RANGE: return "out-of-range";
     case WT_E_STATE: return "bad-state";
+    case WT_E_CAPACITY: return "capacity";
     case WT_STATUS_COUNT: break;
     }
     return "unknown";

@@ -31,6 +31,7 @@ typedef enum {
     WT_E_NO_INTERSECTION, /* two surfaces do not meet (near the start point) */
     WT_E_RANGE,         /* a value would overflow its representation */
     WT_E_STATE,         /* the call is not allowed in the current state */
+    WT_E_CAPACITY,      /* a caller-provided buffer (table) is too small */
     WT_STATUS_COUNT
 } wt_status;
 

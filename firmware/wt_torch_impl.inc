@@ -1,0 +1,74 @@
+/* wt_torch_impl.inc — template body of wt_torch.h (wt_torch_f32.c,
+ * wt_torch_f64.c). Not a header. */
+#include <stddef.h>
+
+#include "wt_torch.h"
+
+typedef WT_REAL real;
+#define ZERO WT_C(0.0)
+#define ONE WT_C(1.0)
+#define TCFG WT_SFX(wt_torch_cfg)
+#define TTGT WT_SFX(wt_torch_target)
+#define ANG_MAX WT_C(1.4835298641951802) /* 85° */
+
+wt_status WT_SFX(wt_torch_check)(const TCFG *c)
+{
+    if (!c) return WT_E_ARG;
+    if (!WT_ISFINITE(c->work_rad) || !WT_ISFINITE(c->travel_rad)) return WT_E_NONFINITE;
+    if (!(WT_FABS(c->work_rad) < ANG_MAX) || !(WT_FABS(c->travel_rad) < ANG_MAX)) return WT_E_ARG;
+    return WT_OK;
+}
+
+static void m3mul(const real A[9], const real B[9], real C[9])
+{
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) C[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
+}
+
+wt_status WT_SFX(wt_torch_target_at)(const WT_SFX(wt_seam_point) *pt, const TCFG *c, real sd, real sdd,
+                                     const WT_SFX(wt_weave_offset) *wv, TTGT *o)
+{
+    if (!pt || !o) return WT_E_ARG;
+    wt_status st = WT_SFX(wt_torch_check)(c);
+    if (st != WT_OK) return st;
+    if (!WT_ISFINITE(sd) || !WT_ISFINITE(sdd)) return WT_E_NONFINITE;
+    const int bis = c->bisect && pt->has_corner;
+    const real w = bis ? pt->corner_rad / 2 + c->work_rad : c->work_rad;
+    if (!(WT_FABS(w) < ANG_MAX)) return WT_E_ARG;
+    const real wd = bis ? pt->dcorner * sd / 2 : ZERO;
+    const real wdd = bis ? (pt->ddcorner * sd * sd + pt->dcorner * sdd) / 2 : ZERO;
+    const real sg = pt->side < ZERO ? -ONE : ONE;
+    /* E⁻¹ = Rx(−σw)·Ry(−γ)·Rx(π) */
+    const real th = -sg * w, ga = -c->travel_rad;
+    const real cx = WT_COS(th), sx = WT_SIN(th), cy = WT_COS(ga), sy = WT_SIN(ga);
+    const real Rx[9] = { ONE, ZERO, ZERO, ZERO, cx, -sx, ZERO, sx, cx };
+    const real Ry[9] = { cy, ZERO, sy, ZERO, ONE, ZERO, -sy, ZERO, cy };
+    const real Rpi[9] = { ONE, ZERO, ZERO, ZERO, -ONE, ZERO, ZERO, ZERO, -ONE };
+    real M1[9], Ei[9], RW[9], Rt[9];
+    m3mul(Rx, Ry, M1);
+    m3mul(M1, Rpi, Ei);
+    for (int i = 0; i < 3; ++i) { RW[3 * i] = pt->t[i]; RW[3 * i + 1] = pt->us[i]; RW[3 * i + 2] = pt->ns[i]; }
+    m3mul(RW, Ei, Rt);
+    real p[3];
+    st = WT_SFX(wt_weave_apply)(pt, sd, sdd, wv, p, o->v, o->a);
+    if (st != WT_OK) return st;
+    for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k) o->T[4 * r + k] = Rt[3 * r + k];
+        o->T[4 * r + 3] = p[r];
+    }
+    o->T[12] = ZERO; o->T[13] = ZERO; o->T[14] = ZERO; o->T[15] = ONE;
+    real wW[3], wWd[3], wxt[3];
+    for (int i = 0; i < 3; ++i) {
+        wW[i] = sd * pt->dW[i];
+        wWd[i] = sdd * pt->dW[i] + sd * sd * pt->ddW[i];
+    }
+    wxt[0] = wW[1] * pt->t[2] - wW[2] * pt->t[1];
+    wxt[1] = wW[2] * pt->t[0] - wW[0] * pt->t[2];
+    wxt[2] = wW[0] * pt->t[1] - wW[1] * pt->t[0];
+    for (int i = 0; i < 3; ++i) {
+        o->w[i] = wW[i] - sg * wd * pt->t[i];
+        o->dw[i] = wWd[i] - sg * wdd * pt->t[i] - sg * wd * wxt[i];
+    }
+    o->work_rad = w;
+    return WT_OK;
+}
