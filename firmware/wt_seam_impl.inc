@@ -769,6 +769,22 @@ static wt_status march(const SURF *s1, const SURF *s2, int dir, real tol, const 
     return correct(s1, s2, tol, x);
 }
 
+/* The table step: WT_SEAM_BUILD_SUBSTEPS RK4 steps of h/n, then the corrector.
+ * RK4's phase error on a curve of curvature κ is ≈ (hκ)⁴/120 per unit length;
+ * the sub-steps divide the accumulated arc-length error by n⁴ (256). */
+#define WT_SEAM_BUILD_SUBSTEPS 4
+static wt_status march_build(const SURF *s1, const SURF *s2, int dir, real tol, const real x0[3], real h, real x[3])
+{
+    real y[3];
+    v_copy(y, x0);
+    for (int k = 0; k < WT_SEAM_BUILD_SUBSTEPS; ++k) {
+        const wt_status st = rk4(s1, s2, dir, y, h / WT_SEAM_BUILD_SUBSTEPS, x);
+        if (st != WT_OK) return st;
+        v_copy(y, x);
+    }
+    return correct(s1, s2, tol, x);
+}
+
 /* ---- tracing one segment ---- */
 enum { END_CLOSE = 0, END_LENGTH = 1, END_PLANE = 2 };
 typedef struct {
@@ -800,7 +816,7 @@ static wt_status trace_seg(SEAM *sm, const SURF *s1, const SURF *s2, int dir, co
         if (st != WT_OK) return st;
         if (v_norm(J.d2) * h > WT_C(0.25)) return WT_E_ARG; /* step too coarse for the curvature */
         real xn[3];
-        if ((st = march(s1, s2, dir, tol, x, h, xn)) != WT_OK) return st;
+        if ((st = march_build(s1, s2, dir, tol, x, h, xn)) != WT_OK) return st;
         const real sk = (real)k * h;
         real sig = -ONE;     /* end inside this step at x + σ */
         int fin = 0;
@@ -928,7 +944,7 @@ static wt_status place_check(const real P[16])
 
 wt_status WT_SFX(wt_seam_def_default)(SDEF *def, wt_seam_kind kind)
 {
-    if (!def || (int)kind < 0 || kind >= WT_SEAM_KIND_COUNT) return WT_E_ARG;
+    if (!def || (unsigned)kind >= (unsigned)WT_SEAM_KIND_COUNT) return WT_E_ARG;
     /* zero everything (no memset in the core: plain loop over a byte view) */
     unsigned char *b = (unsigned char *)def;
     for (size_t i = 0; i < sizeof *def; ++i) b[i] = 0;

@@ -33,7 +33,7 @@ const char *wt_weave_shape_str(wt_weave_shape s)
 wt_status WT_SFX(wt_weave_check)(const WCFG *c)
 {
     if (!c) return WT_E_ARG;
-    if ((int)c->shape < 0 || c->shape >= WT_WEAVE_SHAPE_COUNT) return WT_E_ARG;
+    if ((unsigned)c->shape >= (unsigned)WT_WEAVE_SHAPE_COUNT) return WT_E_ARG;
     if (c->shape == WT_WEAVE_NONE) return WT_OK;
     const real v[10] = { c->amplitude_m, c->freq_hz, c->length_m, c->height_m, c->bias_m,
                          c->dwell_left, c->dwell_centre, c->dwell_right, c->round, c->ramp_m };
