@@ -759,11 +759,11 @@ static wt_status isect_jet(const SURF *s1, const SURF *s2, int dir, const real x
     return WT_OK;
 }
 
-/* The point at distance d (0 <= d <= ~h) along the curve from node x0. */
+/* The point at signed distance d (|d| <= ~h) along the curve from node x0. */
 static wt_status march(const SURF *s1, const SURF *s2, int dir, real tol, const real x0[3], real d, real x[3])
 {
     wt_status st = WT_OK;
-    if (d > ZERO) st = rk4(s1, s2, dir, x0, d, x);
+    if (r_abs(d) > ZERO) st = rk4(s1, s2, dir, x0, d, x);
     else v_copy(x, x0);
     if (st != WT_OK) return st;
     return correct(s1, s2, tol, x);
@@ -1353,11 +1353,21 @@ static wt_status traced_point(const SEAM *sm, real s, SPT *out)
     }
     real d = sig - (real)i * h;
     if (d < ZERO) d = ZERO;
+    /* predict from the nearer node (|step| <= h/2, backward RK4 from node
+     * i+1 when past the middle): exact at every node, local error /32 */
+    uint32_t from = i;
+    if (g->nodes >= 2) {
+        const real s_next = (i + 2 == g->nodes) ? g->length_m : (real)(i + 1) * h;
+        if (d > (s_next - (real)i * h) / 2) {
+            from = i + 1;
+            d = sig - s_next; /* <= 0 */
+        }
+    }
     SURF ptmp;
     const SURF *s1, *s2;
     seg_surfaces(sm, k, &ptmp, &s1, &s2);
     real x[3];
-    wt_status st = march(s1, s2, g->dir, sm->tol_m, sm->table[g->node0 + i].p_m, d, x);
+    wt_status st = march(s1, s2, g->dir, sm->tol_m, sm->table[g->node0 + from].p_m, d, x);
     if (st != WT_OK) return st;
     jet J;
     if ((st = isect_jet(s1, s2, g->dir, x, &J)) != WT_OK) return st;

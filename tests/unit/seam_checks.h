@@ -4,9 +4,10 @@
  * seam, (f(s−2h) − 8f(s−h) + 8f(s+h) − f(s+2h))/12h: truncation h⁴f⁽⁵⁾/30
  * and rounding ≈ eps·|f|/h, so with h = 1e-4 m and curvatures below 50 /m both
  * stay below 1e-9 relative. Traced seams add the arc-length error of the RK4
- * predictor between table nodes (≈ (κ·step)⁵·step/120 ≈ 1e-11 m at a 2 mm step),
- * which a difference across a node boundary turns into ≈ 1e-7: hence the two
- * tolerances below.
+ * predictor, which runs at most half a node spacing from the nearer node:
+ * ≈ (κ·h/2)⁴·(h/2)/120, 2e-12 m at κ·h = 0.05 and 1e-10 m on the superellipse
+ * corners (κ·h = 0.11); a 1e-4 m difference sees it as up to ≈ 1e-7 of the
+ * derivative: hence the two tolerances below.
  *
  * Include after <cmocka.h>. */
 #ifndef SEAM_CHECKS_H
@@ -19,7 +20,7 @@
 #include "wt_seam.h"
 
 #define TOL_FD_ANALYTIC 1e-8 /* relative, analytic kinds */
-#define TOL_FD_TRACED 2e-6   /* relative, traced kinds (see above) */
+#define TOL_FD_TRACED 2e-7
 
 static inline double n3(const double *a) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 static inline double d3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
