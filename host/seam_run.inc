@@ -14,6 +14,11 @@ static int RUN_FN(const wt_seamspec *sp, const seam_opts *o)
         free(tab);
         return WT_EXIT_USAGE;
     }
+    if (o->overlap > 0 && !N(wt_seam_is_closed)(&sm)) {
+        cli_err("seam", "--overlap %g: only a closed seam can be welded past its start", o->overlap);
+        free(tab);
+        return WT_EXIT_USAGE;
+    }
     const N(wt_travel_limits) lim = { (R)o->speed, (R)o->accel, (R)o->jerk };
     wt_status st = N(wt_travel_plan_seam)(&tr, &lim, &sm, (R)o->overlap);
     if (st != WT_OK) {
@@ -29,7 +34,10 @@ static int RUN_FN(const wt_seamspec *sp, const seam_opts *o)
         free(tab);
         return WT_EXIT_USAGE;
     }
-    const long nrows = (long)nrows_d;
+    /* rows at k·dt, and a last one at exactly T when T is not on the grid */
+    const long ngrid = (long)nrows_d;
+    const int extra = T - (double)(ngrid - 1) * o->dt > 1e-9 * o->dt;
+    const long nrows = ngrid + extra;
     const uint32_t nseg = N(wt_seam_segments)(&sm);
     if (o->fmt == FMT_SUMMARY) {
         N(wt_seam_point) p0, p1;
@@ -92,7 +100,7 @@ static int RUN_FN(const wt_seamspec *sp, const seam_opts *o)
         jw_key(&jw, "rows"); jw_arr(&jw);
     }
     for (long k = 0; k < nrows; ++k) {
-        const double t = (double)k * o->dt;
+        const double t = k < ngrid ? (double)k * o->dt : T;
         N(wt_travel_state) ts;
         N(wt_seam_point) pt;
         N(wt_seam_motion) mo;
@@ -120,7 +128,7 @@ static int RUN_FN(const wt_seamspec *sp, const seam_opts *o)
                                  (double)a[0], (double)a[1], (double)a[2],
                                  (double)mo.w[0], (double)mo.w[1], (double)mo.w[2] };
         if (o->fmt == FMT_CSV) {
-            for (int i = 0; i < 25; ++i) printf(i ? ",%.10g" : "%.10g", row[i]);
+            for (int i = 0; i < 25; ++i) printf(i ? ",%.12g" : "%.12g", row[i]);
             putchar('\n');
         } else {
             jw_num_arr(&jw, row, 25);

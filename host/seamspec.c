@@ -245,7 +245,8 @@ static const char *const surf_words[] = { "plane", "sphere", "cylinder", "cone",
  * Returns 1 if given, 0 if not (sf untouched), -1 on error. */
 static int parse_surface(P *ps, const char *sel, const char *prefix, wt_surface_f64 *sf)
 {
-    static char keybuf[32][40];
+    /* prefixed key names, kept for the `known` list: 3 prefixes × 13 names */
+    static char keybuf[64][40];
     static int nk;
     int kind;
     const int r = g_word(ps, sel, surf_words, &kind);
@@ -267,7 +268,7 @@ static int parse_surface(P *ps, const char *sel, const char *prefix, wt_surface_
         const char *found = NULL;
         for (int j = 0; j < nk; ++j)
             if (!strcmp(keybuf[j], want)) found = keybuf[j];
-        if (!found && nk < 32) {
+        if (!found && nk < 64) {
             snprintf(keybuf[nk], sizeof keybuf[nk], "%s", want);
             found = keybuf[nk++];
         }
