@@ -109,11 +109,15 @@
  * nodes (run before motion, never in the cycle), plus ≤ 60 Levenberg–Marquardt
  * iterations to project the start point and ≤ 12 secant steps per segment end.
  * wt_seam_eval: analytic kinds O(1), ≈ 150 flops and 2 sin/cos; traced kinds:
- * O(log₂ segments) lookup + 4 tangent-field evaluations (RK4) + ≤ 4 Newton
- * iterations (normally 1) + one jet evaluation (two surface Hessians, 4
- * solves by cross products) — a few hundred flops and ≈ 15 square roots for
- * the quadrics; SUPERELLIPSE adds ≈ 14 powf; CALLBACK surfaces cost 10
- * callback calls (RK4 4, Newton ≤ 4 + jets 3). Measured in `make bench`.
+ * O(log₂ segments) lookup + one RK4 step (4 tangent-field evaluations) +
+ * corrector and jets in one pass (two surface evaluations with Hessians,
+ * usually no Newton step, at most WT_SEAM_NEWTON_MAX) + one 3×3 inverse for
+ * the three jet solves. CALLBACK surfaces are called 12 times (RK4 8, jets 2,
+ * Hessian differences 2); SUPERELLIPSE adds powf calls. Measured on the
+ * Cortex-M4F instruction set (make bench, QEMU -icount): line 0.9k, arc/helix
+ * 1.1k, circle 4.2k, saddle 4.1k, passes 3.6k, superellipse 7.1k instructions
+ * per call; a whole cycle on the saddle (travel + eval + weave + torch) 6.2k
+ * — about 50 µs at 168 MHz (cycles ≈ 1.2–1.6 × instructions).
  * No loop in eval runs longer than a compile-time constant.
  *
  * ------------------------------------------------------------------ errors

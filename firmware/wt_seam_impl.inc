@@ -314,51 +314,44 @@ static wt_status surf_raw(const SURF *sf, const real x[3], real *f, real g[3], r
     return st;
 }
 
-/* Full jet at x along unit direction t (for Hd, Hdd), normalised rows. */
-static wt_status surf_jet(const SURF *sf, const real x[3], const real t[3], int need_d, sjet *j)
+/* Directional derivatives of the Hessian along unit t at x, scaled by k
+ * (= 1/|∇φ| at x, as j->H already is): Hd = dH/dt, Hdd = d²H/dt². Zero for
+ * the quadrics, analytic for the superellipse, central differences of the
+ * Hessian for callbacks (2 more calls). */
+static wt_status surf_dd(const SURF *sf, const real x[3], const real t[3], real k, sjet *j)
 {
-    wt_status st = surf_raw(sf, x, &j->f, j->g, j->H);
-    if (st != WT_OK) return st;
     for (int i = 0; i < 9; ++i) { j->Hd[i] = ZERO; j->Hdd[i] = ZERO; }
-    if (need_d) {
-        if (sf->kind == WT_SURF_SUPERELLIPSE) {
-            real X, Y, c, s;
-            plane_xy(sf, x, &X, &Y, &c, &s);
-            const real n = sf->exponent, a = sf->semi_m[0], b = sf->semi_m[1];
-            const real u = X / a, v = Y / b, au = r_abs(u), av = r_abs(v);
-            const real qu = WS_POW(au, n - 4), qv = WS_POW(av, n - 4); /* n >= 4: finite */
-            const real tX = c * t[0] + s * t[1], tY = -s * t[0] + c * t[1];
-            const real k3 = n * (n - 1) * (n - 2), k4 = k3 * (n - 3);
-            /* ∂³φ/∂X³ = k3 |u|^(n−3) sgn(u) / a³ = k3 |u|^(n−4) u / a³ */
-            const real TX = k3 * qu * u / (a * a * a), TY = k3 * qv * v / (b * b * b);
-            const real QX = k4 * qu / (a * a * a * a), QY = k4 * qv / (b * b * b * b);
-            const real g0[2] = { ZERO, ZERO };
-            const real Hd_l[3] = { TX * tX, TY * tY, ZERO }, Hdd_l[3] = { QX * tX * tX, QY * tY * tY, ZERO };
-            real gd[3];
-            rot_back(c, s, g0, Hd_l, gd, j->Hd);
-            rot_back(c, s, g0, Hdd_l, gd, j->Hdd);
-            if (sf->flip)
-                for (int i = 0; i < 9; ++i) { j->Hd[i] = -j->Hd[i]; j->Hdd[i] = -j->Hdd[i]; }
-        } else if (sf->kind == WT_SURF_CALLBACK) {
-            const real h = sf->fd_step_m > ZERO ? sf->fd_step_m
-                                                : (WT_REAL_INSTANCE == 32 ? WT_C(1e-3) : WT_C(1e-4));
-            real xp[3], xm[3], fp, fm, gp[3], gm[3], Hp[9], Hm[9];
-            v_axpy(xp, x, h, t);
-            v_axpy(xm, x, -h, t);
-            st = surf_raw(sf, xp, &fp, gp, Hp);
-            if (st == WT_OK) st = surf_raw(sf, xm, &fm, gm, Hm);
-            if (st != WT_OK) return st;
-            for (int i = 0; i < 9; ++i) {
-                j->Hd[i] = (Hp[i] - Hm[i]) / (2 * h);
-                j->Hdd[i] = (Hp[i] - 2 * j->H[i] + Hm[i]) / (h * h);
-            }
+    if (sf->kind == WT_SURF_SUPERELLIPSE) {
+        real X, Y, c, s;
+        plane_xy(sf, x, &X, &Y, &c, &s);
+        const real n = sf->exponent, a = sf->semi_m[0], b = sf->semi_m[1];
+        const real u = X / a, v = Y / b, au = r_abs(u), av = r_abs(v);
+        const real qu = WS_POW(au, n - 4), qv = WS_POW(av, n - 4); /* n >= 4: finite */
+        const real tX = c * t[0] + s * t[1], tY = -s * t[0] + c * t[1];
+        const real k3 = n * (n - 1) * (n - 2), k4 = k3 * (n - 3);
+        /* ∂³φ/∂X³ = k3 |u|^(n−3) sgn(u) / a³ = k3 |u|^(n−4) u / a³ */
+        const real TX = k3 * qu * u / (a * a * a), TY = k3 * qv * v / (b * b * b);
+        const real QX = k4 * qu / (a * a * a * a), QY = k4 * qv / (b * b * b * b);
+        const real g0[2] = { ZERO, ZERO };
+        const real Hd_l[3] = { TX * tX, TY * tY, ZERO }, Hdd_l[3] = { QX * tX * tX, QY * tY * tY, ZERO };
+        real gd[3];
+        rot_back(c, s, g0, Hd_l, gd, j->Hd);
+        rot_back(c, s, g0, Hdd_l, gd, j->Hdd);
+        const real ks = sf->flip ? -k : k;
+        for (int i = 0; i < 9; ++i) { j->Hd[i] *= ks; j->Hdd[i] *= ks; }
+    } else if (sf->kind == WT_SURF_CALLBACK) {
+        const real h = sf->fd_step_m > ZERO ? sf->fd_step_m : (WT_REAL_INSTANCE == 32 ? WT_C(1e-3) : WT_C(1e-4));
+        real xp[3], xm[3], fp, fm, gp[3], gm[3], Hp[9], Hm[9];
+        v_axpy(xp, x, h, t);
+        v_axpy(xm, x, -h, t);
+        wt_status st = surf_raw(sf, xp, &fp, gp, Hp);
+        if (st == WT_OK) st = surf_raw(sf, xm, &fm, gm, Hm);
+        if (st != WT_OK) return st;
+        for (int i = 0; i < 9; ++i) {
+            j->Hd[i] = (Hp[i] - Hm[i]) * k / (2 * h);
+            j->Hdd[i] = ((Hp[i] + Hm[i]) * k - 2 * j->H[i]) / (h * h);
         }
     }
-    j->gn = v_norm(j->g);
-    if (!(j->gn > WT_EPS)) return WT_E_SINGULAR;
-    const real k = ONE / j->gn;
-    v_scale(j->g, j->g, k);
-    for (int i = 0; i < 9; ++i) { j->H[i] *= k; j->Hd[i] *= k; j->Hdd[i] *= k; }
     return WT_OK;
 }
 
@@ -394,13 +387,11 @@ static void normal_jet(const sjet *s, const real t[3], const real x2[3], real n[
     m_mul(g2, s->H, x2);
     m_mul(a, s->Hd, t);
     v_add(g2, g2, a);
-    const real rho = v_norm(s->g); /* 1 after normalisation, kept general */
-    v_scale(n, s->g, ONE / rho);
+    v_copy(n, s->g); /* ρ = |g| = 1: surf_jet normalised g, H, Hd at the point */
     const real r1 = v_dot(n, g1);
     v_axpy(n1, g1, -r1, n);
-    v_scale(n1, n1, ONE / rho);
     const real r2 = v_dot(n1, g1) + v_dot(n, g2);
-    for (int i = 0; i < 3; ++i) n2[i] = (g2[i] - 2 * n1[i] * r1 - n[i] * r2) / rho;
+    for (int i = 0; i < 3; ++i) n2[i] = g2[i] - 2 * n1[i] * r1 - n[i] * r2;
 }
 
 /* Assemble the world point from a jet. side: ±1. */
@@ -571,19 +562,19 @@ static void seg_surfaces(const SEAM *sm, uint32_t seg, SURF *plane_tmp, const SU
     }
 }
 
-/* Unit tangent field dir·(ĝ2 × ĝ1)/|ĝ2 × ĝ1|. */
+/* Unit tangent field dir·(ĝ2 × ĝ1)/|ĝ2 × ĝ1| (one square root, one divide). */
 static wt_status tangent_at(const SURF *s1, const SURF *s2, int dir, const real x[3], real t[3])
 {
     real f1, f2, g1[3], g2[3];
     wt_status st = surf_raw(s1, x, &f1, g1, NULL);
     if (st == WT_OK) st = surf_raw(s2, x, &f2, g2, NULL);
     if (st != WT_OK) return st;
-    const real n1 = v_norm(g1), n2 = v_norm(g2);
-    if (!(n1 > WT_EPS) || !(n2 > WT_EPS)) return WT_E_SINGULAR;
+    const real q1 = v_dot(g1, g1), q2 = v_dot(g2, g2);
+    if (!(q1 > WT_EPS * WT_EPS) || !(q2 > WT_EPS * WT_EPS)) return WT_E_SINGULAR;
     v_cross(t, g2, g1);
-    const real nt = v_norm(t);
-    if (!(nt > WT_C(1e-4) * n1 * n2)) return WT_E_SINGULAR; /* surfaces tangent (< 0.006°) */
-    v_scale(t, t, (dir < 0 ? -ONE : ONE) / nt);
+    const real qt = v_dot(t, t);
+    if (!(qt > WT_C(1e-8) * q1 * q2)) return WT_E_SINGULAR; /* surfaces tangent (< 0.006°) */
+    v_scale(t, t, (dir < 0 ? -ONE : ONE) / WT_SQRT(qt));
     return WT_OK;
 }
 
@@ -715,37 +706,78 @@ static wt_status lm_project(const SURF *const *sf, int m, real tol, real scale, 
     return grad_cos < WT_C(1e-2) ? WT_E_NO_INTERSECTION : WT_E_NOT_CONVERGED;
 }
 
-/* Jets of the intersection curve at a corrected point x. */
-static wt_status isect_jet(const SURF *s1, const SURF *s2, int dir, const real x[3], jet *J)
+/* Corrector and jets in one pass: evaluate both surfaces (φ, ∇φ, H) at x;
+ * while the residual exceeds tol take a Newton step (minimum-norm, normalised
+ * rows, ≤ WT_SEAM_NEWTON_MAX; success within 8·tol after the last); then the
+ * jets of the curve at the corrected x from the same evaluations. */
+static wt_status correct_jet(const SURF *s1, const SURF *s2, int dir, real tol, real x[3], jet *J)
 {
-    real t[3];
-    wt_status st = tangent_at(s1, s2, dir, x, t);
-    if (st != WT_OK) return st;
     sjet a, b;
-    if ((st = surf_jet(s1, x, t, 1, &a)) != WT_OK) return st;
-    if ((st = surf_jet(s2, x, t, 1, &b)) != WT_OK) return st;
+    wt_status st;
+    for (int it = 0;; ++it) {
+        if ((st = surf_raw(s1, x, &a.f, a.g, a.H)) != WT_OK) return st;
+        if ((st = surf_raw(s2, x, &b.f, b.g, b.H)) != WT_OK) return st;
+        a.gn = v_norm(a.g);
+        b.gn = v_norm(b.g);
+        if (!(a.gn > WT_EPS) || !(b.gn > WT_EPS)) return WT_E_SINGULAR;
+        const real r1 = a.f / a.gn, r2 = b.f / b.gn, res = r_max(r_abs(r1), r_abs(r2));
+        if (!WT_ISFINITE(res)) return WT_E_NONFINITE;
+        if (res <= tol) break;
+        if (it == WT_SEAM_NEWTON_MAX) {
+            if (res <= 8 * tol) break;
+            return WT_E_NOT_CONVERGED;
+        }
+        real u1[3], u2[3];
+        v_scale(u1, a.g, ONE / a.gn);
+        v_scale(u2, b.g, ONE / b.gn);
+        const real c = v_dot(u1, u2), den = ONE - c * c;
+        if (!(den > WT_C(1e-8))) return WT_E_SINGULAR;
+        const real al = (r1 - c * r2) / den, be = (r2 - c * r1) / den;
+        for (int i = 0; i < 3; ++i) x[i] -= al * u1[i] + be * u2[i];
+    }
+    const real k1 = ONE / a.gn, k2 = ONE / b.gn;
+    v_scale(a.g, a.g, k1);
+    v_scale(b.g, b.g, k2);
+    for (int i = 0; i < 9; ++i) { a.H[i] *= k1; b.H[i] *= k2; }
+    real t[3];
+    v_cross(t, b.g, a.g);
+    const real qt = v_dot(t, t);
+    if (!(qt > WT_C(1e-8))) return WT_E_SINGULAR; /* surfaces tangent */
+    v_scale(t, t, (dir < 0 ? -ONE : ONE) / WT_SQRT(qt));
+    if ((st = surf_dd(s1, x, t, k1, &a)) != WT_OK) return st;
+    if ((st = surf_dd(s2, x, t, k2, &b)) != WT_OK) return st;
     jet_clear(J);
     v_copy(J->p, x);
     v_copy(J->d1, t);
     const real *g1 = a.g, *g2 = b.g;
-    real rhs[3];
+    /* one inverse of [ĝ1; ĝ2; t] (unit rows) for the three right-hand sides:
+     * M⁻¹ = [ĝ2×t, t×ĝ1, ĝ1×ĝ2]/det */
+    real c0[3], c1[3], c2[3], rhs[3];
+    v_cross(c0, g2, t);
+    v_cross(c1, t, g1);
+    v_cross(c2, g1, g2);
+    const real det = v_dot(g1, c0);
+    if (!(r_abs(det) > WT_C(1e-8))) return WT_E_SINGULAR;
+    const real idet = ONE / det;
+#define SOLVE(out) for (int i_ = 0; i_ < 3; ++i_) (out)[i_] = (rhs[0] * c0[i_] + rhs[1] * c1[i_] + rhs[2] * c2[i_]) * idet
     /* x'' (eq. 25) */
     rhs[0] = -m_form(a.H, t, t);
     rhs[1] = -m_form(b.H, t, t);
     rhs[2] = ZERO;
-    if (solve3(g1, g2, t, rhs, J->d2)) return WT_E_SINGULAR;
+    SOLVE(J->d2);
     const real *x2 = J->d2;
     /* x''' */
     rhs[0] = -3 * m_form(a.H, t, x2) - m_form(a.Hd, t, t);
     rhs[1] = -3 * m_form(b.H, t, x2) - m_form(b.Hd, t, t);
     rhs[2] = -v_dot(x2, x2);
-    if (solve3(g1, g2, t, rhs, J->d3)) return WT_E_SINGULAR;
+    SOLVE(J->d3);
     const real *x3 = J->d3;
     /* x'''' */
     rhs[0] = -4 * m_form(a.H, t, x3) - 3 * m_form(a.H, x2, x2) - 6 * m_form(a.Hd, t, x2) - m_form(a.Hdd, t, t);
     rhs[1] = -4 * m_form(b.H, t, x3) - 3 * m_form(b.H, x2, x2) - 6 * m_form(b.Hd, t, x2) - m_form(b.Hdd, t, t);
     rhs[2] = -3 * v_dot(x2, x3);
-    if (solve3(g1, g2, t, rhs, J->d4)) return WT_E_SINGULAR;
+    SOLVE(J->d4);
+#undef SOLVE
     normal_jet(&a, t, x2, J->n, J->n1, J->n2);
     normal_jet(&b, t, x2, J->m, J->m1, J->m2);
     J->has2 = 1;
@@ -757,6 +789,14 @@ static wt_status isect_jet(const SURF *s1, const SURF *s2, int dir, const real x
         v_copy(J->bfix, a.g);
     }
     return WT_OK;
+}
+
+/* Jets at a point already on the curve (x is not modified). */
+static wt_status isect_jet(const SURF *s1, const SURF *s2, int dir, real tol, const real x[3], jet *J)
+{
+    real y[3];
+    v_copy(y, x);
+    return correct_jet(s1, s2, dir, tol, y, J);
 }
 
 /* The point at signed distance d (|d| <= ~h) along the curve from node x0. */
@@ -812,7 +852,7 @@ static wt_status trace_seg(SEAM *sm, const SURF *s1, const SURF *s2, int dir, co
     for (;;) {
         /* curvature check at node k and its tangent */
         jet J;
-        wt_status st = isect_jet(s1, s2, dir, x, &J);
+        wt_status st = isect_jet(s1, s2, dir, tol, x, &J);
         if (st != WT_OK) return st;
         if (v_norm(J.d2) * h > WT_C(0.25)) return WT_E_ARG; /* step too coarse for the curvature */
         real xn[3];
@@ -1016,10 +1056,10 @@ static void traced_common(SEAM *sm, real scale)
 }
 
 /* Side of the second surface: sign of us·ĝ2 at x. */
-static wt_status side_at(const SURF *s1, const SURF *s2, int dir, const real x[3], real *side)
+static wt_status side_at(const SURF *s1, const SURF *s2, int dir, real tol, const real x[3], real *side)
 {
     jet J;
-    wt_status st = isect_jet(s1, s2, dir, x, &J);
+    wt_status st = isect_jet(s1, s2, dir, tol, x, &J);
     if (st != WT_OK) return st;
     real us[3];
     v_cross(us, J.n, J.d1);
@@ -1036,7 +1076,7 @@ static wt_status init_two_surface(SEAM *sm, const real start[3], int dir, real l
     wt_status st = lm_project(sfs, 2, sm->tol_m, scale, x);
     if (st != WT_OK) return st;
     if ((st = correct(&sm->s1, &sm->s2, sm->tol_m, x)) != WT_OK) return st;
-    if ((st = side_at(&sm->s1, &sm->s2, dir, x, &sm->side)) != WT_OK) return st;
+    if ((st = side_at(&sm->s1, &sm->s2, dir, sm->tol_m, x, &sm->side)) != WT_OK) return st;
     endcond e;
     e.mode = length > ZERO ? END_LENGTH : END_CLOSE;
     e.L = length;
@@ -1366,11 +1406,14 @@ static wt_status traced_point(const SEAM *sm, real s, SPT *out)
     SURF ptmp;
     const SURF *s1, *s2;
     seg_surfaces(sm, k, &ptmp, &s1, &s2);
+    /* predictor (RK4), then corrector and jets in one pass */
     real x[3];
-    wt_status st = march(s1, s2, g->dir, sm->tol_m, sm->table[g->node0 + from].p_m, d, x);
+    wt_status st = WT_OK;
+    if (r_abs(d) > ZERO) st = rk4(s1, s2, g->dir, sm->table[g->node0 + from].p_m, d, x);
+    else v_copy(x, sm->table[g->node0 + from].p_m);
     if (st != WT_OK) return st;
     jet J;
-    if ((st = isect_jet(s1, s2, g->dir, x, &J)) != WT_OK) return st;
+    if ((st = correct_jet(s1, s2, g->dir, sm->tol_m, x, &J)) != WT_OK) return st;
     if (sm->def.kind == WT_SEAM_CURVE) {
         J.planar = 1;
         v_copy(J.bfix, sm->bfix);
