@@ -363,13 +363,14 @@ static int tokenize(P *ps, const char *text, char *kind, size_t kindlen)
         char *eq = strchr(tok, '=');
         if (!eq || eq == tok || !eq[1]) return perr(ps, line, "'%s': expected key=value", tok);
         *eq = '\0';
-        if (strlen(tok) >= sizeof ps->p[0].key || strlen(eq + 1) >= sizeof ps->p[0].val)
+        const size_t kl = strlen(tok), vl = strlen(eq + 1);
+        if (kl >= sizeof ps->p[0].key || vl >= sizeof ps->p[0].val)
             return perr(ps, line, "'%s': key or value too long", tok);
         for (int i = 0; i < ps->n; ++i)
             if (!strcmp(ps->p[i].key, tok)) return perr(ps, line, "%s= given twice", tok);
         if (ps->n >= MAXPAIRS) return perr(ps, line, "too many keys");
-        snprintf(ps->p[ps->n].key, sizeof ps->p[0].key, "%s", tok);
-        snprintf(ps->p[ps->n].val, sizeof ps->p[0].val, "%s", eq + 1);
+        memcpy(ps->p[ps->n].key, tok, kl + 1);
+        memcpy(ps->p[ps->n].val, eq + 1, vl + 1);
         ps->p[ps->n].line = line;
         ps->p[ps->n].used = 0;
         ps->n++;
