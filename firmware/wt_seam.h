@@ -83,13 +83,15 @@
  * -------------------------------------------------------- traced curves
  * CURVE, ISECT, SADDLE and PASSES are traced ONCE, at wt_seam_init, into a
  * caller-provided table of nodes spaced exactly `step_m` apart in arc length
- * (the last node of a segment closes it). Marching: predictor = one classical
- * RK4 step of length h on the unit tangent field t(x) = dir·(ĝ2 × ĝ1)/|ĝ2 × ĝ1|
- * (ĝi = ∇φi/|∇φi|), corrector = Newton onto both surfaces (minimum-norm step,
- * ≤ WT_SEAM_NEWTON_MAX iterations). RK4 moves along the field by exactly h, so
- * node i sits at s = i·h to O(h⁵) and lookup is O(1): i = floor(s/h).
- * wt_seam_eval_* then repeats the same predictor from node i by s − i·h, one
- * corrector, and evaluates the jets analytically at the corrected point:
+ * (the last node of a segment closes it). Marching: predictor = classical RK4
+ * on the unit tangent field t(x) = dir·(ĝ2 × ĝ1)/|ĝ2 × ĝ1| (ĝi = ∇φi/|∇φi|),
+ * 4 sub-steps per node (arc-length error (κh/4)⁴/120 per unit length),
+ * corrector = Newton onto both surfaces (minimum-norm step, ≤
+ * WT_SEAM_NEWTON_MAX iterations). RK4 moves along the field by arc length, so
+ * node i sits at s = i·h and lookup is O(1): i = floor(s/h).
+ * wt_seam_eval_* predicts with one RK4 step from the NEARER node (forward from
+ * i or backward from i+1, |step| <= h/2: exact at every node), then corrects
+ * and evaluates the jets analytically at the corrected point, in one pass:
  *   x'   = t
  *   x''  : [ĝ1; ĝ2; t]·x''  = (−tᵀH1t, −tᵀH2t, 0)                       (eq. 25)
  *   x''' : ∇φi·x''' = −3tᵀHi x'' − Ti[t,t,t],  t·x''' = −|x''|²
@@ -128,7 +130,9 @@
  * WT_E_SINGULAR (surfaces tangent, or a zero gradient, at a traced point),
  * WT_E_NOT_CONVERGED (a corrector step failed), WT_E_CAPACITY (the table is
  * too small), WT_E_MAXITER (a closed curve did not close, or a pass did not
- * reach its bound, within the table). The seam is unusable after an error.
+ * reach its bound, within the table; a closed curve must also be longer than
+ * 8·step, since closure is detected after leaving the start by 4·step). The
+ * seam is unusable after an error.
  * wt_seam_eval: WT_E_ARG (NULL or not initialised), WT_E_NONFINITE (s NaN),
  * WT_E_RANGE (s outside [0, length] on an open seam, more than 1e-6·length
  * away; closed seams wrap s modulo the length), WT_E_NOT_CONVERGED / SINGULAR

@@ -166,6 +166,53 @@ static void test_passes_sphere(void **state)
     check_segments(res_sph, 4);
 }
 
+/* a callback surface (a sphere written here) gives the built-in sphere's passes */
+static wt_status cb_sphere(const void *ctx, const double x[3], double *f, double g[3], double H[9])
+{
+    const double R = *(const double *)ctx;
+    *f = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] - R * R;
+    memset(H, 0, 9 * sizeof *H);
+    for (int i = 0; i < 3; ++i) { g[i] = 2 * x[i]; H[4 * i] = 2; }
+    return WT_OK;
+}
+
+static void test_passes_callback(void **state)
+{
+    (void)state;
+    static wt_seam_node_f64 tab2[CAP];
+    static wt_seam_f64 ref;
+    static const double R = 0.1;
+    wt_seam_def_f64 d;
+    wt_seam_def_default_f64(&d, WT_SEAM_PASSES);
+    wt_seam_passes_def_f64 *q = &d.u.passes;
+    memset(&q->surf, 0, sizeof q->surf);
+    q->surf.kind = WT_SURF_SPHERE;
+    q->surf.radius_m = R;
+    memset(q->normal, 0, sizeof q->normal);
+    q->normal[2] = 1;
+    q->first_m = 0.01;
+    q->spacing_m = 0.01;
+    q->count = 3;
+    memset(q->travel, 0, sizeof q->travel);
+    q->travel[0] = 1;
+    q->from_m = -0.03;
+    q->to_m = 0.03;
+    q->seed_m[0] = -0.03; q->seed_m[1] = 0.09; q->seed_m[2] = 0.01;
+    assert_int_equal(wt_seam_init_f64(&ref, &d, tab2, CAP), WT_OK);
+    memset(&q->surf, 0, sizeof q->surf);
+    q->surf.kind = WT_SURF_CALLBACK;
+    q->surf.fn = cb_sphere;
+    q->surf.ctx = &R;
+    init(&d);
+    assert_int_equal(wt_seam_segments_f64(&sm), 5);
+    assert_true(fabs(wt_seam_length_f64(&sm) - wt_seam_length_f64(&ref)) < 1e-12);
+    for (int k = 0; k < 100; ++k) {
+        const double s = wt_seam_length_f64(&ref) * (k + 0.5) / 100;
+        const wt_seam_point_f64 a = pt_at(&sm, s), b = pt_at(&ref, s);
+        assert_true(dist3(a.p_m, b.p_m) < 1e-12 && dist3(a.t, b.t) < 1e-9 && dist3(a.ns, b.ns) < 1e-12);
+    }
+}
+
 static void test_passes_bad(void **state)
 {
     (void)state;
@@ -204,7 +251,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_passes_plane), cmocka_unit_test(test_passes_cylinder),
-        cmocka_unit_test(test_passes_sphere), cmocka_unit_test(test_passes_bad),
+        cmocka_unit_test(test_passes_sphere), cmocka_unit_test(test_passes_callback),
+        cmocka_unit_test(test_passes_bad),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
