@@ -13,6 +13,7 @@
 
 #include "seamspec.h"
 #include "wt_linalg.h"
+#include "wt_test.h"
 
 static wt_seamspec sp;
 static char err[600];
@@ -243,11 +244,56 @@ static void test_weave_spec(void **state)
     assert_non_null(strstr(err, "round: must be in (0, 0.5]"));
 }
 
+/* random specs from a vocabulary (seed 8080): parse never crashes; accepted
+ * specs either fail init with a status or evaluate to finite values */
+static void test_fuzz(void **state)
+{
+    (void)state;
+    static const char *const kinds[] = { "line", "arc", "helix", "curve", "intersect", "saddle", "passes", "spiral" };
+    static const char *const keys[] = { "A", "B", "R", "r", "b", "turns", "angle", "offset", "normal", "C", "sweep",
+                                        "start", "shape", "a", "n", "s1", "s2", "s1.R", "s2.p", "s.R", "surf",
+                                        "count", "spacing", "from", "to", "origin", "rot", "step", "length", "dir",
+                                        "P1", "P2", "P3", "work_angle", "bisect", "reverse", "hand", "c" };
+    static const char *const vals[] = { "0", "1", "-1", "0.05", "0.1", "1e-9", "1e9", "nan", "inf", "pi/2", "0,0,1",
+                                        "1,0,0", "0.05,0", "0,0", "1,2", "sphere", "plane", "cylinder", "cone",
+                                        "superellipse", "ellipse", "circle", "ccw", "right", "x", "", ",", "0.2,0.1,0" };
+    wt_rng g;
+    wt_rng_seed(&g, 8080);
+    static wt_seam_node_f64 small[2000];
+    int accepted = 0, built = 0;
+    for (int it = 0; it < 1500; ++it) {
+        char spec[512];
+        int len = snprintf(spec, sizeof spec, "%s", kinds[wt_rng_u64(&g) % 8]);
+        const int nk = (int)(wt_rng_u64(&g) % 6);
+        for (int k = 0; k < nk; ++k)
+            len += snprintf(spec + len, sizeof spec - (size_t)len, " %s=%s", keys[wt_rng_u64(&g) % 38],
+                            vals[wt_rng_u64(&g) % 28]);
+        if (wt_seamspec_parse(spec, NULL, &sp, err, sizeof err)) {
+            assert_true(strlen(err) > 0);
+            continue;
+        }
+        ++accepted;
+        if (wt_seamspec_init_f64(&sp, &sm, small, 2000, err, sizeof err)) continue;
+        ++built;
+        const double L = wt_seam_length_f64(&sm);
+        assert_true(L > 0 && isfinite(L));
+        for (int k = 0; k <= 8; ++k) {
+            wt_seam_point_f64 p;
+            assert_int_equal(wt_seam_eval_f64(&sm, L * k / 8, &p), WT_OK);
+            for (int i = 0; i < 3; ++i) assert_true(isfinite(p.p_m[i]) && isfinite(p.t[i]) && isfinite(p.dW[i]));
+            assert_true(isfinite(p.kappa_per_m) && isfinite(p.tau_per_m));
+        }
+    }
+    print_message("  fuzz: %d of 1500 specs accepted, %d built\n", accepted, built);
+    assert_true(accepted > 100 && built > 50); /* the vocabulary reaches the builders */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_demo_specs), cmocka_unit_test(test_every_kind), cmocka_unit_test(test_placement),
         cmocka_unit_test(test_errors),     cmocka_unit_test(test_file),       cmocka_unit_test(test_weave_spec),
+        cmocka_unit_test(test_fuzz),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
