@@ -24,7 +24,7 @@ CXX := g++
 endif
 
 FW_WARN   := -std=c11 -Wall -Wextra -Werror -Wconversion -Wdouble-promotion -Wshadow -Wfloat-equal
-HOST_WARN := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Wshadow
+HOST_WARN := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Wshadow -DWT_SRC_DIR=\"$(CURDIR)\"
 CXX_WARN  := -std=c++17 -Wall -Wextra -Werror -Wno-deprecated-copy
 OPT       := -O2 -g
 SAN       := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -118,7 +118,7 @@ LIBS_asan = $(BUILD)/lib/libwthost-asan.a $(BUILD)/lib/libwtfw-asan.a
 # ---------------------------------------------------------------- programs
 $(BUILD)/bin/weldtrack: $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_rel)
 	@mkdir -p $(@D)
-	$(CXX) $(OPT) -o $@ $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_rel) $(HOST_EXTRA_LIBS) -lm -lpthread
+	$(CXX) $(OPT) -o $@ $(BUILD)/obj/rel/host/main.o -Wl,--start-group $(HOST_EXTRA_OBJS) $(LIBS_rel) -Wl,--end-group $(HOST_EXTRA_LIBS) -lm -lpthread
 
 ALL_TARGETS += $(BUILD)/bin/weldtrack
 
@@ -130,10 +130,10 @@ UNIT_BINS_asan := $(addprefix $(BUILD)/asan/tests/,$(UNIT_NAMES))
 define unit_rule
 $(BUILD)/tests/$(1): $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(LIBS_rel) $$(HOST_EXTRA_OBJS)
 	@mkdir -p $$(@D)
-	$$(CXX) $$(OPT) -o $$@ $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(HOST_EXTRA_OBJS) $$(LIBS_rel) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+	$$(CXX) $$(OPT) -o $$@ $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) -Wl,--start-group $$(HOST_EXTRA_OBJS) $$(LIBS_rel) -Wl,--end-group $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
 $(BUILD)/asan/tests/$(1): $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(LIBS_asan) $$(HOST_EXTRA_OBJS_asan)
 	@mkdir -p $$(@D)
-	$$(CXX) $$(SAN) -o $$@ $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(HOST_EXTRA_OBJS_asan) $$(LIBS_asan) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+	$$(CXX) $$(SAN) -o $$@ $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) -Wl,--start-group $$(HOST_EXTRA_OBJS_asan) $$(LIBS_asan) -Wl,--end-group $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
 endef
 $(foreach t,$(UNIT_C) $(UNIT_CXX),$(eval $(call unit_rule,$(notdir $(basename $(t))),$(t))))
 

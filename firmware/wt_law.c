@@ -95,6 +95,8 @@ void wt_law_params_default(wt_law_params *p)
     p->model_ee = 1u;
     p->qd_band = 0.01f;
     p->delay_periods = 1.0f;
+    p->coulomb_ref = 0u;
+    p->band_ref_frac = 1e-3f;
 }
 
 wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params *p)
@@ -104,6 +106,7 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
     if (p->mode != WT_LAW_CARTESIAN && p->mode != WT_LAW_JOINT) return WT_E_ARG;
     if (!track_ok(&p->track) || !(p->qd_band >= 0.0f) || !isfinite(p->qd_band)) return WT_E_ARG;
     if (!(p->delay_periods >= 0.0f) || !(p->delay_periods <= 10.0f)) return WT_E_ARG;
+    if (p->coulomb_ref && !(p->band_ref_frac > 0.0f && p->band_ref_frac < 1.0f)) return WT_E_ARG;
     if (wt_robot_validate(r, NULL) != WT_OK) return WT_E_ARG;
     if (!rows_ok(r->n, r->task_dim, r->task_rows)) return WT_E_ARG;
     const unsigned flags = WT_DYN_ROTOR | (p->model_ee ? WT_DYN_EE : 0u);
@@ -112,6 +115,9 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
     for (int i = 0; i < r->n; ++i) {
         st = wt_drive_cfg_from_motor(&r->j[i].motor, p->qd_band, &c->drive[i]);
         if (st != WT_OK) return st;
+        c->drive_nc[i] = c->drive[i];
+        c->drive_nc[i].coulomb = 0.0f;
+        c->band_ref[i] = p->band_ref_frac * r->j[i].qd_max;
     }
     c->p = *p;
     c->n = r->n;
@@ -184,7 +190,37 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     float qdp[WT_MAX_JOINTS];
     const float dly = c->p.delay_periods * dt_s, half = 0.5f * dt_s;
     for (int i = 0; i < n; ++i) qdp[i] = qd[i] + dly * s->qdd_prev[i] + half * o->qdd_cmd[i];
-    st = wt_drive_voltage_f32(c->drive, n, o->tau, qdp, o->u_V, o->saturated);
+    const wt_drive_cfg *drive = c->drive;
+    float tau_v[WT_MAX_JOINTS];
+    const float *tau_for_u = o->tau;
+    if (c->p.coulomb_ref) {
+        /* Coulomb feed-forward at the reference rate (wt_law.h) */
+        float qr[WT_MAX_JOINTS];
+        if (c->p.mode == WT_LAW_CARTESIAN) {
+            float Jt[6 * WT_MAX_JOINTS], vt[6];
+            const int m = c->task_dim;
+            float Tq[16], J[6 * WT_MAX_JOINTS];
+            st = wt_dyn_tcp_f32(&c->model, &ws, Tq, J, NULL);
+            if (st != WT_OK) return fault(s, o, st);
+            for (int k = 0; k < m; ++k) {
+                const int row = c->task_rows[k];
+                vt[k] = row < 3 ? ref->cart.v_m_s[row] : ref->cart.w_rad_s[row - 3];
+                for (int i = 0; i < n; ++i) Jt[k * n + i] = J[row * n + i];
+            }
+            st = wt_dls_solve_f32(Jt, m, n, vt, o->info.damping, qr);
+            if (st != WT_OK) return fault(s, o, st);
+        } else {
+            for (int i = 0; i < n; ++i) qr[i] = ref->qd[i];
+        }
+        for (int i = 0; i < n; ++i) {
+            float sg = qr[i] / c->band_ref[i];
+            sg = sg > 1.0f ? 1.0f : (sg < -1.0f ? -1.0f : sg);
+            tau_v[i] = o->tau[i] + c->drive[i].coulomb * sg;
+        }
+        drive = c->drive_nc;
+        tau_for_u = tau_v;
+    }
+    st = wt_drive_voltage_f32(drive, n, tau_for_u, qdp, o->u_V, o->saturated);
     for (int i = 0; i < n; ++i) s->qdd_prev[i] = o->qdd_cmd[i];
     if (st != WT_OK) return fault(s, o, st);
     for (int i = 0; i < n; ++i)

@@ -137,10 +137,25 @@ typedef struct {
     uint8_t model_ee;  /* 1: the controller's model includes torch + payload; 0: leaves them out */
     float qd_band;     /* Coulomb-compensation ramp of the voltage law (wt_drive.h), >= 0 */
     float delay_periods; /* actuation delay d in periods, 0..10 (see "Delay" above) */
+    uint8_t coulomb_ref; /* 1: the Coulomb compensation follows the REFERENCE joint rate
+                            (see "Friction feed-forward" below); 0: the predicted measured rate */
+    float band_ref_frac; /* coulomb_ref: ramp half-width as a fraction of each joint's vel_max, > 0 */
 } wt_law_params;
 
-/* λ1 = 15/s, λ2 = 25/s, σ_damp = 0.02, damp_max = 0.05, model_ee = 1,
- * qd_band = 0.01, delay_periods = 1, Cartesian. */
+/* Friction feed-forward (coulomb_ref = 1). Near a velocity reversal, or on
+ * a joint that barely moves (rtt's radial axis on a helix creeps at
+ * 0.3 mm/s), the measured rate is dominated by encoder noise, and a ramp
+ * wide enough to hide that noise (qd_band) compensates only a fraction of
+ * τ_c: the uncompensated friction then stands against the loop stiffness
+ * λ1λ2·M as a tracking error. With coulomb_ref the Coulomb term uses the
+ * reference joint rate instead — q̇* itself in joint mode, q̇* = J_task⁺ ẋ*
+ * (one more damped solve, m×m) in Cartesian mode — which is smooth and
+ * noise-free, with a narrow ramp band_ref_frac·vel_max; the viscous and
+ * back-EMF terms keep the predicted measured rate.
+ *
+ * λ1 = 15/s, λ2 = 25/s, σ_damp = 0.02, damp_max = 0.05, model_ee = 1,
+ * qd_band = 0.01, delay_periods = 1, Cartesian, coulomb_ref = 0,
+ * band_ref_frac = 1e-3. */
 void wt_law_params_default(wt_law_params *p);
 
 typedef struct {
@@ -148,6 +163,8 @@ typedef struct {
     uint8_t n, task_dim, task_rows[6];
     wt_dyn_model_f32 model;                 /* the controller's model */
     wt_drive_cfg drive[WT_MAX_JOINTS];
+    wt_drive_cfg drive_nc[WT_MAX_JOINTS];   /* the same without Coulomb (coulomb_ref) */
+    float band_ref[WT_MAX_JOINTS];          /* coulomb_ref ramp per joint, rad/s | m/s */
     uint32_t magic;                         /* set by init */
 } wt_law_cfg;
 

@@ -26,3 +26,4 @@ $(BUILD)/lib/libwtlcm-asan.a: $(HAL_LCM_OBJS_asan)
 
 HOST_EXTRA_OBJS      += $(BUILD)/lib/libwtlcm.a
 HOST_EXTRA_OBJS_asan += $(BUILD)/lib/libwtlcm-asan.a
+INC += -Ihal/lcm

@@ -1,0 +1,309 @@
+/*
+ * wt_ctl.h — the controller: the fixed-rate control cycle and its state
+ * machine, limits, watchdog, deadline and status. This is what runs on the
+ * drive controller; it talks to the world only through hal/hal.h.
+ *
+ * One cycle, wt_ctl_step(), once per period T (default 1 kHz; 10 kHz is
+ * possible, the cost is a few thousand flops, see "Cost"):
+ *
+ *   1. read sensors (HAL) and check them: finite, the joint count, decoded
+ *      positions inside the limits plus a margin, currents and force inside
+ *      their ranges. A bad sample is never used.
+ *   2. joint state from encoder counts: decoding + α-β observer (wt_obs.h),
+ *      fed forward with the acceleration commanded in the previous cycle.
+ *   3. supervisor commands (HAL poll, at most WT_CTL_CMD_PER_CYCLE a cycle).
+ *   4. the setpoint at the current time: in TRACKING the approach move
+ *      (joint space), the arc-start dwell, then the seam: s(t) from the S-curve
+ *      time law (wt_travel.h), the seam point (wt_seam.h), the weave
+ *      (wt_weave.h) and the torch pose (wt_torch.h);
+ *   5. IK warm-started from the last solution with a bounded iteration count
+ *      (wt_ik.h, tracking config): the joint setpoint q* for the limit check,
+ *      the joint-space stops and the status;
+ *   6. the tracking law, computed torque and voltages (wt_law.h — Cartesian
+ *      for the seam, joint space for the approach and the stops; or the
+ *      contact force/speed law, wt_contact.h, in force mode);
+ *   7. limits: joint position and velocity (fault), the tracking error (the
+ *      weld is aborted: STOPPING with the reason), voltage (saturated by the
+ *      law, flagged);
+ *   8. HAL outputs; status (decimated) and telemetry (every cycle).
+ *   The cycle measures its own execution time with the HAL's perf clock; an
+ *   overrun of the deadline is counted, cfg.deadline_n in a row latch FAULT.
+ *
+ * State machine (CiA 402 / ros2_control in spirit):
+ *
+ *   DISABLED --enable--> READY --start(job)--> TRACKING --(seam done)--> READY
+ *      ^                   |  ^                 |  |
+ *      |                disable |                stop  \--(tracking error, limit
+ *      |                   v  |                 v        ahead, IK failure)--> STOPPING
+ *      +----------------- DISABLED             STOPPING --(at rest)--> READY
+ *   any motion --quick stop--> QUICK_STOP --(at rest)--> READY
+ *   any state --fault--> (QUICK_STOP if the sensors can still be trusted) --> FAULT
+ *   FAULT --clear--> DISABLED     (FAULT latches; only an explicit clear leaves)
+ *
+ *   Outputs: DISABLED, READY, FAULT: 0 V, brakes engaged, arc off.
+ *   TRACKING, STOPPING, QUICK_STOP: brakes released, voltages from the law.
+ *   The arc goes on only in TRACKING/WELD after the torch has reached the
+ *   start pose (phase ARC_START), and off at the end of the seam and at
+ *   entry to STOPPING, QUICK_STOP and FAULT.
+ *   The first setpoint after start (brake release) is the measured pose at
+ *   rest: no jump. Enable and clear do not move anything (brakes stay on).
+ *
+ * Faults (latched, FAULT) and aborts (STOPPING, then READY): see
+ * wt_ctl_reason. A fault whose cause leaves the sensors valid (deadline,
+ * heartbeat, joint or velocity limit) first brings the arm to rest in
+ * QUICK_STOP; a sensor fault (timeout, NaN, out of range) cannot control
+ * and goes straight to FAULT (brakes, 0 V).
+ *
+ * Config/State split: wt_ctl_cfg is built once by wt_ctl_init and not
+ * written by the cycle; wt_ctl is the cycle's state. No allocation, no
+ * recursion, no OS; every loop is bounded by n <= 6 or a constant.
+ *
+ * Cost per TRACKING cycle (n = 3 / 6): seam eval + torch ≈ 0.5 kflop, IK
+ * (≤ ik_iter iterations) ≈ 1–3 kflop per iteration, law ≈ 1.5 / 10 kflop
+ * (wt_law.h), the rest < 0.5 kflop. Measured in `make bench`.
+ * Memory: sizeof(wt_ctl) ≈ 12 KiB (two law models, the travel plan). Stack
+ * ≈ 4 KiB (the law's and the IK's scratch).
+ */
+#ifndef WT_CTL_H
+#define WT_CTL_H
+
+#include <stdint.h>
+
+#include "hal.h"
+#include "wt_contact.h"
+#include "wt_ik.h"
+#include "wt_law.h"
+#include "wt_obs.h"
+#include "wt_p2.h"
+#include "wt_seam.h"
+#include "wt_torch.h"
+#include "wt_travel.h"
+#include "wt_weave.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WT_CTL_CMD_PER_CYCLE 4
+
+typedef enum {
+    WT_CTL_DISABLED = 0,
+    WT_CTL_READY,
+    WT_CTL_TRACKING,
+    WT_CTL_STOPPING,
+    WT_CTL_QUICK_STOP,
+    WT_CTL_FAULT,
+    WT_CTL_STATE_COUNT
+} wt_ctl_state_id;
+
+typedef enum {
+    WT_PH_IDLE = 0,   /* not moving */
+    WT_PH_APPROACH,   /* joint-space move to the seam's start pose */
+    WT_PH_CONTACT,    /* force mode: closing in on the edge until contact */
+    WT_PH_ARC_START,  /* at the start pose, arc on, dwell */
+    WT_PH_WELD,       /* on the seam */
+    WT_PH_ARC_END,    /* at the end, arc off, dwell */
+    WT_PH_STOP,       /* decelerating (STOPPING, QUICK_STOP) */
+    WT_PH_COUNT
+} wt_ctl_phase;
+
+/* Why the controller left normal operation (status.reason). Faults latch
+ * FAULT; aborts end in READY; refusals leave the state unchanged. */
+typedef enum {
+    WT_R_NONE = 0,
+    /* faults */
+    WT_R_SENSOR_TIMEOUT,     /* watchdog: no valid sensor sample for sensor_timeout_s */
+    WT_R_HEARTBEAT_TIMEOUT,  /* watchdog: no supervisor heartbeat for heartbeat_timeout_s */
+    WT_R_SENSOR_NONFINITE,   /* a sensor value is NaN/Inf */
+    WT_R_SENSOR_RANGE,       /* a sensor value is outside its range (joint = which) */
+    WT_R_DEADLINE,           /* deadline_n overruns in a row */
+    WT_R_JOINT_LIMIT,        /* a joint beyond its limit (joint, value) */
+    WT_R_VELOCITY_LIMIT,     /* a joint faster than vel_max (joint, value) */
+    WT_R_LAW,                /* the control law failed (value = its wt_status) */
+    WT_R_HAL,                /* a HAL operation failed (value = -errno) */
+    /* aborts (STOPPING) */
+    WT_R_TRACKING_ERROR,     /* tracking error above the threshold (value, m or rad) */
+    WT_R_LIMIT_AHEAD,        /* the seam needs a joint beyond its limit (joint) */
+    WT_R_IK,                 /* IK failed along the seam (value = its wt_status) */
+    WT_R_CONTACT_LOST,       /* force mode: the force fell to zero during the weld */
+    WT_R_STOP_CMD,           /* the supervisor asked for a stop */
+    WT_R_QUICK_STOP_CMD,     /* the supervisor asked for a quick stop */
+    /* refusals */
+    WT_R_BAD_JOB,            /* start: the job is invalid */
+    WT_R_UNREACHABLE,        /* start: the seam's start pose cannot be reached */
+    WT_R_REJECTED,           /* a command not allowed in this state */
+    WT_R_COUNT
+} wt_ctl_reason;
+
+/* The weld to run: everything START needs, prepared by the host side (the
+ * seam parsed, placed and initialised; its table owned by the caller and
+ * valid while the job runs). */
+typedef struct wt_job {
+    const wt_seam_f32 *seam;      /* initialised, world frame */
+    wt_travel_limits_f32 travel;  /* v (m/s), a, j bounds of the time law */
+    float overlap_m;              /* closed seams: weld past the start by this much */
+    wt_torch_cfg_f32 torch;       /* work/travel angles */
+    wt_weave_cfg_f32 weave;       /* shape NONE: no weaving */
+    uint8_t force_mode;           /* 1: contact tracking (pp_gantry), wt_contact.h */
+    wt_contact_params contact;    /* force mode: N_pr, v_pr, λ, γ, ... */
+    float standoff_m;             /* force mode: start this far off the edge, then close in */
+} wt_job;
+
+typedef struct {
+    float period_s;               /* control period T, (0, 0.01] */
+    wt_law_params law;            /* λ1, λ2, model_ee, delay (mode is set per use) */
+    float obs_bw_hz;              /* velocity observer bandwidth, < 1/(2T) */
+    int ik_iter;                  /* IK iterations per cycle, 1..20 */
+    float err_abort_m;            /* position tracking error that aborts the weld */
+    float err_abort_rad;          /* orientation tracking error that aborts (6 axes) */
+    float sensor_timeout_s;       /* watchdog on sensor samples, > 0 */
+    float heartbeat_timeout_s;    /* watchdog on HAL_CMD_HEARTBEAT, 0 = off */
+    float deadline_s;             /* execution-time budget per cycle, > 0 */
+    uint16_t deadline_n;          /* overruns in a row that latch FAULT, >= 1 */
+    uint16_t status_every;        /* publish status every this many cycles, >= 1 */
+    float approach_vel_frac;      /* approach peak speed / vel_max, (0, 1] */
+    float approach_acc_per_s;     /* approach peak acceleration / vel_max, 1/s, > 0 */
+    float arc_start_s, arc_end_s; /* dwells at the seam's start and end, >= 0 */
+    float quick_stop_per_s;       /* quick-stop deceleration / vel_max, 1/s, > 0 */
+    float limit_margin_rad;       /* tolerance beyond a revolute limit before a fault */
+    float limit_margin_m;         /* the same, prismatic */
+    float current_max_A;          /* |i| above this is a sensor range fault */
+    float force_max_N;            /* |F| above this is a sensor range fault */
+    float contact_N;              /* force mode: contact detected above this force */
+} wt_ctl_cfg;
+
+/* Defaults for a robot: 1 kHz, λ = (15, 25)/s, observer 60 Hz, 4 IK
+ * iterations, abort at 2 mm / 0.05 rad, sensor watchdog 20 ms, no heartbeat,
+ * deadline = period with 10 in a row, status every 20 cycles (50 Hz),
+ * approach at 30 % of vel_max, dwells 0.2 s, quick stop from vel_max in
+ * 0.25 s, margins 0.02 rad / 2 mm, 50 A, 2 kN, contact at 2 N. */
+void wt_ctl_default_cfg(wt_ctl_cfg *cfg);
+
+/* Status, kept every cycle, published every status_every cycles. */
+typedef struct wt_ctl_status {
+    uint32_t cycles;
+    wt_ctl_state_id state;
+    wt_ctl_phase phase;
+    wt_ctl_reason reason;         /* the last fault/abort/refusal (kept until the next) */
+    int8_t reason_joint;          /* joint concerned, -1 none */
+    float reason_value;           /* the offending value (units per reason) */
+    float t_s;                    /* controller time since init */
+    /* cycle timing, µs of the HAL perf clock */
+    float exec_last_us, exec_max_us, exec_p99_us;
+    uint32_t overruns, overruns_in_row;
+    /* IK */
+    int ik_iter_last, ik_iter_max;
+    uint32_t ik_fail;
+    /* tracking */
+    float err_pos_m;              /* |p* − p| (controller's estimate) */
+    float err_rot_rad;            /* |log(R* Rᵀ)|, 6 axes */
+    float err_pos_vec_m[3];       /* p − p*, world */
+    float err_rot_vec_rad[3];
+    float speed_m_s, speed_set_m_s;
+    float s_m, length_m;
+    uint8_t sat_mask;             /* joints saturated since the last published status */
+    uint8_t sat_now;              /* joints saturated this cycle */
+    uint8_t arc_on, brake;
+    float force_N, force_set_N;   /* force mode */
+    /* counters */
+    uint32_t sensor_missing, sensor_bad, hal_errors, cmd_rejected;
+    uint8_t n;
+} wt_ctl_status;
+
+/* One cycle's record (what `weldtrack run --out` writes to its CSV and the
+ * LCM setpoint channel carries). */
+typedef struct wt_ctl_telemetry {
+    uint32_t cycle;
+    float t_s;
+    wt_ctl_state_id state;
+    wt_ctl_phase phase;
+    uint8_t arc_on;
+    float s_m;
+    float p_des_m[3], p_m[3];     /* TCP desired / estimated (from q̂) */
+    float R_des[9];               /* desired tool orientation, world <- tool, row-major */
+    float v_des_m_s[3], v_m_s[3];
+    float err_pos_m, err_rot_rad;
+    float speed_m_s, speed_set_m_s;
+    float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], q_ik[WT_MAX_JOINTS];
+    float u_V[WT_MAX_JOINTS];
+    uint8_t sat_now;
+    int ik_iter;
+    float exec_us;
+    float force_N, force_set_N;
+} wt_ctl_telemetry;
+
+/* A quintic rest-to-rest or state-to-rest move per joint. */
+typedef struct {
+    float t0_s, T_s;
+    float c[WT_MAX_JOINTS][6];   /* q(τ) = Σ c_k τ^k, τ = t − t0 in [0, T] */
+} wt_ctl_jmove;
+
+typedef struct {
+    /* configuration (not written by the cycle) */
+    wt_ctl_cfg cfg;
+    const wt_robot *robot;
+    wt_law_cfg law_cart, law_joint;
+    wt_ik_config ik_track, ik_start;
+    wt_contact_cfg contact;        /* valid when job.force_mode (built at start) */
+    /* state */
+    wt_ctl_state_id state;
+    wt_ctl_phase phase;
+    wt_job job;                    /* copy of the running job */
+    wt_travel_f32 travel;
+    wt_stop_f32 stop;
+    wt_ctl_jmove jmove;
+    uint8_t stop_on_seam;          /* STOPPING along the seam (else joint space) */
+    uint8_t fault_after_stop;      /* QUICK_STOP was entered for a fault */
+    float t_s;                     /* controller time (HAL clock − t0) */
+    uint64_t t0_ns, last_sensor_ns, last_heartbeat_ns;
+    uint8_t have_t0, have_sensor, have_heartbeat;
+    float t_phase_s;               /* when the current phase began */
+    float t_weld_s;                /* when the weld (travel) began */
+    float s_m, sd_m_s, sdd_m_s2;   /* the travel state */
+    wt_obs_state obs;
+    wt_obs_cfg obs_cfg;
+    float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];       /* estimated */
+    float q_ik[WT_MAX_JOINTS];                       /* last IK solution */
+    float qdd_cmd[WT_MAX_JOINTS];                    /* last commanded acceleration */
+    float q_hold[WT_MAX_JOINTS];                     /* pose held at dwells */
+    wt_law_state law_state;
+    wt_contact_state contact_state;
+    float contact_dist_m;          /* force mode: distance travelled on the edge */
+    hal_sensors last;              /* last valid sample */
+    hal_outputs out;
+    wt_p2 p99;
+    wt_ctl_status st;
+    wt_ctl_telemetry tm;
+    uint32_t magic;
+} wt_ctl;
+
+/* Build the configuration for robot r (validated; every joint with a motor
+ * and an encoder). The controller starts DISABLED. WT_E_ARG on a bad cfg. */
+wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg);
+
+/* One control cycle (see the top of this file). Returns WT_OK, or WT_E_ARG
+ * for a NULL/uninitialised controller or HAL; every runtime failure is a
+ * state (FAULT/STOPPING) with a reason, never a return value. */
+wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal);
+
+/* Current status (valid after every step). */
+const wt_ctl_status *wt_ctl_get_status(const wt_ctl *c);
+const wt_ctl_telemetry *wt_ctl_get_telemetry(const wt_ctl *c);
+
+/* Check a job for START (the same check START performs): seam initialised,
+ * limits positive, torch angles valid, weave valid, force mode only on a
+ * two-prismatic-joint robot. WT_OK or WT_E_ARG. */
+wt_status wt_ctl_check_job(const wt_ctl *c, const wt_job *job);
+
+/* Names: "disabled", "ready", ...; "idle", "approach", ...; reason texts
+ * ("sensor watchdog: no valid sample", ...). Static strings. */
+const char *wt_ctl_state_str(wt_ctl_state_id s);
+const char *wt_ctl_phase_str(wt_ctl_phase p);
+const char *wt_ctl_reason_str(wt_ctl_reason r);
+/* 1 for reasons that latch FAULT. */
+int wt_ctl_reason_is_fault(wt_ctl_reason r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,83 @@
+/*
+ * hal_sim.h — the in-process HAL back end: the controller linked to the
+ * simulated arm (sim/sim.h) in the same process, in lockstep. The embedded
+ * default of `weldtrack run` (no network).
+ *
+ * Timing. The cycle reads the sensor frame of time t_k, computes, writes the
+ * voltages; wait_period() then advances the simulator by exactly one control
+ * period with those voltages, which produces the frame of t_{k+1}. So the
+ * plant sees one period of actuation delay, as on a drive controller that
+ * samples, computes and writes once per period. now_ns() is simulated time
+ * (deterministic); perf_ns() is CLOCK_MONOTONIC (for the cycle's own
+ * execution time).
+ *
+ * Commands. The host (the supervisor role) queues commands with
+ * hal_sim_push(); poll_command() hands them out in order (queue of
+ * HAL_SIM_QUEUE). Status and telemetry go to optional callbacks.
+ *
+ * Fault injection for tests of the whole loop: hal_sim_inject() can drop
+ * sensor frames, corrupt a joint's count or current with NaN/huge values,
+ * or stop the frames (watchdog), for a number of cycles.
+ *
+ * Errors: negative errno (-EAGAIN no new sample / command, -EIO the
+ * simulator diverged, -ENOSPC queue full, -EINVAL).
+ */
+#ifndef WT_HAL_SIM_H
+#define WT_HAL_SIM_H
+
+#include <stdint.h>
+
+#include "hal.h"
+#include "sim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HAL_SIM_QUEUE 16
+
+typedef enum {
+    HAL_SIM_FAULT_NONE = 0,
+    HAL_SIM_FAULT_DROP,        /* read_sensors returns -EAGAIN */
+    HAL_SIM_FAULT_NAN_CURRENT, /* current of `joint` is NaN */
+    HAL_SIM_FAULT_BIG_COUNT,   /* count of `joint` jumps by 2^30 */
+    HAL_SIM_FAULT_NAN_FORCE    /* force is NaN */
+} hal_sim_fault;
+
+typedef struct {
+    wt_sim *sim;
+    int n;
+    uint32_t seq_last;               /* last frame handed out */
+    hal_command queue[HAL_SIM_QUEUE];
+    unsigned q_head, q_len;
+    uint8_t brake_supported;
+    hal_outputs last_out;
+    /* optional sinks */
+    void (*on_status)(void *user, const struct wt_ctl_status *st);
+    void (*on_telemetry)(void *user, const struct wt_ctl_telemetry *tm);
+    void *user;
+    /* fault injection */
+    hal_sim_fault fault;
+    int fault_joint;
+    uint32_t fault_cycles;           /* remaining cycles of the injected fault */
+    uint64_t periods;                /* wait_period calls */
+} hal_sim_ctx;
+
+extern const hal_ops hal_sim_ops;
+
+/* Bind to a simulator (not owned). */
+int hal_sim_init(hal_sim_ctx *ctx, wt_sim *sim);
+/* Queue a supervisor command. -ENOSPC when full. */
+int hal_sim_push(hal_sim_ctx *ctx, const hal_command *cmd);
+/* Inject a sensor fault for `cycles` reads. */
+void hal_sim_inject(hal_sim_ctx *ctx, hal_sim_fault f, int joint, uint32_t cycles);
+static inline hal_t hal_sim_hal(hal_sim_ctx *ctx)
+{
+    hal_t h = { &hal_sim_ops, ctx };
+    return h;
+}
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,126 @@
+/* weldtrack run — the main job: the controller tracks a seam on the
+ * simulated arm and reports how well (docs/run.md). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "hal_sim.h"
+#include "job.h"
+#include "json.h"
+#include "run.h"
+#include "sim.h"
+#include "wt_ctl.h"
+#include "wt_kin.h"
+#include "wt_linalg.h"
+
+static void help(FILE *f)
+{
+    fprintf(f,
+            "usage: weldtrack run (--robot NAME | --robot-file F) (--seam SPEC | --seam-file F)\n"
+            "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
+            "                     [--transport inproc|lcm] [--duration T] [--out DIR] [--log FILE]\n"
+            "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--json] [--quiet]\n\n"
+            "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
+            "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
+            "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
+            "                     the seam is placed at the robot file's work_origin\n"
+            "  --speed V          travel speed, m/s (default 0.01)\n"
+            "  --torch ...        work and travel angles in degrees (default: the seam kind's)\n"
+            "  --weave SPEC       weaving across the seam (zigzag|sine|circle|trapezoid ...)\n"
+            "  --transport T      inproc (default): controller and simulator in this process;\n"
+            "                     lcm: `weldtrack ctrl --hal lcm` and `weldtrack sim --io lcm` as two\n"
+            "                     processes over LCM (in a private network namespace when possible)\n"
+            "  --duration T       stop the weld after T s of simulated time (default: the whole seam)\n"
+            "  --out DIR          write DIR/run.csv (every cycle), DIR/run.lcmlog and PNG plots\n"
+            "  --log FILE         write an LCM log (lcm-logplayer replays it)\n"
+            "  --model-ee-mass X  off: leave the torch mass out of the controller's model (the\n"
+            "                     simulator keeps it), to measure the paper's point (default on)\n"
+            "  --force N          force mode (two-axis Cartesian robot, e.g. pp_gantry): press the\n"
+            "                     tool on the edge given by a 'curve ...' seam with N newtons\n"
+            "  --rate HZ          control rate (default 1000)\n"
+            "  --json             print the summary as one JSON object\n"
+            "  --quiet            no progress line\n\n"
+            "robots: %s\n"
+            "Exit 0: weld completed; 1: refused, aborted or faulted (the reason printed); 2: bad usage.\n",
+            cli_robot_list());
+}
+
+int cmd_run(int argc, char **argv)
+{
+    wt_run_opts o;
+    wt_run_opts_default(&o);
+    const char *name = NULL, *file = NULL;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
+        if (!strcmp(a, "--json")) { o.json = 1; continue; }
+        if (!strcmp(a, "--quiet")) { o.quiet = 1; continue; }
+        static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
+                                                  "--torch", "--speed", "--transport", "--duration", "--out",
+                                                  "--log", "--model-ee-mass", "--force", "--rate", NULL };
+        int known = 0;
+        for (int k = 0; with_value[k]; ++k)
+            if (!strcmp(a, with_value[k])) known = 1;
+        if (!known) {
+            cli_err("run", "unknown argument '%s' (see weldtrack run --help)", a);
+            return WT_EXIT_USAGE;
+        }
+        if (!v) {
+            cli_err("run", "%s needs a value", a);
+            return WT_EXIT_USAGE;
+        }
+        ++i;
+        double x;
+        if (!strcmp(a, "--robot")) name = v;
+        else if (!strcmp(a, "--robot-file")) file = v;
+        else if (!strcmp(a, "--seam")) o.job.seam_spec = v;
+        else if (!strcmp(a, "--seam-file")) o.job.seam_file = v;
+        else if (!strcmp(a, "--weave")) o.job.weave_spec = v;
+        else if (!strcmp(a, "--torch")) o.job.torch_spec = v;
+        else if (!strcmp(a, "--out")) o.out_dir = v;
+        else if (!strcmp(a, "--log")) o.log_path = v;
+        else if (!strcmp(a, "--transport")) {
+            if (!strcmp(v, "inproc")) o.transport = WT_RUN_INPROC;
+            else if (!strcmp(v, "lcm")) o.transport = WT_RUN_LCM;
+            else if (!strcmp(v, "can")) o.transport = WT_RUN_CAN;
+            else { cli_err("run", "--transport '%s': expected inproc, lcm or can", v); return WT_EXIT_USAGE; }
+        } else if (!strcmp(a, "--model-ee-mass")) {
+            if (!strcmp(v, "on")) o.model_ee = 1;
+            else if (!strcmp(v, "off")) o.model_ee = 0;
+            else { cli_err("run", "--model-ee-mass '%s': expected on or off", v); return WT_EXIT_USAGE; }
+        } else {
+            if (cli_parse_num(v, &x)) {
+                cli_err("run", "%s '%s' is not a finite number", a, v);
+                return WT_EXIT_USAGE;
+            }
+            if (!strcmp(a, "--speed")) {
+                if (!(x > 0 && x <= 2)) { cli_err("run", "--speed %g: must be in (0, 2] m/s", x); return WT_EXIT_USAGE; }
+                o.job.speed_m_s = x;
+            } else if (!strcmp(a, "--duration")) {
+                if (!(x > 0 && x < 36000)) { cli_err("run", "--duration %g: must be in (0, 36000) s", x); return WT_EXIT_USAGE; }
+                o.duration_s = x;
+            } else if (!strcmp(a, "--force")) {
+                if (!(x > 0 && x < 1000)) { cli_err("run", "--force %g: must be in (0, 1000) N", x); return WT_EXIT_USAGE; }
+                o.job.force_mode = 1;
+                o.job.force_N = x;
+            } else if (!strcmp(a, "--rate")) {
+                if (!(x >= 100 && x <= 10000)) { cli_err("run", "--rate %g: must be in [100, 10000] Hz", x); return WT_EXIT_USAGE; }
+                o.rate_hz = x;
+            }
+        }
+    }
+    if (!o.job.seam_spec == !o.job.seam_file) {
+        cli_err("run", "give exactly one of --seam SPEC or --seam-file F");
+        return WT_EXIT_USAGE;
+    }
+    wt_robot_desc d;
+    if (cli_load_robot("run", name, file, &d)) return WT_EXIT_USAGE;
+    o.robot_arg = name ? name : file;
+    return wt_run(&d, &o);
+}

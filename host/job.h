@@ -1,0 +1,64 @@
+/*
+ * job.h — a weld job prepared on the host for the controller: the seam spec
+ * parsed, placed (at the robot's work_origin when the spec has no placement
+ * keys), traced into a table, the travel limits, torch angles, weave and
+ * (force mode) the contact parameters; and the reachability check that
+ * refuses a job before anything moves, naming the first unreachable point.
+ *
+ * Used by `weldtrack run` (in-process), by the controller process
+ * (`weldtrack ctrl`, on a START command over LCM/CAN) and by tests.
+ * Host only. Errors: -1 with one line in err.
+ */
+#ifndef WT_HOST_JOB_H
+#define WT_HOST_JOB_H
+
+#include <stddef.h>
+
+#include "robotfile.h"
+#include "seamspec.h"
+#include "wt_ctl.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    const char *seam_spec;   /* exactly one of seam_spec / seam_file */
+    const char *seam_file;
+    const char *weave_spec;  /* NULL: none */
+    const char *torch_spec;  /* "work=DEG travel=DEG" (either may be omitted); NULL: the seam's defaults */
+    double speed_m_s;        /* > 0 */
+    double accel_m_s2;       /* ramps; 0: default 0.1 */
+    double jerk_m_s3;        /* 0: default 1 */
+    double overlap_m;        /* closed seams; < 0: default (0) */
+    int force_mode;          /* contact tracking with regulated force */
+    double force_N;          /* force mode: N_pr */
+} wt_job_args;
+
+typedef struct {
+    wt_seamspec spec;
+    wt_seam_f32 seam;
+    wt_seam_node_f32 *table;
+    unsigned cap;
+    wt_job job;
+    double length_m;
+    double duration_s;       /* the time law's total (0 in force mode: unknown) */
+} wt_host_job;
+
+/* Parse, place and initialise. */
+int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_args *a, char *err, size_t errlen);
+
+/* Check every point of the seam (every 5 mm and the ends) with the torch pose
+ * (6 axes) or the position (2–3 axes) is reachable inside the joint limits,
+ * solving along the seam with the path predictor from q_seed (NULL: home).
+ * -1 naming the first unreachable point (s, position, the solver's status and
+ * best distance). */
+int wt_host_job_check_reach(const wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
+                            size_t errlen);
+
+void wt_host_job_free(wt_host_job *hj);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,93 @@
+/*
+ * run.h — `weldtrack run`: prepare a job, run the controller against the
+ * simulated arm (in process, or as two processes over LCM), record every
+ * cycle, and summarise (docs/run.md).
+ *
+ * The summary's errors are measured against the simulator's TRUE state
+ * (not the controller's encoder-based estimate), during the weld, after the
+ * start ramp of the time law; the travel speed error only while cruising.
+ */
+#ifndef WT_HOST_RUN_H
+#define WT_HOST_RUN_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "job.h"
+#include "robotfile.h"
+#include "wt_ctl.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { WT_RUN_INPROC = 0, WT_RUN_LCM, WT_RUN_CAN } wt_run_transport;
+
+typedef struct {
+    wt_job_args job;
+    wt_run_transport transport;
+    double duration_s;       /* 0: the whole seam */
+    double rate_hz;
+    int model_ee;
+    const char *out_dir;
+    const char *log_path;
+    const char *robot_arg;   /* for messages */
+    const char *lcm_url;     /* NULL: default */
+    const char *can_if;      /* CAN transport */
+    int json, quiet;
+} wt_run_opts;
+
+void wt_run_opts_default(wt_run_opts *o);
+
+/* One cycle as recorded (controller telemetry + simulator truth). */
+typedef struct {
+    wt_ctl_telemetry tm;
+    double p_true[3];        /* TCP, world (simulator) */
+    double R_true[9];
+    double v_true[3];
+    double force_true_N;     /* normal force (simulator) */
+    double err_pos_m, err_rot_rad;
+    uint8_t weld;            /* in the weld phase, after the start ramp */
+    uint8_t cruise;          /* at cruise speed */
+} wt_run_rec;
+
+typedef struct {
+    wt_run_rec *v;
+    size_t n, cap;
+} wt_run_log;
+
+typedef struct {
+    const char *status;      /* "completed", "aborted", "fault", "refused", "timeout" */
+    char reason[256];
+    double pos_err_rms_m, pos_err_max_m, ori_err_rms_rad, ori_err_max_rad;
+    double speed_err_rel, sat_time_s, ik_iter_mean;
+    int ik_iter_max;
+    double cycle_us_p50, cycle_us_p99, cycle_us_max;
+    uint64_t deadline_misses, cycles;
+    double force_err_rms_N, force_err_max_N;
+    double weld_time_s, sim_time_s, wall_s, length_m;
+    char faults[8][128];
+    int nfaults;
+    int has_ori, force_mode;
+} wt_run_summary;
+
+/* Run a job; prints the summary (table or JSON). Returns the exit code. */
+int wt_run(const wt_robot_desc *d, const wt_run_opts *o);
+
+/* Pieces shared by the transports. */
+int wt_run_log_push(wt_run_log *L, const wt_run_rec *r);
+void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, wt_run_summary *s);
+void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_opts *o, FILE *f);
+int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_run_opts *o);
+/* The transports. */
+struct wt_sim;
+int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L, wt_run_summary *s);
+int wt_run_sim_workpiece(struct wt_sim *sim, const wt_host_job *hj);
+/* Fill the truth fields of a record from joint positions/velocities. */
+void wt_run_truth_from_q(const wt_robot *r, const double q[], const double qd[], wt_run_rec *rec);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
