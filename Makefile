@@ -54,10 +54,10 @@ objs = $(patsubst %.c,$(BUILD)/obj/$(1)/%.o,$(filter %.c,$(2))) \
        $(patsubst %.cpp,$(BUILD)/obj/$(1)/%.o,$(filter %.cpp,$(2)))
 
 # ---------------------------------------------------------------- fragments
-# Each module folder may add a fragment: sim/sim.mk, lcmtypes/lcmtypes.mk,
+# Each module folder may add a fragment: can/can.mk, sim/sim.mk, lcmtypes/lcmtypes.mk,
 # hal/<backend>/backend.mk, tests/<kind>/tests.mk.  They are read here, before
 # the rules below expand the lists above.
-include $(sort $(wildcard sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk))
+include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk))
 
 .PHONY: all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
 .DEFAULT_GOAL := all
