@@ -6,7 +6,7 @@
 SOCKETCAN_SRC := $(sort $(wildcard hal/socketcan/*.c))
 
 define socketcan_variant
-$(BUILD)/obj/$(1)/hal/socketcan/%.o: hal/socketcan/%.c $(CAN_GEN_H)
+$(BUILD)/obj/$(1)/hal/socketcan/%.o: hal/socketcan/%.c
 	@mkdir -p $$(@D)
 	$$(CC) $$(HOST_WARN) $$(VAR_CFLAGS_$(1)) $$(INC) -MMD -MP -c $$< -o $$@
 endef

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# vcan_test.sh BUILD — `make can-vcan-test`: the CPU benchmark on the host,
+# then tests/can/vcan_suite.sh under scripts/vcan-run.sh (one VM boot, or
+# native), then the guest/host speed ratio. Exit: the suite's status.
+set -u
+B=${1:?usage: vcan_test.sh BUILD}
+cd "$(dirname "$0")/../.."
+out=$B/vcan-out
+rm -rf "$out" && mkdir -p "$out"
+"$B/tests/can/cpubench" > "$out/cpubench.host" || { echo "cpubench failed on the host"; exit 1; }
+WT_VCAN_OUT=$out scripts/vcan-run.sh tests/can/vcan_suite.sh "$B"
+rc=$?
+if [ -f "$out/capture.txt" ]; then
+  echo "== candump | cantools decode of the live capture"
+  tests/can/check_capture.sh "$out" || { echo "FAIL: live capture decode"; rc=1; }
+fi
+for p in vm native; do
+  g=$out/cpubench.$p
+  [ -f "$g" ] || continue
+  awk -v path="$p" '
+    FNR == NR && $2 == "cycle_ns" { host = $3 } FNR == NR && $2 == "period_late_us" { hl = $3 " / " $4 " / " $5 }
+    FNR != NR && $2 == "cycle_ns" { guest = $3 } FNR != NR && $2 == "period_late_us" { gl = $3 " / " $4 " / " $5 }
+    END {
+      printf "vcan test: control-cycle work %.0f ns on the host, %.0f ns %s: %.1fx slower\n", host, guest, (path == "vm" ? "in the VM" : "natively"), guest / host
+      printf "vcan test: 1 ms wake-up lateness (median / p99 / max, us): host %s, %s %s\n", hl, path, gl
+    }' "$out/cpubench.host" "$g"
+done
+exit $rc
