@@ -141,7 +141,8 @@ int wt_socketcan_send(wt_socketcan *s, const wt_can_frame *f)
         if (e == EINTR) continue;
         if ((e != EAGAIN && e != ENOBUFS) || attempt >= s->send_retries) return -e;
         s->tx_retries = sat_inc(s->tx_retries);
-        const struct timespec w = { 0, (long)s->retry_wait_us * 1000L };
+        const long us = s->retry_wait_us < 0 ? 0L : s->retry_wait_us > 999999 ? 999999L : (long)s->retry_wait_us;
+        const struct timespec w = { 0, us * 1000L };
         nanosleep(&w, NULL);
     }
 }

@@ -102,8 +102,8 @@ typedef struct {
     wt_can_fault fault;
     uint32_t foreign;    /* frames of no configured ID, or malformed: dropped */
     uint32_t tx_retries; /* EAGAIN/ENOBUFS retries done */
-    int send_retries;    /* retries after the first write, default 4 */
-    int retry_wait_us;   /* sleep between them, default 100 */
+    int send_retries;    /* retries after the first write, default 4 (<= 0: none) */
+    int retry_wait_us;   /* sleep between them, default 100, clamped to 0..999999 */
 } wt_socketcan;
 
 /* Open a raw CAN socket on ifname (e.g. "vcan0"), receiving the n_rx frame

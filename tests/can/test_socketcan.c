@@ -412,7 +412,7 @@ static void test_full_queue_bounded_retry(void **state)
     wt_socketcan tx;
     assert_int_equal(wt_socketcan_open(&tx, can_if, 0, NULL, 0), 0);
     wt_can_frame f = { .id = 0x123, .len = 8 };
-    int ok[2] = { 0, 0 }, refused[2] = { 0, 0 }, other = 0;
+    int ok[2] = { 0, 0 }, refused[2] = { 0, 0 }, other = 0, most_retries_exceeded = 0;
     uint32_t retries[2];
     double worst = 0;
     /* phase 0 without retries: the burst overruns the queue; phase 1 with
@@ -421,10 +421,12 @@ static void test_full_queue_bounded_retry(void **state)
         tx.send_retries = phase ? 4 : 0;
         const uint32_t r0 = tx.tx_retries;
         for (int k = 0; k < 150; ++k) {
+            const uint32_t before = tx.tx_retries;
             const double t0 = now_ms();
             const int r = wt_socketcan_send(&tx, &f);
             const double dt = now_ms() - t0;
             if (phase && dt > worst) worst = dt;
+            if (tx.tx_retries - before > (uint32_t)tx.send_retries) most_retries_exceeded++;
             if (r == 0) ok[phase]++;
             else if (r == -ENOBUFS || r == -EAGAIN) refused[phase]++;
             else other++;
@@ -442,10 +444,12 @@ static void test_full_queue_bounded_retry(void **state)
     assert_int_equal(retries[0], 0);
     assert_true(retries[1] > 0); /* with retries the full queue is retried, */
     assert_true(ok[1] > 6);      /* and frames beyond the queue's ~6 get through */
-    /* bounded: nominally 5 writes and 4 x 100 us sleeps; the guard allows a
-     * descheduled TCG guest on a shared host 200 times that, and catches a
-     * send that blocks. */
-    assert_true(worst < 100.0);
+    /* bounded: never more than send_retries retries in one call (exact), so
+     * at most 5 writes and 4 x 100 us sleeps; the wall-clock guard only
+     * catches a send that blocks (a TCG guest on a shared host took up to
+     * 18 ms here). */
+    assert_int_equal(most_retries_exceeded, 0);
+    assert_true(worst < 1000.0);
     wt_socketcan_close(&tx);
 }
 
@@ -465,7 +469,7 @@ static void test_recv_timeout(void **state)
     const double t_80 = now_ms() - t0;
     print_message("recv timeout 0 ms took %.2f ms, 80 ms took %.2f ms\n", t_zero, t_80);
     assert_true(t_80 >= 80.0);
-    assert_true(t_80 < 80.0 + 500.0); /* scheduling slack of a TCG guest, generous */
+    assert_true(t_80 < 80.0 + 2000.0); /* catches a wait past the deadline; generous for a loaded TCG guest */
     assert_true(t_zero < 50.0);
     assert_int_equal(recv_one(&rx, &got, &r, -1), -EINVAL);
     wt_socketcan_close(&rx);

@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
-# vcan_test.sh BUILD — `make can-vcan-test`: the CPU benchmark on the host,
-# then tests/can/vcan_suite.sh under scripts/vcan-run.sh (one VM boot, or
-# native), then the guest/host speed ratio. Exit: the suite's status.
+# vcan_test.sh BUILD — `make can-vcan-test`: tests/can/vcan_suite.sh under
+# scripts/vcan-run.sh (one VM boot, or native), the decode of its live capture,
+# then the CPU benchmark on the host (after the VM, so the two do not compete)
+# and the guest/host speed ratio. Exit: non-zero if anything failed.
 set -u
 B=${1:?usage: vcan_test.sh BUILD}
 cd "$(dirname "$0")/../.."
 out=$B/vcan-out
 rm -rf "$out" && mkdir -p "$out"
-"$B/tests/can/cpubench" > "$out/cpubench.host" || { echo "cpubench failed on the host"; exit 1; }
 WT_VCAN_OUT=$out scripts/vcan-run.sh tests/can/vcan_suite.sh "$B"
 rc=$?
 if [ -f "$out/capture.txt" ]; then
   echo "== candump | cantools decode of the live capture"
   tests/can/check_capture.sh "$out" || { echo "FAIL: live capture decode"; rc=1; }
+else
+  echo "FAIL: no live capture in $out"
+  rc=1
 fi
+"$B/tests/can/cpubench" > "$out/cpubench.host" || { echo "FAIL: cpubench on the host"; exit 1; }
 for p in vm native; do
   g=$out/cpubench.$p
   [ -f "$g" ] || continue
