@@ -18,6 +18,8 @@ void wt_contact_params_default(wt_contact_params *p)
     p->dir = 1;
     p->N_max_N = 200.0f;
     p->qd_band = 0.001f;
+    p->coulomb_ref = 0u;
+    p->band_ref_m_s = 1e-4f;
     p->delay_periods = 1.0f;
     p->model_ee = 1u;
 }
@@ -30,7 +32,8 @@ static int params_ok(const wt_contact_params *p)
         if (!isfinite(v[i])) return 0;
     return p->lambda_per_s < 0.0f && p->gamma_per_s < 0.0f && p->N_pr_N > 0.0f && p->v_pr_m_s >= 0.0f &&
            (p->dir == 1 || p->dir == -1) && p->N_max_N > p->N_pr_N && p->qd_band >= 0.0f &&
-           p->delay_periods >= 0.0f && p->delay_periods <= 10.0f;
+           p->delay_periods >= 0.0f && p->delay_periods <= 10.0f &&
+           (!p->coulomb_ref || (isfinite(p->band_ref_m_s) && p->band_ref_m_s > 0.0f));
 }
 
 wt_status wt_contact_cfg_init(wt_contact_cfg *c, const wt_robot *r, const wt_contact_params *p)
@@ -44,6 +47,8 @@ wt_status wt_contact_cfg_init(wt_contact_cfg *c, const wt_robot *r, const wt_con
     for (int i = 0; i < 2; ++i) {
         const wt_status st = wt_drive_cfg_from_motor(&r->j[i].motor, p->qd_band, &c->drive[i]);
         if (st != WT_OK) return st;
+        c->drive_nc[i] = c->drive[i];
+        c->drive_nc[i].coulomb = 0.0f;
         const wt_motor *m = &r->j[i].motor;
         const float kk = m->gear * m->kM_Nm_per_A;
         c->k1[i] = m->L_H / kk;
@@ -201,7 +206,18 @@ wt_status wt_contact_step_f32(const wt_contact_cfg *c, wt_contact_state *s, wt_c
         qdp[i] = qd[i] + dly * s->qdd_prev[i] + half * qdd_i;
         s->qdd_prev[i] = qdd_i;
     }
-    st = wt_drive_voltage_f32(c->drive, 2, tau, qdp, o->u_V, o->saturated);
+    const wt_drive_cfg *drive = c->drive;
+    if (p->coulomb_ref) {
+        /* Coulomb feed-forward at the reference joint rate J⁻¹(v_pr t) */
+        for (int i = 0; i < 2; ++i) {
+            const float qr = p->v_pr_m_s * (Ji[2 * i] * t[0] + Ji[2 * i + 1] * t[1]);
+            float sg = qr / p->band_ref_m_s;
+            sg = sg > 1.0f ? 1.0f : (sg < -1.0f ? -1.0f : sg);
+            tau[i] += c->drive[i].coulomb * sg;
+        }
+        drive = c->drive_nc;
+    }
+    st = wt_drive_voltage_f32(drive, 2, tau, qdp, o->u_V, o->saturated);
     if (st != WT_OK) return fault(s, o, st);
     /* integrate the force law unless saturated (anti-windup) */
     int sat = 0;

@@ -72,10 +72,18 @@ typedef struct {
     float qd_band;       /* Coulomb-compensation ramp (wt_drive.h), >= 0 */
     float delay_periods; /* actuation delay in periods, 0..10 (wt_law.h) */
     uint8_t model_ee;    /* 1: torch + payload in M and G (default) */
+    uint8_t coulomb_ref; /* 1: Coulomb compensation from the reference joint rate
+                            q̇* = J⁻¹(v_pr·t) (as in wt_law.h); 0: the predicted measured rate */
+    float band_ref_m_s;  /* coulomb_ref ramp half-width, m/s, > 0 */
 } wt_contact_params;
 
 /* λ = −20/s, γ = −10/s, N_pr = 40 N, v_pr = 0.01 m/s, dir = +1,
- * N_max = 200 N, qd_band = 0.001, delay 1, model_ee = 1. */
+ * N_max = 200 N, qd_band = 0.001, delay 1, model_ee = 1, coulomb_ref = 0,
+ * band_ref 1e-4 m/s. Where the edge's normal turns through a joint axis
+ * (the vertices of an ellipse) that joint's rate passes through zero while
+ * it carries the normal force: the measured-rate Coulomb compensation then
+ * lags the friction reversal and the force error shows it (±4 N bursts on
+ * pp_gantry at 40 N); coulomb_ref removes that. */
 void wt_contact_params_default(wt_contact_params *p);
 
 typedef struct {
@@ -87,6 +95,7 @@ typedef struct {
     float Gx[2];         /* task gravity force, N */
     float k1[2], k2[2];  /* motor law coefficients per joint (see above) */
     wt_drive_cfg drive[2];
+    wt_drive_cfg drive_nc[2]; /* without Coulomb (coulomb_ref) */
     uint32_t magic;
 } wt_contact_cfg;
 

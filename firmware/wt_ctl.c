@@ -58,6 +58,7 @@ const char *wt_ctl_reason_str(wt_ctl_reason r)
     case WT_R_LIMIT_AHEAD: return "the seam needs a joint beyond its limit";
     case WT_R_IK: return "inverse kinematics failed along the seam";
     case WT_R_CONTACT_LOST: return "contact with the workpiece lost";
+    case WT_R_NOT_SETTLED: return "the torch did not settle at the seam's start pose";
     case WT_R_STOP_CMD: return "stop commanded";
     case WT_R_QUICK_STOP_CMD: return "quick stop commanded";
     case WT_R_BAD_JOB: return "start refused: invalid job";
@@ -95,6 +96,9 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->approach_acc_per_s = 2.0f;
     cfg->arc_start_s = 0.2f;
     cfg->arc_end_s = 0.2f;
+    cfg->start_tol_m = 2.5e-4f;
+    cfg->start_tol_rad = 1e-3f;
+    cfg->settle_timeout_s = 3.0f;
     cfg->quick_stop_per_s = 4.0f;
     cfg->limit_margin_rad = 0.02f;
     cfg->limit_margin_m = 2e-3f;
@@ -112,7 +116,8 @@ static int cfg_ok(const wt_ctl_cfg *c)
            c->err_abort_rad > 0.0f && c->sensor_timeout_s > 0.0f && c->heartbeat_timeout_s >= 0.0f &&
            c->deadline_s > 0.0f && c->deadline_n >= 1 && c->status_every >= 1 && c->approach_vel_frac > 0.0f &&
            c->approach_vel_frac <= 1.0f && c->approach_acc_per_s > 0.0f && c->arc_start_s >= 0.0f &&
-           c->arc_end_s >= 0.0f && c->quick_stop_per_s > 0.0f && c->limit_margin_rad >= 0.0f &&
+           c->arc_end_s >= 0.0f && c->start_tol_m > 0.0f && c->start_tol_rad > 0.0f && c->settle_timeout_s > 0.0f &&
+           c->quick_stop_per_s > 0.0f && c->limit_margin_rad >= 0.0f &&
            c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f;
 }
 
@@ -167,6 +172,7 @@ wt_status wt_ctl_check_job(const wt_ctl *c, const wt_job *job)
         if (r->n != 2 || r->j[0].type != WT_JOINT_PRISMATIC || r->j[1].type != WT_JOINT_PRISMATIC) return WT_E_ARG;
         if (job->seam->def.kind != WT_SEAM_CURVE) return WT_E_ARG;
         if (!(finite(job->standoff_m) && job->standoff_m > 0.0f)) return WT_E_ARG;
+        if (!(finite(job->clearance_m) && job->clearance_m >= job->standoff_m)) return WT_E_ARG;
         wt_contact_cfg tmp;
         if (wt_contact_cfg_init(&tmp, r, &job->contact) != WT_OK) return WT_E_ARG;
     }
@@ -433,6 +439,27 @@ static void start_job(wt_ctl *c, const wt_job *job)
         ++c->st.cmd_rejected;
         return;
     }
+    /* force mode: two legs, to the clearance point out along the normal,
+     * then in to the standoff (the tool meets the edge head-on) */
+    float q_goal[WT_MAX_JOINTS];
+    memcpy(q_goal, res.q, sizeof q_goal);
+    c->approach_legs = 1;
+    if (job->force_mode) {
+        float Tc[16];
+        memcpy(Tc, Tstart, sizeof Tc);
+        const float k = job->clearance_m / job->standoff_m;
+        Tc[3] = pt.p_m[0] + k * (Tstart[3] - pt.p_m[0]);
+        Tc[7] = pt.p_m[1] + k * (Tstart[7] - pt.p_m[1]);
+        wt_ik_result rc;
+        if (wt_ik_solve_f32(r, &c->ik_start, Tc, c->q, &rc, NULL, 0) != WT_OK) {
+            set_reason(c, WT_R_UNREACHABLE, -1, rc.err_pos_m);
+            ++c->st.cmd_rejected;
+            return;
+        }
+        memcpy(c->q_next, res.q, sizeof c->q_next);
+        memcpy(q_goal, rc.q, sizeof q_goal);
+        c->approach_legs = 2;
+    }
     if (job->force_mode) {
         if (wt_contact_cfg_init(&c->contact, r, &job->contact) != WT_OK) {
             set_reason(c, WT_R_BAD_JOB, -1, 0.0f);
@@ -447,7 +474,7 @@ static void start_job(wt_ctl *c, const wt_job *job)
     c->job = *job;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);
     /* bumpless: the move starts at the measured pose, at rest */
-    jmove_plan(&c->jmove, n, c->t_s, approach_time(c, c->q, res.q), c->q, NULL, NULL, res.q);
+    jmove_plan(&c->jmove, n, c->t_s, approach_time(c, c->q, q_goal), c->q, NULL, NULL, q_goal);
     c->s_m = 0.0f;
     c->sd_m_s = 0.0f;
     c->sdd_m_s2 = 0.0f;
@@ -648,12 +675,16 @@ static void run_motion(wt_ctl *c)
     case WT_PH_APPROACH: {
         law = &c->law_joint;
         jmove_eval(&c->jmove, n, c->t_s, ref.q, ref.qd, ref.qdd);
-        if (c->t_s - c->jmove.t0_s >= c->jmove.T_s) {
+        if (c->t_s - c->jmove.t0_s >= c->jmove.T_s && c->approach_legs > 1) {
+            --c->approach_legs;
+            jmove_plan(&c->jmove, n, c->t_s, approach_time(c, ref.q, c->q_next), ref.q, NULL, NULL, c->q_next);
+        } else if (c->t_s - c->jmove.t0_s >= c->jmove.T_s) {
             memcpy(c->q_hold, ref.q, sizeof c->q_hold);
             if (c->job.force_mode) {
                 set_phase(c, WT_PH_CONTACT);
             } else {
                 set_phase(c, WT_PH_ARC_START);
+                c->t_settled_s = -1.0f;
             }
         }
         break;
@@ -689,15 +720,26 @@ static void run_motion(wt_ctl *c)
         break;
     }
     case WT_PH_ARC_START: {
+        /* hold the start pose; arc on once the torch has settled there,
+         * then the dwell (the errors are those of the previous cycle) */
         wt_torch_target_f32 tg;
-        arc = 1;
         if (c->job.force_mode) break;
         (void)seam_pose(c, &c->job, 0.0f, &tg, NULL);
         cart_ref_from(&tg, &ref);
         have_cart = 1;
-        if (c->t_s - c->t_phase_s >= c->cfg.arc_start_s) {
-            set_phase(c, WT_PH_WELD);
-            c->t_weld_s = c->t_s;
+        if (c->t_settled_s < 0.0f) {
+            const int ok = c->t_s > c->t_phase_s && c->st.err_pos_m <= c->cfg.start_tol_m &&
+                           (r->task_dim != 6 || c->st.err_rot_rad <= c->cfg.start_tol_rad);
+            if (ok) c->t_settled_s = c->t_s;
+            else if (c->t_s - c->t_phase_s > c->cfg.settle_timeout_s)
+                abort_weld(c, WT_R_NOT_SETTLED, -1, c->st.err_pos_m);
+        }
+        if (c->t_settled_s >= 0.0f) {
+            arc = 1;
+            if (c->t_s - c->t_settled_s >= c->cfg.arc_start_s) {
+                set_phase(c, WT_PH_WELD);
+                c->t_weld_s = c->t_s;
+            }
         }
         break;
     }
@@ -882,7 +924,7 @@ static void run_motion(wt_ctl *c)
     c->out.brake = 0;
     c->out.arc_on = (uint8_t)((c->state == WT_CTL_TRACKING) ? arc : 0);
     /* abort on tracking error: only on the seam, after the approach */
-    if (c->state == WT_CTL_TRACKING && (c->phase == WT_PH_WELD || c->phase == WT_PH_ARC_START) &&
+    if (c->state == WT_CTL_TRACKING && (c->phase == WT_PH_WELD || (c->phase == WT_PH_ARC_START && c->t_settled_s >= 0.0f)) &&
         !c->job.force_mode) {
         if (c->st.err_pos_m > c->cfg.err_abort_m)
             abort_weld(c, WT_R_TRACKING_ERROR, -1, c->st.err_pos_m);
@@ -1020,7 +1062,8 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     }
     if (!moving(c)) zero_outputs(c);
     /* the arc is on only while welding */
-    if (!(c->state == WT_CTL_TRACKING && (c->phase == WT_PH_ARC_START || c->phase == WT_PH_WELD))) c->out.arc_on = 0;
+    if (!(c->state == WT_CTL_TRACKING && ((c->phase == WT_PH_ARC_START && c->t_settled_s >= 0.0f) || c->phase == WT_PH_WELD)))
+        c->out.arc_on = 0;
 
     /* 8: outputs */
     c->out.seq = c->st.cycles;

@@ -42,9 +42,11 @@
  *
  *   Outputs: DISABLED, READY, FAULT: 0 V, brakes engaged, arc off.
  *   TRACKING, STOPPING, QUICK_STOP: brakes released, voltages from the law.
- *   The arc goes on only in TRACKING/WELD after the torch has reached the
- *   start pose (phase ARC_START), and off at the end of the seam and at
- *   entry to STOPPING, QUICK_STOP and FAULT.
+ *   The arc goes on only after the torch has reached the start pose: in
+ *   phase ARC_START the start pose is held until the tracking error is
+ *   within start_tol_m (and start_tol_rad for 6 axes), then the arc goes on
+ *   for the arc_start_s dwell, then the weld begins; it goes off at the end
+ *   of the seam and at entry to STOPPING, QUICK_STOP and FAULT.
  *   The first setpoint after start (brake release) is the measured pose at
  *   rest: no jump. Enable and clear do not move anything (brakes stay on).
  *
@@ -126,6 +128,7 @@ typedef enum {
     WT_R_LIMIT_AHEAD,        /* the seam needs a joint beyond its limit (joint) */
     WT_R_IK,                 /* IK failed along the seam (value = its wt_status) */
     WT_R_CONTACT_LOST,       /* force mode: the force fell to zero during the weld */
+    WT_R_NOT_SETTLED,        /* the torch did not settle at the start pose in time (value: error) */
     WT_R_STOP_CMD,           /* the supervisor asked for a stop */
     WT_R_QUICK_STOP_CMD,     /* the supervisor asked for a quick stop */
     /* refusals */
@@ -147,6 +150,8 @@ typedef struct wt_job {
     uint8_t force_mode;           /* 1: contact tracking (pp_gantry), wt_contact.h */
     wt_contact_params contact;    /* force mode: N_pr, v_pr, λ, γ, ... */
     float standoff_m;             /* force mode: start this far off the edge, then close in */
+    float clearance_m;            /* force mode: first approach a point this far out along the
+                                     edge normal (>= standoff), then move in to the standoff */
 } wt_job;
 
 typedef struct {
@@ -164,6 +169,9 @@ typedef struct {
     float approach_vel_frac;      /* approach peak speed / vel_max, (0, 1] */
     float approach_acc_per_s;     /* approach peak acceleration / vel_max, 1/s, > 0 */
     float arc_start_s, arc_end_s; /* dwells at the seam's start and end, >= 0 */
+    float start_tol_m;            /* the torch has "reached the start pose" within this, > 0 */
+    float start_tol_rad;          /* ... and this (6 axes), > 0 */
+    float settle_timeout_s;       /* ... or the weld is aborted after this long, > 0 */
     float quick_stop_per_s;       /* quick-stop deceleration / vel_max, 1/s, > 0 */
     float limit_margin_rad;       /* tolerance beyond a revolute limit before a fault */
     float limit_margin_m;         /* the same, prismatic */
@@ -259,6 +267,7 @@ typedef struct {
     uint8_t have_t0, have_sensor, have_heartbeat;
     float t_phase_s;               /* when the current phase began */
     float t_weld_s;                /* when the weld (travel) began */
+    float t_settled_s;             /* ARC_START: when the torch settled at the start pose (< 0: not yet) */
     float s_m, sd_m_s, sdd_m_s2;   /* the travel state */
     wt_obs_state obs;
     wt_obs_cfg obs_cfg;
@@ -266,6 +275,8 @@ typedef struct {
     float q_ik[WT_MAX_JOINTS];                       /* last IK solution */
     float qdd_cmd[WT_MAX_JOINTS];                    /* last commanded acceleration */
     float q_hold[WT_MAX_JOINTS];                     /* pose held at dwells */
+    float q_next[WT_MAX_JOINTS];                     /* second approach leg's goal */
+    uint8_t approach_legs;                           /* legs left in APPROACH, incl. the current */
     wt_law_state law_state;
     wt_contact_state contact_state;
     float contact_dist_m;          /* force mode: distance travelled on the edge */

@@ -113,7 +113,9 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
         j->contact.N_pr_N = (float)a->force_N;
         j->contact.v_pr_m_s = (float)a->speed_m_s;
         j->contact.N_max_N = (float)(4.0 * a->force_N + 20.0);
+        j->contact.coulomb_ref = 1; /* friction feed-forward from the reference rate */
         j->standoff_m = 0.005f;
+        j->clearance_m = 0.03f;
     } else {
         wt_travel_f32 tr;
         if (wt_travel_plan_seam_f32(&tr, &j->travel, &hj->seam, j->overlap_m) != WT_OK) {

@@ -9,7 +9,7 @@ robot pp_gantry
 gravity 0 -9.81 0
 task x y
 base 0 0 0  -pi/2 0 0
-work_origin 0 0.4 0  0 0 0
+work_origin 0 0.25 0  0 0 0
 torch_mass 2.5
 torch_com 0 0 0
 torch_inertia 0.003 0.003 0.003 0 0 0
