@@ -25,7 +25,8 @@ static void help(FILE *f)
             "usage: weldtrack run (--robot NAME | --robot-file F) (--seam SPEC | --seam-file F)\n"
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm] [--duration T] [--out DIR] [--log FILE]\n"
-            "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--json] [--quiet]\n\n"
+            "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
+            "                     [--start-tol M] [--json] [--quiet]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
             "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
@@ -44,6 +45,8 @@ static void help(FILE *f)
             "  --force N          force mode (two-axis Cartesian robot, e.g. pp_gantry): press the\n"
             "                     tool on the edge given by a 'curve ...' seam with N newtons\n"
             "  --rate HZ          control rate (default 1000)\n"
+            "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
+            "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
             "  --json             print the summary as one JSON object\n"
             "  --quiet            no progress line\n\n"
             "robots: %s\n"
@@ -63,7 +66,8 @@ int cmd_run(int argc, char **argv)
         if (!strcmp(a, "--quiet")) { o.quiet = 1; continue; }
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
-                                                  "--log", "--model-ee-mass", "--force", "--rate", NULL };
+                                                  "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
+                                                  "--start-tol", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -109,6 +113,10 @@ int cmd_run(int argc, char **argv)
                 if (!(x > 0 && x < 1000)) { cli_err("run", "--force %g: must be in (0, 1000) N", x); return WT_EXIT_USAGE; }
                 o.job.force_mode = 1;
                 o.job.force_N = x;
+            } else if (!strcmp(a, "--abort-error") || !strcmp(a, "--start-tol")) {
+                if (!(x > 0 && x <= 1)) { cli_err("run", "%s %g: must be in (0, 1] m", a, x); return WT_EXIT_USAGE; }
+                if (a[2] == 'a') o.abort_err_m = x;
+                else o.start_tol_m = x;
             } else if (!strcmp(a, "--rate")) {
                 if (!(x >= 100 && x <= 10000)) { cli_err("run", "--rate %g: must be in [100, 10000] Hz", x); return WT_EXIT_USAGE; }
                 o.rate_hz = x;

@@ -30,6 +30,8 @@ typedef struct {
     double duration_s;       /* 0: the whole seam */
     double rate_hz;
     int model_ee;
+    double abort_err_m;      /* 0: the controller's default */
+    double start_tol_m;      /* 0: the controller's default */
     const char *out_dir;
     const char *log_path;
     const char *robot_arg;   /* for messages */

@@ -1,0 +1,78 @@
+#!/bin/bash
+# weldtrack run, in process (lockstep): the closed-loop acceptance of the
+# controller on the simulated arm, with the bounds of the issue:
+#   rtt helix (R 0.05 m, pitch 0.01 m, 2 turns, 10 mm/s) and ur5 saddle
+#   (R 0.1, r 0.05, 90°, torch at 45°): after the start ramp, position error
+#   RMS <= 0.1 mm and max <= 0.3 mm (true TCP from the simulator), travel
+#   speed within 1 %; pp_gantry force mode: force error RMS within 5 % of N_pr
+#   after settling; every preset: the cycle's own p99 execution time below
+#   10 % of the 1 ms period (a wide-margin guard; the numbers go to make bench),
+#   no deadline misses, no faults. Also: refusal of an unreachable seam, bad
+#   arguments, and the torch-mass comparison (errors larger without it).
+set -u
+. "$(dirname "$0")/lib.sh"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+# json_check FILE 'python expression over d' DESCRIPTION
+json_check() {
+  checks=$((checks+1))
+  if ! python3 -c "import json,sys; d=json.load(open('$1')); sys.exit(0 if ($2) else 1)"; then
+    echo "FAIL: $3: $2 -- $(cat "$1")"; fails=$((fails+1))
+  fi
+}
+
+run_json() { # NAME ARGS...  -> $tmp/NAME.json
+  local name=$1; shift
+  "$WELDTRACK" run "$@" --quiet --json > "$tmp/$name.json" 2> "$tmp/$name.err"
+  local rc=$?
+  checks=$((checks+1))
+  if [ $rc -ne 0 ]; then echo "FAIL: run $name exit $rc: $(cat "$tmp/$name.err") $(cat "$tmp/$name.json")"; fails=$((fails+1)); fi
+}
+
+run_json helix --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --speed 0.01
+json_check $tmp/helix.json "d['status']=='completed' and d['faults']==[]" "rtt helix completes"
+json_check $tmp/helix.json "d['pos_err_rms_m'] <= 1e-4 and d['pos_err_max_m'] <= 3e-4" "rtt helix position error"
+json_check $tmp/helix.json "d['speed_err_rel'] <= 0.01" "rtt helix travel speed"
+json_check $tmp/helix.json "d['weld_time_s'] > 60" "rtt helix welds the whole 0.63 m at 10 mm/s"
+
+run_json saddle --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --speed 0.01
+json_check $tmp/saddle.json "d['status']=='completed' and d['faults']==[]" "ur5 saddle completes"
+json_check $tmp/saddle.json "d['pos_err_rms_m'] <= 1e-4 and d['pos_err_max_m'] <= 3e-4" "ur5 saddle position error"
+json_check $tmp/saddle.json "d['speed_err_rel'] <= 0.01" "ur5 saddle travel speed"
+json_check $tmp/saddle.json "'ori_err_rms_rad' in d and d['ori_err_max_rad'] < 0.01" "ur5 saddle orientation error reported and small"
+
+run_json force --robot pp_gantry --seam "curve shape=ellipse a=0.1 b=0.07" --force 40 --speed 0.01
+json_check $tmp/force.json "d['status']=='completed' and d['faults']==[]" "pp_gantry force mode completes"
+json_check $tmp/force.json "d['force_err_rms_N'] <= 0.05*40" "pp_gantry force error within 5 % of N_pr"
+
+# every preset: the cycle's own p99 below 10 % of the period, no misses
+run_json rr --robot rr_planar --seam "curve shape=circle R=0.05" --duration 3
+run_json rp --robot rp_helix --seam "helix R=0.05 b=0.01 turns=1" --duration 3
+run_json pp --robot pp_gantry --seam "line A=0,0,0 B=0.1,0.05,0" --duration 3
+for n in helix saddle force rr pp rp; do
+  json_check $tmp/$n.json "d['cycle_us_p99'] < 100 and d['deadline_misses'] == 0" "$n: cycle p99 < 10 % of 1 ms"
+done
+
+# the paper's point: without the torch mass in the model the error is larger
+run_json helix_off --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1
+json_check $tmp/helix_off.json "d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "torch mass left out: error at least 10x larger"
+
+# refusals and bad input
+expect_exit 1 "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
+expect_err "refused before anything moved" "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
+expect_err "unreachable: seam point s = 0.0000 m" "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam "helix R=-1" --quiet
+expect_err "R=-1" "$WELDTRACK" run --robot rtt --seam "helix R=-1" --quiet
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam "helix" --speed nan
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam "helix" --transport pigeon
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam "helix" --force 40
+expect_err "force mode needs a two-axis Cartesian robot" "$WELDTRACK" run --robot rtt --seam "curve" --force 40
+expect_exit 2 "$WELDTRACK" run --robot rtt
+expect_exit 0 "$WELDTRACK" run --help
+
+# --out writes the CSV, the LCM log and the plots
+run_json out --robot rr_planar --seam "curve shape=circle R=0.05" --duration 2 --out "$tmp/out"
+for f in run.csv run.lcmlog path3d.png error.png voltages.png; do
+  check "--out wrote $f" test -s "$tmp/out/$f"
+done
+finish
