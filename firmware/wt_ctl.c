@@ -965,7 +965,7 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     if (!c->have_t0) {
         c->t0_ns = now;
         c->have_t0 = 1;
-        c->last_heartbeat_ns = now;
+        c->last_heartbeat_ns = have_perf ? perf0 : now;
     }
     c->t_s = ns_to_s(now - c->t0_ns);
     ++c->st.cycles;
@@ -1028,14 +1028,14 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
             break;
         }
         if (cmd.kind == HAL_CMD_HEARTBEAT || c->cfg.heartbeat_timeout_s > 0.0f) {
-            c->last_heartbeat_ns = now;
+            c->last_heartbeat_ns = have_perf ? perf0 : now;
             c->have_heartbeat = 1;
         }
         handle_command(c, &cmd);
     }
     if (c->cfg.heartbeat_timeout_s > 0.0f && c->state != WT_CTL_DISABLED && c->state != WT_CTL_FAULT &&
-        ns_to_s(now - c->last_heartbeat_ns) > c->cfg.heartbeat_timeout_s)
-        fault(c, WT_R_HEARTBEAT_TIMEOUT, -1, ns_to_s(now - c->last_heartbeat_ns), 1);
+        ns_to_s((have_perf ? perf0 : now) - c->last_heartbeat_ns) > c->cfg.heartbeat_timeout_s)
+        fault(c, WT_R_HEARTBEAT_TIMEOUT, -1, ns_to_s((have_perf ? perf0 : now) - c->last_heartbeat_ns), 1);
 
     /* 4–7: limits, setpoint, law */
     if (moving(c)) {

@@ -162,7 +162,9 @@ typedef struct {
     float err_abort_m;            /* position tracking error that aborts the weld */
     float err_abort_rad;          /* orientation tracking error that aborts (6 axes) */
     float sensor_timeout_s;       /* watchdog on sensor samples, > 0 */
-    float heartbeat_timeout_s;    /* watchdog on HAL_CMD_HEARTBEAT, 0 = off */
+    float heartbeat_timeout_s;    /* watchdog on supervisor commands (HAL_CMD_HEARTBEAT or any
+                                     other), measured on the HAL's perf clock (wall time: in
+                                     lockstep the control clock runs faster), 0 = off */
     float deadline_s;             /* execution-time budget per cycle, > 0 */
     uint16_t deadline_n;          /* overruns in a row that latch FAULT, >= 1 */
     uint16_t status_every;        /* publish status every this many cycles, >= 1 */

@@ -27,7 +27,7 @@
 
 typedef struct {
     const wt_robot *r;
-    uint64_t t_ns, perf_ns;
+    uint64_t t_ns;
     uint64_t exec_ns;           /* perf clock advance during a cycle */
     double q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
     uint32_t seq;
@@ -55,13 +55,13 @@ static int f_now(void *ctx, uint64_t *t)
 static int f_perf(void *ctx, uint64_t *t)
 {
     fake_t *f = ctx;
-    /* first call of a cycle: the start; second: start + exec_ns */
+    /* wall time: the cycle starts with the control clock; the second call
+     * of a cycle is its end, exec_ns later */
     if (f->perf_phase == 0) {
-        *t = f->perf_ns;
+        *t = f->t_ns;
         f->perf_phase = 1;
     } else {
-        f->perf_ns += f->exec_ns;
-        *t = f->perf_ns;
+        *t = f->t_ns + f->exec_ns;
         f->perf_phase = 0;
     }
     return 0;

@@ -1,0 +1,63 @@
+/*
+ * ctrl_backend.h — how a HAL back end plugs into the controller process
+ * `weldtrack ctrl --hal NAME` (host/cmd_ctrl.c): the firmware (wt_ctl) as a
+ * Linux process, exactly what is flashed, with the HAL provided by a
+ * network back end (hal/lcm, hal/socketcan).
+ *
+ * cmd_ctrl parses the common options, builds the controller, asks the back
+ * end for a hal_t, then runs
+ *     for (;;) { wt_ctl_step(&ctl, &hal); hal.ops->wait_period(hal.ctx); }
+ * until SIGINT/SIGTERM (then one last cycle with 0 V and brakes is written
+ * through write_outputs, and close() is called).
+ *
+ * A back end gets the prepared robot and options; it owns the job storage
+ * for START commands (seam specs parsed with host/job.h). Clock rules the
+ * back ends follow (docs/controller.md):
+ *  - lockstep: now_ns() advances by exactly one period per cycle (the
+ *    controller's own clock), wait_period() exchanges the cycle's outputs
+ *    for the plant's next sample with a bounded wall-clock timeout; a silent
+ *    plant therefore shows as missing samples and trips the sensor watchdog
+ *    after sensor_timeout_s of controller time;
+ *  - realtime: now_ns() is CLOCK_MONOTONIC, wait_period() sleeps to the next
+ *    period boundary;
+ *  - perf_ns() is always CLOCK_MONOTONIC.
+ */
+#ifndef WT_HOST_CTRL_BACKEND_H
+#define WT_HOST_CTRL_BACKEND_H
+
+#include "hal.h"
+#include "robotfile.h"
+#include "wt_ctl.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    const wt_robot_desc *robot;
+    double rate_hz;
+    int lockstep;              /* 1: lockstep with the plant, 0: real time */
+    const char *lcm_url;       /* --lcm-url (NULL: default) */
+    const char *can_if;        /* --can-if (e.g. vcan0) */
+    const char *const *jobs;   /* --job SPEC ... (CAN: START refers to these by index) */
+    int njobs;
+    double speed_m_s;          /* default travel speed for --job entries */
+    int verbose;
+} wt_ctrl_opts;
+
+typedef struct {
+    const char *name;
+    const char *summary;
+    /* Build the HAL; *state is the back end's, passed back to close. 0 or
+     * -errno with a message in err. */
+    int (*open)(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err, size_t errlen);
+    void (*close)(void *state);
+} wt_ctrl_backend;
+
+/* The table (host/ctrl_backends.c); NULL-terminated by name. */
+extern const wt_ctrl_backend wt_ctrl_backends[];
+
+#ifdef __cplusplus
+}
+#endif
+#endif
