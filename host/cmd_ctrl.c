@@ -5,9 +5,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cli.h"
 #include "ctrl_backend.h"
+#include "runrec.h"
 #include "wt_ctl.h"
 
 static volatile sig_atomic_t g_stop;
@@ -23,7 +25,8 @@ static void help(FILE *f)
             "usage: weldtrack ctrl --hal NAME (--robot NAME | --robot-file F) [--rate HZ]\n"
             "                      [--lockstep | --realtime] [--lcm-url URL] [--can-if IF]\n"
             "                      [--job SPEC ...] [--speed V] [--model-ee-mass on|off]\n"
-            "                      [--heartbeat-timeout S] [--verbose]\n\n"
+            "                      [--heartbeat-timeout S] [--abort-error M] [--start-tol M]\n"
+            "                      [--deadline-n N] [--record FILE] [--stats FILE] [--verbose]\n\n"
             "The controller (firmware/wt_ctl.h) as a process: what is flashed to the drive\n"
             "controller, built for the host, talking to the world through a HAL back end.\n"
             "It starts DISABLED and obeys the supervisor's commands (enable, start, stop,\n"
@@ -43,6 +46,12 @@ static void help(FILE *f)
                "  --speed V          travel speed of --job entries, m/s (default 0.01)\n"
                "  --heartbeat-timeout S  fault when the supervisor's heartbeat stops for S s of\n"
                "                     wall time (default 0: off)\n"
+               "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
+               "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
+               "  --deadline-n N     overruns of the cycle's 1-period budget in a row that latch FAULT\n"
+               "                     (default 10; the overruns are counted either way)\n"
+               "  --record FILE      write every cycle's telemetry (binary, host/runrec.h) to FILE\n"
+               "  --stats FILE       the back end's link statistics at exit (key value lines)\n"
                "robots: %s\n", cli_robot_list());
 }
 
@@ -55,7 +64,9 @@ int cmd_ctrl(int argc, char **argv)
     o.lockstep = 1;
     o.speed_m_s = 0.01;
     int model_ee = 1;
-    double hb = 0;
+    double hb = 0, abort_err = 0, start_tol = 0;
+    long deadline_n = 0;
+    const char *record = NULL;
     static const char *jobs[16];
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -65,7 +76,8 @@ int cmd_ctrl(int argc, char **argv)
         if (!strcmp(a, "--verbose")) { o.verbose = 1; continue; }
         static const char *const with_value[] = { "--hal", "--robot", "--robot-file", "--rate", "--lcm-url",
                                                   "--can-if", "--job", "--speed", "--model-ee-mass",
-                                                  "--heartbeat-timeout", NULL };
+                                                  "--heartbeat-timeout", "--abort-error", "--start-tol",
+                                                  "--record", "--stats", "--deadline-n", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -78,6 +90,11 @@ int cmd_ctrl(int argc, char **argv)
         else if (!strcmp(a, "--robot-file")) file = v;
         else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
+        else if (!strcmp(a, "--record")) record = v;
+        else if (!strcmp(a, "--stats")) o.stats_path = v;
+        else if (!strcmp(a, "--deadline-n")) {
+            if (cli_parse_int(v, 1, 65535, &deadline_n)) { cli_err("ctrl", "--deadline-n '%s': must be an integer in [1, 65535]", v); return WT_EXIT_USAGE; }
+        }
         else if (!strcmp(a, "--job")) {
             if (o.njobs == 16) { cli_err("ctrl", "--job: at most 16 jobs"); return WT_EXIT_USAGE; }
             jobs[o.njobs++] = v;
@@ -96,6 +113,10 @@ int cmd_ctrl(int argc, char **argv)
             } else if (!strcmp(a, "--heartbeat-timeout")) {
                 if (!(x >= 0 && x <= 60)) { cli_err("ctrl", "--heartbeat-timeout %g: must be in [0, 60] s", x); return WT_EXIT_USAGE; }
                 hb = x;
+            } else if (!strcmp(a, "--abort-error") || !strcmp(a, "--start-tol")) {
+                if (!(x > 0 && x <= 1)) { cli_err("ctrl", "%s %g: must be in (0, 1] m", a, x); return WT_EXIT_USAGE; }
+                if (a[2] == 'a') abort_err = x;
+                else start_tol = x;
             }
         }
     }
@@ -122,9 +143,18 @@ int cmd_ctrl(int argc, char **argv)
     cfg.deadline_s = cfg.period_s;
     cfg.law.model_ee = (uint8_t)model_ee;
     cfg.heartbeat_timeout_s = (float)hb;
+    if (abort_err > 0) cfg.err_abort_m = (float)abort_err;
+    if (deadline_n > 0) cfg.deadline_n = (uint16_t)deadline_n;
+    if (start_tol > 0) cfg.start_tol_m = (float)start_tol;
     if (wt_ctl_init(&ctl, &d.robot, &cfg) != WT_OK) {
         cli_err("ctrl", "controller: invalid configuration for robot %s (every joint needs a motor and an encoder)", d.name);
         return WT_EXIT_USAGE;
+    }
+    /* the host loop's record of every cycle (the firmware knows nothing of it) */
+    FILE *rec = NULL;
+    if (record) {
+        const int rr = wt_ctlrec_create(&rec, record, d.robot.n, cfg.period_s);
+        if (rr < 0) { cli_err("ctrl", "--record %s: %s", record, strerror(-rr)); return WT_EXIT_FAIL; }
     }
     hal_t hal;
     void *st = NULL;
@@ -132,16 +162,32 @@ int cmd_ctrl(int argc, char **argv)
     const int rc = be->open(&o, &ctl, &hal, &st, err, sizeof err);
     if (rc < 0) {
         cli_err("ctrl", "--hal %s: %s", be->name, err[0] ? err : strerror(-rc));
+        if (rec) fclose(rec);
         return WT_EXIT_FAIL;
     }
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     int exit_code = WT_EXIT_OK;
     while (!g_stop) {
+        wt_ctlrec cr;
+        if (rec) {
+            struct timespec ts;
+            clock_gettime(CLOCK_MONOTONIC, &ts);
+            cr.mono_ns = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
+        }
         if (wt_ctl_step(&ctl, &hal) != WT_OK) {
             cli_err("ctrl", "the control cycle refused its arguments");
             exit_code = WT_EXIT_FAIL;
             break;
+        }
+        if (rec) {
+            cr.tm = *wt_ctl_get_telemetry(&ctl);
+            if (fwrite(&cr, sizeof cr, 1, rec) != 1) {
+                cli_err("ctrl", "--record %s: write failed; recording stopped", record);
+                fclose(rec);
+                rec = NULL;
+                exit_code = WT_EXIT_FAIL;
+            }
         }
         const int w = hal.ops->wait_period(hal.ctx);
         if (w < 0 && w != -ETIMEDOUT && w != -EAGAIN) {
@@ -157,5 +203,9 @@ int cmd_ctrl(int argc, char **argv)
     off.brake = (uint8_t)((1u << d.robot.n) - 1u);
     hal.ops->write_outputs(hal.ctx, &off);
     be->close(st);
+    if (rec && fclose(rec) != 0) {
+        cli_err("ctrl", "--record %s: %s", record, strerror(errno));
+        exit_code = WT_EXIT_FAIL;
+    }
     return exit_code;
 }

@@ -26,7 +26,8 @@ static void help(FILE *f)
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--json] [--quiet]\n\n"
+            "                     [--start-tol M] [--json] [--quiet]\n"
+            "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
             "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
@@ -36,7 +37,14 @@ static void help(FILE *f)
             "  --weave SPEC       weaving across the seam (zigzag|sine|circle|trapezoid ...)\n"
             "  --transport T      inproc (default): controller and simulator in this process;\n"
             "                     lcm: `weldtrack ctrl --hal lcm` and `weldtrack sim --io lcm` as two\n"
-            "                     processes over LCM (in a private network namespace when possible)\n"
+            "                     processes over LCM (in a private network namespace when possible);\n"
+            "                     can: `weldtrack ctrl --hal can` and `weldtrack sim --io can` on a CAN bus\n"
+            "                     that must exist (vcan: scripts/vcan-run.sh), this process the supervisor\n"
+            "  --can-if IF        the CAN interface (default $WT_CAN_IF or vcan0; FD robots $WT_CANFD_IF or vcan1)\n"
+            "  --realtime         can: both processes paced by the wall clock (default: lockstep)\n"
+            "  --can-dir DIR      can: keep the controller's record, the simulator's truth and both\n"
+            "                     processes' statistics (and bus.txt) in DIR\n"
+            "  --can-inject SPEC  can: a bus fault the simulator injects (weldtrack sim --help: --inject)\n"
             "  --duration T       stop the weld after T s of simulated time (default: the whole seam)\n"
             "  --out DIR          write DIR/run.csv (every cycle), DIR/run.lcmlog and PNG plots\n"
             "  --log FILE         write an LCM log (lcm-logplayer replays it)\n"
@@ -64,10 +72,11 @@ int cmd_run(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
         if (!strcmp(a, "--json")) { o.json = 1; continue; }
         if (!strcmp(a, "--quiet")) { o.quiet = 1; continue; }
+        if (!strcmp(a, "--realtime")) { o.realtime = 1; continue; }
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
-                                                  "--start-tol", NULL };
+                                                  "--start-tol", "--can-if", "--can-dir", "--can-inject", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -89,6 +98,12 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--torch")) o.job.torch_spec = v;
         else if (!strcmp(a, "--out")) o.out_dir = v;
         else if (!strcmp(a, "--log")) o.log_path = v;
+        else if (!strcmp(a, "--can-if")) o.can_if = v;
+        else if (!strcmp(a, "--can-dir")) o.can_dir = v;
+        else if (!strcmp(a, "--can-inject")) {
+            if (o.n_can_inject == 4) { cli_err("run", "--can-inject: at most 4"); return WT_EXIT_USAGE; }
+            o.can_inject[o.n_can_inject++] = v;
+        }
         else if (!strcmp(a, "--transport")) {
             if (!strcmp(v, "inproc")) o.transport = WT_RUN_INPROC;
             else if (!strcmp(v, "lcm")) o.transport = WT_RUN_LCM;
@@ -126,6 +141,20 @@ int cmd_run(int argc, char **argv)
     if (!o.job.seam_spec == !o.job.seam_file) {
         cli_err("run", "give exactly one of --seam SPEC or --seam-file F");
         return WT_EXIT_USAGE;
+    }
+    if (o.transport != WT_RUN_CAN && (o.can_if || o.can_dir || o.n_can_inject || o.realtime)) {
+        cli_err("run", "--can-if, --can-dir, --can-inject and --realtime need --transport can");
+        return WT_EXIT_USAGE;
+    }
+    if (o.transport == WT_RUN_CAN) {
+        /* the controller process preloads the job from a seam spec (--job SPEC) */
+        const char *bad = o.job.seam_file ? "--seam-file" : o.job.weave_spec ? "--weave" : o.job.torch_spec ? "--torch"
+                        : o.job.force_mode ? "--force" : o.log_path ? "--log" : o.out_dir ? "--out" : NULL;
+        if (bad) {
+            cli_err("run", "--transport can: %s is not supported (the controller preloads the job as --job SPEC: "
+                           "a --seam with the robot's defaults; see docs/can.md)", bad);
+            return WT_EXIT_USAGE;
+        }
     }
     wt_robot_desc d;
     if (cli_load_robot("run", name, file, &d)) return WT_EXIT_USAGE;

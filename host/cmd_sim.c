@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "sim.h"
+#include "sim_can.h"
 
 #define MAX_VOLT_ARGS 64
 
@@ -22,6 +23,11 @@ typedef struct {
     double duration_s, period_s, dt_s;
     long every;
     int csv, no_gravity;
+    int duration_given;
+    /* --io can (hal/socketcan/sim_can.h) */
+    const char *can_if, *truth_out, *stats_out;
+    const char *inject[WT_SIMCAN_MAX_INJECT];
+    int n_inject, realtime;
 } sim_opts;
 
 typedef struct {
@@ -38,9 +44,14 @@ typedef struct {
 } io_mode;
 
 static int run_open_loop(sim_ctx *c);
+static int run_can(sim_ctx *c);
 
 static const io_mode io_modes[] = {
     { "none", "open loop: hold the --volts for --duration, print the trajectory", run_open_loop },
+    { "can", "the drives on a CAN bus (--can-if IF [--lockstep|--realtime] [--truth-out F] [--stats F]\n"
+             "                   [--inject KIND[,joint=J][,at=T][,count=N]]): voltage commands in, joint states out\n"
+             "                   (hal/socketcan/sim_can.h); runs until SIGTERM, or --duration if given",
+      run_can },
 };
 #define N_IO_MODES (sizeof io_modes / sizeof io_modes[0])
 
@@ -196,6 +207,27 @@ static int run_open_loop(sim_ctx *c)
     return WT_EXIT_OK;
 }
 
+static int run_can(sim_ctx *c)
+{
+    const sim_opts *o = c->o;
+    wt_simcan_opts so;
+    memset(&so, 0, sizeof so);
+    so.can_if = o->can_if;
+    so.lockstep = !o->realtime;
+    so.truth_path = o->truth_out;
+    so.stats_path = o->stats_out;
+    so.duration_s = o->duration_given ? o->duration_s : 0;
+    for (int i = 0; i < o->n_inject; ++i) {
+        char err[256];
+        if (wt_simcan_parse_inject(o->inject[i], c->d->robot.n, &so.inj[i], err, sizeof err)) {
+            cli_err("sim", "%s", err);
+            return WT_EXIT_USAGE;
+        }
+    }
+    so.ninj = o->n_inject;
+    return wt_simcan_run(c->s, c->d, &so);
+}
+
 static int want_value(const char *a, int i, int argc)
 {
     if (i + 1 >= argc) {
@@ -219,6 +251,8 @@ int cmd_sim(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
         if (!strcmp(a, "--csv")) { o.csv = 1; continue; }
         if (!strcmp(a, "--no-gravity")) { o.no_gravity = 1; continue; }
+        if (!strcmp(a, "--lockstep")) { o.realtime = 0; continue; }
+        if (!strcmp(a, "--realtime")) { o.realtime = 1; continue; }
         if (!strcmp(a, "--volts")) {
             if (i + 1 >= argc || !strncmp(argv[i + 1], "--", 2)) {
                 cli_err("sim", "--volts needs J=V values");
@@ -232,7 +266,8 @@ int cmd_sim(int argc, char **argv)
         }
         const int valued = !strcmp(a, "--robot") || !strcmp(a, "--robot-file") || !strcmp(a, "--duration") ||
                            !strcmp(a, "--every") || !strcmp(a, "--period") || !strcmp(a, "--dt") ||
-                           !strcmp(a, "--q0") || !strcmp(a, "--io");
+                           !strcmp(a, "--q0") || !strcmp(a, "--io") || !strcmp(a, "--can-if") ||
+                           !strcmp(a, "--truth-out") || !strcmp(a, "--stats") || !strcmp(a, "--inject");
         if (!valued) { cli_err("sim", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
         if (want_value(a, i, argc)) return WT_EXIT_USAGE;
         const char *v = argv[++i];
@@ -240,6 +275,13 @@ int cmd_sim(int argc, char **argv)
         else if (!strcmp(a, "--robot-file")) o.robot_file = v;
         else if (!strcmp(a, "--q0")) o.q0 = v;
         else if (!strcmp(a, "--io")) o.io = v;
+        else if (!strcmp(a, "--can-if")) o.can_if = v;
+        else if (!strcmp(a, "--truth-out")) o.truth_out = v;
+        else if (!strcmp(a, "--stats")) o.stats_out = v;
+        else if (!strcmp(a, "--inject")) {
+            if (o.n_inject == WT_SIMCAN_MAX_INJECT) { cli_err("sim", "--inject: at most %d", WT_SIMCAN_MAX_INJECT); return WT_EXIT_USAGE; }
+            o.inject[o.n_inject++] = v;
+        }
         else if (!strcmp(a, "--every")) {
             if (cli_parse_int(v, 1, 1000000, &o.every)) {
                 cli_err("sim", "--every: '%s' is not an integer in 1..1000000", v);
@@ -251,6 +293,7 @@ int cmd_sim(int argc, char **argv)
             if (!strcmp(a, "--duration")) {
                 if (!(x > 0 && x <= 3600)) { cli_err("sim", "--duration: %g s is not in (0, 3600]", x); return WT_EXIT_USAGE; }
                 o.duration_s = x;
+                o.duration_given = 1;
             } else if (!strcmp(a, "--period")) {
                 if (!(x > 0 && x <= 1)) { cli_err("sim", "--period: %g s is not in (0, 1]", x); return WT_EXIT_USAGE; }
                 o.period_s = x;
@@ -271,7 +314,7 @@ int cmd_sim(int argc, char **argv)
     for (size_t k = 0; k < N_IO_MODES; ++k)
         if (!strcmp(o.io, io_modes[k].name)) mode = &io_modes[k];
     if (!mode) {
-        cli_err("sim", "--io: unknown mode '%s' (known: none)", o.io);
+        cli_err("sim", "--io: unknown mode '%s' (known: none, can)", o.io);
         return WT_EXIT_USAGE;
     }
     wt_robot_desc d;

@@ -42,6 +42,7 @@ typedef struct {
     const char *const *jobs;   /* --job SPEC ... (CAN: START refers to these by index) */
     int njobs;
     double speed_m_s;          /* default travel speed for --job entries */
+    const char *stats_path;    /* --stats FILE: the back end's link statistics at close (NULL: none) */
     int verbose;
 } wt_ctrl_opts;
 

@@ -5,6 +5,9 @@
 
 #include <stddef.h>
 
+#include "hal_can.h"
+
 const wt_ctrl_backend wt_ctrl_backends[] = {
+    { "can", "SocketCAN (--can-if IF): the drive bus of can/weldtrack.dbc", hal_can_open, hal_can_close },
     { NULL, NULL, NULL, NULL },
 };

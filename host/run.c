@@ -92,6 +92,8 @@ static void rec_errors(const wt_robot *r, wt_run_rec *rec)
     }
 }
 
+void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec) { rec_errors(r, rec); }
+
 static int cmp_d(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
@@ -582,8 +584,9 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     switch (o->transport) {
     case WT_RUN_INPROC: rc = run_inproc(d, o, &hj, &L, &sum); break;
     case WT_RUN_LCM: rc = wt_run_lcm(d, o, &hj, &L, &sum); break;
+    case WT_RUN_CAN: rc = wt_run_can(d, o, &hj, &L, &sum); break;
     default:
-        cli_err("run", "--transport can: not available in this build (see docs/can.md)");
+        cli_err("run", "unknown transport");
         wt_host_job_free(&hj);
         return WT_EXIT_USAGE;
     }

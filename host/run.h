@@ -38,6 +38,10 @@ typedef struct {
     const char *lcm_url;     /* NULL: default */
     const char *can_if;      /* CAN transport */
     int json, quiet;
+    int realtime;            /* two-process transports: pace by the wall clock (default lockstep) */
+    const char *can_dir;     /* CAN: keep the run's files (record, truth, stats) in this directory */
+    const char *can_inject[4]; /* CAN: the simulator's --inject specs (tests) */
+    int n_can_inject;
 } wt_run_opts;
 
 void wt_run_opts_default(wt_run_opts *o);
@@ -85,9 +89,13 @@ int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_r
 /* The transports. */
 struct wt_sim;
 int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L, wt_run_summary *s);
+/* host/run_can.c: `weldtrack ctrl --hal can` + `weldtrack sim --io can` on a vcan bus, this process the supervisor */
+int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L, wt_run_summary *s);
 int wt_run_sim_workpiece(struct wt_sim *sim, const wt_host_job *hj);
 /* Fill the truth fields of a record from joint positions/velocities. */
 void wt_run_truth_from_q(const wt_robot *r, const double q[], const double qd[], wt_run_rec *rec);
+/* The record's errors (err_pos_m, err_rot_rad) of the true TCP against its setpoint. */
+void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec);
 
 #ifdef __cplusplus
 }

@@ -292,4 +292,35 @@ int wt_socketcan_rx_reset(wt_socketcan *s, int i)
     return wt_e2e_rx_reset(&s->rx[i]) == WT_OK ? 0 : -EINVAL;
 }
 
+int wt_socketcan_rx_missed(wt_socketcan *s, int i)
+{
+    if (!s || i < 0 || i >= s->n_rx) return -EINVAL;
+    return wt_e2e_rx_missed(&s->rx_cfg[i].e2e, &s->rx[i]) == WT_OK ? 0 : -EINVAL;
+}
+
+int wt_socketcan_send_error(wt_socketcan *s, uint32_t what)
+{
+    if (!s || s->fd < 0) return -EINVAL;
+    struct can_frame cf;
+    memset(&cf, 0, sizeof cf);
+    cf.len = CAN_ERR_DLC;
+    if (what == WT_CAN_FAULT_BUS_OFF) {
+        cf.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
+    } else if (what == WT_CAN_FAULT_ERROR_PASSIVE) {
+        cf.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
+        cf.data[1] = CAN_ERR_CRTL_TX_PASSIVE;
+    } else if (what == WT_CAN_FAULT_ERROR_WARNING) {
+        cf.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
+        cf.data[1] = CAN_ERR_CRTL_TX_WARNING;
+    } else {
+        return -EINVAL;
+    }
+    for (;;) {
+        const ssize_t n = write(s->fd, &cf, CAN_MTU);
+        if (n == (ssize_t)CAN_MTU) return 0;
+        if (n >= 0) return -EIO;
+        if (errno != EINTR) return -errno;
+    }
+}
+
 int wt_socketcan_fileno(const wt_socketcan *s) { return s ? s->fd : -1; }

@@ -140,6 +140,17 @@ const wt_e2e_rx *wt_socketcan_rx_state(const wt_socketcan *s, int i);
 /* wt_e2e_rx_reset on rx entry i. 0 or -EINVAL. */
 int wt_socketcan_rx_reset(wt_socketcan *s, int i);
 
+/* wt_e2e_rx_missed on rx entry i: the caller's deadline for that cyclic
+ * frame passed without one (NO_DATA, counted towards its watchdog). 0 or -EINVAL. */
+int wt_socketcan_rx_missed(wt_socketcan *s, int i);
+
+/* Fault injection for tests: put the error frame a CAN controller sends
+ * when it enters the state `what` (WT_CAN_FAULT_BUS_OFF, _ERROR_PASSIVE or
+ * _ERROR_WARNING) on the bus; vcan delivers it to every other socket on the
+ * interface, whose receive path decodes it like a real one. 0, -EINVAL
+ * (another bit), or -errno from the write. */
+int wt_socketcan_send_error(wt_socketcan *s, uint32_t what);
+
 /* The file descriptor, for a caller's own poll() (POLLIN), or -1. */
 int wt_socketcan_fileno(const wt_socketcan *s);
 

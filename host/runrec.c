@@ -1,0 +1,148 @@
+/* runrec.c — see runrec.h. */
+#include "runrec.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int create(FILE **f, const char *path, const char magic[8], uint32_t rec_size, int n, double period_s)
+{
+    if (!f || !path) return -EINVAL;
+    FILE *fp = fopen(path, "wb");
+    if (!fp) return -errno;
+    /* both headers have the same layout */
+    wt_ctlrec_hdr h;
+    memset(&h, 0, sizeof h);
+    memcpy(h.magic, magic, 8);
+    h.rec_size = rec_size;
+    h.n = (uint32_t)n;
+    h.period_s = period_s;
+    if (fwrite(&h, sizeof h, 1, fp) != 1) {
+        const int e = errno ? -errno : -EIO;
+        fclose(fp);
+        return e;
+    }
+    *f = fp;
+    return 0;
+}
+
+int wt_ctlrec_create(FILE **f, const char *path, int n, double period_s)
+{
+    return create(f, path, "WTCTLRC1", (uint32_t)sizeof(wt_ctlrec), n, period_s);
+}
+
+int wt_truth_create(FILE **f, const char *path, int n, double period_s)
+{
+    return create(f, path, "WTTRUTH1", (uint32_t)sizeof(wt_truth_rec), n, period_s);
+}
+
+static int load(const char *path, const char magic[8], size_t rec_size, wt_ctlrec_hdr *h, void **v, size_t *count)
+{
+    *v = NULL;
+    *count = 0;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return -errno;
+    if (fread(h, sizeof *h, 1, fp) != 1 || memcmp(h->magic, magic, 8) != 0 || h->rec_size != rec_size) {
+        fclose(fp);
+        return -EPROTO;
+    }
+    size_t cap = 4096, n = 0;
+    unsigned char *buf = malloc(cap * rec_size);
+    if (!buf) { fclose(fp); return -ENOMEM; }
+    for (;;) {
+        if (n == cap) {
+            unsigned char *nb = realloc(buf, 2 * cap * rec_size);
+            if (!nb) { free(buf); fclose(fp); return -ENOMEM; }
+            buf = nb;
+            cap *= 2;
+        }
+        const size_t got = fread(buf + n * rec_size, rec_size, cap - n, fp);
+        n += got;
+        if (got == 0) break;
+    }
+    const int err = ferror(fp);
+    fclose(fp);
+    if (err) { free(buf); return -EIO; }
+    *v = buf;
+    *count = n; /* a record cut off by a kill is dropped */
+    return 0;
+}
+
+int wt_ctlrec_load(const char *path, wt_ctlrec_hdr *h, wt_ctlrec **v, size_t *count)
+{
+    void *p;
+    const int rc = load(path, "WTCTLRC1", sizeof(wt_ctlrec), h, &p, count);
+    *v = p;
+    return rc;
+}
+
+int wt_truth_load(const char *path, wt_truth_hdr *h, wt_truth_rec **v, size_t *count)
+{
+    void *p;
+    wt_ctlrec_hdr hh;
+    const int rc = load(path, "WTTRUTH1", sizeof(wt_truth_rec), &hh, &p, count);
+    memcpy(h, &hh, sizeof *h);
+    *v = p;
+    return rc;
+}
+
+int wt_kv_load(const char *path, wt_kv *kv)
+{
+    memset(kv, 0, sizeof *kv);
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -errno;
+    char line[256];
+    while (fgets(line, sizeof line, fp) && kv->n < WT_KV_MAX) {
+        char k[48], v[80];
+        if (sscanf(line, "%47s %79s", k, v) != 2) continue;
+        memcpy(kv->key[kv->n], k, sizeof k);
+        memcpy(kv->val[kv->n], v, sizeof v);
+        ++kv->n;
+    }
+    fclose(fp);
+    return 0;
+}
+
+const char *wt_kv_str(const wt_kv *kv, const char *key)
+{
+    for (int i = kv->n - 1; i >= 0; --i)
+        if (!strcmp(kv->key[i], key)) return kv->val[i];
+    return NULL;
+}
+
+double wt_kv_num(const wt_kv *kv, const char *key, double def)
+{
+    const char *s = wt_kv_str(kv, key);
+    if (!s) return def;
+    char *end;
+    const double x = strtod(s, &end);
+    return end != s && *end == '\0' ? x : def;
+}
+
+void wt_hist_add(wt_hist *h, double us)
+{
+    if (!(us >= 0)) us = 0; /* NaN and negatives: 0 */
+    long b;
+    if (us < 4096.0) b = (long)us;
+    else b = 4096 + (long)((us - 4096.0) / 64.0);
+    if (b >= WT_HIST_BINS) b = WT_HIST_BINS - 1;
+    ++h->bin[b];
+    ++h->count;
+    if (us > h->max_us) h->max_us = us;
+}
+
+double wt_hist_pct(const wt_hist *h, double p)
+{
+    if (!h->count) return 0;
+    uint64_t want = (uint64_t)(p * (double)h->count + 0.999999);
+    if (want < 1) want = 1;
+    uint64_t acc = 0;
+    for (long b = 0; b < WT_HIST_BINS; ++b) {
+        acc += h->bin[b];
+        if (acc >= want) {
+            const double edge = b < 4096 ? (double)(b + 1) : 4096.0 + 64.0 * (double)(b - 4095);
+            return edge < h->max_us ? edge : h->max_us;
+        }
+    }
+    return h->max_us;
+}
