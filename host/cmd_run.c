@@ -101,7 +101,7 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
         else if (!strcmp(a, "--can-inject")) {
-            if (o.n_can_inject == 4) { cli_err("run", "--can-inject: at most 4"); return WT_EXIT_USAGE; }
+            if (o.n_can_inject == 6) { cli_err("run", "--can-inject: at most 6"); return WT_EXIT_USAGE; }
             o.can_inject[o.n_can_inject++] = v;
         }
         else if (!strcmp(a, "--transport")) {

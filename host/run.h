@@ -40,7 +40,7 @@ typedef struct {
     int json, quiet;
     int realtime;            /* two-process transports: pace by the wall clock (default lockstep) */
     const char *can_dir;     /* CAN: keep the run's files (record, truth, stats) in this directory */
-    const char *can_inject[4]; /* CAN: the simulator's --inject specs (tests) */
+    const char *can_inject[6]; /* CAN: the simulator's --inject specs (tests) */
     int n_can_inject;
 } wt_run_opts;
 

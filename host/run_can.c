@@ -447,8 +447,8 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
             }
         }
         if (!s->status) s->status = "error";
-        /* let the last Fault frame arrive before the teardown */
-        for (double t1 = wall_now(); wall_now() - t1 < 0.05;) {
+        /* let the last Fault frames arrive before the teardown (at least 10 ms apart) */
+        for (double t1 = wall_now(); wall_now() - t1 < 0.1;) {
             wt_can_frame f;
             wt_e2e_result res;
             const int i = wt_socketcan_recv(&sock, &f, &res, 10);
@@ -474,6 +474,9 @@ out:
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
     if (g_sig && !s->status) s->status = "interrupted";
+    /* as in process: the reason is the last fault noted */
+    if (s->nfaults && s->status && (!strcmp(s->status, "fault") || !strcmp(s->status, "aborted")))
+        snprintf(s->reason, sizeof s->reason, "%s", s->faults[s->nfaults - 1]);
     if (ret < 0) {
         cli_err("run", "--transport can: %s", why);
         show_log(p_clog, "ctrl");

@@ -128,7 +128,7 @@ static void queue_emcy(hal_can_ctx *c, uint16_t code, uint8_t errreg, int joint,
 static void e2e_trip_check(hal_can_ctx *c, int rx_idx, int joint)
 {
     const wt_e2e_rx *rx = wt_socketcan_rx_state(&c->sock, rx_idx);
-    const uint8_t bit = joint < 0 ? HC_SUP_BIT : (uint8_t)(1u << joint);
+    const uint8_t bit = (uint8_t)(joint < 0 ? HC_SUP_BIT : 1u << joint);
     if (!rx || !rx->tripped || (c->trip_reported & bit)) return;
     c->trip_reported |= bit;
     if (c->trip_cycle < 0) c->trip_cycle = (int64_t)c->cycles;
@@ -298,7 +298,9 @@ static void tick(hal_can_ctx *c)
 {
     const uint64_t now = ctl_now(c);
     if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS) send_heartbeat(c, now);
-    if (c->el && (!c->have_emcy_t || now - c->last_emcy_ns >= HC_EMCY_GAP_NS)) {
+    /* the Fault frames' minimum gap is a bus-load bound: wall time */
+    const uint64_t wall = mono_ns();
+    if (c->el && (!c->have_emcy_t || wall - c->last_emcy_ns >= HC_EMCY_GAP_NS)) {
         wt_can_frame f;
         if (wt_canmsg_fault_encode(&c->bus, &c->emcy[c->eh], &c->tx_fault, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0)
             ++c->emcy_sent;
@@ -306,7 +308,7 @@ static void tick(hal_can_ctx *c)
             ++c->tx_errors;
         c->eh = (c->eh + 1) % HC_EMCY_Q;
         --c->el;
-        c->last_emcy_ns = now;
+        c->last_emcy_ns = wall;
         c->have_emcy_t = 1;
     }
 }

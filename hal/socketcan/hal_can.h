@@ -45,8 +45,8 @@
  *  - Fault (EMCY) for every fault, abort and refusal of the controller
  *    (a new reason/state pair; not for the supervisor's own stop commands),
  *    for an E2E trip and a bus fault, and Code 0 when FAULT is left; queued
- *    (8) and at least 10 ms of control clock apart (the DBC's
- *    GenMsgDelayTime). Detail: the DBC's comment on Fault.Detail.
+ *    (8) and at least 10 ms of wall time apart (the DBC's GenMsgDelayTime,
+ *    a bus-load bound). Detail: the DBC's comment on Fault.Detail.
  *
  * Clocks (host/ctrl_backend.h): lockstep — now_ns advances one period per
  * cycle; wait_period waits (at most 100 ms wall) until every joint has

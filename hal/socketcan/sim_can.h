@@ -28,7 +28,7 @@
  * time of the send and the step's own wall time. A record for the initial
  * state (period 0, t = 0) is written before the first command.
  *
- * Fault injection (--inject, repeatable up to 4): "KIND[,joint=J][,at=T][,count=N]"
+ * Fault injection (--inject, repeatable up to 6): "KIND[,joint=J][,at=T][,count=N]"
  * from the first sample whose time is >= T (default 0), for N consecutive
  * samples (default 1; silent: 0 = for good), on joint J (1-based, default 1):
  *   flip    one bit of joint J's frame flipped after protection  -> WRONG_CRC
@@ -76,7 +76,7 @@ typedef struct {
     int count;     /* samples; 0 with silent: for good */
 } wt_simcan_inject;
 
-#define WT_SIMCAN_MAX_INJECT 4
+#define WT_SIMCAN_MAX_INJECT 6
 
 typedef struct {
     const char *can_if;

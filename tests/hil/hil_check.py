@@ -166,20 +166,26 @@ def main(out):
     # ------------------------------------------------------------ faults
     print("== bus faults (injected by the simulator; the reaction in control cycles)")
     j, cs, ss, bus = load(out, "nonfatal")
+    # joint 1: a flip at 1.0 s, 3 flips from 1.25 s; joint 2: a repeat at 1.1 s;
+    # joint 3: a counter jump at 1.2 s, 2 flips from 1.3 s (E2E: max_delta 3, K 5)
     check(j is not None and j["status"] == "stopped" and j["faults"] == [],
-          "one flipped bit, one repeated frame, one counter jump: no fault, the weld goes on",
+          "flipped bits, a repeated frame, a counter jump, 2 and 3 bad in a row: no fault, the weld goes on",
           j and f"{j['status']} {j['faults']}")
-    check(num(cs, "e2e_js0_wrong-crc") == 1 and num(cs, "e2e_js0_lost") == 1,
-          "flipped bit on joint 1: classified WRONG_CRC, not applied; the next frame OK with 1 lost",
-          f"wrong-crc {cs.get('e2e_js0_wrong-crc')}, lost {cs.get('e2e_js0_lost')}")
     check(num(cs, "e2e_js1_repeated") == 1 and num(cs, "e2e_js1_lost") == 1,
-          "repeated frame on joint 2: REPEATED, not applied; the next OK with 1 lost",
+          "repeated frame (joint 2): REPEATED, not applied; the next OK with 1 lost",
           f"repeated {cs.get('e2e_js1_repeated')}, lost {cs.get('e2e_js1_lost')}")
-    check(num(cs, "e2e_js2_wrong-sequence") == 1 and num(cs, "e2e_js2_lost") == 0,
-          "counter jump on joint 3: WRONG_SEQUENCE, not applied, resynchronised (the next OK, none lost)",
-          f"wrong-sequence {cs.get('e2e_js2_wrong-sequence')}, lost {cs.get('e2e_js2_lost')}")
-    check(num(cs, "sample_gaps") == 3 and num(cs, "e2e_frame_errors") == 3 and num(cs, "e2e_tripped_mask") == 0,
-          "each costs exactly one sample (3 gaps), no watchdog trip",
+    # joint 1: 1 flip -> WRONG_CRC, the next OK with 1 lost; 3 flips -> WRONG_CRC x3,
+    # the next good frame's delta is 4 > 3: WRONG_SEQUENCE, resync, then OK (no loss counted)
+    check(num(cs, "e2e_js0_wrong-crc") == 4 and num(cs, "e2e_js0_wrong-sequence") == 1 and num(cs, "e2e_js0_lost") == 1,
+          "flipped bit (joint 1): WRONG_CRC, next OK (1 lost); 3 in a row: WRONG_CRC x3 + WRONG_SEQUENCE (delta 4), resync",
+          f"wrong-crc {cs.get('e2e_js0_wrong-crc')}, wrong-seq {cs.get('e2e_js0_wrong-sequence')}, lost {cs.get('e2e_js0_lost')}")
+    # joint 3: the jump -> WRONG_SEQUENCE, resync, next OK; 2 flips -> WRONG_CRC x2, the next OK with delta 3 (2 lost)
+    check(num(cs, "e2e_js2_wrong-sequence") == 1 and num(cs, "e2e_js2_wrong-crc") == 2 and num(cs, "e2e_js2_lost") == 2,
+          "counter jump (joint 3): WRONG_SEQUENCE, resync; 2 in a row: WRONG_CRC x2, the next OK (delta 3, 2 lost)",
+          f"wrong-seq {cs.get('e2e_js2_wrong-sequence')}, wrong-crc {cs.get('e2e_js2_wrong-crc')}, lost {cs.get('e2e_js2_lost')}")
+    # samples missing: 1 + 1 + 1 + 4 + 2
+    check(num(cs, "sample_gaps") == 9 and num(cs, "e2e_frame_errors") == 9 and num(cs, "e2e_tripped_mask") == 0,
+          "each bad frame costs exactly its sample (9 gaps, 9 frame errors), no watchdog trip",
           f"gaps {cs.get('sample_gaps')}, errors {cs.get('e2e_frame_errors')}, tripped {cs.get('e2e_tripped_mask')}")
 
     j, cs, ss, bus = load(out, "krow")

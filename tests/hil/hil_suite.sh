@@ -15,8 +15,9 @@
 #   rt         real time at 1 kHz for 10 s, if the platform can carry it —
 #              the rule, measured here, is in docs/can.md and printed below;
 #              where it cannot, a 2 s informational run shows what happens
-#   faults     bit flip, repeated frame, counter jump (one run), K corrupted
-#              frames in a row, a silent simulator, bus-off, error-passive
+#   faults     bit flip, repeated frame, counter jump, 2 and 3 corrupted
+#              frames in a row (one run), 4 in a row (the watchdog), a silent
+#              simulator, bus-off, error-passive
 set -u
 B=${1:?usage: hil_suite.sh BUILD}
 cd "$(dirname "$0")/../.."
@@ -82,8 +83,8 @@ else
 fi
 
 echo "== bus faults (lockstep; injected by the simulator at t = 1.0 s, in the weld)"
-run nonfatal --duration 1.3 --can-inject flip,joint=1,at=1.0 --can-inject repeat,joint=2,at=1.1 \
-  --can-inject jump,joint=3,at=1.2
+run nonfatal --duration 1.4 --can-inject flip,joint=1,at=1.0 --can-inject repeat,joint=2,at=1.1 \
+  --can-inject jump,joint=3,at=1.2 --can-inject flip,joint=1,at=1.25,count=3 --can-inject flip,joint=3,at=1.3,count=2
 run krow --duration 3 --can-inject flip,joint=2,at=1.0,count=4
 run silent --duration 3 --can-inject silent,at=1.0
 run busoff --duration 3 --can-inject busoff,at=1.0
