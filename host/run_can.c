@@ -42,7 +42,7 @@
 #include "wt_socketcan.h"
 
 #define SUP_PERIOD_S 0.010     /* SupCmd cycle (the DBC) */
-#define HB_TIMEOUT_S "1.0"     /* the controller's heartbeat watchdog on our SupCmd, wall time */
+#define HB_TIMEOUT_S "2.0"     /* the controller's heartbeat watchdog on our SupCmd, wall time */
 #define HB_LOST_S 5.0          /* no Heartbeat for this long: the controller is lost */
 #define STARTUP_S 120.0        /* a child must be up within this (a TCG VM is slow) */
 #define KILL_WAIT_S 3.0
@@ -145,9 +145,9 @@ static void fault_text(const wt_canmsg_fault *m, char *buf, size_t len)
         return;
     }
     const unsigned reason = m->detail & 0xFFu;
-    if (reason == 0 || reason >= WT_R_COUNT) { /* a link fault of the back end (bus-off, ...) */
-        snprintf(buf, len, "CAN %s (TEC %u, REC %u)", wt_canmsg_fault_code_str(m->code, cb), (m->detail >> 8) & 0xFFu,
-                 m->detail & 0xFFu);
+    if (reason == 0 || reason >= WT_R_COUNT) { /* a link fault of the back end (bus-off, ...): TEC, REC */
+        snprintf(buf, len, "CAN %s (TEC %u, REC %u)", wt_canmsg_fault_code_str(m->code, cb), (m->detail >> 16) & 0xFFu,
+                 (m->detail >> 8) & 0xFFu);
         return;
     }
     const int16_t raw = (int16_t)(uint16_t)((m->detail >> 8) & 0xFFFFu);

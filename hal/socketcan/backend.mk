@@ -29,3 +29,5 @@ INC += -Ihal/socketcan
 $(SOCKETCAN_OBJS_rel) $(SOCKETCAN_OBJS_asan) $(HALCAN_OBJS_rel) $(HALCAN_OBJS_asan): $(CAN_GEN_H)
 $(BUILD)/obj/rel/hal/socketcan/sim_can.o $(BUILD)/obj/asan/hal/socketcan/sim_can.o: INC += -Isim -Ihal/sim
 $(BUILD)/obj/rel/tests/unit/test_canmsg.o $(BUILD)/obj/asan/tests/unit/test_canmsg.o: $(CAN_GEN_H)
+# host/run_can.c (the supervisor) packs and unpacks frames too
+$(BUILD)/obj/rel/host/run_can.o $(BUILD)/obj/asan/host/run_can.o: $(CAN_GEN_H)

@@ -153,10 +153,10 @@ static void bus_check(hal_can_ctx *c)
     const uint32_t fresh = sev & ~c->bus_reported;
     if (!fresh) return;
     c->bus_reported |= fresh;
-    if (fresh & WT_CAN_FAULT_BUS_OFF)
-        queue_emcy(c, WT_CANFAULT_CAN_BUS_OFF, WT_CANERR_COMM, -1, ((uint32_t)ft.tx_errors << 8) | ft.rx_errors);
-    if (fresh & WT_CAN_FAULT_ERROR_PASSIVE)
-        queue_emcy(c, WT_CANFAULT_CAN_ERROR_PASSIVE, WT_CANERR_COMM, -1, ((uint32_t)ft.tx_errors << 8) | ft.rx_errors);
+    /* Detail: reason NONE (bits 0-7: a link fault, not the controller's), TEC and REC */
+    const uint32_t det = ((uint32_t)ft.tx_errors << 16) | ((uint32_t)ft.rx_errors << 8);
+    if (fresh & WT_CAN_FAULT_BUS_OFF) queue_emcy(c, WT_CANFAULT_CAN_BUS_OFF, WT_CANERR_COMM, -1, det);
+    if (fresh & WT_CAN_FAULT_ERROR_PASSIVE) queue_emcy(c, WT_CANFAULT_CAN_ERROR_PASSIVE, WT_CANERR_COMM, -1, det);
     if (c->verbose)
         fprintf(stderr, "ctrl --hal can: bus fault latched at cycle %llu:%s%s\n", (unsigned long long)c->cycles,
                 (fresh & WT_CAN_FAULT_BUS_OFF) ? " bus-off" : "", (fresh & WT_CAN_FAULT_ERROR_PASSIVE) ? " error-passive" : "");

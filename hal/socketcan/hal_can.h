@@ -33,7 +33,8 @@
  *    watchdog trips (K = 3) becomes one QUICK_STOP and a PROTOCOL Fault
  *    frame, and re-arms (a later CLEAR must still get through).
  *  - error frames: bus-off or error-passive (WT_CAN_FAULT_SEVERE) latch a bus
- *    fault: a Fault frame (CAN_BUS_OFF / CAN_ERROR_PASSIVE) at once, and
+ *    fault: a Fault frame (CAN_BUS_OFF / CAN_ERROR_PASSIVE; Detail: reason 0,
+ *    the TX/RX error counters in bits 16-23 / 8-15) at once, and
  *    write_outputs returns -ENETDOWN from then on, which the controller
  *    latches as FAULT (reason HAL) in the same cycle, until CLEAR.
  * Sends:

@@ -106,7 +106,7 @@ def main(out):
               f"in {j['wall_time_s']:.1f} s wall ({j['sim_time_s'] / j['wall_time_s']:.3f}x real time)")
     check(num(bus, "e2e_frame_errors_total") == 0, "lockstep: zero E2E frame errors (controller, simulator, supervisor)",
           f"ctrl {bus.get('ctrl_e2e_frame_errors')}, sim {bus.get('sim_e2e_frame_errors')}, sup {bus.get('sup_e2e_frame_errors')}")
-    check(num(cs, "e2e_no_data", 1) <= num(cs, "lockstep_timeouts", 0) * 6,
+    check(num(cs, "e2e_no_data", 1) <= num(cs, "lockstep_timeouts", 0) * 3,  # at most each of the 3 joints per timeout
           "lockstep: every NO_DATA is a lockstep timeout's", f"no-data {cs.get('e2e_no_data')}, timeouts {cs.get('lockstep_timeouts')}")
     check(num(cs, "sample_gaps", 1) <= num(cs, "lockstep_timeouts", 0),
           "lockstep: no missing sample but after a timeout", f"gaps {cs.get('sample_gaps')}, timeouts {cs.get('lockstep_timeouts')}")
