@@ -68,7 +68,7 @@ void wt_run_truth_from_q(const wt_robot *r, const double q[], const double qd[],
 }
 
 /* Errors of one record against its setpoint (the true TCP). */
-static void rec_errors(const wt_robot *r, wt_run_rec *rec)
+void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec)
 {
     double e2 = 0;
     for (int k = 0; k < r->task_dim; ++k) {
@@ -303,7 +303,7 @@ static int write_lcm_log(const wt_run_log *L, const wt_robot *r, const char *pat
         const wt_run_rec *rec = &L->v[i];
         const int64_t ut = t0 + (int64_t)llround((double)rec->tm.t_s * 1e6);
         wt_lcm_setpoint sp;
-        wt_lcm_from_telemetry(&rec->tm, rec->p_true, rec->R_true, rec->v_true, ut, &sp);
+        wt_lcm_from_telemetry(&rec->tm, r->n, r->task_dim == 6, rec->p_true, rec->R_true, rec->v_true, ut, &sp);
         sp.seq = (int64_t)i + 1;
         rc = wt_lcm_log_write(log, WT_LCM_SETPOINT, &sp, ut);
         if (rc == 0) {
@@ -320,7 +320,9 @@ static int write_lcm_log(const wt_run_log *L, const wt_robot *r, const char *pat
 int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_run_opts *o)
 {
     int bad = 0;
-    if (o->log_path) {
+    /* over LCM the supervisor recorded the bus itself (run_lcm.c) */
+    const int live_log = o->transport == WT_RUN_LCM;
+    if (o->log_path && !live_log) {
         const int rc = write_lcm_log(L, &d->robot, o->log_path);
         if (rc < 0) { cli_err("run", "--log %s: %s", o->log_path, strerror(-rc)); bad = 1; }
     }
@@ -334,7 +336,7 @@ int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_r
     int rc = write_csv(L, &d->robot, path);
     if (rc < 0) { cli_err("run", "%s: %s", path, strerror(-rc)); return 1; }
     snprintf(path, sizeof path, "%s/run.lcmlog", o->out_dir);
-    rc = write_lcm_log(L, &d->robot, path);
+    rc = live_log ? 0 : write_lcm_log(L, &d->robot, path);
     if (rc < 0) { cli_err("run", "%s: %s", path, strerror(-rc)); bad = 1; }
     /* plots with matplotlib from the project's .venv */
     const char *py = getenv("WELDTRACK_PYTHON");
@@ -365,7 +367,7 @@ int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_r
 
 /* ------------------------------------------------------------------ inproc */
 
-static void progress(const wt_run_opts *o, const wt_ctl_status *st, double wall0, double total_est, int final)
+void wt_run_progress(const wt_run_opts *o, const wt_ctl_status *st, double wall0, double total_est, int final)
 {
     if (o->quiet || !isatty(STDERR_FILENO)) return;
     static double last;
@@ -458,7 +460,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
         rec.tm = *wt_ctl_get_telemetry(&ctl);
         wt_run_truth_from_q(r, tr.q, tr.qd, &rec);
         rec.force_true_N = ss.normal_force_N;
-        rec_errors(r, &rec);
+        wt_run_rec_errors(r, &rec);
         if (wt_run_log_push(L, &rec)) {
             cli_err("run", "out of memory recording the run");
             rc = -1;
@@ -500,7 +502,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
             snprintf(sum->reason, sizeof sum->reason, "the job did not end within %.0f s of simulated time", t_limit);
             break;
         }
-        progress(o, st, wall0, o->duration_s > 0 ? o->duration_s : total_est - 15.0, 0);
+        wt_run_progress(o, st, wall0, o->duration_s > 0 ? o->duration_s : total_est - 15.0, 0);
         const int w = hal.ops->wait_period(hal.ctx);
         if (w < 0) {
             cli_err("run", "simulator step failed: %s", wt_sim_strerror(w));
@@ -509,7 +511,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
         }
     }
     const wt_ctl_status *st = wt_ctl_get_status(&ctl);
-    progress(o, st, wall0, total_est, 1);
+    wt_run_progress(o, st, wall0, total_est, 1);
     sum->deadline_misses = st->overruns;
     sum->wall_s = wall_now() - wall0;
     if (!sum->reason[0] && st->reason != WT_R_NONE && st->reason != WT_R_STOP_CMD)
@@ -569,7 +571,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
         wt_host_job_free(&hj);
         return WT_EXIT_USAGE;
     }
-    if (wt_host_job_check_reach(&hj, r, NULL, err, sizeof err)) {
+    /* over LCM the controller process checks (and refuses over its status) */
+    if (o->transport != WT_RUN_LCM && wt_host_job_check_reach(&hj, r, NULL, err, sizeof err)) {
         cli_err("run", "refused before anything moved: %s cannot weld this seam: %s", d->name, err);
         wt_host_job_free(&hj);
         return WT_EXIT_FAIL;

@@ -35,6 +35,7 @@ typedef struct {
     const char *out_dir;
     const char *log_path;
     const char *robot_arg;   /* for messages */
+    int robot_is_file;       /* robot_arg is a --robot-file path (else a preset name) */
     const char *lcm_url;     /* NULL: default */
     const char *can_if;      /* CAN transport */
     int json, quiet;
@@ -88,6 +89,10 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
 int wt_run_sim_workpiece(struct wt_sim *sim, const wt_host_job *hj);
 /* Fill the truth fields of a record from joint positions/velocities. */
 void wt_run_truth_from_q(const wt_robot *r, const double q[], const double qd[], wt_run_rec *rec);
+/* A record's errors against its setpoint (from the truth fields). */
+void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec);
+/* The progress line on stderr (a tty, not --quiet), at most 5 per second. */
+void wt_run_progress(const wt_run_opts *o, const wt_ctl_status *st, double wall0, double total_est, int final);
 
 #ifdef __cplusplus
 }

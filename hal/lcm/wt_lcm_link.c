@@ -142,6 +142,12 @@ void wt_lcm_link_close(wt_lcm_link *l)
     free(l);
 }
 
+int wt_lcm_link_set_queue(wt_lcm_link *l, wt_lcm_kind kind, int capacity)
+{
+    if (!l || !kind_ok(kind) || !l->subs[kind] || capacity < 0) return -EINVAL;
+    return lcm_subscription_set_queue_capacity(l->subs[kind], capacity) == 0 ? 0 : -EINVAL;
+}
+
 void wt_lcm_link_set_log(wt_lcm_link *l, wt_lcm_log *log)
 {
     if (l) l->log = log;

@@ -158,6 +158,14 @@ int wt_lcm_lockstep_stats_get(const wt_lcm_link *l, wt_lcm_lockstep_stats *st);
 typedef void (*wt_lcm_rx_hook)(void *user, wt_lcm_kind kind, const void *msg);
 void wt_lcm_link_set_rx_hook(wt_lcm_link *l, wt_lcm_rx_hook hook, void *user);
 
+/* How many received messages of a kind LCM may hold between two polls
+ * before it drops new ones (LCM's per-subscription queue; default 30, which
+ * a latest-value reader never reaches). A recorder that must see every
+ * message of a fast stream raises it: at 9 kHz, 30 messages are 3 ms of
+ * descheduling. 0 = no limit (memory grows while the reader stalls).
+ * 0 or -EINVAL (a kind not in rx_mask, capacity < 0). */
+int wt_lcm_link_set_queue(wt_lcm_link *l, wt_lcm_kind kind, int capacity);
+
 /* Attach (log != NULL) or detach (NULL) a log writer; the link does not own it. */
 void wt_lcm_link_set_log(wt_lcm_link *l, wt_lcm_log *log);
 

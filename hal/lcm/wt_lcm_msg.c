@@ -24,12 +24,13 @@
  * before lcm-gen's decoder sees it, because that decoder trusts the string
  * lengths it reads (a hostile length makes it malloc and copy blindly). The
  * tables must follow the .lcm files; the round-trip tests fail otherwise. */
-static const int layout_joint_state[] = {8 + 8 + 8 + 1 + 4 * NJ + 8 * NJ * 3 + 1 + 8 * 3, 0};
-static const int layout_motor_cmd[] = {8 + 8 + 1 + 8 * NJ + NJ + 1, 0};
-static const int layout_ctrl_cmd[] = {8 + 8 + 1, -WT_LCM_SEAM_MAX, 8 + 8 + 8, -WT_LCM_WEAVE_MAX, 1 + 8, 0};
-static const int layout_ctrl_status[] = {8 + 8 + 1 + 4, -WT_LCM_FAULT_MAX,
-                                         4 + 4 + 4 + 8 + 8 + 4 + 24 + 1 + 24 + 8 + 1 + NJ + 1 + 8 + 8, 0};
-static const int layout_setpoint[] = {8 + 8 + 8 + 8 * 3 * 10, 0};
+static const int layout_joint_state[] = {8 + 8 + 8 + 1 + 4 * NJ + 8 * NJ * 3 + 1 + 8 * 3 + 8, 0};
+static const int layout_motor_cmd[] = {8 + 8 + 1 + 8 * NJ + NJ + NJ + 1, 0};
+static const int layout_ctrl_cmd[] = {8 + 8 + 1, -WT_LCM_SEAM_MAX, 8, -WT_LCM_TORCH_MAX, -WT_LCM_WEAVE_MAX, 1 + 8, 0};
+static const int layout_ctrl_status[] = {
+    8 + 8 + 1 + 1 + 4 + 1 + 8, -WT_LCM_REASON_MAX,
+    8 + 3 * 8 + 8 + 8 + 4 + 24 + 1 + 24 + 8 + 8 + 1 + NJ + NJ + 1 + 8 + 8 + 8 + 8 + 6 * 8, 0};
+static const int layout_setpoint[] = {8 * 4 + 1 + 1 + 1 + 8 + 8 * 3 * 10 + 8 + 8 + 4 + 8 + 8 + 8 + 1 + 3 * 8 * NJ + NJ, 0};
 static const int layout_heartbeat[] = {8 + 8, -WT_LCM_SENDER_MAX, 4 + 4, 0};
 
 static const int *const layouts[WT_LCM_KIND_COUNT] = {
@@ -117,6 +118,8 @@ static int finite_n(const double *v, int n)
 static int text_ok(const char *s, size_t cap) { return memchr(s, '\0', cap) != NULL; }
 static int nj_ok(int n) { return n >= 0 && n <= NJ; }
 
+static int i8_ok(int v) { return v >= -128 && v <= 127; }
+
 int wt_lcm_validate(wt_lcm_kind kind, const void *msg)
 {
     if (!msg) return -EINVAL;
@@ -125,7 +128,7 @@ int wt_lcm_validate(wt_lcm_kind kind, const void *msg)
         const wt_lcm_joint_state *m = msg;
         if (!nj_ok(m->n_joints)) return -EINVAL;
         if (!finite_n(m->q, m->n_joints) || !finite_n(m->qd, m->n_joints) ||
-            !finite_n(m->current_A, m->n_joints) || !finite_n(m->tool_force_N, 3))
+            !finite_n(m->current_A, m->n_joints) || !finite_n(m->tool_force_N, 3) || !isfinite(m->normal_force_N))
             return -EINVAL;
         return 0;
     }
@@ -136,27 +139,37 @@ int wt_lcm_validate(wt_lcm_kind kind, const void *msg)
     }
     case WT_LCM_CTRL_CMD: {
         const wt_lcm_ctrl_cmd *m = msg;
-        if (m->cmd < -128 || m->cmd > 127) return -EINVAL;
-        if (!text_ok(m->seam, sizeof m->seam) || !text_ok(m->weave, sizeof m->weave)) return -EINVAL;
-        const double v[] = {m->travel_speed_mps, m->work_angle_rad, m->travel_angle_rad, m->force_setpoint_N};
-        return finite_n(v, 4) ? 0 : -EINVAL;
+        if (!i8_ok(m->cmd)) return -EINVAL;
+        if (!text_ok(m->seam, sizeof m->seam) || !text_ok(m->torch, sizeof m->torch) ||
+            !text_ok(m->weave, sizeof m->weave))
+            return -EINVAL;
+        const double v[] = {m->travel_speed_mps, m->force_setpoint_N};
+        return finite_n(v, 2) ? 0 : -EINVAL;
     }
     case WT_LCM_CTRL_STATUS: {
         const wt_lcm_ctrl_status *m = msg;
-        if (!nj_ok(m->n_joints) || m->state < -128 || m->state > 127) return -EINVAL;
-        if (!text_ok(m->fault_text, sizeof m->fault_text)) return -EINVAL;
+        if (!nj_ok(m->n_joints) || !i8_ok(m->state) || !i8_ok(m->phase) || !i8_ok(m->reason_joint)) return -EINVAL;
+        if (!text_ok(m->reason_text, sizeof m->reason_text)) return -EINVAL;
         if (!finite_n(m->track_err_pos_m, 3) || !finite_n(m->track_err_rot_rad, 3)) return -EINVAL;
-        const double v[] = {m->travel_speed_mps, m->seam_s_m, m->seam_length_m};
-        return finite_n(v, 3) ? 0 : -EINVAL;
+        const double v[] = {m->reason_value,     m->cycle_last_us,        m->cycle_max_us, m->cycle_p99_us,
+                            m->travel_speed_mps, m->travel_speed_set_mps, m->seam_s_m,     m->seam_length_m,
+                            m->force_N,          m->force_set_N};
+        return finite_n(v, (int)(sizeof v / sizeof v[0])) ? 0 : -EINVAL;
     }
     case WT_LCM_SETPOINT: {
         const wt_lcm_setpoint *m = msg;
+        if (!nj_ok(m->n_joints) || !i8_ok(m->state) || !i8_ok(m->phase)) return -EINVAL;
         const double *groups[] = {m->pos_des_m, m->rot_des_rad, m->vel_des_mps, m->omega_des_radps,
                                   m->pos_act_m, m->rot_act_rad, m->vel_act_mps, m->omega_act_radps,
                                   m->err_pos_m, m->err_rot_rad};
         for (size_t g = 0; g < sizeof groups / sizeof groups[0]; ++g)
             if (!finite_n(groups[g], 3)) return -EINVAL;
-        return isfinite(m->s_m) ? 0 : -EINVAL;
+        if (!finite_n(m->q_est, m->n_joints) || !finite_n(m->qd_est, m->n_joints) ||
+            !finite_n(m->voltage_V, m->n_joints))
+            return -EINVAL;
+        const double v[] = {m->s_m, m->travel_speed_mps, m->travel_speed_set_mps, m->exec_us, m->force_N,
+                            m->force_set_N};
+        return finite_n(v, (int)(sizeof v / sizeof v[0])) ? 0 : -EINVAL;
     }
     case WT_LCM_HEARTBEAT: {
         const wt_lcm_heartbeat *m = msg;
@@ -205,6 +218,7 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         put_d(w.current_A, m->current_A, m->n_joints);
         w.has_tool_force = (int8_t)m->has_tool_force;
         memcpy(w.tool_force_N, m->tool_force_N, sizeof w.tool_force_N);
+        w.normal_force_N = m->normal_force_N;
         return enc_result(weldtrack_joint_state_t_encode(buf, 0, maxlen, &w));
     }
     case WT_LCM_MOTOR_CMD: {
@@ -216,6 +230,7 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.n_joints = (int8_t)m->n_joints;
         put_d(w.voltage_V, m->voltage_V, m->n_joints);
         put_b(w.saturated, m->saturated, m->n_joints);
+        put_b(w.brake, m->brake, m->n_joints);
         w.arc_on = (int8_t)m->arc_on;
         return enc_result(weldtrack_motor_cmd_t_encode(buf, 0, maxlen, &w));
     }
@@ -228,8 +243,7 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.cmd = (int8_t)m->cmd;
         w.seam = unconst(m->seam);
         w.travel_speed_mps = m->travel_speed_mps;
-        w.work_angle_rad = m->work_angle_rad;
-        w.travel_angle_rad = m->travel_angle_rad;
+        w.torch = unconst(m->torch);
         w.weave = unconst(m->weave);
         w.force_control = (int8_t)m->force_control;
         w.force_setpoint_N = m->force_setpoint_N;
@@ -242,8 +256,12 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.utime = m->utime;
         w.seq = m->seq;
         w.state = (int8_t)m->state;
-        w.fault_code = m->fault_code;
-        w.fault_text = unconst(m->fault_text);
+        w.phase = (int8_t)m->phase;
+        w.reason = m->reason;
+        w.reason_joint = (int8_t)m->reason_joint;
+        w.reason_value = m->reason_value;
+        w.reason_text = unconst(m->reason_text);
+        w.last_cmd_seq = m->last_cmd_seq;
         w.cycle_last_us = m->cycle_last_us;
         w.cycle_max_us = m->cycle_max_us;
         w.cycle_p99_us = m->cycle_p99_us;
@@ -254,11 +272,21 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.has_orientation = (int8_t)m->has_orientation;
         memcpy(w.track_err_rot_rad, m->track_err_rot_rad, sizeof w.track_err_rot_rad);
         w.travel_speed_mps = m->travel_speed_mps;
+        w.travel_speed_set_mps = m->travel_speed_set_mps;
         w.n_joints = (int8_t)m->n_joints;
         put_b(w.saturated, m->saturated, m->n_joints);
+        put_b(w.brake, m->brake, m->n_joints);
         w.arc_on = (int8_t)m->arc_on;
         w.seam_s_m = m->seam_s_m;
         w.seam_length_m = m->seam_length_m;
+        w.force_N = m->force_N;
+        w.force_set_N = m->force_set_N;
+        w.sensor_missing = m->sensor_missing;
+        w.sensor_bad = m->sensor_bad;
+        w.cmd_rejected = m->cmd_rejected;
+        w.lockstep_timeouts = m->lockstep_timeouts;
+        w.joint_state_lost = m->joint_state_lost;
+        w.joint_state_stale = m->joint_state_stale;
         return enc_result(weldtrack_ctrl_status_t_encode(buf, 0, maxlen, &w));
     }
     case WT_LCM_SETPOINT: {
@@ -267,12 +295,28 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         memset(&w, 0, sizeof w);
         w.utime = m->utime;
         w.seq = m->seq;
+        w.cycle = m->cycle;
+        w.joint_state_seq = m->joint_state_seq;
+        w.state = (int8_t)m->state;
+        w.phase = (int8_t)m->phase;
+        w.arc_on = (int8_t)m->arc_on;
         w.s_m = m->s_m;
 #define CP3(f) memcpy(w.f, m->f, sizeof w.f)
         CP3(pos_des_m); CP3(rot_des_rad); CP3(vel_des_mps); CP3(omega_des_radps);
         CP3(pos_act_m); CP3(rot_act_rad); CP3(vel_act_mps); CP3(omega_act_radps);
         CP3(err_pos_m); CP3(err_rot_rad);
 #undef CP3
+        w.travel_speed_mps = m->travel_speed_mps;
+        w.travel_speed_set_mps = m->travel_speed_set_mps;
+        w.ik_iterations = m->ik_iterations;
+        w.exec_us = m->exec_us;
+        w.force_N = m->force_N;
+        w.force_set_N = m->force_set_N;
+        w.n_joints = (int8_t)m->n_joints;
+        put_d(w.q_est, m->q_est, m->n_joints);
+        put_d(w.qd_est, m->qd_est, m->n_joints);
+        put_d(w.voltage_V, m->voltage_V, m->n_joints);
+        put_b(w.saturated, m->saturated, m->n_joints);
         return enc_result(weldtrack_setpoint_t_encode(buf, 0, maxlen, &w));
     }
     case WT_LCM_HEARTBEAT: {
@@ -374,6 +418,7 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
         get_d(m->current_A, w.current_A, w.n_joints);
         m->has_tool_force = w.has_tool_force != 0;
         memcpy(m->tool_force_N, w.tool_force_N, sizeof m->tool_force_N);
+        m->normal_force_N = w.normal_force_N;
         break;
     }
     case WT_LCM_MOTOR_CMD: {
@@ -386,6 +431,7 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
         m->n_joints = w.n_joints;
         get_d(m->voltage_V, w.voltage_V, w.n_joints);
         get_b(m->saturated, w.saturated, w.n_joints);
+        get_b(m->brake, w.brake, w.n_joints);
         m->arc_on = w.arc_on != 0;
         break;
     }
@@ -393,7 +439,7 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
         weldtrack_ctrl_cmd_t w;
         memset(&w, 0, sizeof w);
         r = weldtrack_ctrl_cmd_t_decode(buf, 0, n, &w);
-        if (r >= 0 && (!w.seam || !w.weave)) r = -ENOMEM;
+        if (r >= 0 && (!w.seam || !w.torch || !w.weave)) r = -ENOMEM;
         if (r >= 0) {
             wt_lcm_ctrl_cmd *m = &out.ctrl_cmd;
             m->utime = w.utime;
@@ -401,13 +447,13 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
             m->cmd = w.cmd;
             get_s(m->seam, sizeof m->seam, w.seam);
             m->travel_speed_mps = w.travel_speed_mps;
-            m->work_angle_rad = w.work_angle_rad;
-            m->travel_angle_rad = w.travel_angle_rad;
+            get_s(m->torch, sizeof m->torch, w.torch);
             get_s(m->weave, sizeof m->weave, w.weave);
             m->force_control = w.force_control != 0;
             m->force_setpoint_N = w.force_setpoint_N;
         }
         free(w.seam);
+        free(w.torch);
         free(w.weave);
         break;
     }
@@ -415,14 +461,18 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
         weldtrack_ctrl_status_t w;
         memset(&w, 0, sizeof w);
         r = weldtrack_ctrl_status_t_decode(buf, 0, n, &w);
-        if (r >= 0 && !w.fault_text) r = -ENOMEM;
+        if (r >= 0 && !w.reason_text) r = -ENOMEM;
         if (r >= 0) {
             wt_lcm_ctrl_status *m = &out.ctrl_status;
             m->utime = w.utime;
             m->seq = w.seq;
             m->state = w.state;
-            m->fault_code = w.fault_code;
-            get_s(m->fault_text, sizeof m->fault_text, w.fault_text);
+            m->phase = w.phase;
+            m->reason = w.reason;
+            m->reason_joint = w.reason_joint;
+            m->reason_value = w.reason_value;
+            get_s(m->reason_text, sizeof m->reason_text, w.reason_text);
+            m->last_cmd_seq = w.last_cmd_seq;
             m->cycle_last_us = w.cycle_last_us;
             m->cycle_max_us = w.cycle_max_us;
             m->cycle_p99_us = w.cycle_p99_us;
@@ -433,13 +483,23 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
             m->has_orientation = w.has_orientation != 0;
             memcpy(m->track_err_rot_rad, w.track_err_rot_rad, sizeof m->track_err_rot_rad);
             m->travel_speed_mps = w.travel_speed_mps;
+            m->travel_speed_set_mps = w.travel_speed_set_mps;
             m->n_joints = w.n_joints;
             get_b(m->saturated, w.saturated, w.n_joints);
+            get_b(m->brake, w.brake, w.n_joints);
             m->arc_on = w.arc_on != 0;
             m->seam_s_m = w.seam_s_m;
             m->seam_length_m = w.seam_length_m;
+            m->force_N = w.force_N;
+            m->force_set_N = w.force_set_N;
+            m->sensor_missing = w.sensor_missing;
+            m->sensor_bad = w.sensor_bad;
+            m->cmd_rejected = w.cmd_rejected;
+            m->lockstep_timeouts = w.lockstep_timeouts;
+            m->joint_state_lost = w.joint_state_lost;
+            m->joint_state_stale = w.joint_state_stale;
         }
-        free(w.fault_text);
+        free(w.reason_text);
         break;
     }
     case WT_LCM_SETPOINT: {
@@ -449,12 +509,28 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
         wt_lcm_setpoint *m = &out.setpoint;
         m->utime = w.utime;
         m->seq = w.seq;
+        m->cycle = w.cycle;
+        m->joint_state_seq = w.joint_state_seq;
+        m->state = w.state;
+        m->phase = w.phase;
+        m->arc_on = w.arc_on != 0;
         m->s_m = w.s_m;
 #define CP3(f) memcpy(m->f, w.f, sizeof m->f)
         CP3(pos_des_m); CP3(rot_des_rad); CP3(vel_des_mps); CP3(omega_des_radps);
         CP3(pos_act_m); CP3(rot_act_rad); CP3(vel_act_mps); CP3(omega_act_radps);
         CP3(err_pos_m); CP3(err_rot_rad);
 #undef CP3
+        m->travel_speed_mps = w.travel_speed_mps;
+        m->travel_speed_set_mps = w.travel_speed_set_mps;
+        m->ik_iterations = w.ik_iterations;
+        m->exec_us = w.exec_us;
+        m->force_N = w.force_N;
+        m->force_set_N = w.force_set_N;
+        m->n_joints = w.n_joints;
+        get_d(m->q_est, w.q_est, w.n_joints);
+        get_d(m->qd_est, w.qd_est, w.n_joints);
+        get_d(m->voltage_V, w.voltage_V, w.n_joints);
+        get_b(m->saturated, w.saturated, w.n_joints);
         break;
     }
     case WT_LCM_HEARTBEAT: {

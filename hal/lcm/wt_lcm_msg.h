@@ -21,7 +21,8 @@
  *
  * Validity (checked by both wt_lcm_encode and wt_lcm_decode, so a bad value
  * can neither leave nor enter a process): n_joints in 0..6, every double
- * finite, every text NUL-terminated within its buffer. A received message
+ * finite, every text NUL-terminated within its buffer, every int8 field
+ * (state, phase, cmd, reason_joint) within -128..127. A received message
  * that fails is rejected whole (-EINVAL), never half-applied.
  *
  * Cost: encode and decode are O(size of the message) (< 1 KiB, see
@@ -44,8 +45,9 @@ extern "C" {
 
 /* Text buffer sizes, including the terminating NUL. */
 #define WT_LCM_SEAM_MAX   512   /* ctrl_cmd.seam */
+#define WT_LCM_TORCH_MAX  64    /* ctrl_cmd.torch */
 #define WT_LCM_WEAVE_MAX  128   /* ctrl_cmd.weave */
-#define WT_LCM_FAULT_MAX  128   /* ctrl_status.fault_text */
+#define WT_LCM_REASON_MAX 256   /* ctrl_status.reason_text */
 #define WT_LCM_SENDER_MAX 64    /* heartbeat.sender */
 
 /* Upper bound of any encoded weldtrack message (fingerprint included), bytes. */
@@ -76,44 +78,63 @@ typedef enum {
 
 /* ctrl_cmd.cmd */
 enum {
-    WT_LCM_CMD_ENABLE = 1,      /* power the drives, hold the pose */
-    WT_LCM_CMD_START = 2,       /* start tracking the seam in the command */
+    WT_LCM_CMD_ENABLE = 1,      /* DISABLED -> READY */
+    WT_LCM_CMD_START = 2,       /* READY -> TRACKING: weld the seam in the command */
     WT_LCM_CMD_STOP = 3,        /* controlled stop along the seam, arc off */
     WT_LCM_CMD_QUICK_STOP = 4,  /* fastest safe stop, arc off at once */
-    WT_LCM_CMD_CLEAR_FAULT = 5, /* leave the fault state */
-    WT_LCM_CMD_DISABLE = 6      /* arc off, drives off */
+    WT_LCM_CMD_CLEAR_FAULT = 5, /* FAULT -> DISABLED */
+    WT_LCM_CMD_DISABLE = 6      /* READY -> DISABLED */
 };
 
-/* ctrl_status.state */
+/* ctrl_status.state and setpoint.state: the controller's wt_ctl_state_id
+ * (firmware/wt_ctl.h; wt_lcm_conv.c checks they agree at compile time). */
 enum {
     WT_LCM_STATE_DISABLED = 0,
-    WT_LCM_STATE_ENABLED = 1,
-    WT_LCM_STATE_RUNNING = 2,
+    WT_LCM_STATE_READY = 1,
+    WT_LCM_STATE_TRACKING = 2,
     WT_LCM_STATE_STOPPING = 3,
-    WT_LCM_STATE_FAULT = 4
+    WT_LCM_STATE_QUICK_STOP = 4,
+    WT_LCM_STATE_FAULT = 5
 };
 
-/* weldtrack.joint_state_t — measured state, at the control rate. */
+/* ctrl_status.phase and setpoint.phase: wt_ctl_phase. */
+enum {
+    WT_LCM_PHASE_IDLE = 0,
+    WT_LCM_PHASE_APPROACH = 1,
+    WT_LCM_PHASE_CONTACT = 2,
+    WT_LCM_PHASE_ARC_START = 3,
+    WT_LCM_PHASE_WELD = 4,
+    WT_LCM_PHASE_ARC_END = 5,
+    WT_LCM_PHASE_STOP = 6
+};
+/* ctrl_status.reason is a wt_ctl_reason (0 none .. 19, see ctrl_status_t.lcm). */
+#define WT_LCM_REASON_COUNT 20
+
+/* weldtrack.joint_state_t — measured state, at the control rate. q, qd and
+ * normal_force_N are the plant's true state (the supervisor's metrics); the
+ * controller reads only enc_counts, current_A and tool_force_N. */
 typedef struct {
     int64_t utime;                            /* sample time, µs */
     int64_t seq;
     int64_t cmd_seq;                          /* lockstep: seq of the motor_cmd answered, 0 = none */
     int n_joints;
     int32_t enc_counts[WT_LCM_MAX_JOINTS];    /* raw encoder, counts (32-bit, wraps) */
-    double q[WT_LCM_MAX_JOINTS];              /* rad | m */
-    double qd[WT_LCM_MAX_JOINTS];             /* rad/s | m/s */
+    double q[WT_LCM_MAX_JOINTS];              /* true position, rad | m */
+    double qd[WT_LCM_MAX_JOINTS];             /* true velocity, rad/s | m/s */
     double current_A[WT_LCM_MAX_JOINTS];      /* A */
     bool has_tool_force;
     double tool_force_N[3];                   /* on the tool at the TCP, world frame, N */
+    double normal_force_N;                    /* true normal contact force, N */
 } wt_lcm_joint_state;
 
-/* weldtrack.motor_cmd_t — voltages, at the control rate. */
+/* weldtrack.motor_cmd_t — voltages and brakes, at the control rate. */
 typedef struct {
     int64_t utime;                            /* µs */
     int64_t seq;
     int n_joints;
     double voltage_V[WT_LCM_MAX_JOINTS];      /* V */
     bool saturated[WT_LCM_MAX_JOINTS];
+    bool brake[WT_LCM_MAX_JOINTS];            /* holding brake engaged */
     bool arc_on;
 } wt_lcm_motor_cmd;
 
@@ -124,9 +145,8 @@ typedef struct {
     int cmd;                                  /* WT_LCM_CMD_* */
     char seam[WT_LCM_SEAM_MAX];               /* START: `KIND key=value …` */
     double travel_speed_mps;                  /* START: m/s */
-    double work_angle_rad;                    /* START: rad */
-    double travel_angle_rad;                  /* START: rad */
-    char weave[WT_LCM_WEAVE_MAX];             /* START: `KIND key=value …`, "" = none */
+    char torch[WT_LCM_TORCH_MAX];             /* START: "work=DEG travel=DEG", "" = the seam's */
+    char weave[WT_LCM_WEAVE_MAX];             /* START: `SHAPE key=value …`, "" = none */
     bool force_control;
     double force_setpoint_N;                  /* START: N */
 } wt_lcm_ctrl_cmd;
@@ -136,9 +156,13 @@ typedef struct {
     int64_t utime;                            /* µs */
     int64_t seq;
     int state;                                /* WT_LCM_STATE_* */
-    int32_t fault_code;                       /* wt_status, 0 = none */
-    char fault_text[WT_LCM_FAULT_MAX];
-    int32_t cycle_last_us, cycle_max_us, cycle_p99_us;  /* µs */
+    int phase;                                /* WT_LCM_PHASE_* */
+    int32_t reason;                           /* wt_ctl_reason, 0 = none */
+    int reason_joint;                         /* 0-based, -1 = none */
+    double reason_value;
+    char reason_text[WT_LCM_REASON_MAX];
+    int64_t last_cmd_seq;                     /* seq of the last ctrl_cmd handled */
+    double cycle_last_us, cycle_max_us, cycle_p99_us;  /* µs */
     int64_t deadline_misses;
     int64_t cycles;
     int32_t ik_iterations;
@@ -146,21 +170,39 @@ typedef struct {
     bool has_orientation;
     double track_err_rot_rad[3];              /* rotation vector, rad */
     double travel_speed_mps;                  /* m/s */
+    double travel_speed_set_mps;              /* m/s */
     int n_joints;
     bool saturated[WT_LCM_MAX_JOINTS];
+    bool brake[WT_LCM_MAX_JOINTS];
     bool arc_on;
     double seam_s_m;                          /* m */
     double seam_length_m;                     /* m */
+    double force_N, force_set_N;              /* N */
+    int64_t sensor_missing, sensor_bad, cmd_rejected;
+    int64_t lockstep_timeouts, joint_state_lost, joint_state_stale;
 } wt_lcm_ctrl_status;
 
-/* weldtrack.setpoint_t — setpoint and tracking error of a cycle. */
+/* weldtrack.setpoint_t — telemetry of one control cycle. */
 typedef struct {
     int64_t utime;                            /* µs */
     int64_t seq;
+    int64_t cycle;                            /* the controller's cycle count */
+    int64_t joint_state_seq;                  /* joint_state read this cycle, 0 = none new */
+    int state, phase;                         /* WT_LCM_STATE_*, WT_LCM_PHASE_* */
+    bool arc_on;
     double s_m;                               /* m */
     double pos_des_m[3], rot_des_rad[3], vel_des_mps[3], omega_des_radps[3];
     double pos_act_m[3], rot_act_rad[3], vel_act_mps[3], omega_act_radps[3];
     double err_pos_m[3], err_rot_rad[3];
+    double travel_speed_mps, travel_speed_set_mps;  /* m/s */
+    int32_t ik_iterations;
+    double exec_us;                           /* µs */
+    double force_N, force_set_N;              /* N */
+    int n_joints;
+    double q_est[WT_LCM_MAX_JOINTS];          /* rad | m */
+    double qd_est[WT_LCM_MAX_JOINTS];         /* rad/s | m/s */
+    double voltage_V[WT_LCM_MAX_JOINTS];      /* V */
+    bool saturated[WT_LCM_MAX_JOINTS];
 } wt_lcm_setpoint;
 
 /* weldtrack.heartbeat_t — supervisor heartbeat (10 Hz). */

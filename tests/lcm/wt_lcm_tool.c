@@ -93,44 +93,54 @@ static void json_msg(FILE *f, wt_lcm_kind k, const void *msg)
         KI("utime", m->utime); KI("seq", m->seq); KI("cmd_seq", m->cmd_seq); KI("n_joints", m->n_joints);
         KIV("enc_counts", m->enc_counts, 6); KDV("q", m->q, 6); KDV("qd", m->qd, 6);
         KDV("current_A", m->current_A, 6); KB("has_tool_force", m->has_tool_force);
-        KDV("tool_force_N", m->tool_force_N, 3);
+        KDV("tool_force_N", m->tool_force_N, 3); KD("normal_force_N", m->normal_force_N);
         break;
     }
     case WT_LCM_MOTOR_CMD: {
         const wt_lcm_motor_cmd *m = msg;
         KI("utime", m->utime); KI("seq", m->seq); KI("n_joints", m->n_joints);
-        KDV("voltage_V", m->voltage_V, 6); KBV("saturated", m->saturated, 6); KB("arc_on", m->arc_on);
+        KDV("voltage_V", m->voltage_V, 6); KBV("saturated", m->saturated, 6); KBV("brake", m->brake, 6);
+        KB("arc_on", m->arc_on);
         break;
     }
     case WT_LCM_CTRL_CMD: {
         const wt_lcm_ctrl_cmd *m = msg;
         KI("utime", m->utime); KI("seq", m->seq); KI("cmd", m->cmd); KS("seam", m->seam);
-        KD("travel_speed_mps", m->travel_speed_mps); KD("work_angle_rad", m->work_angle_rad);
-        KD("travel_angle_rad", m->travel_angle_rad); KS("weave", m->weave);
+        KD("travel_speed_mps", m->travel_speed_mps); KS("torch", m->torch); KS("weave", m->weave);
         KB("force_control", m->force_control); KD("force_setpoint_N", m->force_setpoint_N);
         break;
     }
     case WT_LCM_CTRL_STATUS: {
         const wt_lcm_ctrl_status *m = msg;
-        KI("utime", m->utime); KI("seq", m->seq); KI("state", m->state); KI("fault_code", m->fault_code);
-        KS("fault_text", m->fault_text); KI("cycle_last_us", m->cycle_last_us);
-        KI("cycle_max_us", m->cycle_max_us); KI("cycle_p99_us", m->cycle_p99_us);
-        KI("deadline_misses", m->deadline_misses); KI("cycles", m->cycles);
+        KI("utime", m->utime); KI("seq", m->seq); KI("state", m->state); KI("phase", m->phase);
+        KI("reason", m->reason); KI("reason_joint", m->reason_joint); KD("reason_value", m->reason_value);
+        KS("reason_text", m->reason_text); KI("last_cmd_seq", m->last_cmd_seq);
+        KD("cycle_last_us", m->cycle_last_us); KD("cycle_max_us", m->cycle_max_us);
+        KD("cycle_p99_us", m->cycle_p99_us); KI("deadline_misses", m->deadline_misses); KI("cycles", m->cycles);
         KI("ik_iterations", m->ik_iterations); KDV("track_err_pos_m", m->track_err_pos_m, 3);
         KB("has_orientation", m->has_orientation); KDV("track_err_rot_rad", m->track_err_rot_rad, 3);
-        KD("travel_speed_mps", m->travel_speed_mps); KI("n_joints", m->n_joints);
-        KBV("saturated", m->saturated, 6); KB("arc_on", m->arc_on); KD("seam_s_m", m->seam_s_m);
-        KD("seam_length_m", m->seam_length_m);
+        KD("travel_speed_mps", m->travel_speed_mps); KD("travel_speed_set_mps", m->travel_speed_set_mps);
+        KI("n_joints", m->n_joints); KBV("saturated", m->saturated, 6); KBV("brake", m->brake, 6);
+        KB("arc_on", m->arc_on); KD("seam_s_m", m->seam_s_m); KD("seam_length_m", m->seam_length_m);
+        KD("force_N", m->force_N); KD("force_set_N", m->force_set_N);
+        KI("sensor_missing", m->sensor_missing); KI("sensor_bad", m->sensor_bad);
+        KI("cmd_rejected", m->cmd_rejected); KI("lockstep_timeouts", m->lockstep_timeouts);
+        KI("joint_state_lost", m->joint_state_lost); KI("joint_state_stale", m->joint_state_stale);
         break;
     }
     case WT_LCM_SETPOINT: {
         const wt_lcm_setpoint *m = msg;
-        KI("utime", m->utime); KI("seq", m->seq); KD("s_m", m->s_m);
+        KI("utime", m->utime); KI("seq", m->seq); KI("cycle", m->cycle); KI("joint_state_seq", m->joint_state_seq);
+        KI("state", m->state); KI("phase", m->phase); KB("arc_on", m->arc_on); KD("s_m", m->s_m);
         KDV("pos_des_m", m->pos_des_m, 3); KDV("rot_des_rad", m->rot_des_rad, 3);
         KDV("vel_des_mps", m->vel_des_mps, 3); KDV("omega_des_radps", m->omega_des_radps, 3);
         KDV("pos_act_m", m->pos_act_m, 3); KDV("rot_act_rad", m->rot_act_rad, 3);
         KDV("vel_act_mps", m->vel_act_mps, 3); KDV("omega_act_radps", m->omega_act_radps, 3);
         KDV("err_pos_m", m->err_pos_m, 3); KDV("err_rot_rad", m->err_rot_rad, 3);
+        KD("travel_speed_mps", m->travel_speed_mps); KD("travel_speed_set_mps", m->travel_speed_set_mps);
+        KI("ik_iterations", m->ik_iterations); KD("exec_us", m->exec_us); KD("force_N", m->force_N);
+        KD("force_set_N", m->force_set_N); KI("n_joints", m->n_joints); KDV("q_est", m->q_est, 6);
+        KDV("qd_est", m->qd_est, 6); KDV("voltage_V", m->voltage_V, 6); KBV("saturated", m->saturated, 6);
         break;
     }
     case WT_LCM_HEARTBEAT: {

@@ -42,6 +42,7 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         rnd_dv(g, m->current_A, WT_LCM_MAX_JOINTS, m->n_joints);
         m->has_tool_force = rnd_b(g);
         rnd_dv(g, m->tool_force_N, 3, 3);
+        m->normal_force_N = rnd_d(g);
         break;
     }
     case WT_LCM_MOTOR_CMD: {
@@ -50,7 +51,10 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         m->seq = 1 + rnd_i64(g) % 1000000;
         m->n_joints = rnd_nj(g);
         rnd_dv(g, m->voltage_V, WT_LCM_MAX_JOINTS, m->n_joints);
-        for (int i = 0; i < m->n_joints; ++i) m->saturated[i] = rnd_b(g);
+        for (int i = 0; i < m->n_joints; ++i) {
+            m->saturated[i] = rnd_b(g);
+            m->brake[i] = rnd_b(g);
+        }
         m->arc_on = rnd_b(g);
         break;
     }
@@ -61,8 +65,7 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         m->cmd = 1 + (int)(wt_rng_u64(g) % 6);
         rnd_text(g, m->seam, sizeof m->seam);
         m->travel_speed_mps = rnd_d(g);
-        m->work_angle_rad = rnd_d(g);
-        m->travel_angle_rad = rnd_d(g);
+        rnd_text(g, m->torch, sizeof m->torch);
         rnd_text(g, m->weave, sizeof m->weave);
         m->force_control = rnd_b(g);
         m->force_setpoint_N = rnd_d(g);
@@ -72,12 +75,16 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         wt_lcm_ctrl_status *m = msg;
         m->utime = rnd_i64(g);
         m->seq = 1 + rnd_i64(g) % 1000000;
-        m->state = (int)(wt_rng_u64(g) % 5);
-        m->fault_code = rnd_i32(g);
-        rnd_text(g, m->fault_text, sizeof m->fault_text);
-        m->cycle_last_us = rnd_i32(g);
-        m->cycle_max_us = rnd_i32(g);
-        m->cycle_p99_us = rnd_i32(g);
+        m->state = (int)(wt_rng_u64(g) % 6);
+        m->phase = (int)(wt_rng_u64(g) % 7);
+        m->reason = (int32_t)(wt_rng_u64(g) % WT_LCM_REASON_COUNT);
+        m->reason_joint = (int)(wt_rng_u64(g) % 7) - 1;
+        m->reason_value = rnd_d(g);
+        rnd_text(g, m->reason_text, sizeof m->reason_text);
+        m->last_cmd_seq = rnd_i64(g);
+        m->cycle_last_us = rnd_d(g);
+        m->cycle_max_us = rnd_d(g);
+        m->cycle_p99_us = rnd_d(g);
         m->deadline_misses = rnd_i64(g);
         m->cycles = rnd_i64(g);
         m->ik_iterations = rnd_i32(g);
@@ -85,22 +92,50 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         m->has_orientation = rnd_b(g);
         rnd_dv(g, m->track_err_rot_rad, 3, 3);
         m->travel_speed_mps = rnd_d(g);
+        m->travel_speed_set_mps = rnd_d(g);
         m->n_joints = rnd_nj(g);
-        for (int i = 0; i < m->n_joints; ++i) m->saturated[i] = rnd_b(g);
+        for (int i = 0; i < m->n_joints; ++i) {
+            m->saturated[i] = rnd_b(g);
+            m->brake[i] = rnd_b(g);
+        }
         m->arc_on = rnd_b(g);
         m->seam_s_m = rnd_d(g);
         m->seam_length_m = rnd_d(g);
+        m->force_N = rnd_d(g);
+        m->force_set_N = rnd_d(g);
+        m->sensor_missing = rnd_i64(g);
+        m->sensor_bad = rnd_i64(g);
+        m->cmd_rejected = rnd_i64(g);
+        m->lockstep_timeouts = rnd_i64(g);
+        m->joint_state_lost = rnd_i64(g);
+        m->joint_state_stale = rnd_i64(g);
         break;
     }
     case WT_LCM_SETPOINT: {
         wt_lcm_setpoint *m = msg;
         m->utime = rnd_i64(g);
         m->seq = 1 + rnd_i64(g) % 1000000;
+        m->cycle = rnd_i64(g);
+        m->joint_state_seq = rnd_i64(g);
+        m->state = (int)(wt_rng_u64(g) % 6);
+        m->phase = (int)(wt_rng_u64(g) % 7);
+        m->arc_on = rnd_b(g);
         m->s_m = rnd_d(g);
         double *v[] = {m->pos_des_m, m->rot_des_rad, m->vel_des_mps, m->omega_des_radps,
                        m->pos_act_m, m->rot_act_rad, m->vel_act_mps, m->omega_act_radps,
                        m->err_pos_m, m->err_rot_rad};
         for (size_t k = 0; k < sizeof v / sizeof v[0]; ++k) rnd_dv(g, v[k], 3, 3);
+        m->travel_speed_mps = rnd_d(g);
+        m->travel_speed_set_mps = rnd_d(g);
+        m->ik_iterations = rnd_i32(g);
+        m->exec_us = rnd_d(g);
+        m->force_N = rnd_d(g);
+        m->force_set_N = rnd_d(g);
+        m->n_joints = rnd_nj(g);
+        rnd_dv(g, m->q_est, WT_LCM_MAX_JOINTS, m->n_joints);
+        rnd_dv(g, m->qd_est, WT_LCM_MAX_JOINTS, m->n_joints);
+        rnd_dv(g, m->voltage_V, WT_LCM_MAX_JOINTS, m->n_joints);
+        for (int i = 0; i < m->n_joints; ++i) m->saturated[i] = rnd_b(g);
         break;
     }
     case WT_LCM_HEARTBEAT: {

@@ -29,18 +29,25 @@ static int64_t be64(const unsigned char *p)
 static size_t expected_size(wt_lcm_kind k, const void *msg)
 {
     switch (k) {
-    case WT_LCM_JOINT_STATE: return 8 + 3 * 8 + 1 + 6 * 4 + 3 * 6 * 8 + 1 + 3 * 8;
-    case WT_LCM_MOTOR_CMD: return 8 + 2 * 8 + 1 + 6 * 8 + 6 + 1;
+    case WT_LCM_JOINT_STATE: return 8 + 3 * 8 + 1 + 6 * 4 + 3 * 6 * 8 + 1 + 3 * 8 + 8;
+    case WT_LCM_MOTOR_CMD: return 8 + 2 * 8 + 1 + 6 * 8 + 6 + 6 + 1;
     case WT_LCM_CTRL_CMD: {
         const wt_lcm_ctrl_cmd *m = msg;
-        return 8 + 2 * 8 + 1 + (4 + strlen(m->seam) + 1) + 3 * 8 + (4 + strlen(m->weave) + 1) + 1 + 8;
+        return 8 + 2 * 8 + 1 + (4 + strlen(m->seam) + 1) + 8 + (4 + strlen(m->torch) + 1) +
+               (4 + strlen(m->weave) + 1) + 1 + 8;
     }
     case WT_LCM_CTRL_STATUS: {
+        /* utime seq | state phase | reason | reason_joint | reason_value | text |
+         * last_cmd_seq | 3 cycle doubles | deadline_misses cycles | ik | err_pos[3] |
+         * has_orientation | err_rot[3] | 2 speeds | n_joints | saturated[6] brake[6] |
+         * arc_on | s length force force_set | 6 counters */
         const wt_lcm_ctrl_status *m = msg;
-        return 8 + 2 * 8 + 1 + 4 + (4 + strlen(m->fault_text) + 1) + 3 * 4 + 2 * 8 + 4 + 3 * 8 + 1 +
-               3 * 8 + 8 + 1 + 6 + 1 + 2 * 8;
+        return 8 + 2 * 8 + 2 * 1 + 4 + 1 + 8 + (4 + strlen(m->reason_text) + 1) + 8 + 3 * 8 + 2 * 8 + 4 +
+               3 * 8 + 1 + 3 * 8 + 2 * 8 + 1 + 6 + 6 + 1 + 4 * 8 + 6 * 8;
     }
-    case WT_LCM_SETPOINT: return 8 + 2 * 8 + 8 + 10 * 3 * 8;
+    /* utime seq cycle js_seq | state phase arc | s | 10 vectors | 2 speeds | ik |
+     * exec force force_set | n_joints | q_est qd_est voltage [6] | saturated[6] */
+    case WT_LCM_SETPOINT: return 8 + 4 * 8 + 3 * 1 + 8 + 10 * 3 * 8 + 2 * 8 + 4 + 3 * 8 + 1 + 3 * 6 * 8 + 6;
     case WT_LCM_HEARTBEAT: {
         const wt_lcm_heartbeat *m = msg;
         return 8 + 2 * 8 + (4 + strlen(m->sender) + 1) + 2 * 4;
@@ -113,6 +120,7 @@ static void test_unused_entries_zero(void **state)
     for (int i = 0; i < 6; ++i) {
         m.voltage_V[i] = 10.0 + i;
         m.saturated[i] = true;
+        m.brake[i] = true;
     }
     unsigned char buf[WT_LCM_MSG_MAX];
     const int n = wt_lcm_encode(WT_LCM_MOTOR_CMD, &m, buf, sizeof buf);
@@ -124,7 +132,9 @@ static void test_unused_entries_zero(void **state)
     for (int i = 2; i < 6; ++i) {
         assert_true(d.voltage_V[i] == 0.0);
         assert_false(d.saturated[i]);
+        assert_false(d.brake[i]);
     }
+    assert_true(d.brake[0] && d.brake[1]);
     /* on the wire: the doubles of joints 2..5 are all-zero bytes
      * (offset: fingerprint 8, utime 8, seq 8, n_joints 1) */
     for (int b = 8 + 16 + 1 + 2 * 8; b < 8 + 16 + 1 + 6 * 8; ++b) assert_int_equal(buf[b], 0);
@@ -162,6 +172,9 @@ static void test_encode_rejects_invalid(void **state)
     memset(c.seam, 'x', sizeof c.seam); /* not terminated */
     assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf), -EINVAL);
     wt_lcm_fill_random(&g, WT_LCM_CTRL_CMD, &c);
+    memset(c.torch, 'x', sizeof c.torch); /* not terminated */
+    assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf), -EINVAL);
+    wt_lcm_fill_random(&g, WT_LCM_CTRL_CMD, &c);
     c.cmd = 300; /* does not fit int8 */
     assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf), -EINVAL);
     wt_lcm_fill_random(&g, WT_LCM_CTRL_CMD, &c);
@@ -172,6 +185,31 @@ static void test_encode_rejects_invalid(void **state)
     wt_lcm_fill_random(&g, WT_LCM_SETPOINT, &sp);
     sp.err_rot_rad[2] = NAN;
     assert_int_equal(wt_lcm_encode(WT_LCM_SETPOINT, &sp, buf, sizeof buf), -EINVAL);
+    wt_lcm_fill_random(&g, WT_LCM_SETPOINT, &sp);
+    sp.q_est[sp.n_joints - 1] = INFINITY;
+    assert_int_equal(wt_lcm_encode(WT_LCM_SETPOINT, &sp, buf, sizeof buf), -EINVAL);
+    wt_lcm_fill_random(&g, WT_LCM_SETPOINT, &sp);
+    sp.exec_us = NAN;
+    assert_int_equal(wt_lcm_encode(WT_LCM_SETPOINT, &sp, buf, sizeof buf), -EINVAL);
+    wt_lcm_fill_random(&g, WT_LCM_SETPOINT, &sp);
+    sp.phase = 128; /* does not fit int8 */
+    assert_int_equal(wt_lcm_encode(WT_LCM_SETPOINT, &sp, buf, sizeof buf), -EINVAL);
+
+    wt_lcm_ctrl_status cs;
+    wt_lcm_fill_random(&g, WT_LCM_CTRL_STATUS, &cs);
+    cs.reason_value = NAN;
+    assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_STATUS, &cs, buf, sizeof buf), -EINVAL);
+    wt_lcm_fill_random(&g, WT_LCM_CTRL_STATUS, &cs);
+    cs.reason_joint = -200;
+    assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_STATUS, &cs, buf, sizeof buf), -EINVAL);
+    wt_lcm_fill_random(&g, WT_LCM_CTRL_STATUS, &cs);
+    memset(cs.reason_text, 'r', sizeof cs.reason_text); /* not terminated */
+    assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_STATUS, &cs, buf, sizeof buf), -EINVAL);
+
+    wt_lcm_joint_state js2;
+    wt_lcm_fill_random(&g, WT_LCM_JOINT_STATE, &js2);
+    js2.normal_force_N = NAN;
+    assert_int_equal(wt_lcm_encode(WT_LCM_JOINT_STATE, &js2, buf, sizeof buf), -EINVAL);
 
     /* buffer too small, bad kind, NULLs */
     wt_lcm_fill_random(&g, WT_LCM_SETPOINT, &sp);
