@@ -23,7 +23,7 @@ static void help(FILE *f)
             "usage: weldtrack ctrl --hal NAME (--robot NAME | --robot-file F) [--rate HZ]\n"
             "                      [--lockstep | --realtime] [--lcm-url URL] [--can-if IF]\n"
             "                      [--job SPEC ...] [--speed V] [--model-ee-mass on|off]\n"
-            "                      [--heartbeat-timeout S] [--verbose]\n\n"
+            "                      [--heartbeat-timeout S] [--abort-error M] [--start-tol M] [--verbose]\n\n"
             "The controller (firmware/wt_ctl.h) as a process: what is flashed to the drive\n"
             "controller, built for the host, talking to the world through a HAL back end.\n"
             "It starts DISABLED and obeys the supervisor's commands (enable, start, stop,\n"
@@ -43,6 +43,8 @@ static void help(FILE *f)
                "  --speed V          travel speed of --job entries, m/s (default 0.01)\n"
                "  --heartbeat-timeout S  fault when the supervisor's heartbeat stops for S s of\n"
                "                     wall time (default 0: off)\n"
+               "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
+               "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
                "robots: %s\n", cli_robot_list());
 }
 
@@ -55,7 +57,7 @@ int cmd_ctrl(int argc, char **argv)
     o.lockstep = 1;
     o.speed_m_s = 0.01;
     int model_ee = 1;
-    double hb = 0;
+    double hb = 0, abort_err = 0, start_tol = 0;
     static const char *jobs[16];
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -65,7 +67,7 @@ int cmd_ctrl(int argc, char **argv)
         if (!strcmp(a, "--verbose")) { o.verbose = 1; continue; }
         static const char *const with_value[] = { "--hal", "--robot", "--robot-file", "--rate", "--lcm-url",
                                                   "--can-if", "--job", "--speed", "--model-ee-mass",
-                                                  "--heartbeat-timeout", NULL };
+                                                  "--heartbeat-timeout", "--abort-error", "--start-tol", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -96,6 +98,10 @@ int cmd_ctrl(int argc, char **argv)
             } else if (!strcmp(a, "--heartbeat-timeout")) {
                 if (!(x >= 0 && x <= 60)) { cli_err("ctrl", "--heartbeat-timeout %g: must be in [0, 60] s", x); return WT_EXIT_USAGE; }
                 hb = x;
+            } else if (!strcmp(a, "--abort-error") || !strcmp(a, "--start-tol")) {
+                if (!(x > 0 && x <= 1)) { cli_err("ctrl", "%s %g: must be in (0, 1] m", a, x); return WT_EXIT_USAGE; }
+                if (a[2] == 'a') abort_err = x;
+                else start_tol = x;
             }
         }
     }
@@ -122,6 +128,8 @@ int cmd_ctrl(int argc, char **argv)
     cfg.deadline_s = cfg.period_s;
     cfg.law.model_ee = (uint8_t)model_ee;
     cfg.heartbeat_timeout_s = (float)hb;
+    if (abort_err > 0) cfg.err_abort_m = (float)abort_err;
+    if (start_tol > 0) cfg.start_tol_m = (float)start_tol;
     if (wt_ctl_init(&ctl, &d.robot, &cfg) != WT_OK) {
         cli_err("ctrl", "controller: invalid configuration for robot %s (every joint needs a motor and an encoder)", d.name);
         return WT_EXIT_USAGE;

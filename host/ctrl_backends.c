@@ -5,6 +5,9 @@
 
 #include <stddef.h>
 
+#include "hal_lcm.h"
+
 const wt_ctrl_backend wt_ctrl_backends[] = {
+    { "lcm", "LCM over UDP multicast (hal/lcm/hal_lcm.h, docs/lcm.md)", hal_lcm_backend_open, hal_lcm_backend_close },
     { NULL, NULL, NULL, NULL },
 };
