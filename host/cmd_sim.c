@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "sim.h"
+#include "sim_lcm.h"
 
 #define MAX_VOLT_ARGS 64
 
@@ -22,6 +23,10 @@ typedef struct {
     double duration_s, period_s, dt_s;
     long every;
     int csv, no_gravity;
+    /* --io lcm (sim_lcm.h) */
+    const char *lcm_url, *workpiece;
+    int realtime, verbose;
+    double idle_s;
 } sim_opts;
 
 typedef struct {
@@ -38,9 +43,11 @@ typedef struct {
 } io_mode;
 
 static int run_open_loop(sim_ctx *c);
+static int run_lcm(sim_ctx *c);
 
 static const io_mode io_modes[] = {
     { "none", "open loop: hold the --volts for --duration, print the trajectory", run_open_loop },
+    { "lcm", "the plant of `weldtrack ctrl --hal lcm` over LCM (docs/lcm.md)", run_lcm },
 };
 #define N_IO_MODES (sizeof io_modes / sizeof io_modes[0])
 
@@ -49,7 +56,8 @@ static void help(FILE *f)
     fprintf(f,
             "usage: weldtrack sim (--robot NAME | --robot-file F) [--volts J=V ...] [--duration T]\n"
             "                     [--csv] [--every N] [--period S] [--dt S] [--q0 q1,...] [--no-gravity]\n"
-            "                     [--io MODE]\n\n"
+            "                     [--io MODE] [--lcm-url URL] [--lockstep | --realtime]\n"
+            "                     [--workpiece SPEC] [--idle-timeout S] [--verbose]\n\n"
             "Run the simulated arm (ODE rigid bodies, DC motors, friction, encoders) and print\n"
             "the joint trajectories: t, and per joint q, qd, motor current i and encoder counts.\n\n"
             "  --volts J=V ...  motor voltage per joint, held constant (J: 1-based index or\n"
@@ -63,8 +71,15 @@ static void help(FILE *f)
             "  --q0 q1,...      initial joint positions (default: home), within the limits\n"
             "  --no-gravity     switch gravity off\n"
             "  --io MODE        how the sim is driven:");
-    for (size_t i = 0; i < N_IO_MODES; ++i) fprintf(f, " %s (%s)", io_modes[i].name, io_modes[i].summary);
-    fprintf(f, "\n\nrobots: %s\n", cli_robot_list());
+    for (size_t i = 0; i < N_IO_MODES; ++i) fprintf(f, "\n                     %s: %s", io_modes[i].name, io_modes[i].summary);
+    fprintf(f, "\n"
+               "  --lcm-url URL    lcm: the LCM URL (default LCM's: udpm://239.255.76.67:7667?ttl=0)\n"
+               "  --lockstep       lcm: advance one period per motor command, answer each (default)\n"
+               "  --realtime       lcm: run on the wall clock, publish the joint state every period\n"
+               "  --workpiece SPEC lcm: the force-mode edge, a 'curve ...' seam spec placed like the job's\n"
+               "  --idle-timeout S lcm, lockstep: exit after S s without a command (default 30)\n"
+               "  --verbose        lcm: message counters on stderr at exit\n"
+               "\nrobots: %s\n", cli_robot_list());
 }
 
 /* Joint by 1-based number or name; -1 if none. */
@@ -196,6 +211,12 @@ static int run_open_loop(sim_ctx *c)
     return WT_EXIT_OK;
 }
 
+static int run_lcm(sim_ctx *c)
+{
+    const wt_sim_lcm_opts lo = { c->o->lcm_url, c->o->realtime, c->o->idle_s, c->o->workpiece, c->o->verbose };
+    return wt_sim_lcm_run(c->s, c->d, &lo);
+}
+
 static int want_value(const char *a, int i, int argc)
 {
     if (i + 1 >= argc) {
@@ -214,11 +235,15 @@ int cmd_sim(int argc, char **argv)
     o.dt_s = 1e-4;
     o.every = 10;
     o.io = "none";
+    o.idle_s = 30.0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
         if (!strcmp(a, "--csv")) { o.csv = 1; continue; }
         if (!strcmp(a, "--no-gravity")) { o.no_gravity = 1; continue; }
+        if (!strcmp(a, "--lockstep")) { o.realtime = 0; continue; }
+        if (!strcmp(a, "--realtime")) { o.realtime = 1; continue; }
+        if (!strcmp(a, "--verbose")) { o.verbose = 1; continue; }
         if (!strcmp(a, "--volts")) {
             if (i + 1 >= argc || !strncmp(argv[i + 1], "--", 2)) {
                 cli_err("sim", "--volts needs J=V values");
@@ -232,7 +257,8 @@ int cmd_sim(int argc, char **argv)
         }
         const int valued = !strcmp(a, "--robot") || !strcmp(a, "--robot-file") || !strcmp(a, "--duration") ||
                            !strcmp(a, "--every") || !strcmp(a, "--period") || !strcmp(a, "--dt") ||
-                           !strcmp(a, "--q0") || !strcmp(a, "--io");
+                           !strcmp(a, "--q0") || !strcmp(a, "--io") || !strcmp(a, "--lcm-url") ||
+                           !strcmp(a, "--workpiece") || !strcmp(a, "--idle-timeout");
         if (!valued) { cli_err("sim", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
         if (want_value(a, i, argc)) return WT_EXIT_USAGE;
         const char *v = argv[++i];
@@ -240,6 +266,8 @@ int cmd_sim(int argc, char **argv)
         else if (!strcmp(a, "--robot-file")) o.robot_file = v;
         else if (!strcmp(a, "--q0")) o.q0 = v;
         else if (!strcmp(a, "--io")) o.io = v;
+        else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
+        else if (!strcmp(a, "--workpiece")) o.workpiece = v;
         else if (!strcmp(a, "--every")) {
             if (cli_parse_int(v, 1, 1000000, &o.every)) {
                 cli_err("sim", "--every: '%s' is not an integer in 1..1000000", v);
@@ -251,6 +279,9 @@ int cmd_sim(int argc, char **argv)
             if (!strcmp(a, "--duration")) {
                 if (!(x > 0 && x <= 3600)) { cli_err("sim", "--duration: %g s is not in (0, 3600]", x); return WT_EXIT_USAGE; }
                 o.duration_s = x;
+            } else if (!strcmp(a, "--idle-timeout")) {
+                if (!(x > 0 && x <= 86400)) { cli_err("sim", "--idle-timeout: %g s is not in (0, 86400]", x); return WT_EXIT_USAGE; }
+                o.idle_s = x;
             } else if (!strcmp(a, "--period")) {
                 if (!(x > 0 && x <= 1)) { cli_err("sim", "--period: %g s is not in (0, 1]", x); return WT_EXIT_USAGE; }
                 o.period_s = x;
@@ -271,7 +302,7 @@ int cmd_sim(int argc, char **argv)
     for (size_t k = 0; k < N_IO_MODES; ++k)
         if (!strcmp(o.io, io_modes[k].name)) mode = &io_modes[k];
     if (!mode) {
-        cli_err("sim", "--io: unknown mode '%s' (known: none)", o.io);
+        cli_err("sim", "--io: unknown mode '%s' (known: none, lcm)", o.io);
         return WT_EXIT_USAGE;
     }
     wt_robot_desc d;
