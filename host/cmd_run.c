@@ -26,7 +26,7 @@ static void help(FILE *f)
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--json] [--quiet]\n\n"
+            "                     [--start-tol M] [--lcm-url URL] [--json] [--quiet]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
             "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
@@ -37,9 +37,12 @@ static void help(FILE *f)
             "  --transport T      inproc (default): controller and simulator in this process;\n"
             "                     lcm: `weldtrack ctrl --hal lcm` and `weldtrack sim --io lcm` as two\n"
             "                     processes over LCM (in a private network namespace when possible)\n"
+            "  --lcm-url URL      lcm: use this URL on this machine's network instead of a private\n"
+            "                     network namespace (to watch the run with `make spy LCM_URL=...`)\n"
             "  --duration T       stop the weld after T s of simulated time (default: the whole seam)\n"
             "  --out DIR          write DIR/run.csv (every cycle), DIR/run.lcmlog and PNG plots\n"
-            "  --log FILE         write an LCM log (lcm-logplayer replays it)\n"
+            "  --log FILE         write an LCM log (lcm-logplayer replays it); over LCM: every\n"
+            "                     message on the bus, as lcm-logger records it\n"
             "  --model-ee-mass X  off: leave the torch mass out of the controller's model (the\n"
             "                     simulator keeps it), to measure the paper's point (default on)\n"
             "  --force N          force mode (two-axis Cartesian robot, e.g. pp_gantry): press the\n"
@@ -67,7 +70,7 @@ int cmd_run(int argc, char **argv)
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
-                                                  "--start-tol", NULL };
+                                                  "--start-tol", "--lcm-url", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -89,6 +92,7 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--torch")) o.job.torch_spec = v;
         else if (!strcmp(a, "--out")) o.out_dir = v;
         else if (!strcmp(a, "--log")) o.log_path = v;
+        else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--transport")) {
             if (!strcmp(v, "inproc")) o.transport = WT_RUN_INPROC;
             else if (!strcmp(v, "lcm")) o.transport = WT_RUN_LCM;
@@ -130,5 +134,6 @@ int cmd_run(int argc, char **argv)
     wt_robot_desc d;
     if (cli_load_robot("run", name, file, &d)) return WT_EXIT_USAGE;
     o.robot_arg = name ? name : file;
+    o.robot_is_file = file != NULL;
     return wt_run(&d, &o);
 }
