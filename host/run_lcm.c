@@ -8,7 +8,7 @@
  *    it), with loopback up and multicast routed to it, so the run can never
  *    reach or disturb another machine or another run; else (or with
  *    --lcm-url) this machine's network with TTL 0, said on stderr;
- *  - children: /proc/self/exe, in their own process group (a Ctrl-C reaches
+ *  - children: this binary (/proc/self/exe), in their own process group (a Ctrl-C reaches
  *    only the supervisor, which tears down in order), with PR_SET_PDEATHSIG
  *    so they never outlive it, stdout to our stderr (our stdout carries the
  *    summary only);
@@ -238,6 +238,13 @@ static int spawn(child_t *c, const char *name, char *const argv[])
 {
     memset(c, 0, sizeof *c);
     c->name = name;
+    /* this very binary; by its path, so the children's comm is "weldtrack" */
+    static char exe[4096];
+    if (!exe[0]) {
+        const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+        if (n > 0) exe[n] = '\0';
+        else snprintf(exe, sizeof exe, "/proc/self/exe");
+    }
     const pid_t parent = getpid();
     fflush(NULL);
     const pid_t pid = fork();
@@ -249,7 +256,7 @@ static int spawn(child_t *c, const char *name, char *const argv[])
         signal(SIGINT, SIG_DFL);
         signal(SIGTERM, SIG_DFL);
         dup2(STDERR_FILENO, STDOUT_FILENO);
-        execv("/proc/self/exe", argv);
+        execv(exe, argv);
         fprintf(stderr, "weldtrack run: cannot start %s: %s\n", name, strerror(errno));
         _exit(127);
     }
@@ -727,14 +734,18 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     sigaction(SIGTERM, &old_term, NULL);
 
     /* the records: every cycle up to the end, with the state it read */
-    size_t no_truth = 0;
+    /* cycles before the plant's first answer have no sample (the
+     * controller cycles DISABLED while the simulator starts): not recorded;
+     * later ones without a true state follow a lockstep timeout */
+    size_t no_truth = 0, before_plant = 0;
     for (size_t i = 0; i < S.nsp && !fail; ++i) {
         const sp_rec *p = &S.sp[i];
         if (end_cycle > 0 && (int64_t)p->tm.cycle > end_cycle) continue;
         const truth_t *t =
             p->js_seq >= 1 && (size_t)(p->js_seq - 1) < S.capjs ? &S.js[p->js_seq - 1] : NULL;
         if (!t || !t->have) {
-            ++no_truth;
+            if (L->n == 0) ++before_plant;
+            else ++no_truth;
             continue;
         }
         wt_run_rec rec;
@@ -755,10 +766,11 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     wt_lcm_rx_stats_get(l, WT_LCM_CTRL_STATUS, &rs_st);
     if (!o->quiet)
         fprintf(stderr,
-                "weldtrack run: lcm %s: %zu cycles recorded (%zu without a true state); controller: %lld lockstep "
+                "weldtrack run: lcm %s: %zu cycles recorded (%zu before the plant's first answer, %zu without a true "
+                "state after it); controller: %lld lockstep "
                 "timeouts, %lld joint states lost, %lld stale; supervisor rx: setpoint lost %llu / out of order "
                 "%llu, joint_state lost %llu / %llu, status lost %llu / %llu, %llu statuses dropped; %.0f exchanges/s\n",
-                url, L->n, no_truth, (long long)last.lockstep_timeouts, (long long)last.joint_state_lost,
+                url, L->n, before_plant, no_truth, (long long)last.lockstep_timeouts, (long long)last.joint_state_lost,
                 (long long)last.joint_state_stale, (unsigned long long)rs_sp.lost,
                 (unsigned long long)rs_sp.out_of_order, (unsigned long long)rs_js.lost,
                 (unsigned long long)rs_js.out_of_order, (unsigned long long)rs_st.lost,

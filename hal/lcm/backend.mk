@@ -1,6 +1,7 @@
 # hal/lcm/backend.mk — the LCM back end's host library: the message structs
-# and codec (wt_lcm_msg), the transport (wt_lcm_link) and the log writer
-# (wt_lcm_log), every hal/lcm/*.c, into $(BUILD)/lib/libwtlcm.a (and -asan),
+# and codec (wt_lcm_msg), records <-> messages (wt_lcm_conv), the transport
+# (wt_lcm_link), the log writer (wt_lcm_log) and the controller's HAL back end
+# (hal_lcm), every hal/lcm/*.c, into $(BUILD)/lib/libwtlcm.a (and -asan),
 # linked into weldtrack and the unit tests. Only hal/lcm/ and the generated
 # lcmtypes include LCM headers.
 include lcmtypes/lcm-env.mk

@@ -3,10 +3,10 @@
  * receive them into latest-value mailboxes, count losses, and the lockstep
  * handshake between the controller and the simulator (host only).
  *
- * Users: the controller's `hal/lcm/` back end (`weldtrack ctrl --hal lcm`)
- * and the simulator's `--io lcm` mode (`weldtrack sim --io lcm`). Neither
- * includes an LCM or OS header: the link is opaque, messages are the plain
- * structs of wt_lcm_msg.h.
+ * Users: the controller's back end (hal_lcm.h, `weldtrack ctrl --hal lcm`),
+ * the simulator's `--io lcm` mode (host/sim_lcm.h) and the supervisor
+ * (host/run_lcm.c). None includes an LCM or OS header: the link is opaque,
+ * messages are the plain structs of wt_lcm_msg.h.
  *
  * URL: any LCM provider URL — `udpm://239.255.76.67:7667?ttl=0` between
  * processes on this machine (ttl=0: never leaves it), `memq://` inside one

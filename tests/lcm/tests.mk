@@ -21,3 +21,13 @@ lcm-tests: $(LCM_TOOL) $(SPYCHECK) $(LCM_TYPES_JAR) $(LCM_PY_STAMP)
 	  scripts/netns-run.sh bash tests/lcm/run.sh
 
 TEST_STEPS += lcm-tests
+
+# The two-process system (tests/lcm/test_transport.sh): weldtrack run
+# --transport lcm, ctrl --hal lcm, sim --io lcm, the Python supervisor
+# (sup_check.py). Needs the weldtrack binary, the Python types, SpyCheck.
+.PHONY: lcm-transport-tests
+lcm-transport-tests: $(BUILD)/bin/weldtrack $(SPYCHECK) $(LCM_TYPES_JAR) $(LCM_PY_STAMP)
+	@echo "== LCM transport tests: the controller and the simulator as two processes (private network namespace)"
+	BUILD=$(BUILD) VENV=$(VENV) LCM_JAR=$(abspath $(LCM_JAR)) scripts/netns-run.sh bash tests/lcm/test_transport.sh
+
+TEST_STEPS += lcm-transport-tests
