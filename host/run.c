@@ -81,14 +81,19 @@ void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec)
     rec->err_pos_m = sqrt(e2);
     rec->err_rot_rad = 0;
     if (r->task_dim == 6) {
-        /* angle of R_desᵀ R_true */
-        double tr = 0;
+        /* angle of E = R_desᵀ R_true, from its skew part and its trace
+         * (atan2: acos of the trace alone cannot resolve angles below
+         * ~1e-3 rad when R_des, a float matrix, is orthonormal only to
+         * ~5e-7; the skew part resolves them to that level) */
+        double E[9];
         for (int a = 0; a < 3; ++a)
-            for (int k = 0; k < 3; ++k) tr += (double)rec->tm.R_des[3 * k + a] * rec->R_true[3 * k + a];
-        double c = 0.5 * (tr - 1);
-        if (c > 1) c = 1;
-        if (c < -1) c = -1;
-        rec->err_rot_rad = acos(c);
+            for (int b = 0; b < 3; ++b) {
+                double sum = 0;
+                for (int k = 0; k < 3; ++k) sum += (double)rec->tm.R_des[3 * k + a] * rec->R_true[3 * k + b];
+                E[3 * a + b] = sum;
+            }
+        const double vx = E[7] - E[5], vy = E[2] - E[6], vz = E[3] - E[1];
+        rec->err_rot_rad = atan2(0.5 * sqrt(vx * vx + vy * vy + vz * vz), 0.5 * (E[0] + E[4] + E[8] - 1));
     }
 }
 
