@@ -59,7 +59,7 @@ objs = $(patsubst %.c,$(BUILD)/obj/$(1)/%.o,$(filter %.c,$(2))) \
 # the rules below expand the lists above.
 include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk))
 
-.PHONY: all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
+.PHONY: paper all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
 .DEFAULT_GOAL := all
 
 # ---------------------------------------------------------------- generated
@@ -185,7 +185,11 @@ test: deps-check
 
 demo: deps-check
 	$(MAKE) --no-print-directory all
-	scripts/demo.sh $(BUILD)/bin/weldtrack
+	scripts/demo.sh $(BUILD)/bin/weldtrack $(BUILD)/demo
+
+paper: deps-check
+	$(MAKE) --no-print-directory all
+	scripts/paper-examples.sh $(BUILD)/bin/weldtrack
 
 bench: deps-check
 	$(MAKE) --no-print-directory all
@@ -198,6 +202,7 @@ help:
 	@echo "make            build every host program into $(BUILD)/"
 	@echo "make demo       the main job (installs missing dependencies first)"
 	@echo "make test       build and run every test (installs missing dependencies first)"
+	@echo "make paper      the paper's worked examples (§3.2 successive approximation, Table 1)"
 	@echo "make deps       install what a fresh Debian 12 lacks (apt-get; PyPI into $(VENV))"
 	@echo "make firmware-arm  cross-compile firmware/ for Cortex-M4F (and M3), print sizes"
 	@echo "make bench      benchmarks (speed and memory targets)"

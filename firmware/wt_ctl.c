@@ -962,10 +962,12 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
         ++c->st.hal_errors;
         now = c->t0_ns + (uint64_t)((double)c->t_s * 1e9) + (uint64_t)((double)T * 1e9);
     }
+    uint64_t hb_now = now;
+    if (hal->ops->wall_ns && hal->ops->wall_ns(hal->ctx, &hb_now) < 0) hb_now = now;
     if (!c->have_t0) {
         c->t0_ns = now;
         c->have_t0 = 1;
-        c->last_heartbeat_ns = have_perf ? perf0 : now;
+        c->last_heartbeat_ns = hb_now;
     }
     c->t_s = ns_to_s(now - c->t0_ns);
     ++c->st.cycles;
@@ -1028,14 +1030,14 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
             break;
         }
         if (cmd.kind == HAL_CMD_HEARTBEAT || c->cfg.heartbeat_timeout_s > 0.0f) {
-            c->last_heartbeat_ns = have_perf ? perf0 : now;
+            c->last_heartbeat_ns = hb_now;
             c->have_heartbeat = 1;
         }
         handle_command(c, &cmd);
     }
     if (c->cfg.heartbeat_timeout_s > 0.0f && c->state != WT_CTL_DISABLED && c->state != WT_CTL_FAULT &&
-        ns_to_s((have_perf ? perf0 : now) - c->last_heartbeat_ns) > c->cfg.heartbeat_timeout_s)
-        fault(c, WT_R_HEARTBEAT_TIMEOUT, -1, ns_to_s((have_perf ? perf0 : now) - c->last_heartbeat_ns), 1);
+        ns_to_s(hb_now - c->last_heartbeat_ns) > c->cfg.heartbeat_timeout_s)
+        fault(c, WT_R_HEARTBEAT_TIMEOUT, -1, ns_to_s(hb_now - c->last_heartbeat_ns), 1);
 
     /* 4–7: limits, setpoint, law */
     if (moving(c)) {

@@ -163,7 +163,7 @@ typedef struct {
     float err_abort_rad;          /* orientation tracking error that aborts (6 axes) */
     float sensor_timeout_s;       /* watchdog on sensor samples, > 0 */
     float heartbeat_timeout_s;    /* watchdog on supervisor commands (HAL_CMD_HEARTBEAT or any
-                                     other), measured on the HAL's perf clock (wall time: in
+                                     other), on the HAL's wall clock when it has one (in
                                      lockstep the control clock runs faster), 0 = off */
     float deadline_s;             /* execution-time budget per cycle, > 0 */
     uint16_t deadline_n;          /* overruns in a row that latch FAULT, >= 1 */

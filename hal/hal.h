@@ -81,8 +81,9 @@ typedef struct hal_ops {
     /* Control clock, ns. Monotonic. In lockstep simulation this is simulated
      * time; on hardware, the timer that paces the cycle. */
     int (*now_ns)(void *ctx, uint64_t *t_ns);
-    /* Execution-time clock, ns, for measuring the cycle's own cost (wall or
-     * cycle counter, never simulated time). May equal now_ns on hardware. */
+    /* Execution-time clock, ns, for measuring the cycle's own cost: a cycle
+     * counter on the target (nothing preempts the control interrupt), the
+     * thread's CPU time on a time-shared host. Never simulated time. */
     int (*perf_ns)(void *ctx, uint64_t *t_ns);
     /* Latest sensor sample. -EAGAIN if no new sample since the last call
      * (out is then untouched). */
@@ -100,6 +101,10 @@ typedef struct hal_ops {
      * the plant has answered the last outputs (lockstep). -ETIMEDOUT if the
      * plant did not answer in time. Never called by the firmware itself. */
     int (*wait_period)(void *ctx);
+    /* Optional (may be NULL): the wall clock, ns, for the supervisor
+     * heartbeat watchdog (in lockstep the control clock runs faster than
+     * the supervisor's). NULL: the control clock is used. */
+    int (*wall_ns)(void *ctx, uint64_t *t_ns);
 } hal_ops;
 
 typedef struct {

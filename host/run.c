@@ -81,14 +81,19 @@ static void rec_errors(const wt_robot *r, wt_run_rec *rec)
     rec->err_pos_m = sqrt(e2);
     rec->err_rot_rad = 0;
     if (r->task_dim == 6) {
-        /* angle of R_desᵀ R_true */
-        double tr = 0;
+        /* angle of R_desᵀ R_true, from its log (well conditioned near 0,
+         * unlike acos of the trace with a float R_des) */
+        double E[16] = { 0 };
         for (int a = 0; a < 3; ++a)
-            for (int k = 0; k < 3; ++k) tr += (double)rec->tm.R_des[3 * k + a] * rec->R_true[3 * k + a];
-        double c = 0.5 * (tr - 1);
-        if (c > 1) c = 1;
-        if (c < -1) c = -1;
-        rec->err_rot_rad = acos(c);
+            for (int b = 0; b < 3; ++b) {
+                double v = 0;
+                for (int k = 0; k < 3; ++k) v += (double)rec->tm.R_des[3 * k + a] * rec->R_true[3 * k + b];
+                E[4 * a + b] = v;
+            }
+        E[15] = 1;
+        double rv[3];
+        wt_rotvec_from_tf_f64(E, rv);
+        rec->err_rot_rad = wt_norm3_f64(rv);
     }
 }
 

@@ -8,6 +8,8 @@ writes, with matplotlib (Agg, no display needed):
                 and the travel speed against its setpoint
   voltages.png  joint voltages, with the supply limits
   force.png     normal force vs setpoint (force mode only)
+The error panels show the weld phase after the start ramp (the CSV's weld
+column): the approach moves are not tracking errors.
 Exit 0 on success, 2 on a bad or empty CSV (message names the problem).
 """
 import csv
@@ -49,7 +51,10 @@ def main(argv):
 
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(111, projection="3d")
-    ax.plot(xd, yd, zd, "k--", lw=1, label="desired")
+    nan = float("nan")
+    arc = [int(r["arc"]) for r in rows]
+    mask = lambda v: [a if w else nan for a, w in zip(v, arc)]
+    ax.plot(mask(xd), mask(yd), mask(zd), "k--", lw=1, label="desired (seam)")
     ax.plot(x, y, z, "b-", lw=0.8, label="actual (whole run)")
     wx = [v for v, w in zip(x, weld) if w]
     if wx:
@@ -63,13 +68,16 @@ def main(argv):
     plt.close(fig)
 
     has_ori = "err_ori_rad" in rows[0] and any(float(r["err_ori_rad"]) != 0.0 for r in rows)
+    nan = float("nan")
+    def weld_only(name):
+        return [float(r[name]) if w else nan for r, w in zip(rows, weld)]
     fig, axs = plt.subplots(3 if has_ori else 2, 1, figsize=(8, 7), sharex=True)
-    axs[0].plot(t, [1e3 * v for v in col("err_pos_m")], "b-", lw=0.8)
-    axs[0].set_ylabel("position error [mm]")
+    axs[0].plot(t, [1e3 * v for v in weld_only("err_pos_m")], "b-", lw=0.8)
+    axs[0].set_ylabel("position error [mm]\n(weld, after the start ramp)")
     axs[0].grid(True)
     k = 1
     if has_ori:
-        axs[1].plot(t, [1e3 * v for v in col("err_ori_rad")], "g-", lw=0.8)
+        axs[1].plot(t, [1e3 * v for v in weld_only("err_ori_rad")], "g-", lw=0.8)
         axs[1].set_ylabel("orientation error [mrad]")
         axs[1].grid(True)
         k = 2
@@ -100,7 +108,7 @@ def main(argv):
     fig.savefig(f"{outdir}/voltages.png", dpi=110)
     plt.close(fig)
 
-    if "force_N" in rows[0] and "force_set_N" in rows[0]:
+    if "force_set_N" in rows[0] and any(float(r["force_set_N"]) > 0 for r in rows):
         fig, ax = plt.subplots(figsize=(8, 3.5))
         ax.plot(t, col("force_N"), "b-", lw=0.8, label="measured")
         ax.plot(t, col("force_set_N"), "k--", lw=1, label="setpoint")

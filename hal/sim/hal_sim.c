@@ -51,11 +51,15 @@ static int now_ns(void *vctx, uint64_t *t)
     return 0;
 }
 
+/* The cycle's own cost: the thread's CPU time, so that a time-shared host
+ * (other processes on the same cores) does not count as the controller's
+ * execution time; on the target the cycle counter measures the same thing
+ * because nothing preempts the control interrupt. */
 static int perf_ns(void *vctx, uint64_t *t)
 {
     (void)vctx;
     struct timespec ts;
-    if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0) return -errno;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return -errno;
     *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
     return 0;
 }
