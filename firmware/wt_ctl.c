@@ -85,6 +85,7 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->law.band_ref_frac = 1e-4f;
     cfg->obs_bw_hz = 60.0f;
     cfg->ik_iter = 4;
+    cfg->ik_every = 1;
     cfg->err_abort_m = 2e-3f;
     cfg->err_abort_rad = 0.05f;
     cfg->sensor_timeout_s = 0.02f;
@@ -112,7 +113,7 @@ static int finite(float x) { return isfinite(x); }
 static int cfg_ok(const wt_ctl_cfg *c)
 {
     return finite(c->period_s) && c->period_s > 0.0f && c->period_s <= 0.01f && c->obs_bw_hz > 0.0f &&
-           c->obs_bw_hz * c->period_s < 0.5f && c->ik_iter >= 1 && c->ik_iter <= 20 && c->err_abort_m > 0.0f &&
+           c->obs_bw_hz * c->period_s < 0.5f && c->ik_iter >= 1 && c->ik_iter <= 20 && c->ik_every >= 1 && c->err_abort_m > 0.0f &&
            c->err_abort_rad > 0.0f && c->sensor_timeout_s > 0.0f && c->heartbeat_timeout_s >= 0.0f &&
            c->deadline_s > 0.0f && c->deadline_n >= 1 && c->status_every >= 1 && c->approach_vel_frac > 0.0f &&
            c->approach_vel_frac <= 1.0f && c->approach_acc_per_s > 0.0f && c->arc_start_s >= 0.0f &&
@@ -473,6 +474,7 @@ static void start_job(wt_ctl *c, const wt_job *job)
     }
     c->job = *job;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);
+    wt_ik_path_start(&c->ikp, n, res.q);
     /* bumpless: the move starts at the measured pose, at rest */
     jmove_plan(&c->jmove, n, c->t_s, approach_time(c, c->q, q_goal), c->q, NULL, NULL, q_goal);
     c->s_m = 0.0f;
@@ -618,11 +620,19 @@ static wt_status seam_target(wt_ctl *c, float t_w, float s, float sd, float sdd,
     return wt_torch_target_at_f32(&pt, &c->job.torch, sd, sdd, w, tg);
 }
 
-/* IK warm-started from the last solution; limit and failure checks. */
+/* IK along the seam: the paper's predictor (corrected eq. 19) then a bounded
+ * solve; limit and failure checks. The path is restarted from the last
+ * solution when a point fails (the predictor needs two good points). */
 static void track_ik(wt_ctl *c, const float T[16])
 {
     wt_ik_result res;
-    const wt_status st = wt_ik_dls_f32(c->robot, &c->ik_track.dls, T, c->q_ik, &res, NULL, 0);
+    float q_pred[WT_MAX_JOINTS];
+    if (c->st.cycles % c->cfg.ik_every != 0) {
+        c->st.ik_iter_last = 0;
+        return;
+    }
+    const float dt = c->cfg.period_s * (float)c->cfg.ik_every;
+    wt_status st = wt_ik_path_step(&c->ikp, c->robot, &c->ik_track, dt, T, q_pred, &res, NULL, 0);
     c->st.ik_iter_last = res.iterations;
     if (st == WT_E_ARG || st == WT_E_NONFINITE) {
         ++c->st.ik_fail;
@@ -631,7 +641,11 @@ static void track_ik(wt_ctl *c, const float T[16])
     }
     if (res.iterations > c->st.ik_iter_max) c->st.ik_iter_max = res.iterations;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);
-    if (st == WT_OK || st == WT_E_MAXITER) return;
+    if (st == WT_OK) return;
+    /* not converged within the cycle's cap: keep the best point as the new
+     * path start, so the predictor does not extrapolate from stale points */
+    wt_ik_path_start(&c->ikp, c->robot->n, res.q);
+    if (st == WT_E_MAXITER) return;
     ++c->st.ik_fail;
     if (res.err_pos_m < 0.25f * c->cfg.err_abort_m) return; /* a stall well inside the tolerance */
     if (st == WT_E_LIMIT) {

@@ -16,9 +16,11 @@
  *      (joint space), the arc-start dwell, then the seam: s(t) from the S-curve
  *      time law (wt_travel.h), the seam point (wt_seam.h), the weave
  *      (wt_weave.h) and the torch pose (wt_torch.h);
- *   5. IK warm-started from the last solution with a bounded iteration count
- *      (wt_ik.h, tracking config): the joint setpoint q* for the limit check,
- *      the joint-space stops and the status;
+ *   5. IK warm-started by the paper's predictor (corrected eq. 19: linear
+ *      extrapolation of the last two solutions, wt_ik_path) with a bounded
+ *      iteration count (wt_ik.h, tracking config): the joint setpoint q* for
+ *      the limit check and the status — with the predictor the warm start
+ *      is already within tolerance on smooth seams (0–1 iterations);
  *   6. the tracking law, computed torque and voltages (wt_law.h — Cartesian
  *      for the seam, joint space for the approach and the stops; or the
  *      contact force/speed law, wt_contact.h, in force mode);
@@ -159,6 +161,8 @@ typedef struct {
     wt_law_params law;            /* λ1, λ2, model_ee, delay (mode is set per use) */
     float obs_bw_hz;              /* velocity observer bandwidth, < 1/(2T) */
     int ik_iter;                  /* IK iterations per cycle, 1..20 */
+    uint16_t ik_every;            /* run the IK every this many cycles, >= 1 (1: every cycle;
+                                     e.g. 10 at 10 kHz keeps it at 1 kHz on a Cortex-M4F) */
     float err_abort_m;            /* position tracking error that aborts the weld */
     float err_abort_rad;          /* orientation tracking error that aborts (6 axes) */
     float sensor_timeout_s;       /* watchdog on sensor samples, > 0 */
@@ -279,6 +283,7 @@ typedef struct {
     float q_hold[WT_MAX_JOINTS];                     /* pose held at dwells */
     float q_next[WT_MAX_JOINTS];                     /* second approach leg's goal */
     uint8_t approach_legs;                           /* legs left in APPROACH, incl. the current */
+    wt_ik_path ikp;                /* the path predictor (eq. 19) along the seam */
     wt_law_state law_state;
     wt_contact_state contact_state;
     float contact_dist_m;          /* force mode: distance travelled on the edge */

@@ -17,13 +17,27 @@ static void WT_SFX(widen)(const float in[16], real out[16])
     for (int i = 0; i < 16; ++i) out[i] = (real)in[i];
 }
 
+/* C = A·B for rigid transforms (last rows 0 0 0 1): 36 multiplies instead
+ * of the general product's 64. C may not alias. */
+static void WT_SFX(rigid_mul)(const real A[16], const real B[16], real C[16])
+{
+    for (int r = 0; r < 3; ++r) {
+        const real a0 = A[4 * r], a1 = A[4 * r + 1], a2 = A[4 * r + 2];
+        for (int c = 0; c < 3; ++c) C[4 * r + c] = a0 * B[c] + a1 * B[4 + c] + a2 * B[8 + c];
+        C[4 * r + 3] = a0 * B[3] + a1 * B[7] + a2 * B[11] + A[4 * r + 3];
+    }
+    C[12] = WT_C(0.0); C[13] = WT_C(0.0); C[14] = WT_C(0.0); C[15] = WT_C(1.0);
+}
+
 static void WT_SFX(dh)(const wt_joint *jt, real qi, real A[16])
 {
     real theta = (real)jt->theta_offset_rad, d = (real)jt->d_m;
     if (jt->type == WT_JOINT_REVOLUTE) theta += qi; else d += qi;
     const real ct = WT_COS(theta), st = WT_SIN(theta);
     const real alpha = (real)jt->alpha_rad, a = (real)jt->a_m;
-    const real ca = WT_COS(alpha), sa = WT_SIN(alpha);
+    /* α = 0 is common (and exact): no trigonometry for it */
+    const int no_twist = !(WT_FABS(alpha) > WT_C(0.0));
+    const real ca = no_twist ? WT_C(1.0) : WT_COS(alpha), sa = no_twist ? WT_C(0.0) : WT_SIN(alpha);
     A[0] = ct; A[1] = -st * ca; A[2] = st * sa;  A[3] = a * ct;
     A[4] = st; A[5] = ct * ca;  A[6] = -ct * sa; A[7] = a * st;
     A[8] = WT_C(0.0); A[9] = sa; A[10] = ca;     A[11] = d;
@@ -47,10 +61,10 @@ wt_status WT_SFX(wt_fk_frames)(const wt_robot *r, const real q[], real F[][16])
     WT_SFX(widen)(r->base, F[0]);
     for (int i = 0; i < r->n; ++i) {
         WT_SFX(dh)(&r->j[i], q[i], A);
-        WT_SFX(wt_tf_mul)(F[i], A, F[i + 1]);
+        WT_SFX(rigid_mul)(F[i], A, F[i + 1]);
     }
     WT_SFX(widen)(r->tool, tool);
-    WT_SFX(wt_tf_mul)(F[r->n], tool, F[r->n + 1]);
+    WT_SFX(rigid_mul)(F[r->n], tool, F[r->n + 1]);
     return WT_OK;
 }
 

@@ -13,7 +13,7 @@ ARM_AR   := $(ARM_PREFIX)ar
 ARM_SIZE := $(ARM_PREFIX)size
 M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 ARM_CFLAGS = $(FW_WARN) -O2 -g -ffunction-sections -fdata-sections -ffreestanding \
-             -fno-common -Ifirmware -Ihal/cortexm
+             -fno-common -Ifirmware -Ihal -Ihal/cortexm
 
 # The float core: every firmware source except the double-precision (_f64)
 # host-reference instances.
@@ -171,3 +171,27 @@ BENCH_STEPS += arm-bench-fixed
 
 -include $(shell find $(BUILD)/arm -name '*.d' 2>/dev/null)
 .SECONDARY: $(BUILD)/arm/gen/robot_rtt.c $(foreach r,$(FX_ROBOTS),$(BUILD)/arm/gen/robot_$(r).c)
+
+# ---------------------------------------------------------------- the control cycle on the M4F
+# bench-ctl: wt_ctl_step in closed loop with the loopback plant (hal_cortexm.h),
+# instruction counts per cycle under -icount (make bench), and a pass/fail
+# check of the weld on target (make test: arm-ctl-check).
+$(BUILD)/arm/m4f/hal/ctl/%.o: hal/cortexm/ctl/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -Ihal -MMD -MP -c $< -o $@
+$(BUILD)/arm/m4f/weldtrack-bench-ctl.elf: $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m4f/hal/%.o,$(CM_BASE_SRC) hal/cortexm/hal_cortexm.c) \
+    $(BUILD)/arm/m4f/hal/ctl/bench_ctl.o $(BUILD)/arm/m4f/gen/robot_rtt.o $(BUILD)/arm/m4f/gen/robot_ur5.o \
+    $(BUILD)/arm/m4f/libwtfw.a hal/cortexm/mps2_an386.ld
+	$(ARM_CC) $(M4F_FLAGS) -nostartfiles -Wl,--gc-sections -Wl,-Map,$@.map -T hal/cortexm/mps2_an386.ld -o $@ \
+	  $(filter %.o,$^) $(BUILD)/arm/m4f/libwtfw.a -lm -lc -lgcc
+.SECONDARY: $(BUILD)/arm/gen/robot_ur5.c
+
+.PHONY: arm-bench-ctl arm-ctl-check
+arm-bench-ctl arm-ctl-check: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
+	@echo "== the control cycle on the Cortex-M4F (QEMU mps2-an386, -icount shift=0: instructions)"
+	timeout 300 $(QEMU_ARM) -icount shift=0 -kernel $< 2>&1 | tee $(BUILD)/arm/m4f/bench-ctl.log
+	grep -q '^bench-ctl: ok' $(BUILD)/arm/m4f/bench-ctl.log
+
+ARM_IMAGES += $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
+TEST_STEPS += arm-ctl-check
+BENCH_STEPS += arm-bench-ctl

@@ -1,0 +1,110 @@
+/* hal_cortexm.c — bare-metal back end with a loopback plant (hal_cortexm.h). */
+#include "hal_cortexm.h"
+
+#include <errno.h>
+#include <string.h>
+
+#include "wt_obs.h"
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define SYST_NS_PER_TICK 40u /* 25 MHz processor clock on mps2-an385/386 */
+
+void hal_cm_init(hal_cm_ctx *c, const wt_robot *r, const wt_ctl *ctl, float period_s)
+{
+    memset(c, 0, sizeof *c);
+    c->r = r;
+    c->ctl = ctl;
+    c->period_s = period_s;
+    for (int j = 0; j < r->n; ++j) c->q[j] = r->j[j].q_home;
+    SYST_RVR = 0xFFFFFFu;
+    SYST_CVR = 0u;
+    SYST_CSR = 0x5u; /* enable, processor clock, no interrupt */
+    c->systick_last = SYST_CVR;
+    c->systick_on = 1;
+}
+
+int hal_cm_push(hal_cm_ctx *c, hal_cmd_kind kind, const struct wt_job *job)
+{
+    if (c->qn == HAL_CM_QUEUE) return -ENOSPC;
+    c->queue[c->qn].kind = kind;
+    c->queue[c->qn].seq = c->qn;
+    c->queue[c->qn].job = job;
+    ++c->qn;
+    return 0;
+}
+
+static int now_ns(void *vctx, uint64_t *t)
+{
+    const hal_cm_ctx *c = vctx;
+    *t = c->cycles * (uint64_t)(c->period_s * 1e9f + 0.5f);
+    return 0;
+}
+
+/* SysTick counts down; read often enough (< 2^24 ticks apart) it extends. */
+static int perf_ns(void *vctx, uint64_t *t)
+{
+    hal_cm_ctx *c = vctx;
+    const uint32_t now = SYST_CVR;
+    c->systick_acc += (uint64_t)((c->systick_last - now) & 0xFFFFFFu);
+    c->systick_last = now;
+    *t = c->systick_acc * SYST_NS_PER_TICK;
+    return 0;
+}
+
+static int read_sensors(void *vctx, hal_sensors *s)
+{
+    hal_cm_ctx *c = vctx;
+    memset(s, 0, sizeof *s);
+    s->t_ns = c->cycles * (uint64_t)(c->period_s * 1e9f + 0.5f);
+    s->seq = ++c->seq;
+    s->n = c->r->n;
+    s->flags = 0u;
+    for (int j = 0; j < c->r->n; ++j) s->enc_counts[j] = wt_q_to_enc(c->r, j, (double)c->q[j]);
+    return 0;
+}
+
+static int write_outputs(void *vctx, const hal_outputs *o)
+{
+    hal_cm_ctx *c = vctx;
+    c->out = *o;
+    return 0;
+}
+
+static int poll_command(void *vctx, hal_command *out)
+{
+    hal_cm_ctx *c = vctx;
+    if (c->qn == 0) return -EAGAIN;
+    *out = c->queue[0];
+    for (unsigned k = 1; k < c->qn; ++k) c->queue[k - 1] = c->queue[k];
+    --c->qn;
+    return 0;
+}
+
+/* The loopback plant: one period of the commanded acceleration. */
+static int wait_period(void *vctx)
+{
+    hal_cm_ctx *c = vctx;
+    const float T = c->period_s;
+    const int moving = !c->out.brake;
+    for (int j = 0; j < c->r->n; ++j) {
+        const float a = moving ? c->ctl->qdd_cmd[j] : 0.0f;
+        c->q[j] += T * c->qd[j] + 0.5f * T * T * a;
+        c->qd[j] = moving ? c->qd[j] + T * a : 0.0f;
+    }
+    ++c->cycles;
+    return 0;
+}
+
+const hal_ops hal_cm_ops = {
+    .now_ns = now_ns,
+    .perf_ns = perf_ns,
+    .read_sensors = read_sensors,
+    .write_outputs = write_outputs,
+    .poll_command = poll_command,
+    .publish_status = NULL,
+    .publish_telemetry = NULL,
+    .wait_period = wait_period,
+    .wall_ns = NULL,
+};
