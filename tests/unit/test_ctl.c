@@ -114,7 +114,8 @@ static int f_status(void *ctx, const struct wt_ctl_status *st)
     return 0;
 }
 
-static const hal_ops fake_ops = { f_now, f_perf, f_read, f_write, f_poll, f_status, NULL, NULL };
+static const hal_ops fake_ops = { .now_ns = f_now, .perf_ns = f_perf, .read_sensors = f_read, .write_outputs = f_write,
+                                  .poll_command = f_poll, .publish_status = f_status };
 
 /* ------------------------------------------------------------- fixture */
 
