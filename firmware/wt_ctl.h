@@ -65,7 +65,7 @@
  * Cost per TRACKING cycle (n = 3 / 6): seam eval + torch ≈ 0.5 kflop, IK
  * (≤ ik_iter iterations) ≈ 1–3 kflop per iteration, law ≈ 1.5 / 10 kflop
  * (wt_law.h), the rest < 0.5 kflop. Measured in `make bench`.
- * Memory: sizeof(wt_ctl) ≈ 12 KiB (two law models, the travel plan). Stack
+ * Memory: sizeof(wt_ctl) ≈ 6.3 KiB (two law models, the travel plan). Stack
  * ≈ 4 KiB (the law's and the IK's scratch).
  */
 #ifndef WT_CTL_H

@@ -1,0 +1,35 @@
+#!/bin/sh
+# results.sh [WELDTRACK] — regenerate the torch-mass comparison of
+# docs/results.md: the demo helix (rtt) and saddle (ur5), each welded with
+# the torch mass in the controller's model and without it (the simulator
+# always has it). The abort threshold and start tolerance are raised to
+# 0.1 m so that the run without the torch completes and its error can be
+# measured (with the defaults it is aborted, which is the point).
+set -eu
+W=${1:-build/bin/weldtrack}
+PY=python3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+i=0
+for job in "rtt|helix R=0.05 b=0.01 turns=2|work=0" "ur5|saddle R=0.1 r=0.05 angle=90|work=45"; do
+  robot=${job%%|*}; rest=${job#*|}; seam=${rest%%|*}; torch=${rest#*|}
+  for m in on off; do
+    i=$((i+1))
+    "$W" run --robot "$robot" --seam "$seam" --torch "$torch" --speed 0.01 --model-ee-mass $m \
+        --abort-error 0.1 --start-tol 0.1 --quiet --json > "$tmp/$i.json"
+  done
+done
+"$PY" - "$tmp" <<'PYEOF'
+import json, sys, glob, os
+rows = [json.load(open(os.path.join(sys.argv[1], "%d.json" % k))) for k in range(1, 5)]
+print("| robot, seam | torch mass in the model | position error RMS / max (mm) | orientation error RMS / max (mrad) | travel speed error (RMS) | max voltage saturation (s) |")
+print("|---|---|---|---|---|---|")
+for d in rows:
+    ori = "%.3f / %.3f" % (1e3 * d["ori_err_rms_rad"], 1e3 * d["ori_err_max_rad"]) if "ori_err_rms_rad" in d else "— (position only)"
+    seam = "helix" if d["robot"] == "rtt" else "saddle"
+    print("| %s %s | %s | %.4f / %.4f | %s | %.2f %% | %.3f |" % (
+        d["robot"], seam, "yes" if d["model_ee_mass"] else "**no**",
+        1e3 * d["pos_err_rms_m"], 1e3 * d["pos_err_max_m"], ori, 100 * d["speed_err_rel"], d["sat_time_s"]))
+for a, b in ((rows[0], rows[1]), (rows[2], rows[3])):
+    print("\n%s: leaving the torch mass out multiplies the RMS position error by %.0f" % (
+        a["robot"], b["pos_err_rms_m"] / a["pos_err_rms_m"]))
+PYEOF
