@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "ikfixed.h"
 #include "json.h"
 #include "wt_drive.h"
 #include "wt_dyn.h"
@@ -12,7 +13,7 @@ static void help(FILE *f)
 {
     fprintf(f,
             "usage: weldtrack dyn (--robot NAME | --robot-file F) [--q q1,...] [--qd qd1,...]\n"
-            "                     [--qdd qdd1,...] [--no-ee] [--qd-band B] [--json]\n\n"
+            "                     [--qdd qdd1,...] [--no-ee] [--qd-band B] [--fixed] [--json]\n\n"
             "Inverse dynamics at one state (q, q̇, q̈): tau = M(q) q̈ + c(q, q̇) + G(q), with\n"
             "c = C(q, q̇) q̇, by recursive Newton–Euler in double precision, the torch and\n"
             "payload on the flange and the reflected rotor inertias included (--no-ee leaves\n"
@@ -20,6 +21,8 @@ static void help(FILE *f)
             "for that torque, u = R/(k kM) (tau + friction(q̇)) + k kw q̇, saturated at the\n"
             "supply (the firmware's single-precision law; the Coulomb term ramps over\n"
             "|q̇| < B, default 0.01). Units: rad | m, N·m | N, V.\n"
+            "--fixed computes u with the Q31 voltage law (wt_drive_voltage_q31, the integer-only\n"
+            "Cortex-M3 path; docs/fixed-point.md) instead of the float one.\n"
             "Defaults: --q the home pose, --qd and --qdd zero.\n"
             "--json prints {\"tau\", \"M\", \"c\", \"g\", \"u\", \"saturated\"} (u and saturated\n"
             "are null for a joint without a motor).\n"
@@ -27,15 +30,24 @@ static void help(FILE *f)
             cli_robot_list());
 }
 
-/* The voltage law behind `u`. One implementation today; `--fixed` (the q31
- * law, wt_drive_voltage_q31) is selected here once it lands. */
-typedef enum { VOLT_F32 = 0 } volt_impl;
+/* The voltage law behind `u`: the firmware's single-precision law, or with
+ * --fixed the Q31 law (wt_drive_voltage_q31, through host/ikfixed.h) exactly
+ * as the integer-only Cortex-M3 image runs it. */
+typedef enum { VOLT_F32 = 0, VOLT_Q31 = 1 } volt_impl;
 
-static wt_status voltages(volt_impl impl, const wt_drive_cfg cfg[], int n, const float tau[],
-                          const float qd[], float u[], uint8_t sat[])
+static wt_status voltages(volt_impl impl, const wt_robot *r, double band, const wt_drive_cfg cfg[], int n,
+                          const float tau[], const float qd[], float u[], uint8_t sat[])
 {
     switch (impl) {
     case VOLT_F32: return wt_drive_voltage_f32(cfg, n, tau, qd, u, sat);
+    case VOLT_Q31: {
+        if (n != r->n) return WT_E_ARG; /* the q31 path drives every joint */
+        double t[WT_MAX_JOINTS], v[WT_MAX_JOINTS], ud[WT_MAX_JOINTS];
+        for (int i = 0; i < n; ++i) { t[i] = tau[i]; v[i] = qd[i]; }
+        const wt_status st = wt_ikfixed_voltage(r, band, t, v, ud, sat);
+        for (int i = 0; i < n; ++i) u[i] = (float)ud[i];
+        return st;
+    }
     }
     return WT_E_ARG;
 }
@@ -59,6 +71,7 @@ int cmd_dyn(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
         if (!strcmp(a, "--json")) { json = 1; continue; }
         if (!strcmp(a, "--no-ee")) { no_ee = 1; continue; }
+        if (!strcmp(a, "--fixed")) { impl = VOLT_Q31; continue; }
         const int takes = !strcmp(a, "--robot") || !strcmp(a, "--robot-file") || !strcmp(a, "--q") ||
                           !strcmp(a, "--qd") || !strcmp(a, "--qdd") || !strcmp(a, "--qd-band");
         if (!takes) { cli_err("dyn", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
@@ -118,7 +131,7 @@ int cmd_dyn(int argc, char **argv)
         }
     }
     if (nm > 0) {
-        st = voltages(impl, cfg, nm, tf, qdf, uf, sat);
+        st = voltages(impl, r, band, cfg, nm, tf, qdf, uf, sat);
         if (st != WT_OK) {
             cli_err("dyn", "voltage law failed: %s", wt_status_str(st));
             return WT_EXIT_FAIL;
@@ -130,6 +143,7 @@ int cmd_dyn(int argc, char **argv)
         jw_obj(&w);
         jw_key(&w, "robot"); jw_str(&w, d.name);
         jw_key(&w, "model_ee"); jw_bool(&w, !no_ee);
+        jw_key(&w, "fixed"); jw_bool(&w, impl == VOLT_Q31);
         jw_key(&w, "q"); jw_num_arr(&w, q, n);
         jw_key(&w, "qd"); jw_num_arr(&w, qd, n);
         jw_key(&w, "qdd"); jw_num_arr(&w, qdd, n);

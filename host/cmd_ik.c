@@ -1,9 +1,12 @@
 /* weldtrack ik — inverse kinematics of one target (firmware/wt_ik.h). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ik_cli.h"
+#include "ikfixed.h"
+#include "json.h"
 #include "wt_kin.h"
 #include "wt_linalg.h"
 
@@ -11,7 +14,7 @@ static void help(FILE *f)
 {
     fprintf(f,
             "usage: weldtrack ik (--robot NAME | --robot-file F) (--target x,y,z | --pose x,y,z,rx,ry,rz)\n"
-            "                    [--q0 q1,...] [--method paper|dls] [--tol T] [--max-iter N] [--trace] [--json]\n\n"
+            "                    [--q0 q1,...] [--method paper|dls] [--tol T] [--max-iter N] [--trace] [--fixed] [--json]\n\n"
             "Solve the inverse kinematics for one target and print the joint values.\n\n"
             "  --target x,y,z   a TCP position (m). The robot's position task rows are matched: x,y for\n"
             "                   rr_planar and pp_gantry (z ignored; \"x,y\" alone also works), x,y,z for\n"
@@ -31,11 +34,69 @@ static void help(FILE *f)
             "  --tol T          paper: |dq| tolerance; dls: position (m) and rotation (rad) tolerance.\n"
             "  --max-iter N     iteration cap, 1..%d (default: paper 50, dls 500).\n"
             "  --trace          print every iterate q(1), q(2), ... (always in --json as \"trace\").\n"
-            "  --json           one JSON object: {\"status\", \"q\", \"iterations\", \"error\", \"trace\", ...}.\n\n"
+            "  --json           one JSON object: {\"status\", \"q\", \"iterations\", \"error\", \"trace\", ...}.\n"
+            "  --fixed          the paper's Newton step in Q31 fixed point (rtt, rr_planar, pp_gantry\n"
+            "                   classes; positions only; docs/fixed-point.md), as the Cortex-M3 runs it.\n\n"
             "exit: 0 converged; 1 the solver failed (status printed: singular, max-iterations,\n"
             "unreachable, joint-limit; the best point is still printed); 2 bad usage.\n"
             "robots: %s\n",
             WT_IK_MAX_ITER, cli_robot_list());
+}
+
+/* --fixed: the Q31 successive-approximation kernels (host/ikfixed.h) for the
+ * rtt, rr and pp classes, exactly as the integer-only target runs them. */
+static int run_fixed(const char *C, const wt_robot_desc *d, const double p[3], const float q0f[], int json)
+{
+    wt_ikfixed fx;
+    char err[256];
+    if (wt_ikfixed_init(d, &fx, err, sizeof err)) {
+        cli_err(C, "--fixed: %s", err);
+        return WT_EXIT_USAGE;
+    }
+    double tgt[3], seed[WT_MAX_JOINTS], q[WT_MAX_JOINTS];
+    for (int k = 0; k < fx.task_dim; ++k) tgt[k] = p[fx.rows[k]];
+    for (int j = 0; j < fx.n; ++j) q[j] = seed[j] = q0f[j];
+    int iters = 0;
+    const wt_status st = wt_ikfixed_solve(&fx, tgt, seed, q, &iters);
+    double T[16];
+    double e2 = 0;
+    wt_fk_f64(&d->robot, q, T);
+    for (int k = 0; k < fx.task_dim; ++k) {
+        const double e = T[4 * fx.rows[k] + 3] - tgt[k];
+        e2 += e * e;
+    }
+    if (json) {
+        jw_t w;
+        jw_init(&w, stdout);
+        jw_obj(&w);
+        jw_key(&w, "robot"); jw_str(&w, d->name);
+        jw_key(&w, "method"); jw_str(&w, "paper-q31");
+        jw_key(&w, "class"); jw_str(&w, wt_ikfixed_kind_name(fx.kind));
+        jw_key(&w, "status"); jw_str(&w, wt_status_str(st));
+        jw_key(&w, "q0"); jw_num_arr(&w, seed, fx.n);
+        jw_key(&w, "q"); jw_num_arr(&w, q, fx.n);
+        jw_key(&w, "iterations"); jw_int(&w, iters);
+        jw_key(&w, "error"); jw_num(&w, sqrt(e2));
+        const double tcp[3] = { T[3], T[7], T[11] };
+        jw_key(&w, "tcp"); jw_num_arr(&w, tcp, 3);
+        jw_key(&w, "trace"); jw_arr(&w); jw_end(&w); /* the q31 kernels keep no trace */
+        jw_end(&w);
+        jw_finish(&w);
+    } else {
+        printf("ik %s, method paper in fixed point (Q31 kernels for the %s class, docs/fixed-point.md)\n", d->name,
+               wt_ikfixed_kind_name(fx.kind));
+        printf("  target  (");
+        for (int k = 0; k < fx.task_dim; ++k) printf("%s%.9g", k ? ", " : "", tgt[k]);
+        printf(")\n  status  %s after %d iterations\n  q       %s(", wt_status_str(st), iters,
+               st == WT_OK ? "" : "(last iterate, not a solution) ");
+        for (int j = 0; j < fx.n; ++j) printf("%s%.9g", j ? ", " : "", q[j]);
+        printf(")\n  TCP     (%.9g, %.9g, %.9g), position error %.3g m (double FK)\n", T[3], T[7], T[11], sqrt(e2));
+    }
+    if (st != WT_OK) {
+        cli_err(C, "--fixed: %s", wt_status_str(st));
+        return WT_EXIT_FAIL;
+    }
+    return WT_EXIT_OK;
 }
 
 int cmd_ik(int argc, char **argv)
@@ -44,9 +105,11 @@ int cmd_ik(int argc, char **argv)
     ikcli_args a;
     memset(&a, 0, sizeof a);
     const char *target = NULL, *pose = NULL;
+    int fixed = 0;
     for (int i = 1; i < argc; ++i) {
         const char *s = argv[i];
         if (!strcmp(s, "--help") || !strcmp(s, "-h")) { help(stdout); return WT_EXIT_OK; }
+        if (!strcmp(s, "--fixed")) { fixed = 1; continue; }
         const int c = ikcli_common_arg(C, &a, argc, argv, &i);
         if (c < 0) return WT_EXIT_USAGE;
         if (c > 0) continue;
@@ -75,11 +138,16 @@ int cmd_ik(int argc, char **argv)
         }
         double p[3];
         if (ikcli_parse_position(C, "--target", target, &r, p)) return WT_EXIT_USAGE;
+        if (fixed) return run_fixed(C, &d, p, q0, a.json);
         wt_tf_identity_f32(T);
         T[3] = (float)p[0];
         T[7] = (float)p[1];
         T[11] = (float)p[2];
     } else {
+        if (fixed) {
+            cli_err(C, "--fixed: the fixed-point IK solves positions only: use --target");
+            return WT_EXIT_USAGE;
+        }
         if (!ikcli_has_rot_rows(&r)) {
             cli_err(C, "--pose: robot %s tracks only %s (no orientation); use --target", d.name, ikcli_task_str(&r));
             return WT_EXIT_USAGE;
