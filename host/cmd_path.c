@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "ik_cli.h"
+#include "job.h"
 #include "wt_kin.h"
 #include "wt_linalg.h"
 
@@ -17,7 +18,9 @@ static void help(FILE *f)
     fprintf(f,
             "usage: weldtrack path (--robot NAME | --robot-file F) --line x,y,z:x,y,z --steps N\n"
             "                      [--rot rx,ry,rz] [--q0 q1,...] [--method paper|dls] [--tol T]\n"
-            "                      [--max-iter N] [--trace] [--json]\n\n"
+            "                      [--max-iter N] [--trace] [--json]\n"
+            "       weldtrack path (--robot NAME | --robot-file F) (--seam SPEC | --seam-file F) --steps N\n"
+            "                      [--torch \"work=DEG travel=DEG\"] [...the same options]\n\n"
             "Solve the inverse kinematics at the N+1 points l = 0..N of the straight line A -> B\n"
             "(point l = A + l (B - A)/N, equal time intervals), the job of the paper's section 4.1.\n"
             "Point 0 is solved from --q0 (default: home), point 1 from q(t0), every later point from\n"
@@ -25,6 +28,9 @@ static void help(FILE *f)
             "    q0(t_l) = q(t_l-1) + (q(t_l-1) - q(t_l-2)) (t_l - t_l-1)/(t_l-1 - t_l-2).\n"
             "Printed per point: the target, the prediction q(0), the solution and its iterations\n"
             "(--trace: every iterate q(1), q(2), ...).\n\n"
+            "  --seam SPEC      any seam instead of a line (docs/seams.md; placed at the robot's\n"
+            "                   work_origin without placement keys): N equal arc-length intervals, the\n"
+            "                   target at each point the torch pose (6 axes) or the position (2-3 axes)\n"
             "  --rot rx,ry,rz   constant TCP orientation (rotation vector, rad) along the line, for a\n"
             "                   robot that tracks orientation (ur5); without it only x,y,z are matched.\n"
             "  other options as for `weldtrack ik` (see weldtrack ik --help). The paper's Table 1\n"
@@ -60,30 +66,55 @@ int cmd_path(int argc, char **argv)
     static const char *C = "path";
     ikcli_args a;
     memset(&a, 0, sizeof a);
-    const char *line = NULL, *steps = NULL, *rot = NULL;
+    const char *line = NULL, *steps = NULL, *rot = NULL, *seam = NULL, *seam_file = NULL, *torch = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *s = argv[i];
         if (!strcmp(s, "--help") || !strcmp(s, "-h")) { help(stdout); return WT_EXIT_OK; }
         const int c = ikcli_common_arg(C, &a, argc, argv, &i);
         if (c < 0) return WT_EXIT_USAGE;
         if (c > 0) continue;
-        if ((!strcmp(s, "--line") || !strcmp(s, "--steps") || !strcmp(s, "--rot")) && i + 1 >= argc) {
+        if ((!strcmp(s, "--line") || !strcmp(s, "--steps") || !strcmp(s, "--rot") || !strcmp(s, "--seam") ||
+             !strcmp(s, "--seam-file") || !strcmp(s, "--torch")) && i + 1 >= argc) {
             cli_err(C, "%s needs a value", s);
             return WT_EXIT_USAGE;
         }
         if (!strcmp(s, "--line")) line = argv[++i];
         else if (!strcmp(s, "--steps")) steps = argv[++i];
         else if (!strcmp(s, "--rot")) rot = argv[++i];
+        else if (!strcmp(s, "--seam")) seam = argv[++i];
+        else if (!strcmp(s, "--seam-file")) seam_file = argv[++i];
+        else if (!strcmp(s, "--torch")) torch = argv[++i];
         else { cli_err(C, "unknown argument '%s' (see --help)", s); return WT_EXIT_USAGE; }
     }
     wt_robot_desc d;
     wt_ik_config cfg;
     float q0[WT_MAX_JOINTS];
     if (ikcli_setup(C, &a, &d, &cfg, q0)) return WT_EXIT_USAGE;
-    if (!line) { cli_err(C, "--line x,y,z:x,y,z is required"); return WT_EXIT_USAGE; }
+    if (!!line + !!seam + !!seam_file != 1) {
+        cli_err(C, "give exactly one of --line x,y,z:x,y,z, --seam SPEC or --seam-file F");
+        return WT_EXIT_USAGE;
+    }
     if (!steps) { cli_err(C, "--steps N is required"); return WT_EXIT_USAGE; }
-    double A[3], B[3];
-    if (parse_line(line, A, B)) return WT_EXIT_USAGE;
+    if ((seam || seam_file) && rot) { cli_err(C, "--rot: a seam gives the torch orientation (use --torch)"); return WT_EXIT_USAGE; }
+    if (line && torch) { cli_err(C, "--torch: only with --seam (a line has no torch frame)"); return WT_EXIT_USAGE; }
+    double A[3] = { 0, 0, 0 }, B[3] = { 0, 0, 0 };
+    if (line && parse_line(line, A, B)) return WT_EXIT_USAGE;
+    static wt_host_job hj;
+    int have_seam = 0;
+    if (seam || seam_file) {
+        wt_job_args ja;
+        memset(&ja, 0, sizeof ja);
+        ja.seam_spec = seam;
+        ja.seam_file = seam_file;
+        ja.torch_spec = torch;
+        ja.speed_m_s = 0.01;
+        char err[1024];
+        if (wt_host_job_prepare(&hj, &d, &ja, err, sizeof err)) {
+            cli_err(C, "%s", err);
+            return WT_EXIT_USAGE;
+        }
+        have_seam = 1;
+    }
     long N;
     if (cli_parse_int(steps, 1, PATH_MAX_STEPS, &N)) {
         cli_err(C, "--steps: '%s' is not an integer in 1..%d", steps, PATH_MAX_STEPS);
@@ -102,7 +133,7 @@ int cmd_path(int argc, char **argv)
         if (cli_parse_vec(rot, v, 3, 3, NULL, why, sizeof why)) { cli_err(C, "--rot: %s", why); return WT_EXIT_USAGE; }
         const float p0[3] = { 0, 0, 0 }, rv[3] = { (float)v[0], (float)v[1], (float)v[2] };
         wt_tf_from_pose_f32(p0, rv, R);
-    } else if (ikcli_position_task(&r) == 0) {
+    } else if (!(have_seam && ikcli_has_rot_rows(&r)) && ikcli_position_task(&r) == 0) {
         cli_err(C, "robot %s tracks no position rows (task %s)", d.name, ikcli_task_str(&d.robot));
         return WT_EXIT_USAGE;
     }
@@ -118,7 +149,21 @@ int cmd_path(int argc, char **argv)
         free(tg); free(pt); free(tr);
         return WT_EXIT_FAIL;
     }
-    for (int l = 0; l < count; ++l) {
+    for (int l = 0; l < count && have_seam; ++l) {
+        /* the torch pose at s_l = l·L/N (the position rows for 2–3 axes) */
+        tg[l].t_s = (float)l;
+        const double sl = l == count - 1 ? hj.length_m : hj.length_m * (double)l / (double)N;
+        wt_seam_point_f32 sp;
+        wt_torch_target_f32 tt;
+        if (wt_seam_eval_f32(&hj.seam, (float)sl, &sp) != WT_OK ||
+            wt_torch_target_at_f32(&sp, &hj.job.torch, 0.0f, 0.0f, NULL, &tt) != WT_OK) {
+            cli_err(C, "the seam cannot be evaluated at s = %.6g m", sl);
+            free(tg); free(pt); free(tr); wt_host_job_free(&hj);
+            return WT_EXIT_FAIL;
+        }
+        memcpy(tg[l].T, tt.T, sizeof tt.T);
+    }
+    for (int l = 0; l < count && !have_seam; ++l) {
         tg[l].t_s = (float)l; /* equal intervals: the predictor uses only their ratio */
         memcpy(tg[l].T, R, sizeof R);
         const double u = (double)l / (double)N;
@@ -157,6 +202,7 @@ int cmd_path(int argc, char **argv)
             jw_key(&w, "q_pred"); ikcli_json_floats(&w, pt[l].q_pred, n);
             jw_key(&w, "q"); ikcli_json_floats(&w, pt[l].res.q, n);
             jw_key(&w, "iterations"); jw_int(&w, pt[l].res.iterations);
+            if (have_seam) { jw_key(&w, "s"); jw_num(&w, l == count - 1 ? hj.length_m : hj.length_m * l / (double)N); }
             jw_key(&w, "error"); jw_num(&w, (double)pt[l].res.err_pos_m);
             jw_key(&w, "in_limits"); jw_bool(&w, pt[l].res.in_limits);
             jw_key(&w, "trace"); ikcli_json_trace(&w, tr + (size_t)l * (size_t)cap, pt[l].res.trace_len, n);
@@ -166,8 +212,13 @@ int cmd_path(int argc, char **argv)
         jw_end(&w);
         jw_finish(&w);
     } else {
-        printf("path %s, method %s, task %s: line (%.6g, %.6g, %.6g) -> (%.6g, %.6g, %.6g), %ld intervals\n",
-               d.name, ikcli_method_name(cfg.method), ikcli_task_str(&r), A[0], A[1], A[2], B[0], B[1], B[2], N);
+        if (have_seam)
+            printf("path %s, method %s, task %s: seam %s (%s), length %.6g m, %ld intervals of %.4g m\n", d.name,
+                   ikcli_method_name(cfg.method), ikcli_task_str(&r), hj.spec.kind, wt_seam_kind_str(hj.spec.def.kind),
+                   hj.length_m, N, hj.length_m / (double)N);
+        else
+            printf("path %s, method %s, task %s: line (%.6g, %.6g, %.6g) -> (%.6g, %.6g, %.6g), %ld intervals\n",
+                   d.name, ikcli_method_name(cfg.method), ikcli_task_str(&r), A[0], A[1], A[2], B[0], B[1], B[2], N);
         int outside = 0;
         for (int l = 0; l < shown && l < count; ++l) {
             const wt_ik_point *p = &pt[l];
@@ -191,6 +242,7 @@ int cmd_path(int argc, char **argv)
         if (outside) printf("  note: some q are outside the joint limits of %s (the paper's method ignores limits)\n", d.name);
     }
     free(tg); free(pt); free(tr);
+    if (have_seam) wt_host_job_free(&hj);
     if (st != WT_OK) {
         fflush(stdout); /* the result block first, then the error line */
         cli_err(C, "point l=%d: %s: %s", done, wt_status_str(st), ikcli_status_hint(st, cfg.method));

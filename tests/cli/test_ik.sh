@@ -112,4 +112,27 @@ expect_err "--line end: '4,5' has 2 values, expected 3" "$WELDTRACK" path --robo
 expect_err "--steps: '0' is not an integer" "$WELDTRACK" path --robot rtt --line 0,0.5,0.5:0,0.6,0.5 --steps 0
 expect_err "--rot: robot rtt tracks only x y z" "$WELDTRACK" path --robot rtt --line 0,0.5,0.5:0,0.6,0.5 --steps 2 --rot 0,0,0
 expect_err "unknown argument '--target'" "$WELDTRACK" path --robot rtt --target 1,2,3
+# path along any seam (the seam issue): the IK with the predictor per point
+tmpp=$(mktemp)
+"$WELDTRACK" path --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --steps 100 --json > "$tmpp"
+checks=$((checks+1))
+python3 - "$tmpp" <<'PY' || { echo "FAIL: path --seam helix on rtt"; fails=$((fails+1)); }
+import json, sys
+d = json.load(open(sys.argv[1]))
+pts = d["points"]
+assert d["status"] == "ok" and len(pts) == 101
+assert all(p["status"] == "ok" and p["error"] < 2e-5 for p in pts)
+assert abs(pts[-1]["s"] - 0.6286) < 1e-3
+# the predictor keeps the per-point work small after the first points
+assert max(p["iterations"] for p in pts[2:]) <= 4
+PY
+"$WELDTRACK" path --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --steps 40 --json > "$tmpp"
+checks=$((checks+1))
+python3 -c "import json,sys; d=json.load(open('$tmpp')); assert d['status']=='ok' and len(d['points'])==41" || { echo "FAIL: path --seam saddle on ur5"; fails=$((fails+1)); }
+rm -f "$tmpp"
+expect_exit 1 "$WELDTRACK" path --robot rtt --seam "helix origin=5,0,0" --steps 10
+expect_exit 2 "$WELDTRACK" path --robot rtt --seam "helix R=-1" --steps 10
+expect_err "R=-1" "$WELDTRACK" path --robot rtt --seam "helix R=-1" --steps 10
+expect_exit 2 "$WELDTRACK" path --robot rtt --seam "helix" --line 0,0,0:1,1,1 --steps 10
+expect_exit 2 "$WELDTRACK" path --robot ur5 --seam "saddle" --rot 0,0,0 --steps 10
 finish
