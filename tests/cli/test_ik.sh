@@ -105,7 +105,7 @@ jcheck "stops at the failed point" "$tmp/f.json" 'j["status"] == "joint-limit" a
 expect_err "point l=3: joint-limit" "$WELDTRACK" path --robot rtt --line 0,0.5,0.5:0,0.5,1.5 --steps 4
 # bad arguments
 expect_exit 2 "$WELDTRACK" path --robot rtt --steps 10
-expect_err "--line x,y,z:x,y,z is required" "$WELDTRACK" path --robot rtt --steps 10
+expect_err "give exactly one of --line x,y,z:x,y,z, --seam SPEC or --seam-file F" "$WELDTRACK" path --robot rtt --steps 10
 expect_err "--steps N is required" "$WELDTRACK" path --robot rtt --line 0,0.5,0.5:0,0.6,0.5
 expect_err "--line: '1,2,3' is not x,y,z:x,y,z" "$WELDTRACK" path --robot rtt --line 1,2,3 --steps 2
 expect_err "--line end: '4,5' has 2 values, expected 3" "$WELDTRACK" path --robot rtt --line 1,2,3:4,5 --steps 2
