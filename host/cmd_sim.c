@@ -16,7 +16,7 @@
 #define MAX_VOLT_ARGS 64
 
 typedef struct {
-    const char *robot, *robot_file, *q0, *io;
+    const char *robot, *robot_file, *q0, *io, *brakes;
     const char *volt_args[MAX_VOLT_ARGS];
     int n_volt_args;
     double duration_s, period_s, dt_s;
@@ -29,6 +29,7 @@ typedef struct {
     const wt_robot_desc *d;
     wt_sim *s;
     double u_V[WT_MAX_JOINTS];
+    uint32_t brakes;
 } sim_ctx;
 
 typedef struct {
@@ -49,7 +50,7 @@ static void help(FILE *f)
     fprintf(f,
             "usage: weldtrack sim (--robot NAME | --robot-file F) [--volts J=V ...] [--duration T]\n"
             "                     [--csv] [--every N] [--period S] [--dt S] [--q0 q1,...] [--no-gravity]\n"
-            "                     [--io MODE]\n\n"
+            "                     [--brakes J,...|all|none] [--io MODE]\n\n"
             "Run the simulated arm (ODE rigid bodies, DC motors, friction, encoders) and print\n"
             "the joint trajectories: t, and per joint q, qd, motor current i and encoder counts.\n\n"
             "  --volts J=V ...  motor voltage per joint, held constant (J: 1-based index or\n"
@@ -62,6 +63,8 @@ static void help(FILE *f)
             "  --dt S           physics step in s, default 0.0001 (period must be a multiple)\n"
             "  --q0 q1,...      initial joint positions (default: home), within the limits\n"
             "  --no-gravity     switch gravity off\n"
+            "  --brakes J,...   engage the holding brakes of these joints (1-based index or joint\n"
+            "                   name; 'all' or 'none'), held for the run; default none (released)\n"
             "  --io MODE        how the sim is driven:");
     for (size_t i = 0; i < N_IO_MODES; ++i) fprintf(f, " %s (%s)", io_modes[i].name, io_modes[i].summary);
     fprintf(f, "\n\nrobots: %s\n", cli_robot_list());
@@ -129,6 +132,31 @@ static int parse_volts(const sim_opts *o, const wt_robot_desc *d, double u[])
     return 0;
 }
 
+/* --brakes: 'all', 'none' or a comma-separated list of joints. */
+static int parse_brakes(const char *arg, const wt_robot_desc *d, uint32_t *mask)
+{
+    *mask = 0;
+    if (!strcmp(arg, "none")) return 0;
+    if (!strcmp(arg, "all")) {
+        *mask = (uint32_t)((1u << d->robot.n) - 1u);
+        return 0;
+    }
+    const char *p = arg;
+    for (;;) {
+        const char *e = strchr(p, ',');
+        const size_t len = e ? (size_t)(e - p) : strlen(p);
+        const int j = find_joint(d, p, len);
+        if (j < 0) {
+            cli_err("sim", "--brakes: '%.*s' is not a joint of %s (1..%d, a joint name, 'all' or 'none')", (int)len, p,
+                    d->name, d->robot.n);
+            return -1;
+        }
+        *mask |= 1u << j;
+        if (!e) return 0;
+        p = e + 1;
+    }
+}
+
 static void print_header(const sim_ctx *c)
 {
     const wt_robot_desc *d = c->d;
@@ -146,6 +174,10 @@ static void print_header(const sim_ctx *c)
     printf("# sim %s: %d joints, period %g s, step %g s, lockstep, io none; volts:", d->name, n, c->o->period_s,
            c->o->dt_s);
     for (int i = 0; i < n; ++i) printf(" %s=%g", d->joint_name[i], c->u_V[i]);
+    printf("; brakes:");
+    if (!c->brakes) printf(" none");
+    for (int i = 0; i < n; ++i)
+        if (c->brakes >> i & 1u) printf(" %s", d->joint_name[i]);
     printf("\n%9s", "t_s");
     for (int i = 0; i < n; ++i) printf(" | %-42s", d->joint_name[i]);
     printf("\n%9s", "");
@@ -232,7 +264,7 @@ int cmd_sim(int argc, char **argv)
         }
         const int valued = !strcmp(a, "--robot") || !strcmp(a, "--robot-file") || !strcmp(a, "--duration") ||
                            !strcmp(a, "--every") || !strcmp(a, "--period") || !strcmp(a, "--dt") ||
-                           !strcmp(a, "--q0") || !strcmp(a, "--io");
+                           !strcmp(a, "--q0") || !strcmp(a, "--io") || !strcmp(a, "--brakes");
         if (!valued) { cli_err("sim", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
         if (want_value(a, i, argc)) return WT_EXIT_USAGE;
         const char *v = argv[++i];
@@ -240,6 +272,7 @@ int cmd_sim(int argc, char **argv)
         else if (!strcmp(a, "--robot-file")) o.robot_file = v;
         else if (!strcmp(a, "--q0")) o.q0 = v;
         else if (!strcmp(a, "--io")) o.io = v;
+        else if (!strcmp(a, "--brakes")) o.brakes = v;
         else if (!strcmp(a, "--every")) {
             if (cli_parse_int(v, 1, 1000000, &o.every)) {
                 cli_err("sim", "--every: '%s' is not an integer in 1..1000000", v);
@@ -282,6 +315,8 @@ int cmd_sim(int argc, char **argv)
     c.o = &o;
     c.d = &d;
     if (parse_volts(&o, &d, c.u_V)) return WT_EXIT_USAGE;
+    uint32_t brakes = 0;
+    if (o.brakes && parse_brakes(o.brakes, &d, &brakes)) return WT_EXIT_USAGE;
     double q0[WT_MAX_JOINTS];
     if (o.q0) {
         char why[256];
@@ -301,6 +336,7 @@ int cmd_sim(int argc, char **argv)
     cfg.dt_s = o.dt_s;
     cfg.period_s = o.period_s;
     cfg.gravity_on = !o.no_gravity;
+    cfg.brakes_engaged_at_start = 0; /* open loop: released unless --brakes (the arm moves) */
     char err[512];
     const int rc = wt_sim_create(&d, &cfg, &c.s, err, sizeof err);
     if (rc) {
@@ -312,6 +348,12 @@ int cmd_sim(int argc, char **argv)
         cli_err("sim", "--q0: cannot set the state");
         wt_sim_destroy(c.s);
         return WT_EXIT_USAGE;
+    }
+    c.brakes = brakes;
+    if (wt_sim_set_brakes(c.s, brakes)) {
+        cli_err("sim", "--brakes: cannot set them");
+        wt_sim_destroy(c.s);
+        return WT_EXIT_FAIL;
     }
     const int ex = mode->run(&c);
     wt_sim_destroy(c.s);

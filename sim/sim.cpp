@@ -167,6 +167,8 @@ struct wt_sim {
     double q_stick[WT_MAX_JOINTS] = {}; // stiction anchor (see step_once)
     double w_rotor[WT_MAX_JOINTS] = {}; // rotor speed, joint side (see step_once)
     bool slipping[WT_MAX_JOINTS] = {};  // the Coulomb force was at its bound in the last step
+    uint32_t brake_mask = 0;            // engaged holding brakes (bit k = joint k+1)
+    double brake_hold[WT_MAX_JOINTS] = {}; // their holding torque | force (cfg, automatic values resolved)
     dJointID eefix = nullptr;
     dJointFeedback fb{};
 
@@ -623,13 +625,62 @@ void make_contact(wt_sim *s)
     s->contact_n = nw;
 }
 
+// The armature circuit L di/dt = u − R i − ke·w(t) over one step of length h
+// for a rotor speed w that ramps linearly from w0 to the (unknown) w1: exact
+// for that input (docs/sim.md, "Motor and gear"). With dw = w1 − w0:
+//     mean current  ī  = ibar0 − kbar·dw,    end current  i(h) = i1_0 − k1·dw
+// so the motor force gear·kM·ī is affine in the end-of-step joint rate, and
+// its dw part goes into the implicit joint row. x = hR/L; φ = (1 − e^−x)/x is
+// the mean of e^(−t/τe) over the step; a1 = 1 − φ and am = 1/2 − a1/x are the
+// end value and mean of the unit ramp response (in units of h·slope).
+struct Armature {
+    double ibar0 = 0, i1_0 = 0, kbar = 0, k1 = 0;
+};
+
+Armature armature_step(double u, double R, double L, double ke, double kt, double i0, double w0, double h, double D)
+{
+    Armature a;
+    const double y0 = (u - ke * w0) / R; // the current the circuit tends to at speed w0
+    double e, phi, a1, am;
+    if (L > 0) {
+        const double x = h * R / L;
+        e = std::exp(-x);
+        if (x < 1e-2) { // series: 1 − φ and 1/2 − (1 − φ)/x cancel digits for small x
+            const double x2 = x * x, x3 = x2 * x, x4 = x3 * x, x5 = x4 * x;
+            a1 = x / 2 - x2 / 6 + x3 / 24 - x4 / 120 + x5 / 720;
+            am = x / 6 - x2 / 24 + x3 / 120 - x4 / 720 + x5 / 5040;
+            phi = 1 - a1;
+        } else {
+            phi = -std::expm1(-x) / x;
+            a1 = 1 - phi;
+            am = 0.5 - a1 / x;
+        }
+    } else {
+        // L = 0: i = (u − ke·w)/R at every instant. The ramp's mean is the
+        // trapezoidal rule (am = 1/2), which for a back-EMF damping ke²/R much
+        // stiffer than the joint's inertia (h·ke·kt/R > D) would ring; then use
+        // the end-of-step speed alone (implicit Euler, am = 1).
+        e = 0;
+        phi = 0;
+        a1 = 1;
+        am = kt * ke / R * h > D ? 1.0 : 0.5;
+    }
+    a.ibar0 = y0 + (i0 - y0) * phi;
+    a.i1_0 = y0 + (i0 - y0) * e;
+    a.kbar = am * ke / R;
+    a.k1 = a1 * ke / R;
+    return a;
+}
+
 // One physics step.
 int step_once(wt_sim *s)
 {
     const wt_sim_config &c = s->cfg;
     const double h = c.dt_s;
     const int n = s->n;
-    double i_next[WT_MAX_JOINTS], tau[WT_MAX_JOINTS], tc[WT_MAX_JOINTS];
+    double tau[WT_MAX_JOINTS], tc[WT_MAX_JOINTS], w0[WT_MAX_JOINTS], theta_kv[WT_MAX_JOINTS];
+    Armature arm[WT_MAX_JOINTS];
+    bool motor[WT_MAX_JOINTS];
     RowGeom geom[WT_MAX_JOINTS];
     // Coulomb treatment per joint: 0 = the LCP row, ±1 = sliding in that
     // direction, friction applied as the force −τc·sign (see below).
@@ -638,32 +689,34 @@ int step_once(wt_sim *s)
     for (int k = 0; k < n; ++k) {
         const wt_joint &j = J(s, k);
         const wt_motor &m = j.motor;
-        const double qd = s->qd[k];
+        // The rotor's speed (joint side) at the start of the step: the rate
+        // the joint row measured at the end of the last one (see below).
+        w0[k] = s->w_rotor[k];
+        motor[k] = has_motor(j) && c.motors_on;
         double tau_m = 0;
-        i_next[k] = 0;
-        if (has_motor(j) && c.motors_on) {
-            // L di/dt = u − R i − kw·gear·q̇ with q̇ held over the step: exact.
-            const double R = m.R_ohm, L = m.L_H, g = m.gear;
-            const double iss = (s->u_V[k] - (double)m.kw_V_s_per_rad * g * qd) / R;
-            double imean;
-            if (L > 0) {
-                const double tau_e = L / R, e = std::exp(-h / tau_e);
-                i_next[k] = iss + (s->i_A[k] - iss) * e;
-                imean = iss + (s->i_A[k] - iss) * (1.0 - e) * tau_e / h;
-            } else {
-                i_next[k] = imean = iss;
-            }
-            tau_m = g * (double)m.kM_Nm_per_A * imean;
+        if (motor[k]) {
+            const double g = m.gear, kt = g * (double)m.kM_Nm_per_A, ke = g * (double)m.kw_V_s_per_rad;
+            arm[k] = armature_step(s->u_V[k], m.R_ohm, m.L_H, ke, kt, s->i_A[k], w0[k], h, s->D[k]);
+            tau_m = kt * arm[k].ibar0; // the explicit part; −kt·kbar·dw is in the row
+        } else {
+            arm[k] = Armature();
         }
-        s->tau_motor[k] = tau_m;
-        tau[k] = tau_m + s->tau_ext[k];
-        tc[k] = c.friction_on ? (double)m.coulomb : 0.0;
+        // Viscous friction −kv·w̄ with w̄ the step's mean rate (w0 + w1)/2,
+        // the trapezoidal rule (second order, like the motor); if kv·h
+        // exceeds the rotor inertia D (no rotor to bound the joint's inertia
+        // from below: it could ring) the end rate alone (implicit Euler).
+        const double kv = c.friction_on ? (double)m.kv : 0.0;
+        theta_kv[k] = (kv > 0 && kv * h <= s->D[k]) ? 0.5 : 1.0;
+        tau[k] = tau_m - (1.0 - theta_kv[k]) * kv * w0[k] + s->tau_ext[k];
+        // Dry friction at the joint: Coulomb plus an engaged holding brake
+        // (two stiction elements on one joint coordinate are one with the
+        // summed bound).
+        tc[k] = (c.friction_on ? (double)m.coulomb : 0.0) + ((s->brake_mask >> k & 1u) ? s->brake_hold[k] : 0.0);
         // A joint that slipped in the last step and is still moving slides on
         // with friction −τc·sign(q̇): exactly what the saturated row gives, as
         // long as the step does not reverse it (checked after the step).
         slide[k] = 0;
-        if (tc[k] > 0 && s->slipping[k] && s->w_rotor[k] != 0.0 && !c.coulomb_rows_always)
-            slide[k] = s->w_rotor[k] > 0 ? 1 : -1;
+        if (tc[k] > 0 && s->slipping[k] && w0[k] != 0.0 && !c.coulomb_rows_always) slide[k] = w0[k] > 0 ? 1 : -1;
         if (slide[k]) any_slide = true;
         geom[k] = row_geom(s, k);
         if (s->q[k] <= j.q_min || s->q[k] >= j.q_max) on_stop = true;
@@ -679,16 +732,20 @@ int step_once(wt_sim *s)
         for (int k = 0; k < n; ++k) {
             const wt_joint &j = J(s, k);
             const wt_motor &m = j.motor;
-            // Joint-space rows. Viscous + rotor: force −kv·q̇' − D·(q̇' − w)/h,
-            // an implicit damper c_tot·(v_e − q̇') with c_tot = D/h + kv. The
-            // rotor's speed w is its own state (w_rotor): the joint rate the
-            // row saw at the end of the previous step, on that step's
+            // The implicit joint row: λ = c_tot·(v_e − q̇') with
+            //   rotor      −D·(q̇' − w0)/h          (D/h)
+            //   viscous    −θ·kv·q̇'                (θ·kv; the rest is explicit above)
+            //   motor      −kt·kbar·(q̇' − w0)      (cm; the armature's response to dw)
+            // The rotor's speed w0 is its own state (w_rotor): the joint rate
+            // the row saw at the end of the previous step, on that step's
             // geometry. Using the joint rate read at the new geometry instead
             // would hand the rotor the geometric part of q̈ (a prismatic joint
             // in a rotating parent) without the arm paying for it.
             const double kv = c.friction_on ? (double)m.kv : 0.0;
-            const double ctot = s->D[k] / h + kv;
-            const double ve = ctot > 0 ? (s->D[k] / h) * s->w_rotor[k] / ctot : 0.0;
+            const double cm = motor[k] ? (double)m.gear * m.kM_Nm_per_A * arm[k].kbar : 0.0;
+            const double cw = s->D[k] / h + cm;
+            const double ctot = cw + theta_kv[k] * kv;
+            const double ve = ctot > 0 ? cw * w0[k] / ctot : 0.0;
             // Coulomb row: target velocity 0, |force| <= τc. While it sticks
             // (force inside the bounds) the target pulls back to the anchor
             // where sticking began, so ODE's O(h) geometric drift of a joint
@@ -757,7 +814,17 @@ int step_once(wt_sim *s)
             q = dJointGetSliderPosition(s->joint[k]);
         }
         const double qd = joint_rate(s, k);
-        if (!std::isfinite(q) || !std::isfinite(qd) || !std::isfinite(i_next[k])) ok = false;
+        // The rotor's new speed: the rate the row saw (the step's geometry),
+        // and the armature's end-of-step current and mean force for it.
+        const double w1 = row_rate(s, k, geom[k]);
+        double i1 = 0;
+        s->tau_motor[k] = 0;
+        if (motor[k]) {
+            const double dw = w1 - w0[k];
+            i1 = arm[k].i1_0 - arm[k].k1 * dw;
+            s->tau_motor[k] = (double)J(s, k).motor.gear * J(s, k).motor.kM_Nm_per_A * (arm[k].ibar0 - arm[k].kbar * dw);
+        }
+        if (!std::isfinite(q) || !std::isfinite(qd) || !std::isfinite(i1)) ok = false;
         s->qdd[k] = (qd - s->qd[k]) / h;
         // Stick or slip: the Coulomb row's force (feedback on the link, along the axis).
         // The feedback is λ·axis with the axis the row had at the start of
@@ -774,10 +841,10 @@ int step_once(wt_sim *s)
         if (std::fabs(q - s->q_stick[k]) > 1e-6) slip = true;
         s->slipping[k] = slip;
         if (slip) s->q_stick[k] = q;
-        s->w_rotor[k] = row_rate(s, k, geom[k]);
+        s->w_rotor[k] = w1;
         s->q[k] = q;
         s->qd[k] = qd;
-        s->i_A[k] = i_next[k];
+        s->i_A[k] = i1;
     }
     s->steps++;
     if (!ok) {
@@ -820,8 +887,42 @@ int check_config(const wt_sim_config &c, long *spp, char *err, size_t len)
     if (!(c.contact_k_N_per_m > 0)) return bad("contact_k_N_per_m must be > 0");
     if (c.contact_c_N_s_per_m < 0 || c.contact_mu < 0 || c.tip_radius_m < 0 || c.encoder_noise_counts < 0)
         return bad("contact_c, contact_mu, tip_radius_m and encoder_noise_counts must be >= 0");
+    for (int j = 0; j < WT_MAX_JOINTS; ++j)
+        if (!std::isfinite(c.brake_hold[j]) || c.brake_hold[j] < 0)
+            return bad("brake_hold must be finite and >= 0 (0: automatic)");
+    if (c.brakes_engaged_at_start != 0 && c.brakes_engaged_at_start != 1) return bad("brakes_engaged_at_start must be 0 or 1");
     *spp = k;
     return 0;
+}
+
+// The automatic brake rating of joint k (0-based): twice the largest static
+// load its motor and gravity can put on it, 2·(stall + G_max) with
+// stall = |gear·kM·supply/R| and G_max an upper bound of |G_k(q)| over all q:
+// |g|·Σ m_i·r_i for a revolute joint, where r_i bounds the distance of body
+// i's COM from the joint's axis by the DH offsets along the chain
+// (Σ |a_j| + max|d_j| from joint k out, plus |COM|), and |g|·Σ m_i for a
+// prismatic one. Bodies: links k..n and the torch + payload.
+double brake_auto(const wt_robot &r, int k)
+{
+    const wt_joint &jk = r.j[k];
+    const wt_motor &m = jk.motor;
+    const double stall = m.gear != 0.0f ? std::fabs((double)m.gear * m.kM_Nm_per_A * m.supply_V / m.R_ohm) : 0.0;
+    const double g = Vec3(r.gravity_m_s2[0], r.gravity_m_s2[1], r.gravity_m_s2[2]).norm();
+    const bool rev = jk.type == WT_JOINT_REVOLUTE;
+    double G = 0, reach = 0;
+    for (int i = k; i < r.n; ++i) {
+        const wt_joint &ji = r.j[i];
+        double dmax = std::fabs((double)ji.d_m);
+        if (ji.type == WT_JOINT_PRISMATIC)
+            dmax = std::fmax(std::fabs((double)ji.d_m + ji.q_min), std::fabs((double)ji.d_m + ji.q_max));
+        reach += std::fabs((double)ji.a_m) + dmax;
+        const wt_inertial &L = ji.link;
+        const double rc = Vec3(L.com_m[0], L.com_m[1], L.com_m[2]).norm();
+        G += L.mass_kg * (rev ? reach + rc : 1.0);
+    }
+    const MassProps ee = combine(from_inertial(r.torch), from_inertial(r.payload));
+    G += ee.m * (rev ? reach + ee.c.norm() : 1.0);
+    return 2.0 * (stall + g * G);
 }
 
 bool inertial_ok(const wt_inertial &p)
@@ -886,6 +987,8 @@ void wt_sim_config_default(wt_sim_config *c)
     c->contact_c_N_s_per_m = 2e3;
     c->contact_mu = 0;
     c->tip_radius_m = 1e-3;
+    c->brakes_engaged_at_start = 1;
+    for (int k = 0; k < WT_MAX_JOINTS; ++k) c->brake_hold[k] = 0; // automatic
 }
 
 int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out, char *err, size_t errlen)
@@ -920,6 +1023,12 @@ int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out
     s->spp = spp;
     s->payload = d->robot.payload;
     s->rng.s = c.seed;
+    for (int k = 0; k < s->n; ++k) {
+        if (!(s->cfg.brake_hold[k] > 0)) s->cfg.brake_hold[k] = brake_auto(d->robot, k);
+        s->brake_hold[k] = s->cfg.brake_hold[k];
+    }
+    for (int k = s->n; k < WT_MAX_JOINTS; ++k) s->cfg.brake_hold[k] = 0;
+    s->brake_mask = c.brakes_engaged_at_start ? (uint32_t)((1u << s->n) - 1u) : 0u;
     const int b = build(s);
     if (b) {
         set_err(err, errlen, "sim: cannot create the ODE world%s");
@@ -985,6 +1094,15 @@ int wt_sim_set_joint_force(wt_sim *s, const double tau[], int n)
     for (int k = 0; k < n; ++k) s->tau_ext[k] = tau[k];
     return 0;
 }
+
+int wt_sim_set_brakes(wt_sim *s, uint32_t mask)
+{
+    if (!s || (mask >> s->n)) return -EINVAL;
+    s->brake_mask = mask;
+    return 0;
+}
+
+uint32_t wt_sim_brakes(const wt_sim *s) { return s ? s->brake_mask : 0u; }
 
 int wt_sim_step(wt_sim *s, long n_steps)
 {
@@ -1083,6 +1201,7 @@ int wt_sim_truth_get(const wt_sim *s, wt_sim_truth *out)
     out->kinetic_J = ke;
     out->potential_J = pe;
     out->contact_depth_m = s->depth;
+    out->brakes = s->brake_mask;
     return 0;
 }
 
@@ -1142,6 +1261,7 @@ size_t wt_sim_state_bytes(const wt_sim *s, void *buf, size_t len)
         put(b, (unsigned char)s->slipping[k]);
     }
     put(b, s->rng.s);
+    put(b, s->brake_mask);
     put(b, s->contact_now);
     put(b, s->depth);
     const wt_sim_sensors &f = s->frame;

@@ -124,6 +124,12 @@ typedef struct {
     double contact_c_N_s_per_m;  /* contact damping, >= 0, default 2e3 N·s/m */
     double contact_mu;           /* tangential (Coulomb) friction coefficient at the tip, >= 0, default 0 */
     double tip_radius_m;         /* tool-tip sphere radius at the TCP, >= 0, default 1e-3 */
+    int brakes_engaged_at_start; /* 1 (default): every joint's holding brake is engaged at creation (a
+                                    real arm powers up braked); 0: all released */
+    double brake_hold[WT_MAX_JOINTS]; /* per joint, the brake's holding torque | force, N·m | N, >= 0;
+                                    0 (default): automatic, 2·(stall + G_max) — twice the largest static
+                                    load the motor at its supply voltage and gravity can put on the
+                                    joint (wt_sim_set_brakes). wt_sim_get_config shows the values used. */
 } wt_sim_config;
 
 /* The defaults above. */
@@ -161,6 +167,22 @@ int wt_sim_set_voltages(wt_sim *s, const double u_V[], int n);
  * changed; for tests (dynamics validation without the motor). Default 0.
  * -EINVAL, -EDOM (non-finite). */
 int wt_sim_set_joint_force(wt_sim *s, const double tau[], int n);
+
+/* Holding brakes: bit j of mask (j = 0 for joint 1) engaged, the others
+ * released; held until changed (the state at creation is
+ * cfg.brakes_engaged_at_start). An engaged brake is stiction at the joint: a
+ * velocity-zero row whose force is bounded by cfg.brake_hold[j] (on top of
+ * the joint's Coulomb friction: the two bounds add), solved exactly by the
+ * LCP. So it holds the joint still against any load up to its rating (no
+ * creep beyond cfg.coulomb_cfm times the load, and the stick anchor stops
+ * drift), and beyond that the joint slips against the rated torque, as a
+ * friction brake does. Engaging a moving joint decelerates it at the brake
+ * torque. The motor circuit is unaffected (the controller commands 0 V).
+ * -EINVAL (NULL, bits beyond the joint count). */
+int wt_sim_set_brakes(wt_sim *s, uint32_t mask);
+
+/* The engaged mask (0 for NULL). */
+uint32_t wt_sim_brakes(const wt_sim *s);
 
 /* ---------------------------------------------------------------- time */
 
@@ -210,6 +232,7 @@ typedef struct {
     double kinetic_J;                     /* ½ Σ bodies (m v² + ωᵀIω) + ½ Σ gear²J_rotor q̇² */
     double potential_J;                   /* −Σ bodies m g·p (gravity as configured) */
     double contact_depth_m;               /* tip penetration, 0 without contact */
+    uint32_t brakes;                      /* engaged holding brakes (wt_sim_set_brakes) */
 } wt_sim_truth;
 
 int wt_sim_truth_get(const wt_sim *s, wt_sim_truth *out);

@@ -26,6 +26,7 @@ int main(int argc, char **argv)
 {
     wt_sim_config cfg;
     wt_sim_config_default(&cfg);
+    cfg.brakes_engaged_at_start = 0; /* the arm moves */
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--merged")) cfg.merge_end_effector = 1;
         else if (!strcmp(argv[i], "--dt") && i + 1 < argc) cfg.dt_s = atof(argv[++i]);

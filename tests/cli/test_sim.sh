@@ -42,7 +42,25 @@ check "negative voltage, negative speed" awk -F, 'END{exit !($3 < -0.1 && $4 < 0
 "$W" sim --robot rr_planar --duration 0.05 --q0 0.1,-0.2 --csv > "$tmp/f.csv"
 check "--q0 sets the start" grep -q '^0.000000,0.1,0,0,' "$tmp/f.csv"
 
+# brakes: released by default (open loop moves, as above); --brakes holds the
+# named joints against gravity (rtt's vertical L2 stays at home with 0 V;
+# released it sinks), 'all' holds a driven joint
+"$W" sim --robot rtt --duration 0.2 --brakes L2 --csv > "$tmp/g.csv"
+check "braked L2 holds" awk -F, 'END{exit !($6 > 0.4 - 1e-6 && $6 < 0.4 + 1e-6)}' "$tmp/g.csv"
+"$W" sim --robot rtt --duration 0.2 --csv > "$tmp/h.csv"
+check "released L2 sinks" awk -F, 'END{exit !($6 < 0.4 - 1e-4)}' "$tmp/h.csv"
+"$W" sim --robot rr_planar --duration 0.1 --volts 1=10 --brakes all --csv > "$tmp/i.csv"
+check "--brakes all holds a driven joint" awk -F, 'END{exit !($2 > 0.3 - 1e-6 && $2 < 0.3 + 1e-6)}' "$tmp/i.csv"
+"$W" sim --robot rr_planar --duration 0.1 --volts 1=10 --brakes 2,1 --csv > "$tmp/j.csv"
+check "--brakes 2,1 = all" cmp -s "$tmp/i.csv" "$tmp/j.csv"
+expect_out "brakes: q1" "$W" sim --robot rr_planar --duration 0.01 --brakes q1
+expect_out "brakes: none" "$W" sim --robot rr_planar --duration 0.01
+
 # bad input: exit 2, the argument named
+expect_exit 2 "$W" sim --robot rr_planar --brakes 3
+expect_err "--brakes: '3' is not a joint of rr_planar" "$W" sim --robot rr_planar --brakes 3
+expect_exit 2 "$W" sim --robot rr_planar --brakes 1,
+expect_exit 2 "$W" sim --robot rr_planar --brakes
 expect_exit 2 "$W" sim
 expect_err "--robot NAME" "$W" sim
 expect_exit 2 "$W" sim --robot nope

@@ -14,13 +14,23 @@
 #include <time.h>
 
 #include "sim.h"
+#include "wt_dyn.h"
 #include "wt_test.h"
 
-static wt_sim *make_sim(const wt_robot_desc *d, const wt_sim_config *c)
+/* A sim of the free plant: brakes released at creation (they are tested on
+ * their own in test_brakes_*, which create the sim with the default
+ * brakes_engaged_at_start = 1). */
+static wt_sim *make_sim(const wt_robot_desc *d, const wt_sim_config *cfg)
 {
     wt_sim *s = NULL;
     char err[512];
-    const int rc = wt_sim_create(d, c, &s, err, sizeof err);
+    wt_sim_config c;
+    if (cfg)
+        c = *cfg;
+    else
+        wt_sim_config_default(&c);
+    c.brakes_engaged_at_start = 0;
+    const int rc = wt_sim_create(d, &c, &s, err, sizeof err);
     if (rc) fail_msg("wt_sim_create(%s): %d %s", d->name, rc, err);
     return s;
 }
@@ -69,12 +79,13 @@ static void expm2_apply(const double A[4], double t, const double v[2], double o
 
 /* The armature + joint model of one free joint with effective inertia J
  * (link + reflected rotor), state (i, ω):
- *   L di/dt = u − R i − K ω,   J dω/dt = K i − b ω − τc      (ω > 0)
- * with K = gear·kM = gear·kw here. From rest the joint sticks until K i = τc
- * (i(t) = u/R (1 − e^{−tR/L}), t0 = −(L/R) ln(1 − τc R/(K u))), then the
- * linear system runs from (i(t0), 0). */
+ *   L di/dt = u − R i − K ω,   J dω/dt = K i − b ω − τc + F      (ω > 0)
+ * with K = gear·kM = gear·kw here and F a constant joint force (0 unless
+ * set). From rest the joint sticks until K i + F = τc
+ * (i(t) = u/R (1 − e^{−tR/L}), t0 = −(L/R) ln(1 − (τc − F) R/(K u)); t0 = 0
+ * if F ≥ τc), then the linear system runs from (i(t0), 0). */
 typedef struct {
-    double R, L, K, J, b, tc, u, t0, i0;
+    double R, L, K, J, b, tc, u, F, t0, i0;
     double A[4], xss[2];
 } motor_model;
 
@@ -84,12 +95,17 @@ static void motor_model_init(motor_model *m)
     m->A[1] = -m->K / m->L;
     m->A[2] = m->K / m->J;
     m->A[3] = -m->b / m->J;
-    /* steady state: R i + K ω = u, K i − b ω = τc */
-    const double det = m->R * m->b + m->K * m->K;
-    m->xss[0] = (m->u * m->b + m->K * m->tc) / det;
-    m->xss[1] = (m->K * m->u - m->R * m->tc) / det;
-    m->t0 = -(m->L / m->R) * log(1 - m->tc * m->R / (m->K * m->u));
-    m->i0 = m->tc / m->K;
+    /* steady state: R i + K ω = u, K i − b ω = τc − F */
+    const double det = m->R * m->b + m->K * m->K, tn = m->tc - m->F;
+    m->xss[0] = (m->u * m->b + m->K * tn) / det;
+    m->xss[1] = (m->K * m->u - m->R * tn) / det;
+    if (tn > 0) {
+        m->t0 = -(m->L / m->R) * log(1 - tn * m->R / (m->K * m->u));
+        m->i0 = tn / m->K;
+    } else {
+        m->t0 = 0;
+        m->i0 = 0;
+    }
 }
 
 static void motor_model_at(const motor_model *m, double t, double *i, double *w)
@@ -139,10 +155,13 @@ static const char *k_motor_robot =
 
 /* Constant voltage on a free joint: the speed and current follow the closed
  * form; the no-load speed and the 63.2 % rise time are within 2 % (issue 5).
- * The trajectory is also checked to 1 % of the final values: the simulator
- * holds q̇ constant over each 0.1 ms step in the armature equation, an O(h)
- * coupling error of about h/τ_e = 10 % of one step's change, well below 1 %
- * of the final values (measured: see docs/sim.md). */
+ * The trajectory is also checked, to 0.1 % of the final values (tighter than
+ * the issue's 1 %, so that a first-order motor/mechanics coupling would
+ * fail: the earlier scheme, q̇ frozen over the step in the armature
+ * equation, was off by 0.055 % here but 1.25 % on pp_gantry below). The
+ * armature integration is exact for a linearly ramping speed and second
+ * order overall (test_motor_integration_order); measured 1e-6 of the final
+ * speed (docs/sim.md). */
 static void test_motor_free_revolute(void **state)
 {
     (void)state;
@@ -151,6 +170,7 @@ static void test_motor_free_revolute(void **state)
     const wt_joint *j = &d.robot.j[0];
     wt_sim *s = make_sim(&d, NULL);
     motor_model m;
+    memset(&m, 0, sizeof m);
     m.R = j->motor.R_ohm;
     m.L = j->motor.L_H;
     m.K = (double)j->motor.gear * j->motor.kM_Nm_per_A;
@@ -187,8 +207,8 @@ static void test_motor_free_revolute(void **state)
                   t.qd[0], m.xss[1], w_rel, t63, t63a, worst_i, worst_w);
     assert_true(w_rel < 0.02);
     assert_true(t63 > 0 && fabs(t63 - t63a) / t63a < 0.02);
-    assert_true(worst_w < 0.01 * m.xss[1]);
-    assert_true(worst_i < 0.01 * (m.u / m.R));
+    assert_true(worst_w < 1e-3 * m.xss[1]);
+    assert_true(worst_i < 1e-3 * (m.u / m.R));
     wt_sim_destroy(s);
 }
 
@@ -226,10 +246,326 @@ static void test_motor_current_time_constant(void **state)
 
 /* The prismatic branch: pp_gantry's x axis (gravity off, so nothing but the
  * motor acts along x; the Cartesian robot's mass matrix is diagonal). Its
- * armature/mechanical poles are complex, so there is no single time
- * constant: the whole trajectory is compared with the closed form, and the
- * no-load speed within 2 %. */
+ * armature/mechanical poles are complex (τ_m = J R/K² = 1.9 ms, L/R =
+ * 1.5 ms), so there is no single time constant: the whole trajectory is
+ * compared with the closed form over 0.2 s (~100 τ_m, to steady state), at
+ * physics step h; max |Δv| and |Δi| are returned. */
+static void prismatic_motor_run(double h, int friction, double *dv_rel, double *di_rel, double *ss_rel)
+{
+    wt_robot_desc d;
+    wt_test_preset("pp_gantry", &d);
+    const wt_robot *r = &d.robot;
+    const wt_joint *j = &r->j[1];
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.gravity_on = 0;
+    c.friction_on = friction;
+    c.dt_s = h;
+    wt_sim *s = make_sim(&d, &c);
+    motor_model m;
+    memset(&m, 0, sizeof m);
+    m.R = j->motor.R_ohm;
+    m.L = j->motor.L_H;
+    m.K = (double)j->motor.gear * j->motor.kM_Nm_per_A;
+    m.J = (double)j->link.mass_kg + r->torch.mass_kg + r->payload.mass_kg +
+          (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
+    m.b = friction ? j->motor.kv : 0;
+    m.tc = friction ? j->motor.coulomb : 0;
+    m.u = 10.0;
+    motor_model_init(&m);
+    const double u[2] = { 0, m.u };
+    assert_int_equal(wt_sim_set_voltages(s, u, 2), 0);
+    double worst_w = 0, worst_i = 0, other = 0;
+    const long steps = lround(0.2 / h);
+    for (long k = 1; k <= steps; ++k) {
+        assert_int_equal(wt_sim_step(s, 1), 0);
+        const wt_sim_truth t = truth(s);
+        double ia, wa;
+        motor_model_at(&m, t.t_s, &ia, &wa);
+        worst_w = fmax(worst_w, fabs(t.qd[1] - wa));
+        worst_i = fmax(worst_i, fabs(t.i_A[1] - ia));
+        other = fmax(other, fabs(t.qd[0]));
+    }
+    /* The other axis is not disturbed: with friction its stiction holds it
+     * (1e-9 m/s); without, nothing does, and ODE's velocity-level
+     * constraint projection of the two slides couples them at the 1e-8
+     * level of the x speed (measured 1.1e-9 m/s, 8e-9 of v_ss): limit 1e-7 of v_ss. */
+    print_message("  (y axis: max |q̇| %.3g m/s)\n", other);
+    assert_true(other < (friction ? 1e-9 : 1e-7 * m.xss[1]));
+    const wt_sim_truth t = truth(s);
+    *ss_rel = fabs(t.qd[1] - m.xss[1]) / m.xss[1];
+    *dv_rel = worst_w / m.xss[1];
+    *di_rel = worst_i / (m.u / m.R);
+    wt_sim_destroy(s);
+}
+
+/* At the default step, with friction: the no-load speed within 2 % (issue 5)
+ * and the trajectory within 0.1 % of the final speed and of the stall
+ * current u/R (tighter than the issue's 1 %, so a first-order coupling
+ * fails: the earlier scheme was off by 1.25 % here once the rotor inertia
+ * became 2e-5 kg·m²; measured now 7.7e-5 and 8.7e-5). */
 static void test_motor_free_prismatic(void **state)
+{
+    (void)state;
+    double dv, di, ss;
+    prismatic_motor_run(1e-4, 1, &dv, &di, &ss);
+    print_message("motor prismatic: no-load speed %.2e rel, max |Δv| %.3g of v_ss, max |Δi| %.3g of u/R\n", ss, dv,
+                  di);
+    assert_true(ss < 0.02);
+    assert_true(dv < 1e-3);
+    assert_true(di < 1e-3);
+}
+
+/* The order of the motor/mechanics integration: halving the step divides
+ * the trajectory error by 4 (second order; a first-order scheme gives 2).
+ * Without friction, so that the only error is the time stepping: with
+ * Coulomb friction, the breakaway instant t0 = 6.4 µs lies inside the first
+ * step and the friction impulse of that step is τc·h instead of
+ * τc·(h − t0) + ∫0^t0 K i dt, an h-independent offset of ≈ τc·t0/(2J) =
+ * 9e-7 m/s (7e-6 of v_ss) that floors the error below h ≈ 2.5e-5 s.
+ * Measured ratios 3.99–4.0 (h = 200, 100, 50, 25 µs); bounds [3.6, 4.4]. */
+static void test_motor_integration_order(void **state)
+{
+    (void)state;
+    const double hs[4] = { 2e-4, 1e-4, 5e-5, 2.5e-5 };
+    double ev[4], ei[4], ss;
+    for (int k = 0; k < 4; ++k) {
+        prismatic_motor_run(hs[k], 0, &ev[k], &ei[k], &ss);
+        print_message("motor order: h %.3g s: max |Δv| %.4g of v_ss, max |Δi| %.4g of u/R%s", hs[k], ev[k], ei[k],
+                      k ? "" : "\n");
+        if (k) print_message(" (ratios %.3f, %.3f)\n", ev[k - 1] / ev[k], ei[k - 1] / ei[k]);
+    }
+    for (int k = 1; k < 4; ++k) {
+        assert_true(ev[k - 1] / ev[k] > 3.6 && ev[k - 1] / ev[k] < 4.4);
+        assert_true(ei[k - 1] / ei[k] > 3.6 && ei[k - 1] / ei[k] < 4.4);
+    }
+}
+
+/* ------------------------------------------------------------------ brakes */
+
+/* One encoder count of joint j, in rad | m (the drift unit of the tests). */
+static double count_size(const wt_joint *j)
+{
+    return 2 * M_PI / ((double)j->motor.gear * j->motor.encoder_cpr);
+}
+
+/* Run `periods` with the voltages u, return the largest |q − q0| of each
+ * joint in counts. */
+static void drift_counts(wt_sim *s, const double u[], int periods, double out[])
+{
+    const wt_robot *r = &wt_sim_robot(s)->robot;
+    const wt_sim_truth t0 = truth(s);
+    for (int i = 0; i < r->n; ++i) out[i] = 0;
+    wt_sim_set_voltages(s, u, r->n);
+    for (int k = 0; k < periods; ++k) {
+        assert_int_equal(wt_sim_step_period(s), 0);
+        const wt_sim_truth t = truth(s);
+        for (int i = 0; i < r->n; ++i) out[i] = fmax(out[i], fabs(t.q[i] - t0.q[i]) / count_size(&r->j[i]));
+    }
+}
+
+/* Engaged brakes (the state at creation) hold the arm against gravity with
+ * the motors at 0 V for 2 s with < 1 count of drift on every joint: rtt
+ * (the vertical axis L2 carries 96 N), ur5 with the upper arm horizontal
+ * (the shoulder carries its largest gravity torque, printed from the
+ * firmware's G(q)), and rr_planar with the full supply on both motors (the
+ * automatic rating is twice stall + gravity). Measured drifts are ~1e-6
+ * count (the stick anchor holds to ~1e-12 rad | m). */
+static void test_brakes_hold(void **state)
+{
+    (void)state;
+    const char *names[3] = { "rtt", "ur5", "rr_planar" };
+    for (int p = 0; p < 3; ++p) {
+        wt_robot_desc d;
+        wt_test_preset(names[p], &d);
+        const wt_robot *r = &d.robot;
+        const int n = r->n;
+        wt_sim *s = NULL;
+        char err[256];
+        assert_int_equal(wt_sim_create(&d, NULL, &s, err, sizeof err), 0); /* defaults: braked */
+        assert_int_equal(wt_sim_brakes(s), (1u << n) - 1u);
+        assert_int_equal(truth(s).brakes, (1u << n) - 1u);
+        double q[WT_MAX_JOINTS], u[WT_MAX_JOINTS] = { 0 };
+        for (int i = 0; i < n; ++i) q[i] = r->j[i].q_home;
+        if (p == 1) {
+            q[1] = 0; /* upper arm horizontal */
+            q[2] = 0;
+        }
+        if (p == 2)
+            for (int i = 0; i < n; ++i) u[i] = r->j[i].motor.supply_V;
+        assert_int_equal(wt_sim_set_state(s, q, NULL, NULL, n), 0);
+        wt_dyn_model_f64 dm;
+        double G[WT_MAX_JOINTS];
+        assert_int_equal(wt_dyn_model_init_f64(&dm, r, WT_DYN_TRUE), WT_OK);
+        assert_int_equal(wt_dyn_gravity_f64(&dm, q, G), WT_OK);
+        double dr[WT_MAX_JOINTS];
+        drift_counts(s, u, 2000, dr);
+        const wt_sim_config *c = wt_sim_get_config(s);
+        for (int i = 0; i < n; ++i) {
+            print_message("%s joint %d braked 2 s: gravity %.4g, rating %.4g (N·m | N), drift %.3g count\n", d.name,
+                          i + 1, G[i], c->brake_hold[i], dr[i]);
+            assert_true(dr[i] < 1.0);
+            assert_true(c->brake_hold[i] > fabs(G[i]));
+        }
+        if (p == 0) assert_true(fabs(G[1]) > 90);  /* the tests are not vacuous */
+        if (p == 1) assert_true(fabs(G[1]) > 50);
+        wt_sim_destroy(s);
+    }
+}
+
+/* Released, rtt's vertical axis falls as physics says: column and radial arm
+ * braked (the carriage's motion is then one degree of freedom, decoupled
+ * from S3: L2 ⟂ S3), motor shorted (0 V) so the back-EMF brakes the fall.
+ * Mirrored (ω̃ = −q̇, ĩ = −i) this is motor_model with u = 0 and F = m·g
+ * (m = carriage + arm + torch + payload), J = m + gear²J_rotor. The speed
+ * and current follow the closed form within 1e-3 of the terminal speed
+ * and of its current (the motor tests' tolerance); the braked joints do
+ * not move (< 1 count). */
+static void test_brake_release_falls(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rtt", &d);
+    const wt_robot *r = &d.robot;
+    const wt_joint *j = &r->j[1];
+    wt_sim *s = NULL;
+    char err[256];
+    assert_int_equal(wt_sim_create(&d, NULL, &s, err, sizeof err), 0);
+    assert_int_equal(wt_sim_set_brakes(s, 5u), 0); /* release L2 only */
+    assert_int_equal(wt_sim_brakes(s), 5u);
+    motor_model m;
+    memset(&m, 0, sizeof m);
+    const double mass = (double)j->link.mass_kg + r->j[2].link.mass_kg + r->torch.mass_kg + r->payload.mass_kg;
+    m.R = j->motor.R_ohm;
+    m.L = j->motor.L_H;
+    m.K = (double)j->motor.gear * j->motor.kM_Nm_per_A;
+    m.J = mass + (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
+    m.b = j->motor.kv;
+    m.tc = j->motor.coulomb;
+    m.u = 0;
+    m.F = mass * -(double)r->gravity_m_s2[2];
+    motor_model_init(&m);
+    const wt_sim_truth t0 = truth(s);
+    double worst_w = 0, worst_i = 0, other = 0;
+    for (int k = 1; k <= 2000; ++k) {
+        assert_int_equal(wt_sim_step(s, 1), 0);
+        const wt_sim_truth t = truth(s);
+        double ia, wa;
+        motor_model_at(&m, t.t_s, &ia, &wa);
+        worst_w = fmax(worst_w, fabs(-t.qd[1] - wa));
+        worst_i = fmax(worst_i, fabs(-t.i_A[1] - ia));
+        other = fmax(other, fmax(fabs(t.q[0] - t0.q[0]) / count_size(&r->j[0]),
+                                 fabs(t.q[2] - t0.q[2]) / count_size(&r->j[2])));
+    }
+    const wt_sim_truth t = truth(s);
+    print_message("rtt L2 released, shorted motor: fell %.4g m in 0.2 s at %.5f m/s (terminal %.5f), max |Δv| %.3g of "
+                  "it, max |Δi| %.3g of %.4g A; braked joints moved %.3g count\n",
+                  t0.q[1] - t.q[1], t.qd[1], -m.xss[1], worst_w / m.xss[1], worst_i / fabs(m.xss[0]), -m.xss[0], other);
+    assert_true(t.q[1] < t0.q[1] - 1e-3); /* it fell */
+    assert_true(worst_w < 1e-3 * m.xss[1]);
+    assert_true(worst_i < 1e-3 * fabs(m.xss[0]));
+    assert_true(other < 1.0);
+    wt_sim_destroy(s);
+}
+
+/* The rating is a bound, sharply: rtt's L2 with the motor circuit open
+ * (nothing but gravity, friction and the brake act; column and arm braked)
+ * needs m·g − τc = 92.1 N of brake. Rated 3 % above that it holds (< 1 count
+ * in 0.5 s); 3 % below it slips and falls against the brake's rated force,
+ * J v̇ = −(m g − τc − hold) − kv v, v(t) = v_ss (1 − e^{−kv t/J}): within
+ * 1e-3 of the final speed. And a revolute joint driven beyond its rating:
+ * ur5's shoulder, every brake engaged (automatic ratings), motors open, a
+ * joint force 20 N·m beyond G + rating + τc: the shoulder alone turns, and
+ * its q̈ after 10 steps matches the firmware's one-joint equation
+ * M22 q̈2 = τ2 − (c + G)2 − rating − τc − kv q̇2 to 1e-3 (the others stay). */
+static void test_brake_rating_slips(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rtt", &d);
+    const wt_robot *r = &d.robot;
+    const wt_joint *j = &r->j[1];
+    const double mass = (double)j->link.mass_kg + r->j[2].link.mass_kg + r->torch.mass_kg + r->payload.mass_kg;
+    const double need = mass * -(double)r->gravity_m_s2[2] - j->motor.coulomb;
+    const double Jm = mass + (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
+    for (int above = 1; above >= 0; --above) {
+        wt_sim_config c;
+        wt_sim_config_default(&c);
+        c.motors_on = 0;
+        c.brake_hold[1] = (above ? 1.03 : 0.97) * need;
+        wt_sim *s = NULL;
+        char err[256];
+        assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), 0);
+        const wt_sim_truth t0 = truth(s);
+        const double b = j->motor.kv, vss = -(need - c.brake_hold[1]) / b;
+        double worst = 0;
+        for (int k = 1; k <= 5000; ++k) {
+            assert_int_equal(wt_sim_step(s, 1), 0);
+            const wt_sim_truth t = truth(s);
+            if (!above) worst = fmax(worst, fabs(t.qd[1] - vss * (1 - exp(-b * t.t_s / Jm))));
+        }
+        const wt_sim_truth t = truth(s);
+        const double dq = (t.q[1] - t0.q[1]) / count_size(j);
+        print_message("rtt L2, brake %.2f × (m g − τc): moved %.4g count in 0.5 s%s", above ? 1.03 : 0.97, dq,
+                      above ? "\n" : "");
+        if (above) {
+            assert_true(fabs(dq) < 1.0);
+        } else {
+            print_message(", v %.5f m/s, max |Δv| %.3g of v(0.5 s)\n", t.qd[1], worst / fabs(t.qd[1]));
+            assert_true(dq < -1000);
+            assert_true(worst < 1e-3 * fabs(t.qd[1]));
+        }
+        wt_sim_destroy(s);
+    }
+
+    /* ur5's shoulder beyond its rating */
+    wt_test_preset("ur5", &d);
+    r = &d.robot;
+    const int n = r->n;
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.motors_on = 0;
+    wt_sim *s = NULL;
+    char err[256];
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), 0);
+    double q[WT_MAX_JOINTS];
+    for (int i = 0; i < n; ++i) q[i] = r->j[i].q_home;
+    q[1] = 0;
+    q[2] = 0;
+    assert_int_equal(wt_sim_set_state(s, q, NULL, NULL, n), 0);
+    wt_dyn_model_f64 dm;
+    double G[WT_MAX_JOINTS], tau[WT_MAX_JOINTS] = { 0 };
+    assert_int_equal(wt_dyn_model_init_f64(&dm, r, WT_DYN_TRUE), WT_OK);
+    assert_int_equal(wt_dyn_gravity_f64(&dm, q, G), WT_OK);
+    const double hold = wt_sim_get_config(s)->brake_hold[1], tc = r->j[1].motor.coulomb, kv = r->j[1].motor.kv;
+    tau[1] = G[1] + hold + tc + 20.0;
+    assert_int_equal(wt_sim_set_joint_force(s, tau, n), 0);
+    assert_int_equal(wt_sim_step(s, 10), 0);
+    const wt_sim_truth t = truth(s);
+    double M[WT_MAX_JOINTS * WT_MAX_JOINTS], cg[WT_MAX_JOINTS];
+    assert_int_equal(wt_dyn_mass_f64(&dm, t.q, M), WT_OK);
+    double qd1[WT_MAX_JOINTS] = { 0 };
+    qd1[1] = t.qd[1];
+    assert_int_equal(wt_dyn_rnea_f64(&dm, t.q, qd1, NULL, cg), WT_OK);
+    const double want = (tau[1] - cg[1] - hold - tc - kv * t.qd[1]) / M[1 * n + 1];
+    double others = 0;
+    for (int i = 0; i < n; ++i)
+        if (i != 1) others = fmax(others, fabs(t.q[i] - q[i]) / count_size(&r->j[i]));
+    print_message("ur5 shoulder, 20 N·m beyond G + rating %.5g N·m: q̈ %.6g vs %.6g rad/s², others moved %.3g count\n",
+                  hold, t.qdd[1], want, others);
+    assert_true(want > 1.0);
+    assert_true(fabs(t.qdd[1] - want) < 1e-3 * want);
+    assert_true(others < 1.0);
+    wt_sim_destroy(s);
+}
+
+/* Engaging a moving joint stops it at the brake's rate and holds it:
+ * pp_gantry's x slide at 0.3 m/s (gravity off, motor open), brake rated
+ * F0 = 100 N: J v̇ = −(F0 + τc) − kv v stops at
+ * t_s = (J/kv) ln(1 + kv v0/(F0 + τc)): it comes to rest in the step that
+ * contains t_s, then stays (< 1e-7 m/s, the row's creep bound; < 1e-9 m). The API: engaged at creation by default
+ * (10 V on rr_planar moves nothing), released on request, bad masks. */
+static void test_brake_engage_and_api(void **state)
 {
     (void)state;
     wt_robot_desc d;
@@ -239,36 +575,59 @@ static void test_motor_free_prismatic(void **state)
     wt_sim_config c;
     wt_sim_config_default(&c);
     c.gravity_on = 0;
-    wt_sim *s = make_sim(&d, &c);
-    motor_model m;
-    m.R = j->motor.R_ohm;
-    m.L = j->motor.L_H;
-    m.K = (double)j->motor.gear * j->motor.kM_Nm_per_A;
-    m.J = (double)j->link.mass_kg + r->torch.mass_kg + r->payload.mass_kg +
-          (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
-    m.b = j->motor.kv;
-    m.tc = j->motor.coulomb;
-    m.u = 10.0;
-    motor_model_init(&m);
-    const double u[2] = { 0, m.u };
-    assert_int_equal(wt_sim_set_voltages(s, u, 2), 0);
-    double worst_w = 0, worst_i = 0;
-    for (int k = 1; k <= 2000; ++k) {
+    c.motors_on = 0;
+    c.brakes_engaged_at_start = 0;
+    c.brake_hold[1] = 100;
+    wt_sim *s = NULL;
+    char err[256];
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), 0);
+    assert_int_equal(wt_sim_brakes(s), 0u);
+    const double q0[2] = { 0.4, 0 }, qd0[2] = { 0, 0.3 };
+    assert_int_equal(wt_sim_set_state(s, q0, qd0, NULL, 2), 0);
+    assert_int_equal(wt_sim_set_brakes(s, 2u), 0);
+    const double Jm = (double)j->link.mass_kg + r->torch.mass_kg + r->payload.mass_kg +
+                      (double)j->motor.gear * j->motor.gear * j->motor.rotor_inertia_kg_m2;
+    const double F0 = 100 + j->motor.coulomb, kv = j->motor.kv;
+    const double ts = Jm / kv * log(1 + kv * 0.3 / F0);
+    double t_stop = -1, q_stop = 0;
+    for (int k = 1; k <= 1000; ++k) {
         assert_int_equal(wt_sim_step(s, 1), 0);
         const wt_sim_truth t = truth(s);
-        double ia, wa;
-        motor_model_at(&m, t.t_s, &ia, &wa);
-        worst_w = fmax(worst_w, fabs(t.qd[1] - wa));
-        worst_i = fmax(worst_i, fabs(t.i_A[1] - ia));
-        assert_true(fabs(t.qd[0]) < 1e-9); /* the other axis is not disturbed */
+        /* at rest: |q̇| within the stiction row's creep, coulomb_cfm·force = 1e-8 m/s */
+        if (t_stop < 0 && fabs(t.qd[1]) < 1e-7) {
+            t_stop = t.t_s;
+            q_stop = t.q[1];
+        }
+        if (t_stop >= 0) assert_true(fabs(t.qd[1]) < 1e-7 && fabs(t.q[1] - q_stop) < 1e-9);
     }
-    const wt_sim_truth t = truth(s);
-    const double rel = fabs(t.qd[1] - m.xss[1]) / m.xss[1];
-    print_message("motor prismatic: no-load %.6f vs %.6f m/s (%.2e rel), max |Δv| %.3g m/s, max |Δi| %.3g A\n",
-                  t.qd[1], m.xss[1], rel, worst_w, worst_i);
-    assert_true(rel < 0.02);
-    assert_true(worst_w < 0.01 * m.xss[1]);
-    assert_true(worst_i < 0.01 * m.u / m.R);
+    print_message("pp_gantry x braked at 0.3 m/s: stopped at t = %.5f s (closed form %.5f s)\n", t_stop, ts);
+    assert_true(t_stop > ts - 1e-9 && t_stop <= ts + 1e-4 + 1e-9);
+    assert_int_equal(wt_sim_set_brakes(s, 4u), -EINVAL);
+    assert_int_equal(wt_sim_set_brakes(NULL, 0), -EINVAL);
+    assert_int_equal(wt_sim_brakes(NULL), 0u);
+    wt_sim_destroy(s);
+
+    wt_sim_config_default(&c);
+    c.brake_hold[0] = -1;
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
+    assert_non_null(strstr(err, "brake_hold"));
+    c.brake_hold[0] = NAN;
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
+    wt_sim_config_default(&c);
+    c.brakes_engaged_at_start = 2;
+    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
+
+    /* braked at creation: 10 V moves nothing until released */
+    wt_test_preset("rr_planar", &d);
+    assert_int_equal(wt_sim_create(&d, NULL, &s, err, sizeof err), 0);
+    const double u[2] = { 10, 10 };
+    double dr[2];
+    drift_counts(s, u, 200, dr);
+    assert_true(dr[0] < 1 && dr[1] < 1);
+    assert_int_equal(wt_sim_set_brakes(s, 0), 0);
+    drift_counts(s, u, 200, dr);
+    print_message("rr_planar at 10 V: braked < 1 count, released %.0f and %.0f counts in 0.2 s\n", dr[0], dr[1]);
+    assert_true(dr[0] > 1000 && dr[1] > 1000);
     wt_sim_destroy(s);
 }
 
@@ -1100,6 +1459,11 @@ int main(void)
         cmocka_unit_test(test_motor_free_revolute),
         cmocka_unit_test(test_motor_current_time_constant),
         cmocka_unit_test(test_motor_free_prismatic),
+        cmocka_unit_test(test_motor_integration_order),
+        cmocka_unit_test(test_brakes_hold),
+        cmocka_unit_test(test_brake_release_falls),
+        cmocka_unit_test(test_brake_rating_slips),
+        cmocka_unit_test(test_brake_engage_and_api),
         cmocka_unit_test(test_energy_free_swing),
         cmocka_unit_test(test_encoder_quantisation),
         cmocka_unit_test(test_encoder_noise),

@@ -10,9 +10,13 @@
 // RigidBodyInertia (COM and inertia about the COM, in DH frame i — KDL's
 // segment tip frame), with torch and payload added to the last segment.
 //
-// Other references plug in through `ref_dynamics`: to check the firmware's
-// own model, implement forward() with its wt_*_f64 functions and add an
-// instance to references() — nothing else changes.
+// The second reference is the firmware's own model (firmware/wt_dyn.h, the
+// double twin of what the controller runs): wt_dyn_model_init_f64 with
+// WT_DYN_EE (torch + payload on the flange) and WT_DYN_ROTOR when the rotor
+// is on, M from wt_dyn_mass_f64, c + G from one wt_dyn_rnea_f64 pass with
+// q̈ = 0, q̈ = M⁻¹(τ − c − G) by Cholesky. It shares nothing with the
+// simulator but the robot file and wt_fk_frames_f64 (which the simulator
+// uses only to place its bodies).
 //
 // How ODE's acceleration is measured: set the state, apply τ, run 50 physics
 // steps at the default 0.1 ms, then q̈ = (q̇_after − q̇_before)/h over one more
@@ -50,6 +54,7 @@ extern "C" {
 }
 
 #include "sim.h"
+#include "wt_dyn.h"
 
 namespace {
 
@@ -127,11 +132,38 @@ struct kdl_dynamics : ref_dynamics {
     }
 };
 
+struct firmware_dynamics : ref_dynamics {
+    int n;
+    wt_dyn_model_f64 m;
+
+    firmware_dynamics(const wt_robot &r, bool rotor) : n(r.n)
+    {
+        if (wt_dyn_model_init_f64(&m, &r, rotor ? WT_DYN_TRUE : WT_DYN_EE) != WT_OK)
+            fail_msg("wt_dyn_model_init_f64 failed");
+    }
+    const char *name() const override { return "firmware wt_dyn"; }
+
+    void forward(const double q[], const double qd[], const double tau[], double qdd[]) override
+    {
+        double M[WT_MAX_JOINTS * WT_MAX_JOINTS], cg[WT_MAX_JOINTS];
+        if (wt_dyn_mass_f64(&m, q, M) != WT_OK) fail_msg("wt_dyn_mass_f64 failed");
+        if (wt_dyn_rnea_f64(&m, q, qd, nullptr, cg) != WT_OK) fail_msg("wt_dyn_rnea_f64 failed"); // c + G
+        Eigen::MatrixXd Me(n, n);
+        Eigen::VectorXd rhs(n);
+        for (int i = 0; i < n; ++i) {
+            for (int k = 0; k < n; ++k) Me(i, k) = M[i * n + k];
+            rhs(i) = tau[i] - cg[i];
+        }
+        const Eigen::VectorXd a = Me.llt().solve(rhs);
+        for (int i = 0; i < n; ++i) qdd[i] = a(i);
+    }
+};
+
 std::vector<std::unique_ptr<ref_dynamics>> references(const wt_robot &r, bool rotor)
 {
     std::vector<std::unique_ptr<ref_dynamics>> v;
     v.emplace_back(new kdl_dynamics(r, rotor));
-    // v.emplace_back(new firmware_dynamics(r, rotor));   // wt_dyn *_f64, when it lands
+    v.emplace_back(new firmware_dynamics(r, rotor));
     return v;
 }
 
@@ -178,12 +210,13 @@ static void compare_presets(bool rotor, uint64_t seed)
         c.friction_on = 0; // the rigid-body model has no friction terms
         c.motors_on = 0;   // joint forces come from wt_sim_set_joint_force
         c.rotor_inertia_on = rotor ? 1 : 0;
+        c.brakes_engaged_at_start = 0;
         wt_sim *s = nullptr;
         char err[512];
         if (wt_sim_create(&d, &c, &s, err, sizeof err)) fail_msg("%s", err);
         auto refs = references(r, rotor);
         kdl_dynamics inputs(r, rotor); // only to scale the random joint forces
-        double worst = 0, sum = 0;
+        double worst[4] = {0}, sum[4] = {0}, refdiff = 0;
         int samples = 0;
         for (int k = 0; k < 100; ++k) {
             double q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], tau[WT_MAX_JOINTS];
@@ -213,17 +246,33 @@ static void compare_presets(bool rotor, uint64_t seed)
             wt_sim_get_stats(s, &st1);
             if (st1.stop_steps != st0.stop_steps) continue; // touched a stop: not free dynamics
             ++samples;
-            for (auto &ref : refs) {
+            double a0[WT_MAX_JOINTS] = {0};
+            for (size_t ri = 0; ri < refs.size(); ++ri) {
+                auto &ref = refs[ri];
                 double a[WT_MAX_JOINTS];
                 ref->forward(before.q, before.qd, tau, a);
+                // The references agree with each other to roundoff (both are
+                // the rigid-body model of the same file, computed in double by
+                // different algorithms): 1e-9 of max |q̈|, measured ≤ 1.1e-14.
+                if (ri == 0)
+                    for (int i = 0; i < n; ++i) a0[i] = a[i];
+                else {
+                    double am = 0, em = 0;
+                    for (int i = 0; i < n; ++i) {
+                        am = std::fmax(am, std::fabs(a0[i]));
+                        em = std::fmax(em, std::fabs(a[i] - a0[i]));
+                    }
+                    refdiff = std::fmax(refdiff, em / am);
+                    if (em > 1e-9 * am) fail_msg("%s: %s and %s disagree by %.3g", d.name, refs[0]->name(), ref->name(), em / am);
+                }
                 double amax = 0, emax = 0;
                 for (int i = 0; i < n; ++i) {
                     amax = std::fmax(amax, std::fabs(a[i]));
                     emax = std::fmax(emax, std::fabs(after.qdd[i] - a[i]));
                 }
                 const double rel = emax / amax;
-                worst = std::fmax(worst, rel);
-                sum += rel;
+                worst[ri] = std::fmax(worst[ri], rel);
+                sum[ri] += rel;
                 if (rel > 0.01) {
                     char buf[512];
                     int o = snprintf(buf, sizeof buf, "%s vs %s, sample %d:", d.name, ref->name(), k);
@@ -233,8 +282,10 @@ static void compare_presets(bool rotor, uint64_t seed)
                 }
             }
         }
-        print_message("%-9s rotor %s: %d samples, ODE vs KDL q̈: worst %.2e, mean %.2e (relative to max |q̈|)\n",
-                      d.name, rotor ? "on " : "off", samples, worst, sum / samples);
+        for (size_t ri = 0; ri < refs.size(); ++ri)
+            print_message("%-9s rotor %s: %d samples, ODE vs %-15s q̈: worst %.2e, mean %.2e (relative to max |q̈|)\n",
+                          d.name, rotor ? "on " : "off", samples, refs[ri]->name(), worst[ri], sum[ri] / samples);
+        print_message("%-9s rotor %s: references agree to %.2e\n", d.name, rotor ? "on " : "off", refdiff);
         assert_true(samples >= 90);
         wt_sim_destroy(s);
     }
