@@ -142,6 +142,88 @@ struct Rng {
     }
 };
 
+// The armature circuit L di/dt = u − R i − ke·w(t) over one step of length h
+// for a rotor speed w that ramps linearly from w0 to the (unknown) w1: exact
+// for that input (docs/sim.md, "Motor and gear"). With dw = w1 − w0:
+//     mean current  ī  = ibar0 − kbar·dw,    end current  i(h) = i1_0 − k1·dw
+// so the motor force gear·kM·ī is affine in the end-of-step joint rate, and
+// its dw part goes into the implicit joint row. x = hR/L; φ = (1 − e^−x)/x is
+// the mean of e^(−t/τe) over the step; a1 = 1 − φ and am = 1/2 − a1/x are the
+// end value and mean of the unit ramp response (in units of h·slope). They
+// depend only on h, R, L (and D), so they are computed once per joint.
+struct ArmCoef {
+    double e = 0, phi = 0, kbar = 0, k1 = 0; // kbar = am·ke/R, k1 = a1·ke/R
+    double kt = 0, ke = 0, cm = 0;           // cm = kt·kbar, the row's motor damping
+};
+
+ArmCoef armature_coef(const wt_motor &m, double h, double D)
+{
+    ArmCoef a;
+    const double R = m.R_ohm, L = m.L_H;
+    a.kt = (double)m.gear * m.kM_Nm_per_A;
+    a.ke = (double)m.gear * m.kw_V_s_per_rad;
+    double a1, am;
+    if (L > 0) {
+        const double x = h * R / L;
+        a.e = std::exp(-x);
+        if (x < 1e-2) { // series: 1 − φ and 1/2 − (1 − φ)/x cancel digits for small x
+            const double x2 = x * x, x3 = x2 * x, x4 = x3 * x, x5 = x4 * x;
+            a1 = x / 2 - x2 / 6 + x3 / 24 - x4 / 120 + x5 / 720;
+            am = x / 6 - x2 / 24 + x3 / 120 - x4 / 720 + x5 / 5040;
+            a.phi = 1 - a1;
+        } else {
+            a.phi = -std::expm1(-x) / x;
+            a1 = 1 - a.phi;
+            am = 0.5 - a1 / x;
+        }
+    } else {
+        // L = 0: i = (u − ke·w)/R at every instant. The ramp's mean is the
+        // trapezoidal rule (am = 1/2), which for a back-EMF damping kt·ke/R
+        // much stiffer than the joint's inertia (h·kt·ke/R > D) would ring;
+        // then use the end-of-step speed alone (implicit Euler, am = 1).
+        a.e = 0;
+        a.phi = 0;
+        a1 = 1;
+        am = a.kt * a.ke / R * h > D ? 1.0 : 0.5;
+    }
+    a.kbar = am * a.ke / R;
+    a.k1 = a1 * a.ke / R;
+    a.cm = a.kt * a.kbar;
+    return a;
+}
+
+// The step's explicit parts: ī and i(h) for dw = 0.
+struct Armature {
+    double ibar0 = 0, i1_0 = 0;
+};
+
+Armature armature_step(const ArmCoef &a, double u, double R, double i0, double w0)
+{
+    const double y0 = (u - a.ke * w0) / R; // the current the circuit tends to at speed w0
+    Armature r;
+    r.ibar0 = y0 + (i0 - y0) * a.phi;
+    r.i1_0 = y0 + (i0 - y0) * a.e;
+    return r;
+}
+
+// Set an ODE joint parameter only when it changes (the setters are not free
+// and most rows keep their parameters from step to step).
+inline void amotor_param(dJointID j, int param, double x, double &cache)
+{
+    if (x != cache) { // NaN-initialised: the first call always sets
+        dJointSetAMotorParam(j, param, x);
+        cache = x;
+    }
+}
+
+inline void lmotor_param(dJointID j, int param, double x, double &cache)
+{
+    if (x != cache) {
+        dJointSetLMotorParam(j, param, x);
+        cache = x;
+    }
+}
+
 void set_err(char *err, size_t len, const char *fmt, const char *a = "", double x = 0)
 {
     if (err && len) snprintf(err, len, fmt, a, x);
@@ -167,6 +249,16 @@ struct wt_sim {
     double q_stick[WT_MAX_JOINTS] = {}; // stiction anchor (see step_once)
     double w_rotor[WT_MAX_JOINTS] = {}; // rotor speed, joint side (see step_once)
     bool slipping[WT_MAX_JOINTS] = {};  // the Coulomb force was at its bound in the last step
+    // Per joint, constant for the world (set by build()): armature coefficients,
+    // the implicit row's coefficients, and the last values given to ODE.
+    ArmCoef armc[WT_MAX_JOINTS];
+    bool motor_on[WT_MAX_JOINTS] = {};  // a motor circuit is simulated
+    double kv[WT_MAX_JOINTS] = {}, theta_kv[WT_MAX_JOINTS] = {}, row_cw[WT_MAX_JOINTS] = {},
+           row_ctot[WT_MAX_JOINTS] = {};
+    double row_vel[WT_MAX_JOINTS] = {};                           // cache: damper row target
+    double coul_fmax[WT_MAX_JOINTS] = {}, coul_vel[WT_MAX_JOINTS] = {}; // cache: Coulomb row
+    bool coul_enabled[WT_MAX_JOINTS] = {};
+    bool stop_mode[WT_MAX_JOINTS] = {}; // on a stop: the stop row is on (see build)
     uint32_t brake_mask = 0;            // engaged holding brakes (bit k = joint k+1)
     double brake_hold[WT_MAX_JOINTS] = {}; // their holding torque | force (cfg, automatic values resolved)
     dJointID eefix = nullptr;
@@ -385,20 +477,21 @@ int build(wt_sim *s)
             dJointSetHingeAnchor(h, o.x(), o.y(), o.z());
             dJointSetHingeAxis(h, z.x(), z.y(), z.z());
             s->joint[k] = h;
-            // AMotor in user mode, two rows on the joint axis:
-            // 0 = stop (angle supplied unwrapped), 1 = viscous + rotor.
+            // The stop: an AMotor in user mode with one row on the joint axis,
+            // fed the unwrapped angle (ODE's hinge limits work only within
+            // ±π). Enabled only while the joint is on a stop. The viscous +
+            // rotor + motor row is the hinge's own motor row (build_rows).
             dJointID a = dJointCreateAMotor(s->world, nullptr);
             dJointAttach(a, s->link[k], parent);
             dJointSetAMotorMode(a, dAMotorUser);
-            dJointSetAMotorNumAxes(a, 2);
-            for (int ax = 0; ax < 2; ++ax) dJointSetAMotorAxis(a, ax, 1, z.x(), z.y(), z.z());
+            dJointSetAMotorNumAxes(a, 1);
+            dJointSetAMotorAxis(a, 0, 1, z.x(), z.y(), z.z());
             dJointSetAMotorParam(a, dParamLoStop, j.q_min);
             dJointSetAMotorParam(a, dParamHiStop, j.q_max);
             dJointSetAMotorParam(a, dParamStopERP, c.stop_erp);
             dJointSetAMotorParam(a, dParamStopCFM, c.stop_cfm);
             dJointSetAMotorParam(a, dParamBounce, 0);
             dJointSetAMotorParam(a, dParamFMax, 0);
-            dJointSetAMotorParam(a, dParamFMax2, 0);
             s->rows[k] = a;
             // The Coulomb row alone, so its force can be read back.
             dJointID cr = dJointCreateAMotor(s->world, nullptr);
@@ -420,9 +513,12 @@ int build(wt_sim *s)
             dJointSetSliderParam(sl, dParamBounce, 0);
             dJointSetSliderParam(sl, dParamFMax, 0);
             s->joint[k] = sl;
-            // LMotor rows along the axis (ODE adds the linear-torque decoupling,
-            // so the row measures the slide rate in the parent): viscous + rotor,
-            // and separately the Coulomb row.
+            // The viscous + rotor + motor row is the slider's own motor row,
+            // except while the joint is on a stop: then the slider's limit
+            // row is the stop (ODE would otherwise merge motor and limit into
+            // one row) and this LMotor carries the same row (ODE adds the
+            // same linear-torque decoupling to both, so either measures the
+            // slide rate in the parent). Separately, the Coulomb row.
             dJointID l = dJointCreateLMotor(s->world, nullptr);
             dJointAttach(l, s->link[k], parent);
             dJointSetLMotorNumAxes(l, 1);
@@ -439,6 +535,39 @@ int build(wt_sim *s)
         }
         const wt_motor &m = j.motor;
         s->D[k] = (has_motor(j) && c.rotor_inertia_on) ? (double)m.gear * m.gear * m.rotor_inertia_kg_m2 : 0.0;
+        // The implicit joint row (see step_once): its damping c_tot and CFM
+        // are constant; only its target velocity changes from step to step.
+        const double h = c.dt_s;
+        s->motor_on[k] = has_motor(j) && c.motors_on;
+        s->armc[k] = s->motor_on[k] ? armature_coef(m, h, s->D[k]) : ArmCoef();
+        s->kv[k] = c.friction_on ? (double)m.kv : 0.0;
+        // Viscous friction −kv·w̄ with w̄ the step's mean rate (w0 + w1)/2,
+        // the trapezoidal rule (second order, like the motor); if kv·h
+        // exceeds the rotor inertia D (no rotor to bound the joint's inertia
+        // from below: it could ring) the end rate alone (implicit Euler).
+        s->theta_kv[k] = (s->kv[k] > 0 && s->kv[k] * h <= s->D[k]) ? 0.5 : 1.0;
+        s->row_cw[k] = s->D[k] / h + s->armc[k].cm;
+        s->row_ctot[k] = s->row_cw[k] + s->theta_kv[k] * s->kv[k];
+        const double ctot = s->row_ctot[k];
+        const double fmax = ctot > 0 ? dInfinity : 0.0, cfm = ctot > 0 ? 1.0 / ctot : c.cfm;
+        if (j.type == WT_JOINT_REVOLUTE) {
+            dJointSetHingeParam(s->joint[k], dParamFMax, fmax);
+            dJointSetHingeParam(s->joint[k], dParamCFM, cfm);
+            dJointSetAMotorParam(s->coul[k], dParamCFM, c.coulomb_cfm);
+        } else {
+            dJointSetSliderParam(s->joint[k], dParamFMax, fmax);
+            dJointSetSliderParam(s->joint[k], dParamCFM, cfm);
+            dJointSetLMotorParam(s->rows[k], dParamFMax, fmax);
+            dJointSetLMotorParam(s->rows[k], dParamCFM, cfm);
+            dJointSetLMotorParam(s->coul[k], dParamCFM, c.coulomb_cfm);
+        }
+        // The stop joint (revolute) or the LMotor row (prismatic) is enabled
+        // only on a stop; the Coulomb joint only for the steps that need its row.
+        dJointDisable(s->rows[k]);
+        s->stop_mode[k] = false;
+        dJointDisable(s->coul[k]);
+        s->coul_enabled[k] = false;
+        s->row_vel[k] = s->coul_fmax[k] = s->coul_vel[k] = NAN; // nothing cached
     }
     if (ee_body) {
         s->eefix = dJointCreateFixed(s->world, nullptr);
@@ -625,62 +754,14 @@ void make_contact(wt_sim *s)
     s->contact_n = nw;
 }
 
-// The armature circuit L di/dt = u − R i − ke·w(t) over one step of length h
-// for a rotor speed w that ramps linearly from w0 to the (unknown) w1: exact
-// for that input (docs/sim.md, "Motor and gear"). With dw = w1 − w0:
-//     mean current  ī  = ibar0 − kbar·dw,    end current  i(h) = i1_0 − k1·dw
-// so the motor force gear·kM·ī is affine in the end-of-step joint rate, and
-// its dw part goes into the implicit joint row. x = hR/L; φ = (1 − e^−x)/x is
-// the mean of e^(−t/τe) over the step; a1 = 1 − φ and am = 1/2 − a1/x are the
-// end value and mean of the unit ramp response (in units of h·slope).
-struct Armature {
-    double ibar0 = 0, i1_0 = 0, kbar = 0, k1 = 0;
-};
-
-Armature armature_step(double u, double R, double L, double ke, double kt, double i0, double w0, double h, double D)
-{
-    Armature a;
-    const double y0 = (u - ke * w0) / R; // the current the circuit tends to at speed w0
-    double e, phi, a1, am;
-    if (L > 0) {
-        const double x = h * R / L;
-        e = std::exp(-x);
-        if (x < 1e-2) { // series: 1 − φ and 1/2 − (1 − φ)/x cancel digits for small x
-            const double x2 = x * x, x3 = x2 * x, x4 = x3 * x, x5 = x4 * x;
-            a1 = x / 2 - x2 / 6 + x3 / 24 - x4 / 120 + x5 / 720;
-            am = x / 6 - x2 / 24 + x3 / 120 - x4 / 720 + x5 / 5040;
-            phi = 1 - a1;
-        } else {
-            phi = -std::expm1(-x) / x;
-            a1 = 1 - phi;
-            am = 0.5 - a1 / x;
-        }
-    } else {
-        // L = 0: i = (u − ke·w)/R at every instant. The ramp's mean is the
-        // trapezoidal rule (am = 1/2), which for a back-EMF damping ke²/R much
-        // stiffer than the joint's inertia (h·ke·kt/R > D) would ring; then use
-        // the end-of-step speed alone (implicit Euler, am = 1).
-        e = 0;
-        phi = 0;
-        a1 = 1;
-        am = kt * ke / R * h > D ? 1.0 : 0.5;
-    }
-    a.ibar0 = y0 + (i0 - y0) * phi;
-    a.i1_0 = y0 + (i0 - y0) * e;
-    a.kbar = am * ke / R;
-    a.k1 = a1 * ke / R;
-    return a;
-}
-
 // One physics step.
 int step_once(wt_sim *s)
 {
     const wt_sim_config &c = s->cfg;
     const double h = c.dt_s;
     const int n = s->n;
-    double tau[WT_MAX_JOINTS], tc[WT_MAX_JOINTS], w0[WT_MAX_JOINTS], theta_kv[WT_MAX_JOINTS];
+    double tau[WT_MAX_JOINTS], tc[WT_MAX_JOINTS], w0[WT_MAX_JOINTS];
     Armature arm[WT_MAX_JOINTS];
-    bool motor[WT_MAX_JOINTS];
     RowGeom geom[WT_MAX_JOINTS];
     // Coulomb treatment per joint: 0 = the LCP row, ±1 = sliding in that
     // direction, friction applied as the force −τc·sign (see below).
@@ -692,22 +773,15 @@ int step_once(wt_sim *s)
         // The rotor's speed (joint side) at the start of the step: the rate
         // the joint row measured at the end of the last one (see below).
         w0[k] = s->w_rotor[k];
-        motor[k] = has_motor(j) && c.motors_on;
         double tau_m = 0;
-        if (motor[k]) {
-            const double g = m.gear, kt = g * (double)m.kM_Nm_per_A, ke = g * (double)m.kw_V_s_per_rad;
-            arm[k] = armature_step(s->u_V[k], m.R_ohm, m.L_H, ke, kt, s->i_A[k], w0[k], h, s->D[k]);
-            tau_m = kt * arm[k].ibar0; // the explicit part; −kt·kbar·dw is in the row
+        if (s->motor_on[k]) {
+            arm[k] = armature_step(s->armc[k], s->u_V[k], m.R_ohm, s->i_A[k], w0[k]);
+            tau_m = s->armc[k].kt * arm[k].ibar0; // the explicit part; −cm·dw is in the row
         } else {
             arm[k] = Armature();
         }
-        // Viscous friction −kv·w̄ with w̄ the step's mean rate (w0 + w1)/2,
-        // the trapezoidal rule (second order, like the motor); if kv·h
-        // exceeds the rotor inertia D (no rotor to bound the joint's inertia
-        // from below: it could ring) the end rate alone (implicit Euler).
-        const double kv = c.friction_on ? (double)m.kv : 0.0;
-        theta_kv[k] = (kv > 0 && kv * h <= s->D[k]) ? 0.5 : 1.0;
-        tau[k] = tau_m - (1.0 - theta_kv[k]) * kv * w0[k] + s->tau_ext[k];
+        // Viscous: the explicit part of −kv·((1 − θ) w0 + θ w1) (build()).
+        tau[k] = tau_m - (1.0 - s->theta_kv[k]) * s->kv[k] * w0[k] + s->tau_ext[k];
         // Dry friction at the joint: Coulomb plus an engaged holding brake
         // (two stiction elements on one joint coordinate are one with the
         // summed bound).
@@ -731,7 +805,6 @@ int step_once(wt_sim *s)
     for (int attempt = 0;; ++attempt) {
         for (int k = 0; k < n; ++k) {
             const wt_joint &j = J(s, k);
-            const wt_motor &m = j.motor;
             // The implicit joint row: λ = c_tot·(v_e − q̇') with
             //   rotor      −D·(q̇' − w0)/h          (D/h)
             //   viscous    −θ·kv·q̇'                (θ·kv; the rest is explicit above)
@@ -741,11 +814,8 @@ int step_once(wt_sim *s)
             // geometry. Using the joint rate read at the new geometry instead
             // would hand the rotor the geometric part of q̈ (a prismatic joint
             // in a rotating parent) without the arm paying for it.
-            const double kv = c.friction_on ? (double)m.kv : 0.0;
-            const double cm = motor[k] ? (double)m.gear * m.kM_Nm_per_A * arm[k].kbar : 0.0;
-            const double cw = s->D[k] / h + cm;
-            const double ctot = cw + theta_kv[k] * kv;
-            const double ve = ctot > 0 ? cw * w0[k] / ctot : 0.0;
+            const double ctot = s->row_ctot[k];
+            const double ve = ctot > 0 ? s->row_cw[k] * w0[k] / ctot : 0.0;
             // Coulomb row: target velocity 0, |force| <= τc. While it sticks
             // (force inside the bounds) the target pulls back to the anchor
             // where sticking began, so ODE's O(h) geometric drift of a joint
@@ -753,33 +823,52 @@ int step_once(wt_sim *s)
             // follows q. (A 1 pm | 1 prad deadband: the angle read back from
             // ODE's quaternions differs from the one set by roundoff, and
             // chasing that would keep a resting arm moving at ever smaller,
-            // eventually subnormal, speeds.)
+            // eventually subnormal, speeds.) A joint without dry friction, or
+            // sliding (the force below instead), has its row's joint disabled.
             double stick_err = s->q[k] - s->q_stick[k];
             if (std::fabs(stick_err) < 1e-12) stick_err = 0;
             const double vc = -c.stop_erp * stick_err / h;
             const double f = tau[k] - tc[k] * slide[k];
             const double fmax_c = slide[k] ? 0.0 : tc[k];
+            const dJointID cr = s->coul[k];
+            if (fmax_c > 0 && !s->coul_enabled[k]) dJointEnable(cr);
+            if (!(fmax_c > 0) && s->coul_enabled[k]) dJointDisable(cr);
+            s->coul_enabled[k] = fmax_c > 0;
+            // On a stop (the same test ODE's limit rows use): the stop row.
+            const bool stop = s->q[k] <= j.q_min || s->q[k] >= j.q_max;
+            const bool switch_mode = stop != s->stop_mode[k];
+            s->stop_mode[k] = stop;
             if (j.type == WT_JOINT_REVOLUTE) {
                 dJointAddHingeTorque(s->joint[k], f);
-                const dJointID a = s->rows[k];
-                dJointSetAMotorAngle(a, 0, s->q[k]);
-                dJointSetAMotorParam(a, dParamFMax2, ctot > 0 ? dInfinity : 0.0);
-                dJointSetAMotorParam(a, dParamVel2, ve);
-                dJointSetAMotorParam(a, dParamCFM2, ctot > 0 ? 1.0 / ctot : c.cfm);
-                const dJointID cr = s->coul[k];
-                dJointSetAMotorParam(cr, dParamFMax, fmax_c);
-                dJointSetAMotorParam(cr, dParamVel, vc);
-                dJointSetAMotorParam(cr, dParamCFM, c.coulomb_cfm);
+                if (switch_mode) stop ? dJointEnable(s->rows[k]) : dJointDisable(s->rows[k]);
+                if (stop) dJointSetAMotorAngle(s->rows[k], 0, s->q[k]);
+                if (ve != s->row_vel[k]) {
+                    dJointSetHingeParam(s->joint[k], dParamVel, ve);
+                    s->row_vel[k] = ve;
+                }
+                if (s->coul_enabled[k]) {
+                    amotor_param(cr, dParamFMax, fmax_c, s->coul_fmax[k]);
+                    amotor_param(cr, dParamVel, vc, s->coul_vel[k]);
+                }
             } else {
                 dJointAddSliderForce(s->joint[k], f);
-                const dJointID l = s->rows[k];
-                dJointSetLMotorParam(l, dParamFMax, ctot > 0 ? dInfinity : 0.0);
-                dJointSetLMotorParam(l, dParamVel, ve);
-                dJointSetLMotorParam(l, dParamCFM, ctot > 0 ? 1.0 / ctot : c.cfm);
-                const dJointID cr = s->coul[k];
-                dJointSetLMotorParam(cr, dParamFMax, fmax_c);
-                dJointSetLMotorParam(cr, dParamVel, vc);
-                dJointSetLMotorParam(cr, dParamCFM, c.coulomb_cfm);
+                if (switch_mode) {
+                    const double ctot_fmax = ctot > 0 ? dInfinity : 0.0;
+                    dJointSetSliderParam(s->joint[k], dParamFMax, stop ? 0.0 : ctot_fmax);
+                    stop ? dJointEnable(s->rows[k]) : dJointDisable(s->rows[k]);
+                    s->row_vel[k] = NAN;
+                }
+                if (ve != s->row_vel[k]) {
+                    if (stop)
+                        dJointSetLMotorParam(s->rows[k], dParamVel, ve);
+                    else
+                        dJointSetSliderParam(s->joint[k], dParamVel, ve);
+                    s->row_vel[k] = ve;
+                }
+                if (s->coul_enabled[k]) {
+                    lmotor_param(cr, dParamFMax, fmax_c, s->coul_fmax[k]);
+                    lmotor_param(cr, dParamVel, vc, s->coul_vel[k]);
+                }
             }
         }
         make_contact(s);
@@ -819,10 +908,11 @@ int step_once(wt_sim *s)
         const double w1 = row_rate(s, k, geom[k]);
         double i1 = 0;
         s->tau_motor[k] = 0;
-        if (motor[k]) {
+        if (s->motor_on[k]) {
+            const ArmCoef &ac = s->armc[k];
             const double dw = w1 - w0[k];
-            i1 = arm[k].i1_0 - arm[k].k1 * dw;
-            s->tau_motor[k] = (double)J(s, k).motor.gear * J(s, k).motor.kM_Nm_per_A * (arm[k].ibar0 - arm[k].kbar * dw);
+            i1 = arm[k].i1_0 - ac.k1 * dw;
+            s->tau_motor[k] = ac.kt * (arm[k].ibar0 - ac.kbar * dw);
         }
         if (!std::isfinite(q) || !std::isfinite(qd) || !std::isfinite(i1)) ok = false;
         s->qdd[k] = (qd - s->qd[k]) / h;
@@ -975,7 +1065,7 @@ void wt_sim_config_default(wt_sim_config *c)
     c->friction_on = 1;
     c->motors_on = 1;
     c->rotor_inertia_on = 1;
-    c->merge_end_effector = 0;
+    c->merge_end_effector = 1;
     c->encoder_noise_counts = 0;
     c->seed = 1;
     c->erp = 0.2;

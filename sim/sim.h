@@ -12,9 +12,12 @@
  *  - Link i: an ODE body with the file's mass, COM and inertia about the COM
  *    (all in DH frame i). Joint i: a hinge (revolute) or slider (prismatic)
  *    about/along z of DH frame i-1. The base (frame 0) is fixed to the world.
- *  - Torch and payload: ONE end-effector body (their exact combined mass
- *    properties; both are rigid on the flange) attached to link n by a fixed
- *    joint. cfg.merge_end_effector = 1 folds it into link n instead.
+ *  - Torch and payload: one rigid end effector with their exact combined mass
+ *    properties (both are rigid on the flange, each keeps its own mass, COM
+ *    and inertia). By default it is merged into link n's ODE body (parallel-
+ *    axis theorem), which is the exact dynamics of the rigid assembly;
+ *    cfg.merge_end_effector = 0 makes it an ODE body of its own on a fixed
+ *    joint instead (the same to O(h), slower).
  *  - Zero masses: ODE needs m > 0 and a positive definite inertia. A body
  *    lighter than WT_SIM_MIN_MASS_KG gets that mass; an inertia whose smallest
  *    eigenvalue is below (2/5)·m·WT_SIM_MIN_RADIUS_M² (a solid sphere of that
@@ -112,7 +115,10 @@ typedef struct {
     int friction_on;             /* 1 (default): viscous + Coulomb from the file; 0: none */
     int motors_on;               /* 1 (default): motor circuits; 0: open circuit, i = 0 */
     int rotor_inertia_on;        /* 1 (default): gear²·J_rotor on each joint */
-    int merge_end_effector;      /* 0 (default): torch+payload body on a fixed joint; 1: merged into link n */
+    int merge_end_effector;      /* 1 (default): torch + payload (their own mass properties) merged into
+                                    link n's ODE body, the rigid assembly's exact Newton–Euler body;
+                                    0: an ODE body of their own on a fixed joint (6 more constraint rows,
+                                    30-40 % slower, same dynamics to O(h): docs/sim.md) */
     double encoder_noise_counts; /* σ of the count noise, >= 0, default 0 */
     uint64_t seed;               /* PRNG seed for the noise, default 1 */
     double erp, cfm;             /* world joint error reduction / constraint mixing, default 0.2, 1e-10 */

@@ -5,8 +5,9 @@
  * A benchmark, not a test: it prints numbers and always exits 0 unless the
  * simulator fails.
  *
- *   sim_bench [--dt S] [--merged]   other physics steps / the end effector
- *                                   merged into link n, for comparison */
+ *   sim_bench [--dt S] [--torch-body]   other physics steps / the end effector
+ *                                       as an ODE body of its own on a fixed
+ *                                       joint (not merged into link n) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,13 +29,13 @@ int main(int argc, char **argv)
     wt_sim_config_default(&cfg);
     cfg.brakes_engaged_at_start = 0; /* the arm moves */
     for (int i = 1; i < argc; ++i) {
-        if (!strcmp(argv[i], "--merged")) cfg.merge_end_effector = 1;
+        if (!strcmp(argv[i], "--torch-body")) cfg.merge_end_effector = 0;
         else if (!strcmp(argv[i], "--dt") && i + 1 < argc) cfg.dt_s = atof(argv[++i]);
-        else { fprintf(stderr, "usage: sim_bench [--dt S] [--merged]\n"); return 2; }
+        else { fprintf(stderr, "usage: sim_bench [--dt S] [--torch-body]\n"); return 2; }
     }
     const long spp = (long)(cfg.period_s / cfg.dt_s + 0.5);
     printf("sim benchmark: lockstep, period 1 ms, physics step %g ms%s (machine may be shared)\n", cfg.dt_s * 1e3,
-           cfg.merge_end_effector ? ", end effector merged into link n" : "");
+           cfg.merge_end_effector ? "" : ", torch + payload as a body of its own on a fixed joint");
     printf("  %-10s %6s %8s %8s %9s %8s %8s %9s\n", "robot", "joints", "sim_s", "wall_s", "us/step", "RTF",
            "cpu_s", "RTF(cpu)");
     int fails = 0;

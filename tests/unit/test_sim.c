@@ -1015,56 +1015,74 @@ static void test_lockstep_repeatable(void **state)
 
 /* ------------------------------------------------------------------ behaviour */
 
-/* The end-effector body on a fixed joint moves like the torch and payload
- * merged into link n: same accelerations for the same random states and
- * forces (after 50 steps, when the fixed joint's stabilisation transient
- * from the state reset has decayed: ERP 0.2 per step → 0.8⁵⁰ ≈ 1e-5).
- * Tolerance 1e-4 of the largest acceleration: the two differ only by the
- * fixed joint's constraint stabilisation, measured <= 2e-5 (rtt). Seed 808. */
+/* The end-effector body on a fixed joint (merge_end_effector = 0) moves
+ * like the torch and payload merged into link n (the default): same
+ * accelerations for the same random states and forces (after 5 ms, when the
+ * fixed joint's stabilisation transient from the state reset has decayed:
+ * ERP 0.2 per step → 0.8⁵⁰ ≈ 1e-5). Tolerance 1e-4 of the largest
+ * acceleration: measured <= 1.7e-5 (rtt). The difference is the separate
+ * body's O(h) discretisation error (ODE enforces the fixed joint at velocity
+ * level on the step's starting geometry), not a model difference: for rtt
+ * it halves with the step (1.66e-5, 8.3e-6 at h = 100, 50 µs; ratio within
+ * [1.8, 2.2]), while the merged body is the rigid assembly's exact
+ * Newton–Euler body at any step. Seed 808. */
+static double ee_body_vs_merged(const char *name, double h)
+{
+    wt_rng g;
+    wt_rng_seed(&g, 808);
+    wt_robot_desc d;
+    wt_test_preset(name, &d);
+    const wt_robot *r = &d.robot;
+    const int n = r->n;
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    assert_int_equal(c.merge_end_effector, 1);
+    c.friction_on = 0;
+    c.motors_on = 0;
+    c.dt_s = h;
+    c.merge_end_effector = 0;
+    wt_sim *a = make_sim(&d, &c);
+    c.merge_end_effector = 1;
+    wt_sim *b = make_sim(&d, &c);
+    const long settle = lround(5e-3 / h);
+    double worst = 0;
+    for (int k = 0; k < 20; ++k) {
+        double q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], tau[WT_MAX_JOINTS];
+        for (int i = 0; i < n; ++i) {
+            double lo = r->j[i].q_min, hi = r->j[i].q_max;
+            if (hi - lo > 2 * M_PI) { lo = -M_PI; hi = M_PI; }
+            const double mg = 0.1 * (hi - lo);
+            q[i] = wt_rng_uniform(&g, lo + mg, hi - mg);
+            qd[i] = wt_rng_uniform(&g, -0.3, 0.3) * r->j[i].qd_max;
+            tau[i] = wt_rng_uniform(&g, -10, 10);
+        }
+        double qdd[2][WT_MAX_JOINTS], amax = 0;
+        wt_sim *ss[2] = { a, b };
+        for (int v = 0; v < 2; ++v) {
+            assert_int_equal(wt_sim_set_state(ss[v], q, qd, NULL, n), 0);
+            assert_int_equal(wt_sim_set_joint_force(ss[v], tau, n), 0);
+            assert_int_equal(wt_sim_step(ss[v], settle + 1), 0);
+            const wt_sim_truth t = truth(ss[v]);
+            for (int i = 0; i < n; ++i) qdd[v][i] = t.qdd[i], amax = fmax(amax, fabs(t.qdd[i]));
+        }
+        for (int i = 0; i < n; ++i) worst = fmax(worst, fabs(qdd[0][i] - qdd[1][i]) / amax);
+    }
+    wt_sim_destroy(a);
+    wt_sim_destroy(b);
+    return worst;
+}
+
 static void test_end_effector_body_is_merged(void **state)
 {
     (void)state;
-    wt_rng g;
-    wt_rng_seed(&g, 808);
     for (int p = 0; wt_robot_preset_names[p]; ++p) {
-        wt_robot_desc d;
-        wt_test_preset(wt_robot_preset_names[p], &d);
-        const wt_robot *r = &d.robot;
-        const int n = r->n;
-        wt_sim_config c;
-        wt_sim_config_default(&c);
-        c.friction_on = 0;
-        c.motors_on = 0;
-        wt_sim *a = make_sim(&d, &c);
-        c.merge_end_effector = 1;
-        wt_sim *b = make_sim(&d, &c);
-        double worst = 0;
-        for (int k = 0; k < 20; ++k) {
-            double q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], tau[WT_MAX_JOINTS];
-            for (int i = 0; i < n; ++i) {
-                double lo = r->j[i].q_min, hi = r->j[i].q_max;
-                if (hi - lo > 2 * M_PI) { lo = -M_PI; hi = M_PI; }
-                const double mg = 0.1 * (hi - lo);
-                q[i] = wt_rng_uniform(&g, lo + mg, hi - mg);
-                qd[i] = wt_rng_uniform(&g, -0.3, 0.3) * r->j[i].qd_max;
-                tau[i] = wt_rng_uniform(&g, -10, 10);
-            }
-            double qdd[2][WT_MAX_JOINTS], amax = 0;
-            wt_sim *ss[2] = { a, b };
-            for (int v = 0; v < 2; ++v) {
-                assert_int_equal(wt_sim_set_state(ss[v], q, qd, NULL, n), 0);
-                assert_int_equal(wt_sim_set_joint_force(ss[v], tau, n), 0);
-                assert_int_equal(wt_sim_step(ss[v], 51), 0);
-                const wt_sim_truth t = truth(ss[v]);
-                for (int i = 0; i < n; ++i) qdd[v][i] = t.qdd[i], amax = fmax(amax, fabs(t.qdd[i]));
-            }
-            for (int i = 0; i < n; ++i) worst = fmax(worst, fabs(qdd[0][i] - qdd[1][i]) / amax);
-        }
-        print_message("%s: end-effector body vs merged: max rel Δq̈ %.3g\n", d.name, worst);
+        const double worst = ee_body_vs_merged(wt_robot_preset_names[p], 1e-4);
+        print_message("%s: end-effector body vs merged: max rel Δq̈ %.3g\n", wt_robot_preset_names[p], worst);
         assert_true(worst < 1e-4);
-        wt_sim_destroy(a);
-        wt_sim_destroy(b);
     }
+    const double e1 = ee_body_vs_merged("rtt", 1e-4), e2 = ee_body_vs_merged("rtt", 5e-5);
+    print_message("rtt: body vs merged %.3g at 100 µs, %.3g at 50 µs (ratio %.3f)\n", e1, e2, e1 / e2);
+    assert_true(e1 / e2 > 1.8 && e1 / e2 < 2.2);
 }
 
 /* Coulomb friction on one free joint (the motor robot, motor open):
@@ -1225,6 +1243,23 @@ static void test_stiction_and_stops(void **state)
     print_message("pp_gantry y dropped onto its stop: q1 = %.3g m, qd1 = %.3g m/s\n", tg.q[0], tg.qd[0]);
     assert_true(tg.q[0] > -1e-3 && tg.q[0] <= 1e-9 && fabs(tg.qd[0]) < 1e-6);
     wt_sim_destroy(g);
+    /* a prismatic joint driven into its stop by its motor (the slider's
+     * limit row is the stop and the LMotor takes over the rotor/motor row
+     * while it is there): pp_gantry's x at 5 V from 0.49 m onto q_max =
+     * 0.5 m (0.066 m/s no-load) rests on it, and the current settles to
+     * the locked-rotor u/R */
+    wt_sim *x = make_sim(&pp, NULL);
+    const double qx[2] = { 0.4, 0.49 }, ux[2] = { 1.2, 5 };
+    wt_sim_set_state(x, qx, NULL, NULL, 2);
+    wt_sim_set_voltages(x, ux, 2);
+    for (int k = 0; k < 300; ++k) assert_int_equal(wt_sim_step_period(x), 0);
+    const wt_sim_truth tx = truth(x);
+    const double iu = 5 / (double)pp.robot.j[1].motor.R_ohm;
+    print_message("pp_gantry x driven onto its 0.5 m stop at 5 V: q2 = %.6f m, qd2 = %.3g m/s, i %.5f A (u/R %.5f)\n",
+                  tx.q[1], tx.qd[1], tx.i_A[1], iu);
+    assert_true(tx.q[1] > 0.5 - 1e-4 && tx.q[1] < 0.5 + 1e-3 && fabs(tx.qd[1]) < 1e-6);
+    assert_true(fabs(tx.i_A[1] - iu) < 1e-3 * iu);
+    wt_sim_destroy(x);
     /* a wide-range revolute joint (rp_helix, ±4π) unwraps past ±π */
     wt_robot_desc rp;
     wt_test_preset("rp_helix", &rp);

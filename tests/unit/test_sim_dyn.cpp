@@ -196,7 +196,7 @@ static void test_reference_rotor_semantics(void **state)
     }
 }
 
-static void compare_presets(bool rotor, uint64_t seed)
+static void compare_presets(bool rotor, int merged, uint64_t seed)
 {
     wt_rng g;
     wt_rng_seed(&g, seed);
@@ -211,6 +211,7 @@ static void compare_presets(bool rotor, uint64_t seed)
         c.motors_on = 0;   // joint forces come from wt_sim_set_joint_force
         c.rotor_inertia_on = rotor ? 1 : 0;
         c.brakes_engaged_at_start = 0;
+        c.merge_end_effector = merged;
         wt_sim *s = nullptr;
         char err[512];
         if (wt_sim_create(&d, &c, &s, err, sizeof err)) fail_msg("%s", err);
@@ -283,25 +284,31 @@ static void compare_presets(bool rotor, uint64_t seed)
             }
         }
         for (size_t ri = 0; ri < refs.size(); ++ri)
-            print_message("%-9s rotor %s: %d samples, ODE vs %-15s q̈: worst %.2e, mean %.2e (relative to max |q̈|)\n",
-                          d.name, rotor ? "on " : "off", samples, refs[ri]->name(), worst[ri], sum[ri] / samples);
+            print_message("%-9s rotor %s, %s: %d samples, ODE vs %-15s q̈: worst %.2e, mean %.2e (relative to max |q̈|)\n",
+                          d.name, rotor ? "on " : "off", merged ? "torch merged" : "torch body  ", samples,
+                          refs[ri]->name(), worst[ri], sum[ri] / samples);
         print_message("%-9s rotor %s: references agree to %.2e\n", d.name, rotor ? "on " : "off", refdiff);
         assert_true(samples >= 90);
         wt_sim_destroy(s);
     }
 }
 
-// Seeds 2026 (rotor on) and 2027 (rotor off).
+// Seeds 2026 (rotor on) and 2027 (rotor off), each with the torch and
+// payload merged into link n (the default) and as an ODE body of their own
+// on a fixed joint: both are the same rigid assembly and must agree with
+// the references alike.
 static void test_forward_dynamics_rotor_on(void **state)
 {
     (void)state;
-    compare_presets(true, 2026);
+    compare_presets(true, 1, 2026);
+    compare_presets(true, 0, 2026);
 }
 
 static void test_forward_dynamics_rotor_off(void **state)
 {
     (void)state;
-    compare_presets(false, 2027);
+    compare_presets(false, 1, 2027);
+    compare_presets(false, 0, 2027);
 }
 
 int main(void)
