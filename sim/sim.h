@@ -28,21 +28,29 @@
  *    revolute ranges may exceed ±π (the stop uses the unwrapped angle).
  *  - Per joint with a motor (gear != 0): armature circuit
  *        L di/dt = u − R i − kw·gear·q̇,   joint force gear·kM·i,
- *    integrated exactly over each physics step for the step's starting q̇
- *    (exponential integrator; L = 0 gives i = (u − kw·gear·q̇)/R).
- *    |u| <= supply_V (clipped and counted). cfg.motors_on = 0: open circuit.
+ *    integrated over each physics step exactly for a joint rate that ramps
+ *    linearly across the step, with the end-of-step rate implicit (the
+ *    motor force is affine in it and goes into the joint's implicit row):
+ *    second order in the step, measured (docs/sim.md). L = 0: the
+ *    instantaneous law, trapezoidal (implicit Euler if its damping is
+ *    stiffer than the rotor inertia). |u| <= supply_V (clipped and counted).
+ *    cfg.motors_on = 0: open circuit.
  *  - Reflected rotor inertia gear²·J_rotor on its own joint only (it adds to
  *    the diagonal of M(q), no gyroscopic coupling), implemented exactly as an
  *    implicit joint-space row (see docs/sim.md: the row's force is
  *    −gear²J_rotor·(q̇' − q̇)/h, which is what adding it to M does in ODE's
  *    semi-implicit step).
  *  - Friction at the joint: τ_f = −kv·q̇ − τc·sign(q̇), with true stiction:
- *    kv is an implicit viscous row, Coulomb is a velocity-zero row with force
+ *    kv in the implicit row (trapezoidal in q̇, or implicit Euler if kv·h
+ *    exceeds the rotor inertia), Coulomb is a velocity-zero row with force
  *    bounded by ±τc, solved exactly by ODE's LCP (dWorldStep), so a joint
  *    whose net load is below τc stays at rest (no creep beyond
  *    cfg.coulomb_cfm·τc; a stick anchor stops geometric drift). A sliding
  *    joint gets −τc·sign(q̇) as a force instead of the row, and the step is
  *    redone with the row if the joint reverses: the same LCP solution.
+ *  - Holding brakes (wt_sim_set_brakes): an engaged brake adds its rating
+ *    cfg.brake_hold to the joint's stiction bound. Engaged at creation by
+ *    default (cfg.brakes_engaged_at_start).
  *  - Workpiece contact at the tool tip (a sphere of cfg.tip_radius_m at the
  *    TCP) with a plane, a cylinder or an extruded curve f(x, y) = 0, through an
  *    ODE contact whose ERP/CFM come from the stiffness cfg.contact_k and
@@ -81,11 +89,12 @@
  *
  * Threads: a wt_sim is not thread-safe; use each from one thread at a time.
  * Separate sims are independent. Cost per physics step: one dWorldStep over
- * n + 1 bodies and 6n + 6 constraint rows, plus one per sticking joint, per
- * joint on a stop and for a contact (O(rows³) LCP): 2.3–3 µs for two axes,
- * ~14 µs for ur5 (docs/sim.md); rarely a step is redone (a sliding joint
- * reversing). Creation allocates; stepping does not (beyond ODE's internal
- * arena, reserved on the first step).
+ * n bodies and 6n constraint rows (n + 1 and 6n + 6 with
+ * merge_end_effector = 0), plus one per sticking or braked joint, per joint
+ * on a stop and for a contact (O(rows³) LCP): 21k instructions (≈ 1.8 µs)
+ * for two axes, 34k for rtt, 94k (≈ 7.6 µs) for ur5 (docs/sim.md); rarely a
+ * step is redone (a sliding joint reversing). Creation allocates; stepping
+ * does not (beyond ODE's internal arena, reserved on the first step).
  */
 #ifndef WT_SIM_H
 #define WT_SIM_H
