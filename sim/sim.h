@@ -144,7 +144,9 @@ typedef struct {
     double brake_hold[WT_MAX_JOINTS]; /* per joint, the brake's holding torque | force, N·m | N, >= 0;
                                     0 (default): automatic, 2·(stall + G_max) — twice the largest static
                                     load the motor at its supply voltage and gravity can put on the
-                                    joint (wt_sim_set_brakes). wt_sim_get_config shows the values used. */
+                                    joint (wt_sim_set_brakes; it is 0, i.e. no brake, only for a joint
+                                    without a motor that carries no mass). wt_sim_get_config shows the
+                                    values used. */
 } wt_sim_config;
 
 /* The defaults above. */
