@@ -12,9 +12,12 @@
  *  - Link i: an ODE body with the file's mass, COM and inertia about the COM
  *    (all in DH frame i). Joint i: a hinge (revolute) or slider (prismatic)
  *    about/along z of DH frame i-1. The base (frame 0) is fixed to the world.
- *  - Torch and payload: ONE end-effector body (their exact combined mass
- *    properties; both are rigid on the flange) attached to link n by a fixed
- *    joint. cfg.merge_end_effector = 1 folds it into link n instead.
+ *  - Torch and payload: one rigid end effector with their exact combined mass
+ *    properties (both are rigid on the flange, each keeps its own mass, COM
+ *    and inertia). By default it is merged into link n's ODE body (parallel-
+ *    axis theorem), which is the exact dynamics of the rigid assembly;
+ *    cfg.merge_end_effector = 0 makes it an ODE body of its own on a fixed
+ *    joint instead (the same to O(h), slower).
  *  - Zero masses: ODE needs m > 0 and a positive definite inertia. A body
  *    lighter than WT_SIM_MIN_MASS_KG gets that mass; an inertia whose smallest
  *    eigenvalue is below (2/5)·m·WT_SIM_MIN_RADIUS_M² (a solid sphere of that
@@ -25,21 +28,29 @@
  *    revolute ranges may exceed ±π (the stop uses the unwrapped angle).
  *  - Per joint with a motor (gear != 0): armature circuit
  *        L di/dt = u − R i − kw·gear·q̇,   joint force gear·kM·i,
- *    integrated exactly over each physics step for the step's starting q̇
- *    (exponential integrator; L = 0 gives i = (u − kw·gear·q̇)/R).
- *    |u| <= supply_V (clipped and counted). cfg.motors_on = 0: open circuit.
+ *    integrated over each physics step exactly for a joint rate that ramps
+ *    linearly across the step, with the end-of-step rate implicit (the
+ *    motor force is affine in it and goes into the joint's implicit row):
+ *    second order in the step, measured (docs/sim.md). L = 0: the
+ *    instantaneous law, trapezoidal (implicit Euler if its damping is
+ *    stiffer than the rotor inertia). |u| <= supply_V (clipped and counted).
+ *    cfg.motors_on = 0: open circuit.
  *  - Reflected rotor inertia gear²·J_rotor on its own joint only (it adds to
  *    the diagonal of M(q), no gyroscopic coupling), implemented exactly as an
  *    implicit joint-space row (see docs/sim.md: the row's force is
  *    −gear²J_rotor·(q̇' − q̇)/h, which is what adding it to M does in ODE's
  *    semi-implicit step).
  *  - Friction at the joint: τ_f = −kv·q̇ − τc·sign(q̇), with true stiction:
- *    kv is an implicit viscous row, Coulomb is a velocity-zero row with force
+ *    kv in the implicit row (trapezoidal in q̇, or implicit Euler if kv·h
+ *    exceeds the rotor inertia), Coulomb is a velocity-zero row with force
  *    bounded by ±τc, solved exactly by ODE's LCP (dWorldStep), so a joint
  *    whose net load is below τc stays at rest (no creep beyond
  *    cfg.coulomb_cfm·τc; a stick anchor stops geometric drift). A sliding
  *    joint gets −τc·sign(q̇) as a force instead of the row, and the step is
  *    redone with the row if the joint reverses: the same LCP solution.
+ *  - Holding brakes (wt_sim_set_brakes): an engaged brake adds its rating
+ *    cfg.brake_hold to the joint's stiction bound. Engaged at creation by
+ *    default (cfg.brakes_engaged_at_start).
  *  - Workpiece contact at the tool tip (a sphere of cfg.tip_radius_m at the
  *    TCP) with a plane, a cylinder or an extruded curve f(x, y) = 0, through an
  *    ODE contact whose ERP/CFM come from the stiffness cfg.contact_k and
@@ -78,11 +89,12 @@
  *
  * Threads: a wt_sim is not thread-safe; use each from one thread at a time.
  * Separate sims are independent. Cost per physics step: one dWorldStep over
- * n + 1 bodies and 6n + 6 constraint rows, plus one per sticking joint, per
- * joint on a stop and for a contact (O(rows³) LCP): 2.3–3 µs for two axes,
- * ~14 µs for ur5 (docs/sim.md); rarely a step is redone (a sliding joint
- * reversing). Creation allocates; stepping does not (beyond ODE's internal
- * arena, reserved on the first step).
+ * n bodies and 6n constraint rows (n + 1 and 6n + 6 with
+ * merge_end_effector = 0), plus one per sticking or braked joint, per joint
+ * on a stop and for a contact (O(rows³) LCP): 21k instructions (≈ 1.8 µs)
+ * for two axes, 34k for rtt, 94k (≈ 7.6 µs) for ur5 (docs/sim.md); rarely a
+ * step is redone (a sliding joint reversing). Creation allocates; stepping
+ * does not (beyond ODE's internal arena, reserved on the first step).
  */
 #ifndef WT_SIM_H
 #define WT_SIM_H
@@ -112,7 +124,10 @@ typedef struct {
     int friction_on;             /* 1 (default): viscous + Coulomb from the file; 0: none */
     int motors_on;               /* 1 (default): motor circuits; 0: open circuit, i = 0 */
     int rotor_inertia_on;        /* 1 (default): gear²·J_rotor on each joint */
-    int merge_end_effector;      /* 0 (default): torch+payload body on a fixed joint; 1: merged into link n */
+    int merge_end_effector;      /* 1 (default): torch + payload (their own mass properties) merged into
+                                    link n's ODE body, the rigid assembly's exact Newton–Euler body;
+                                    0: an ODE body of their own on a fixed joint (6 more constraint rows,
+                                    30-40 % slower, same dynamics to O(h): docs/sim.md) */
     double encoder_noise_counts; /* σ of the count noise, >= 0, default 0 */
     uint64_t seed;               /* PRNG seed for the noise, default 1 */
     double erp, cfm;             /* world joint error reduction / constraint mixing, default 0.2, 1e-10 */
@@ -124,6 +139,14 @@ typedef struct {
     double contact_c_N_s_per_m;  /* contact damping, >= 0, default 2e3 N·s/m */
     double contact_mu;           /* tangential (Coulomb) friction coefficient at the tip, >= 0, default 0 */
     double tip_radius_m;         /* tool-tip sphere radius at the TCP, >= 0, default 1e-3 */
+    int brakes_engaged_at_start; /* 1 (default): every joint's holding brake is engaged at creation (a
+                                    real arm powers up braked); 0: all released */
+    double brake_hold[WT_MAX_JOINTS]; /* per joint, the brake's holding torque | force, N·m | N, >= 0;
+                                    0 (default): automatic, 2·(stall + G_max) — twice the largest static
+                                    load the motor at its supply voltage and gravity can put on the
+                                    joint (wt_sim_set_brakes; it is 0, i.e. no brake, only for a joint
+                                    without a motor that carries no mass). wt_sim_get_config shows the
+                                    values used. */
 } wt_sim_config;
 
 /* The defaults above. */
@@ -161,6 +184,22 @@ int wt_sim_set_voltages(wt_sim *s, const double u_V[], int n);
  * changed; for tests (dynamics validation without the motor). Default 0.
  * -EINVAL, -EDOM (non-finite). */
 int wt_sim_set_joint_force(wt_sim *s, const double tau[], int n);
+
+/* Holding brakes: bit j of mask (j = 0 for joint 1) engaged, the others
+ * released; held until changed (the state at creation is
+ * cfg.brakes_engaged_at_start). An engaged brake is stiction at the joint: a
+ * velocity-zero row whose force is bounded by cfg.brake_hold[j] (on top of
+ * the joint's Coulomb friction: the two bounds add), solved exactly by the
+ * LCP. So it holds the joint still against any load up to its rating (no
+ * creep beyond cfg.coulomb_cfm times the load, and the stick anchor stops
+ * drift), and beyond that the joint slips against the rated torque, as a
+ * friction brake does. Engaging a moving joint decelerates it at the brake
+ * torque. The motor circuit is unaffected (the controller commands 0 V).
+ * -EINVAL (NULL, bits beyond the joint count). */
+int wt_sim_set_brakes(wt_sim *s, uint32_t mask);
+
+/* The engaged mask (0 for NULL). */
+uint32_t wt_sim_brakes(const wt_sim *s);
 
 /* ---------------------------------------------------------------- time */
 
@@ -210,6 +249,7 @@ typedef struct {
     double kinetic_J;                     /* ½ Σ bodies (m v² + ωᵀIω) + ½ Σ gear²J_rotor q̇² */
     double potential_J;                   /* −Σ bodies m g·p (gravity as configured) */
     double contact_depth_m;               /* tip penetration, 0 without contact */
+    uint32_t brakes;                      /* engaged holding brakes (wt_sim_set_brakes) */
 } wt_sim_truth;
 
 int wt_sim_truth_get(const wt_sim *s, wt_sim_truth *out);
