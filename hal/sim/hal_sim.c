@@ -6,15 +6,6 @@
 #include <string.h>
 #include <time.h>
 
-/* TEMPORARY until the simulator's brake model lands (sim2): no brakes. */
-int wt_sim_set_brakes(wt_sim *s, uint32_t mask) __attribute__((weak));
-int wt_sim_set_brakes(wt_sim *s, uint32_t mask)
-{
-    (void)s;
-    (void)mask;
-    return 0;
-}
-
 int hal_sim_init(hal_sim_ctx *ctx, wt_sim *sim)
 {
     if (!ctx || !sim) return -EINVAL;
