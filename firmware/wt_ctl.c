@@ -106,6 +106,7 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->current_max_A = 50.0f;
     cfg->force_max_N = 2000.0f;
     cfg->contact_N = 2.0f;
+    cfg->contact_lost_s = 0.25f;
 }
 
 static int finite(float x) { return isfinite(x); }
@@ -119,7 +120,8 @@ static int cfg_ok(const wt_ctl_cfg *c)
            c->approach_vel_frac <= 1.0f && c->approach_acc_per_s > 0.0f && c->arc_start_s >= 0.0f &&
            c->arc_end_s >= 0.0f && c->start_tol_m > 0.0f && c->start_tol_rad > 0.0f && c->settle_timeout_s > 0.0f &&
            c->quick_stop_per_s > 0.0f && c->limit_margin_rad >= 0.0f &&
-           c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f;
+           c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f &&
+           c->contact_lost_s > 0.0f;
 }
 
 wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
@@ -469,6 +471,7 @@ static void start_job(wt_ctl *c, const wt_job *job)
         }
         wt_contact_state_init(&c->contact_state);
         c->contact_dist_m = 0.0f;
+        c->contact_lost_s = 0.0f;
     } else {
         c->travel = tr;
     }
@@ -858,7 +861,12 @@ static void run_motion(wt_ctl *c)
                 memcpy(c->q_hold, c->q, sizeof c->q_hold);
                 set_phase(c, WT_PH_ARC_END);
             } else if (c->t_s - c->t_phase_s > 0.2f && c->st.force_N < 0.25f * c->cfg.contact_N) {
-                abort_weld(c, WT_R_CONTACT_LOST, -1, c->st.force_N);
+                /* the force law pushes back toward the edge; only a loss that
+                 * lasts contact_lost_s aborts */
+                c->contact_lost_s += T;
+                if (c->contact_lost_s > c->cfg.contact_lost_s) abort_weld(c, WT_R_CONTACT_LOST, -1, c->st.force_N);
+            } else {
+                c->contact_lost_s = 0.0f;
             }
         }
         if (ls == WT_OK) {

@@ -184,6 +184,8 @@ typedef struct {
     float current_max_A;          /* |i| above this is a sensor range fault */
     float force_max_N;            /* |F| above this is a sensor range fault */
     float contact_N;              /* force mode: contact detected above this force */
+    float contact_lost_s;         /* force mode: the weld is aborted when the force stays below
+                                     contact_N/4 this long (the law pushes back meanwhile) */
 } wt_ctl_cfg;
 
 /* Defaults for a robot: 1 kHz, λ = (15, 25)/s, observer 60 Hz, 4 IK
@@ -287,6 +289,7 @@ typedef struct {
     wt_law_state law_state;
     wt_contact_state contact_state;
     float contact_dist_m;          /* force mode: distance travelled on the edge */
+    float contact_lost_s;          /* force mode: how long the force has been lost */
     hal_sensors last;              /* last valid sample */
     hal_outputs out;
     wt_p2 p99;

@@ -26,7 +26,7 @@ static void help(FILE *f)
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--json] [--quiet]\n\n"
+            "                     [--start-tol M] [--inject KIND[=V]@T ...] [--json] [--quiet]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
             "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
@@ -47,6 +47,10 @@ static void help(FILE *f)
             "  --rate HZ          control rate (default 1000)\n"
             "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
             "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
+            "  --inject KIND@T    a disturbance at simulated time T s (repeatable, in process):\n"
+            "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
+            "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
+            "                     sensor frame stops), stop, quickstop (supervisor commands)\n"
             "  --json             print the summary as one JSON object\n"
             "  --quiet            no progress line\n\n"
             "robots: %s\n"
@@ -58,6 +62,7 @@ int cmd_run(int argc, char **argv)
 {
     wt_run_opts o;
     wt_run_opts_default(&o);
+    const char *injects[WT_RUN_MAX_INJECT];
     const char *name = NULL, *file = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -67,7 +72,7 @@ int cmd_run(int argc, char **argv)
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
-                                                  "--start-tol", NULL };
+                                                  "--start-tol", "--inject", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -89,6 +94,11 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--torch")) o.job.torch_spec = v;
         else if (!strcmp(a, "--out")) o.out_dir = v;
         else if (!strcmp(a, "--log")) o.log_path = v;
+        else if (!strcmp(a, "--inject")) {
+            if (o.ninject == WT_RUN_MAX_INJECT) { cli_err("run", "--inject: at most %d", WT_RUN_MAX_INJECT); return WT_EXIT_USAGE; }
+            /* the joint count is checked once the robot is known */
+            injects[o.ninject++] = v;
+        }
         else if (!strcmp(a, "--transport")) {
             if (!strcmp(v, "inproc")) o.transport = WT_RUN_INPROC;
             else if (!strcmp(v, "lcm")) o.transport = WT_RUN_LCM;
@@ -130,5 +140,16 @@ int cmd_run(int argc, char **argv)
     wt_robot_desc d;
     if (cli_load_robot("run", name, file, &d)) return WT_EXIT_USAGE;
     o.robot_arg = name ? name : file;
+    for (int k = 0; k < o.ninject; ++k) {
+        char err[256];
+        if (wt_inject_parse(injects[k], &o.inject[k], d.robot.n, err, sizeof err)) {
+            cli_err("run", "%s", err);
+            return WT_EXIT_USAGE;
+        }
+    }
+    if (o.ninject && o.transport != WT_RUN_INPROC) {
+        cli_err("run", "--inject: only with --transport inproc (the simulator is in this process)");
+        return WT_EXIT_USAGE;
+    }
     return wt_run(&d, &o);
 }

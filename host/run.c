@@ -404,6 +404,61 @@ static void note_reason(wt_run_summary *s, const wt_ctl_status *st)
     if (s->nfaults < 8) snprintf(s->faults[s->nfaults++], sizeof s->faults[0], "%s", buf);
 }
 
+int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t errlen)
+{
+    memset(o, 0, sizeof *o);
+    const char *at = strrchr(s, '@');
+    if (!at || cli_parse_num(at + 1, &o->t_s) || !(o->t_s >= 0)) {
+        snprintf(err, errlen, "--inject '%s': expected KIND[=VALUE]@T with T >= 0 s", s);
+        return -1;
+    }
+    char kind[64], val[128] = "";
+    const size_t len = (size_t)(at - s);
+    if (len >= sizeof kind) { snprintf(err, errlen, "--inject '%s': too long", s); return -1; }
+    memcpy(kind, s, len);
+    kind[len] = '\0';
+    char *eq = strchr(kind, '=');
+    if (eq) {
+        snprintf(val, sizeof val, "%s", eq + 1);
+        *eq = '\0';
+    }
+    char why[200];
+    if (!strcmp(kind, "payload")) {
+        o->kind = WT_INJ_PAYLOAD;
+        if (cli_parse_num(val, &o->v[0]) || !(o->v[0] >= 0 && o->v[0] < 100)) {
+            snprintf(err, errlen, "--inject payload=KG: '%s' must be in [0, 100) kg", val);
+            return -1;
+        }
+    } else if (!strcmp(kind, "offset")) {
+        o->kind = WT_INJ_OFFSET;
+        if (cli_parse_vec(val, o->v, 3, 3, NULL, why, sizeof why)) {
+            snprintf(err, errlen, "--inject offset=dx,dy,dz: %s", why);
+            return -1;
+        }
+    } else if (!strcmp(kind, "dropout")) {
+        if (!strcmp(val, "all")) {
+            o->kind = WT_INJ_FREEZE;
+        } else {
+            long j;
+            if (cli_parse_int(val, 1, n_joints, &j)) {
+                snprintf(err, errlen, "--inject dropout=J: '%s' is not a joint 1..%d or 'all'", val, n_joints);
+                return -1;
+            }
+            o->kind = WT_INJ_DROPOUT;
+            o->v[0] = (double)(1u << (j - 1));
+        }
+    } else if (!strcmp(kind, "stop") && !val[0]) {
+        o->kind = WT_INJ_STOP;
+    } else if (!strcmp(kind, "quickstop") && !val[0]) {
+        o->kind = WT_INJ_QUICK_STOP;
+    } else {
+        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, stop, quickstop)",
+                 s, kind);
+        return -1;
+    }
+    return 0;
+}
+
 static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L,
                       wt_run_summary *sum)
 {
@@ -494,6 +549,28 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
         if (st->state == WT_CTL_FAULT) {
             sum->status = "fault";
             break;
+        }
+        for (int k = 0; k < o->ninject; ++k) {
+            wt_inject *in = (wt_inject *)&o->inject[k];
+            if (in->done || tr.t_s < in->t_s) continue;
+            in->done = 1;
+            int irc = 0;
+            if (in->kind == WT_INJ_PAYLOAD) {
+                wt_inertial pl = r->payload;
+                pl.mass_kg = (float)in->v[0];
+                irc = wt_sim_set_payload(sim, &pl);
+            } else if (in->kind == WT_INJ_OFFSET) {
+                irc = wt_sim_offset_workpiece(sim, in->v);
+            } else if (in->kind == WT_INJ_DROPOUT) {
+                irc = wt_sim_set_encoder_dropout(sim, (uint32_t)in->v[0], 0);
+            } else if (in->kind == WT_INJ_FREEZE) {
+                irc = wt_sim_set_encoder_dropout(sim, (1u << r->n) - 1u, 1);
+            } else {
+                const hal_command cmd = { in->kind == WT_INJ_STOP ? HAL_CMD_STOP : HAL_CMD_QUICK_STOP, 4, NULL };
+                hal_sim_push(&hs, &cmd);
+                stop_sent = 1;
+            }
+            if (irc < 0) cli_err("run", "--inject at %.3f s: the simulator refused it: %s", in->t_s, wt_sim_strerror(irc));
         }
         if (o->duration_s > 0 && !stop_sent && st->t_s > o->duration_s && started == 2) {
             const hal_command sp = { HAL_CMD_STOP, 3, NULL };

@@ -62,6 +62,28 @@ json_check $tmp/fast.json "d['cycle_us_p99'] < 10 and d['deadline_misses'] == 0"
 run_json helix_off --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1
 json_check $tmp/helix_off.json "d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "torch mass left out: error at least 10x larger"
 
+# disturbances from the simulator (fault tests of the whole loop)
+run_fault() { # NAME ARGS...  (the run is expected to exit 1)
+  local name=$1; shift
+  "$WELDTRACK" run "$@" --quiet --json > "$tmp/$name.json" 2> "$tmp/$name.err"
+  local rc=$?; checks=$((checks+1))
+  [ $rc -eq 1 ] || { echo "FAIL: $name: exit $rc, expected 1: $(cat "$tmp/$name.err")"; fails=$((fails+1)); }
+}
+run_fault frozen --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject dropout=all@8
+json_check $tmp/frozen.json "d['status']=='fault' and any('sensor watchdog' in f for f in d['faults'])" "sensor frames stop: watchdog fault"
+run_fault stuck --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject dropout=2@8
+json_check $tmp/stuck.json "d['status']=='aborted' and any('tracking error' in f for f in d['faults'])" "one encoder frozen: the weld is aborted on tracking error"
+run_json payload --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject payload=3@10
+json_check $tmp/payload.json "d['status']=='stopped' and d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "an unmodelled 3 kg payload raises the error"
+run_json qs --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject quickstop@8
+json_check $tmp/qs.json "d['status']=='stopped' and 'quick stop commanded' in d['faults']" "quick stop from the supervisor"
+run_json offset --robot pp_gantry --seam "curve shape=ellipse a=0.1 b=0.07" --force 40 --inject offset=0.002,0.001,0@20
+json_check $tmp/offset.json "d['status']=='completed' and d['force_err_rms_N'] <= 0.05*40" "a 2 mm workpiece offset: force mode regains contact"
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject bogus@1
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject dropout=9@1
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject payload=3
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject payload=3@1 --transport lcm
+
 # refusals and bad input
 expect_exit 1 "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
 expect_err "refused before anything moved" "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
