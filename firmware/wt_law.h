@@ -53,7 +53,10 @@
  *   n = 6 (ur5)  Cart.   ≤ 6 500  4 000    260    153     13
  *   joint mode           ≤ 230 n  170 n    2 n      0     2 n
  * Of the n = 6 Cartesian step, σ_min (Jacobi sweeps on the 6×6 Gram matrix,
- * wt_sigma_min_f32) is ≈ 4 300 multiplies; the dynamics (prepare + one
+ * wt_sigma_min_f32) is ≈ 4 300 multiplies — spent only where a Cholesky
+ * test of G − σ_damp²I (≈ 300 multiplies) shows J_task near-singular, so a
+ * well-conditioned step costs ≈ 2 100 (the counts above are the worst of
+ * random states, some of them near-singular); the dynamics (prepare + one
  * RNEA pass) 1 250; the Jacobian and J̇q̇ 110; the damped solve ≈ 350. With
  * Jacobi's 12-sweep cap the worst case is ≈ 12 000 multiplies.
  * On the Cortex-M4F instruction set (`make bench`: the step compiled for the
@@ -109,7 +112,8 @@ typedef struct {
 typedef struct {
     float e[6];       /* x* − x: position (m), rotation vector (rad); all 6 rows */
     float ed[6];      /* ẋ* − ẋ */
-    float sigma_min;  /* of J_task */
+    float sigma_min;  /* of J_task where it is below sigma_damp (it sets the damping there);
+                         sigma_damp itself when σ_min(J_task) >= sigma_damp (not computed) */
     float damping;    /* the DLS damping used */
 } wt_track_info;
 

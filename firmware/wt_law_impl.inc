@@ -55,7 +55,32 @@ static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, i
         b[k] = a_ref[r] + kd * ed[r] + kp * e[r] - jdqd[r];
         for (int j = 0; j < n; ++j) Jt[k * n + j] = J[r * n + j];
     }
-    const real s = WT_SFX(wt_sigma_min)(Jt, m, n);
+    /* Damping is needed only where σ_min(J_task) < σ_damp. One Cholesky
+     * factorisation of G − σ_damp²·I (G the smaller Gram matrix) decides that:
+     * it succeeds exactly when every eigenvalue of G exceeds σ_damp², i.e. in
+     * the common, well-conditioned case — then no Jacobi sweeps (≈ 4 300
+     * multiplies for 6 axes) are spent. Otherwise σ_min is computed. For
+     * k <= 3 the sweeps are cheaper than the test: σ_min directly. */
+    real s = sd;
+    const int kk = m < n ? m : n;
+    if (kk <= 3) {
+        s = WT_SFX(wt_sigma_min)(Jt, m, n);
+    } else {
+        const int k = kk;
+        real G[WT_LA_MAX * WT_LA_MAX], z[WT_LA_MAX], x[WT_LA_MAX];
+        for (int a = 0; a < k; ++a) {
+            z[a] = WT_C(1.0);
+            for (int c = 0; c < k; ++c) {
+                real g = WT_C(0.0);
+                if (n <= m)
+                    for (int r = 0; r < m; ++r) g += Jt[r * n + a] * Jt[r * n + c];
+                else
+                    for (int j = 0; j < n; ++j) g += Jt[a * n + j] * Jt[c * n + j];
+                G[a * k + c] = g - (a == c ? sd * sd : WT_C(0.0));
+            }
+        }
+        if (WT_SFX(wt_chol_solve)(G, k, z, x) != WT_OK) s = WT_SFX(wt_sigma_min)(Jt, m, n);
+    }
     real lam = WT_C(0.0);
     if (s < sd) {
         const real x = s / sd;
