@@ -16,9 +16,11 @@
  *      (joint space), the arc-start dwell, then the seam: s(t) from the S-curve
  *      time law (wt_travel.h), the seam point (wt_seam.h), the weave
  *      (wt_weave.h) and the torch pose (wt_torch.h);
- *   5. IK warm-started from the last solution with a bounded iteration count
- *      (wt_ik.h, tracking config): the joint setpoint q* for the limit check,
- *      the joint-space stops and the status;
+ *   5. IK warm-started by the paper's predictor (corrected eq. 19: linear
+ *      extrapolation of the last two solutions, wt_ik_path) with a bounded
+ *      iteration count (wt_ik.h, tracking config): the joint setpoint q* for
+ *      the limit check and the status — with the predictor the warm start
+ *      is already within tolerance on smooth seams (0–1 iterations);
  *   6. the tracking law, computed torque and voltages (wt_law.h — Cartesian
  *      for the seam, joint space for the approach and the stops; or the
  *      contact force/speed law, wt_contact.h, in force mode);
@@ -63,7 +65,7 @@
  * Cost per TRACKING cycle (n = 3 / 6): seam eval + torch ≈ 0.5 kflop, IK
  * (≤ ik_iter iterations) ≈ 1–3 kflop per iteration, law ≈ 1.5 / 10 kflop
  * (wt_law.h), the rest < 0.5 kflop. Measured in `make bench`.
- * Memory: sizeof(wt_ctl) ≈ 12 KiB (two law models, the travel plan). Stack
+ * Memory: sizeof(wt_ctl) ≈ 6.3 KiB (two law models, the travel plan). Stack
  * ≈ 4 KiB (the law's and the IK's scratch).
  */
 #ifndef WT_CTL_H
@@ -159,11 +161,13 @@ typedef struct {
     wt_law_params law;            /* λ1, λ2, model_ee, delay (mode is set per use) */
     float obs_bw_hz;              /* velocity observer bandwidth, < 1/(2T) */
     int ik_iter;                  /* IK iterations per cycle, 1..20 */
+    uint16_t ik_every;            /* run the IK every this many cycles, >= 1 (1: every cycle;
+                                     e.g. 10 at 10 kHz keeps it at 1 kHz on a Cortex-M4F) */
     float err_abort_m;            /* position tracking error that aborts the weld */
     float err_abort_rad;          /* orientation tracking error that aborts (6 axes) */
     float sensor_timeout_s;       /* watchdog on sensor samples, > 0 */
     float heartbeat_timeout_s;    /* watchdog on supervisor commands (HAL_CMD_HEARTBEAT or any
-                                     other), measured on the HAL's perf clock (wall time: in
+                                     other), on the HAL's wall clock when it has one (in
                                      lockstep the control clock runs faster), 0 = off */
     float deadline_s;             /* execution-time budget per cycle, > 0 */
     uint16_t deadline_n;          /* overruns in a row that latch FAULT, >= 1 */
@@ -180,6 +184,8 @@ typedef struct {
     float current_max_A;          /* |i| above this is a sensor range fault */
     float force_max_N;            /* |F| above this is a sensor range fault */
     float contact_N;              /* force mode: contact detected above this force */
+    float contact_lost_s;         /* force mode: the weld is aborted when the force stays below
+                                     contact_N/4 this long (the law pushes back meanwhile) */
 } wt_ctl_cfg;
 
 /* Defaults for a robot: 1 kHz, λ = (15, 25)/s, observer 60 Hz, 4 IK
@@ -279,9 +285,11 @@ typedef struct {
     float q_hold[WT_MAX_JOINTS];                     /* pose held at dwells */
     float q_next[WT_MAX_JOINTS];                     /* second approach leg's goal */
     uint8_t approach_legs;                           /* legs left in APPROACH, incl. the current */
+    wt_ik_path ikp;                /* the path predictor (eq. 19) along the seam */
     wt_law_state law_state;
     wt_contact_state contact_state;
     float contact_dist_m;          /* force mode: distance travelled on the edge */
+    float contact_lost_s;          /* force mode: how long the force has been lost */
     hal_sensors last;              /* last valid sample */
     hal_outputs out;
     wt_p2 p99;

@@ -13,10 +13,6 @@
 #include "run.h"
 #include "wt_lcm_link.h"
 
-/* The simulator's holding brakes (sim2). Declared here until sim.h has it;
- * hal/sim/hal_sim.c carries a weak fallback meanwhile. */
-int wt_sim_set_brakes(wt_sim *s, uint32_t mask);
-
 static volatile sig_atomic_t g_stop;
 static void on_signal(int sig)
 {

@@ -199,13 +199,28 @@ static int op_now_ns(void *vctx, uint64_t *t)
     return 0;
 }
 
+static int clock_ns(clockid_t id, uint64_t *t)
+{
+    struct timespec ts;
+    if (clock_gettime(id, &ts) != 0) return -errno;
+    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
+    return 0;
+}
+
+/* The cycle's own cost: this thread's CPU time (other processes on a
+ * time-shared host, LCM's receive thread included, are not the cycle's). */
 static int op_perf_ns(void *vctx, uint64_t *t)
 {
     (void)vctx;
-    struct timespec ts;
-    if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0) return -errno;
-    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-    return 0;
+    return clock_ns(CLOCK_THREAD_CPUTIME_ID, t);
+}
+
+/* The supervisor heartbeat watchdog's clock (in lockstep the control clock
+ * runs faster than the supervisor's). */
+static int op_wall_ns(void *vctx, uint64_t *t)
+{
+    (void)vctx;
+    return clock_ns(CLOCK_MONOTONIC, t);
 }
 
 static int op_read_sensors(void *vctx, hal_sensors *out)
@@ -385,6 +400,7 @@ static const hal_ops hal_lcm_ops = {
     .publish_status = op_publish_status,
     .publish_telemetry = op_publish_telemetry,
     .wait_period = op_wait_period,
+    .wall_ns = op_wall_ns,
 };
 
 /* ------------------------------------------------------------------ lifetime */

@@ -31,7 +31,8 @@
  *             the motor command, then receives until the next period boundary
  *             (absolute schedule; a late cycle restarts it from now).
  *             read_sensors() hands out the newest joint state once.
- *   perf_ns() is CLOCK_MONOTONIC in both.
+ *   perf_ns() (the cycle's own cost) is the thread's CPU time, wall_ns()
+ *   (the heartbeat watchdog) CLOCK_MONOTONIC, in both.
  *
  * START: the command carries the seam spec text, speed, torch and weave
  * text and the force mode. wait_period() — outside the timed control cycle —
