@@ -193,5 +193,8 @@ arm-bench-ctl arm-ctl-check: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 	grep -q '^bench-ctl: ok' $(BUILD)/arm/m4f/bench-ctl.log
 
 ARM_IMAGES += $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
+# (the firmware-arm rule above expanded ARM_IMAGES already: its recipe sizes
+# this image, so it must be a prerequisite too, or a clean build fails)
+firmware-arm: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 TEST_STEPS += arm-ctl-check
 BENCH_STEPS += arm-bench-ctl

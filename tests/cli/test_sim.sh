@@ -86,8 +86,9 @@ expect_exit 2 "$W" sim --robot rr_planar --period 0.00105
 expect_err "--period" "$W" sim --robot rr_planar --period 0.00105
 expect_exit 2 "$W" sim --robot rr_planar --dt 0.5
 expect_err "--dt" "$W" sim --robot rr_planar --dt 0.5
-expect_exit 2 "$W" sim --robot rr_planar --io lcm
-expect_err "--io: unknown mode 'lcm'" "$W" sim --robot rr_planar --io lcm
+expect_exit 2 "$W" sim --robot rr_planar --io pigeon
+expect_err "--io: unknown mode 'pigeon'" "$W" sim --robot rr_planar --io pigeon
+# (--io lcm exists: tests/lcm/test_transport.sh, in a network namespace)
 expect_exit 2 "$W" sim --robot rr_planar --q0 5,0
 expect_err "--q0: 5 for joint q1 is outside" "$W" sim --robot rr_planar --q0 5,0
 expect_exit 2 "$W" sim --robot rr_planar --q0 0.1
