@@ -85,6 +85,7 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->law.band_ref_frac = 1e-4f;
     cfg->obs_bw_hz = 60.0f;
     cfg->ik_iter = 4;
+    cfg->ik_every = 1;
     cfg->err_abort_m = 2e-3f;
     cfg->err_abort_rad = 0.05f;
     cfg->sensor_timeout_s = 0.02f;
@@ -105,6 +106,7 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->current_max_A = 50.0f;
     cfg->force_max_N = 2000.0f;
     cfg->contact_N = 2.0f;
+    cfg->contact_lost_s = 0.25f;
 }
 
 static int finite(float x) { return isfinite(x); }
@@ -112,13 +114,14 @@ static int finite(float x) { return isfinite(x); }
 static int cfg_ok(const wt_ctl_cfg *c)
 {
     return finite(c->period_s) && c->period_s > 0.0f && c->period_s <= 0.01f && c->obs_bw_hz > 0.0f &&
-           c->obs_bw_hz * c->period_s < 0.5f && c->ik_iter >= 1 && c->ik_iter <= 20 && c->err_abort_m > 0.0f &&
+           c->obs_bw_hz * c->period_s < 0.5f && c->ik_iter >= 1 && c->ik_iter <= 20 && c->ik_every >= 1 && c->err_abort_m > 0.0f &&
            c->err_abort_rad > 0.0f && c->sensor_timeout_s > 0.0f && c->heartbeat_timeout_s >= 0.0f &&
            c->deadline_s > 0.0f && c->deadline_n >= 1 && c->status_every >= 1 && c->approach_vel_frac > 0.0f &&
            c->approach_vel_frac <= 1.0f && c->approach_acc_per_s > 0.0f && c->arc_start_s >= 0.0f &&
            c->arc_end_s >= 0.0f && c->start_tol_m > 0.0f && c->start_tol_rad > 0.0f && c->settle_timeout_s > 0.0f &&
            c->quick_stop_per_s > 0.0f && c->limit_margin_rad >= 0.0f &&
-           c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f;
+           c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f &&
+           c->contact_lost_s > 0.0f;
 }
 
 wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
@@ -468,11 +471,13 @@ static void start_job(wt_ctl *c, const wt_job *job)
         }
         wt_contact_state_init(&c->contact_state);
         c->contact_dist_m = 0.0f;
+        c->contact_lost_s = 0.0f;
     } else {
         c->travel = tr;
     }
     c->job = *job;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);
+    wt_ik_path_start(&c->ikp, n, res.q);
     /* bumpless: the move starts at the measured pose, at rest */
     jmove_plan(&c->jmove, n, c->t_s, approach_time(c, c->q, q_goal), c->q, NULL, NULL, q_goal);
     c->s_m = 0.0f;
@@ -618,11 +623,19 @@ static wt_status seam_target(wt_ctl *c, float t_w, float s, float sd, float sdd,
     return wt_torch_target_at_f32(&pt, &c->job.torch, sd, sdd, w, tg);
 }
 
-/* IK warm-started from the last solution; limit and failure checks. */
+/* IK along the seam: the paper's predictor (corrected eq. 19) then a bounded
+ * solve; limit and failure checks. The path is restarted from the last
+ * solution when a point fails (the predictor needs two good points). */
 static void track_ik(wt_ctl *c, const float T[16])
 {
     wt_ik_result res;
-    const wt_status st = wt_ik_dls_f32(c->robot, &c->ik_track.dls, T, c->q_ik, &res, NULL, 0);
+    float q_pred[WT_MAX_JOINTS];
+    if (c->st.cycles % c->cfg.ik_every != 0) {
+        c->st.ik_iter_last = 0;
+        return;
+    }
+    const float dt = c->cfg.period_s * (float)c->cfg.ik_every;
+    wt_status st = wt_ik_path_step(&c->ikp, c->robot, &c->ik_track, dt, T, q_pred, &res, NULL, 0);
     c->st.ik_iter_last = res.iterations;
     if (st == WT_E_ARG || st == WT_E_NONFINITE) {
         ++c->st.ik_fail;
@@ -631,7 +644,11 @@ static void track_ik(wt_ctl *c, const float T[16])
     }
     if (res.iterations > c->st.ik_iter_max) c->st.ik_iter_max = res.iterations;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);
-    if (st == WT_OK || st == WT_E_MAXITER) return;
+    if (st == WT_OK) return;
+    /* not converged within the cycle's cap: keep the best point as the new
+     * path start, so the predictor does not extrapolate from stale points */
+    wt_ik_path_start(&c->ikp, c->robot->n, res.q);
+    if (st == WT_E_MAXITER) return;
     ++c->st.ik_fail;
     if (res.err_pos_m < 0.25f * c->cfg.err_abort_m) return; /* a stall well inside the tolerance */
     if (st == WT_E_LIMIT) {
@@ -844,7 +861,12 @@ static void run_motion(wt_ctl *c)
                 memcpy(c->q_hold, c->q, sizeof c->q_hold);
                 set_phase(c, WT_PH_ARC_END);
             } else if (c->t_s - c->t_phase_s > 0.2f && c->st.force_N < 0.25f * c->cfg.contact_N) {
-                abort_weld(c, WT_R_CONTACT_LOST, -1, c->st.force_N);
+                /* the force law pushes back toward the edge; only a loss that
+                 * lasts contact_lost_s aborts */
+                c->contact_lost_s += T;
+                if (c->contact_lost_s > c->cfg.contact_lost_s) abort_weld(c, WT_R_CONTACT_LOST, -1, c->st.force_N);
+            } else {
+                c->contact_lost_s = 0.0f;
             }
         }
         if (ls == WT_OK) {
@@ -962,10 +984,12 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
         ++c->st.hal_errors;
         now = c->t0_ns + (uint64_t)((double)c->t_s * 1e9) + (uint64_t)((double)T * 1e9);
     }
+    uint64_t hb_now = now;
+    if (hal->ops->wall_ns && hal->ops->wall_ns(hal->ctx, &hb_now) < 0) hb_now = now;
     if (!c->have_t0) {
         c->t0_ns = now;
         c->have_t0 = 1;
-        c->last_heartbeat_ns = have_perf ? perf0 : now;
+        c->last_heartbeat_ns = hb_now;
     }
     c->t_s = ns_to_s(now - c->t0_ns);
     ++c->st.cycles;
@@ -1028,14 +1052,14 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
             break;
         }
         if (cmd.kind == HAL_CMD_HEARTBEAT || c->cfg.heartbeat_timeout_s > 0.0f) {
-            c->last_heartbeat_ns = have_perf ? perf0 : now;
+            c->last_heartbeat_ns = hb_now;
             c->have_heartbeat = 1;
         }
         handle_command(c, &cmd);
     }
     if (c->cfg.heartbeat_timeout_s > 0.0f && c->state != WT_CTL_DISABLED && c->state != WT_CTL_FAULT &&
-        ns_to_s((have_perf ? perf0 : now) - c->last_heartbeat_ns) > c->cfg.heartbeat_timeout_s)
-        fault(c, WT_R_HEARTBEAT_TIMEOUT, -1, ns_to_s((have_perf ? perf0 : now) - c->last_heartbeat_ns), 1);
+        ns_to_s(hb_now - c->last_heartbeat_ns) > c->cfg.heartbeat_timeout_s)
+        fault(c, WT_R_HEARTBEAT_TIMEOUT, -1, ns_to_s(hb_now - c->last_heartbeat_ns), 1);
 
     /* 4–7: limits, setpoint, law */
     if (moving(c)) {

@@ -51,7 +51,7 @@ static void help(FILE *f)
                "  --deadline-n N     overruns of the cycle's 1-period budget in a row that latch FAULT\n"
                "                     (default 10; the overruns are counted either way)\n"
                "  --record FILE      write every cycle's telemetry (binary, host/runrec.h) to FILE\n"
-               "  --stats FILE       the back end's link statistics at exit (key value lines)\n"
+               "  --stats FILE       the back end's link statistics at exit (key value lines; can)\n"
                "robots: %s\n", cli_robot_list());
 }
 
@@ -77,7 +77,7 @@ int cmd_ctrl(int argc, char **argv)
         static const char *const with_value[] = { "--hal", "--robot", "--robot-file", "--rate", "--lcm-url",
                                                   "--can-if", "--job", "--speed", "--model-ee-mass",
                                                   "--heartbeat-timeout", "--abort-error", "--start-tol",
-                                                  "--record", "--stats", "--deadline-n", NULL };
+                                                  "--deadline-n", "--record", "--stats", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -144,8 +144,8 @@ int cmd_ctrl(int argc, char **argv)
     cfg.law.model_ee = (uint8_t)model_ee;
     cfg.heartbeat_timeout_s = (float)hb;
     if (abort_err > 0) cfg.err_abort_m = (float)abort_err;
-    if (deadline_n > 0) cfg.deadline_n = (uint16_t)deadline_n;
     if (start_tol > 0) cfg.start_tol_m = (float)start_tol;
+    if (deadline_n > 0) cfg.deadline_n = (uint16_t)deadline_n;
     if (wt_ctl_init(&ctl, &d.robot, &cfg) != WT_OK) {
         cli_err("ctrl", "controller: invalid configuration for robot %s (every joint needs a motor and an encoder)", d.name);
         return WT_EXIT_USAGE;

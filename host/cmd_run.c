@@ -24,10 +24,10 @@ static void help(FILE *f)
     fprintf(f,
             "usage: weldtrack run (--robot NAME | --robot-file F) (--seam SPEC | --seam-file F)\n"
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
-            "                     [--transport inproc|lcm] [--duration T] [--out DIR] [--log FILE]\n"
+            "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--json] [--quiet]\n"
-            "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC]\n\n"
+            "                     [--start-tol M] [--inject KIND[=V]@T ...] [--lcm-url URL] [--json] [--quiet]\n"
+            "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
             "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
@@ -40,14 +40,18 @@ static void help(FILE *f)
             "                     processes over LCM (in a private network namespace when possible);\n"
             "                     can: `weldtrack ctrl --hal can` and `weldtrack sim --io can` on a CAN bus\n"
             "                     that must exist (vcan: scripts/vcan-run.sh), this process the supervisor\n"
-            "  --can-if IF        the CAN interface (default $WT_CAN_IF or vcan0; FD robots $WT_CANFD_IF or vcan1)\n"
+            "                     (docs/can.md)\n"
+            "  --lcm-url URL      lcm: use this URL on this machine's network instead of a private\n"
+            "                     network namespace (to watch the run with `make spy LCM_URL=...`)\n"
+            "  --can-if IF        can: the interface (default $WT_CAN_IF or vcan0; FD robots $WT_CANFD_IF or vcan1)\n"
             "  --realtime         can: both processes paced by the wall clock (default: lockstep)\n"
-            "  --can-dir DIR      can: keep the controller's record, the simulator's truth and both\n"
-            "                     processes' statistics (and bus.txt) in DIR\n"
+            "  --can-dir DIR      can: keep the controller's record, the simulator's truth, both\n"
+            "                     processes' statistics and the supervisor's bus.txt in DIR\n"
             "  --can-inject SPEC  can: a bus fault the simulator injects (weldtrack sim --help: --inject)\n"
             "  --duration T       stop the weld after T s of simulated time (default: the whole seam)\n"
             "  --out DIR          write DIR/run.csv (every cycle), DIR/run.lcmlog and PNG plots\n"
-            "  --log FILE         write an LCM log (lcm-logplayer replays it)\n"
+            "  --log FILE         write an LCM log (lcm-logplayer replays it); over LCM: every\n"
+            "                     message on the bus, as lcm-logger records it\n"
             "  --model-ee-mass X  off: leave the torch mass out of the controller's model (the\n"
             "                     simulator keeps it), to measure the paper's point (default on)\n"
             "  --force N          force mode (two-axis Cartesian robot, e.g. pp_gantry): press the\n"
@@ -55,6 +59,10 @@ static void help(FILE *f)
             "  --rate HZ          control rate (default 1000)\n"
             "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
             "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
+            "  --inject KIND@T    a disturbance at simulated time T s (repeatable, in process):\n"
+            "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
+            "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
+            "                     sensor frame stops), stop, quickstop (supervisor commands)\n"
             "  --json             print the summary as one JSON object\n"
             "  --quiet            no progress line\n\n"
             "robots: %s\n"
@@ -66,6 +74,7 @@ int cmd_run(int argc, char **argv)
 {
     wt_run_opts o;
     wt_run_opts_default(&o);
+    const char *injects[WT_RUN_MAX_INJECT];
     const char *name = NULL, *file = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -76,7 +85,8 @@ int cmd_run(int argc, char **argv)
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
-                                                  "--start-tol", "--can-if", "--can-dir", "--can-inject", NULL };
+                                                  "--start-tol", "--inject", "--lcm-url", "--can-if", "--can-dir",
+                                                  "--can-inject", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -98,11 +108,17 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--torch")) o.job.torch_spec = v;
         else if (!strcmp(a, "--out")) o.out_dir = v;
         else if (!strcmp(a, "--log")) o.log_path = v;
+        else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
         else if (!strcmp(a, "--can-inject")) {
             if (o.n_can_inject == 6) { cli_err("run", "--can-inject: at most 6"); return WT_EXIT_USAGE; }
             o.can_inject[o.n_can_inject++] = v;
+        }
+        else if (!strcmp(a, "--inject")) {
+            if (o.ninject == WT_RUN_MAX_INJECT) { cli_err("run", "--inject: at most %d", WT_RUN_MAX_INJECT); return WT_EXIT_USAGE; }
+            /* the joint count is checked once the robot is known */
+            injects[o.ninject++] = v;
         }
         else if (!strcmp(a, "--transport")) {
             if (!strcmp(v, "inproc")) o.transport = WT_RUN_INPROC;
@@ -159,5 +175,17 @@ int cmd_run(int argc, char **argv)
     wt_robot_desc d;
     if (cli_load_robot("run", name, file, &d)) return WT_EXIT_USAGE;
     o.robot_arg = name ? name : file;
+    o.robot_is_file = file != NULL;
+    for (int k = 0; k < o.ninject; ++k) {
+        char err[256];
+        if (wt_inject_parse(injects[k], &o.inject[k], d.robot.n, err, sizeof err)) {
+            cli_err("run", "%s", err);
+            return WT_EXIT_USAGE;
+        }
+    }
+    if (o.ninject && o.transport != WT_RUN_INPROC) {
+        cli_err("run", "--inject: only with --transport inproc (the simulator is in this process)");
+        return WT_EXIT_USAGE;
+    }
     return wt_run(&d, &o);
 }

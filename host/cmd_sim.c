@@ -13,21 +13,25 @@
 #include "cli.h"
 #include "sim.h"
 #include "sim_can.h"
+#include "sim_lcm.h"
 
 #define MAX_VOLT_ARGS 64
 
 typedef struct {
-    const char *robot, *robot_file, *q0, *io;
+    const char *robot, *robot_file, *q0, *io, *brakes;
     const char *volt_args[MAX_VOLT_ARGS];
     int n_volt_args;
     double duration_s, period_s, dt_s;
     long every;
     int csv, no_gravity;
-    int duration_given;
-    /* --io can (hal/socketcan/sim_can.h) */
+    /* --io lcm (sim_lcm.h) */
+    const char *lcm_url, *workpiece;
+    int realtime, verbose;
+    double idle_s;
+    /* --io can (hal/socketcan/sim_can.h); --lockstep/--realtime shared */
     const char *can_if, *truth_out, *stats_out;
     const char *inject[WT_SIMCAN_MAX_INJECT];
-    int n_inject, realtime;
+    int n_inject, duration_given;
 } sim_opts;
 
 typedef struct {
@@ -35,6 +39,7 @@ typedef struct {
     const wt_robot_desc *d;
     wt_sim *s;
     double u_V[WT_MAX_JOINTS];
+    uint32_t brakes;
 } sim_ctx;
 
 typedef struct {
@@ -44,14 +49,13 @@ typedef struct {
 } io_mode;
 
 static int run_open_loop(sim_ctx *c);
+static int run_lcm(sim_ctx *c);
 static int run_can(sim_ctx *c);
 
 static const io_mode io_modes[] = {
     { "none", "open loop: hold the --volts for --duration, print the trajectory", run_open_loop },
-    { "can", "the drives on a CAN bus (--can-if IF [--lockstep|--realtime] [--truth-out F] [--stats F]\n"
-             "                   [--inject KIND[,joint=J][,at=T][,count=N]]): voltage commands in, joint states out\n"
-             "                   (hal/socketcan/sim_can.h); runs until SIGTERM, or --duration if given",
-      run_can },
+    { "lcm", "the plant of `weldtrack ctrl --hal lcm` over LCM (docs/lcm.md)", run_lcm },
+    { "can", "the drives of `weldtrack ctrl --hal can` on a CAN bus (docs/can.md)", run_can },
 };
 #define N_IO_MODES (sizeof io_modes / sizeof io_modes[0])
 
@@ -60,7 +64,9 @@ static void help(FILE *f)
     fprintf(f,
             "usage: weldtrack sim (--robot NAME | --robot-file F) [--volts J=V ...] [--duration T]\n"
             "                     [--csv] [--every N] [--period S] [--dt S] [--q0 q1,...] [--no-gravity]\n"
-            "                     [--io MODE]\n\n"
+            "                     [--brakes J,...|all|none] [--io MODE] [--lcm-url URL]\n"
+            "                     [--lockstep | --realtime] [--workpiece SPEC] [--idle-timeout S] [--verbose]\n"
+            "                     [--can-if IF] [--truth-out FILE] [--stats FILE] [--inject SPEC]\n\n"
             "Run the simulated arm (ODE rigid bodies, DC motors, friction, encoders) and print\n"
             "the joint trajectories: t, and per joint q, qd, motor current i and encoder counts.\n\n"
             "  --volts J=V ...  motor voltage per joint, held constant (J: 1-based index or\n"
@@ -73,9 +79,24 @@ static void help(FILE *f)
             "  --dt S           physics step in s, default 0.0001 (period must be a multiple)\n"
             "  --q0 q1,...      initial joint positions (default: home), within the limits\n"
             "  --no-gravity     switch gravity off\n"
+            "  --brakes J,...   engage the holding brakes of these joints (1-based index or joint\n"
+            "                   name; 'all' or 'none'), held for the run; default none (released)\n"
             "  --io MODE        how the sim is driven:");
-    for (size_t i = 0; i < N_IO_MODES; ++i) fprintf(f, " %s (%s)", io_modes[i].name, io_modes[i].summary);
-    fprintf(f, "\n\nrobots: %s\n", cli_robot_list());
+    for (size_t i = 0; i < N_IO_MODES; ++i) fprintf(f, "\n                     %s: %s", io_modes[i].name, io_modes[i].summary);
+    fprintf(f, "\n"
+               "  --lcm-url URL    lcm: the LCM URL (default LCM's: udpm://239.255.76.67:7667?ttl=0)\n"
+               "  --lockstep       lcm, can: advance one period per motor command, answer each (default)\n"
+               "  --realtime       lcm, can: run on the wall clock, send the joint state every period\n"
+               "  --workpiece SPEC lcm: the force-mode edge, a 'curve ...' seam spec placed like the job's\n"
+               "  --idle-timeout S lcm, lockstep: exit after S s without a command (default 30)\n"
+               "  --verbose        lcm: message counters on stderr at exit\n"
+               "  --can-if IF      can: the interface (vcan0 classic for <= 3 joints, an FD one for more)\n"
+               "  --truth-out FILE can: the TRUE state per period (t, q, qd, force; host/runrec.h)\n"
+               "  --stats FILE     can: step times, E2E counters, injections at exit (key value lines)\n"
+               "  --inject SPEC    can: KIND[,joint=J][,at=T][,count=N], KIND flip|repeat|jump|silent|\n"
+               "                   busoff|passive (hal/socketcan/sim_can.h); up to 6. Runs until SIGTERM,\n"
+               "                   or --duration if given\n"
+               "\nrobots: %s\n", cli_robot_list());
 }
 
 /* Joint by 1-based number or name; -1 if none. */
@@ -140,6 +161,31 @@ static int parse_volts(const sim_opts *o, const wt_robot_desc *d, double u[])
     return 0;
 }
 
+/* --brakes: 'all', 'none' or a comma-separated list of joints. */
+static int parse_brakes(const char *arg, const wt_robot_desc *d, uint32_t *mask)
+{
+    *mask = 0;
+    if (!strcmp(arg, "none")) return 0;
+    if (!strcmp(arg, "all")) {
+        *mask = (uint32_t)((1u << d->robot.n) - 1u);
+        return 0;
+    }
+    const char *p = arg;
+    for (;;) {
+        const char *e = strchr(p, ',');
+        const size_t len = e ? (size_t)(e - p) : strlen(p);
+        const int j = find_joint(d, p, len);
+        if (j < 0) {
+            cli_err("sim", "--brakes: '%.*s' is not a joint of %s (1..%d, a joint name, 'all' or 'none')", (int)len, p,
+                    d->name, d->robot.n);
+            return -1;
+        }
+        *mask |= 1u << j;
+        if (!e) return 0;
+        p = e + 1;
+    }
+}
+
 static void print_header(const sim_ctx *c)
 {
     const wt_robot_desc *d = c->d;
@@ -157,6 +203,10 @@ static void print_header(const sim_ctx *c)
     printf("# sim %s: %d joints, period %g s, step %g s, lockstep, io none; volts:", d->name, n, c->o->period_s,
            c->o->dt_s);
     for (int i = 0; i < n; ++i) printf(" %s=%g", d->joint_name[i], c->u_V[i]);
+    printf("; brakes:");
+    if (!c->brakes) printf(" none");
+    for (int i = 0; i < n; ++i)
+        if (c->brakes >> i & 1u) printf(" %s", d->joint_name[i]);
     printf("\n%9s", "t_s");
     for (int i = 0; i < n; ++i) printf(" | %-42s", d->joint_name[i]);
     printf("\n%9s", "");
@@ -207,6 +257,15 @@ static int run_open_loop(sim_ctx *c)
     return WT_EXIT_OK;
 }
 
+static int run_lcm(sim_ctx *c)
+{
+    /* the arm waits on its brakes for the controller's first command
+     * (unless --brakes says otherwise), as a powered-down arm does */
+    if (!c->o->brakes && wt_sim_set_brakes(c->s, (1u << c->d->robot.n) - 1u)) return WT_EXIT_FAIL;
+    const wt_sim_lcm_opts lo = { c->o->lcm_url, c->o->realtime, c->o->idle_s, c->o->workpiece, c->o->verbose };
+    return wt_sim_lcm_run(c->s, c->d, &lo);
+}
+
 static int run_can(sim_ctx *c)
 {
     const sim_opts *o = c->o;
@@ -225,7 +284,7 @@ static int run_can(sim_ctx *c)
         }
     }
     so.ninj = o->n_inject;
-    return wt_simcan_run(c->s, c->d, &so);
+    return wt_simcan_run(c->s, c->d, &so); /* the drives start safe: 0 V, brakes */
 }
 
 static int want_value(const char *a, int i, int argc)
@@ -246,6 +305,7 @@ int cmd_sim(int argc, char **argv)
     o.dt_s = 1e-4;
     o.every = 10;
     o.io = "none";
+    o.idle_s = 30.0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
@@ -253,6 +313,7 @@ int cmd_sim(int argc, char **argv)
         if (!strcmp(a, "--no-gravity")) { o.no_gravity = 1; continue; }
         if (!strcmp(a, "--lockstep")) { o.realtime = 0; continue; }
         if (!strcmp(a, "--realtime")) { o.realtime = 1; continue; }
+        if (!strcmp(a, "--verbose")) { o.verbose = 1; continue; }
         if (!strcmp(a, "--volts")) {
             if (i + 1 >= argc || !strncmp(argv[i + 1], "--", 2)) {
                 cli_err("sim", "--volts needs J=V values");
@@ -266,8 +327,10 @@ int cmd_sim(int argc, char **argv)
         }
         const int valued = !strcmp(a, "--robot") || !strcmp(a, "--robot-file") || !strcmp(a, "--duration") ||
                            !strcmp(a, "--every") || !strcmp(a, "--period") || !strcmp(a, "--dt") ||
-                           !strcmp(a, "--q0") || !strcmp(a, "--io") || !strcmp(a, "--can-if") ||
-                           !strcmp(a, "--truth-out") || !strcmp(a, "--stats") || !strcmp(a, "--inject");
+                           !strcmp(a, "--q0") || !strcmp(a, "--io") || !strcmp(a, "--brakes") ||
+                           !strcmp(a, "--lcm-url") || !strcmp(a, "--workpiece") || !strcmp(a, "--idle-timeout") ||
+                           !strcmp(a, "--can-if") || !strcmp(a, "--truth-out") || !strcmp(a, "--stats") ||
+                           !strcmp(a, "--inject");
         if (!valued) { cli_err("sim", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
         if (want_value(a, i, argc)) return WT_EXIT_USAGE;
         const char *v = argv[++i];
@@ -275,6 +338,9 @@ int cmd_sim(int argc, char **argv)
         else if (!strcmp(a, "--robot-file")) o.robot_file = v;
         else if (!strcmp(a, "--q0")) o.q0 = v;
         else if (!strcmp(a, "--io")) o.io = v;
+        else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
+        else if (!strcmp(a, "--workpiece")) o.workpiece = v;
+        else if (!strcmp(a, "--brakes")) o.brakes = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--truth-out")) o.truth_out = v;
         else if (!strcmp(a, "--stats")) o.stats_out = v;
@@ -294,6 +360,9 @@ int cmd_sim(int argc, char **argv)
                 if (!(x > 0 && x <= 3600)) { cli_err("sim", "--duration: %g s is not in (0, 3600]", x); return WT_EXIT_USAGE; }
                 o.duration_s = x;
                 o.duration_given = 1;
+            } else if (!strcmp(a, "--idle-timeout")) {
+                if (!(x > 0 && x <= 86400)) { cli_err("sim", "--idle-timeout: %g s is not in (0, 86400]", x); return WT_EXIT_USAGE; }
+                o.idle_s = x;
             } else if (!strcmp(a, "--period")) {
                 if (!(x > 0 && x <= 1)) { cli_err("sim", "--period: %g s is not in (0, 1]", x); return WT_EXIT_USAGE; }
                 o.period_s = x;
@@ -314,7 +383,7 @@ int cmd_sim(int argc, char **argv)
     for (size_t k = 0; k < N_IO_MODES; ++k)
         if (!strcmp(o.io, io_modes[k].name)) mode = &io_modes[k];
     if (!mode) {
-        cli_err("sim", "--io: unknown mode '%s' (known: none, can)", o.io);
+        cli_err("sim", "--io: unknown mode '%s' (known: none, lcm, can)", o.io);
         return WT_EXIT_USAGE;
     }
     wt_robot_desc d;
@@ -325,6 +394,8 @@ int cmd_sim(int argc, char **argv)
     c.o = &o;
     c.d = &d;
     if (parse_volts(&o, &d, c.u_V)) return WT_EXIT_USAGE;
+    uint32_t brakes = 0;
+    if (o.brakes && parse_brakes(o.brakes, &d, &brakes)) return WT_EXIT_USAGE;
     double q0[WT_MAX_JOINTS];
     if (o.q0) {
         char why[256];
@@ -344,6 +415,7 @@ int cmd_sim(int argc, char **argv)
     cfg.dt_s = o.dt_s;
     cfg.period_s = o.period_s;
     cfg.gravity_on = !o.no_gravity;
+    cfg.brakes_engaged_at_start = 0; /* open loop: released unless --brakes (the arm moves) */
     char err[512];
     const int rc = wt_sim_create(&d, &cfg, &c.s, err, sizeof err);
     if (rc) {
@@ -355,6 +427,12 @@ int cmd_sim(int argc, char **argv)
         cli_err("sim", "--q0: cannot set the state");
         wt_sim_destroy(c.s);
         return WT_EXIT_USAGE;
+    }
+    c.brakes = brakes;
+    if (wt_sim_set_brakes(c.s, brakes)) {
+        cli_err("sim", "--brakes: cannot set them");
+        wt_sim_destroy(c.s);
+        return WT_EXIT_FAIL;
     }
     const int ex = mode->run(&c);
     wt_sim_destroy(c.s);

@@ -68,7 +68,7 @@ void wt_run_truth_from_q(const wt_robot *r, const double q[], const double qd[],
 }
 
 /* Errors of one record against its setpoint (the true TCP). */
-static void rec_errors(const wt_robot *r, wt_run_rec *rec)
+void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec)
 {
     double e2 = 0;
     for (int k = 0; k < r->task_dim; ++k) {
@@ -81,18 +81,22 @@ static void rec_errors(const wt_robot *r, wt_run_rec *rec)
     rec->err_pos_m = sqrt(e2);
     rec->err_rot_rad = 0;
     if (r->task_dim == 6) {
-        /* angle of R_desᵀ R_true */
-        double tr = 0;
+        /* angle of R_desᵀ R_true, from its log (well conditioned near 0,
+         * unlike acos of the trace with a float R_des) */
+        double E[16] = { 0 };
         for (int a = 0; a < 3; ++a)
-            for (int k = 0; k < 3; ++k) tr += (double)rec->tm.R_des[3 * k + a] * rec->R_true[3 * k + a];
-        double c = 0.5 * (tr - 1);
-        if (c > 1) c = 1;
-        if (c < -1) c = -1;
-        rec->err_rot_rad = acos(c);
+            for (int b = 0; b < 3; ++b) {
+                double v = 0;
+                for (int k = 0; k < 3; ++k) v += (double)rec->tm.R_des[3 * k + a] * rec->R_true[3 * k + b];
+                E[4 * a + b] = v;
+            }
+        E[15] = 1;
+        double rv[3];
+        wt_rotvec_from_tf_f64(E, rv);
+        rec->err_rot_rad = wt_norm3_f64(rv);
     }
 }
 
-void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec) { rec_errors(r, rec); }
 
 static int cmp_d(const void *a, const void *b)
 {
@@ -305,7 +309,7 @@ static int write_lcm_log(const wt_run_log *L, const wt_robot *r, const char *pat
         const wt_run_rec *rec = &L->v[i];
         const int64_t ut = t0 + (int64_t)llround((double)rec->tm.t_s * 1e6);
         wt_lcm_setpoint sp;
-        wt_lcm_from_telemetry(&rec->tm, rec->p_true, rec->R_true, rec->v_true, ut, &sp);
+        wt_lcm_from_telemetry(&rec->tm, r->n, r->task_dim == 6, rec->p_true, rec->R_true, rec->v_true, ut, &sp);
         sp.seq = (int64_t)i + 1;
         rc = wt_lcm_log_write(log, WT_LCM_SETPOINT, &sp, ut);
         if (rc == 0) {
@@ -322,7 +326,9 @@ static int write_lcm_log(const wt_run_log *L, const wt_robot *r, const char *pat
 int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_run_opts *o)
 {
     int bad = 0;
-    if (o->log_path) {
+    /* over LCM the supervisor recorded the bus itself (run_lcm.c) */
+    const int live_log = o->transport == WT_RUN_LCM;
+    if (o->log_path && !live_log) {
         const int rc = write_lcm_log(L, &d->robot, o->log_path);
         if (rc < 0) { cli_err("run", "--log %s: %s", o->log_path, strerror(-rc)); bad = 1; }
     }
@@ -336,7 +342,7 @@ int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_r
     int rc = write_csv(L, &d->robot, path);
     if (rc < 0) { cli_err("run", "%s: %s", path, strerror(-rc)); return 1; }
     snprintf(path, sizeof path, "%s/run.lcmlog", o->out_dir);
-    rc = write_lcm_log(L, &d->robot, path);
+    rc = live_log ? 0 : write_lcm_log(L, &d->robot, path);
     if (rc < 0) { cli_err("run", "%s: %s", path, strerror(-rc)); bad = 1; }
     /* plots with matplotlib from the project's .venv */
     const char *py = getenv("WELDTRACK_PYTHON");
@@ -367,7 +373,7 @@ int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_r
 
 /* ------------------------------------------------------------------ inproc */
 
-static void progress(const wt_run_opts *o, const wt_ctl_status *st, double wall0, double total_est, int final)
+void wt_run_progress(const wt_run_opts *o, const wt_ctl_status *st, double wall0, double total_est, int final)
 {
     if (o->quiet || !isatty(STDERR_FILENO)) return;
     static double last;
@@ -399,6 +405,61 @@ static void note_reason(wt_run_summary *s, const wt_ctl_status *st)
     for (int i = 0; i < s->nfaults; ++i)
         if (!strcmp(s->faults[i], buf)) return;
     if (s->nfaults < 8) snprintf(s->faults[s->nfaults++], sizeof s->faults[0], "%s", buf);
+}
+
+int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t errlen)
+{
+    memset(o, 0, sizeof *o);
+    const char *at = strrchr(s, '@');
+    if (!at || cli_parse_num(at + 1, &o->t_s) || !(o->t_s >= 0)) {
+        snprintf(err, errlen, "--inject '%s': expected KIND[=VALUE]@T with T >= 0 s", s);
+        return -1;
+    }
+    char kind[64], val[128] = "";
+    const size_t len = (size_t)(at - s);
+    if (len >= sizeof kind) { snprintf(err, errlen, "--inject '%s': too long", s); return -1; }
+    memcpy(kind, s, len);
+    kind[len] = '\0';
+    char *eq = strchr(kind, '=');
+    if (eq) {
+        snprintf(val, sizeof val, "%s", eq + 1);
+        *eq = '\0';
+    }
+    char why[200];
+    if (!strcmp(kind, "payload")) {
+        o->kind = WT_INJ_PAYLOAD;
+        if (cli_parse_num(val, &o->v[0]) || !(o->v[0] >= 0 && o->v[0] < 100)) {
+            snprintf(err, errlen, "--inject payload=KG: '%s' must be in [0, 100) kg", val);
+            return -1;
+        }
+    } else if (!strcmp(kind, "offset")) {
+        o->kind = WT_INJ_OFFSET;
+        if (cli_parse_vec(val, o->v, 3, 3, NULL, why, sizeof why)) {
+            snprintf(err, errlen, "--inject offset=dx,dy,dz: %s", why);
+            return -1;
+        }
+    } else if (!strcmp(kind, "dropout")) {
+        if (!strcmp(val, "all")) {
+            o->kind = WT_INJ_FREEZE;
+        } else {
+            long j;
+            if (cli_parse_int(val, 1, n_joints, &j)) {
+                snprintf(err, errlen, "--inject dropout=J: '%s' is not a joint 1..%d or 'all'", val, n_joints);
+                return -1;
+            }
+            o->kind = WT_INJ_DROPOUT;
+            o->v[0] = (double)(1u << (j - 1));
+        }
+    } else if (!strcmp(kind, "stop") && !val[0]) {
+        o->kind = WT_INJ_STOP;
+    } else if (!strcmp(kind, "quickstop") && !val[0]) {
+        o->kind = WT_INJ_QUICK_STOP;
+    } else {
+        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, stop, quickstop)",
+                 s, kind);
+        return -1;
+    }
+    return 0;
 }
 
 static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L,
@@ -460,7 +521,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
         rec.tm = *wt_ctl_get_telemetry(&ctl);
         wt_run_truth_from_q(r, tr.q, tr.qd, &rec);
         rec.force_true_N = ss.normal_force_N;
-        rec_errors(r, &rec);
+        wt_run_rec_errors(r, &rec);
         if (wt_run_log_push(L, &rec)) {
             cli_err("run", "out of memory recording the run");
             rc = -1;
@@ -492,6 +553,28 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
             sum->status = "fault";
             break;
         }
+        for (int k = 0; k < o->ninject; ++k) {
+            wt_inject *in = (wt_inject *)&o->inject[k];
+            if (in->done || tr.t_s < in->t_s) continue;
+            in->done = 1;
+            int irc = 0;
+            if (in->kind == WT_INJ_PAYLOAD) {
+                wt_inertial pl = r->payload;
+                pl.mass_kg = (float)in->v[0];
+                irc = wt_sim_set_payload(sim, &pl);
+            } else if (in->kind == WT_INJ_OFFSET) {
+                irc = wt_sim_offset_workpiece(sim, in->v);
+            } else if (in->kind == WT_INJ_DROPOUT) {
+                irc = wt_sim_set_encoder_dropout(sim, (uint32_t)in->v[0], 0);
+            } else if (in->kind == WT_INJ_FREEZE) {
+                irc = wt_sim_set_encoder_dropout(sim, (1u << r->n) - 1u, 1);
+            } else {
+                const hal_command cmd = { in->kind == WT_INJ_STOP ? HAL_CMD_STOP : HAL_CMD_QUICK_STOP, 4, NULL };
+                hal_sim_push(&hs, &cmd);
+                stop_sent = 1;
+            }
+            if (irc < 0) cli_err("run", "--inject at %.3f s: the simulator refused it: %s", in->t_s, wt_sim_strerror(irc));
+        }
         if (o->duration_s > 0 && !stop_sent && st->t_s > o->duration_s && started == 2) {
             const hal_command sp = { HAL_CMD_STOP, 3, NULL };
             hal_sim_push(&hs, &sp);
@@ -502,7 +585,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
             snprintf(sum->reason, sizeof sum->reason, "the job did not end within %.0f s of simulated time", t_limit);
             break;
         }
-        progress(o, st, wall0, o->duration_s > 0 ? o->duration_s : total_est - 15.0, 0);
+        wt_run_progress(o, st, wall0, o->duration_s > 0 ? o->duration_s : total_est - 15.0, 0);
         const int w = hal.ops->wait_period(hal.ctx);
         if (w < 0) {
             cli_err("run", "simulator step failed: %s", wt_sim_strerror(w));
@@ -511,7 +594,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
         }
     }
     const wt_ctl_status *st = wt_ctl_get_status(&ctl);
-    progress(o, st, wall0, total_est, 1);
+    wt_run_progress(o, st, wall0, total_est, 1);
     sum->deadline_misses = st->overruns;
     sum->wall_s = wall_now() - wall0;
     if (!sum->reason[0] && st->reason != WT_R_NONE && st->reason != WT_R_STOP_CMD)
@@ -571,7 +654,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
         wt_host_job_free(&hj);
         return WT_EXIT_USAGE;
     }
-    if (wt_host_job_check_reach(&hj, r, NULL, err, sizeof err)) {
+    /* over LCM the controller process checks (and refuses over its status) */
+    if (o->transport != WT_RUN_LCM && wt_host_job_check_reach(&hj, r, NULL, err, sizeof err)) {
         cli_err("run", "refused before anything moved: %s cannot weld this seam: %s", d->name, err);
         wt_host_job_free(&hj);
         return WT_EXIT_FAIL;

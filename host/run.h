@@ -24,8 +24,24 @@ extern "C" {
 
 typedef enum { WT_RUN_INPROC = 0, WT_RUN_LCM, WT_RUN_CAN } wt_run_transport;
 
+/* A disturbance injected at a simulated time (in-process transport). */
+typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP } wt_inject_kind;
+typedef struct {
+    wt_inject_kind kind;
+    double t_s;
+    double v[3];             /* payload kg; offset m; dropout joint mask */
+    int done;
+} wt_inject;
+#define WT_RUN_MAX_INJECT 8
+
+/* Parse "KIND[=VALUE]@T": payload=KG, offset=dx,dy,dz, dropout=J (1-based
+ * joint, or all: the frames stop), stop, quickstop. -1 with a message. */
+int wt_inject_parse(const char *s, wt_inject *out, int n_joints, char *err, size_t errlen);
+
 typedef struct {
     wt_job_args job;
+    wt_inject inject[WT_RUN_MAX_INJECT];
+    int ninject;
     wt_run_transport transport;
     double duration_s;       /* 0: the whole seam */
     double rate_hz;
@@ -35,6 +51,7 @@ typedef struct {
     const char *out_dir;
     const char *log_path;
     const char *robot_arg;   /* for messages */
+    int robot_is_file;       /* robot_arg is a --robot-file path (else a preset name) */
     const char *lcm_url;     /* NULL: default */
     const char *can_if;      /* CAN transport */
     int json, quiet;
@@ -94,8 +111,10 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
 int wt_run_sim_workpiece(struct wt_sim *sim, const wt_host_job *hj);
 /* Fill the truth fields of a record from joint positions/velocities. */
 void wt_run_truth_from_q(const wt_robot *r, const double q[], const double qd[], wt_run_rec *rec);
-/* The record's errors (err_pos_m, err_rot_rad) of the true TCP against its setpoint. */
+/* A record's errors against its setpoint (from the truth fields). */
 void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec);
+/* The progress line on stderr (a tty, not --quiet), at most 5 per second. */
+void wt_run_progress(const wt_run_opts *o, const wt_ctl_status *st, double wall0, double total_est, int final);
 
 #ifdef __cplusplus
 }

@@ -172,13 +172,6 @@ static void note_fault(wt_run_summary *s, const char *txt)
     if (s->nfaults < 8) snprintf(s->faults[s->nfaults++], sizeof s->faults[0], "%s", txt);
 }
 
-static int is_preset(const char *name)
-{
-    for (int i = 0; wt_robot_preset_names[i]; ++i)
-        if (!strcmp(wt_robot_preset_names[i], name)) return 1;
-    return 0;
-}
-
 static void rm_run_dir(const char *dir)
 {
     static const char *const files[] = { "ctrl.rec", "ctrl.stats", "ctrl.log", "sim.truth", "sim.stats", "sim.log", "bus.txt", NULL };
@@ -252,7 +245,7 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     unlink(p_sst);
 
     /* the argument vectors */
-    const char *robot_opt = is_preset(d->name) && o->robot_arg && !strcmp(o->robot_arg, d->name) ? "--robot" : "--robot-file";
+    const char *robot_opt = o->robot_is_file ? "--robot-file" : "--robot";
     const char *robot_val = o->robot_arg ? o->robot_arg : d->name;
     const char *clock_opt = o->realtime ? "--realtime" : "--lockstep";
     char period[32], dt[32], rate[32], speed[32], aerr[32], stol[32];

@@ -367,7 +367,19 @@ static int op_now(void *vc, uint64_t *t)
     return 0;
 }
 
+/* the cycle's own cost: this thread's CPU time (a time-shared host must not
+ * count other processes' time as the controller's; ctrl_backend.h) */
 static int op_perf(void *vc, uint64_t *t)
+{
+    (void)vc;
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return -errno;
+    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
+    return 0;
+}
+
+/* the supervisor heartbeat watchdog's clock */
+static int op_wall(void *vc, uint64_t *t)
 {
     (void)vc;
     *t = mono_ns();
@@ -535,6 +547,7 @@ static const hal_ops hal_can_ops = {
     .publish_status = op_status,
     .publish_telemetry = NULL,
     .wait_period = op_wait,
+    .wall_ns = op_wall,
 };
 
 /* ---------------------------------------------------------------- open/close */

@@ -57,7 +57,8 @@
  * lost command must not stall every later exchange). Real time — now_ns is
  * CLOCK_MONOTONIC; wait_period sleeps to the next period boundary; a
  * boundary already past by a whole period counts as a missed period (the
- * schedule skips it). perf_ns is CLOCK_MONOTONIC.
+ * schedule skips it). perf_ns is the thread's CPU time (the cycle's own
+ * cost), wall_ns CLOCK_MONOTONIC (the supervisor heartbeat watchdog).
  *
  * Statistics (--stats FILE, written at close; "key value" lines, host/runrec.h):
  * cycles, samples, sample gaps after the first sample, E2E results per

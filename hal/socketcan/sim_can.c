@@ -15,10 +15,6 @@
 #include "wt_canmsg.h"
 #include "wt_socketcan.h"
 
-/* sim/sim.h gains this with the brake model; until then hal/sim/hal_sim.c
- * provides a weak no-op (the same declaration). */
-int wt_sim_set_brakes(wt_sim *s, uint32_t mask);
-
 static volatile sig_atomic_t g_stop;
 static void on_signal(int sig)
 {

@@ -32,7 +32,7 @@ expect_exit 2 "$WELDTRACK" sim --robot rtt --io can --inject flip
 expect_err "needs --can-if" "$WELDTRACK" sim --robot rtt --io can
 expect_exit 1 "$WELDTRACK" sim --robot rtt --io can --can-if wtnonexist0
 expect_err "--can-if wtnonexist0" "$WELDTRACK" sim --robot rtt --io can --can-if wtnonexist0
-expect_out "can (the drives on a CAN bus" "$WELDTRACK" sim --help
+expect_out 'can: the drives of `weldtrack ctrl --hal can` on a CAN bus' "$WELDTRACK" sim --help
 
 # run --transport can
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam "$H" --realtime
