@@ -10,7 +10,7 @@
 #   lockstep   the demo helix (rtt, R 0.05 m, pitch 0.01 m, 2 turns, 10 mm/s):
 #              natively the whole seam; in the VM its first
 #              ${WT_HIL_LOCKSTEP_S:-10} s (the TCG guest runs the simulator at
-#              ~0.1x real time: the whole 64 s seam would take ~9 minutes);
+#              0.13-0.21x real time: the whole 64 s seam would take 5-8 minutes);
 #              WT_HIL_FULL=1 runs the whole seam there too
 #   rt         real time at 1 kHz for 10 s, if the platform can carry it —
 #              the rule, measured here, is in docs/can.md and printed below;
