@@ -97,7 +97,6 @@ void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec)
     }
 }
 
-
 static int cmp_d(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
