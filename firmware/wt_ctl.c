@@ -559,7 +559,6 @@ static wt_ctl_reason check_sample(const wt_ctl *c, const hal_sensors *s, float q
             *joint = j;
             return WT_R_SENSOR_NONFINITE;
         }
-        const float margin = r->j[j].type == WT_JOINT_REVOLUTE ? c->cfg.limit_margin_rad : c->cfg.limit_margin_m;
         const float span = r->j[j].q_max - r->j[j].q_min;
         /* far outside the range: the encoder, not the arm, is wrong */
         if (q[j] < r->j[j].q_min - span || q[j] > r->j[j].q_max + span) {
@@ -567,7 +566,6 @@ static wt_ctl_reason check_sample(const wt_ctl *c, const hal_sensors *s, float q
             *value = q[j];
             return WT_R_SENSOR_RANGE;
         }
-        (void)margin;
         if (s->flags & HAL_SENS_CURRENT) {
             if (!finite(s->current_A[j])) {
                 *joint = j;

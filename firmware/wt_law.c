@@ -165,8 +165,9 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     wt_dyn_ws_f32 ws;
     wt_status st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
     if (st != WT_OK) return fault(s, o, st);
+    float T[16], J[6 * WT_MAX_JOINTS]; /* Cartesian mode: also used by the friction feed-forward */
     if (c->p.mode == WT_LAW_CARTESIAN) {
-        float T[16], J[6 * WT_MAX_JOINTS], jdqd[6];
+        float jdqd[6];
         st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
         if (st == WT_OK)
             st = wt_track_cart_f32(&c->p.track, n, c->task_dim, c->task_rows, T, J, jdqd, qd, &ref->cart,
@@ -199,9 +200,6 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
         if (c->p.mode == WT_LAW_CARTESIAN) {
             float Jt[6 * WT_MAX_JOINTS], vt[6];
             const int m = c->task_dim;
-            float Tq[16], J[6 * WT_MAX_JOINTS];
-            st = wt_dyn_tcp_f32(&c->model, &ws, Tq, J, NULL);
-            if (st != WT_OK) return fault(s, o, st);
             for (int k = 0; k < m; ++k) {
                 const int row = c->task_rows[k];
                 vt[k] = row < 3 ? ref->cart.v_m_s[row] : ref->cart.w_rad_s[row - 3];
