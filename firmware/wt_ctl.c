@@ -348,14 +348,12 @@ static void abort_weld(wt_ctl *c, wt_ctl_reason r, int joint, float value)
 /* ------------------------------------------------------------------ START */
 
 /* The torch pose at arc length s at rest. */
-static wt_status seam_pose(const wt_ctl *c, const wt_job *job, float s, wt_torch_target_f32 *tg,
-                           wt_seam_point_f32 *pt_out)
+static wt_status seam_pose(const wt_job *job, float s, wt_torch_target_f32 *tg, wt_seam_point_f32 *pt_out)
 {
     wt_seam_point_f32 pt;
     wt_status st = wt_seam_eval_f32(job->seam, s, &pt);
     if (st != WT_OK) return st;
     if (pt_out) *pt_out = pt;
-    (void)c;
     return wt_torch_target_at_f32(&pt, &job->torch, 0.0f, 0.0f, NULL, tg);
 }
 
@@ -412,7 +410,7 @@ static void start_job(wt_ctl *c, const wt_job *job)
     /* the start pose: the torch at s = 0, or (force mode) the standoff point */
     wt_torch_target_f32 tg;
     wt_seam_point_f32 pt;
-    if (seam_pose(c, job, 0.0f, &tg, &pt) != WT_OK) {
+    if (seam_pose(job, 0.0f, &tg, &pt) != WT_OK) {
         set_reason(c, WT_R_BAD_JOB, -1, 0.0f);
         ++c->st.cmd_rejected;
         return;
@@ -476,6 +474,8 @@ static void start_job(wt_ctl *c, const wt_job *job)
         c->travel = tr;
     }
     c->job = *job;
+    c->start_tg = tg; /* held during ARC_START, the line in to the edge in CONTACT */
+    c->start_pt = pt;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);
     wt_ik_path_start(&c->ikp, n, res.q);
     /* bumpless: the move starts at the measured pose, at rest */
@@ -706,9 +706,8 @@ static void run_motion(wt_ctl *c)
     }
     case WT_PH_CONTACT: {
         /* close in on the edge along its normal at v_pr/2 until contact */
-        wt_torch_target_f32 tg;
-        wt_seam_point_f32 pt;
-        (void)seam_pose(c, &c->job, 0.0f, &tg, &pt);
+        wt_torch_target_f32 tg = c->start_tg;
+        const wt_seam_point_f32 pt = c->start_pt;
         float f, g[2], H[3];
         (void)edge_eval(c->job.seam, pt.p_m[0], pt.p_m[1], &f, g, H);
         const float gn = sqrtf(g[0] * g[0] + g[1] * g[1]);
@@ -737,10 +736,8 @@ static void run_motion(wt_ctl *c)
     case WT_PH_ARC_START: {
         /* hold the start pose; arc on once the torch has settled there,
          * then the dwell (the errors are those of the previous cycle) */
-        wt_torch_target_f32 tg;
         if (c->job.force_mode) break;
-        (void)seam_pose(c, &c->job, 0.0f, &tg, NULL);
-        cart_ref_from(&tg, &ref);
+        cart_ref_from(&c->start_tg, &ref);
         have_cart = 1;
         if (c->t_settled_s < 0.0f) {
             const int ok = c->t_s > c->t_phase_s && c->st.err_pos_m <= c->cfg.start_tol_m &&

@@ -268,6 +268,8 @@ typedef struct {
     wt_travel_f32 travel;
     wt_stop_f32 stop;
     wt_ctl_jmove jmove;
+    wt_torch_target_f32 start_tg;  /* the torch pose at s = 0 (computed at START) */
+    wt_seam_point_f32 start_pt;
     uint8_t stop_on_seam;          /* STOPPING along the seam (else joint space) */
     uint8_t fault_after_stop;      /* QUICK_STOP was entered for a fault */
     float t_s;                     /* controller time (HAL clock − t0) */
