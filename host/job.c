@@ -133,9 +133,13 @@ int wt_host_job_check_reach(const wt_host_job *hj, const wt_robot *r, const floa
 {
     const double L = hj->length_m;
     const int npts = (int)ceil(L / 0.005) + 1;
-    wt_ik_config cold, warm;
+    wt_ik_config cold, warm, deep;
     wt_ik_default_config(&cold);
     wt_ik_tracking_config(&warm, 50);
+    /* along the seam the arm cannot jump to another branch of its IK: a
+     * point the warm solve misses gets more iterations from the prediction,
+     * never the cold solver's restarts from other seeds */
+    wt_ik_tracking_config(&deep, 500);
     float q[WT_MAX_JOINTS];
     for (int j = 0; j < r->n; ++j) q[j] = q_seed ? q_seed[j] : r->j[j].q_home;
     wt_ik_path path;
@@ -158,9 +162,9 @@ int wt_host_job_check_reach(const wt_host_job *hj, const wt_robot *r, const floa
         } else {
             st = wt_ik_path_step(&path, r, &warm, 1.0f, tg.T, qpred, &res, NULL, 0);
             if (st != WT_OK) {
-                /* a cold solve from the predictor before giving up: the path
-                 * may only need a larger correction */
-                st = wt_ik_solve_f32(r, &cold, tg.T, qpred, &res, NULL, 0);
+                /* more iterations from the predictor before giving up: the
+                 * path may only need a larger correction */
+                st = wt_ik_solve_f32(r, &deep, tg.T, qpred, &res, NULL, 0);
                 if (st == WT_OK) wt_ik_path_push(&path, 1.0f, res.q);
             }
         }

@@ -88,6 +88,10 @@ expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject payload=3@1 --t
 expect_exit 1 "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
 expect_err "refused before anything moved" "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
 expect_err "unreachable: seam point s = 0.0000 m" "$WELDTRACK" run --robot rtt --seam "helix R=0.05 b=0.01 turns=2 origin=3,0,0" --quiet
+# a seam the arm cannot follow continuously (the ur5's wrist would wind past
+# ±2π around two turns of a helix): refused with the point, never a branch jump
+expect_exit 1 "$WELDTRACK" run --robot ur5 --seam "helix R=0.05 b=0.01 turns=2" --quiet
+expect_err "joint-limit" "$WELDTRACK" run --robot ur5 --seam "helix R=0.05 b=0.01 turns=2" --quiet
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam "helix R=-1" --quiet
 expect_err "R=-1" "$WELDTRACK" run --robot rtt --seam "helix R=-1" --quiet
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam "helix" --speed nan
