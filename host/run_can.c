@@ -37,6 +37,7 @@
 
 #include "cli.h"
 #include "runrec.h"
+#include "child.h"
 #include "wt_can_db.h"
 #include "wt_canmsg.h"
 #include "wt_socketcan.h"
@@ -50,73 +51,13 @@
 static volatile sig_atomic_t g_sig;
 static void on_signal(int sig) { g_sig = sig; }
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+static double wall_now(void) { return wt_mono_s(); }
 
-typedef struct {
-    pid_t pid;
-    int status;
-    int exited;
-    const char *name;
-} child;
-
-static int spawn(child *c, const char *name, char *const argv[], int out_fd, int err_fd)
+/* Sticky: 1 once the child has died (wt_child_reap reports it once). */
+static int poll_child(wt_child *c)
 {
-    c->name = name;
-    c->exited = 0;
-    c->status = 0;
-    const pid_t parent = getpid();
-    const pid_t pid = fork();
-    if (pid < 0) return -errno;
-    if (pid == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGKILL);
-        if (getppid() != parent) _exit(127);
-        signal(SIGINT, SIG_DFL);
-        signal(SIGTERM, SIG_DFL);
-        if (out_fd >= 0) dup2(out_fd, STDOUT_FILENO);
-        if (err_fd >= 0) dup2(err_fd, STDERR_FILENO);
-        execv(argv[0], argv);
-        fprintf(stderr, "exec %s: %s\n", argv[0], strerror(errno));
-        _exit(127);
-    }
-    c->pid = pid;
-    return 0;
-}
-
-static int poll_child(child *c)
-{
-    if (c->pid <= 0 || c->exited) return c->exited;
-    const pid_t r = waitpid(c->pid, &c->status, WNOHANG);
-    if (r == c->pid) c->exited = 1;
-    return c->exited;
-}
-
-/* SIGTERM, wait up to KILL_WAIT_S, SIGKILL. */
-static void teardown(child *c)
-{
-    if (c->pid <= 0 || poll_child(c)) return;
-    kill(c->pid, SIGTERM);
-    const double t0 = wall_now();
-    while (wall_now() - t0 < KILL_WAIT_S) {
-        if (poll_child(c)) return;
-        const struct timespec w = { 0, 10000000 };
-        nanosleep(&w, NULL);
-    }
-    fprintf(stderr, "weldtrack run: %s did not stop within %.0f s of SIGTERM: killed\n", c->name, KILL_WAIT_S);
-    kill(c->pid, SIGKILL);
-    waitpid(c->pid, &c->status, 0);
-    c->exited = 1;
-}
-
-static void describe_exit(const child *c, char *buf, size_t len)
-{
-    if (WIFEXITED(c->status)) snprintf(buf, len, "%s exited with status %d", c->name, WEXITSTATUS(c->status));
-    else if (WIFSIGNALED(c->status)) snprintf(buf, len, "%s was killed by signal %d", c->name, WTERMSIG(c->status));
-    else snprintf(buf, len, "%s ended", c->name);
+    wt_child_reap(c);
+    return c->pid > 0 && !c->alive;
 }
 
 static void show_log(const char *path, const char *who)
@@ -285,7 +226,7 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
 
-    child sim = { 0, 0, 0, "sim" }, ctl = { 0, 0, 0, "ctrl" };
+    wt_child sim = { .name = "weldtrack sim" }, ctl = { .name = "weldtrack ctrl" };
     int ret = 0;
     char why[512] = "";
     const double wall0 = wall_now();
@@ -297,7 +238,7 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
         ret = -1;
         goto out;
     }
-    if ((rc = spawn(&sim, "sim", (char *const *)sv, pfd[1], slog)) < 0) {
+    if ((rc = wt_child_spawn(&sim, "weldtrack sim", sv[0], (char *const *)sv, pfd[1], slog)) < 0) {
         snprintf(why, sizeof why, "cannot start the simulator: %s", strerror(-rc));
         ret = -1;
         goto out;
@@ -321,13 +262,13 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
             if (poll_child(&sim)) break;
         }
         if (!ready) {
-            if (poll_child(&sim)) describe_exit(&sim, why, sizeof why);
+            if (poll_child(&sim)) wt_child_describe(&sim, why, sizeof why);
             else snprintf(why, sizeof why, g_sig ? "interrupted" : "the simulator did not come up within %.0f s", STARTUP_S);
             ret = -1;
             goto out;
         }
     }
-    if ((rc = spawn(&ctl, "ctrl", (char *const *)cv, clog, clog)) < 0) {
+    if ((rc = wt_child_spawn(&ctl, "weldtrack ctrl", cv[0], (char *const *)cv, clog, clog)) < 0) {
         snprintf(why, sizeof why, "cannot start the controller: %s", strerror(-rc));
         ret = -1;
         goto out;
@@ -426,7 +367,7 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
                 s->status = "timeout";
                 snprintf(s->reason, sizeof s->reason, "the job did not end within %.0f s of simulated time", t_limit);
             } else if (poll_child(&ctl) || poll_child(&sim)) {
-                describe_exit(ctl.exited ? &ctl : &sim, why, sizeof why);
+                wt_child_describe(!ctl.alive ? &ctl : &sim, why, sizeof why);
                 ret = -1;
                 break;
             } else if (have_hb && now - hb_wall > HB_LOST_S) {
@@ -457,8 +398,12 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     }
 
 out:
-    teardown(&ctl); /* first: it writes 0 V with brakes and its record */
-    teardown(&sim);
+    {
+        wt_child order[2] = { ctl, sim }; /* the controller first: it writes 0 V with brakes and its record */
+        wt_child_teardown(order, 2, KILL_WAIT_S);
+        ctl = order[0];
+        sim = order[1];
+    }
     s->wall_s = wall_now() - wall0;
     if (pfd[0] >= 0) close(pfd[0]);
     if (pfd[1] >= 0) close(pfd[1]);

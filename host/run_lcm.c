@@ -45,6 +45,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "child.h"
 #include "cli.h"
 #include "wt_lcm_conv.h"
 #include "wt_lcm_link.h"
@@ -70,12 +71,6 @@ typedef struct {
     int64_t js_seq;
 } sp_rec;
 
-typedef struct {
-    pid_t pid;
-    const char *name;      /* "weldtrack ctrl" */
-    int alive, status;     /* waitpid status once dead */
-    int killed_by_us;      /* we sent the signal */
-} child_t;
 
 #define STQ 256
 typedef struct {
@@ -96,7 +91,7 @@ typedef struct {
 static volatile sig_atomic_t g_interrupt;
 static void on_signal(int sig) { g_interrupt = sig; }
 
-static double wall_s(void) { return 1e-6 * (double)wt_lcm_mono_us(); }
+static double wall_s(void) { return wt_mono_s(); }
 
 /* ------------------------------------------------------------------ rx */
 
@@ -230,109 +225,6 @@ static int private_netns(char *why, size_t n)
         return -1;
     }
     return setup_loopback(why, n);
-}
-
-/* ------------------------------------------------------------------ children */
-
-static int spawn(child_t *c, const char *name, char *const argv[])
-{
-    memset(c, 0, sizeof *c);
-    c->name = name;
-    /* this very binary; by its path, so the children's comm is "weldtrack" */
-    static char exe[4096];
-    if (!exe[0]) {
-        const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-        if (n > 0) exe[n] = '\0';
-        else snprintf(exe, sizeof exe, "/proc/self/exe");
-    }
-    const pid_t parent = getpid();
-    fflush(NULL);
-    const pid_t pid = fork();
-    if (pid < 0) return -errno;
-    if (pid == 0) {
-        setpgid(0, 0);
-        prctl(PR_SET_PDEATHSIG, SIGTERM);
-        if (getppid() != parent) _exit(127);
-        signal(SIGINT, SIG_DFL);
-        signal(SIGTERM, SIG_DFL);
-        dup2(STDERR_FILENO, STDOUT_FILENO);
-        execv(exe, argv);
-        fprintf(stderr, "weldtrack run: cannot start %s: %s\n", name, strerror(errno));
-        _exit(127);
-    }
-    setpgid(pid, pid);
-    c->pid = pid;
-    c->alive = 1;
-    return 0;
-}
-
-static void describe_exit(const child_t *c, char *buf, size_t n)
-{
-    if (WIFEXITED(c->status))
-        snprintf(buf, n, "%s (pid %d) exited with status %d", c->name, (int)c->pid, WEXITSTATUS(c->status));
-    else if (WIFSIGNALED(c->status))
-        snprintf(buf, n, "%s (pid %d) was killed by signal %d (%s)", c->name, (int)c->pid, WTERMSIG(c->status),
-                 strsignal(WTERMSIG(c->status)));
-    else
-        snprintf(buf, n, "%s (pid %d) ended (status 0x%x)", c->name, (int)c->pid, (unsigned)c->status);
-}
-
-/* 1 if the child has died since the last look. */
-static int reap(child_t *c)
-{
-    if (!c->alive) return 0;
-    int st;
-    const pid_t r = waitpid(c->pid, &st, WNOHANG);
-    if (r == c->pid) {
-        c->alive = 0;
-        c->status = st;
-        return 1;
-    }
-    return 0;
-}
-
-static int exit_ok(const child_t *c) { return WIFEXITED(c->status) && WEXITSTATUS(c->status) == 0; }
-
-/* SIGTERM both, wait, SIGKILL; report a child that failed. Returns 1 if one
- * ended badly (not counting a SIGKILL we had to send: that is reported). */
-static void teardown(child_t *cs, int nc)
-{
-    for (int i = 0; i < nc; ++i)
-        if (cs[i].alive) {
-            kill(cs[i].pid, SIGTERM);
-            cs[i].killed_by_us = 1;
-        }
-    const double t0 = wall_s();
-    for (;;) {
-        int alive = 0;
-        for (int i = 0; i < nc; ++i) {
-            reap(&cs[i]);
-            alive += cs[i].alive;
-        }
-        if (!alive) break;
-        if (wall_s() - t0 > TEARDOWN_S) {
-            for (int i = 0; i < nc; ++i)
-                if (cs[i].alive) {
-                    cli_err("run", "%s (pid %d) did not stop within %.0f s of SIGTERM: killed", cs[i].name,
-                            (int)cs[i].pid, TEARDOWN_S);
-                    kill(cs[i].pid, SIGKILL);
-                    int st;
-                    waitpid(cs[i].pid, &st, 0);
-                    cs[i].alive = 0;
-                    cs[i].status = st;
-                }
-            break;
-        }
-        const struct timespec ts = { 0, 10000000 };
-        nanosleep(&ts, NULL);
-    }
-    for (int i = 0; i < nc; ++i)
-        if (cs[i].killed_by_us && !exit_ok(&cs[i]) &&
-            !(WIFSIGNALED(cs[i].status) && WTERMSIG(cs[i].status) == SIGTERM)) {
-            char b[160];
-            describe_exit(&cs[i], b, sizeof b);
-            cli_err("run", "%s", b);
-        }
 }
 
 /* ------------------------------------------------------------------ helpers */
@@ -565,13 +457,13 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
 
-    child_t ch[2];
+    wt_child ch[2];
     memset(ch, 0, sizeof ch);
-    child_t *sim = &ch[0], *ctl = &ch[1];
+    wt_child *ctl = &ch[0], *sim = &ch[1]; /* torn down in this order: the controller first */
     int nch = 0;
     int fail = 0;
-    if ((rc = spawn(sim, "weldtrack sim", (char *const *)sim_argv)) < 0 ||
-        (++nch, rc = spawn(ctl, "weldtrack ctrl", (char *const *)ctl_argv)) < 0) {
+    if ((rc = wt_child_spawn(sim, "weldtrack sim", NULL, (char *const *)sim_argv, -1, -1)) < 0 ||
+        (++nch, rc = wt_child_spawn(ctl, "weldtrack ctrl", NULL, (char *const *)ctl_argv, -1, -1)) < 0) {
         cli_err("run", "cannot start the %s: %s", nch ? "controller" : "simulator", strerror(-rc));
         fail = 1;
     } else {
@@ -621,8 +513,8 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
         }
         /* children */
         for (int i = 0; i < nch; ++i)
-            if (reap(&ch[i])) {
-                describe_exit(&ch[i], buf, sizeof buf);
+            if (wt_child_reap(&ch[i])) {
+                wt_child_describe(&ch[i], buf, sizeof buf);
                 cli_err("run", "%s", buf);
                 add_fault(sum, buf);
                 if (&ch[i] == sim) sim_dead_at = now;
@@ -729,7 +621,7 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     if (!sum->reason[0] && last.reason != WT_R_NONE && last.reason != WT_R_STOP_CMD)
         snprintf(sum->reason, sizeof sum->reason, "%s", sum->nfaults ? sum->faults[sum->nfaults - 1] : last.reason_text);
 
-    teardown(ch, nch);
+    wt_child_teardown(ch, 2, TEARDOWN_S); /* never-started children are skipped */
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
 
