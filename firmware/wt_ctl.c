@@ -100,7 +100,8 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->start_tol_m = 2.5e-4f;
     cfg->start_tol_rad = 1e-3f;
     cfg->settle_timeout_s = 3.0f;
-    cfg->quick_stop_per_s = 4.0f;
+    cfg->quick_stop_per_s = 6.0f; /* from vel_max to rest in 1.5/6 = 0.25 s */
+    cfg->settle_s = 0.5f;
     cfg->limit_margin_rad = 0.02f;
     cfg->limit_margin_m = 2e-3f;
     cfg->current_max_A = 50.0f;
@@ -119,7 +120,7 @@ static int cfg_ok(const wt_ctl_cfg *c)
            c->deadline_s > 0.0f && c->deadline_n >= 1 && c->status_every >= 1 && c->approach_vel_frac > 0.0f &&
            c->approach_vel_frac <= 1.0f && c->approach_acc_per_s > 0.0f && c->arc_start_s >= 0.0f &&
            c->arc_end_s >= 0.0f && c->start_tol_m > 0.0f && c->start_tol_rad > 0.0f && c->settle_timeout_s > 0.0f &&
-           c->quick_stop_per_s > 0.0f && c->limit_margin_rad >= 0.0f &&
+           c->quick_stop_per_s > 0.0f && c->settle_s > 0.0f && c->limit_margin_rad >= 0.0f &&
            c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f &&
            c->contact_lost_s > 0.0f;
 }
@@ -141,6 +142,7 @@ wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
     if (wt_law_cfg_init(&c->law_joint, r, &p) != WT_OK) return WT_E_ARG;
     wt_ik_tracking_config(&c->ik_track, cfg->ik_iter);
     wt_ik_default_config(&c->ik_start);
+    wt_ik_tracking_config(&c->ik_verify, 50); /* START from the host's start solution */
     wt_law_state_init(&c->law_state);
     c->obs_cfg.bandwidth_hz = cfg->obs_bw_hz;
     wt_obs_reset(&c->obs);
@@ -169,11 +171,19 @@ wt_status wt_ctl_check_job(const wt_ctl *c, const wt_job *job)
     if (!(finite(job->overlap_m) && job->overlap_m >= 0.0f)) return WT_E_ARG;
     if (job->overlap_m > 0.0f && !wt_seam_is_closed_f32(job->seam)) return WT_E_ARG;
     if (wt_torch_check_f32(&job->torch) != WT_OK) return WT_E_ARG;
+    if (job->has_q_start) {
+        for (int j = 0; j < c->robot->n; ++j)
+            if (!finite(job->q_start[j])) return WT_E_ARG;
+        if (!wt_robot_within_limits(c->robot, job->q_start)) return WT_E_ARG;
+    }
     if (wt_weave_check_f32(&job->weave) != WT_OK) return WT_E_ARG;
     if (job->force_mode) {
         const wt_robot *r = c->robot;
         if (r->n != 2 || r->j[0].type != WT_JOINT_PRISMATIC || r->j[1].type != WT_JOINT_PRISMATIC) return WT_E_ARG;
         if (job->seam->def.kind != WT_SEAM_CURVE) return WT_E_ARG;
+        /* the edge is evaluated in the world x–y plane: the workpiece may be
+         * turned about z only */
+        if (!(fabsf(job->seam->Rw[8] - 1.0f) < 1e-5f)) return WT_E_ARG;
         if (!(finite(job->standoff_m) && job->standoff_m > 0.0f)) return WT_E_ARG;
         if (!(finite(job->clearance_m) && job->clearance_m >= job->standoff_m)) return WT_E_ARG;
         wt_contact_cfg tmp;
@@ -243,7 +253,7 @@ static void jmove_to_rest(wt_ctl *c, float t0, float decel_per_s, const float q[
     float T = 0.05f, q1[WT_MAX_JOINTS];
     for (int j = 0; j < n; ++j) {
         const float a = decel_per_s * c->robot->j[j].qd_max;
-        const float t = 1.875f * fabsf(qd[j]) / a; /* quintic peak deceleration ≈ 1.875·v0/T */
+        const float t = 1.5f * fabsf(qd[j]) / a; /* this quintic's peak deceleration is 1.5·v0/T */
         if (t > T) T = t;
     }
     for (int j = 0; j < n; ++j) q1[j] = q[j] + 0.5f * qd[j] * T + qdd[j] * T * T / 12.0f;
@@ -263,6 +273,29 @@ static void set_phase(wt_ctl *c, wt_ctl_phase p)
 {
     c->phase = p;
     c->t_phase_s = c->t_s;
+    c->phase_cycles = 0;
+}
+
+/* All joints at rest (|q̇| below 1 % of vel_max): the brakes may close. */
+static int at_rest(const wt_ctl *c)
+{
+    for (int j = 0; j < c->robot->n; ++j)
+        if (fabsf(c->qd[j]) > 0.01f * c->robot->j[j].qd_max) return 0;
+    return 1;
+}
+
+/* End of a motion: hold the final reference until the arm is at rest (or
+ * for at most settle_s), then the rest state with brakes. Returns 1 when the
+ * motion has ended. */
+static int end_motion(wt_ctl *c, float t_done_s, wt_ctl_state_id rest)
+{
+    if (!at_rest(c) && c->t_s - t_done_s < c->cfg.settle_s) return 0;
+    c->state = rest;
+    set_phase(c, WT_PH_IDLE);
+    c->sd_m_s = 0.0f;
+    c->sdd_m_s2 = 0.0f;
+    c->fault_after_stop = 0;
+    return 1;
 }
 
 static void go_rest_state(wt_ctl *c, wt_ctl_state_id s)
@@ -314,7 +347,9 @@ static int moving(const wt_ctl *c)
 static void fault(wt_ctl *c, wt_ctl_reason r, int joint, float value, int sensors_ok)
 {
     if (c->state == WT_CTL_FAULT) return;
-    set_reason(c, r, joint, value);
+    /* the first fault's cause is the one reported (a later one, e.g. from
+     * the stop it triggered, does not overwrite it) */
+    if (!(c->state == WT_CTL_QUICK_STOP && c->fault_after_stop)) set_reason(c, r, joint, value);
     if (moving(c) && sensors_ok) {
         if (c->state != WT_CTL_QUICK_STOP) enter_quick_stop(c, 1);
         c->fault_after_stop = 1;
@@ -323,26 +358,36 @@ static void fault(wt_ctl *c, wt_ctl_reason r, int joint, float value, int sensor
     go_rest_state(c, WT_CTL_FAULT);
 }
 
+/* A joint-space stop from the current desired state (bumpless), at the
+ * approach's deceleration. */
+static void stop_in_joint_space(wt_ctl *c)
+{
+    float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], qdd[WT_MAX_JOINTS];
+    desired_joint_state(c, q, qd, qdd);
+    c->stop_on_seam = 0;
+    jmove_to_rest(c, c->t_s, c->cfg.approach_acc_per_s, q, qd, qdd);
+    set_phase(c, WT_PH_STOP);
+}
+
 /* STOPPING: a controlled stop — along the seam during the weld (the arc
- * goes off at once), in joint space otherwise. */
+ * goes off at once), in joint space otherwise or if the seam stop cannot be
+ * planned. */
 static void abort_weld(wt_ctl *c, wt_ctl_reason r, int joint, float value)
 {
     if (c->state != WT_CTL_TRACKING) return;
     set_reason(c, r, joint, value);
     c->state = WT_CTL_STOPPING;
     if ((c->phase == WT_PH_WELD || c->phase == WT_PH_ARC_START || c->phase == WT_PH_ARC_END) && !c->job.force_mode) {
-        c->stop_on_seam = 1;
         const float t_w = c->t_s - c->t_weld_s;
-        float v = c->sd_m_s > 0.0f ? c->sd_m_s : 0.0f;
-        if (c->phase != WT_PH_WELD) v = 0.0f;
-        wt_travel_stop_plan_f32(&c->stop, &c->job.travel, t_w, c->s_m, v, c->phase == WT_PH_WELD ? c->sdd_m_s2 : 0.0f);
-    } else {
-        float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], qdd[WT_MAX_JOINTS];
-        desired_joint_state(c, q, qd, qdd);
-        c->stop_on_seam = 0;
-        jmove_to_rest(c, c->t_s, c->cfg.approach_acc_per_s, q, qd, qdd);
+        const int welding = c->phase == WT_PH_WELD;
+        const float v = welding && c->sd_m_s > 0.0f ? c->sd_m_s : 0.0f;
+        if (wt_travel_stop_plan_f32(&c->stop, &c->job.travel, t_w, c->s_m, v, welding ? c->sdd_m_s2 : 0.0f) == WT_OK) {
+            c->stop_on_seam = 1;
+            set_phase(c, WT_PH_STOP);
+            return;
+        }
     }
-    set_phase(c, WT_PH_STOP);
+    stop_in_joint_space(c);
 }
 
 /* ------------------------------------------------------------------ START */
@@ -396,6 +441,10 @@ static void start_job(wt_ctl *c, const wt_job *job)
 {
     const wt_robot *r = c->robot;
     const int n = r->n;
+    /* the motion's clock starts at 0 here: float seconds keep 0.1 ms
+     * resolution for a 30 min weld however long the controller has been up */
+    c->tstart_ns = c->now_ns;
+    c->t_s = 0.0f;
     if (wt_ctl_check_job(c, job) != WT_OK) {
         set_reason(c, WT_R_BAD_JOB, -1, 0.0f);
         ++c->st.cmd_rejected;
@@ -434,7 +483,11 @@ static void start_job(wt_ctl *c, const wt_job *job)
         Tstart[7] = pt.p_m[1] + job->standoff_m * g[1] / gn;
     }
     wt_ik_result res;
-    const wt_status ist = wt_ik_solve_f32(r, &c->ik_start, Tstart, c->q, &res, NULL, 0);
+    /* from the host's solution at the seam start, a few warm iterations;
+     * otherwise a cold solve (bounded, but long: ~500 iterations) */
+    const wt_ik_config *ikc = job->has_q_start ? &c->ik_verify : &c->ik_start;
+    const float *seed = job->has_q_start ? job->q_start : c->q;
+    const wt_status ist = wt_ik_solve_f32(r, ikc, Tstart, seed, &res, NULL, 0);
     if (ist != WT_OK) {
         set_reason(c, WT_R_UNREACHABLE, -1, res.err_pos_m);
         ++c->st.cmd_rejected;
@@ -452,7 +505,7 @@ static void start_job(wt_ctl *c, const wt_job *job)
         Tc[3] = pt.p_m[0] + k * (Tstart[3] - pt.p_m[0]);
         Tc[7] = pt.p_m[1] + k * (Tstart[7] - pt.p_m[1]);
         wt_ik_result rc;
-        if (wt_ik_solve_f32(r, &c->ik_start, Tc, c->q, &rc, NULL, 0) != WT_OK) {
+        if (wt_ik_solve_f32(r, ikc, Tc, res.q, &rc, NULL, 0) != WT_OK) {
             set_reason(c, WT_R_UNREACHABLE, -1, rc.err_pos_m);
             ++c->st.cmd_rejected;
             return;
@@ -462,7 +515,8 @@ static void start_job(wt_ctl *c, const wt_job *job)
         c->approach_legs = 2;
     }
     if (job->force_mode) {
-        if (wt_contact_cfg_init(&c->contact, r, &job->contact) != WT_OK) {
+        if (!(c->last.flags & HAL_SENS_FORCE) || wt_contact_cfg_init(&c->contact, r, &job->contact) != WT_OK) {
+            /* force mode without a force sensor would press blindly */
             set_reason(c, WT_R_BAD_JOB, -1, 0.0f);
             ++c->st.cmd_rejected;
             return;
@@ -498,6 +552,9 @@ static void handle_command(wt_ctl *c, const hal_command *cmd)
     case HAL_CMD_ENABLE:
         if (c->state == WT_CTL_DISABLED && c->have_sensor) {
             go_rest_state(c, WT_CTL_READY);
+            /* cycle-time statistics since enable */
+            wt_p2_init(&c->p99, 0.99f);
+            c->st.exec_max_us = 0.0f;
             return;
         }
         if (c->state == WT_CTL_READY) return;
@@ -541,8 +598,8 @@ static void handle_command(wt_ctl *c, const hal_command *cmd)
     case HAL_CMD_NONE: return;
     }
     ++c->st.cmd_rejected;
-    if (!wt_ctl_reason_is_fault(c->st.reason) || c->state != WT_CTL_FAULT)
-        set_reason(c, WT_R_REJECTED, -1, (float)cmd->kind);
+    /* a refusal is reported, but never in place of a fault's cause */
+    if (!wt_ctl_reason_is_fault(c->st.reason)) set_reason(c, WT_R_REJECTED, -1, (float)cmd->kind);
 }
 
 /* ------------------------------------------------------------------ sensors */
@@ -634,12 +691,13 @@ static void track_ik(wt_ctl *c, const float T[16])
     }
     const float dt = c->cfg.period_s * (float)c->cfg.ik_every;
     wt_status st = wt_ik_path_step(&c->ikp, c->robot, &c->ik_track, dt, T, q_pred, &res, NULL, 0);
-    c->st.ik_iter_last = res.iterations;
-    if (st == WT_E_ARG || st == WT_E_NONFINITE) {
+    if (st == WT_E_ARG || st == WT_E_NONFINITE || st == WT_E_RANGE) { /* res not written */
         ++c->st.ik_fail;
+        c->st.ik_iter_last = 0;
         abort_weld(c, WT_R_IK, -1, (float)st);
         return;
     }
+    c->st.ik_iter_last = res.iterations;
     if (res.iterations > c->st.ik_iter_max) c->st.ik_iter_max = res.iterations;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);
     if (st == WT_OK) return;
@@ -657,6 +715,18 @@ static void track_ik(wt_ctl *c, const float T[16])
     } else {
         abort_weld(c, WT_R_IK, -1, (float)st);
     }
+}
+
+/* End of the seam: the arc goes off, the end pose is held (computed once,
+ * here): the last seam pose at rest, or in force mode (or if the seam
+ * cannot be evaluated) the joints where they are. */
+static void enter_arc_end(wt_ctl *c)
+{
+    c->end_hold_joint = (uint8_t)c->job.force_mode;
+    if (!c->job.force_mode && seam_target(c, c->t_s - c->t_weld_s, c->s_m, 0.0f, 0.0f, &c->end_tg) != WT_OK)
+        c->end_hold_joint = 1;
+    if (c->end_hold_joint) memcpy(c->q_hold, c->q, sizeof c->q_hold);
+    set_phase(c, WT_PH_ARC_END);
 }
 
 /* --------------------------------------------------------------- the cycle */
@@ -700,6 +770,7 @@ static void run_motion(wt_ctl *c)
             } else {
                 set_phase(c, WT_PH_ARC_START);
                 c->t_settled_s = -1.0f;
+                c->t_weld_s = c->t_s; /* a stop from here plans on this clock */
             }
         }
         break;
@@ -740,7 +811,10 @@ static void run_motion(wt_ctl *c)
         cart_ref_from(&c->start_tg, &ref);
         have_cart = 1;
         if (c->t_settled_s < 0.0f) {
-            const int ok = c->t_s > c->t_phase_s && c->st.err_pos_m <= c->cfg.start_tol_m &&
+            /* the errors are those of the previous cycle: it must have been
+             * a Cartesian cycle of this phase (the first one ran the
+             * approach's joint law, which reports no orientation error) */
+            const int ok = c->phase_cycles >= 2 && c->st.err_pos_m <= c->cfg.start_tol_m &&
                            (r->task_dim != 6 || c->st.err_rot_rad <= c->cfg.start_tol_rad);
             if (ok) c->t_settled_s = c->t_s;
             else if (c->t_s - c->t_phase_s > c->cfg.settle_timeout_s)
@@ -768,29 +842,32 @@ static void run_motion(wt_ctl *c)
         wt_torch_target_f32 tg;
         const wt_status st = seam_target(c, tw, ts.s_m, ts.sd_m_s, ts.sdd_m_s2, &tg);
         if (st != WT_OK) {
-            abort_weld(c, WT_R_IK, -1, (float)st);
+            /* no seam reference: stop in joint space from here */
+            set_reason(c, WT_R_IK, -1, (float)st);
+            c->state = WT_CTL_STOPPING;
+            stop_in_joint_space(c);
+            law = &c->law_joint;
+            jmove_eval(&c->jmove, n, c->t_s, ref.q, ref.qd, ref.qdd);
             break;
         }
         cart_ref_from(&tg, &ref);
         have_cart = 1;
         track_ik(c, tg.T);
-        if (ts.done) set_phase(c, WT_PH_ARC_END);
+        if (ts.done && c->state == WT_CTL_TRACKING) enter_arc_end(c);
         break;
     }
     case WT_PH_ARC_END: {
-        wt_torch_target_f32 tg;
-        if (c->job.force_mode) {
+        /* hold the end: the last seam pose (computed once, on entry), or in
+         * force mode the joint pose where the weld ended */
+        if (c->end_hold_joint) {
             law = &c->law_joint;
             for (int j = 0; j < n; ++j) ref.q[j] = c->q_hold[j];
         } else {
-            (void)seam_target(c, c->t_s - c->t_weld_s, c->s_m, 0.0f, 0.0f, &tg);
-            cart_ref_from(&tg, &ref);
+            cart_ref_from(&c->end_tg, &ref);
             have_cart = 1;
         }
-        if (c->t_s - c->t_phase_s >= c->cfg.arc_end_s) {
-            go_rest_state(c, WT_CTL_READY);
+        if (c->t_s - c->t_phase_s >= c->cfg.arc_end_s && end_motion(c, c->t_phase_s + c->cfg.arc_end_s, WT_CTL_READY))
             return;
-        }
         break;
     }
     case WT_PH_STOP: {
@@ -805,29 +882,21 @@ static void run_motion(wt_ctl *c)
             wt_torch_target_f32 tg;
             if (seam_target(c, tw, ts.s_m, ts.sd_m_s, ts.sdd_m_s2, &tg) != WT_OK) {
                 /* cannot follow the seam any more: stop in joint space */
-                float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS], qdd[WT_MAX_JOINTS];
-                for (int j = 0; j < n; ++j) { q[j] = c->q[j]; qd[j] = c->qd[j]; qdd[j] = 0.0f; }
-                c->stop_on_seam = 0;
-                jmove_to_rest(c, c->t_s, c->cfg.approach_acc_per_s, q, qd, qdd);
+                stop_in_joint_space(c);
                 law = &c->law_joint;
                 jmove_eval(&c->jmove, n, c->t_s, ref.q, ref.qd, ref.qdd);
                 break;
             }
             cart_ref_from(&tg, &ref);
             have_cart = 1;
-            if (ts.done || tw >= c->stop.t0_s + c->stop.duration_s) {
-                if (c->state == WT_CTL_QUICK_STOP && c->fault_after_stop) go_rest_state(c, WT_CTL_FAULT);
-                else go_rest_state(c, WT_CTL_READY);
-                return;
-            }
+            const float t_end = c->t_weld_s + c->stop.t0_s + c->stop.duration_s;
+            if ((ts.done || c->t_s >= t_end) && end_motion(c, t_end, WT_CTL_READY)) return;
         } else {
             law = &c->law_joint;
             jmove_eval(&c->jmove, n, c->t_s, ref.q, ref.qd, ref.qdd);
-            if (c->t_s - c->jmove.t0_s >= c->jmove.T_s) {
-                go_rest_state(c, c->fault_after_stop && c->state == WT_CTL_QUICK_STOP ? WT_CTL_FAULT : WT_CTL_READY);
-                c->fault_after_stop = 0;
-                return;
-            }
+            const float t_end = c->jmove.t0_s + c->jmove.T_s;
+            const wt_ctl_state_id rest = c->fault_after_stop && c->state == WT_CTL_QUICK_STOP ? WT_CTL_FAULT : WT_CTL_READY;
+            if (c->t_s >= t_end && end_motion(c, t_end, rest)) return;
         }
         break;
     }
@@ -839,9 +908,18 @@ static void run_motion(wt_ctl *c)
 
     wt_status ls;
     if (c->job.force_mode && c->phase == WT_PH_WELD) {
+        /* the edge at the tool, once: the normal for the measured force's
+         * component along it (the law's N), and the residual for the status */
+        float f = 0.0f, g[2] = { 0.0f, 0.0f }, H[3], Tq[16];
+        float gn = 0.0f, N_meas = 0.0f;
+        if (wt_fk_f32(r, c->q, Tq) == WT_OK && edge_eval(c->job.seam, Tq[3], Tq[7], &f, g, H) == WT_OK) {
+            gn = sqrtf(g[0] * g[0] + g[1] * g[1]);
+            if (gn > 0.0f) N_meas = (c->last.force_N[0] * g[0] + c->last.force_N[1] * g[1]) / gn;
+        }
+        if (N_meas < 0.0f) N_meas = 0.0f; /* a pull is no contact force */
         wt_contact_out co;
         ls = wt_contact_step_f32(&c->contact, &c->contact_state, curve_cb, (void *)c->job.seam, c->q, c->qd,
-                                 c->st.force_N, T, &co);
+                                 N_meas, T, &co);
         if (ls == WT_OK) {
             for (int j = 0; j < n; ++j) {
                 c->out.u_V[j] = co.u_V[j];
@@ -853,8 +931,7 @@ static void run_motion(wt_ctl *c)
             speed_set = c->job.contact.v_pr_m_s;
             c->st.force_set_N = c->job.contact.N_pr_N;
             if (c->contact_dist_m >= c->st.length_m + c->job.overlap_m) {
-                memcpy(c->q_hold, c->q, sizeof c->q_hold);
-                set_phase(c, WT_PH_ARC_END);
+                enter_arc_end(c);
             } else if (c->t_s - c->t_phase_s > 0.2f && c->st.force_N < 0.25f * c->cfg.contact_N) {
                 /* the force law pushes back toward the edge; only a loss that
                  * lasts contact_lost_s aborts */
@@ -864,25 +941,15 @@ static void run_motion(wt_ctl *c)
                 c->contact_lost_s = 0.0f;
             }
         }
-        if (ls == WT_OK) {
+        if (ls == WT_OK && gn > 0.0f) {
             /* on the edge the "desired" point is where the tool is pressed:
              * report the curve residual |f|/|∇f| as the position error */
-            float f, g[2], H[3];
-            float Tq[16];
-            if (wt_fk_f32(r, c->q, Tq) == WT_OK && edge_eval(c->job.seam, Tq[3], Tq[7], &f, g, H) == WT_OK) {
-                const float gn = sqrtf(g[0] * g[0] + g[1] * g[1]);
-                c->st.err_pos_m = gn > 0.0f ? fabsf(f) / gn : 0.0f;
-                for (int k = 0; k < 3; ++k) {
-                    c->tm.p_m[k] = Tq[4 * k + 3];
-                    c->tm.p_des_m[k] = Tq[4 * k + 3];
-                }
-                if (gn > 0.0f) {
-                    c->tm.p_des_m[0] -= f / gn * g[0] / gn;
-                    c->tm.p_des_m[1] -= f / gn * g[1] / gn;
-                }
-            }
-            c->st.speed_m_s = co.v_m_s;
+            c->st.err_pos_m = fabsf(f) / gn;
+            for (int k = 0; k < 3; ++k) c->tm.p_m[k] = c->tm.p_des_m[k] = Tq[4 * k + 3];
+            c->tm.p_des_m[0] -= f / gn * g[0] / gn;
+            c->tm.p_des_m[1] -= f / gn * g[1] / gn;
         }
+        if (ls == WT_OK) c->st.speed_m_s = co.v_m_s;
     } else {
         ls = wt_law_step_f32(law, &c->law_state, c->q, c->qd, &ref, T, &lo);
         if (ls == WT_OK) {
@@ -938,6 +1005,7 @@ static void run_motion(wt_ctl *c)
         return;
     }
     c->st.speed_set_m_s = speed_set;
+    ++c->phase_cycles;
     c->out.brake = 0;
     c->out.arc_on = (uint8_t)((c->state == WT_CTL_TRACKING) ? arc : 0);
     /* abort on tracking error: only on the seam, after the approach */
@@ -986,7 +1054,10 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
         c->have_t0 = 1;
         c->last_heartbeat_ns = hb_now;
     }
-    c->t_s = ns_to_s(now - c->t0_ns);
+    c->now_ns = now;
+    if (!c->tstart_ns) c->tstart_ns = c->t0_ns;
+    c->t_s = ns_to_s(now - c->tstart_ns);   /* the motion clock (since the last START) */
+    const float t_up_s = ns_to_s(now - c->t0_ns); /* for status and telemetry: since init */
     ++c->st.cycles;
     c->st.sat_now = 0;
 
@@ -994,7 +1065,9 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     hal_sensors s;
     const int rc = hal->ops->read_sensors(hal->ctx, &s);
     int fresh = 0;
-    if (rc == 0) {
+    if (rc == 0 && c->have_sensor && s.seq == c->last.seq) {
+        ++c->st.sensor_missing; /* the same sample again: not new (a stuck driver must not feed the watchdog) */
+    } else if (rc == 0) {
         float qm[WT_MAX_JOINTS];
         int jbad;
         float vbad;
@@ -1088,9 +1161,15 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     c->out.seq = c->st.cycles;
     c->out.n = (uint8_t)n;
     for (int j = 0; j < n; ++j) {
-        /* last line of defence: never command beyond the supply or NaN */
+        /* last line of defence: never beyond the supply; a non-finite
+         * voltage (cannot come from the laws, which check their inputs) is a
+         * fault: 0 V and brakes at once */
         const float lim = r->j[j].motor.supply_V;
-        if (!finite(c->out.u_V[j])) c->out.u_V[j] = 0.0f;
+        if (!finite(c->out.u_V[j])) {
+            fault(c, WT_R_LAW, j, 0.0f, 0);
+            zero_outputs(c);
+            break;
+        }
         if (c->out.u_V[j] > lim) c->out.u_V[j] = lim;
         if (c->out.u_V[j] < -lim) c->out.u_V[j] = -lim;
     }
@@ -1101,7 +1180,7 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     }
 
     /* status */
-    c->st.t_s = c->t_s;
+    c->st.t_s = t_up_s;
     c->st.state = c->state;
     c->st.phase = c->phase;
     c->st.s_m = c->s_m;
@@ -1114,7 +1193,7 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     }
     wt_ctl_telemetry *tm = &c->tm;
     tm->cycle = c->st.cycles;
-    tm->t_s = c->t_s;
+    tm->t_s = t_up_s;
     tm->state = c->state;
     tm->phase = c->phase;
     tm->arc_on = c->out.arc_on;

@@ -154,6 +154,9 @@ typedef struct wt_job {
     float standoff_m;             /* force mode: start this far off the edge, then close in */
     float clearance_m;            /* force mode: first approach a point this far out along the
                                      edge normal (>= standoff), then move in to the standoff */
+    float q_start[WT_MAX_JOINTS]; /* a joint solution at the seam's start (the host's reach check) */
+    uint8_t has_q_start;          /* 1: START verifies q_start in a few warm iterations; 0: a cold
+                                     solve (up to ~500 DLS iterations inside one cycle) */
 } wt_job;
 
 typedef struct {
@@ -179,6 +182,8 @@ typedef struct {
     float start_tol_rad;          /* ... and this (6 axes), > 0 */
     float settle_timeout_s;       /* ... or the weld is aborted after this long, > 0 */
     float quick_stop_per_s;       /* quick-stop deceleration / vel_max, 1/s, > 0 */
+    float settle_s;               /* after a stop, hold until at rest (|q̇| < 1 % vel_max) or this
+                                     long before the brakes close, > 0 */
     float limit_margin_rad;       /* tolerance beyond a revolute limit before a fault */
     float limit_margin_m;         /* the same, prismatic */
     float current_max_A;          /* |i| above this is a sensor range fault */
@@ -259,7 +264,7 @@ typedef struct {
     wt_ctl_cfg cfg;
     const wt_robot *robot;
     wt_law_cfg law_cart, law_joint;
-    wt_ik_config ik_track, ik_start;
+    wt_ik_config ik_track, ik_start, ik_verify;
     wt_contact_cfg contact;        /* valid when job.force_mode (built at start) */
     /* state */
     wt_ctl_state_id state;
@@ -272,12 +277,16 @@ typedef struct {
     wt_seam_point_f32 start_pt;
     uint8_t stop_on_seam;          /* STOPPING along the seam (else joint space) */
     uint8_t fault_after_stop;      /* QUICK_STOP was entered for a fault */
-    float t_s;                     /* controller time (HAL clock − t0) */
-    uint64_t t0_ns, last_sensor_ns, last_heartbeat_ns;
+    float t_s;                     /* the motion clock, s since the last START (float keeps 0.1 ms
+                                      resolution for 30 min however long the controller is up) */
+    uint64_t t0_ns, tstart_ns, now_ns, last_sensor_ns, last_heartbeat_ns; /* init; the last START; now */
     uint8_t have_t0, have_sensor, have_heartbeat;
     float t_phase_s;               /* when the current phase began */
     float t_weld_s;                /* when the weld (travel) began */
     float t_settled_s;             /* ARC_START: when the torch settled at the start pose (< 0: not yet) */
+    uint32_t phase_cycles;         /* cycles completed in the current phase */
+    wt_torch_target_f32 end_tg;    /* ARC_END: the pose held at the end of the seam */
+    uint8_t end_hold_joint;        /* ARC_END: hold in joint space (force mode, or no seam pose) */
     float s_m, sd_m_s, sdd_m_s2;   /* the travel state */
     wt_obs_state obs;
     wt_obs_cfg obs_cfg;

@@ -128,7 +128,7 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
     return 0;
 }
 
-int wt_host_job_check_reach(const wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
+int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
                             size_t errlen)
 {
     const double L = hj->length_m;
@@ -158,7 +158,10 @@ int wt_host_job_check_reach(const wt_host_job *hj, const wt_robot *r, const floa
         float qpred[WT_MAX_JOINTS];
         if (k == 0) {
             st = wt_ik_solve_f32(r, &cold, tg.T, q, &res, NULL, 0);
-            if (st == WT_OK) wt_ik_path_start(&path, r->n, res.q);
+            if (st == WT_OK) {
+                wt_ik_path_start(&path, r->n, res.q);
+                memcpy(hj->job.q_start, res.q, sizeof hj->job.q_start);
+            }
         } else {
             st = wt_ik_path_step(&path, r, &warm, 1.0f, tg.T, qpred, &res, NULL, 0);
             if (st != WT_OK) {
@@ -176,6 +179,7 @@ int wt_host_job_check_reach(const wt_host_job *hj, const wt_robot *r, const floa
             return -1;
         }
     }
+    hj->job.has_q_start = 1;
     return 0;
 }
 

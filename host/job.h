@@ -48,12 +48,16 @@ typedef struct {
 /* Parse, place and initialise. */
 int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_args *a, char *err, size_t errlen);
 
-/* Check every point of the seam (every 5 mm and the ends) with the torch pose
+/* On success the solution at the seam's start goes into hj->job.q_start
+ * (has_q_start = 1): START then only verifies it in a few warm iterations
+ * instead of a cold solve inside the control cycle.
+ *
+ * Check every point of the seam (every 5 mm and the ends) with the torch pose
  * (6 axes) or the position (2–3 axes) is reachable inside the joint limits,
  * solving along the seam with the path predictor from q_seed (NULL: home).
  * -1 naming the first unreachable point (s, position, the solver's status and
  * best distance). */
-int wt_host_job_check_reach(const wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
+int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
                             size_t errlen);
 
 void wt_host_job_free(wt_host_job *hj);

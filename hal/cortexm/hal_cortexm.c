@@ -17,7 +17,10 @@ void hal_cm_init(hal_cm_ctx *c, const wt_robot *r, const wt_ctl *ctl, float peri
     c->r = r;
     c->ctl = ctl;
     c->period_s = period_s;
-    for (int j = 0; j < r->n; ++j) c->q[j] = r->j[j].q_home;
+    for (int j = 0; j < r->n; ++j) {
+        c->q[j] = r->j[j].q_home;
+        c->counts[j] = wt_q_to_enc(r, j, (double)c->q[j]);
+    }
     SYST_RVR = 0xFFFFFFu;
     SYST_CVR = 0u;
     SYST_CSR = 0x5u; /* enable, processor clock, no interrupt */
@@ -25,13 +28,19 @@ void hal_cm_init(hal_cm_ctx *c, const wt_robot *r, const wt_ctl *ctl, float peri
     c->systick_on = 1;
 }
 
+/* Single producer (the application), single consumer (the control
+ * interrupt): the producer writes only q_tail, the consumer only q_head;
+ * each publishes its index after the data with a barrier, so no lock is
+ * needed between the main loop and the interrupt. */
 int hal_cm_push(hal_cm_ctx *c, hal_cmd_kind kind, const struct wt_job *job)
 {
-    if (c->qn == HAL_CM_QUEUE) return -ENOSPC;
-    c->queue[c->qn].kind = kind;
-    c->queue[c->qn].seq = c->qn;
-    c->queue[c->qn].job = job;
-    ++c->qn;
+    const unsigned tail = c->q_tail, next = (tail + 1u) % HAL_CM_QUEUE;
+    if (next == c->q_head) return -ENOSPC;
+    c->queue[tail].kind = kind;
+    c->queue[tail].seq = tail;
+    c->queue[tail].job = job;
+    __asm volatile("dmb" ::: "memory");
+    c->q_tail = next;
     return 0;
 }
 
@@ -61,7 +70,7 @@ static int read_sensors(void *vctx, hal_sensors *s)
     s->seq = ++c->seq;
     s->n = c->r->n;
     s->flags = 0u;
-    for (int j = 0; j < c->r->n; ++j) s->enc_counts[j] = wt_q_to_enc(c->r, j, (double)c->q[j]);
+    for (int j = 0; j < c->r->n; ++j) s->enc_counts[j] = c->counts[j];
     return 0;
 }
 
@@ -75,10 +84,12 @@ static int write_outputs(void *vctx, const hal_outputs *o)
 static int poll_command(void *vctx, hal_command *out)
 {
     hal_cm_ctx *c = vctx;
-    if (c->qn == 0) return -EAGAIN;
-    *out = c->queue[0];
-    for (unsigned k = 1; k < c->qn; ++k) c->queue[k - 1] = c->queue[k];
-    --c->qn;
+    const unsigned head = c->q_head;
+    if (head == c->q_tail) return -EAGAIN;
+    __asm volatile("dmb" ::: "memory");
+    *out = c->queue[head];
+    __asm volatile("dmb" ::: "memory");
+    c->q_head = (head + 1u) % HAL_CM_QUEUE;
     return 0;
 }
 
@@ -92,6 +103,7 @@ static int wait_period(void *vctx)
         const float a = moving ? c->ctl->qdd_cmd[j] : 0.0f;
         c->q[j] += T * c->qd[j] + 0.5f * T * T * a;
         c->qd[j] = moving ? c->qd[j] + T * a : 0.0f;
+        c->counts[j] = wt_q_to_enc(c->r, j, (double)c->q[j]); /* the drives' counts, plant side */
     }
     ++c->cycles;
     return 0;

@@ -38,8 +38,9 @@ typedef struct {
     uint64_t cycles;            /* control clock: cycles × period */
     float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
     uint32_t seq;
+    int32_t counts[WT_MAX_JOINTS]; /* encoder counts of the plant's last step */
     hal_command queue[HAL_CM_QUEUE];
-    unsigned qn;
+    volatile unsigned q_head, q_tail; /* SPSC ring: application pushes, the control cycle pops */
     hal_outputs out;
     /* SysTick extension */
     uint32_t systick_last;

@@ -613,6 +613,54 @@ static void test_bad_arguments(void **state)
     for (int s = 0; s < WT_CTL_STATE_COUNT; ++s) assert_string_not_equal(wt_ctl_state_str((wt_ctl_state_id)s), "unknown");
 }
 
+/* START with the host's start solution: a right one starts the weld after a
+ * few warm iterations; a seed that does not lead to the start pose within
+ * them is refused (never a cold solve hidden in the cycle). */
+static void test_start_with_host_solution(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    to_ready(x);
+    wt_seam_point_f32 pt;
+    wt_torch_target_f32 tg;
+    assert_int_equal(wt_seam_eval_f32(&x->seam, 0.0f, &pt), WT_OK);
+    assert_int_equal(wt_torch_target_at_f32(&pt, &x->job.torch, 0.0f, 0.0f, NULL, &tg), WT_OK);
+    /* rtt closed form: q1 = atan2(-x, y), q2 = z, q3 = sqrt(x² + y²) */
+    wt_job j = x->job;
+    j.q_start[0] = atan2f(-tg.T[3], tg.T[7]);
+    j.q_start[1] = tg.T[11];
+    j.q_start[2] = sqrtf(tg.T[3] * tg.T[3] + tg.T[7] * tg.T[7]);
+    j.has_q_start = 1;
+    push(x, HAL_CMD_START, &j);
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_TRACKING);
+    for (int k = 0; k < 3; ++k) assert_true(fabsf(x->c.q_ik[k] - j.q_start[k]) < 1e-4f);
+    push(x, HAL_CMD_QUICK_STOP, NULL);
+    for (int i = 0; i < 3000 && x->c.state != WT_CTL_READY; ++i) cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    /* a poor seed on the far side of the column still converges to the one
+     * rtt solution with q3 > 0 */
+    j.q_start[0] += 2.5f;
+    j.q_start[2] = 0.2f;
+    push(x, HAL_CMD_START, &j);
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_TRACKING);
+    assert_true(fabsf(x->c.q_ik[0] - atan2f(-tg.T[3], tg.T[7])) < 1e-4f);
+    push(x, HAL_CMD_QUICK_STOP, NULL);
+    for (int i = 0; i < 3000 && x->c.state != WT_CTL_READY; ++i) cycle(x);
+    /* a NaN or out-of-limits host solution is a bad job */
+    j.q_start[1] = NAN;
+    push(x, HAL_CMD_START, &j);
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    assert_int_equal(x->c.st.reason, WT_R_BAD_JOB);
+    j.q_start[1] = 5.0f; /* the vertical axis ends at 1 m */
+    push(x, HAL_CMD_START, &j);
+    cycle(x);
+    assert_int_equal(x->c.st.reason, WT_R_BAD_JOB);
+}
+
 /* The 6-axis path: ur5 on the saddle through the same machinery. */
 static void test_ur5_saddle_ideal(void **state)
 {
@@ -647,6 +695,7 @@ int main(void)
         cmocka_unit_test(test_tracking_error_abort),
         cmocka_unit_test(test_hal_write_failure),
         cmocka_unit_test(test_bad_arguments),
+        cmocka_unit_test(test_start_with_host_solution),
         cmocka_unit_test(test_ur5_saddle_ideal),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
