@@ -738,7 +738,11 @@ static void zero_outputs(wt_ctl *c)
     c->out.arc_on = 0;
 }
 
-static float ns_to_s(uint64_t dns) { return (float)((double)dns * 1e-9); }
+/* ns -> s in float, without double arithmetic (soft-float double costs
+ * ~100 instructions an operation on the M4F): float has 24 bits, which for
+ * the differences taken here (since init or START, a watchdog age) is
+ * 0.1 ms at 30 min. */
+static float ns_to_s(uint64_t dns) { return (float)dns * 1e-9f; }
 
 /* Run the law for the current state and phase; fills out.u_V and the
  * telemetry's setpoint fields. */
@@ -988,6 +992,8 @@ static void run_motion(wt_ctl *c)
                     for (int k = 0; k < 3; ++k) {
                         c->tm.p_m[k] = Tq[4 * k + 3];
                         c->tm.p_des_m[k] = Td[4 * k + 3];
+                        c->tm.v_des_m_s[k] = 0.0f; /* (the TCP's speed is not tracked in joint phases) */
+                        for (int l = 0; l < 3; ++l) c->tm.R_des[3 * k + l] = Td[4 * k + l];
                         const float e = Tq[4 * k + 3] - Td[4 * k + 3];
                         c->st.err_pos_vec_m[k] = e;
                         ep += e * e;

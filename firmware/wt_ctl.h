@@ -53,10 +53,14 @@
  *   rest: no jump. Enable and clear do not move anything (brakes stay on).
  *
  * Faults (latched, FAULT) and aborts (STOPPING, then READY): see
- * wt_ctl_reason. A fault whose cause leaves the sensors valid (deadline,
- * heartbeat, joint or velocity limit) first brings the arm to rest in
- * QUICK_STOP; a sensor fault (timeout, NaN, out of range) cannot control
- * and goes straight to FAULT (brakes, 0 V).
+ * wt_ctl_reason. A fault that leaves the arm controllable first brings it to
+ * rest in QUICK_STOP, then latches FAULT: deadline, heartbeat, joint or
+ * velocity limit, and a bad sample (NaN, out of range — the sample is not
+ * used; the quick stop runs on the model's prediction). With no samples at
+ * all (the sensor watchdog) or a HAL or law failure nothing can be
+ * controlled: straight to FAULT, 0 V and brakes. The first fault's cause is
+ * the one kept. After every stop the final reference is held until the arm
+ * is at rest (or settle_s) before the brakes close.
  *
  * Config/State split: wt_ctl_cfg is built once by wt_ctl_init and not
  * written by the cycle; wt_ctl is the cycle's state. No allocation, no
@@ -197,7 +201,8 @@ typedef struct {
  * iterations, abort at 2 mm / 0.05 rad, sensor watchdog 20 ms, no heartbeat,
  * deadline = period with 10 in a row, status every 20 cycles (50 Hz),
  * approach at 30 % of vel_max, dwells 0.2 s, quick stop from vel_max in
- * 0.25 s, margins 0.02 rad / 2 mm, 50 A, 2 kN, contact at 2 N. */
+ * 0.25 s (deceleration up to 6·vel_max per s), settle 0.5 s, margins
+ * 0.02 rad / 2 mm, 50 A, 2 kN, contact at 2 N, contact lost after 0.25 s. */
 void wt_ctl_default_cfg(wt_ctl_cfg *cfg);
 
 /* Status, kept every cycle, published every status_every cycles. */

@@ -33,8 +33,10 @@ extern "C" {
 #define HAL_SENS_CURRENT 0x1u  /* current_A[] is measured */
 #define HAL_SENS_FORCE   0x2u  /* force_N[] is measured */
 
-/* One sensor sample. Encoder counts are motor-side raw counts
- * (q = counts · 2π / (cpr · gear) + zero offset, see wt_ctl.h). */
+/* One sensor sample. Encoder counts are motor-side raw counts, absolute
+ * (multi-turn): the controller decodes q = (counts + ½)·2π/(cpr·gear)
+ * (firmware/wt_obs.h). seq must change with every new sample: a repeated seq
+ * is not a new sample (it does not feed the sensor watchdog). */
 typedef struct {
     uint64_t t_ns;                     /* sample time, HAL control clock */
     uint32_t seq;                      /* increments with every new sample */

@@ -20,9 +20,10 @@
  *    after sensor_timeout_s of controller time;
  *  - realtime: now_ns() is CLOCK_MONOTONIC, wait_period() sleeps to the next
  *    period boundary;
- *  - perf_ns() measures the cycle's own cost: CLOCK_THREAD_CPUTIME_ID (a
- *    time-shared host must not count other processes' time as the
- *    controller's);
+ *  - perf_ns() measures the cycle's execution time: in lockstep the thread's
+ *    CPU time (a time-shared host must not count other processes' time as
+ *    the controller's, and the plant waits anyway); in real time
+ *    CLOCK_MONOTONIC (a preempted cycle is late);
  *  - wall_ns() is CLOCK_MONOTONIC: the supervisor heartbeat watchdog.
  */
 #ifndef WT_HOST_CTRL_BACKEND_H

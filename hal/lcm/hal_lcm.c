@@ -113,6 +113,12 @@ static int push(hal_lcm *h, hal_cmd_kind kind, int64_t seq, int slot)
 /* A START: prepare the job outside the control cycle. */
 static void prepare_start(hal_lcm *h, const wt_lcm_ctrl_cmd *c)
 {
+    /* the controller accepts START only in READY: do not spend the trace and
+     * the reach check (hundreds of ms for a long seam) in the loop otherwise */
+    if (h->cfg.ctl->state != WT_CTL_READY) {
+        refuse(h, c->seq, WT_R_REJECTED, "START is accepted only in READY");
+        return;
+    }
     int slot = -1;
     for (int s = 0; s < NSLOT && slot < 0; ++s)
         if (!slot_busy(h, s)) slot = s;
@@ -207,12 +213,15 @@ static int clock_ns(clockid_t id, uint64_t *t)
     return 0;
 }
 
-/* The cycle's own cost: this thread's CPU time (other processes on a
- * time-shared host, LCM's receive thread included, are not the cycle's). */
+/* The cycle's execution time. Lockstep: this thread's CPU time (other
+ * processes on a time-shared host, LCM's receive thread included, are not the
+ * cycle's; the plant waits for the controller anyway). Real time: the wall
+ * clock, because a cycle that was preempted is late, and late is what a
+ * deadline is about. */
 static int op_perf_ns(void *vctx, uint64_t *t)
 {
-    (void)vctx;
-    return clock_ns(CLOCK_THREAD_CPUTIME_ID, t);
+    const hal_lcm *h = vctx;
+    return clock_ns(h->cfg.lockstep ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, t);
 }
 
 /* The supervisor heartbeat watchdog's clock (in lockstep the control clock

@@ -367,13 +367,15 @@ static int op_now(void *vc, uint64_t *t)
     return 0;
 }
 
-/* the cycle's own cost: this thread's CPU time (a time-shared host must not
- * count other processes' time as the controller's; ctrl_backend.h) */
+/* The cycle's execution time: in lockstep this thread's CPU time (a
+ * time-shared host must not count other processes' time as the
+ * controller's); in real time the wall clock (a preempted cycle is late,
+ * which is what the deadline is about). */
 static int op_perf(void *vc, uint64_t *t)
 {
-    (void)vc;
+    const hal_can_ctx *c = vc;
     struct timespec ts;
-    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return -errno;
+    if (clock_gettime(c->lockstep ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, &ts) != 0) return -errno;
     *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
     return 0;
 }
