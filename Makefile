@@ -180,7 +180,8 @@ test: deps-check
 	$(MAKE) --no-print-directory unit
 	$(MAKE) --no-print-directory unit-asan
 	$(MAKE) --no-print-directory cli-tests
-	$(if $(strip $(TEST_STEPS)),$(MAKE) --no-print-directory $(TEST_STEPS))
+	@# one step after the other (two TCG VM boots at once would starve a 2-core machine)
+	@for step in $(TEST_STEPS); do $(MAKE) --no-print-directory $$step || exit 1; done
 	@echo "make test: all green"
 
 demo: deps-check

@@ -114,6 +114,10 @@ int cmd_robot(int argc, char **argv)
     if (cli_load_robot("robot", name, file, &d)) return WT_EXIT_USAGE;
     const wt_robot *r = &d.robot;
     if (emit) {
+        if (!*emit) {
+            cli_err("robot", "--emit-c: the symbol name is empty");
+            return WT_EXIT_USAGE;
+        }
         for (const char *s = emit; *s; ++s)
             if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || *s == '_' ||
                   (s != emit && *s >= '0' && *s <= '9'))) {

@@ -96,6 +96,14 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
         }
     }
     hj->length_m = wt_seam_length_f32(&hj->seam);
+    /* a job is a weld, not a lifetime: 10 h at the programmed speed at most
+     * (this also bounds the reach check's sampling and the run's records) */
+    if (!(hj->length_m / a->speed_m_s <= 36000.0)) {
+        snprintf(err, errlen, "seam: %.6g m at %g m/s would take %.3g h: more than 10 h (check turns=, length=)",
+                 hj->length_m, a->speed_m_s, hj->length_m / a->speed_m_s / 3600.0);
+        wt_host_job_free(hj);
+        return -1;
+    }
     if (a->force_mode) {
         if (!(a->force_N > 0.0) || !(a->force_N < 1000.0)) {
             snprintf(err, errlen, "--force %g: must be in (0, 1000) N", a->force_N);
@@ -132,7 +140,8 @@ int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_s
                             size_t errlen)
 {
     const double L = hj->length_m;
-    const int npts = (int)ceil(L / 0.005) + 1;
+    /* bounded by the 10 h cap of wt_host_job_prepare: at 2 m/s, 14.4e6 points */
+    const long npts = (long)ceil(L / 0.005) + 1;
     wt_ik_config cold, warm, deep;
     wt_ik_default_config(&cold);
     wt_ik_tracking_config(&warm, 50);
@@ -143,7 +152,7 @@ int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_s
     float q[WT_MAX_JOINTS];
     for (int j = 0; j < r->n; ++j) q[j] = q_seed ? q_seed[j] : r->j[j].q_home;
     wt_ik_path path;
-    for (int k = 0; k < npts; ++k) {
+    for (long k = 0; k < npts; ++k) {
         double s = k == npts - 1 ? L : k * 0.005;
         if (s > L) s = L;
         wt_seam_point_f32 pt;

@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -112,7 +113,8 @@ static double pct(const double *v, size_t n, double p)
     return v[k - 1];
 }
 
-void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, wt_run_summary *s)
+void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, double period_s,
+                      wt_run_summary *s)
 {
     const double v_set = hj->job.travel.v_m_s;
     const int force = hj->job.force_mode;
@@ -171,7 +173,7 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     s->ori_err_rms_rad = nw ? sqrt(so / (double)nw) : 0;
     s->ori_err_max_rad = omax;
     s->speed_err_rel = nc ? sqrt(sv / (double)nc) : 0;
-    s->sat_time_s = sat / hj->job.travel.v_m_s * 0 + sat * (L->n > 1 ? (L->v[1].tm.t_s - L->v[0].tm.t_s) : 0);
+    s->sat_time_s = sat * period_s;
     s->ik_iter_mean = ni ? iters / (double)ni : 0;
     s->ik_iter_max = imax;
     s->force_err_rms_N = nf ? sqrt(sf / (double)nf) : 0;
@@ -461,6 +463,9 @@ int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t
     return 0;
 }
 
+static volatile sig_atomic_t g_inproc_sig;
+static void inproc_on_signal(int sig) { g_inproc_sig = sig; }
+
 static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L,
                       wt_run_summary *sum)
 {
@@ -505,7 +510,18 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
     const double wall0 = wall_now();
     wt_ctl_reason last_reason = WT_R_NONE;
     int rc = 0;
+    /* Ctrl-C: end the run with its summary (status "interrupted", exit 1) */
+    g_inproc_sig = 0;
+    struct sigaction sa, old_int;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = inproc_on_signal;
+    sigaction(SIGINT, &sa, &old_int);
     for (;;) {
+        if (g_inproc_sig) {
+            sum->status = "interrupted";
+            snprintf(sum->reason, sizeof sum->reason, "interrupted by signal %d", (int)g_inproc_sig);
+            break;
+        }
         wt_sim_truth tr;
         wt_sim_truth_get(sim, &tr);
         wt_sim_sensors ss;
@@ -545,7 +561,8 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
             break;
         }
         if (started == 2 && st->state == WT_CTL_READY) {
-            sum->status = stop_sent ? "stopped" : (st->reason == WT_R_NONE ? "completed" : "aborted");
+            const int asked = st->reason == WT_R_NONE || st->reason == WT_R_STOP_CMD || st->reason == WT_R_QUICK_STOP_CMD;
+            sum->status = !asked ? "aborted" : stop_sent ? "stopped" : "completed";
             break;
         }
         if (st->state == WT_CTL_FAULT) {
@@ -592,6 +609,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
             break;
         }
     }
+    sigaction(SIGINT, &old_int, NULL);
     const wt_ctl_status *st = wt_ctl_get_status(&ctl);
     wt_run_progress(o, st, wall0, total_est, 1);
     sum->deadline_misses = st->overruns;
@@ -678,7 +696,7 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
         wt_host_job_free(&hj);
         return WT_EXIT_FAIL;
     }
-    wt_run_summarise(r, &hj, &L, &sum);
+    wt_run_summarise(r, &hj, &L, 1.0 / o->rate_hz, &sum);
     wt_run_print(&sum, d, o, stdout);
     const int out_bad = wt_run_write_outputs(&L, d, o);
     free(L.v);

@@ -100,7 +100,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o);
 
 /* Pieces shared by the transports. */
 int wt_run_log_push(wt_run_log *L, const wt_run_rec *r);
-void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, wt_run_summary *s);
+void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, double period_s,
+                      wt_run_summary *s);
 void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_opts *o, FILE *f);
 int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_run_opts *o);
 /* The transports. */

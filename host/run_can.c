@@ -319,7 +319,7 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
                     if ((m.detail & 0xFFu) != WT_R_REJECTED || m.code == WT_CANFAULT_PROTOCOL) note_fault(s, txt);
                     snprintf(s->reason, sizeof s->reason, "%s", txt);
                     const unsigned reason = m.detail & 0xFFu;
-                    if (started == 2 && m.code != WT_CANFAULT_PROTOCOL && reason != WT_R_STOP_CMD) abort_seen = 1;
+                    if (started == 2 && m.code != WT_CANFAULT_PROTOCOL && reason != WT_R_STOP_CMD && reason != WT_R_QUICK_STOP_CMD) abort_seen = 1;
                     if (started == 1 && (reason == WT_R_BAD_JOB || reason == WT_R_UNREACHABLE || reason == WT_R_REJECTED))
                         refusal = 1;
                 }
@@ -353,7 +353,7 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
                     }
                 }
                 if (started == 2 && hb.state == WT_CANSTATE_READY)
-                    s->status = stop_sent ? "stopped" : abort_seen ? "aborted" : "completed";
+                    s->status = abort_seen ? "aborted" : stop_sent ? "stopped" : "completed";
                 if (hb.state == WT_CANSTATE_FAULT) s->status = "fault";
                 if (started == 2 && o->duration_s > 0 && !stop_sent && t_ctl > o->duration_s && hb.state == WT_CANSTATE_RUNNING) {
                     cmd.command = WT_CANCMD_STOP;

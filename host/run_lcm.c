@@ -564,7 +564,8 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
             }
             if (ended) break;
             if (started == 2 && st.state == WT_CTL_READY) {
-                sum->status = stop_sent ? "stopped" : (st.reason == WT_R_NONE ? "completed" : "aborted");
+                const int asked = st.reason == WT_R_NONE || st.reason == WT_R_STOP_CMD || st.reason == WT_R_QUICK_STOP_CMD;
+                sum->status = !asked ? "aborted" : stop_sent ? "stopped" : "completed";
                 end_cycle = m->cycles;
                 ended = 1;
             } else if (st.state == WT_CTL_FAULT) {

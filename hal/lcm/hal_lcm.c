@@ -166,6 +166,10 @@ static void process_commands(hal_lcm *h)
 {
     while (h->raw_len > 0) {
         const wt_lcm_ctrl_cmd *c = &h->raw[h->raw_head];
+        /* a START is judged in the state its predecessors leave: with
+         * commands still queued for the controller (an ENABLE sent just
+         * before it), it waits for the next cycle, in arrival order */
+        if (c->cmd == WT_LCM_CMD_START && h->q_len > 0) break;
         ++h->stats.commands;
         if (h->cfg.verbose)
             fprintf(stderr, "weldtrack ctrl: lcm: command %lld: %d%s%s\n", (long long)c->seq, c->cmd,
