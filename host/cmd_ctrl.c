@@ -26,6 +26,7 @@ static void help(FILE *f)
             "                      [--lockstep | --realtime] [--lcm-url URL] [--can-if IF]\n"
             "                      [--job SPEC ...] [--speed V] [--model-ee-mass on|off]\n"
             "                      [--heartbeat-timeout S] [--abort-error M] [--start-tol M]\n"
+            "                      [--start-tol-rad R]\n"
             "                      [--deadline-n N] [--record FILE] [--stats FILE] [--verbose]\n\n"
             "The controller (firmware/wt_ctl.h) as a process: what is flashed to the drive\n"
             "controller, built for the host, talking to the world through a HAL back end.\n"
@@ -48,6 +49,7 @@ static void help(FILE *f)
                "                     wall time (default 0: off)\n"
                "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
                "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
+               "  --start-tol-rad R  ... and within R in orientation (6 axes), rad (default 0.001)\n"
                "  --deadline-n N     overruns of the cycle's 1-period budget in a row that latch FAULT\n"
                "                     (default 10; the overruns are counted either way)\n"
                "  --record FILE      write every cycle's telemetry (binary, host/runrec.h) to FILE\n"
@@ -64,7 +66,7 @@ int cmd_ctrl(int argc, char **argv)
     o.lockstep = 1;
     o.speed_m_s = 0.01;
     int model_ee = 1;
-    double hb = 0, abort_err = 0, start_tol = 0;
+    double hb = 0, abort_err = 0, start_tol = 0, start_tol_rad = 0;
     long deadline_n = 0;
     const char *record = NULL;
     static const char *jobs[16];
@@ -76,7 +78,7 @@ int cmd_ctrl(int argc, char **argv)
         if (!strcmp(a, "--verbose")) { o.verbose = 1; continue; }
         static const char *const with_value[] = { "--hal", "--robot", "--robot-file", "--rate", "--lcm-url",
                                                   "--can-if", "--job", "--speed", "--model-ee-mass",
-                                                  "--heartbeat-timeout", "--abort-error", "--start-tol",
+                                                  "--heartbeat-timeout", "--abort-error", "--start-tol", "--start-tol-rad",
                                                   "--deadline-n", "--record", "--stats", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
@@ -117,6 +119,9 @@ int cmd_ctrl(int argc, char **argv)
                 if (!(x > 0 && x <= 1)) { cli_err("ctrl", "%s %g: must be in (0, 1] m", a, x); return WT_EXIT_USAGE; }
                 if (a[2] == 'a') abort_err = x;
                 else start_tol = x;
+            } else if (!strcmp(a, "--start-tol-rad")) {
+                if (!(x > 0 && x <= 1)) { cli_err("ctrl", "--start-tol-rad %g: must be in (0, 1] rad", x); return WT_EXIT_USAGE; }
+                start_tol_rad = x;
             }
         }
     }
@@ -145,6 +150,7 @@ int cmd_ctrl(int argc, char **argv)
     cfg.heartbeat_timeout_s = (float)hb;
     if (abort_err > 0) cfg.err_abort_m = (float)abort_err;
     if (start_tol > 0) cfg.start_tol_m = (float)start_tol;
+    if (start_tol_rad > 0) cfg.start_tol_rad = (float)start_tol_rad;
     if (deadline_n > 0) cfg.deadline_n = (uint16_t)deadline_n;
     if (wt_ctl_init(&ctl, &d.robot, &cfg) != WT_OK) {
         cli_err("ctrl", "controller: invalid configuration for robot %s (every joint needs a motor and an encoder)", d.name);

@@ -26,7 +26,7 @@ static void help(FILE *f)
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--inject KIND[=V]@T ...] [--lcm-url URL] [--json] [--quiet]\n"
+            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL] [--json] [--quiet]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
@@ -59,6 +59,7 @@ static void help(FILE *f)
             "  --rate HZ          control rate (default 1000)\n"
             "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
             "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
+            "  --start-tol-rad R  ... and within R in orientation (6 axes), rad (default 0.001)\n"
             "  --inject KIND@T    a disturbance at simulated time T s (repeatable, in process):\n"
             "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
             "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
@@ -85,7 +86,7 @@ int cmd_run(int argc, char **argv)
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
-                                                  "--start-tol", "--inject", "--lcm-url", "--can-if", "--can-dir",
+                                                  "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
                                                   "--can-inject", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
@@ -148,6 +149,9 @@ int cmd_run(int argc, char **argv)
                 if (!(x > 0 && x <= 1)) { cli_err("run", "%s %g: must be in (0, 1] m", a, x); return WT_EXIT_USAGE; }
                 if (a[2] == 'a') o.abort_err_m = x;
                 else o.start_tol_m = x;
+            } else if (!strcmp(a, "--start-tol-rad")) {
+                if (!(x > 0 && x <= 1)) { cli_err("run", "--start-tol-rad %g: must be in (0, 1] rad", x); return WT_EXIT_USAGE; }
+                o.start_tol_rad = x;
             } else if (!strcmp(a, "--rate")) {
                 if (!(x >= 100 && x <= 10000)) { cli_err("run", "--rate %g: must be in [100, 10000] Hz", x); return WT_EXIT_USAGE; }
                 o.rate_hz = x;

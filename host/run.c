@@ -496,6 +496,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
     cfg.law.model_ee = (uint8_t)o->model_ee;
     if (o->abort_err_m > 0) cfg.err_abort_m = (float)o->abort_err_m;
     if (o->start_tol_m > 0) cfg.start_tol_m = (float)o->start_tol_m;
+    if (o->start_tol_rad > 0) cfg.start_tol_rad = (float)o->start_tol_rad;
     if (o->rate_hz > 2000) cfg.obs_bw_hz = 60.0f;
     if (wt_ctl_init(&ctl, r, &cfg) != WT_OK) {
         cli_err("run", "controller: invalid configuration for robot %s", d->name);

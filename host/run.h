@@ -48,6 +48,7 @@ typedef struct {
     int model_ee;
     double abort_err_m;      /* 0: the controller's default */
     double start_tol_m;      /* 0: the controller's default */
+    double start_tol_rad;    /* 0: the controller's default */
     const char *out_dir;
     const char *log_path;
     const char *robot_arg;   /* for messages */

@@ -189,13 +189,14 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     const char *robot_opt = o->robot_is_file ? "--robot-file" : "--robot";
     const char *robot_val = o->robot_arg ? o->robot_arg : d->name;
     const char *clock_opt = o->realtime ? "--realtime" : "--lockstep";
-    char period[32], dt[32], rate[32], speed[32], aerr[32], stol[32];
+    char period[32], dt[32], rate[32], speed[32], aerr[32], stol[32], stolr[32];
     snprintf(period, sizeof period, "%.9g", T);
     snprintf(dt, sizeof dt, "%.9g", T >= 1e-3 ? 1e-4 : T / 2);
     snprintf(rate, sizeof rate, "%.9g", o->rate_hz);
     snprintf(speed, sizeof speed, "%.9g", o->job.speed_m_s);
     snprintf(aerr, sizeof aerr, "%.9g", o->abort_err_m);
     snprintf(stol, sizeof stol, "%.9g", o->start_tol_m);
+    snprintf(stolr, sizeof stolr, "%.9g", o->start_tol_rad);
     const char *sv[32];
     int k = 0;
     sv[k++] = exe; sv[k++] = "sim"; sv[k++] = robot_opt; sv[k++] = robot_val; sv[k++] = "--io"; sv[k++] = "can";
@@ -217,6 +218,7 @@ int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     if (!o->realtime) { cv[k++] = "--deadline-n"; cv[k++] = "65535"; }
     if (o->abort_err_m > 0) { cv[k++] = "--abort-error"; cv[k++] = aerr; }
     if (o->start_tol_m > 0) { cv[k++] = "--start-tol"; cv[k++] = stol; }
+    if (o->start_tol_rad > 0) { cv[k++] = "--start-tol-rad"; cv[k++] = stolr; }
     cv[k] = NULL;
 
     struct sigaction sa, old_int, old_term;

@@ -394,7 +394,7 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     if (log) wt_lcm_link_set_log(l, log);
 
     /* the children */
-    char rate[32], period[32], dt[32], hbs[32], abort_s[32], tol_s[32];
+    char rate[32], period[32], dt[32], hbs[32], abort_s[32], tol_s[32], tolr_s[32];
     snprintf(rate, sizeof rate, "%.17g", o->rate_hz);
     const double T = 1.0 / o->rate_hz;
     snprintf(period, sizeof period, "%.17g", T);
@@ -402,6 +402,7 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     snprintf(hbs, sizeof hbs, "%g", HEARTBEAT_TIMEOUT_S);
     snprintf(abort_s, sizeof abort_s, "%.17g", o->abort_err_m);
     snprintf(tol_s, sizeof tol_s, "%.17g", o->start_tol_m);
+    snprintf(tolr_s, sizeof tolr_s, "%.17g", o->start_tol_rad);
     const char *robot_flag = o->robot_is_file ? "--robot-file" : "--robot";
     const char *sim_argv[24], *ctl_argv[32];
     int k = 0;
@@ -446,6 +447,10 @@ int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt
     if (o->start_tol_m > 0) {
         ctl_argv[k++] = "--start-tol";
         ctl_argv[k++] = tol_s;
+    }
+    if (o->start_tol_rad > 0) {
+        ctl_argv[k++] = "--start-tol-rad";
+        ctl_argv[k++] = tolr_s;
     }
     ctl_argv[k] = NULL;
 

@@ -15,7 +15,8 @@ for job in "rtt|helix R=0.05 b=0.01 turns=2|work=0" "ur5|saddle R=0.1 r=0.05 ang
   for m in on off; do
     i=$((i+1))
     "$W" run --robot "$robot" --seam "$seam" --torch "$torch" --speed 0.01 --model-ee-mass $m \
-        --abort-error 0.1 --start-tol 0.1 --quiet --json > "$tmp/$i.json"
+        --abort-error 0.1 --start-tol 0.1 --start-tol-rad 0.1 --quiet --json > "$tmp/$i.json" ||
+        { echo "results.sh: the $robot run (torch in the model: $m) failed: $(cat "$tmp/$i.json")" >&2; exit 1; }
   done
 done
 "$PY" - "$tmp" <<'PYEOF'

@@ -62,14 +62,21 @@ json_check $tmp/fast.json "d['cycle_us_p99'] < 50 and d['deadline_misses'] == 0"
 # the paper's point: without the torch mass in the model the error is larger
 run_json helix_off --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1
 json_check $tmp/helix_off.json "d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "torch mass left out: error at least 10x larger"
-
-# disturbances from the simulator (fault tests of the whole loop)
+# ur5 without the torch: with the default 1 mrad start tolerance the torch never
+# settles on the start pose (the weld is aborted before the arc); with
+# --start-tol-rad 0.1 it welds, with a much larger orientation error
 run_fault() { # NAME ARGS...  (the run is expected to exit 1)
   local name=$1; shift
   "$WELDTRACK" run "$@" --quiet --json > "$tmp/$name.json" 2> "$tmp/$name.err"
   local rc=$?; checks=$((checks+1))
   [ $rc -eq 1 ] || { echo "FAIL: $name: exit $rc, expected 1: $(cat "$tmp/$name.err")"; fails=$((fails+1)); }
 }
+run_fault saddle_off_tol --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1
+json_check $tmp/saddle_off_tol.json "d['status']=='aborted' and d['weld_time_s']==0 and any('did not settle' in f for f in d['faults'])" "ur5 without the torch: not settled at the start pose, no arc"
+run_json saddle_off --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1 --start-tol-rad 0.1
+json_check $tmp/saddle_off.json "d['status']=='stopped' and d['weld_time_s'] > 2 and d['ori_err_rms_rad'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/saddle.json'))['ori_err_rms_rad'])")" "ur5 without the torch, --start-tol-rad 0.1: welds, orientation error at least 10x larger"
+
+# disturbances from the simulator (fault tests of the whole loop)
 run_fault frozen --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject dropout=all@8
 json_check $tmp/frozen.json "d['status']=='fault' and any('sensor watchdog' in f for f in d['faults'])" "sensor frames stop: watchdog fault"
 run_fault stuck --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject dropout=2@8
