@@ -263,6 +263,14 @@ struct wt_sim {
     double brake_hold[WT_MAX_JOINTS] = {}; // their holding torque | force (cfg, automatic values resolved)
     dJointID eefix = nullptr;
     dJointFeedback fb{};
+    // Cylindrical base (cfg.cylindrical_base, see build()): joints 1 and 2
+    // are one ODE piston, joint[0] == joint[1], link[0] is null and link 1's
+    // axial inertia is in link[1]'s body. Link 1's gravity moment about the
+    // axis: its mass and its COM from the axis point in link[1]'s body frame.
+    bool fold = false;
+    bool fold_moment = false; // that moment can be non-zero (COM off the axis, gravity not along it)
+    double fold_m1 = 0;
+    Vec3 fold_o0 = Vec3::Zero(), fold_r1 = Vec3::Zero();
 
     MassProps link_mp[WT_MAX_JOINTS]; // as simulated (regularised), frame of link i
     MassProps ee_mp;                  // flange frame
@@ -306,6 +314,25 @@ namespace {
 const wt_joint &J(const wt_sim *s, int k) { return s->desc.robot.j[k]; }
 bool has_motor(const wt_joint &j) { return j.motor.gear != 0.0f; }
 
+// Joint k is a part of the cylindrical base's piston.
+bool piston(const wt_sim *s, int k) { return s->fold && k < 2; }
+// The body joint k moves and the one it moves against (null: the world).
+dBodyID body_of(const wt_sim *s, int k) { return piston(s, k) ? s->link[1] : s->link[k]; }
+dBodyID parent_of(const wt_sim *s, int k) { return (k == 0 || piston(s, k)) ? nullptr : s->link[k - 1]; }
+
+// Joint k's axis in world now.
+Vec3 joint_axis(const wt_sim *s, int k)
+{
+    dVector3 ax;
+    if (piston(s, k))
+        dJointGetPistonAxis(s->joint[k], ax);
+    else if (J(s, k).type == WT_JOINT_REVOLUTE)
+        dJointGetHingeAxis(s->joint[k], ax);
+    else
+        dJointGetSliderAxis(s->joint[k], ax);
+    return v3(ax);
+}
+
 void destroy_world(wt_sim *s)
 {
     if (s->contacts) dJointGroupDestroy(s->contacts);
@@ -331,14 +358,12 @@ void body_mass(dBodyID b, const MassProps &p)
 double joint_rate(const wt_sim *s, int k)
 {
     const dJointID j = s->joint[k];
-    if (J(s, k).type == WT_JOINT_REVOLUTE) return dJointGetHingeAngleRate(j);
-    dVector3 ax;
-    dJointGetSliderAxis(j, ax);
-    const Vec3 a = v3(ax);
-    const dBodyID b1 = s->link[k];
+    if (J(s, k).type == WT_JOINT_REVOLUTE)
+        return piston(s, k) ? dJointGetPistonAngleRate(j) : dJointGetHingeAngleRate(j);
+    const Vec3 a = joint_axis(s, k);
+    const dBodyID b1 = body_of(s, k), b2 = parent_of(s, k);
     Vec3 rel = v3(dBodyGetLinearVel(b1));
-    if (k > 0) {
-        const dBodyID b2 = s->link[k - 1];
+    if (b2) {
         rel -= v3(dBodyGetLinearVel(b2)) +
                v3(dBodyGetAngularVel(b2)).cross(v3(dBodyGetPosition(b1)) - v3(dBodyGetPosition(b2)));
     }
@@ -354,14 +379,10 @@ struct RowGeom {
 RowGeom row_geom(const wt_sim *s, int k)
 {
     RowGeom g;
-    dVector3 ax;
-    if (J(s, k).type == WT_JOINT_REVOLUTE)
-        dJointGetHingeAxis(s->joint[k], ax);
-    else
-        dJointGetSliderAxis(s->joint[k], ax);
-    g.ax = v3(ax);
-    g.p1 = v3(dBodyGetPosition(s->link[k]));
-    g.p2 = k ? v3(dBodyGetPosition(s->link[k - 1])) : Vec3::Zero();
+    g.ax = joint_axis(s, k);
+    const dBodyID b2 = parent_of(s, k);
+    g.p1 = v3(dBodyGetPosition(body_of(s, k)));
+    g.p2 = b2 ? v3(dBodyGetPosition(b2)) : Vec3::Zero();
     return g;
 }
 
@@ -371,7 +392,7 @@ RowGeom row_geom(const wt_sim *s, int k)
 // c = (p2 − p1)/2.
 double row_rate(const wt_sim *s, int k, const RowGeom &g)
 {
-    const dBodyID b1 = s->link[k], b2 = k ? s->link[k - 1] : nullptr;
+    const dBodyID b1 = body_of(s, k), b2 = parent_of(s, k);
     if (J(s, k).type == WT_JOINT_REVOLUTE) {
         Vec3 w = v3(dBodyGetAngularVel(b1));
         if (b2) w -= v3(dBodyGetAngularVel(b2));
@@ -416,7 +437,8 @@ void place(wt_sim *s, const double q[], const double qd[])
         dBodySetForce(b, 0, 0, 0);
         dBodySetTorque(b, 0, 0, 0);
     };
-    for (int k = 0; k < n; ++k) put(s->link[k], F[k + 1], s->link_mp[k], k);
+    for (int k = 0; k < n; ++k)
+        if (s->link[k]) put(s->link[k], F[k + 1], s->link_mp[k], k);
     if (s->ee) put(s->ee, F[n], s->ee_mp, n - 1);
     for (int k = 0; k < n; ++k) {
         s->q[k] = q[k];
@@ -454,7 +476,42 @@ int build(wt_sim *s)
     for (int k = 0; k < n; ++k) s->link_mp[k] = regularize(s->link_mp[k]);
     s->ee_mp = ee_body ? regularize(ee) : MassProps();
 
+    const double zero[WT_MAX_JOINTS] = {0};
+    double F[WT_MAX_JOINTS + 2][16];
+    wt_fk_frames_f64(r, zero, F);
+    // Cylindrical base: a revolute joint 1 on the base followed by a
+    // prismatic joint 2 along the same axis (rtt's column and carriage,
+    // rp_helix). Link 1 then only ever rotates about that world-fixed axis
+    // a, with link 2's rotation: its whole dynamics is J1·q̈1 (J1 its
+    // inertia about the axis) plus its gravity moment about the axis. So it
+    // needs no body of its own: J1·a aᵀ is added to link 2's inertia (the
+    // kinetic energy gains exactly ½·J1·q̇1², and with ω ∥ a no gyroscopic
+    // term), the moment is applied as a joint torque, and the two joints are
+    // one ODE piston joint between link 2 and the world: 4 constraint rows
+    // and one body instead of 10 rows and two bodies. docs/sim.md.
+    {
+        const Vec3 z0 = rot_of(F[0]).col(2), z1 = rot_of(F[1]).col(2);
+        s->fold = c.cylindrical_base && n >= 2 && r->j[0].type == WT_JOINT_REVOLUTE &&
+                  r->j[1].type == WT_JOINT_PRISMATIC && z0.dot(z1) > 1.0 - 1e-12;
+        s->fold_moment = false;
+        if (s->fold) {
+            const MassProps &m1 = s->link_mp[0];
+            const Mat3 R1 = rot_of(F[1]), R2 = rot_of(F[2]);
+            const Vec3 o0 = pos_of(F[0]);
+            const Vec3 r1 = pos_of(F[1]) + R1 * m1.c - o0;
+            const Vec3 rp = r1 - z0 * z0.dot(r1);
+            const double J1 = z0.dot(R1 * m1.I * R1.transpose() * z0) + m1.m * rp.squaredNorm();
+            const Vec3 a2 = R2.transpose() * z0; // the axis in link 2's frame
+            s->link_mp[1].I += J1 * a2 * a2.transpose();
+            s->fold_m1 = m1.m;
+            s->fold_o0 = o0;
+            s->fold_r1 = R2.transpose() * r1; // turns with link 2 (same rotation as link 1)
+            const Vec3 g(gs * r->gravity_m_s2[0], gs * r->gravity_m_s2[1], gs * r->gravity_m_s2[2]);
+            s->fold_moment = rp.norm() > 0 && (g - z0 * z0.dot(g)).norm() > 0;
+        }
+    }
     for (int k = 0; k < n; ++k) {
+        if (s->fold && k == 0) continue;
         s->link[k] = dBodyCreate(s->world);
         body_mass(s->link[k], s->link_mp[k]);
     }
@@ -462,27 +519,33 @@ int build(wt_sim *s)
         s->ee = dBodyCreate(s->world);
         body_mass(s->ee, s->ee_mp);
     }
-    const double zero[WT_MAX_JOINTS] = {0};
     place(s, zero, zero);
 
-    double F[WT_MAX_JOINTS + 2][16];
-    wt_fk_frames_f64(r, zero, F);
     for (int k = 0; k < n; ++k) {
         const wt_joint &j = r->j[k];
-        const dBodyID parent = k ? s->link[k - 1] : nullptr;
+        const dBodyID body = body_of(s, k), parent = parent_of(s, k);
         const Vec3 z = rot_of(F[k]).col(2), o = pos_of(F[k]);
+        if (piston(s, k) && k == 0) {
+            dJointID pj = dJointCreatePiston(s->world, nullptr);
+            dJointAttach(pj, body, nullptr);
+            dJointSetPistonAnchor(pj, o.x(), o.y(), o.z());
+            dJointSetPistonAxis(pj, z.x(), z.y(), z.z());
+            s->joint[0] = s->joint[1] = pj;
+        }
         if (j.type == WT_JOINT_REVOLUTE) {
-            dJointID h = dJointCreateHinge(s->world, nullptr);
-            dJointAttach(h, s->link[k], parent);
-            dJointSetHingeAnchor(h, o.x(), o.y(), o.z());
-            dJointSetHingeAxis(h, z.x(), z.y(), z.z());
-            s->joint[k] = h;
+            if (!piston(s, k)) {
+                dJointID h = dJointCreateHinge(s->world, nullptr);
+                dJointAttach(h, body, parent);
+                dJointSetHingeAnchor(h, o.x(), o.y(), o.z());
+                dJointSetHingeAxis(h, z.x(), z.y(), z.z());
+                s->joint[k] = h;
+            }
             // The stop: an AMotor in user mode with one row on the joint axis,
             // fed the unwrapped angle (ODE's hinge limits work only within
             // ±π). Enabled only while the joint is on a stop. The viscous +
             // rotor + motor row is the hinge's own motor row (build_rows).
             dJointID a = dJointCreateAMotor(s->world, nullptr);
-            dJointAttach(a, s->link[k], parent);
+            dJointAttach(a, body, parent);
             dJointSetAMotorMode(a, dAMotorUser);
             dJointSetAMotorNumAxes(a, 1);
             dJointSetAMotorAxis(a, 0, 1, z.x(), z.y(), z.z());
@@ -495,7 +558,7 @@ int build(wt_sim *s)
             s->rows[k] = a;
             // The Coulomb row alone, so its force can be read back.
             dJointID cr = dJointCreateAMotor(s->world, nullptr);
-            dJointAttach(cr, s->link[k], parent);
+            dJointAttach(cr, body, parent);
             dJointSetAMotorMode(cr, dAMotorUser);
             dJointSetAMotorNumAxes(cr, 1);
             dJointSetAMotorAxis(cr, 0, 1, z.x(), z.y(), z.z());
@@ -503,15 +566,22 @@ int build(wt_sim *s)
             dJointSetFeedback(cr, &s->coul_fb[k]);
             s->coul[k] = cr;
         } else {
-            dJointID sl = dJointCreateSlider(s->world, nullptr);
-            dJointAttach(sl, s->link[k], parent);
-            dJointSetSliderAxis(sl, z.x(), z.y(), z.z());
-            dJointSetSliderParam(sl, dParamLoStop, j.q_min);
-            dJointSetSliderParam(sl, dParamHiStop, j.q_max);
-            dJointSetSliderParam(sl, dParamStopERP, c.stop_erp);
-            dJointSetSliderParam(sl, dParamStopCFM, c.stop_cfm);
-            dJointSetSliderParam(sl, dParamBounce, 0);
-            dJointSetSliderParam(sl, dParamFMax, 0);
+            // (The piston's linear part has the slider's limit and motor rows.)
+            const bool pk = piston(s, k);
+            dJointID sl = pk ? s->joint[k] : dJointCreateSlider(s->world, nullptr);
+            if (!pk) {
+                dJointAttach(sl, body, parent);
+                dJointSetSliderAxis(sl, z.x(), z.y(), z.z());
+            }
+            auto sp = [&](int param, double v) {
+                pk ? dJointSetPistonParam(sl, param, v) : dJointSetSliderParam(sl, param, v);
+            };
+            sp(dParamLoStop, j.q_min);
+            sp(dParamHiStop, j.q_max);
+            sp(dParamStopERP, c.stop_erp);
+            sp(dParamStopCFM, c.stop_cfm);
+            sp(dParamBounce, 0);
+            sp(dParamFMax, 0);
             s->joint[k] = sl;
             // The viscous + rotor + motor row is the slider's own motor row,
             // except while the joint is on a stop: then the slider's limit
@@ -520,13 +590,13 @@ int build(wt_sim *s)
             // same linear-torque decoupling to both, so either measures the
             // slide rate in the parent). Separately, the Coulomb row.
             dJointID l = dJointCreateLMotor(s->world, nullptr);
-            dJointAttach(l, s->link[k], parent);
+            dJointAttach(l, body, parent);
             dJointSetLMotorNumAxes(l, 1);
             dJointSetLMotorAxis(l, 0, 1, z.x(), z.y(), z.z());
             dJointSetLMotorParam(l, dParamFMax, 0);
             s->rows[k] = l;
             dJointID cr = dJointCreateLMotor(s->world, nullptr);
-            dJointAttach(cr, s->link[k], parent);
+            dJointAttach(cr, body, parent);
             dJointSetLMotorNumAxes(cr, 1);
             dJointSetLMotorAxis(cr, 0, 1, z.x(), z.y(), z.z());
             dJointSetLMotorParam(cr, dParamFMax, 0);
@@ -551,12 +621,22 @@ int build(wt_sim *s)
         const double ctot = s->row_ctot[k];
         const double fmax = ctot > 0 ? dInfinity : 0.0, cfm = ctot > 0 ? 1.0 / ctot : c.cfm;
         if (j.type == WT_JOINT_REVOLUTE) {
-            dJointSetHingeParam(s->joint[k], dParamFMax, fmax);
-            dJointSetHingeParam(s->joint[k], dParamCFM, cfm);
+            if (piston(s, k)) { // the piston's rotary motor row (parameter group 2)
+                dJointSetPistonParam(s->joint[k], dParamFMax2, fmax);
+                dJointSetPistonParam(s->joint[k], dParamCFM2, cfm);
+            } else {
+                dJointSetHingeParam(s->joint[k], dParamFMax, fmax);
+                dJointSetHingeParam(s->joint[k], dParamCFM, cfm);
+            }
             dJointSetAMotorParam(s->coul[k], dParamCFM, c.coulomb_cfm);
         } else {
-            dJointSetSliderParam(s->joint[k], dParamFMax, fmax);
-            dJointSetSliderParam(s->joint[k], dParamCFM, cfm);
+            if (piston(s, k)) {
+                dJointSetPistonParam(s->joint[k], dParamFMax, fmax);
+                dJointSetPistonParam(s->joint[k], dParamCFM, cfm);
+            } else {
+                dJointSetSliderParam(s->joint[k], dParamFMax, fmax);
+                dJointSetSliderParam(s->joint[k], dParamCFM, cfm);
+            }
             dJointSetLMotorParam(s->rows[k], dParamFMax, fmax);
             dJointSetLMotorParam(s->rows[k], dParamCFM, cfm);
             dJointSetLMotorParam(s->coul[k], dParamCFM, c.coulomb_cfm);
@@ -574,6 +654,9 @@ int build(wt_sim *s)
         dJointAttach(s->eefix, s->ee, s->link[n - 1]);
         dJointSetFixed(s->eefix);
     }
+    s->stats.ode_bodies = (ee_body ? 1 : 0);
+    for (int k = 0; k < n; ++k) s->stats.ode_bodies += s->link[k] ? 1 : 0;
+    s->stats.cylindrical_base = s->fold ? 1 : 0;
     // The TCP in the tip body's frame (the body's axes are the flange's).
     s->tip = ee_body ? s->ee : s->link[n - 1];
     const MassProps &tm = ee_body ? s->ee_mp : s->link_mp[n - 1];
@@ -754,6 +837,19 @@ void make_contact(wt_sim *s)
     s->contact_n = nw;
 }
 
+// Cylindrical base: link 1's COM relative to the axis point, in world (it
+// turns with link 2's body), and the moment of its weight about the axis.
+Vec3 column_com_offset(const wt_sim *s) { return body_rotation(s->link[1]) * s->fold_r1; }
+
+double column_gravity_moment(const wt_sim *s)
+{
+    dVector3 g;
+    dWorldGetGravity(s->world, g);
+    dVector3 ax;
+    dJointGetPistonAxis(s->joint[0], ax);
+    return v3(ax).dot(column_com_offset(s).cross(s->fold_m1 * v3(g)));
+}
+
 // One physics step.
 int step_once(wt_sim *s)
 {
@@ -782,6 +878,7 @@ int step_once(wt_sim *s)
         }
         // Viscous: the explicit part of −kv·((1 − θ) w0 + θ w1) (build()).
         tau[k] = tau_m - (1.0 - s->theta_kv[k]) * s->kv[k] * w0[k] + s->tau_ext[k];
+        if (k == 0 && s->fold_moment) tau[0] += column_gravity_moment(s);
         // Dry friction at the joint: Coulomb plus an engaged holding brake
         // (two stiction elements on one joint coordinate are one with the
         // summed bound).
@@ -799,7 +896,8 @@ int step_once(wt_sim *s)
 
     Saved saved[WT_MAX_JOINTS + 1];
     if (any_slide) {
-        for (int k = 0; k < n; ++k) save_body(s->link[k], saved[k]);
+        for (int k = 0; k < n; ++k)
+            if (s->link[k]) save_body(s->link[k], saved[k]);
         if (s->ee) save_body(s->ee, saved[n]);
     }
     for (int attempt = 0;; ++attempt) {
@@ -838,12 +936,21 @@ int step_once(wt_sim *s)
             const bool stop = s->q[k] <= j.q_min || s->q[k] >= j.q_max;
             const bool switch_mode = stop != s->stop_mode[k];
             s->stop_mode[k] = stop;
+            const bool pk = piston(s, k);
             if (j.type == WT_JOINT_REVOLUTE) {
-                dJointAddHingeTorque(s->joint[k], f);
+                if (pk) {
+                    const Vec3 t = f * geom[k].ax; // on link 2's body; the reaction is the world's
+                    dBodyAddTorque(s->link[1], t.x(), t.y(), t.z());
+                } else {
+                    dJointAddHingeTorque(s->joint[k], f);
+                }
                 if (switch_mode) stop ? dJointEnable(s->rows[k]) : dJointDisable(s->rows[k]);
                 if (stop) dJointSetAMotorAngle(s->rows[k], 0, s->q[k]);
                 if (ve != s->row_vel[k]) {
-                    dJointSetHingeParam(s->joint[k], dParamVel, ve);
+                    if (pk)
+                        dJointSetPistonParam(s->joint[k], dParamVel2, ve);
+                    else
+                        dJointSetHingeParam(s->joint[k], dParamVel, ve);
                     s->row_vel[k] = ve;
                 }
                 if (s->coul_enabled[k]) {
@@ -851,16 +958,21 @@ int step_once(wt_sim *s)
                     amotor_param(cr, dParamVel, vc, s->coul_vel[k]);
                 }
             } else {
-                dJointAddSliderForce(s->joint[k], f);
+                pk ? dJointAddPistonForce(s->joint[k], f) : dJointAddSliderForce(s->joint[k], f);
                 if (switch_mode) {
                     const double ctot_fmax = ctot > 0 ? dInfinity : 0.0;
-                    dJointSetSliderParam(s->joint[k], dParamFMax, stop ? 0.0 : ctot_fmax);
+                    if (pk)
+                        dJointSetPistonParam(s->joint[k], dParamFMax, stop ? 0.0 : ctot_fmax);
+                    else
+                        dJointSetSliderParam(s->joint[k], dParamFMax, stop ? 0.0 : ctot_fmax);
                     stop ? dJointEnable(s->rows[k]) : dJointDisable(s->rows[k]);
                     s->row_vel[k] = NAN;
                 }
                 if (ve != s->row_vel[k]) {
                     if (stop)
                         dJointSetLMotorParam(s->rows[k], dParamVel, ve);
+                    else if (pk)
+                        dJointSetPistonParam(s->joint[k], dParamVel, ve);
                     else
                         dJointSetSliderParam(s->joint[k], dParamVel, ve);
                     s->row_vel[k] = ve;
@@ -885,7 +997,8 @@ int step_once(wt_sim *s)
                 redo = true;
             }
         if (!redo || attempt >= n) break;
-        for (int k = 0; k < n; ++k) restore_body(s->link[k], saved[k]);
+        for (int k = 0; k < n; ++k)
+            if (s->link[k]) restore_body(s->link[k], saved[k]);
         if (s->ee) restore_body(s->ee, saved[n]);
         s->stats.redone_steps++;
     }
@@ -895,12 +1008,12 @@ int step_once(wt_sim *s)
     for (int k = 0; k < n; ++k) {
         double q;
         if (J(s, k).type == WT_JOINT_REVOLUTE) {
-            const double th = dJointGetHingeAngle(s->joint[k]);
+            const double th = piston(s, k) ? dJointGetPistonAngle(s->joint[k]) : dJointGetHingeAngle(s->joint[k]);
             double d = th - s->q[k];
             d -= kTwoPi * std::nearbyint(d / kTwoPi);
             q = s->q[k] + d;
         } else {
-            q = dJointGetSliderPosition(s->joint[k]);
+            q = piston(s, k) ? dJointGetPistonPosition(s->joint[k]) : dJointGetSliderPosition(s->joint[k]);
         }
         const double qd = joint_rate(s, k);
         // The rotor's new speed: the rate the row saw (the step's geometry),
@@ -1066,6 +1179,7 @@ void wt_sim_config_default(wt_sim_config *c)
     c->motors_on = 1;
     c->rotor_inertia_on = 1;
     c->merge_end_effector = 1;
+    c->cylindrical_base = 1;
     c->encoder_noise_counts = 0;
     c->seed = 1;
     c->erp = 0.2;
@@ -1287,6 +1401,9 @@ int wt_sim_truth_get(const wt_sim *s, wt_sim_truth *out)
     };
     for (int k = 0; k < s->n; ++k) body(s->link[k]);
     body(s->ee);
+    // Cylindrical base: link 1's kinetic energy is in link 2's body (its
+    // axial inertia), its potential energy here.
+    if (s->fold) pe -= s->fold_m1 * gv.dot(s->fold_o0 + column_com_offset(s));
     for (int k = 0; k < s->n; ++k) ke += 0.5 * s->D[k] * s->qd[k] * s->qd[k];
     out->kinetic_J = ke;
     out->potential_J = pe;

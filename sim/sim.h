@@ -12,6 +12,18 @@
  *  - Link i: an ODE body with the file's mass, COM and inertia about the COM
  *    (all in DH frame i). Joint i: a hinge (revolute) or slider (prismatic)
  *    about/along z of DH frame i-1. The base (frame 0) is fixed to the world.
+ *  - Cylindrical base (cfg.cylindrical_base, default on): where joint 1 is
+ *    revolute and joint 2 prismatic along the same axis (rtt's column and
+ *    carriage, rp_helix), link 1 can only turn about that world-fixed axis,
+ *    so its dynamics is its axial inertia J1 and its weight's moment about
+ *    the axis. It then has no ODE body: J1 is added to link 2's body about
+ *    the axis, the moment is applied as a joint torque, and joints 1 and 2
+ *    are one ODE piston joint (rotation about and translation along one
+ *    axis) between link 2 and the world. The same equations of motion
+ *    (validated against KDL, and against the body-per-link model to 4e-10
+ *    rad | m over 1 s of driven motion), one body and 6 rows fewer: rtt's
+ *    step costs 22k instructions instead of 34k. The truth's energy counts
+ *    link 1 through link 2's body and its potential energy separately.
  *  - Torch and payload: one rigid end effector with their exact combined mass
  *    properties (both are rigid on the flange, each keeps its own mass, COM
  *    and inertia). By default it is merged into link n's ODE body (parallel-
@@ -90,9 +102,10 @@
  * Threads: a wt_sim is not thread-safe; use each from one thread at a time.
  * Separate sims are independent. Cost per physics step: one dWorldStep over
  * n bodies and 6n constraint rows (n + 1 and 6n + 6 with
- * merge_end_effector = 0), plus one per sticking or braked joint, per joint
- * on a stop and for a contact (O(rows³) LCP): 21k instructions (≈ 1.8 µs)
- * for two axes, 34k for rtt, 94k (≈ 7.6 µs) for ur5 (docs/sim.md); rarely a
+ * merge_end_effector = 0; one body and 6 rows fewer with a cylindrical
+ * base), plus one per sticking or braked joint, per joint on a stop and for
+ * a contact (O(rows³) LCP): 21k instructions (≈ 1.8 µs) for two axes, 22k
+ * for rtt, 11k for rp_helix, 95k (≈ 7.3 µs) for ur5 (docs/sim.md); rarely a
  * step is redone (a sliding joint reversing). Creation allocates; stepping
  * does not (beyond ODE's internal arena, reserved on the first step).
  */
@@ -128,6 +141,12 @@ typedef struct {
                                     link n's ODE body, the rigid assembly's exact Newton–Euler body;
                                     0: an ODE body of their own on a fixed joint (6 more constraint rows,
                                     30-40 % slower, same dynamics to O(h): docs/sim.md) */
+    int cylindrical_base;        /* 1 (default): a revolute joint 1 followed by a prismatic joint 2 along
+                                    the same axis (rtt, rp_helix) is one ODE piston joint, and link 1
+                                    (which only turns about that fixed axis) has no body of its own: its
+                                    axial inertia is added to link 2's body, its weight's moment about
+                                    the axis applied as a joint torque: the exact dynamics with 1 body
+                                    and 6 rows fewer; 0: hinge + slider, a body per link. docs/sim.md */
     double encoder_noise_counts; /* σ of the count noise, >= 0, default 0 */
     uint64_t seed;               /* PRNG seed for the noise, default 1 */
     double erp, cfm;             /* world joint error reduction / constraint mixing, default 0.2, 1e-10 */
@@ -263,6 +282,8 @@ typedef struct {
     uint64_t curve_errors;    /* steps where the curve callback failed (no contact made) */
     uint64_t redone_steps;    /* steps redone because a sliding joint reversed (Coulomb row) */
     int diverged;             /* 1 after a non-finite state (then steps return -EIO) */
+    int ode_bodies;           /* the ODE model's rigid bodies (links, end effector if its own body) */
+    int cylindrical_base;     /* 1: joints 1-2 are one piston joint, link 1 folded (cfg.cylindrical_base) */
 } wt_sim_stats;
 
 int wt_sim_get_stats(const wt_sim *s, wt_sim_stats *out);

@@ -7,7 +7,10 @@
  *
  *   sim_bench [--dt S] [--torch-body]   other physics steps / the end effector
  *                                       as an ODE body of its own on a fixed
- *                                       joint (not merged into link n) */
+ *                                       joint (not merged into link n)
+ *   sim_bench --per-link                a body per link, hinges and sliders
+ *                                       (no cylindrical base: sim.h)
+ *   sim_bench --robot NAME              one preset only (for profiling) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,19 +31,25 @@ int main(int argc, char **argv)
     wt_sim_config cfg;
     wt_sim_config_default(&cfg);
     cfg.brakes_engaged_at_start = 0; /* the arm moves */
+    const char *only = NULL;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--torch-body")) cfg.merge_end_effector = 0;
+        else if (!strcmp(argv[i], "--per-link")) cfg.cylindrical_base = 0;
         else if (!strcmp(argv[i], "--dt") && i + 1 < argc) cfg.dt_s = atof(argv[++i]);
-        else { fprintf(stderr, "usage: sim_bench [--dt S] [--torch-body]\n"); return 2; }
+        else if (!strcmp(argv[i], "--robot") && i + 1 < argc) only = argv[++i];
+        else { fprintf(stderr, "usage: sim_bench [--dt S] [--torch-body] [--per-link] [--robot NAME]\n"); return 2; }
     }
     const long spp = (long)(cfg.period_s / cfg.dt_s + 0.5);
-    printf("sim benchmark: lockstep, period 1 ms, physics step %g ms%s (machine may be shared)\n", cfg.dt_s * 1e3,
-           cfg.merge_end_effector ? "" : ", torch + payload as a body of its own on a fixed joint");
+    printf("sim benchmark: lockstep, period 1 ms, physics step %g ms%s%s (machine may be shared)\n", cfg.dt_s * 1e3,
+           cfg.merge_end_effector ? "" : ", torch + payload as a body of its own on a fixed joint",
+           cfg.cylindrical_base ? "" : ", a body per link (no cylindrical base)");
     printf("  %-10s %6s %8s %8s %9s %8s %8s %9s\n", "robot", "joints", "sim_s", "wall_s", "us/step", "RTF",
            "cpu_s", "RTF(cpu)");
-    int fails = 0;
+    int fails = 0, ran = 0;
     for (int p = 0; wt_robot_preset_names[p]; ++p) {
         const char *name = wt_robot_preset_names[p];
+        if (only && strcmp(only, name)) continue;
+        ++ran;
         wt_robot_desc d;
         char err[512];
         if (wt_robot_preset(name, &d, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
@@ -50,7 +59,7 @@ int main(int argc, char **argv)
         const double T = n > 3 ? 1.0 : 2.0;
         const long periods = (long)(T / 1e-3);
         double best = 1e30, best_cpu = 1e30;
-        for (int rep = 0; rep < 3; ++rep) {
+        for (int rep = 0; rep < 7; ++rep) {
             const double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
             for (long k = 0; k < periods; ++k) {
                 double u[WT_MAX_JOINTS];
@@ -67,7 +76,11 @@ int main(int argc, char **argv)
                best / ((double)periods * (double)spp) * 1e6, T / best, best_cpu, T / best_cpu);
         wt_sim_destroy(s);
     }
-    printf("  targets: >= 50x (2-3 axes), >= 10x (ur5); best of 3 runs each; RTF(cpu) uses this\n"
+    if (!ran) {
+        fprintf(stderr, "sim_bench: no preset named '%s'\n", only);
+        return 2;
+    }
+    printf("  targets: >= 50x (2-3 axes), >= 10x (ur5); best of 7 runs each; RTF(cpu) uses this\n"
            "  thread's CPU time, less sensitive to other load on a shared machine\n");
     return fails ? 1 : 0;
 }

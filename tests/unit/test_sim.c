@@ -1085,6 +1085,131 @@ static void test_end_effector_body_is_merged(void **state)
     assert_true(e1 / e2 > 1.8 && e1 / e2 < 2.2);
 }
 
+/* The cylindrical base (cfg.cylindrical_base, the default): rtt's and
+ * rp_helix's revolute joint 1 and coaxial prismatic joint 2 are one ODE
+ * piston and link 1 has no body of its own (its axial inertia is in link 2's
+ * body, its weight's moment a joint torque). rtt_tilt has the column axis
+ * horizontal and the column's COM 0.1 m off it, so that moment is large.
+ * With everything on (motors, friction, rotors) and the arm driven by
+ * sinusoidal voltages for 1 s, the folded model and the one with a body per
+ * link (hinge + slider) give the same joint trajectories: the difference is
+ * the two discretisations' O(h) constraint error and roundoff, measured
+ * <= 4.0e-10 rad | m (rtt_tilt; 5.7e-12 rtt; tolerance 1e-7, two orders below the 4096-count
+ * encoders' 1.5e-3 rad quantum at the motor, 2.6e-8 at the joint for the
+ * 60:1 column). The test also sees the structure: one body fewer, the flag
+ * set only where the axes are coaxial, and not for rr_planar/pp_gantry/ur5.
+ * Seed-free: deterministic voltages. */
+static void tilt_rtt(wt_robot_desc *d)
+{
+    wt_test_preset("rtt", d);
+    d->robot.gravity_m_s2[0] = -9.81f;
+    d->robot.gravity_m_s2[1] = 0;
+    d->robot.gravity_m_s2[2] = 0;
+    d->robot.j[0].link.com_m[0] = 0.1f;
+}
+
+static void test_cylindrical_base_equivalent(void **state)
+{
+    (void)state;
+    const char *names[] = { "rtt", "rp_helix", "rtt_tilt", "rr_planar", "pp_gantry", "ur5" };
+    for (size_t p = 0; p < sizeof names / sizeof names[0]; ++p) {
+        wt_robot_desc d;
+        if (!strcmp(names[p], "rtt_tilt"))
+            tilt_rtt(&d);
+        else
+            wt_test_preset(names[p], &d);
+        const int n = d.robot.n;
+        const int coaxial = p < 3;
+        wt_sim_config c;
+        wt_sim_config_default(&c);
+        assert_int_equal(c.cylindrical_base, 1);
+        c.brakes_engaged_at_start = 0;
+        wt_sim *s[2];
+        wt_sim_stats st[2];
+        for (int v = 0; v < 2; ++v) {
+            c.cylindrical_base = 1 - v;
+            s[v] = make_sim(&d, &c);
+            wt_sim_get_stats(s[v], &st[v]);
+        }
+        assert_int_equal(st[0].cylindrical_base, coaxial);
+        assert_int_equal(st[1].cylindrical_base, 0);
+        assert_int_equal(st[1].ode_bodies, n);
+        assert_int_equal(st[0].ode_bodies, n - coaxial);
+        if (!coaxial) {
+            wt_sim_destroy(s[0]);
+            wt_sim_destroy(s[1]);
+            continue;
+        }
+        double worst = 0, span = 0, q0[WT_MAX_JOINTS];
+        wt_sim_truth t0 = truth(s[0]);
+        for (int i = 0; i < n; ++i) q0[i] = t0.q[i];
+        for (int k = 0; k < 1000; ++k) {
+            double u[WT_MAX_JOINTS];
+            for (int i = 0; i < n; ++i)
+                u[i] = 0.08 * d.robot.j[i].motor.supply_V * sin(2 * M_PI * 1.5 * k * 1e-3 + 1.3 * i);
+            wt_sim_truth t[2];
+            for (int v = 0; v < 2; ++v) {
+                assert_int_equal(wt_sim_set_voltages(s[v], u, n), 0);
+                assert_int_equal(wt_sim_step_period(s[v]), 0);
+                t[v] = truth(s[v]);
+            }
+            for (int i = 0; i < n; ++i) {
+                worst = fmax(worst, fabs(t[0].q[i] - t[1].q[i]));
+                span = fmax(span, fabs(t[0].q[i] - q0[i]));
+            }
+        }
+        print_message("%s: cylindrical base vs a body per link: max |Δq| %.3g over 1 s (motion up to %.3g)\n",
+                      names[p], worst, span);
+        assert_true(span > 0.01); /* it really moved */
+        assert_true(worst < 1e-7);
+        wt_sim_destroy(s[0]);
+        wt_sim_destroy(s[1]);
+    }
+}
+
+/* Energy with the cylindrical base: rtt_tilt (column axis horizontal, its
+ * COM off the axis) swinging freely under gravity about joint 1, motors and
+ * friction off, the two slides held by their brakes (a sticking row does no
+ * work; free, the radial arm would slide onto a stop). The truth's energy
+ * counts link 1's kinetic energy through link 2's body and its potential
+ * energy separately (sim.h): total drift < 0.5 % of the peak kinetic energy
+ * over 5 s, as for rr_planar. */
+static void test_cylindrical_base_energy(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    tilt_rtt(&d);
+    wt_sim_config c;
+    wt_sim_config_default(&c);
+    c.friction_on = 0;
+    c.motors_on = 0;
+    c.brakes_engaged_at_start = 0;
+    wt_sim *s = make_sim(&d, &c);
+    const double q0[3] = { 1.2, 0.5, 0.6 };
+    assert_int_equal(wt_sim_set_state(s, q0, NULL, NULL, 3), 0);
+    assert_int_equal(wt_sim_set_brakes(s, 6u), 0);
+    wt_sim_truth t = truth(s);
+    const double E0 = t.kinetic_J + t.potential_J;
+    double dev = 0, kmax = 0;
+    uint64_t stops = 0;
+    for (int k = 0; k < 5000; ++k) {
+        assert_int_equal(wt_sim_step_period(s), 0);
+        t = truth(s);
+        dev = fmax(dev, fabs(t.kinetic_J + t.potential_J - E0));
+        kmax = fmax(kmax, t.kinetic_J);
+        wt_sim_stats st;
+        wt_sim_get_stats(s, &st);
+        stops = st.stop_steps;
+        if (stops) break;
+    }
+    print_message("rtt_tilt energy: max |E − E0| %.4g J over %.2f s, peak kinetic %.4g J (%.3g %%)\n", dev, t.t_s,
+                  kmax, 100 * dev / kmax);
+    assert_true(stops == 0);
+    assert_true(kmax > 1.0);
+    assert_true(dev < 0.005 * kmax);
+    wt_sim_destroy(s);
+}
+
 /* Coulomb friction on one free joint (the motor robot, motor open):
  * a force below τc leaves it at rest (stiction, no creep); above τc it
  * accelerates at (τ − τc − kv·q̇)/J; coasting, it decelerates at
@@ -1506,6 +1631,8 @@ int main(void)
         cmocka_unit_test(test_workpiece_geometry),
         cmocka_unit_test(test_lockstep_repeatable),
         cmocka_unit_test(test_end_effector_body_is_merged),
+        cmocka_unit_test(test_cylindrical_base_equivalent),
+        cmocka_unit_test(test_cylindrical_base_energy),
         cmocka_unit_test(test_coulomb_friction),
         cmocka_unit_test(test_sliding_friction_shortcut_exact),
         cmocka_unit_test(test_stiction_and_stops),

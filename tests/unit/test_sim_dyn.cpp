@@ -196,13 +196,31 @@ static void test_reference_rotor_semantics(void **state)
     }
 }
 
-static void compare_presets(bool rotor, int merged, uint64_t seed)
+// rtt with its column axis horizontal (gravity along −x of the base) and the
+// column's COM 0.1 m off the axis: the cylindrical base then carries a
+// gravity moment of link 1 about the axis (sim.h cylindrical_base).
+static void tilted_rtt(wt_robot_desc *d)
+{
+    wt_test_preset("rtt", d);
+    d->robot.gravity_m_s2[0] = -9.81f;
+    d->robot.gravity_m_s2[1] = 0;
+    d->robot.gravity_m_s2[2] = 0;
+    d->robot.j[0].link.com_m[0] = 0.1f;
+    snprintf(d->name, sizeof d->name, "rtt-tilt");
+}
+
+static void compare_presets(bool rotor, int merged, int cyl, uint64_t seed)
 {
     wt_rng g;
     wt_rng_seed(&g, seed);
-    for (int p = 0; wt_robot_preset_names[p]; ++p) {
+    int presets = 0;
+    while (wt_robot_preset_names[presets]) ++presets;
+    for (int p = 0; p <= presets; ++p) {
         wt_robot_desc d;
-        wt_test_preset(wt_robot_preset_names[p], &d);
+        if (p < presets)
+            wt_test_preset(wt_robot_preset_names[p], &d);
+        else
+            tilted_rtt(&d);
         const wt_robot &r = d.robot;
         const int n = r.n;
         wt_sim_config c;
@@ -212,6 +230,7 @@ static void compare_presets(bool rotor, int merged, uint64_t seed)
         c.rotor_inertia_on = rotor ? 1 : 0;
         c.brakes_engaged_at_start = 0;
         c.merge_end_effector = merged;
+        c.cylindrical_base = cyl;
         wt_sim *s = nullptr;
         char err[512];
         if (wt_sim_create(&d, &c, &s, err, sizeof err)) fail_msg("%s", err);
@@ -284,8 +303,9 @@ static void compare_presets(bool rotor, int merged, uint64_t seed)
             }
         }
         for (size_t ri = 0; ri < refs.size(); ++ri)
-            print_message("%-9s rotor %s, %s: %d samples, ODE vs %-15s q̈: worst %.2e, mean %.2e (relative to max |q̈|)\n",
-                          d.name, rotor ? "on " : "off", merged ? "torch merged" : "torch body  ", samples,
+            print_message("%-9s rotor %s, %s, %s: %d samples, ODE vs %-15s q̈: worst %.2e, mean %.2e (relative to max |q̈|)\n",
+                          d.name, rotor ? "on " : "off", merged ? "torch merged" : "torch body  ",
+                          cyl ? "cyl. base" : "per link ", samples,
                           refs[ri]->name(), worst[ri], sum[ri] / samples);
         print_message("%-9s rotor %s: references agree to %.2e\n", d.name, rotor ? "on " : "off", refdiff);
         assert_true(samples >= 90);
@@ -293,22 +313,26 @@ static void compare_presets(bool rotor, int merged, uint64_t seed)
     }
 }
 
-// Seeds 2026 (rotor on) and 2027 (rotor off), each with the torch and
-// payload merged into link n (the default) and as an ODE body of their own
-// on a fixed joint: both are the same rigid assembly and must agree with
-// the references alike.
+// Seeds 2026 (rotor on) and 2027 (rotor off), each with the defaults (torch
+// and payload merged into link n, the cylindrical base folded), the issue's
+// literal structure (a body per link and one for the end effector on a
+// fixed joint, hinges and sliders) and the merged torch with a body per
+// link: all are the same rigid assembly and must agree with the references
+// alike.
 static void test_forward_dynamics_rotor_on(void **state)
 {
     (void)state;
-    compare_presets(true, 1, 2026);
-    compare_presets(true, 0, 2026);
+    compare_presets(true, 1, 1, 2026);
+    compare_presets(true, 0, 0, 2026);
+    compare_presets(true, 1, 0, 2026);
 }
 
 static void test_forward_dynamics_rotor_off(void **state)
 {
     (void)state;
-    compare_presets(false, 1, 2027);
-    compare_presets(false, 0, 2027);
+    compare_presets(false, 1, 1, 2027);
+    compare_presets(false, 0, 0, 2027);
+    compare_presets(false, 1, 0, 2027);
 }
 
 int main(void)
