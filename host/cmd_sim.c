@@ -23,7 +23,7 @@ typedef struct {
     int n_volt_args;
     double duration_s, period_s, dt_s;
     long every;
-    int csv, no_gravity;
+    int csv, no_gravity, per_link, torch_body;
     /* --io lcm (sim_lcm.h) */
     const char *lcm_url, *workpiece;
     int realtime, verbose;
@@ -64,6 +64,7 @@ static void help(FILE *f)
     fprintf(f,
             "usage: weldtrack sim (--robot NAME | --robot-file F) [--volts J=V ...] [--duration T]\n"
             "                     [--csv] [--every N] [--period S] [--dt S] [--q0 q1,...] [--no-gravity]\n"
+            "                     [--per-link] [--torch-body]\n"
             "                     [--brakes J,...|all|none] [--io MODE] [--lcm-url URL]\n"
             "                     [--lockstep | --realtime] [--workpiece SPEC] [--idle-timeout S] [--verbose]\n"
             "                     [--can-if IF] [--truth-out FILE] [--stats FILE] [--inject SPEC]\n\n"
@@ -79,6 +80,11 @@ static void help(FILE *f)
             "  --dt S           physics step in s, default 0.0001 (period must be a multiple)\n"
             "  --q0 q1,...      initial joint positions (default: home), within the limits\n"
             "  --no-gravity     switch gravity off\n"
+            "  --per-link       an ODE body per link, hinges and sliders (default: a revolute base\n"
+            "                   joint and a coaxial prismatic joint 2 are one piston joint, link 1's\n"
+            "                   inertia folded into link 2: the same dynamics, faster; docs/sim.md)\n"
+            "  --torch-body     the torch and payload as an ODE body of their own on a fixed joint\n"
+            "                   (default: merged into the last link, the same rigid assembly)\n"
             "  --brakes J,...   engage the holding brakes of these joints (1-based index or joint\n"
             "                   name; 'all' or 'none'), held for the run; default none (released)\n"
             "  --io MODE        how the sim is driven:");
@@ -311,6 +317,8 @@ int cmd_sim(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return WT_EXIT_OK; }
         if (!strcmp(a, "--csv")) { o.csv = 1; continue; }
         if (!strcmp(a, "--no-gravity")) { o.no_gravity = 1; continue; }
+        if (!strcmp(a, "--per-link")) { o.per_link = 1; continue; }
+        if (!strcmp(a, "--torch-body")) { o.torch_body = 1; continue; }
         if (!strcmp(a, "--lockstep")) { o.realtime = 0; continue; }
         if (!strcmp(a, "--realtime")) { o.realtime = 1; continue; }
         if (!strcmp(a, "--verbose")) { o.verbose = 1; continue; }
@@ -415,6 +423,8 @@ int cmd_sim(int argc, char **argv)
     cfg.dt_s = o.dt_s;
     cfg.period_s = o.period_s;
     cfg.gravity_on = !o.no_gravity;
+    if (o.per_link) cfg.cylindrical_base = 0;
+    if (o.torch_body) cfg.merge_end_effector = 0;
     cfg.brakes_engaged_at_start = 0; /* open loop: released unless --brakes (the arm moves) */
     char err[512];
     const int rc = wt_sim_create(&d, &cfg, &c.s, err, sizeof err);

@@ -29,6 +29,26 @@ check "prismatic units" grep -q 'L2_q_m,L2_qd_m_s' <("$W" sim --robot rtt --dura
 "$W" sim --robot ur5 --duration 0.1 --volts 1=3 4=-2 --csv > "$tmp/b2.csv"
 check "repeatable" cmp -s "$tmp/b1.csv" "$tmp/b2.csv"
 
+# model structure: --per-link (hinge + slider, a body per link) moves rtt like
+# the default cylindrical base (docs/sim.md: the same dynamics): measured
+# 1e-11 over 0.3 s, tolerance 1e-7; a robot without a coaxial base is the same
+# model either way (byte-identical). --torch-body: the separate body's O(h)
+# deviation (docs/sim.md "Torch and payload"), measured 7e-7, tolerance 1e-5
+"$W" sim --robot rtt --duration 0.3 --volts 1=4 L2=6 S3=-5 --csv > "$tmp/p0.csv"
+"$W" sim --robot rtt --duration 0.3 --volts 1=4 L2=6 S3=-5 --csv --per-link > "$tmp/p1.csv"
+"$W" sim --robot rtt --duration 0.3 --volts 1=4 L2=6 S3=-5 --csv --torch-body > "$tmp/p2.csv"
+close_q() { paste -d, "$1" "$2" | awk -F, -v tol="$3" -v n=$(( $(head -1 "$1" | awk -F, '{print NF}') )) '
+  function a(x){return x<0?-x:x}
+  NR>1 { for (j=2; j<=n; j+=4) { d=a($j-$(j+n)); if (d>m) m=d } }
+  END { exit !(NR > 10 && m < tol) }'; }
+check "--per-link moves rtt like the cylindrical base" close_q "$tmp/p0.csv" "$tmp/p1.csv" 1e-7
+check "--torch-body moves rtt like the merged torch" close_q "$tmp/p0.csv" "$tmp/p2.csv" 1e-5
+check "the two are different models" bash -c "! cmp -s '$tmp/p0.csv' '$tmp/p1.csv'"
+check "--per-link really moved it" awk -F, 'NR==2{a=$2} END{exit !($2 - a > 0.01)}' "$tmp/p1.csv"
+"$W" sim --robot ur5 --duration 0.1 --volts 1=3 --csv --per-link > "$tmp/p3.csv"
+"$W" sim --robot ur5 --duration 0.1 --volts 1=3 --csv > "$tmp/p4.csv"
+check "ur5: no cylindrical base, same bytes" cmp -s "$tmp/p3.csv" "$tmp/p4.csv"
+
 # physics: a positive voltage on rtt's vertical axis lifts it; without gravity
 # and voltage rr_planar stays at home; a negative voltage turns the other way
 "$W" sim --robot rtt --duration 0.2 --volts L2=10 --csv > "$tmp/c.csv"
