@@ -333,6 +333,45 @@ Vec3 joint_axis(const wt_sim *s, int k)
     return v3(ax);
 }
 
+// A limit/motor parameter of joint k's own ODE joint: its hinge, its slider
+// or, on the cylindrical base, the piston's rotary (parameter group 2) or
+// linear part.
+void joint_param(const wt_sim *s, int k, int param, double v)
+{
+    const dJointID j = s->joint[k];
+    const bool rev = J(s, k).type == WT_JOINT_REVOLUTE;
+    if (piston(s, k))
+        dJointSetPistonParam(j, rev ? dParamGroup2 | param : param, v);
+    else if (rev)
+        dJointSetHingeParam(j, param, v);
+    else
+        dJointSetSliderParam(j, param, v);
+}
+
+// Joint k's angle (within ±π) | position as ODE reads it.
+double joint_reading(const wt_sim *s, int k)
+{
+    const dJointID j = s->joint[k];
+    if (J(s, k).type == WT_JOINT_REVOLUTE) return piston(s, k) ? dJointGetPistonAngle(j) : dJointGetHingeAngle(j);
+    return piston(s, k) ? dJointGetPistonPosition(j) : dJointGetSliderPosition(j);
+}
+
+// Apply a joint torque | force f along the axis ax (joint_axis): +f on the
+// joint's body, −f on its parent (nothing on the world).
+void add_joint_force(const wt_sim *s, int k, double f, const Vec3 &ax)
+{
+    if (!piston(s, k)) {
+        J(s, k).type == WT_JOINT_REVOLUTE ? dJointAddHingeTorque(s->joint[k], f)
+                                          : dJointAddSliderForce(s->joint[k], f);
+        return;
+    }
+    const Vec3 t = f * ax;
+    if (J(s, k).type == WT_JOINT_REVOLUTE)
+        dBodyAddTorque(s->link[1], t.x(), t.y(), t.z());
+    else
+        dBodyAddForce(s->link[1], t.x(), t.y(), t.z());
+}
+
 void destroy_world(wt_sim *s)
 {
     if (s->contacts) dJointGroupDestroy(s->contacts);
@@ -567,22 +606,18 @@ int build(wt_sim *s)
             s->coul[k] = cr;
         } else {
             // (The piston's linear part has the slider's limit and motor rows.)
-            const bool pk = piston(s, k);
-            dJointID sl = pk ? s->joint[k] : dJointCreateSlider(s->world, nullptr);
-            if (!pk) {
+            if (!piston(s, k)) {
+                dJointID sl = dJointCreateSlider(s->world, nullptr);
                 dJointAttach(sl, body, parent);
                 dJointSetSliderAxis(sl, z.x(), z.y(), z.z());
+                s->joint[k] = sl;
             }
-            auto sp = [&](int param, double v) {
-                pk ? dJointSetPistonParam(sl, param, v) : dJointSetSliderParam(sl, param, v);
-            };
-            sp(dParamLoStop, j.q_min);
-            sp(dParamHiStop, j.q_max);
-            sp(dParamStopERP, c.stop_erp);
-            sp(dParamStopCFM, c.stop_cfm);
-            sp(dParamBounce, 0);
-            sp(dParamFMax, 0);
-            s->joint[k] = sl;
+            joint_param(s, k, dParamLoStop, j.q_min);
+            joint_param(s, k, dParamHiStop, j.q_max);
+            joint_param(s, k, dParamStopERP, c.stop_erp);
+            joint_param(s, k, dParamStopCFM, c.stop_cfm);
+            joint_param(s, k, dParamBounce, 0);
+            joint_param(s, k, dParamFMax, 0);
             // The viscous + rotor + motor row is the slider's own motor row,
             // except while the joint is on a stop: then the slider's limit
             // row is the stop (ODE would otherwise merge motor and limit into
@@ -620,23 +655,11 @@ int build(wt_sim *s)
         s->row_ctot[k] = s->row_cw[k] + s->theta_kv[k] * s->kv[k];
         const double ctot = s->row_ctot[k];
         const double fmax = ctot > 0 ? dInfinity : 0.0, cfm = ctot > 0 ? 1.0 / ctot : c.cfm;
+        joint_param(s, k, dParamFMax, fmax);
+        joint_param(s, k, dParamCFM, cfm);
         if (j.type == WT_JOINT_REVOLUTE) {
-            if (piston(s, k)) { // the piston's rotary motor row (parameter group 2)
-                dJointSetPistonParam(s->joint[k], dParamFMax2, fmax);
-                dJointSetPistonParam(s->joint[k], dParamCFM2, cfm);
-            } else {
-                dJointSetHingeParam(s->joint[k], dParamFMax, fmax);
-                dJointSetHingeParam(s->joint[k], dParamCFM, cfm);
-            }
             dJointSetAMotorParam(s->coul[k], dParamCFM, c.coulomb_cfm);
         } else {
-            if (piston(s, k)) {
-                dJointSetPistonParam(s->joint[k], dParamFMax, fmax);
-                dJointSetPistonParam(s->joint[k], dParamCFM, cfm);
-            } else {
-                dJointSetSliderParam(s->joint[k], dParamFMax, fmax);
-                dJointSetSliderParam(s->joint[k], dParamCFM, cfm);
-            }
             dJointSetLMotorParam(s->rows[k], dParamFMax, fmax);
             dJointSetLMotorParam(s->rows[k], dParamCFM, cfm);
             dJointSetLMotorParam(s->coul[k], dParamCFM, c.coulomb_cfm);
@@ -936,21 +959,12 @@ int step_once(wt_sim *s)
             const bool stop = s->q[k] <= j.q_min || s->q[k] >= j.q_max;
             const bool switch_mode = stop != s->stop_mode[k];
             s->stop_mode[k] = stop;
-            const bool pk = piston(s, k);
+            add_joint_force(s, k, f, geom[k].ax);
             if (j.type == WT_JOINT_REVOLUTE) {
-                if (pk) {
-                    const Vec3 t = f * geom[k].ax; // on link 2's body; the reaction is the world's
-                    dBodyAddTorque(s->link[1], t.x(), t.y(), t.z());
-                } else {
-                    dJointAddHingeTorque(s->joint[k], f);
-                }
                 if (switch_mode) stop ? dJointEnable(s->rows[k]) : dJointDisable(s->rows[k]);
                 if (stop) dJointSetAMotorAngle(s->rows[k], 0, s->q[k]);
                 if (ve != s->row_vel[k]) {
-                    if (pk)
-                        dJointSetPistonParam(s->joint[k], dParamVel2, ve);
-                    else
-                        dJointSetHingeParam(s->joint[k], dParamVel, ve);
+                    joint_param(s, k, dParamVel, ve);
                     s->row_vel[k] = ve;
                 }
                 if (s->coul_enabled[k]) {
@@ -958,23 +972,17 @@ int step_once(wt_sim *s)
                     amotor_param(cr, dParamVel, vc, s->coul_vel[k]);
                 }
             } else {
-                pk ? dJointAddPistonForce(s->joint[k], f) : dJointAddSliderForce(s->joint[k], f);
                 if (switch_mode) {
                     const double ctot_fmax = ctot > 0 ? dInfinity : 0.0;
-                    if (pk)
-                        dJointSetPistonParam(s->joint[k], dParamFMax, stop ? 0.0 : ctot_fmax);
-                    else
-                        dJointSetSliderParam(s->joint[k], dParamFMax, stop ? 0.0 : ctot_fmax);
+                    joint_param(s, k, dParamFMax, stop ? 0.0 : ctot_fmax);
                     stop ? dJointEnable(s->rows[k]) : dJointDisable(s->rows[k]);
                     s->row_vel[k] = NAN;
                 }
                 if (ve != s->row_vel[k]) {
                     if (stop)
                         dJointSetLMotorParam(s->rows[k], dParamVel, ve);
-                    else if (pk)
-                        dJointSetPistonParam(s->joint[k], dParamVel, ve);
                     else
-                        dJointSetSliderParam(s->joint[k], dParamVel, ve);
+                        joint_param(s, k, dParamVel, ve);
                     s->row_vel[k] = ve;
                 }
                 if (s->coul_enabled[k]) {
@@ -1008,12 +1016,12 @@ int step_once(wt_sim *s)
     for (int k = 0; k < n; ++k) {
         double q;
         if (J(s, k).type == WT_JOINT_REVOLUTE) {
-            const double th = piston(s, k) ? dJointGetPistonAngle(s->joint[k]) : dJointGetHingeAngle(s->joint[k]);
+            const double th = joint_reading(s, k);
             double d = th - s->q[k];
             d -= kTwoPi * std::nearbyint(d / kTwoPi);
             q = s->q[k] + d;
         } else {
-            q = piston(s, k) ? dJointGetPistonPosition(s->joint[k]) : dJointGetSliderPosition(s->joint[k]);
+            q = joint_reading(s, k);
         }
         const double qd = joint_rate(s, k);
         // The rotor's new speed: the rate the row saw (the step's geometry),

@@ -29,6 +29,16 @@ void wt_test_preset(const char *name, wt_robot_desc *d)
     if (wt_robot_preset(name, d, err, sizeof err) != 0) fail_msg("preset %s: %s", name, err);
 }
 
+void wt_test_tilted_rtt(wt_robot_desc *d)
+{
+    wt_test_preset("rtt", d);
+    d->robot.gravity_m_s2[0] = -9.81f;
+    d->robot.gravity_m_s2[1] = 0;
+    d->robot.gravity_m_s2[2] = 0;
+    d->robot.j[0].link.com_m[0] = 0.1f;
+    snprintf(d->name, sizeof d->name, "rtt-tilt");
+}
+
 static void mul4(const double A[16], const double B[16], double C[16])
 {
     double t[16];

@@ -25,6 +25,11 @@ double wt_rng_uniform(wt_rng *g, double lo, double hi);
 /* Load a preset or fail the current test. */
 void wt_test_preset(const char *name, wt_robot_desc *d);
 
+/* "rtt-tilt": rtt with its column axis horizontal (gravity along −x of the
+ * base) and the column's COM 0.1 m off the axis, so that link 1's weight has
+ * a moment about joint 1 (the simulator's cylindrical base, sim/sim.h). */
+void wt_test_tilted_rtt(wt_robot_desc *d);
+
 /* Independent reference: world <- TCP in double, 4×4 row-major. */
 void wt_ref_fk(const wt_robot *r, const double q[], double T[16]);
 

@@ -1088,34 +1088,27 @@ static void test_end_effector_body_is_merged(void **state)
 /* The cylindrical base (cfg.cylindrical_base, the default): rtt's and
  * rp_helix's revolute joint 1 and coaxial prismatic joint 2 are one ODE
  * piston and link 1 has no body of its own (its axial inertia is in link 2's
- * body, its weight's moment a joint torque). rtt_tilt has the column axis
- * horizontal and the column's COM 0.1 m off it, so that moment is large.
+ * body, its weight's moment a joint torque). rtt-tilt (wt_test_tilted_rtt)
+ * has the column axis horizontal and the column's COM 0.1 m off it, so that
+ * moment is large.
  * With everything on (motors, friction, rotors) and the arm driven by
  * sinusoidal voltages for 1 s, the folded model and the one with a body per
  * link (hinge + slider) give the same joint trajectories: the difference is
  * the two discretisations' O(h) constraint error and roundoff, measured
- * <= 4.0e-10 rad | m (rtt_tilt; 5.7e-12 rtt; tolerance 1e-7, two orders below the 4096-count
- * encoders' 1.5e-3 rad quantum at the motor, 2.6e-8 at the joint for the
- * 60:1 column). The test also sees the structure: one body fewer, the flag
+ * <= 4.0e-10 rad | m (rtt-tilt; 5.7e-12 rtt). Tolerance 1e-7: 25× below
+ * what the 4096-count encoders resolve at the joint (2.4e-6 m on the 10 mm
+ * lead screws, 2.6e-5 rad on the 60:1 column), so no sensor could tell the
+ * two apart. The test also sees the structure: one body fewer, the flag
  * set only where the axes are coaxial, and not for rr_planar/pp_gantry/ur5.
  * Seed-free: deterministic voltages. */
-static void tilt_rtt(wt_robot_desc *d)
-{
-    wt_test_preset("rtt", d);
-    d->robot.gravity_m_s2[0] = -9.81f;
-    d->robot.gravity_m_s2[1] = 0;
-    d->robot.gravity_m_s2[2] = 0;
-    d->robot.j[0].link.com_m[0] = 0.1f;
-}
-
 static void test_cylindrical_base_equivalent(void **state)
 {
     (void)state;
-    const char *names[] = { "rtt", "rp_helix", "rtt_tilt", "rr_planar", "pp_gantry", "ur5" };
+    const char *names[] = { "rtt", "rp_helix", "rtt-tilt", "rr_planar", "pp_gantry", "ur5" };
     for (size_t p = 0; p < sizeof names / sizeof names[0]; ++p) {
         wt_robot_desc d;
-        if (!strcmp(names[p], "rtt_tilt"))
-            tilt_rtt(&d);
+        if (!strcmp(names[p], "rtt-tilt"))
+            wt_test_tilted_rtt(&d);
         else
             wt_test_preset(names[p], &d);
         const int n = d.robot.n;
@@ -1167,7 +1160,7 @@ static void test_cylindrical_base_equivalent(void **state)
     }
 }
 
-/* Energy with the cylindrical base: rtt_tilt (column axis horizontal, its
+/* Energy with the cylindrical base: rtt-tilt (column axis horizontal, its
  * COM off the axis) swinging freely under gravity about joint 1, motors and
  * friction off, the two slides held by their brakes (a sticking row does no
  * work; free, the radial arm would slide onto a stop). The truth's energy
@@ -1178,7 +1171,7 @@ static void test_cylindrical_base_energy(void **state)
 {
     (void)state;
     wt_robot_desc d;
-    tilt_rtt(&d);
+    wt_test_tilted_rtt(&d);
     wt_sim_config c;
     wt_sim_config_default(&c);
     c.friction_on = 0;
@@ -1202,7 +1195,7 @@ static void test_cylindrical_base_energy(void **state)
         stops = st.stop_steps;
         if (stops) break;
     }
-    print_message("rtt_tilt energy: max |E − E0| %.4g J over %.2f s, peak kinetic %.4g J (%.3g %%)\n", dev, t.t_s,
+    print_message("rtt-tilt energy: max |E − E0| %.4g J over %.2f s, peak kinetic %.4g J (%.3g %%)\n", dev, t.t_s,
                   kmax, 100 * dev / kmax);
     assert_true(stops == 0);
     assert_true(kmax > 1.0);

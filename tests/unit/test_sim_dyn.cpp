@@ -196,19 +196,6 @@ static void test_reference_rotor_semantics(void **state)
     }
 }
 
-// rtt with its column axis horizontal (gravity along −x of the base) and the
-// column's COM 0.1 m off the axis: the cylindrical base then carries a
-// gravity moment of link 1 about the axis (sim.h cylindrical_base).
-static void tilted_rtt(wt_robot_desc *d)
-{
-    wt_test_preset("rtt", d);
-    d->robot.gravity_m_s2[0] = -9.81f;
-    d->robot.gravity_m_s2[1] = 0;
-    d->robot.gravity_m_s2[2] = 0;
-    d->robot.j[0].link.com_m[0] = 0.1f;
-    snprintf(d->name, sizeof d->name, "rtt-tilt");
-}
-
 static void compare_presets(bool rotor, int merged, int cyl, uint64_t seed)
 {
     wt_rng g;
@@ -220,7 +207,7 @@ static void compare_presets(bool rotor, int merged, int cyl, uint64_t seed)
         if (p < presets)
             wt_test_preset(wt_robot_preset_names[p], &d);
         else
-            tilted_rtt(&d);
+            wt_test_tilted_rtt(&d); // the cylindrical base with a gravity moment
         const wt_robot &r = d.robot;
         const int n = r.n;
         wt_sim_config c;
