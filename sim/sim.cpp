@@ -864,13 +864,11 @@ void make_contact(wt_sim *s)
 // turns with link 2's body), and the moment of its weight about the axis.
 Vec3 column_com_offset(const wt_sim *s) { return body_rotation(s->link[1]) * s->fold_r1; }
 
-double column_gravity_moment(const wt_sim *s)
+double column_gravity_moment(const wt_sim *s, const Vec3 &ax)
 {
     dVector3 g;
     dWorldGetGravity(s->world, g);
-    dVector3 ax;
-    dJointGetPistonAxis(s->joint[0], ax);
-    return v3(ax).dot(column_com_offset(s).cross(s->fold_m1 * v3(g)));
+    return ax.dot(column_com_offset(s).cross(s->fold_m1 * v3(g)));
 }
 
 // One physics step.
@@ -901,7 +899,8 @@ int step_once(wt_sim *s)
         }
         // Viscous: the explicit part of −kv·((1 − θ) w0 + θ w1) (build()).
         tau[k] = tau_m - (1.0 - s->theta_kv[k]) * s->kv[k] * w0[k] + s->tau_ext[k];
-        if (k == 0 && s->fold_moment) tau[0] += column_gravity_moment(s);
+        geom[k] = row_geom(s, k);
+        if (k == 0 && s->fold_moment) tau[0] += column_gravity_moment(s, geom[0].ax);
         // Dry friction at the joint: Coulomb plus an engaged holding brake
         // (two stiction elements on one joint coordinate are one with the
         // summed bound).
@@ -912,7 +911,6 @@ int step_once(wt_sim *s)
         slide[k] = 0;
         if (tc[k] > 0 && s->slipping[k] && w0[k] != 0.0 && !c.coulomb_rows_always) slide[k] = w0[k] > 0 ? 1 : -1;
         if (slide[k]) any_slide = true;
-        geom[k] = row_geom(s, k);
         if (s->q[k] <= j.q_min || s->q[k] >= j.q_max) on_stop = true;
     }
     if (on_stop) s->stats.stop_steps++;

@@ -20,19 +20,27 @@
 /* A sim of the free plant: brakes released at creation (they are tested on
  * their own in test_brakes_*, which create the sim with the default
  * brakes_engaged_at_start = 1). */
-static wt_sim *make_sim(const wt_robot_desc *d, const wt_sim_config *cfg)
+/* A sim exactly as configured (cfg NULL: the defaults, brakes engaged), or
+ * fail the test with the simulator's message. */
+static wt_sim *create_sim(const wt_robot_desc *d, const wt_sim_config *cfg)
 {
     wt_sim *s = NULL;
     char err[512];
+    const int rc = wt_sim_create(d, cfg, &s, err, sizeof err);
+    if (rc) fail_msg("wt_sim_create(%s): %d %s", d->name, rc, err);
+    return s;
+}
+
+/* The same with the brakes released at the start (most tests move the arm). */
+static wt_sim *make_sim(const wt_robot_desc *d, const wt_sim_config *cfg)
+{
     wt_sim_config c;
     if (cfg)
         c = *cfg;
     else
         wt_sim_config_default(&c);
     c.brakes_engaged_at_start = 0;
-    const int rc = wt_sim_create(d, &c, &s, err, sizeof err);
-    if (rc) fail_msg("wt_sim_create(%s): %d %s", d->name, rc, err);
-    return s;
+    return create_sim(d, &c);
 }
 
 static void parse_robot(const char *text, wt_robot_desc *d)
@@ -380,9 +388,7 @@ static void test_brakes_hold(void **state)
         wt_test_preset(names[p], &d);
         const wt_robot *r = &d.robot;
         const int n = r->n;
-        wt_sim *s = NULL;
-        char err[256];
-        assert_int_equal(wt_sim_create(&d, NULL, &s, err, sizeof err), 0); /* defaults: braked */
+        wt_sim *s = create_sim(&d, NULL); /* defaults: braked */
         assert_int_equal(wt_sim_brakes(s), (1u << n) - 1u);
         assert_int_equal(truth(s).brakes, (1u << n) - 1u);
         double q[WT_MAX_JOINTS], u[WT_MAX_JOINTS] = { 0 };
@@ -428,9 +434,7 @@ static void test_brake_release_falls(void **state)
     wt_test_preset("rtt", &d);
     const wt_robot *r = &d.robot;
     const wt_joint *j = &r->j[1];
-    wt_sim *s = NULL;
-    char err[256];
-    assert_int_equal(wt_sim_create(&d, NULL, &s, err, sizeof err), 0);
+    wt_sim *s = create_sim(&d, NULL);
     assert_int_equal(wt_sim_set_brakes(s, 5u), 0); /* release L2 only */
     assert_int_equal(wt_sim_brakes(s), 5u);
     motor_model m;
@@ -493,9 +497,7 @@ static void test_brake_rating_slips(void **state)
         wt_sim_config_default(&c);
         c.motors_on = 0;
         c.brake_hold[1] = (above ? 1.03 : 0.97) * need;
-        wt_sim *s = NULL;
-        char err[256];
-        assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), 0);
+        wt_sim *s = create_sim(&d, &c);
         const wt_sim_truth t0 = truth(s);
         const double b = j->motor.kv, vss = -(need - c.brake_hold[1]) / b;
         double worst = 0;
@@ -525,9 +527,7 @@ static void test_brake_rating_slips(void **state)
     wt_sim_config c;
     wt_sim_config_default(&c);
     c.motors_on = 0;
-    wt_sim *s = NULL;
-    char err[256];
-    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), 0);
+    wt_sim *s = create_sim(&d, &c);
     double q[WT_MAX_JOINTS];
     for (int i = 0; i < n; ++i) q[i] = r->j[i].q_home;
     q[1] = 0;
@@ -578,9 +578,7 @@ static void test_brake_engage_and_api(void **state)
     c.motors_on = 0;
     c.brakes_engaged_at_start = 0;
     c.brake_hold[1] = 100;
-    wt_sim *s = NULL;
-    char err[256];
-    assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), 0);
+    wt_sim *s = create_sim(&d, &c);
     assert_int_equal(wt_sim_brakes(s), 0u);
     const double q0[2] = { 0.4, 0 }, qd0[2] = { 0, 0.3 };
     assert_int_equal(wt_sim_set_state(s, q0, qd0, NULL, 2), 0);
@@ -607,6 +605,7 @@ static void test_brake_engage_and_api(void **state)
     assert_int_equal(wt_sim_brakes(NULL), 0u);
     wt_sim_destroy(s);
 
+    char err[256];
     wt_sim_config_default(&c);
     c.brake_hold[0] = -1;
     assert_int_equal(wt_sim_create(&d, &c, &s, err, sizeof err), -EINVAL);
@@ -619,7 +618,7 @@ static void test_brake_engage_and_api(void **state)
 
     /* braked at creation: 10 V moves nothing until released */
     wt_test_preset("rr_planar", &d);
-    assert_int_equal(wt_sim_create(&d, NULL, &s, err, sizeof err), 0);
+    s = create_sim(&d, NULL);
     const double u[2] = { 10, 10 };
     double dr[2];
     drift_counts(s, u, 200, dr);
