@@ -35,7 +35,7 @@ KDL_LIBS   := $(shell pkg-config --libs orocos-kdl 2>/dev/null)
 
 # ---------------------------------------------------------------- sources
 FW_SRC      := $(sort $(wildcard firmware/*.c))
-HOST_SRC    := $(filter-out host/main.c,$(sort $(wildcard host/*.c)))
+HOST_SRC    := $(filter-out host/main.c,$(sort $(wildcard host/*.c host/*/*.c)))
 TESTLIB_SRC := $(sort $(wildcard tests/support/*.c))
 UNIT_C      := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_CXX    := $(sort $(wildcard tests/unit/test_*.cpp))
@@ -57,7 +57,7 @@ objs = $(patsubst %.c,$(BUILD)/obj/$(1)/%.o,$(filter %.c,$(2))) \
 # Each module folder may add a fragment: can/can.mk, sim/sim.mk, lcmtypes/lcmtypes.mk,
 # hal/<backend>/backend.mk, tests/<kind>/tests.mk.  They are read here, before
 # the rules below expand the lists above.
-include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk))
+include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk proto/*.mk tests/*/tests.mk))
 
 .PHONY: paper all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
 .DEFAULT_GOAL := all

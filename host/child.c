@@ -11,25 +11,17 @@
 #include <unistd.h>
 
 #include "cli.h"
-
-double wt_mono_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "wt_clock.h"
 
 int wt_child_spawn(wt_child *c, const char *name, const char *exe, char *const argv[], int out_fd, int err_fd)
 {
     memset(c, 0, sizeof *c);
     c->name = name;
-    static char self[4096];
-    if (!exe) {
-        if (!self[0]) {
-            const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-            if (n > 0) self[n] = '\0';
-            else snprintf(self, sizeof self, "/proc/self/exe");
-        }
+    char self[4096];
+    if (!exe) { /* this very binary, by its name (so the child's comm is "weldtrack") */
+        const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+        if (n > 0) self[n] = '\0';
+        else snprintf(self, sizeof self, "/proc/self/exe");
         exe = self;
     }
     const pid_t parent = getpid();

@@ -40,7 +40,4 @@ void wt_child_describe(const wt_child *c, char *buf, size_t n);
  * 0 or our SIGTERM is reported on stderr. */
 void wt_child_teardown(wt_child *cs, int n, double wait_s);
 
-/* CLOCK_MONOTONIC, s. */
-double wt_mono_s(void);
-
 #endif

@@ -1,23 +1,17 @@
 /* weldtrack ctrl — the controller firmware as a Linux process over a
  * network HAL back end (ctrl_backend.h). */
 #include <errno.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
+#include "ctlcfg.h"
 #include "ctrl_backend.h"
 #include "runrec.h"
+#include "stopsig.h"
+#include "wt_clock.h"
 #include "wt_ctl.h"
-
-static volatile sig_atomic_t g_stop;
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
 
 static void help(FILE *f)
 {
@@ -142,16 +136,9 @@ int cmd_ctrl(int argc, char **argv)
     if (cli_load_robot("ctrl", name, file, &d)) return WT_EXIT_USAGE;
     o.robot = &d;
     static wt_ctl ctl;
+    const wt_ctlcfg_args ca = { o.rate_hz, model_ee, hb, abort_err, start_tol, start_tol_rad, deadline_n };
     wt_ctl_cfg cfg;
-    wt_ctl_default_cfg(&cfg);
-    cfg.period_s = (float)(1.0 / o.rate_hz);
-    cfg.deadline_s = cfg.period_s;
-    cfg.law.model_ee = (uint8_t)model_ee;
-    cfg.heartbeat_timeout_s = (float)hb;
-    if (abort_err > 0) cfg.err_abort_m = (float)abort_err;
-    if (start_tol > 0) cfg.start_tol_m = (float)start_tol;
-    if (start_tol_rad > 0) cfg.start_tol_rad = (float)start_tol_rad;
-    if (deadline_n > 0) cfg.deadline_n = (uint16_t)deadline_n;
+    wt_ctlcfg_build(&ca, &cfg);
     if (wt_ctl_init(&ctl, &d.robot, &cfg) != WT_OK) {
         cli_err("ctrl", "controller: invalid configuration for robot %s (every joint needs a motor and an encoder)", d.name);
         return WT_EXIT_USAGE;
@@ -171,16 +158,11 @@ int cmd_ctrl(int argc, char **argv)
         if (rec) fclose(rec);
         return WT_EXIT_FAIL;
     }
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
+    wt_stopsig_install(NULL);
     int exit_code = WT_EXIT_OK;
-    while (!g_stop) {
+    while (!wt_stopsig()) {
         wt_ctlrec cr;
-        if (rec) {
-            struct timespec ts;
-            clock_gettime(CLOCK_MONOTONIC, &ts);
-            cr.mono_ns = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-        }
+        if (rec) cr.mono_ns = wt_mono_ns();
         if (wt_ctl_step(&ctl, &hal) != WT_OK) {
             cli_err("ctrl", "the control cycle refused its arguments");
             exit_code = WT_EXIT_FAIL;

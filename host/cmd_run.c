@@ -1,23 +1,13 @@
 /* weldtrack run — the main job: the controller tracks a seam on the
  * simulated arm and reports how well (docs/run.md). */
-#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
 
 #include "cli.h"
-#include "hal_sim.h"
-#include "job.h"
-#include "json.h"
 #include "run.h"
-#include "sim.h"
-#include "wt_ctl.h"
-#include "wt_kin.h"
-#include "wt_linalg.h"
+#include "run/transport.h"
 
 static void help(FILE *f)
 {
@@ -35,12 +25,9 @@ static void help(FILE *f)
             "  --speed V          travel speed, m/s (default 0.01)\n"
             "  --torch ...        work and travel angles in degrees (default: the seam kind's)\n"
             "  --weave SPEC       weaving across the seam (zigzag|sine|circle|trapezoid ...)\n"
-            "  --transport T      inproc (default): controller and simulator in this process;\n"
-            "                     lcm: `weldtrack ctrl --hal lcm` and `weldtrack sim --io lcm` as two\n"
-            "                     processes over LCM (in a private network namespace when possible);\n"
-            "                     can: `weldtrack ctrl --hal can` and `weldtrack sim --io can` on a CAN bus\n"
-            "                     that must exist (vcan: scripts/vcan-run.sh), this process the supervisor\n"
-            "                     (docs/can.md)\n"
+            "  --transport T      how the controller and the simulator are joined (below); lcm runs\n"
+            "                     in a private network namespace when possible; can needs a bus that\n"
+            "                     exists (vcan: scripts/vcan-run.sh; docs/can.md)\n"
             "  --lcm-url URL      lcm: use this URL on this machine's network instead of a private\n"
             "                     network namespace (to watch the run with `make spy LCM_URL=...`)\n"
             "  --can-if IF        can: the interface (default $WT_CAN_IF or vcan0; FD robots $WT_CANFD_IF or vcan1)\n"
@@ -64,17 +51,45 @@ static void help(FILE *f)
             "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
             "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
             "                     sensor frame stops), stop, quickstop (supervisor commands)\n"
-            "  --json             print the summary as one JSON object\n"
+            "  --json             print the summary as one JSON object (on every outcome, refusals\n"
+            "                     included; statistics that were not measured are null)\n"
             "  --quiet            no progress line\n\n"
             "robots: %s\n"
             "Exit 0: weld completed; 1: refused, aborted or faulted (the reason printed); 2: bad usage.\n",
             cli_robot_list());
+    fprintf(f, "transports:");
+    for (int i = 0; wt_transports[i]; ++i) fprintf(f, "\n  %-8s %s", wt_transports[i]->name, wt_transports[i]->summary);
+    fprintf(f, "\n");
+}
+
+/* A usage error: said on stderr and, with --json, as the run's one JSON
+ * object (status "refused"). Returns WT_EXIT_USAGE. */
+static int usage(const wt_robot_desc *d, const wt_run_opts *o, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int usage(const wt_robot_desc *d, const wt_run_opts *o, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    cli_err("run", "%s", buf);
+    wt_run_print_refusal(d, o, "refused", buf, NAN);
+    return WT_EXIT_USAGE;
+}
+
+/* --json anywhere: refusals found while parsing print the object too. */
+static int wants_json(int argc, char **argv)
+{
+    for (int i = 1; i < argc; ++i)
+        if (!strcmp(argv[i], "--json")) return 1;
+    return 0;
 }
 
 int cmd_run(int argc, char **argv)
 {
     wt_run_opts o;
     wt_run_opts_default(&o);
+    o.json = wants_json(argc, argv);
     const char *injects[WT_RUN_MAX_INJECT];
     const char *name = NULL, *file = NULL;
     for (int i = 1; i < argc; ++i) {
@@ -91,14 +106,8 @@ int cmd_run(int argc, char **argv)
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
-        if (!known) {
-            cli_err("run", "unknown argument '%s' (see weldtrack run --help)", a);
-            return WT_EXIT_USAGE;
-        }
-        if (!v) {
-            cli_err("run", "%s needs a value", a);
-            return WT_EXIT_USAGE;
-        }
+        if (!known) return usage(NULL, &o, "unknown argument '%s' (see weldtrack run --help)", a);
+        if (!v) return usage(NULL, &o, "%s needs a value", a);
         ++i;
         double x;
         if (!strcmp(a, "--robot")) name = v;
@@ -113,83 +122,77 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
         else if (!strcmp(a, "--can-inject")) {
-            if (o.n_can_inject == 6) { cli_err("run", "--can-inject: at most 6"); return WT_EXIT_USAGE; }
+            if (o.n_can_inject == 6) return usage(NULL, &o, "--can-inject: at most 6");
             o.can_inject[o.n_can_inject++] = v;
         }
         else if (!strcmp(a, "--inject")) {
-            if (o.ninject == WT_RUN_MAX_INJECT) { cli_err("run", "--inject: at most %d", WT_RUN_MAX_INJECT); return WT_EXIT_USAGE; }
+            if (o.ninject == WT_RUN_MAX_INJECT) return usage(NULL, &o, "--inject: at most %d", WT_RUN_MAX_INJECT);
             /* the joint count is checked once the robot is known */
             injects[o.ninject++] = v;
         }
         else if (!strcmp(a, "--transport")) {
-            if (!strcmp(v, "inproc")) o.transport = WT_RUN_INPROC;
-            else if (!strcmp(v, "lcm")) o.transport = WT_RUN_LCM;
-            else if (!strcmp(v, "can")) o.transport = WT_RUN_CAN;
-            else { cli_err("run", "--transport '%s': expected inproc, lcm or can", v); return WT_EXIT_USAGE; }
+            if (!(o.transport = wt_transport_find(v))) {
+                char known_tr[128] = "";
+                for (int k = 0; wt_transports[k]; ++k)
+                    snprintf(known_tr + strlen(known_tr), sizeof known_tr - strlen(known_tr), "%s%s", k ? ", " : "",
+                             wt_transports[k]->name);
+                o.transport = wt_transports[0];
+                return usage(NULL, &o, "--transport '%s': expected one of %s", v, known_tr);
+            }
         } else if (!strcmp(a, "--model-ee-mass")) {
             if (!strcmp(v, "on")) o.model_ee = 1;
             else if (!strcmp(v, "off")) o.model_ee = 0;
-            else { cli_err("run", "--model-ee-mass '%s': expected on or off", v); return WT_EXIT_USAGE; }
+            else return usage(NULL, &o, "--model-ee-mass '%s': expected on or off", v);
         } else {
-            if (cli_parse_num(v, &x)) {
-                cli_err("run", "%s '%s' is not a finite number", a, v);
-                return WT_EXIT_USAGE;
-            }
+            if (cli_parse_num(v, &x)) return usage(NULL, &o, "%s '%s' is not a finite number", a, v);
             if (!strcmp(a, "--speed")) {
-                if (!(x > 0 && x <= 2)) { cli_err("run", "--speed %g: must be in (0, 2] m/s", x); return WT_EXIT_USAGE; }
+                if (!(x > 0 && x <= 2)) return usage(NULL, &o, "--speed %g: must be in (0, 2] m/s", x);
                 o.job.speed_m_s = x;
             } else if (!strcmp(a, "--duration")) {
-                if (!(x > 0 && x < 36000)) { cli_err("run", "--duration %g: must be in (0, 36000) s", x); return WT_EXIT_USAGE; }
+                if (!(x > 0 && x < 36000)) return usage(NULL, &o, "--duration %g: must be in (0, 36000) s", x);
                 o.duration_s = x;
             } else if (!strcmp(a, "--force")) {
-                if (!(x > 0 && x < 1000)) { cli_err("run", "--force %g: must be in (0, 1000) N", x); return WT_EXIT_USAGE; }
+                if (!(x > 0 && x < 1000)) return usage(NULL, &o, "--force %g: must be in (0, 1000) N", x);
                 o.job.force_mode = 1;
                 o.job.force_N = x;
             } else if (!strcmp(a, "--abort-error") || !strcmp(a, "--start-tol")) {
-                if (!(x > 0 && x <= 1)) { cli_err("run", "%s %g: must be in (0, 1] m", a, x); return WT_EXIT_USAGE; }
+                if (!(x > 0 && x <= 1)) return usage(NULL, &o, "%s %g: must be in (0, 1] m", a, x);
                 if (a[2] == 'a') o.abort_err_m = x;
                 else o.start_tol_m = x;
             } else if (!strcmp(a, "--start-tol-rad")) {
-                if (!(x > 0 && x <= 1)) { cli_err("run", "--start-tol-rad %g: must be in (0, 1] rad", x); return WT_EXIT_USAGE; }
+                if (!(x > 0 && x <= 1)) return usage(NULL, &o, "--start-tol-rad %g: must be in (0, 1] rad", x);
                 o.start_tol_rad = x;
             } else if (!strcmp(a, "--rate")) {
-                if (!(x >= 100 && x <= 10000)) { cli_err("run", "--rate %g: must be in [100, 10000] Hz", x); return WT_EXIT_USAGE; }
+                if (!(x >= 100 && x <= 10000)) return usage(NULL, &o, "--rate %g: must be in [100, 10000] Hz", x);
                 o.rate_hz = x;
             }
         }
     }
-    if (!o.job.seam_spec == !o.job.seam_file) {
-        cli_err("run", "give exactly one of --seam SPEC or --seam-file F");
-        return WT_EXIT_USAGE;
-    }
-    if (o.transport != WT_RUN_CAN && (o.can_if || o.can_dir || o.n_can_inject || o.realtime)) {
-        cli_err("run", "--can-if, --can-dir, --can-inject and --realtime need --transport can");
-        return WT_EXIT_USAGE;
-    }
-    if (o.transport == WT_RUN_CAN) {
+    if (!o.job.seam_spec == !o.job.seam_file) return usage(NULL, &o, "give exactly one of --seam SPEC or --seam-file F");
+    const int can = !strcmp(o.transport->name, "can");
+    if (!can && (o.can_if || o.can_dir || o.n_can_inject || o.realtime))
+        return usage(NULL, &o, "--can-if, --can-dir, --can-inject and --realtime need --transport can");
+    if (can) {
         /* the controller process preloads the job from a seam spec (--job SPEC) */
         const char *bad = o.job.seam_file ? "--seam-file" : o.job.weave_spec ? "--weave" : o.job.torch_spec ? "--torch"
                         : o.job.force_mode ? "--force" : o.log_path ? "--log" : o.out_dir ? "--out" : NULL;
-        if (bad) {
-            cli_err("run", "--transport can: %s is not supported (the controller preloads the job as --job SPEC: "
-                           "a --seam with the robot's defaults; see docs/can.md)", bad);
-            return WT_EXIT_USAGE;
-        }
+        if (bad)
+            return usage(NULL, &o, "--transport can: %s is not supported (the controller preloads the job as --job SPEC: "
+                                   "a --seam with the robot's defaults; see docs/can.md)", bad);
     }
     wt_robot_desc d;
-    if (cli_load_robot("run", name, file, &d)) return WT_EXIT_USAGE;
+    if (cli_load_robot("run", name, file, &d)) {
+        wt_run_print_refusal(NULL, &o, "refused", "the robot could not be loaded (see stderr)", NAN);
+        return WT_EXIT_USAGE;
+    }
     o.robot_arg = name ? name : file;
     o.robot_is_file = file != NULL;
     for (int k = 0; k < o.ninject; ++k) {
         char err[256];
-        if (wt_inject_parse(injects[k], &o.inject[k], d.robot.n, err, sizeof err)) {
-            cli_err("run", "%s", err);
-            return WT_EXIT_USAGE;
-        }
-    }
-    if (o.ninject && o.transport != WT_RUN_INPROC) {
-        cli_err("run", "--inject: only with --transport inproc (the simulator is in this process)");
-        return WT_EXIT_USAGE;
+        if (wt_inject_parse(injects[k], &o.inject[k], d.robot.n, err, sizeof err)) return usage(&d, &o, "%s", err);
+        const int supervisor_cmd = o.inject[k].kind == WT_INJ_STOP || o.inject[k].kind == WT_INJ_QUICK_STOP;
+        if (!supervisor_cmd && !o.transport->inject)
+            return usage(&d, &o, "--inject %s: only with --transport inproc (the simulator is in this process)", injects[k]);
     }
     return wt_run(&d, &o);
 }

@@ -28,7 +28,7 @@ typedef struct {
     const char *lcm_url, *workpiece;
     int realtime, verbose;
     double idle_s;
-    /* --io can (hal/socketcan/sim_can.h); --lockstep/--realtime shared */
+    /* --io can (sim_can.h); --lockstep/--realtime shared */
     const char *can_if, *truth_out, *stats_out;
     const char *inject[WT_SIMCAN_MAX_INJECT];
     int n_inject, duration_given;

@@ -1,11 +1,17 @@
 /*
  * run.h — `weldtrack run`: prepare a job, run the controller against the
- * simulated arm (in process, or as two processes over LCM), record every
- * cycle, and summarise (docs/run.md).
+ * simulated arm over a transport (in process, LCM, CAN: host/run/transport.h),
+ * record every cycle, and summarise (docs/run.md).
+ *
+ * The run's life cycle — enable, start, progress, stop at --duration, the
+ * time limit, signals, the end state, the records and the summary — is
+ * written once, in host/run/sup.c, whatever the transport.
  *
  * The summary's errors are measured against the simulator's TRUE state
  * (not the controller's encoder-based estimate), during the weld, after the
  * start ramp of the time law; the travel speed error only while cruising.
+ * A statistic that was not measured is NaN here, `null` in the JSON and "—"
+ * in the table: never 0.
  */
 #ifndef WT_HOST_RUN_H
 #define WT_HOST_RUN_H
@@ -22,15 +28,16 @@
 extern "C" {
 #endif
 
-typedef enum { WT_RUN_INPROC = 0, WT_RUN_LCM, WT_RUN_CAN } wt_run_transport;
+struct wt_transport; /* host/run/transport.h */
 
-/* A disturbance injected at a simulated time (in-process transport). */
+/* A disturbance injected at a simulated time. stop and quickstop are the
+ * supervisor's commands (every transport); the others act in the simulator
+ * (transports with an inject op: in process). */
 typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP } wt_inject_kind;
 typedef struct {
     wt_inject_kind kind;
     double t_s;
     double v[3];             /* payload kg; offset m; dropout joint mask */
-    int done;
 } wt_inject;
 #define WT_RUN_MAX_INJECT 8
 
@@ -42,7 +49,7 @@ typedef struct {
     wt_job_args job;
     wt_inject inject[WT_RUN_MAX_INJECT];
     int ninject;
-    wt_run_transport transport;
+    const struct wt_transport *transport; /* NULL: in process */
     double duration_s;       /* 0: the whole seam */
     double rate_hz;
     int model_ee;
@@ -81,42 +88,47 @@ typedef struct {
     size_t n, cap;
 } wt_run_log;
 
+#define WT_RUN_MAX_FAULTS 8
+
 typedef struct {
-    const char *status;      /* "completed", "aborted", "fault", "refused", "timeout" */
+    const char *status;      /* "completed", "stopped", "aborted", "fault", "refused", "timeout",
+                                "interrupted", "error" */
     char reason[256];
+    /* NaN: not measured */
     double pos_err_rms_m, pos_err_max_m, ori_err_rms_rad, ori_err_max_rad;
-    double speed_err_rel, sat_time_s, ik_iter_mean;
-    int ik_iter_max;
+    double speed_err_rel, sat_time_s, ik_iter_mean, ik_iter_max;
     double cycle_us_p50, cycle_us_p99, cycle_us_max;
-    uint64_t deadline_misses, cycles;
+    double deadline_misses;
     double force_err_rms_N, force_err_max_N;
     double weld_time_s, sim_time_s, wall_s, length_m;
-    char faults[8][128];
+    uint64_t cycles;         /* records (0 when nothing ran) */
+    char faults[WT_RUN_MAX_FAULTS][128];
     int nfaults;
     int has_ori, force_mode;
 } wt_run_summary;
 
+/* Every statistic NaN ("not measured"), no status, no faults. */
+void wt_run_summary_init(wt_run_summary *s);
+
 /* Run a job; prints the summary (table or JSON). Returns the exit code. */
 int wt_run(const wt_robot_desc *d, const wt_run_opts *o);
 
-/* Pieces shared by the transports. */
+/* With --json, the one object of a run that did not get as far as the
+ * supervisor (a refusal before anything moved, bad usage): status, reason,
+ * the seam's length when known (else NaN), every statistic null. d may be
+ * NULL (no robot yet). Without --json nothing: the reason is on stderr. */
+void wt_run_print_refusal(const wt_robot_desc *d, const wt_run_opts *o, const char *status, const char *reason,
+                          double length_m);
+
+/* Pieces the transports share. */
 int wt_run_log_push(wt_run_log *L, const wt_run_rec *r);
 void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, double period_s,
                       wt_run_summary *s);
 void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_opts *o, FILE *f);
-int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_run_opts *o);
-/* The transports. */
-struct wt_sim;
-int wt_run_lcm(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L, wt_run_summary *s);
-/* host/run_can.c: `weldtrack ctrl --hal can` + `weldtrack sim --io can` on a vcan bus, this process the supervisor */
-int wt_run_can(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_run_log *L, wt_run_summary *s);
-int wt_run_sim_workpiece(struct wt_sim *sim, const wt_host_job *hj);
-/* Fill the truth fields of a record from joint positions/velocities. */
-void wt_run_truth_from_q(const wt_robot *r, const double q[], const double qd[], wt_run_rec *rec);
-/* A record's errors against its setpoint (from the truth fields). */
-void wt_run_rec_errors(const wt_robot *r, wt_run_rec *rec);
-/* The progress line on stderr (a tty, not --quiet), at most 5 per second. */
-void wt_run_progress(const wt_run_opts *o, const wt_ctl_status *st, double wall0, double total_est, int final);
+/* A record of a cycle from its telemetry and the true joint state:
+ * truth (forward kinematics of q, q̇) and the errors against the setpoint. */
+void wt_run_rec_make(const wt_robot *r, const wt_ctl_telemetry *tm, const double q[], const double qd[],
+                     double normal_force_N, wt_run_rec *rec);
 
 #ifdef __cplusplus
 }

@@ -77,19 +77,6 @@ int wt_truth_create(FILE **f, const char *path, int n, double period_s);
 int wt_ctlrec_load(const char *path, wt_ctlrec_hdr *h, wt_ctlrec **v, size_t *count);
 int wt_truth_load(const char *path, wt_truth_hdr *h, wt_truth_rec **v, size_t *count);
 
-/* A histogram of durations in µs for exact-enough percentiles without
- * storing samples: 1 µs bins below 4096 µs, 64 µs bins up to ~266 ms, the
- * rest in the last bin; the maximum is kept exactly. O(1) per sample. */
-#define WT_HIST_BINS 8192
-typedef struct {
-    uint32_t bin[WT_HIST_BINS];
-    uint64_t count;
-    double max_us;
-} wt_hist;
-void wt_hist_add(wt_hist *h, double us);
-/* The p-quantile (0 < p <= 1), µs, the upper edge of its bin; 0 when empty. */
-double wt_hist_pct(const wt_hist *h, double p);
-
 /* Key/value stats. A file is read into a wt_kv (up to WT_KV_MAX entries). */
 #define WT_KV_MAX 256
 typedef struct {

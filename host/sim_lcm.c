@@ -3,32 +3,16 @@
 
 #include <errno.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "job.h"
-#include "run.h"
+#include "job_sim.h"
+#include "stopsig.h"
+#include "wt_clock.h"
 #include "wt_lcm_link.h"
-
-static volatile sig_atomic_t g_stop;
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
-
-static void install_signals(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
 
 /* The joint state after the last period: sensors + truth. */
 static int fill_state(wt_sim *s, int n, wt_lcm_joint_state *js)
@@ -70,135 +54,150 @@ static int apply(wt_sim *s, int n, const wt_lcm_motor_cmd *c)
     return rc;
 }
 
-static wt_host_job g_wp; /* the workpiece edge (the sim's curve callback reads it) */
+/* One simulator run over LCM. */
+typedef struct {
+    wt_sim *s;
+    int n;
+    const wt_sim_lcm_opts *o;
+    wt_lcm_link *l;
+    uint64_t steps, rt_overruns;
+    const char *why;            /* why the loop ended: "signal", "idle", "failure" */
+} simlcm;
 
-int wt_sim_lcm_run(wt_sim *s, const wt_robot_desc *d, const wt_sim_lcm_opts *o)
+/* Advance one period and fill the joint state it ends with. 0, or -1 (said). */
+static int step(simlcm *c, wt_lcm_joint_state *js)
 {
-    const int n = d->robot.n;
-    if (o->workpiece) {
-        wt_job_args a;
-        memset(&a, 0, sizeof a);
-        a.seam_spec = o->workpiece;
-        a.speed_m_s = 0.01;
-        char err[1024];
-        if (wt_host_job_prepare(&g_wp, d, &a, err, sizeof err)) {
-            cli_err("sim", "--workpiece: %s", err);
-            return WT_EXIT_USAGE;
+    int rc = wt_sim_step_period(c->s);
+    if (rc == 0) rc = fill_state(c->s, c->n, js);
+    if (rc < 0) {
+        cli_err("sim", "--io lcm: simulation failed after %llu periods: %s", (unsigned long long)c->steps,
+                wt_sim_strerror(rc));
+        return -1;
+    }
+    ++c->steps;
+    return 0;
+}
+
+/* Lockstep: one period per motor command, answered at once. */
+static int run_lockstep(simlcm *c)
+{
+    int64_t last = wt_mono_us();
+    const int64_t idle_us = llround(c->o->idle_s * 1e6);
+    while (!wt_stopsig()) {
+        wt_lcm_motor_cmd cmd;
+        int rc = wt_lcm_lockstep_wait_cmd(c->l, &cmd, 50000);
+        if (rc == -ETIMEDOUT) {
+            if (wt_mono_us() - last <= idle_us) continue;
+            c->why = "idle";
+            return WT_EXIT_OK;
         }
-        if (g_wp.spec.def.kind != WT_SEAM_CURVE) {
-            cli_err("sim", "--workpiece: the edge is a planar curve ('curve shape=...'), not a %s", g_wp.spec.kind);
-            return WT_EXIT_USAGE;
+        if (rc < 0) {
+            cli_err("sim", "--io lcm: receiving: %s", strerror(-rc));
+            return WT_EXIT_FAIL;
         }
-        if (wt_run_sim_workpiece(s, &g_wp) < 0) {
-            cli_err("sim", "--workpiece: the simulator refused the edge");
+        last = wt_mono_us();
+        wt_lcm_joint_state js;
+        if (apply(c->s, c->n, &cmd) < 0 || step(c, &js) < 0) return WT_EXIT_FAIL;
+        if ((rc = wt_lcm_lockstep_reply(c->l, &js, NULL)) < 0) {
+            cli_err("sim", "--io lcm: publishing: %s", strerror(-rc));
             return WT_EXIT_FAIL;
         }
     }
-    wt_lcm_link *l;
-    int rc = wt_lcm_link_open(&l, o->url, WT_LCM_BIT(WT_LCM_MOTOR_CMD));
+    return WT_EXIT_OK;
+}
+
+/* Real time: a period every period_s of the wall clock with the newest command. */
+static int run_realtime(simlcm *c)
+{
+    const int64_t T_us = llround(wt_sim_get_config(c->s)->period_s * 1e6);
+    int64_t next = wt_mono_us() + T_us;
+    while (!wt_stopsig()) {
+        for (int64_t left; (left = next - wt_mono_us()) > 0 && !wt_stopsig();)
+            if (wt_lcm_link_poll(c->l, left) < 0) break;
+        if (wt_stopsig()) break;
+        wt_lcm_motor_cmd cmd;
+        if (wt_lcm_take(c->l, WT_LCM_MOTOR_CMD, &cmd, NULL) == 1 && apply(c->s, c->n, &cmd) < 0) return WT_EXIT_FAIL;
+        wt_lcm_joint_state js;
+        if (step(c, &js) < 0) return WT_EXIT_FAIL;
+        if (wt_lcm_publish(c->l, WT_LCM_JOINT_STATE, &js, NULL) < 0) {
+            cli_err("sim", "--io lcm: publishing failed");
+            return WT_EXIT_FAIL;
+        }
+        const int64_t now = wt_mono_us();
+        if (now > next + T_us) {
+            ++c->rt_overruns;
+            next = now + T_us;
+        } else {
+            next += T_us;
+        }
+    }
+    return WT_EXIT_OK;
+}
+
+/* --workpiece SPEC: the force-mode edge, prepared like the job's. *wp is the
+ * sim's (its curve callback reads it): freed after the run. */
+static int workpiece(wt_sim *s, const wt_robot_desc *d, const char *spec, wt_host_job **wp)
+{
+    *wp = calloc(1, sizeof **wp);
+    if (!*wp) return WT_EXIT_FAIL;
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = spec;
+    a.speed_m_s = 0.01;
+    char err[1024];
+    if (wt_host_job_prepare(*wp, d, &a, err, sizeof err)) {
+        cli_err("sim", "--workpiece: %s", err);
+        return WT_EXIT_USAGE;
+    }
+    if ((*wp)->spec.def.kind != WT_SEAM_CURVE) {
+        cli_err("sim", "--workpiece: the edge is a planar curve ('curve shape=...'), not a %s", (*wp)->spec.kind);
+        return WT_EXIT_USAGE;
+    }
+    if (wt_host_job_sim_edge(s, *wp) < 0) {
+        cli_err("sim", "--workpiece: the simulator refused the edge");
+        return WT_EXIT_FAIL;
+    }
+    return WT_EXIT_OK;
+}
+
+static void free_workpiece(wt_host_job *wp)
+{
+    if (!wp) return;
+    wt_host_job_free(wp);
+    free(wp);
+}
+
+int wt_sim_lcm_run(wt_sim *s, const wt_robot_desc *d, const wt_sim_lcm_opts *o)
+{
+    wt_host_job *wp = NULL;
+    int ex = o->workpiece ? workpiece(s, d, o->workpiece, &wp) : WT_EXIT_OK;
+    if (ex != WT_EXIT_OK) {
+        free_workpiece(wp);
+        return ex;
+    }
+    simlcm c = { s, d->robot.n, o, NULL, 0, 0, "signal" };
+    const int rc = wt_lcm_link_open(&c.l, o->url, WT_LCM_BIT(WT_LCM_MOTOR_CMD));
     if (rc < 0) {
         cli_err("sim", "--io lcm: cannot open LCM on %s: %s%s", o->url ? o->url : "the default URL", strerror(-rc),
                 rc == -ECONNREFUSED ? " (a bad URL, or no multicast route: see scripts/netns-run.sh)" : "");
+        free_workpiece(wp);
         return WT_EXIT_FAIL;
     }
-    install_signals();
-    const double T = wt_sim_get_config(s)->period_s;
-    const int64_t T_us = llround(T * 1e6);
-    int ex = WT_EXIT_OK;
-    uint64_t steps = 0, rt_overruns = 0;
-    const char *why = "signal";
-    if (!o->realtime) {
-        int64_t last = wt_lcm_mono_us();
-        const int64_t idle_us = llround(o->idle_s * 1e6);
-        while (!g_stop) {
-            wt_lcm_motor_cmd c;
-            rc = wt_lcm_lockstep_wait_cmd(l, &c, 50000);
-            if (rc == -ETIMEDOUT) {
-                if (wt_lcm_mono_us() - last > idle_us) {
-                    why = "idle";
-                    break;
-                }
-                continue;
-            }
-            if (rc < 0) {
-                cli_err("sim", "--io lcm: receiving: %s", strerror(-rc));
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-            last = wt_lcm_mono_us();
-            if (apply(s, n, &c) < 0) {
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-            rc = wt_sim_step_period(s);
-            wt_lcm_joint_state js;
-            if (rc == 0) rc = fill_state(s, n, &js);
-            if (rc < 0) {
-                cli_err("sim", "--io lcm: simulation failed after %llu periods: %s", (unsigned long long)steps,
-                        wt_sim_strerror(rc));
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-            ++steps;
-            rc = wt_lcm_lockstep_reply(l, &js, NULL);
-            if (rc < 0) {
-                cli_err("sim", "--io lcm: publishing: %s", strerror(-rc));
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-        }
-    } else {
-        int64_t next = wt_lcm_mono_us() + T_us;
-        while (!g_stop) {
-            for (;;) {
-                const int64_t left = next - wt_lcm_mono_us();
-                if (left <= 0 || g_stop) break;
-                if (wt_lcm_link_poll(l, left) < 0) break;
-            }
-            if (g_stop) break;
-            wt_lcm_motor_cmd c;
-            if (wt_lcm_take(l, WT_LCM_MOTOR_CMD, &c, NULL) == 1 && apply(s, n, &c) < 0) {
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-            rc = wt_sim_step_period(s);
-            wt_lcm_joint_state js;
-            if (rc == 0) rc = fill_state(s, n, &js);
-            if (rc < 0) {
-                cli_err("sim", "--io lcm: simulation failed after %llu periods: %s", (unsigned long long)steps,
-                        wt_sim_strerror(rc));
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-            ++steps;
-            if (wt_lcm_publish(l, WT_LCM_JOINT_STATE, &js, NULL) < 0) {
-                cli_err("sim", "--io lcm: publishing failed");
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-            const int64_t now = wt_lcm_mono_us();
-            if (now > next + T_us) {
-                ++rt_overruns;
-                next = now + T_us;
-            } else {
-                next += T_us;
-            }
-        }
-    }
+    wt_stopsig_install(NULL);
+    ex = o->realtime ? run_realtime(&c) : run_lockstep(&c);
     if (o->verbose) {
         wt_lcm_rx_stats rs;
-        wt_lcm_rx_stats_get(l, WT_LCM_MOTOR_CMD, &rs);
+        wt_lcm_rx_stats_get(c.l, WT_LCM_MOTOR_CMD, &rs);
         wt_sim_stats ss;
         wt_sim_get_stats(s, &ss);
         fprintf(stderr,
                 "weldtrack sim: lcm %s: %llu periods; motor commands received %llu, lost %llu, out of order %llu, "
                 "invalid %llu; clipped %llu, overruns %llu; exit: %s\n",
-                o->realtime ? "realtime" : "lockstep", (unsigned long long)steps, (unsigned long long)rs.received,
+                o->realtime ? "realtime" : "lockstep", (unsigned long long)c.steps, (unsigned long long)rs.received,
                 (unsigned long long)rs.lost, (unsigned long long)rs.out_of_order, (unsigned long long)rs.invalid,
-                (unsigned long long)ss.clipped_inputs, (unsigned long long)rt_overruns,
-                ex ? "failure" : why);
+                (unsigned long long)ss.clipped_inputs, (unsigned long long)c.rt_overruns, ex ? "failure" : c.why);
     }
-    wt_lcm_link_close(l);
-    if (o->workpiece) wt_host_job_free(&g_wp);
+    wt_lcm_link_close(c.l);
+    free_workpiece(wp);
     return ex;
 }

@@ -6,9 +6,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "job.h"
+#include "wt_clock.h"
 #include "wt_kin.h"
 #include "wt_lcm_conv.h"
 #include "wt_lcm_link.h"
@@ -52,7 +52,6 @@ struct hal_lcm {
     hal_lcm_stats stats;
 };
 
-static int64_t mono_us(void) { return wt_lcm_mono_us(); }
 
 /* ------------------------------------------------------------------ rx */
 
@@ -205,15 +204,7 @@ static int op_now_ns(void *vctx, uint64_t *t)
 {
     hal_lcm *h = vctx;
     if (h->cfg.lockstep) *t = h->t_ns;
-    else *t = (uint64_t)(mono_us() - h->t0_mono_us) * 1000u;
-    return 0;
-}
-
-static int clock_ns(clockid_t id, uint64_t *t)
-{
-    struct timespec ts;
-    if (clock_gettime(id, &ts) != 0) return -errno;
-    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
+    else *t = (uint64_t)(wt_mono_us() - h->t0_mono_us) * 1000u;
     return 0;
 }
 
@@ -225,7 +216,7 @@ static int clock_ns(clockid_t id, uint64_t *t)
 static int op_perf_ns(void *vctx, uint64_t *t)
 {
     const hal_lcm *h = vctx;
-    return clock_ns(h->cfg.lockstep ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, t);
+    return wt_clock_read(h->cfg.lockstep ? WT_CLOCK_THREAD_CPU : WT_CLOCK_MONO, t);
 }
 
 /* The supervisor heartbeat watchdog's clock (in lockstep the control clock
@@ -233,7 +224,7 @@ static int op_perf_ns(void *vctx, uint64_t *t)
 static int op_wall_ns(void *vctx, uint64_t *t)
 {
     (void)vctx;
-    return clock_ns(CLOCK_MONOTONIC, t);
+    return wt_clock_read(WT_CLOCK_MONO, t);
 }
 
 static int op_read_sensors(void *vctx, hal_sensors *out)
@@ -383,9 +374,9 @@ static int op_wait_period(void *vctx)
     } else {
         rc = wt_lcm_publish(h->link, WT_LCM_MOTOR_CMD, &mc, NULL);
         const int64_t T_us = (int64_t)(h->period_ns / 1000u);
-        if (h->next_deadline_us == 0) h->next_deadline_us = mono_us() + T_us;
+        if (h->next_deadline_us == 0) h->next_deadline_us = wt_mono_us() + T_us;
         for (;;) {
-            const int64_t left = h->next_deadline_us - mono_us();
+            const int64_t left = h->next_deadline_us - wt_mono_us();
             if (left <= 0) break;
             const int p = wt_lcm_link_poll(h->link, left);
             if (p < 0) {
@@ -393,7 +384,7 @@ static int op_wait_period(void *vctx)
                 break;
             }
         }
-        const int64_t now = mono_us();
+        const int64_t now = wt_mono_us();
         if (now > h->next_deadline_us + T_us) {
             ++h->stats.rt_overruns;
             h->next_deadline_us = now + T_us;
@@ -433,7 +424,7 @@ int hal_lcm_open(hal_lcm **out, const hal_lcm_cfg *cfg, char *err, size_t errlen
     h->cfg = *cfg;
     h->n = cfg->robot->robot.n;
     h->period_ns = (uint64_t)llround(cfg->period_s * 1e9);
-    h->t0_mono_us = mono_us();
+    h->t0_mono_us = wt_mono_us();
     for (unsigned i = 0; i < HAL_LCM_CMD_QUEUE; ++i) h->q_slot[i] = -1;
     const unsigned mask = WT_LCM_BIT(WT_LCM_JOINT_STATE) | WT_LCM_BIT(WT_LCM_CTRL_CMD) | WT_LCM_BIT(WT_LCM_HEARTBEAT);
     const int rc = wt_lcm_link_open(&h->link, cfg->url, mask);

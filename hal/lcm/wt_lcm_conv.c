@@ -1,6 +1,8 @@
 /* wt_lcm_conv.c — controller records <-> LCM messages (wt_lcm_conv.h). */
 #include "wt_lcm_conv.h"
 
+#include "wt_reason.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -64,19 +66,6 @@ SAME(WELDTRACK_CTRL_STATUS_T_REASON_REJECTED + 1, WT_R_COUNT);
 
 static double fin(double x) { return isfinite(x) ? x : 0.0; }
 
-void wt_lcm_reason_text(wt_ctl_reason reason, int joint, double value, char *buf, size_t cap)
-{
-    if (!cap) return;
-    buf[0] = '\0';
-    if (reason == WT_R_NONE) return;
-    if (joint >= 0)
-        snprintf(buf, cap, "%s (joint %d, %.4g)", wt_ctl_reason_str(reason), joint + 1, value);
-    else if (reason == WT_R_TRACKING_ERROR || reason == WT_R_UNREACHABLE)
-        snprintf(buf, cap, "%s (%.4g)", wt_ctl_reason_str(reason), value);
-    else
-        snprintf(buf, cap, "%s", wt_ctl_reason_str(reason));
-}
-
 void wt_lcm_from_status(const wt_ctl_status *st, int has_orientation, int64_t utime, wt_lcm_ctrl_status *o)
 {
     memset(o, 0, sizeof *o);
@@ -86,7 +75,7 @@ void wt_lcm_from_status(const wt_ctl_status *st, int has_orientation, int64_t ut
     o->reason = (int32_t)st->reason;
     o->reason_joint = st->reason_joint;
     o->reason_value = fin(st->reason_value);
-    wt_lcm_reason_text(st->reason, st->reason_joint, o->reason_value, o->reason_text, sizeof o->reason_text);
+    wt_reason_text(st->reason, st->reason_joint, o->reason_value, o->reason_text, sizeof o->reason_text);
     o->cycle_last_us = fin(st->exec_last_us);
     o->cycle_max_us = fin(st->exec_max_us);
     o->cycle_p99_us = fin(st->exec_p99_us);

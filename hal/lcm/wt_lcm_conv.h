@@ -22,13 +22,8 @@
 extern "C" {
 #endif
 
-/* "REASON (joint J, VALUE)" as `weldtrack run` prints it: the reason text,
- * then the joint (1-based) and value when the reason names a joint, or the
- * value for a tracking error / unreachable start; "" for WT_R_NONE. */
-void wt_lcm_reason_text(wt_ctl_reason reason, int joint, double value, char *buf, size_t cap);
-
 /* ctrl_status_t from the controller status: state, phase and reason as they
- * are (reason_text from wt_lcm_reason_text), timing, tracking error,
+ * are (reason_text from wt_reason_text, proto/common/wt_reason.h), timing, tracking error,
  * progress, saturation and brakes, counters. has_orientation: the robot
  * tracks orientation (task dimension 6). The link counters
  * (lockstep_timeouts, joint_state_*) and last_cmd_seq are the caller's. */

@@ -37,20 +37,6 @@ struct wt_lcm_link {
     wt_lcm_lockstep_stats ls;
 };
 
-int64_t wt_lcm_mono_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
-int64_t wt_lcm_wall_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_REALTIME, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
 static bool kind_ok(wt_lcm_kind k) { return (int)k >= 0 && k < WT_LCM_KIND_COUNT; }
 
 /* One received message: decode, sequence bookkeeping, mailbox, log, lockstep. */
@@ -86,7 +72,7 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     mb->have = true;
     mb->fresh = true;
     mb->st.seq = seq;
-    mb->st.rx_mono_us = wt_lcm_mono_us();
+    mb->st.rx_mono_us = wt_mono_us();
     mb->st.rx_wall_us = rbuf->recv_utime;
     mb->st.received++;
     /* a kind this link also publishes is logged once, when sent (memq and
@@ -183,7 +169,7 @@ int wt_lcm_publish(wt_lcm_link *l, wt_lcm_kind kind, const void *msg, int64_t *s
     if (lcm_publish(l->lcm, ch, buf, (unsigned int)n) != 0) return -EIO;
     l->tx_seq[kind] = seq;
     if (seq_out) *seq_out = seq;
-    if (l->log) wt_lcm_log_write_raw(l->log, ch, buf, (size_t)n, wt_lcm_wall_us());
+    if (l->log) wt_lcm_log_write_raw(l->log, ch, buf, (size_t)n, wt_wall_us());
     return 0;
 }
 
@@ -199,7 +185,7 @@ static int wait_readable(wt_lcm_link *l, int64_t deadline_us)
     const int fd = lcm_get_fileno(l->lcm);
     if (fd < 0) return -EIO;
     for (;;) {
-        int64_t left = deadline_us - wt_lcm_mono_us();
+        int64_t left = deadline_us - wt_mono_us();
         if (left < 0) left = 0;
         struct pollfd p = {.fd = fd, .events = POLLIN, .revents = 0};
         const struct timespec ts = {.tv_sec = (time_t)(left / 1000000), .tv_nsec = (long)(left % 1000000) * 1000};
@@ -235,7 +221,7 @@ int wt_lcm_link_poll(wt_lcm_link *l, int64_t timeout_us)
 {
     if (!l || timeout_us < 0) return -EINVAL;
     if (timeout_us > 0) {
-        const int w = wait_readable(l, wt_lcm_mono_us() + timeout_us);
+        const int w = wait_readable(l, wt_mono_us() + timeout_us);
         if (w <= 0) return w;
     }
     return drain(l, WT_LCM_POLL_MAX);
@@ -272,7 +258,7 @@ static int wait_for(wt_lcm_link *l, int64_t deadline_us, bool (*done)(const wt_l
         }
         if (done(l)) return 0;
         /* a steady stream of other messages must not extend the wait */
-        if (wt_lcm_mono_us() >= deadline_us) return -ETIMEDOUT;
+        if (wt_mono_us() >= deadline_us) return -ETIMEDOUT;
         const int w = wait_readable(l, deadline_us);
         if (w < 0) return w;
         if (w == 0) {
@@ -292,7 +278,7 @@ int wt_lcm_lockstep_exchange(wt_lcm_link *l, const wt_lcm_motor_cmd *cmd, wt_lcm
 {
     if (!l || !cmd || !reply || timeout_us < 0 || !(l->rx_mask & WT_LCM_BIT(WT_LCM_JOINT_STATE)))
         return -EINVAL;
-    const int64_t deadline = wt_lcm_mono_us() + timeout_us;
+    const int64_t deadline = wt_mono_us() + timeout_us;
     int64_t k = 0;
     /* Anything already queued answers an older command: handle it first so
      * it cannot be taken for the answer to this one. */
@@ -319,7 +305,7 @@ int wt_lcm_lockstep_exchange(wt_lcm_link *l, const wt_lcm_motor_cmd *cmd, wt_lcm
 int wt_lcm_lockstep_wait_cmd(wt_lcm_link *l, wt_lcm_motor_cmd *cmd, int64_t timeout_us)
 {
     if (!l || !cmd || timeout_us < 0 || !(l->rx_mask & WT_LCM_BIT(WT_LCM_MOTOR_CMD))) return -EINVAL;
-    int st = wait_for(l, wt_lcm_mono_us() + timeout_us, cmd_arrived);
+    int st = wait_for(l, wt_mono_us() + timeout_us, cmd_arrived);
     if (st != 0) return st;
     /* take the newest of what is pending (latest value) */
     st = drain(l, WT_LCM_POLL_MAX);

@@ -5,7 +5,7 @@
  *
  * Users: the controller's back end (hal_lcm.h, `weldtrack ctrl --hal lcm`),
  * the simulator's `--io lcm` mode (host/sim_lcm.h) and the supervisor
- * (host/run_lcm.c). None includes an LCM or OS header: the link is opaque,
+ * (host/run/tr_lcm.c). None includes an LCM or OS header: the link is opaque,
  * messages are the plain structs of wt_lcm_msg.h.
  *
  * URL: any LCM provider URL — `udpm://239.255.76.67:7667?ttl=0` between
@@ -62,6 +62,7 @@
 
 #include <stdint.h>
 
+#include "wt_clock.h" /* rx_mono_us is wt_mono_us(); log event times wt_wall_us() */
 #include "wt_lcm_msg.h"
 
 #ifdef __cplusplus
@@ -173,10 +174,6 @@ void wt_lcm_link_set_log(wt_lcm_link *l, wt_lcm_log *log);
  * poll/select), or -1. */
 int wt_lcm_link_fd(const wt_lcm_link *l);
 
-/* CLOCK_MONOTONIC now, µs (the clock of rx_mono_us). */
-int64_t wt_lcm_mono_us(void);
-/* Wall clock now, µs since the epoch (the clock of log events). */
-int64_t wt_lcm_wall_us(void);
 
 #ifdef __cplusplus
 }

@@ -1,10 +1,11 @@
 /* hal_sim.c — in-process HAL back end over sim/sim.h (hal_sim.h). */
 #include "hal_sim.h"
 
+#include "wt_clock.h"
+
 #include <errno.h>
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 int hal_sim_init(hal_sim_ctx *ctx, wt_sim *sim)
 {
@@ -49,10 +50,7 @@ static int now_ns(void *vctx, uint64_t *t)
 static int perf_ns(void *vctx, uint64_t *t)
 {
     (void)vctx;
-    struct timespec ts;
-    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return -errno;
-    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-    return 0;
+    return wt_clock_read(WT_CLOCK_THREAD_CPU, t);
 }
 
 static int read_sensors(void *vctx, hal_sensors *out)

@@ -4,8 +4,8 @@
 # it on a live bus is tests/can/tests.mk (`make can-vcan-test`).
 
 SOCKETCAN_SRC := hal/socketcan/wt_socketcan.c hal/socketcan/wt_canmsg.c
-# the HAL back end and the simulator's CAN mode need host/ and sim/ too
-HALCAN_SRC    := hal/socketcan/hal_can.c hal/socketcan/sim_can.c
+# the HAL back end (the simulator's CAN mode is host/sim_can.c)
+HALCAN_SRC    := hal/socketcan/hal_can.c
 
 define socketcan_variant
 $(BUILD)/obj/$(1)/hal/socketcan/%.o: hal/socketcan/%.c
@@ -23,11 +23,10 @@ HOST_EXTRA_OBJS      += $(SOCKETCAN_OBJS_rel) $(HALCAN_OBJS_rel)
 HOST_EXTRA_OBJS_asan += $(SOCKETCAN_OBJS_asan) $(HALCAN_OBJS_asan)
 
 # The HAL back end (hal_can.c: `weldtrack ctrl --hal can`), the protocol
-# messages (wt_canmsg.c) and the simulator's CAN mode (sim_can.c: `weldtrack
+# messages (wt_canmsg.c); the simulator's CAN mode (host/sim_can.c: `weldtrack
 # sim --io can`) include the generated codec and host/ headers.
 INC += -Ihal/socketcan
 $(SOCKETCAN_OBJS_rel) $(SOCKETCAN_OBJS_asan) $(HALCAN_OBJS_rel) $(HALCAN_OBJS_asan): $(CAN_GEN_H)
-$(BUILD)/obj/rel/hal/socketcan/sim_can.o $(BUILD)/obj/asan/hal/socketcan/sim_can.o: INC += -Isim -Ihal/sim
 $(BUILD)/obj/rel/tests/unit/test_canmsg.o $(BUILD)/obj/asan/tests/unit/test_canmsg.o: $(CAN_GEN_H)
-# host/run_can.c (the supervisor) packs and unpacks frames too
-$(BUILD)/obj/rel/host/run_can.o $(BUILD)/obj/asan/host/run_can.o: $(CAN_GEN_H)
+# the supervisor's CAN transport and the simulator's CAN mode pack and unpack frames too
+$(foreach v,rel asan,$(BUILD)/obj/$(v)/host/run/tr_can.o $(BUILD)/obj/$(v)/host/sim_can.o): $(CAN_GEN_H)

@@ -9,7 +9,8 @@
 #include <time.h>
 
 #include "job.h"
-#include "runrec.h"
+#include "wt_clock.h"
+#include "wt_hist.h"
 #include "wt_can_db.h"
 #include "wt_canmsg.h"
 #include "wt_ctl.h"
@@ -75,14 +76,7 @@ typedef struct {
     wt_hist late;             /* real time: wake-up lateness */
 } hal_can_ctx;
 
-static uint64_t mono_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-}
-
-static uint64_t ctl_now(const hal_can_ctx *c) { return c->lockstep ? c->t_ns : mono_ns(); }
+static uint64_t ctl_now(const hal_can_ctx *c) { return c->lockstep ? c->t_ns : wt_mono_ns(); }
 
 static void push_cmd(hal_can_ctx *c, hal_cmd_kind k, const struct wt_job *job)
 {
@@ -229,7 +223,7 @@ static int on_frame(hal_can_ctx *c, int i, const wt_can_frame *f, wt_e2e_result 
         if (wt_canmsg_joint_decode(f, &jj, &m) == 0 && jj == j) {
             c->js[j] = m;
             c->fresh[j] = 1;
-            c->rx_mono[j] = mono_ns();
+            c->rx_mono[j] = wt_mono_ns();
             c->overdue[j] = 0;
         } else {
             ++c->range_errors;
@@ -299,7 +293,7 @@ static void tick(hal_can_ctx *c)
     const uint64_t now = ctl_now(c);
     if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS) send_heartbeat(c, now);
     /* the Fault frames' minimum gap is a bus-load bound: wall time */
-    const uint64_t wall = mono_ns();
+    const uint64_t wall = wt_mono_ns();
     if (c->el && (!c->have_emcy_t || wall - c->last_emcy_ns >= HC_EMCY_GAP_NS)) {
         wt_can_frame f;
         if (wt_canmsg_fault_encode(&c->bus, &c->emcy[c->eh], &c->tx_fault, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0)
@@ -374,17 +368,14 @@ static int op_now(void *vc, uint64_t *t)
 static int op_perf(void *vc, uint64_t *t)
 {
     const hal_can_ctx *c = vc;
-    struct timespec ts;
-    if (clock_gettime(c->lockstep ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, &ts) != 0) return -errno;
-    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-    return 0;
+    return wt_clock_read(c->lockstep ? WT_CLOCK_THREAD_CPU : WT_CLOCK_MONO, t);
 }
 
 /* the supervisor heartbeat watchdog's clock */
 static int op_wall(void *vc, uint64_t *t)
 {
     (void)vc;
-    *t = mono_ns();
+    *t = wt_mono_ns();
     return 0;
 }
 
@@ -396,7 +387,7 @@ static int op_read(void *vc, hal_sensors *out)
     const int dr = c->lockstep ? 0 : drain(c, 0);
     ++c->cycles;
     if (!c->lockstep) {
-        const uint64_t now = mono_ns();
+        const uint64_t now = wt_mono_ns();
         for (int j = 0; j < c->n; ++j) {
             if (!c->rx_mono[j]) continue; /* never heard from: the sensor watchdog's business */
             const uint64_t due = c->rx_mono[j] + (uint64_t)(c->overdue[j] + 2) * c->period_ns;
@@ -503,13 +494,13 @@ static int op_wait(void *vc)
     hal_can_ctx *c = vc;
     if (c->lockstep) {
         c->t_ns += c->period_ns;
-        const uint64_t deadline = mono_ns() + (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
+        const uint64_t deadline = wt_mono_ns() + (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
         int got = 0;
         for (;;) {
             int done = 1;
             for (int j = 0; j < c->n; ++j) done &= c->ans[j] >= c->need;
             if (done) return 0;
-            const uint64_t now = mono_ns();
+            const uint64_t now = wt_mono_ns();
             if (now >= deadline) break;
             const int ms = (int)((deadline - now + 999999ull) / 1000000ull);
             const int r = drain(c, ms);
@@ -525,7 +516,7 @@ static int op_wait(void *vc)
         }
         return -ETIMEDOUT;
     }
-    const uint64_t now = mono_ns();
+    const uint64_t now = wt_mono_ns();
     if (!c->next_ns) c->next_ns = now + c->period_ns;
     else c->next_ns += c->period_ns;
     if (now >= c->next_ns + c->period_ns) { /* a whole period already past: skip it */
@@ -535,7 +526,7 @@ static int op_wait(void *vc)
     }
     const struct timespec ts = { (time_t)(c->next_ns / 1000000000ull), (long)(c->next_ns % 1000000000ull) };
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {}
-    const uint64_t woke = mono_ns();
+    const uint64_t woke = wt_mono_ns();
     wt_hist_add(&c->late, woke > c->next_ns ? (double)(woke - c->next_ns) * 1e-3 : 0.0);
     return 0;
 }

@@ -1,6 +1,8 @@
 /* wt_socketcan.c — see wt_socketcan.h. The only file with Linux CAN headers. */
 #include "wt_socketcan.h"
 
+#include "wt_clock.h"
+
 #include <errno.h>
 #include <net/if.h>
 #include <poll.h>
@@ -30,12 +32,7 @@ int wt_can_fd_len_valid(unsigned len)
 
 static uint32_t sat_inc(uint32_t v) { return v == UINT32_MAX ? v : v + 1u; }
 
-static int64_t now_ns(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (int64_t)t.tv_sec * 1000000000 + t.tv_nsec;
-}
+static int64_t now_ns(void) { return (int64_t)wt_mono_ns(); }
 
 int wt_socketcan_open(wt_socketcan *s, const char *ifname, int fd_mode, const wt_socketcan_rx_cfg *rx, int n_rx)
 {

@@ -10,7 +10,7 @@
 #                      one VM boot (or native, in a network namespace)
 
 CANT_DIR := $(BUILD)/tests/can
-CANT_LIBS := $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtfw.a
+CANT_LIBS := $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtproto.a $(BUILD)/lib/libwtfw.a
 CANT_SUPPORT := $(BUILD)/obj/rel/tests/support/wt_test.o
 
 $(BUILD)/obj/rel/tests/can/codec_probe.o $(BUILD)/obj/rel/tests/can/test_socketcan.o \

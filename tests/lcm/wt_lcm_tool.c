@@ -180,7 +180,7 @@ static int cmd_write_log(const char *path, const char *expect, int n)
     if (!ex) return fail(expect, -errno);
     wt_rng g;
     wt_rng_seed(&g, SEED);
-    const int64_t t0 = wt_lcm_wall_us();
+    const int64_t t0 = wt_wall_us();
     for (int i = 0; i < n * WT_LCM_KIND_COUNT; ++i) {
         wt_lcm_kind k;
         wt_lcm_any m;
@@ -311,12 +311,12 @@ static int cmd_ctrl(const char *url, int steps, int timeout_ms, int startup_ms)
     c.n_joints = 6;
     wt_lcm_joint_state js, prev;
     /* start-up: the simulator may not listen yet; retry short exchanges */
-    const int64_t t_start = wt_lcm_mono_us();
+    const int64_t t_start = wt_mono_us();
     for (;;) {
         st = wt_lcm_lockstep_exchange(l, &c, &prev, 50000, NULL);
         if (st == 0) break;
         if (st != -ETIMEDOUT) return fail("exchange", st);
-        if (wt_lcm_mono_us() - t_start > (int64_t)startup_ms * 1000) {
+        if (wt_mono_us() - t_start > (int64_t)startup_ms * 1000) {
             fprintf(stderr, "wt_lcm_tool: ctrl: no simulator answered within %d ms (%s)\n", startup_ms,
                     strerror(ETIMEDOUT));
             return 1;
@@ -327,9 +327,9 @@ static int cmd_ctrl(const char *url, int steps, int timeout_ms, int startup_ms)
     for (int s = 0; s < steps; ++s) {
         for (int i = 0; i < 6; ++i) c.voltage_V[i] = (double)((s * 7 + i * 3) % 23) - 11.0;
         int64_t k;
-        const int64_t t0 = wt_lcm_mono_us();
+        const int64_t t0 = wt_mono_us();
         st = wt_lcm_lockstep_exchange(l, &c, &js, (int64_t)timeout_ms * 1000, &k);
-        rtt[s] = wt_lcm_mono_us() - t0;
+        rtt[s] = wt_mono_us() - t0;
         if (st) {
             fprintf(stderr, "wt_lcm_tool: ctrl: step %d (cmd seq %" PRId64 "): %s\n", s, k, strerror(-st));
             return 1;

@@ -62,7 +62,7 @@ static void test_publish_take(void **state)
         for (int k = 0; k < WT_LCM_KIND_COUNT; ++k) {
             wt_lcm_any got;
             wt_lcm_rx_stats st;
-            const int64_t t0 = wt_lcm_mono_us();
+            const int64_t t0 = wt_mono_us();
             assert_int_equal(wt_lcm_take(l, (wt_lcm_kind)k, &got, &st), 1);
             if (memcmp(&got, &sent[k], wt_lcm_msg_size((wt_lcm_kind)k)) != 0)
                 fail_msg("%s differs after the trip", wt_lcm_kind_name((wt_lcm_kind)k));
@@ -203,19 +203,19 @@ static void test_poll_timeout(void **state)
 {
     (void)state;
     wt_lcm_link *l = open_memq(WT_LCM_ALL_KINDS);
-    int64_t t0 = wt_lcm_mono_us();
+    int64_t t0 = wt_mono_us();
     assert_int_equal(wt_lcm_link_poll(l, 30000), 0);
-    int64_t dt = wt_lcm_mono_us() - t0;
+    int64_t dt = wt_mono_us() - t0;
     assert_true(dt >= 30000 && dt < 530000);
-    t0 = wt_lcm_mono_us();
+    t0 = wt_mono_us();
     assert_int_equal(wt_lcm_link_poll(l, 0), 0);
-    assert_true(wt_lcm_mono_us() - t0 < 500000);
+    assert_true(wt_mono_us() - t0 < 500000);
     wt_lcm_heartbeat hb;
     memset(&hb, 0, sizeof hb);
     assert_int_equal(wt_lcm_publish(l, WT_LCM_HEARTBEAT, &hb, NULL), 0);
-    t0 = wt_lcm_mono_us();
+    t0 = wt_mono_us();
     assert_int_equal(wt_lcm_link_poll(l, 10000000), 1);
-    dt = wt_lcm_mono_us() - t0;
+    dt = wt_mono_us() - t0;
     assert_true(dt < 500000);
     assert_true(wt_lcm_link_fd(l) >= 0);
     wt_lcm_link_close(l);
@@ -308,9 +308,9 @@ static void test_lockstep_exchange(void **state)
 
     /* no answer: -ETIMEDOUT after the timeout (bounds as in test_poll_timeout) */
     r.mode = 2;
-    const int64_t t0 = wt_lcm_mono_us();
+    const int64_t t0 = wt_mono_us();
     assert_int_equal(wt_lcm_lockstep_exchange(l, &c, &js, 20000, NULL), -ETIMEDOUT);
-    const int64_t dt = wt_lcm_mono_us() - t0;
+    const int64_t dt = wt_mono_us() - t0;
     assert_true(dt >= 20000 && dt < 520000);
     assert_int_equal(wt_lcm_lockstep_stats_get(l, &ls), 0);
     assert_int_equal(ls.timeouts, 1);
@@ -375,9 +375,9 @@ static void test_lockstep_flood_bounded(void **state)
     wt_lcm_motor_cmd c;
     memset(&c, 0, sizeof c);
     c.n_joints = 1;
-    const int64_t t0 = wt_lcm_mono_us();
+    const int64_t t0 = wt_mono_us();
     assert_int_equal(wt_lcm_lockstep_exchange(l, &c, &js, 30000, NULL), -ETIMEDOUT);
-    const int64_t dt = wt_lcm_mono_us() - t0;
+    const int64_t dt = wt_mono_us() - t0;
     assert_true(dt >= 30000 && dt < 530000); /* bounds as in test_poll_timeout */
     wt_lcm_lockstep_stats ls;
     wt_lcm_lockstep_stats_get(l, &ls);
@@ -449,7 +449,7 @@ static void test_link_log_tap(void **state)
     enum { N = 40 };
     wt_lcm_kind kinds[N];
     wt_lcm_any sent[N];
-    const int64_t t_start = wt_lcm_wall_us();
+    const int64_t t_start = wt_wall_us();
     const wt_lcm_kind order[] = {WT_LCM_MOTOR_CMD, WT_LCM_JOINT_STATE, WT_LCM_CTRL_STATUS,
                                  WT_LCM_CTRL_CMD, WT_LCM_SETPOINT};
     int64_t seqs[WT_LCM_KIND_COUNT] = {0};
@@ -483,7 +483,7 @@ static void test_link_log_tap(void **state)
         assert_true(ev.utime >= last_t);
         last_t = ev.utime;
     }
-    assert_true(last_t <= wt_lcm_wall_us());
+    assert_true(last_t <= wt_wall_us());
     assert_int_equal(wt_lcm_logr_next(r, &ev), 0);
     wt_lcm_logr_close(r);
     unlink(path);

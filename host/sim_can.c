@@ -3,7 +3,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,23 +10,12 @@
 
 #include "cli.h"
 #include "runrec.h"
+#include "stopsig.h"
 #include "wt_can_db.h"
 #include "wt_canmsg.h"
+#include "wt_clock.h"
+#include "wt_hist.h"
 #include "wt_socketcan.h"
-
-static volatile sig_atomic_t g_stop;
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
-
-static uint64_t mono_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-}
 
 static const char *const kind_names[WT_SIMCAN_KIND_COUNT] = { "flip", "repeat", "jump", "silent", "busoff", "passive" };
 
@@ -225,7 +213,7 @@ static int send_states(simcan *c, uint64_t *mono_sent)
             if (e < 0) cli_err("sim", "--inject %s: sending the error frame failed: %s", kind_names[k], strerror(-e));
         }
     }
-    *mono_sent = mono_ns();
+    *mono_sent = wt_mono_ns();
     if (silent) return 0;
     for (int j = 0; j < c->n; ++j) {
         wt_canmsg_joint m;
@@ -269,7 +257,7 @@ static int period(simcan *c, uint64_t t_start)
     if (c->safe) ++c->safe_periods;
     uint64_t sent;
     const int sr = send_states(c, &sent);
-    const uint64_t t1 = mono_ns();
+    const uint64_t t1 = wt_mono_ns();
     const float us = (float)((double)(t1 - t_start) * 1e-3);
     wt_hist_add(&c->step, us);
     write_truth(c, sent, us);
@@ -307,31 +295,83 @@ static void write_stats(const simcan *c, FILE *f)
                 (unsigned long long)ss.nan_inputs, (unsigned long long)ss.stop_steps);
 }
 
-int wt_simcan_run(wt_sim *s, const wt_robot_desc *d, const wt_simcan_opts *o)
+/* Lockstep: one period per command received, answered at once. */
+static int run_lockstep(simcan *c)
 {
-    static simcan c; /* large (histograms): not on the stack */
-    memset(&c, 0, sizeof c);
-    c.s = s;
-    c.d = d;
-    c.o = o;
-    c.n = d->robot.n;
-    c.period_s = wt_sim_get_config(s)->period_s;
-    c.sock.fd = -1;
+    const uint64_t max_periods = c->o->duration_s > 0 ? (uint64_t)llround(c->o->duration_s / c->period_s) : UINT64_MAX;
+    while (!wt_stopsig() && c->periods < max_periods) {
+        wt_can_frame f;
+        wt_e2e_result r;
+        const int i = wt_socketcan_recv(&c->sock, &f, &r, 200);
+        if (i == -EAGAIN) continue;
+        if (i < 0) {
+            cli_err("sim", "--io can: receive failed: %s", strerror(-i));
+            return WT_EXIT_FAIL;
+        }
+        const uint64_t t0 = wt_mono_ns();
+        on_command(c, &f, r);
+        if (period(c, t0) < 0) return WT_EXIT_FAIL;
+    }
+    return WT_EXIT_OK;
+}
+
+/* Real time: the commands that came in, then the period, on absolute deadlines. */
+static int run_realtime(simcan *c)
+{
+    const uint64_t T = (uint64_t)llround(c->period_s * 1e9);
+    const uint64_t max_periods = c->o->duration_s > 0 ? (uint64_t)llround(c->o->duration_s / c->period_s) : UINT64_MAX;
+    uint64_t next = wt_mono_ns() + T;
+    while (!wt_stopsig() && c->periods < max_periods) {
+        const uint64_t t0 = wt_mono_ns();
+        int got = 0;
+        for (int k = 0; k < 64; ++k) {
+            wt_can_frame f;
+            wt_e2e_result r;
+            if (wt_socketcan_recv(&c->sock, &f, &r, 0) < 0) break;
+            on_command(c, &f, r);
+            got += wt_e2e_usable(r);
+        }
+        c->cmd_ok = got > 0;
+        if (!got && c->have_cmd) {
+            ++c->no_data;
+            wt_socketcan_rx_missed(&c->sock, 0);
+            if (wt_socketcan_rx_state(&c->sock, 0)->tripped && !c->safe) go_safe(c);
+        }
+        if (period(c, t0) < 0) return WT_EXIT_FAIL;
+        uint64_t now = wt_mono_ns();
+        if (now >= next + T) { /* could not even start within the slot: skip */
+            const uint64_t k = (now - next) / T;
+            c->rt_missed += k;
+            next += k * T;
+        }
+        const struct timespec ts = { (time_t)(next / 1000000000ull), (long)(next % 1000000000ull) };
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR && !wt_stopsig()) {}
+        now = wt_mono_ns();
+        wt_hist_add(&c->late, now > next ? (double)(now - next) * 1e-3 : 0.0);
+        next += T;
+    }
+    return WT_EXIT_OK;
+}
+
+/* The socket, the truth file, the drives at rest. 0, or the exit code. */
+static int simcan_open(simcan *c)
+{
+    const wt_simcan_opts *o = c->o;
     if (!o->can_if) {
         cli_err("sim", "--io can needs --can-if IF (e.g. vcan0)");
         return WT_EXIT_USAGE;
     }
-    if (wt_canbus_for(c.n, &c.bus) < 0) {
-        cli_err("sim", "--io can: robot %s has %d joints; the CAN protocol carries 1..%d", d->name, c.n, WT_CANMSG_MAX_JOINTS);
+    if (wt_canbus_for(c->n, &c->bus) < 0) {
+        cli_err("sim", "--io can: robot %s has %d joints; the CAN protocol carries 1..%d", c->d->name, c->n, WT_CANMSG_MAX_JOINTS);
         return WT_EXIT_USAGE;
     }
-    for (int j = 0; j < c.n; ++j) {
-        const wt_motor *m = &d->robot.j[j].motor;
+    for (int j = 0; j < c->n; ++j) {
+        const wt_motor *m = &c->d->robot.j[j].motor;
         const double gear = m->gear != 0.0f ? (double)m->gear : 1.0;
-        c.cps[j] = gear * (double)m->encoder_cpr / (2.0 * M_PI);
+        c->cps[j] = gear * (double)m->encoder_cpr / (2.0 * M_PI);
     }
-    const wt_socketcan_rx_cfg rx = wt_canmsg_rx(c.bus.volt_msg);
-    int rc = wt_socketcan_open(&c.sock, o->can_if, c.bus.fd, &rx, 1);
+    const wt_socketcan_rx_cfg rx = wt_canmsg_rx(c->bus.volt_msg);
+    int rc = wt_socketcan_open(&c->sock, o->can_if, c->bus.fd, &rx, 1);
     if (rc < 0) {
         cli_err("sim", "--can-if %s: %s%s", o->can_if,
                 rc == -ENODEV ? "no such interface" : rc == -EAFNOSUPPORT ? "this kernel has no CAN sockets" :
@@ -339,86 +379,51 @@ int wt_simcan_run(wt_sim *s, const wt_robot_desc *d, const wt_simcan_opts *o)
                 rc == -EAFNOSUPPORT || rc == -ENODEV ? " (run under scripts/vcan-run.sh)" : "");
         return WT_EXIT_FAIL;
     }
-    if (o->truth_path) {
-        rc = wt_truth_create(&c.truth, o->truth_path, c.n, c.period_s);
-        if (rc < 0) {
-            cli_err("sim", "--truth-out %s: %s", o->truth_path, strerror(-rc));
-            wt_socketcan_close(&c.sock);
-            return WT_EXIT_FAIL;
-        }
+    if (o->truth_path && (rc = wt_truth_create(&c->truth, o->truth_path, c->n, c->period_s)) < 0) {
+        cli_err("sim", "--truth-out %s: %s", o->truth_path, strerror(-rc));
+        wt_socketcan_close(&c->sock);
+        return WT_EXIT_FAIL;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    go_safe(&c);
-    c.safe = 0; /* the initial state is the drives' rest, not a trip */
-    write_truth(&c, mono_ns(), 0.0f);
+    go_safe(c);
+    c->safe = 0; /* the initial state is the drives' rest, not a trip */
+    write_truth(c, wt_mono_ns(), 0.0f);
+    return 0;
+}
+
+int wt_simcan_run(wt_sim *s, const wt_robot_desc *d, const wt_simcan_opts *o)
+{
+    simcan *c = calloc(1, sizeof *c); /* large (histograms): not on the stack */
+    if (!c) return WT_EXIT_FAIL;
+    c->s = s;
+    c->d = d;
+    c->o = o;
+    c->n = d->robot.n;
+    c->period_s = wt_sim_get_config(s)->period_s;
+    c->sock.fd = -1;
+    int ex = simcan_open(c);
+    if (ex) {
+        free(c);
+        return ex;
+    }
+    wt_stopsig_install(NULL);
     printf("weldtrack sim --io can: ready on %s (%s, %s, %d joints, period %g s)\n", o->can_if,
-           c.bus.fd ? "CAN FD" : "classic CAN", o->lockstep ? "lockstep" : "real time", c.n, c.period_s);
+           c->bus.fd ? "CAN FD" : "classic CAN", o->lockstep ? "lockstep" : "real time", c->n, c->period_s);
     fflush(stdout);
-    const uint64_t T = (uint64_t)llround(c.period_s * 1e9);
-    const uint64_t max_periods = o->duration_s > 0 ? (uint64_t)llround(o->duration_s / c.period_s) : UINT64_MAX;
-    int ex = WT_EXIT_OK;
-    uint64_t next = mono_ns() + T;
-    while (!g_stop && c.periods < max_periods) {
-        wt_can_frame f;
-        wt_e2e_result r;
-        if (o->lockstep) {
-            const int i = wt_socketcan_recv(&c.sock, &f, &r, 200);
-            if (i == -EAGAIN) continue;
-            if (i < 0) {
-                cli_err("sim", "--io can: receive failed: %s", strerror(-i));
-                ex = WT_EXIT_FAIL;
-                break;
-            }
-            const uint64_t t0 = mono_ns();
-            on_command(&c, &f, r);
-            if (period(&c, t0) < 0) { ex = WT_EXIT_FAIL; break; }
-            continue;
-        }
-        /* real time: the commands that came in, then the period */
-        const uint64_t t0 = mono_ns();
-        int got = 0;
-        for (int k = 0; k < 64; ++k) {
-            const int i = wt_socketcan_recv(&c.sock, &f, &r, 0);
-            if (i < 0) break;
-            on_command(&c, &f, r);
-            got += wt_e2e_usable(r);
-        }
-        c.cmd_ok = got > 0;
-        if (!got && c.have_cmd) {
-            ++c.no_data;
-            wt_socketcan_rx_missed(&c.sock, 0);
-            if (wt_socketcan_rx_state(&c.sock, 0)->tripped && !c.safe) go_safe(&c);
-        }
-        if (period(&c, t0) < 0) { ex = WT_EXIT_FAIL; break; }
-        uint64_t now = mono_ns();
-        if (now >= next + T) { /* could not even start within the slot: skip */
-            const uint64_t k = (now - next) / T;
-            c.rt_missed += k;
-            next += k * T;
-        }
-        const struct timespec ts = { (time_t)(next / 1000000000ull), (long)(next % 1000000000ull) };
-        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR && !g_stop) {}
-        now = mono_ns();
-        wt_hist_add(&c.late, now > next ? (double)(now - next) * 1e-3 : 0.0);
-        next += T;
-    }
-    if (c.truth && fclose(c.truth) != 0) {
+    ex = o->lockstep ? run_lockstep(c) : run_realtime(c);
+    if (c->truth && fclose(c->truth) != 0) {
         cli_err("sim", "--truth-out %s: %s", o->truth_path, strerror(errno));
         ex = WT_EXIT_FAIL;
     }
     if (o->stats_path) {
         FILE *f = fopen(o->stats_path, "w");
         if (f) {
-            write_stats(&c, f);
+            write_stats(c, f);
             fclose(f);
         } else {
             cli_err("sim", "--stats %s: %s", o->stats_path, strerror(errno));
         }
     }
-    wt_socketcan_close(&c.sock);
+    wt_socketcan_close(&c->sock);
+    free(c);
     return ex;
 }
