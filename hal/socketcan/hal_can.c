@@ -20,6 +20,7 @@
 #define HC_MAX_JOBS 16
 #define HC_EMCY_Q 8
 #define HC_HB_NS 10000000ull    /* Heartbeat cycle, 10 ms (the DBC) */
+#define HC_HB_WALL_NS 100000000ull /* ... and at least every 100 ms of wall time */
 #define HC_EMCY_GAP_NS 10000000ull /* Fault frames at least 10 ms apart (GenMsgDelayTime) */
 #define HC_SUP_BIT 0x80u        /* trip_reported: the SupCmd watchdog */
 
@@ -40,6 +41,8 @@ typedef struct {
     uint32_t overdue[WT_CANMSG_MAX_JOINTS];   /* NO_DATA counted since then */
     uint64_t ans[WT_CANMSG_MAX_JOINTS];       /* frames received (any result) */
     uint64_t need;                            /* voltage commands sent */
+    uint64_t sent_ns;                         /* lockstep: when the last one went out (CLOCK_MONOTONIC) */
+    uint64_t slow_ns;                         /* lockstep: the plant's slowest recent answer (decaying max) */
     uint32_t sample_seq;
     int have_sample;
     /* commands */
@@ -57,7 +60,7 @@ typedef struct {
     int have_st;
     wt_ctl_reason rep_reason; /* the (reason, state) last reported with a Fault frame */
     wt_ctl_state_id rep_state;
-    uint64_t last_hb_ns;
+    uint64_t last_hb_ns, last_hb_wall_ns;
     int have_hb, hb_due;
     /* Fault frames */
     wt_canmsg_fault emcy[HC_EMCY_Q];
@@ -284,6 +287,7 @@ static void send_heartbeat(hal_can_ctx *c, uint64_t now)
     if (wt_canmsg_heartbeat_encode(&c->bus, &h, &c->tx_hb, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0) ++c->hb_sent;
     else ++c->tx_errors;
     c->last_hb_ns = now;
+    c->last_hb_wall_ns = wt_mono_ns();
     c->have_hb = 1;
     c->hb_due = 0;
 }
@@ -291,9 +295,12 @@ static void send_heartbeat(hal_can_ctx *c, uint64_t now)
 static void tick(hal_can_ctx *c)
 {
     const uint64_t now = ctl_now(c);
-    if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS) send_heartbeat(c, now);
-    /* the Fault frames' minimum gap is a bus-load bound: wall time */
     const uint64_t wall = wt_mono_ns();
+    /* every 10 ms of the control clock, and in lockstep at least every 100 ms
+     * of wall time (a slow plant must not make the controller look lost) */
+    if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS || wall - c->last_hb_wall_ns >= HC_HB_WALL_NS)
+        send_heartbeat(c, now);
+    /* the Fault frames' minimum gap is a bus-load bound: wall time */
     if (c->el && (!c->have_emcy_t || wall - c->last_emcy_ns >= HC_EMCY_GAP_NS)) {
         wt_can_frame f;
         if (wt_canmsg_fault_encode(&c->bus, &c->emcy[c->eh], &c->tx_fault, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0)
@@ -442,6 +449,7 @@ static int op_write(void *vc, const hal_outputs *o)
         return rc;
     }
     ++c->need;
+    c->sent_ns = wt_mono_ns();
     tick(c);
     if (c->bus_reported & WT_CAN_FAULT_SEVERE) return -ENETDOWN;
     return 0;
@@ -489,17 +497,34 @@ static int op_status(void *vc, const struct wt_ctl_status *st)
     return 0;
 }
 
+/* Lockstep: how long to wait for the plant's answer. A plant slower than
+ * the fixed minimum (an emulated guest on a loaded host answers in up to
+ * ~0.6 s) must not look silent: a late answer after a timeout would
+ * otherwise be taken for the next command's, one period behind for good. */
+static uint64_t lockstep_timeout_ns(const hal_can_ctx *c)
+{
+    const uint64_t lo = (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
+    const uint64_t hi = (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MAX_MS * 1000000ull;
+    const uint64_t t = 8u * c->slow_ns;
+    return t < lo ? lo : t > hi ? hi : t;
+}
+
 static int op_wait(void *vc)
 {
     hal_can_ctx *c = vc;
     if (c->lockstep) {
         c->t_ns += c->period_ns;
-        const uint64_t deadline = wt_mono_ns() + (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
+        const uint64_t deadline = c->sent_ns + lockstep_timeout_ns(c);
         int got = 0;
         for (;;) {
             int done = 1;
             for (int j = 0; j < c->n; ++j) done &= c->ans[j] >= c->need;
-            if (done) return 0;
+            if (done) {
+                const uint64_t dt = wt_mono_ns() - c->sent_ns;
+                c->slow_ns -= c->slow_ns / 64u; /* forgets a slow spell within a few hundred exchanges */
+                if (dt > c->slow_ns) c->slow_ns = dt;
+                return 0;
+            }
             const uint64_t now = wt_mono_ns();
             if (now >= deadline) break;
             const int ms = (int)((deadline - now + 999999ull) / 1000000ull);

@@ -40,7 +40,8 @@
  * Sends:
  *  - VoltageCmd every cycle (write_outputs): every joint's voltage, the
  *    brake bits, ArcOn, DriveEnable = any brake released;
- *  - Heartbeat every 10 ms of the control clock and at once on a state
+ *  - Heartbeat every 10 ms of the control clock (and at least every 100 ms
+ *    of wall time: in lockstep with a slow plant) and at once on a state
  *    change: state, CommandAck, job, latched fault code (in FAULT), arc,
  *    saturation, CommLost (an E2E watchdog tripped), progress;
  *  - Fault (EMCY) for every fault, abort and refusal of the controller
@@ -50,9 +51,12 @@
  *    a bus-load bound). Detail: the DBC's comment on Fault.Detail.
  *
  * Clocks (host/ctrl_backend.h): lockstep — now_ns advances one period per
- * cycle; wait_period waits (at most 100 ms wall) until every joint has
- * answered every voltage command sent (a frame of any classification is an
- * answer), then returns; a timeout returns -ETIMEDOUT after counting the
+ * cycle; wait_period waits until every joint has answered every voltage
+ * command sent (a frame of any classification is an answer), then returns:
+ * the longer of 100 ms of wall time from the command and 8 times the
+ * plant's slowest recent answer (a decaying maximum), at most 2 s, so a slow
+ * plant (an emulated guest on a loaded host) is not taken for a silent one; a timeout
+ * returns -ETIMEDOUT after counting the
  * missing joints as NO_DATA, and if some answers came, forgives the rest (a
  * lost command must not stall every later exchange). Real time — now_ns is
  * CLOCK_MONOTONIC; wait_period sleeps to the next period boundary; a
@@ -83,7 +87,8 @@
 extern "C" {
 #endif
 
-#define HAL_CAN_LOCKSTEP_TIMEOUT_MS 100 /* lockstep: wall-clock wait for the plant's answer */
+#define HAL_CAN_LOCKSTEP_TIMEOUT_MS 100      /* lockstep: wall-clock wait for the plant's answer, at least ... */
+#define HAL_CAN_LOCKSTEP_TIMEOUT_MAX_MS 2000 /* ... and 8 x its slowest recent answer up to this */
 
 /* The ctrl_backend entry points (host/ctrl_backends.c). */
 int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err, size_t errlen);
