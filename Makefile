@@ -59,7 +59,7 @@ objs = $(patsubst %.c,$(BUILD)/obj/$(1)/%.o,$(filter %.c,$(2))) \
 # the rules below expand the lists above.
 include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk proto/*.mk tests/*/tests.mk))
 
-.PHONY: paper all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
+.PHONY: paper all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols include-check
 .DEFAULT_GOAL := all
 
 # ---------------------------------------------------------------- generated
@@ -114,11 +114,16 @@ $(BUILD)/lib/libwthost-asan.a: $(HOST_OBJS_asan)
 
 LIBS_rel  = $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtfw.a
 LIBS_asan = $(BUILD)/lib/libwthost-asan.a $(BUILD)/lib/libwtfw-asan.a
+# The link line in the layers' order (docs/architecture.md): host, then what
+# the fragments add (HAL back ends, protocols, generated code, the simulator),
+# then the firmware; each only needs what comes after it, so no --start-group.
+LINK_rel  = $(BUILD)/lib/libwthost.a $(HOST_EXTRA_OBJS) $(BUILD)/lib/libwtfw.a
+LINK_asan = $(BUILD)/lib/libwthost-asan.a $(HOST_EXTRA_OBJS_asan) $(BUILD)/lib/libwtfw-asan.a
 
 # ---------------------------------------------------------------- programs
 $(BUILD)/bin/weldtrack: $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_rel)
 	@mkdir -p $(@D)
-	$(CXX) $(OPT) -o $@ $(BUILD)/obj/rel/host/main.o -Wl,--start-group $(HOST_EXTRA_OBJS) $(LIBS_rel) -Wl,--end-group $(HOST_EXTRA_LIBS) -lm -lpthread
+	$(CXX) $(OPT) -o $@ $(BUILD)/obj/rel/host/main.o $(LINK_rel) $(HOST_EXTRA_LIBS) -lm -lpthread
 
 ALL_TARGETS += $(BUILD)/bin/weldtrack
 
@@ -130,10 +135,10 @@ UNIT_BINS_asan := $(addprefix $(BUILD)/asan/tests/,$(UNIT_NAMES))
 define unit_rule
 $(BUILD)/tests/$(1): $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(LIBS_rel) $$(HOST_EXTRA_OBJS)
 	@mkdir -p $$(@D)
-	$$(CXX) $$(OPT) -o $$@ $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) -Wl,--start-group $$(HOST_EXTRA_OBJS) $$(LIBS_rel) -Wl,--end-group $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+	$$(CXX) $$(OPT) -o $$@ $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(LINK_rel) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
 $(BUILD)/asan/tests/$(1): $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(LIBS_asan) $$(HOST_EXTRA_OBJS_asan)
 	@mkdir -p $$(@D)
-	$$(CXX) $$(SAN) -o $$@ $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) -Wl,--start-group $$(HOST_EXTRA_OBJS_asan) $$(LIBS_asan) -Wl,--end-group $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+	$$(CXX) $$(SAN) -o $$@ $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(LINK_asan) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
 endef
 $(foreach t,$(UNIT_C) $(UNIT_CXX),$(eval $(call unit_rule,$(notdir $(basename $(t))),$(t))))
 
@@ -159,6 +164,13 @@ cli-tests: $(BUILD)/bin/weldtrack
 	  WELDTRACK=$(CURDIR)/$(BUILD)/bin/weldtrack BUILD=$(BUILD) bash $$t || fails="$$fails $$t"; done; \
 	if [ -n "$$fails" ]; then echo "FAILED:$$fails"; exit 1; else echo "all $(words $(CLI_TESTS)) command-line tests passed"; fi
 
+# The folders depend only downward (docs/architecture.md): every include
+# checked against the layers' rules, and the checker against a tree of its own.
+.PHONY: include-check
+include-check:
+	$(PYTHON) scripts/check-includes.py --self-test
+	$(PYTHON) scripts/check-includes.py .
+
 # The firmware must not allocate or do stdio: check the objects, not the sources.
 fw-symbols: $(FW_OBJS_rel)
 	scripts/check-fw-symbols.sh $(FW_OBJS_rel)
@@ -177,6 +189,7 @@ test: deps-check
 	$(MAKE) --no-print-directory all
 	$(MAKE) --no-print-directory firmware-arm
 	$(MAKE) --no-print-directory fw-symbols
+	$(MAKE) --no-print-directory include-check
 	$(MAKE) --no-print-directory unit
 	$(MAKE) --no-print-directory unit-asan
 	$(MAKE) --no-print-directory cli-tests

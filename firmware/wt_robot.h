@@ -101,6 +101,18 @@ typedef struct {
  * 3-axis RTT tracks (x, y, z); a 6-axis arm tracks the full pose. The host fills
  * these from the robot file (key `task`). */
 
+/* A robot as a robot file describes it: the model and the names the file
+ * gives its parts (for messages: the firmware never reads them). Filled by
+ * the host's robot-file parser (host/robotfile.h); the simulator and the
+ * HAL back ends take it as it is. */
+#define WT_NAME_MAX 32
+typedef struct wt_robot_desc {
+    char name[WT_NAME_MAX];                        /* `robot NAME` */
+    char joint_name[WT_MAX_JOINTS][WT_NAME_MAX];   /* optional, default "q1".."q6" */
+    int joint_line[WT_MAX_JOINTS];                 /* line of each `joint`, for messages */
+    wt_robot robot;
+} wt_robot_desc;
+
 /* Check every invariant above (n range, finite numbers, limits ordered,
  * home inside limits, rigid base/tool, inertia PSD, motor constants sane).
  * O(n). Returns WT_OK, WT_E_NONFINITE or WT_E_ARG; *bad_joint (may be NULL)

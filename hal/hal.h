@@ -21,6 +21,7 @@
 #ifndef WT_HAL_H
 #define WT_HAL_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "wt_robot.h"
@@ -113,6 +114,30 @@ typedef struct {
     const hal_ops *ops;
     void *ctx;
 } hal_t;
+
+/* ---------------------------------------------------------------- jobs
+ * How a network back end turns the job message a supervisor sent (the
+ * bytes of proto/common/wt_jobmsg.h: LCM carries them in START, CAN in a
+ * segmented transfer) into a firmware job without knowing how a seam is
+ * parsed or traced: the program that opens the back end provides the
+ * preparation (on the host, `weldtrack ctrl`: host/ctrl_jobs.h; on a drive
+ * controller, its own). A back end whose source has no prepare refuses
+ * every START that carries a job. */
+typedef struct {
+    /* Prepare the job message msg[0..len) into slot (0..slots-1): 0 with
+     * *job (owned by the source, valid until that slot is prepared again);
+     * or -1 with *reason (a wt_ctl_reason: WT_R_BAD_JOB for a message that
+     * is corrupted, malformed or invalid, WT_R_UNREACHABLE) and a one-line
+     * text. May take long (the seam is traced and the whole seam's reach
+     * checked): a back end calls it outside the control cycle (wait_period),
+     * and never for the slot of the job the controller is running. */
+    int (*prepare)(void *user, int slot, const uint8_t *msg, size_t len, const struct wt_job **job, int *reason,
+                   char *text, size_t textlen);
+    /* The job prepared (or preloaded) in slot, or NULL. May be NULL. */
+    const struct wt_job *(*get)(void *user, int slot);
+    void *user;
+    int slots;               /* slots the source keeps, >= 1 */
+} hal_job_source;
 
 #ifdef __cplusplus
 }

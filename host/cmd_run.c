@@ -16,7 +16,8 @@ static void help(FILE *f)
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL] [--json] [--quiet]\n"
+            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL [--remote]]\n"
+            "                     [--json] [--quiet]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
@@ -30,6 +31,8 @@ static void help(FILE *f)
             "                     exists (vcan: scripts/vcan-run.sh; docs/can.md)\n"
             "  --lcm-url URL      lcm: use this URL on this machine's network instead of a private\n"
             "                     network namespace (to watch the run with `make spy LCM_URL=...`)\n"
+            "  --remote           lcm: the controller and the simulator already run on that network\n"
+            "                     (other machines: docs/lcm.md, \"Across machines\"): start nothing, supervise\n"
             "  --can-if IF        can: the interface (default $WT_CAN_IF or vcan0; FD robots $WT_CANFD_IF or vcan1)\n"
             "  --realtime         can: both processes paced by the wall clock (default: lockstep)\n"
             "  --can-dir DIR      can: keep the controller's record, the simulator's truth, both\n"
@@ -38,7 +41,8 @@ static void help(FILE *f)
             "  --duration T       stop the weld after T s of simulated time (default: the whole seam)\n"
             "  --out DIR          write DIR/run.csv (every cycle), DIR/run.lcmlog and PNG plots\n"
             "  --log FILE         write an LCM log (lcm-logplayer replays it); over LCM: every\n"
-            "                     message on the bus, as lcm-logger records it\n"
+            "                     message on the bus, as lcm-logger records it; over CAN: every\n"
+            "                     frame on the bus, as `candump -L` writes it (canplayer replays it)\n"
             "  --model-ee-mass X  off: leave the torch mass out of the controller's model (the\n"
             "                     simulator keeps it), to measure the paper's point (default on)\n"
             "  --force N          force mode (two-axis Cartesian robot, e.g. pp_gantry): press the\n"
@@ -98,6 +102,7 @@ int cmd_run(int argc, char **argv)
         if (!strcmp(a, "--json")) { o.json = 1; continue; }
         if (!strcmp(a, "--quiet")) { o.quiet = 1; continue; }
         if (!strcmp(a, "--realtime")) { o.realtime = 1; continue; }
+        if (!strcmp(a, "--remote")) { o.lcm_remote = 1; continue; }
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
@@ -172,14 +177,8 @@ int cmd_run(int argc, char **argv)
     const int can = !strcmp(o.transport->name, "can");
     if (!can && (o.can_if || o.can_dir || o.n_can_inject || o.realtime))
         return usage(NULL, &o, "--can-if, --can-dir, --can-inject and --realtime need --transport can");
-    if (can) {
-        /* the controller process preloads the job from a seam spec (--job SPEC) */
-        const char *bad = o.job.seam_file ? "--seam-file" : o.job.weave_spec ? "--weave" : o.job.torch_spec ? "--torch"
-                        : o.job.force_mode ? "--force" : o.log_path ? "--log" : o.out_dir ? "--out" : NULL;
-        if (bad)
-            return usage(NULL, &o, "--transport can: %s is not supported (the controller preloads the job as --job SPEC: "
-                                   "a --seam with the robot's defaults; see docs/can.md)", bad);
-    }
+    if (o.lcm_remote && (strcmp(o.transport->name, "lcm") || !o.lcm_url))
+        return usage(NULL, &o, "--remote needs --transport lcm and --lcm-url URL (the network the controller is on)");
     wt_robot_desc d;
     if (cli_load_robot("run", name, file, &d)) {
         wt_run_print_refusal(NULL, &o, "refused", "the robot could not be loaded (see stderr)", NAN);

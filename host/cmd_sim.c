@@ -11,6 +11,8 @@
 #include <string.h>
 
 #include "cli.h"
+#include "job.h"
+#include "job_sim.h"
 #include "sim.h"
 #include "sim_can.h"
 #include "sim_lcm.h"
@@ -31,6 +33,7 @@ typedef struct {
     /* --io can (sim_can.h); --lockstep/--realtime shared */
     const char *can_if, *truth_out, *stats_out;
     const char *inject[WT_SIMCAN_MAX_INJECT];
+    wt_simcan_inject inj[WT_SIMCAN_MAX_INJECT]; /* parsed, once the robot is known */
     int n_inject, duration_given;
 } sim_opts;
 
@@ -93,7 +96,7 @@ static void help(FILE *f)
                "  --lcm-url URL    lcm: the LCM URL (default LCM's: udpm://239.255.76.67:7667?ttl=0)\n"
                "  --lockstep       lcm, can: advance one period per motor command, answer each (default)\n"
                "  --realtime       lcm, can: run on the wall clock, send the joint state every period\n"
-               "  --workpiece SPEC lcm: the force-mode edge, a 'curve ...' seam spec placed like the job's\n"
+               "  --workpiece SPEC lcm, can: the force-mode edge, a 'curve ...' seam spec placed like the job's\n"
                "  --idle-timeout S lcm, lockstep: exit after S s without a command (default 30)\n"
                "  --verbose        lcm: message counters on stderr at exit\n"
                "  --can-if IF      can: the interface (vcan0 classic for <= 3 joints, an FD one for more)\n"
@@ -268,7 +271,7 @@ static int run_lcm(sim_ctx *c)
     /* the arm waits on its brakes for the controller's first command
      * (unless --brakes says otherwise), as a powered-down arm does */
     if (!c->o->brakes && wt_sim_set_brakes(c->s, (1u << c->d->robot.n) - 1u)) return WT_EXIT_FAIL;
-    const wt_sim_lcm_opts lo = { c->o->lcm_url, c->o->realtime, c->o->idle_s, c->o->workpiece, c->o->verbose };
+    const wt_sim_lcm_opts lo = { c->o->lcm_url, c->o->realtime, c->o->idle_s, c->o->verbose };
     return wt_sim_lcm_run(c->s, c->d, &lo);
 }
 
@@ -282,15 +285,35 @@ static int run_can(sim_ctx *c)
     so.truth_path = o->truth_out;
     so.stats_path = o->stats_out;
     so.duration_s = o->duration_given ? o->duration_s : 0;
-    for (int i = 0; i < o->n_inject; ++i) {
-        char err[256];
-        if (wt_simcan_parse_inject(o->inject[i], c->d->robot.n, &so.inj[i], err, sizeof err)) {
-            cli_err("sim", "%s", err);
-            return WT_EXIT_USAGE;
-        }
-    }
+    memcpy(so.inj, o->inj, sizeof so.inj);
     so.ninj = o->n_inject;
     return wt_simcan_run(c->s, c->d, &so); /* the drives start safe: 0 V, brakes */
+}
+
+/* --workpiece SPEC: the force-mode edge, prepared like the job's, installed
+ * in the sim (which calls back into *wp: freed after the sim). */
+static int workpiece(wt_sim *s, const wt_robot_desc *d, const char *spec, wt_host_job **wp)
+{
+    *wp = calloc(1, sizeof **wp);
+    if (!*wp) return WT_EXIT_FAIL;
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = spec;
+    a.speed_m_s = 0.01;
+    char err[1024];
+    if (wt_host_job_prepare(*wp, d, &a, err, sizeof err)) {
+        cli_err("sim", "--workpiece: %s", err);
+        return WT_EXIT_USAGE;
+    }
+    if ((*wp)->spec.def.kind != WT_SEAM_CURVE) {
+        cli_err("sim", "--workpiece: the edge is a planar curve ('curve shape=...'), not a %s", (*wp)->spec.kind);
+        return WT_EXIT_USAGE;
+    }
+    if (wt_host_job_sim_edge(s, *wp) < 0) {
+        cli_err("sim", "--workpiece: the simulator refused the edge");
+        return WT_EXIT_FAIL;
+    }
+    return WT_EXIT_OK;
 }
 
 static int want_value(const char *a, int i, int argc)
@@ -397,6 +420,18 @@ int cmd_sim(int argc, char **argv)
     wt_robot_desc d;
     if (cli_load_robot("sim", o.robot, o.robot_file, &d)) return WT_EXIT_USAGE;
     const int n = d.robot.n;
+    /* bus faults: only the CAN mode injects them; every spec checked before the sim is built */
+    for (int i = 0; i < o.n_inject; ++i) {
+        char err[256];
+        if (strcmp(mode->name, "can")) {
+            cli_err("sim", "--inject %s: only with --io can (a fault the simulated drives put on the bus)", o.inject[i]);
+            return WT_EXIT_USAGE;
+        }
+        if (wt_simcan_parse_inject(o.inject[i], n, &o.inj[i], err, sizeof err)) {
+            cli_err("sim", "%s", err);
+            return WT_EXIT_USAGE;
+        }
+    }
     sim_ctx c;
     memset(&c, 0, sizeof c);
     c.o = &o;
@@ -444,7 +479,13 @@ int cmd_sim(int argc, char **argv)
         wt_sim_destroy(c.s);
         return WT_EXIT_FAIL;
     }
-    const int ex = mode->run(&c);
+    wt_host_job *wp = NULL;
+    int ex = o.workpiece ? workpiece(c.s, &d, o.workpiece, &wp) : WT_EXIT_OK;
+    if (ex == WT_EXIT_OK) ex = mode->run(&c);
     wt_sim_destroy(c.s);
+    if (wp) { /* after the sim: its curve callback read it */
+        wt_host_job_free(wp);
+        free(wp);
+    }
     return ex;
 }

@@ -10,9 +10,12 @@
  * until SIGINT/SIGTERM (then one last cycle with 0 V and brakes is written
  * through write_outputs, and close() is called).
  *
- * A back end gets the prepared robot and options; it owns the job storage
- * for START commands (seam specs parsed with host/job.h). Clock rules the
- * back ends follow (docs/controller.md):
+ * A back end gets the prepared robot and options, and the jobs as a
+ * hal_job_source (host/ctrl_jobs.h: the job messages a supervisor sends are
+ * prepared there, `--job SPEC` preloaded there). The HAL back ends
+ * themselves include nothing of host/: the entries of the table below
+ * (host/ctrl_backends.c) adapt these options to each back end's own
+ * configuration. Clock rules the back ends follow (docs/controller.md):
  *  - lockstep: now_ns() advances by exactly one period per cycle (the
  *    controller's own clock), wait_period() exchanges the cycle's outputs
  *    for the plant's next sample with a bounded wall-clock timeout; a silent
@@ -43,11 +46,9 @@ typedef struct {
     int lockstep;              /* 1: lockstep with the plant, 0: real time */
     const char *lcm_url;       /* --lcm-url (NULL: default) */
     const char *can_if;        /* --can-if (e.g. vcan0) */
-    const char *const *jobs;   /* --job SPEC ... (CAN: START refers to these by index) */
-    int njobs;
-    double speed_m_s;          /* default travel speed for --job entries */
     const char *stats_path;    /* --stats FILE: the back end's link statistics at close (NULL: none) */
     int verbose;
+    hal_job_source jobs;       /* START's jobs (host/ctrl_jobs.h) */
 } wt_ctrl_opts;
 
 typedef struct {

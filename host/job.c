@@ -1,6 +1,7 @@
 /* job.c — weld jobs prepared on the host (job.h). */
 #include "job.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +9,7 @@
 
 #include "cli.h"
 #include "wt_ik.h"
+#include "wt_jobmsg.h"
 
 /* "work=DEG travel=DEG" */
 static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
@@ -45,6 +47,101 @@ static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
     return 0;
 }
 
+/* The seam text the job came with: --seam SPEC, or the seam file's text. */
+static int set_text(wt_host_job *hj, const wt_job_args *a, char *err, size_t errlen)
+{
+    if (a->seam_spec) {
+        hj->spec_text = strdup(a->seam_spec);
+        if (!hj->spec_text) { snprintf(err, errlen, "out of memory"); return -1; }
+        return 0;
+    }
+    hj->spec_text = wt_seamspec_read(a->seam_file, err, errlen);
+    return hj->spec_text ? 0 : -1;
+}
+
+/* The seam traced into a table of its own. */
+static int trace(wt_host_job *hj, char *err, size_t errlen)
+{
+    char e2[600];
+    hj->cap = 1u << 16;
+    hj->table = malloc(hj->cap * sizeof *hj->table);
+    if (!hj->table) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (wt_seamspec_init_f32(&hj->spec, &hj->seam, hj->table, hj->cap, e2, sizeof e2)) {
+        snprintf(err, errlen, "seam: %s", e2);
+        return -1;
+    }
+    return 0;
+}
+
+/* The job's length, the 10 h bound, force mode's edge, the time law. */
+static int finish_job(wt_host_job *hj, char *err, size_t errlen)
+{
+    wt_job *j = &hj->job;
+    const double v = j->travel.v_m_s;
+    if (j->overlap_m > 0.0f && !wt_seam_is_closed_f32(&hj->seam)) {
+        snprintf(err, errlen, "--overlap %g: only a closed seam can be welded past its start", (double)j->overlap_m);
+        return -1;
+    }
+    hj->length_m = wt_seam_length_f32(&hj->seam);
+    /* a job is a weld, not a lifetime: 10 h at the programmed speed at most
+     * (this also bounds the reach check's sampling and the run's records) */
+    if (!(hj->length_m / v <= 36000.0)) {
+        snprintf(err, errlen, "seam: %.6g m at %g m/s would take %.3g h: more than 10 h (check turns=, length=)",
+                 hj->length_m, v, hj->length_m / v / 3600.0);
+        return -1;
+    }
+    if (j->force_mode) {
+        if (hj->spec.def.kind != WT_SEAM_CURVE) {
+            snprintf(err, errlen, "--force: force mode tracks a workpiece edge given as a planar curve "
+                                  "(--seam 'curve shape=...'), not a %s", hj->spec.kind);
+            return -1;
+        }
+        return 0;
+    }
+    wt_travel_f32 tr;
+    if (wt_travel_plan_seam_f32(&tr, &j->travel, &hj->seam, j->overlap_m) != WT_OK) {
+        snprintf(err, errlen, "cannot plan the travel along the seam (speed %g m/s)", v);
+        return -1;
+    }
+    hj->duration_s = tr.total_s;
+    return 0;
+}
+
+/* The firmware job's fields from the command line's arguments. */
+static int job_fields(wt_host_job *hj, const wt_job_args *a, char *err, size_t errlen)
+{
+    wt_job *j = &hj->job;
+    memset(j, 0, sizeof *j);
+    j->travel.v_m_s = (float)a->speed_m_s;
+    j->travel.a_m_s2 = (float)(a->accel_m_s2 > 0 ? a->accel_m_s2 : 0.1);
+    j->travel.j_m_s3 = (float)(a->jerk_m_s3 > 0 ? a->jerk_m_s3 : 1.0);
+    j->overlap_m = (float)(a->overlap_m > 0 ? a->overlap_m : 0.0);
+    j->torch = hj->spec.torch32;
+    j->weave.shape = WT_WEAVE_NONE;
+    if (a->weave_spec) {
+        char e2[600];
+        wt_weave_cfg_f64 w64;
+        if (wt_weavespec_parse(a->weave_spec, a->speed_m_s, &w64, &j->weave, e2, sizeof e2)) {
+            snprintf(err, errlen, "--weave: %s", e2);
+            return -1;
+        }
+    }
+    if (!a->force_mode) return 0;
+    if (!(a->force_N > 0.0) || !(a->force_N < 1000.0)) {
+        snprintf(err, errlen, "--force %g: must be in (0, 1000) N", a->force_N);
+        return -1;
+    }
+    j->force_mode = 1;
+    wt_contact_params_default(&j->contact);
+    j->contact.N_pr_N = (float)a->force_N;
+    j->contact.v_pr_m_s = (float)a->speed_m_s;
+    j->contact.N_max_N = (float)(4.0 * a->force_N + 20.0);
+    j->contact.coulomb_ref = 1; /* friction feed-forward from the reference rate */
+    j->standoff_m = 0.005f;
+    j->clearance_m = 0.03f;
+    return 0;
+}
+
 int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_args *a, char *err, size_t errlen)
 {
     memset(hj, 0, sizeof *hj);
@@ -56,82 +153,96 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
         snprintf(err, errlen, "--speed %g: must be in (0, 2] m/s", a->speed_m_s);
         return -1;
     }
+    if (set_text(hj, a, err, errlen)) return -1;
     char e2[600];
-    const int rc = a->seam_spec ? wt_seamspec_parse(a->seam_spec, NULL, &hj->spec, e2, sizeof e2)
-                                : wt_seamspec_load(a->seam_file, &hj->spec, e2, sizeof e2);
-    if (rc) {
+    if (wt_seamspec_parse(hj->spec_text, a->seam_file, &hj->spec, e2, sizeof e2)) {
         snprintf(err, errlen, "%s%s", a->seam_spec ? "--seam: " : "", e2);
+        wt_host_job_free(hj);
         return -1;
     }
-    if (a->torch_spec && parse_torch(a->torch_spec, &hj->spec, err, errlen)) return -1;
+    if ((a->torch_spec && parse_torch(a->torch_spec, &hj->spec, err, errlen)) || job_fields(hj, a, err, errlen)) {
+        wt_host_job_free(hj);
+        return -1;
+    }
     wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
-    hj->cap = 1u << 16;
-    hj->table = malloc(hj->cap * sizeof *hj->table);
-    if (!hj->table) { snprintf(err, errlen, "out of memory"); return -1; }
-    if (wt_seamspec_init_f32(&hj->spec, &hj->seam, hj->table, hj->cap, e2, sizeof e2)) {
-        snprintf(err, errlen, "seam: %s", e2);
+    if (trace(hj, err, errlen)) {
         wt_host_job_free(hj);
         return -1;
     }
-    wt_job *j = &hj->job;
-    memset(j, 0, sizeof *j);
-    j->seam = &hj->seam;
-    j->travel.v_m_s = (float)a->speed_m_s;
-    j->travel.a_m_s2 = (float)(a->accel_m_s2 > 0 ? a->accel_m_s2 : 0.1);
-    j->travel.j_m_s3 = (float)(a->jerk_m_s3 > 0 ? a->jerk_m_s3 : 1.0);
-    j->overlap_m = (float)(a->overlap_m > 0 ? a->overlap_m : 0.0);
-    if (j->overlap_m > 0.0f && !wt_seam_is_closed_f32(&hj->seam)) {
-        snprintf(err, errlen, "--overlap %g: only a closed seam can be welded past its start", a->overlap_m);
+    hj->job.seam = &hj->seam;
+    if (finish_job(hj, err, errlen)) {
         wt_host_job_free(hj);
         return -1;
     }
-    j->torch = hj->spec.torch32;
-    j->weave.shape = WT_WEAVE_NONE;
-    if (a->weave_spec) {
-        wt_weave_cfg_f64 w64;
-        if (wt_weavespec_parse(a->weave_spec, a->speed_m_s, &w64, &j->weave, e2, sizeof e2)) {
-            snprintf(err, errlen, "--weave: %s", e2);
-            wt_host_job_free(hj);
-            return -1;
-        }
+    return 0;
+}
+
+int wt_host_job_encode(const wt_host_job *hj, uint8_t *buf, size_t cap, char *err, size_t errlen)
+{
+    wt_jobmsg m;
+    memset(&m, 0, sizeof m);
+    m.seam_text = hj->spec_text;
+    m.seam_len = hj->spec_text ? strlen(hj->spec_text) : 0;
+    memcpy(m.place, hj->spec.def.place, sizeof m.place);
+    m.has_place = 1;
+    m.job = hj->job;
+    m.job.seam = NULL;
+    const int n = wt_jobmsg_encode(&m, buf, cap);
+    if (n < 0)
+        snprintf(err, errlen, "the job does not fit a job message (%s)",
+                 n == -ENOSPC ? "too long" : m.seam_len > (size_t)WT_JOBMSG_SEAM_MAX ? "the seam text is over 64 KiB" : "invalid");
+    return n < 0 ? -1 : n;
+}
+
+/* A refused job message's reason, one line. */
+static void msg_error(int rc, const wt_jobmsg_err *e, char *err, size_t errlen)
+{
+    const char *kind = rc == -EILSEQ ? " (corrupted)" : "";
+    if (e->field)
+        snprintf(err, errlen, "job message: %s %s = %g: %s", e->section, e->field, e->value, e->what);
+    else if (e->section)
+        snprintf(err, errlen, "job message: %s: %s", e->section, e->what);
+    else
+        snprintf(err, errlen, "job message: %s%s", e->what ? e->what : "invalid", kind);
+}
+
+int wt_host_job_from_msg(wt_host_job *hj, const wt_robot_desc *rd, const uint8_t *msg, size_t len, char *err,
+                         size_t errlen)
+{
+    memset(hj, 0, sizeof *hj);
+    wt_jobmsg m;
+    wt_jobmsg_err e;
+    memset(&e, 0, sizeof e);
+    const int rc = wt_jobmsg_decode(msg, len, &m, &e);
+    if (rc < 0) {
+        msg_error(rc, &e, err, errlen);
+        return -1;
     }
-    hj->length_m = wt_seam_length_f32(&hj->seam);
-    /* a job is a weld, not a lifetime: 10 h at the programmed speed at most
-     * (this also bounds the reach check's sampling and the run's records) */
-    if (!(hj->length_m / a->speed_m_s <= 36000.0)) {
-        snprintf(err, errlen, "seam: %.6g m at %g m/s would take %.3g h: more than 10 h (check turns=, length=)",
-                 hj->length_m, a->speed_m_s, hj->length_m / a->speed_m_s / 3600.0);
+    hj->spec_text = strndup(m.seam_text, m.seam_len);
+    if (!hj->spec_text) { snprintf(err, errlen, "out of memory"); return -1; }
+    char e2[600];
+    if (wt_seamspec_parse(hj->spec_text, NULL, &hj->spec, e2, sizeof e2)) {
+        snprintf(err, errlen, "--seam: %s", e2);
         wt_host_job_free(hj);
         return -1;
     }
-    if (a->force_mode) {
-        if (!(a->force_N > 0.0) || !(a->force_N < 1000.0)) {
-            snprintf(err, errlen, "--force %g: must be in (0, 1000) N", a->force_N);
-            wt_host_job_free(hj);
-            return -1;
+    if (m.has_place) {
+        for (int i = 0; i < 16; ++i) { /* the sender's placement, whatever this robot's work_origin */
+            hj->spec.def.place[i] = m.place[i];
+            hj->spec.def32.place[i] = (float)m.place[i];
         }
-        if (hj->spec.def.kind != WT_SEAM_CURVE) {
-            snprintf(err, errlen, "--force: force mode tracks a workpiece edge given as a planar curve "
-                                  "(--seam 'curve shape=...'), not a %s", hj->spec.kind);
-            wt_host_job_free(hj);
-            return -1;
-        }
-        j->force_mode = 1;
-        wt_contact_params_default(&j->contact);
-        j->contact.N_pr_N = (float)a->force_N;
-        j->contact.v_pr_m_s = (float)a->speed_m_s;
-        j->contact.N_max_N = (float)(4.0 * a->force_N + 20.0);
-        j->contact.coulomb_ref = 1; /* friction feed-forward from the reference rate */
-        j->standoff_m = 0.005f;
-        j->clearance_m = 0.03f;
-    } else {
-        wt_travel_f32 tr;
-        if (wt_travel_plan_seam_f32(&tr, &j->travel, &hj->seam, j->overlap_m) != WT_OK) {
-            snprintf(err, errlen, "cannot plan the travel along the seam (speed %g m/s)", a->speed_m_s);
-            wt_host_job_free(hj);
-            return -1;
-        }
-        hj->duration_s = tr.total_s;
+        hj->spec.has_placement = 1;
+    }
+    wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
+    hj->job = m.job;
+    if (trace(hj, err, errlen)) {
+        wt_host_job_free(hj);
+        return -1;
+    }
+    hj->job.seam = &hj->seam;
+    if (finish_job(hj, err, errlen)) {
+        wt_host_job_free(hj);
+        return -1;
     }
     return 0;
 }
@@ -196,4 +307,6 @@ void wt_host_job_free(wt_host_job *hj)
 {
     free(hj->table);
     hj->table = NULL;
+    free(hj->spec_text);
+    hj->spec_text = NULL;
 }

@@ -13,6 +13,7 @@
 #define WT_HOST_JOB_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "robotfile.h"
 #include "seamspec.h"
@@ -37,6 +38,8 @@ typedef struct {
 
 typedef struct {
     wt_seamspec spec;
+    char *spec_text;         /* the seam spec as given (--seam, or the seam file's text): what a job
+                                message carries */
     wt_seam_f32 seam;
     wt_seam_node_f32 *table;
     unsigned cap;
@@ -47,6 +50,21 @@ typedef struct {
 
 /* Parse, place and initialise. */
 int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_args *a, char *err, size_t errlen);
+
+/* The prepared job as a job message (proto/common/wt_jobmsg.h: every field
+ * of hj->job, the seam text, the placement in double). The number of bytes
+ * (<= cap; WT_JOBMSG_MAX always suffices), or -1 with err. */
+int wt_host_job_encode(const wt_host_job *hj, uint8_t *buf, size_t cap, char *err, size_t errlen);
+
+/* The receiving side: prepare a job from a job message — check it (CRC,
+ * framing, every value's range), parse its seam text, place the seam as the
+ * message says (whatever this robot's work_origin; a message without a
+ * placement: as the spec says, else at rd's work_origin), trace it, and take
+ * every other field from the message. -1 with a one-line reason in err:
+ * "job message: CRC mismatch (corrupted)", "job message: TRAVEL v_m_s = 0:
+ * out of range", "--seam: helix: R=-1: must be > 0", ... */
+int wt_host_job_from_msg(wt_host_job *hj, const wt_robot_desc *rd, const uint8_t *msg, size_t len, char *err,
+                         size_t errlen);
 
 /* On success the solution at the seam's start goes into hj->job.q_start
  * (has_q_start = 1): START then only verifies it in a few warm iterations

@@ -23,14 +23,7 @@
 extern "C" {
 #endif
 
-#define WT_NAME_MAX 32
-
-typedef struct {
-    char name[WT_NAME_MAX];                        /* `robot NAME` */
-    char joint_name[WT_MAX_JOINTS][WT_NAME_MAX];   /* optional, default "q1".."q6" */
-    int joint_line[WT_MAX_JOINTS];                 /* line of each `joint`, for messages */
-    wt_robot robot;
-} wt_robot_desc;
+/* wt_robot_desc (the model and the file's names) is in firmware/wt_robot.h. */
 
 /* Parse text (NUL-terminated). fname is used only in messages. */
 int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, char *err,

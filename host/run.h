@@ -61,6 +61,8 @@ typedef struct {
     const char *robot_arg;   /* for messages */
     int robot_is_file;       /* robot_arg is a --robot-file path (else a preset name) */
     const char *lcm_url;     /* NULL: default */
+    int lcm_remote;          /* LCM: the controller and the simulator run elsewhere (other machines):
+                                supervise them over lcm_url, start nothing */
     const char *can_if;      /* CAN transport */
     int json, quiet;
     int realtime;            /* two-process transports: pace by the wall clock (default lockstep) */

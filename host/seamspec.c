@@ -726,23 +726,31 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
     return 0;
 }
 
-int wt_seamspec_load(const char *path, wt_seamspec *out, char *err, size_t errlen)
+char *wt_seamspec_read(const char *path, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
+        return NULL;
     }
     char *buf = malloc(1 << 16);
-    if (!buf) { fclose(f); snprintf(err, errlen, "%s: out of memory", path); return -1; }
+    if (!buf) { fclose(f); snprintf(err, errlen, "%s: out of memory", path); return NULL; }
     const size_t n = fread(buf, 1, (1 << 16) - 1, f);
     const int toolong = !feof(f);
     fclose(f);
     buf[n] = '\0';
-    int rc;
-    if (toolong) { snprintf(err, errlen, "%s: larger than 64 KiB", path); rc = -1; }
-    else if (memchr(buf, '\0', n)) { snprintf(err, errlen, "%s: not a text file (NUL byte)", path); rc = -1; }
-    else rc = wt_seamspec_parse(buf, path, out, err, errlen);
+    if (toolong) snprintf(err, errlen, "%s: larger than 64 KiB", path);
+    else if (memchr(buf, '\0', n)) snprintf(err, errlen, "%s: not a text file (NUL byte)", path);
+    else return buf;
+    free(buf);
+    return NULL;
+}
+
+int wt_seamspec_load(const char *path, wt_seamspec *out, char *err, size_t errlen)
+{
+    char *buf = wt_seamspec_read(path, err, errlen);
+    if (!buf) return -1;
+    const int rc = wt_seamspec_parse(buf, path, out, err, errlen);
     free(buf);
     return rc;
 }

@@ -44,6 +44,10 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
 /* Read and parse a seam file ("FILE: cannot open: …" if unreadable). */
 int wt_seamspec_load(const char *path, wt_seamspec *out, char *err, size_t errlen);
 
+/* A seam file's text (NUL-terminated, at most 64 KiB - 1; free() it), or
+ * NULL with the reason in err: what wt_seamspec_load parses. */
+char *wt_seamspec_read(const char *path, char *err, size_t errlen);
+
 /* If the spec had no placement keys, place it at work_origin (world <- work,
  * e.g. wt_robot.work_origin); otherwise leave it. Updates both precisions. */
 void wt_seamspec_place_default(wt_seamspec *sp, const float work_origin[16]);

@@ -8,8 +8,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "job.h"
-#include "job_sim.h"
 #include "stopsig.h"
 #include "wt_clock.h"
 #include "wt_lcm_link.h"
@@ -134,53 +132,14 @@ static int run_realtime(simlcm *c)
     return WT_EXIT_OK;
 }
 
-/* --workpiece SPEC: the force-mode edge, prepared like the job's. *wp is the
- * sim's (its curve callback reads it): freed after the run. */
-static int workpiece(wt_sim *s, const wt_robot_desc *d, const char *spec, wt_host_job **wp)
-{
-    *wp = calloc(1, sizeof **wp);
-    if (!*wp) return WT_EXIT_FAIL;
-    wt_job_args a;
-    memset(&a, 0, sizeof a);
-    a.seam_spec = spec;
-    a.speed_m_s = 0.01;
-    char err[1024];
-    if (wt_host_job_prepare(*wp, d, &a, err, sizeof err)) {
-        cli_err("sim", "--workpiece: %s", err);
-        return WT_EXIT_USAGE;
-    }
-    if ((*wp)->spec.def.kind != WT_SEAM_CURVE) {
-        cli_err("sim", "--workpiece: the edge is a planar curve ('curve shape=...'), not a %s", (*wp)->spec.kind);
-        return WT_EXIT_USAGE;
-    }
-    if (wt_host_job_sim_edge(s, *wp) < 0) {
-        cli_err("sim", "--workpiece: the simulator refused the edge");
-        return WT_EXIT_FAIL;
-    }
-    return WT_EXIT_OK;
-}
-
-static void free_workpiece(wt_host_job *wp)
-{
-    if (!wp) return;
-    wt_host_job_free(wp);
-    free(wp);
-}
-
 int wt_sim_lcm_run(wt_sim *s, const wt_robot_desc *d, const wt_sim_lcm_opts *o)
 {
-    wt_host_job *wp = NULL;
-    int ex = o->workpiece ? workpiece(s, d, o->workpiece, &wp) : WT_EXIT_OK;
-    if (ex != WT_EXIT_OK) {
-        free_workpiece(wp);
-        return ex;
-    }
+    int ex;
     simlcm c = { s, d->robot.n, o, NULL, 0, 0, "signal" };
     const int rc = wt_lcm_link_open(&c.l, o->url, WT_LCM_BIT(WT_LCM_MOTOR_CMD));
     if (rc < 0) {
         cli_err("sim", "--io lcm: cannot open LCM on %s: %s%s", o->url ? o->url : "the default URL", strerror(-rc),
                 rc == -ECONNREFUSED ? " (a bad URL, or no multicast route: see scripts/netns-run.sh)" : "");
-        free_workpiece(wp);
         return WT_EXIT_FAIL;
     }
     wt_stopsig_install(NULL);
@@ -198,6 +157,5 @@ int wt_sim_lcm_run(wt_sim *s, const wt_robot_desc *d, const wt_sim_lcm_opts *o)
                 (unsigned long long)ss.clipped_inputs, (unsigned long long)c.rt_overruns, ex ? "failure" : c.why);
     }
     wt_lcm_link_close(c.l);
-    free_workpiece(wp);
     return ex;
 }

@@ -32,12 +32,11 @@ typedef struct {
     const char *url;        /* LCM URL, NULL: LCM's default */
     int realtime;           /* 0 lockstep, 1 real time */
     double idle_s;          /* lockstep: exit after this long without a command, > 0 */
-    const char *workpiece;  /* force-mode edge: a `curve …` seam spec placed like the job's; NULL none */
     int verbose;            /* counters on stderr at exit */
 } wt_sim_lcm_opts;
 
 /* Run the sim s (built from d) until a signal, the idle timeout or a
- * failure. Returns the exit code (0, 1; 2 for a bad --workpiece). */
+ * failure. Returns the exit code (0, 1). */
 int wt_sim_lcm_run(wt_sim *s, const wt_robot_desc *d, const wt_sim_lcm_opts *o);
 
 #ifdef __cplusplus

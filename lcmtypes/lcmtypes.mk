@@ -38,9 +38,10 @@ $(BUILD)/lib/libwtlcmtypes-asan.a: $(LCMT_OBJS_asan)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-# After hal/lcm's library (read earlier), which uses these.
-HOST_EXTRA_OBJS      += $(BUILD)/lib/libwtlcmtypes.a
-HOST_EXTRA_OBJS_asan += $(BUILD)/lib/libwtlcmtypes-asan.a
+# linked as objects (the archive is for others): proto/lcm, which uses them,
+# comes later on the link line (the layers' order, no --start-group)
+HOST_EXTRA_OBJS      += $(LCMT_OBJS_rel)
+HOST_EXTRA_OBJS_asan += $(LCMT_OBJS_asan)
 HOST_EXTRA_LIBS      += $(LCM_LDLIBS)
 
 # ---- Java: the jar lcm-spy decodes with

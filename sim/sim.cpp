@@ -1253,19 +1253,6 @@ int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out
     return 0;
 }
 
-int wt_sim_create_from_file(const char *path, const wt_sim_config *cfg, wt_sim **out, char *err, size_t errlen)
-{
-    if (out) *out = nullptr;
-    if (!path || !out) return -EINVAL;
-    wt_robot_desc d;
-    char e[512];
-    if (wt_robotfile_load(path, &d, e, sizeof e)) {
-        set_err(err, errlen, "%s", e);
-        return -EINVAL;
-    }
-    return wt_sim_create(&d, cfg, out, err, errlen);
-}
-
 void wt_sim_destroy(wt_sim *s)
 {
     if (!s) return;

@@ -115,8 +115,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "robotfile.h"
-#include "wt_robot.h"
+#include "wt_robot.h" /* wt_robot_desc */
 
 #ifdef __cplusplus
 extern "C" {
@@ -180,9 +179,8 @@ void wt_sim_config_default(wt_sim_config *c);
 int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out, char *err,
                   size_t errlen);
 
-/* The same from a robot file path (host/robotfile.h reads it). */
-int wt_sim_create_from_file(const char *path, const wt_sim_config *cfg, wt_sim **out, char *err,
-                            size_t errlen);
+/* (A robot file is read by the host, host/robotfile.h: the simulator
+ * depends on the firmware's robot model only.) */
 
 /* Free everything. NULL is allowed. */
 void wt_sim_destroy(wt_sim *s);

@@ -7,13 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "job.h"
 #include "wt_clock.h"
 #include "wt_kin.h"
 #include "wt_lcm_conv.h"
 #include "wt_lcm_link.h"
 
-#define NSLOT 2
+#define NSLOT 2 /* job slots used: the running job's and the next */
 
 struct hal_lcm {
     hal_lcm_cfg cfg;
@@ -41,9 +40,6 @@ struct hal_lcm {
     unsigned q_head, q_len;
     int heartbeat_pending;
     int64_t last_cmd_seq;
-    /* jobs */
-    wt_host_job job[NSLOT];
-    int job_alloc[NSLOT];
     /* a START refused before the firmware saw it */
     int refusal;
     wt_ctl_reason refusal_reason;
@@ -76,7 +72,9 @@ static void on_rx(void *user, wt_lcm_kind kind, const void *msg)
 
 static int slot_busy(const hal_lcm *h, int s)
 {
-    if (h->cfg.ctl->job.seam == &h->job[s].seam) return 1; /* the controller's (last) job */
+    const hal_job_source *src = &h->cfg.jobs;
+    const struct wt_job *j = src->get ? src->get(src->user, s) : NULL;
+    if (j && h->cfg.ctl->job.seam == j->seam) return 1; /* the controller's (last) job */
     for (unsigned i = 0; i < h->q_len; ++i)
         if (h->q_slot[(h->q_head + i) % HAL_LCM_CMD_QUEUE] == s) return 1;
     return 0;
@@ -93,7 +91,7 @@ static void refuse(hal_lcm *h, int64_t seq, wt_ctl_reason why, const char *text)
     if (h->cfg.verbose) fprintf(stderr, "weldtrack ctrl: lcm: command %lld: %s\n", (long long)seq, h->refusal_text);
 }
 
-static int push(hal_lcm *h, hal_cmd_kind kind, int64_t seq, int slot)
+static int push(hal_lcm *h, hal_cmd_kind kind, int64_t seq, int slot, const struct wt_job *job)
 {
     if (h->q_len == HAL_LCM_CMD_QUEUE) {
         ++h->stats.cmd_dropped;
@@ -102,7 +100,7 @@ static int push(hal_lcm *h, hal_cmd_kind kind, int64_t seq, int slot)
     const unsigned k = (h->q_head + h->q_len) % HAL_LCM_CMD_QUEUE;
     h->q[k].kind = kind;
     h->q[k].seq = (uint32_t)seq;
-    h->q[k].job = slot >= 0 ? &h->job[slot].job : NULL;
+    h->q[k].job = job;
     h->q_seq[k] = seq;
     h->q_slot[k] = slot;
     ++h->q_len;
@@ -118,46 +116,30 @@ static void prepare_start(hal_lcm *h, const wt_lcm_ctrl_cmd *c)
         refuse(h, c->seq, WT_R_REJECTED, "START is accepted only in READY");
         return;
     }
+    const hal_job_source *src = &h->cfg.jobs;
+    if (!src->prepare) {
+        refuse(h, c->seq, WT_R_BAD_JOB, "this controller takes no jobs over LCM");
+        return;
+    }
+    if (c->job_size <= 0) {
+        refuse(h, c->seq, WT_R_BAD_JOB, "START without a job");
+        return;
+    }
     int slot = -1;
-    for (int s = 0; s < NSLOT && slot < 0; ++s)
+    for (int s = 0; s < NSLOT && s < src->slots && slot < 0; ++s)
         if (!slot_busy(h, s)) slot = s;
     if (slot < 0) {
         refuse(h, c->seq, WT_R_BAD_JOB, "another START is still pending");
         return;
     }
-    if (h->job_alloc[slot]) {
-        wt_host_job_free(&h->job[slot]);
-        h->job_alloc[slot] = 0;
-    }
-    wt_job_args a;
-    memset(&a, 0, sizeof a);
-    a.seam_spec = c->seam;
-    a.torch_spec = c->torch[0] ? c->torch : NULL;
-    a.weave_spec = c->weave[0] ? c->weave : NULL;
-    a.speed_m_s = c->travel_speed_mps;
-    a.overlap_m = -1;
-    a.force_mode = c->force_control;
-    a.force_N = c->force_setpoint_N;
-    char err[WT_LCM_REASON_MAX];
-    if (wt_host_job_prepare(&h->job[slot], h->cfg.robot, &a, err, sizeof err)) {
-        refuse(h, c->seq, WT_R_BAD_JOB, err);
+    const struct wt_job *job = NULL;
+    int reason = WT_R_BAD_JOB;
+    char text[WT_LCM_REASON_MAX];
+    if (src->prepare(src->user, slot, c->job, (size_t)c->job_size, &job, &reason, text, sizeof text) < 0) {
+        refuse(h, c->seq, reason == WT_R_UNREACHABLE ? WT_R_UNREACHABLE : WT_R_BAD_JOB, text);
         return;
     }
-    h->job_alloc[slot] = 1;
-    const wt_robot *r = &h->cfg.robot->robot;
-    if (c->force_control &&
-        (r->n != 2 || r->j[0].type != WT_JOINT_PRISMATIC || r->j[1].type != WT_JOINT_PRISMATIC)) {
-        snprintf(err, sizeof err, "force mode needs a two-axis Cartesian robot (pp_gantry), not %s",
-                 h->cfg.robot->name);
-        refuse(h, c->seq, WT_R_BAD_JOB, err);
-        return;
-    }
-    const wt_ctl *ctl = h->cfg.ctl;
-    if (wt_host_job_check_reach(&h->job[slot], r, ctl->have_sensor ? ctl->q : NULL, err, sizeof err)) {
-        refuse(h, c->seq, WT_R_UNREACHABLE, err);
-        return;
-    }
-    if (push(h, HAL_CMD_START, c->seq, slot) < 0) refuse(h, c->seq, WT_R_BAD_JOB, "command queue full");
+    if (push(h, HAL_CMD_START, c->seq, slot, job) < 0) refuse(h, c->seq, WT_R_BAD_JOB, "command queue full");
 }
 
 /* Turn the commands received since the last cycle into controller commands. */
@@ -171,8 +153,8 @@ static void process_commands(hal_lcm *h)
         if (c->cmd == WT_LCM_CMD_START && h->q_len > 0) break;
         ++h->stats.commands;
         if (h->cfg.verbose)
-            fprintf(stderr, "weldtrack ctrl: lcm: command %lld: %d%s%s\n", (long long)c->seq, c->cmd,
-                    c->cmd == WT_LCM_CMD_START ? " " : "", c->cmd == WT_LCM_CMD_START ? c->seam : "");
+            fprintf(stderr, "weldtrack ctrl: lcm: command %lld: %d (a job of %d bytes)\n", (long long)c->seq, c->cmd,
+                    (int)c->job_size);
         hal_cmd_kind k = HAL_CMD_NONE;
         switch (c->cmd) {
         case WT_LCM_CMD_ENABLE: k = HAL_CMD_ENABLE; break;
@@ -192,7 +174,7 @@ static void process_commands(hal_lcm *h)
             break;
         }
         }
-        if (k != HAL_CMD_NONE) push(h, k, c->seq, -1);
+        if (k != HAL_CMD_NONE) push(h, k, c->seq, -1, NULL);
         h->raw_head = (h->raw_head + 1) % HAL_LCM_CMD_QUEUE;
         --h->raw_len;
     }
@@ -479,29 +461,6 @@ void hal_lcm_close(hal_lcm *h)
                 (unsigned long long)s.js_invalid, (unsigned long long)s.commands, (unsigned long long)s.refused,
                 (unsigned long long)s.cmd_dropped, (unsigned long long)s.heartbeats);
     }
-    for (int s = 0; s < NSLOT; ++s)
-        if (h->job_alloc[s]) wt_host_job_free(&h->job[s]);
     wt_lcm_link_close(h->link);
     free(h);
 }
-
-int hal_lcm_backend_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err,
-                         size_t errlen)
-{
-    hal_lcm_cfg cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.url = o->lcm_url;
-    cfg.robot = o->robot;
-    cfg.ctl = ctl;
-    cfg.period_s = 1.0 / o->rate_hz;
-    cfg.lockstep = o->lockstep;
-    cfg.verbose = o->verbose;
-    hal_lcm *h;
-    const int rc = hal_lcm_open(&h, &cfg, err, errlen);
-    if (rc < 0) return rc;
-    *hal = hal_lcm_hal(h);
-    *state = h;
-    return 0;
-}
-
-void hal_lcm_backend_close(void *state) { hal_lcm_close(state); }

@@ -2,7 +2,9 @@
  * hal_lcm.h — the LCM HAL back end: the controller process
  * `weldtrack ctrl --hal lcm [--lcm-url URL] [--lockstep | --realtime]`
  * talks to the drives (or `weldtrack sim --io lcm`) and the supervisor over
- * LCM (docs/lcm.md). Host only; registered in host/ctrl_backends.c.
+ * LCM (docs/lcm.md). Host only; registered in host/ctrl_backends.c. It
+ * includes nothing of host/: the protocol is proto/lcm, the jobs come
+ * through a hal_job_source (hal/hal.h).
  *
  * Channels (wt_lcm_msg.h):
  *   WELDTRACK_JOINT_STATE  in   sensor samples: enc_counts, current_A,
@@ -34,17 +36,18 @@
  *   perf_ns() (the cycle's own cost) is the thread's CPU time, wall_ns()
  *   (the heartbeat watchdog) CLOCK_MONOTONIC, in both.
  *
- * START: the command carries the seam spec text, speed, torch and weave
- * text and the force mode. wait_period() — outside the timed control cycle —
- * prepares the job with host/job.h into storage this back end owns (two
- * slots: the running job's is never touched) and runs the reach check
- * (seeded from the controller's current joint estimate once it has one). If
- * either fails the firmware never sees the START: the controller stays
- * READY and the published status carries reason BAD_JOB or UNREACHABLE with
- * the check's message as reason_text ("start refused: unreachable: seam
- * point s = …", "start refused: --seam: helix: R=-1: must be > 0"), until
- * the next command or state change. last_cmd_seq in the status acknowledges
- * each command (handed to the controller, or refused here).
+ * START: the command carries the job message (proto/common/wt_jobmsg.h).
+ * wait_period() — outside the timed control cycle — hands it to the job
+ * source (cfg.jobs.prepare: decode, trace, reach check) into one of two
+ * slots (the running job's is never touched). If that fails the firmware
+ * never sees the START: the controller stays READY and the published status
+ * carries reason BAD_JOB or UNREACHABLE with the source's text as
+ * reason_text ("start refused: unreachable: seam point s = …", "start
+ * refused: job message: CRC mismatch (corrupted)", "start refused: --seam:
+ * helix: R=-1: must be > 0"), until the next command or state change. A
+ * START without a job (job_size 0) is refused the same way.
+ * last_cmd_seq in the status acknowledges each command (handed to the
+ * controller, or refused here).
  *
  * Errors: negative errno. Every operation returns in bounded time except
  * wait_period (bounded by the timeouts above plus a job preparation).
@@ -56,9 +59,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "ctrl_backend.h"
 #include "hal.h"
-#include "robotfile.h"
 #include "wt_ctl.h"
 
 #ifdef __cplusplus
@@ -73,11 +74,12 @@ typedef struct hal_lcm hal_lcm; /* opaque */
 
 typedef struct {
     const char *url;               /* LCM URL, NULL: LCM's default ($LCM_DEFAULT_URL or udpm ttl=0) */
-    const wt_robot_desc *robot;    /* the controller's robot (jobs are prepared for it) */
-    const wt_ctl *ctl;             /* the controller (read only: its state, its job, its estimate) */
+    const wt_robot_desc *robot;    /* the controller's robot (its name for messages, the FK of setpoints) */
+    const wt_ctl *ctl;             /* the controller (read only: its state, its job) */
     double period_s;               /* control period, > 0 */
     int lockstep;                  /* 1 lockstep, 0 real time */
     int verbose;                   /* commands, refusals and counters on stderr */
+    hal_job_source jobs;           /* START's jobs (slots >= 2); prepare NULL: every START refused */
 } hal_lcm_cfg;
 
 /* Counters (also in the published status where it has a field). */
@@ -98,11 +100,6 @@ int hal_lcm_open(hal_lcm **out, const hal_lcm_cfg *cfg, char *err, size_t errlen
 void hal_lcm_close(hal_lcm *h);
 hal_t hal_lcm_hal(hal_lcm *h);
 void hal_lcm_get_stats(const hal_lcm *h, hal_lcm_stats *st);
-
-/* The host/ctrl_backend.h entry points (`weldtrack ctrl --hal lcm`). */
-int hal_lcm_backend_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err,
-                         size_t errlen);
-void hal_lcm_backend_close(void *state);
 
 #ifdef __cplusplus
 }

@@ -8,16 +8,16 @@
 #include <string.h>
 #include <time.h>
 
-#include "job.h"
 #include "wt_clock.h"
 #include "wt_hist.h"
+#include "wt_jobmsg.h"
 #include "wt_can_db.h"
+#include "wt_canjob.h"
 #include "wt_canmsg.h"
 #include "wt_ctl.h"
 #include "wt_socketcan.h"
 
 #define HC_QUEUE 16
-#define HC_MAX_JOBS 16
 #define HC_EMCY_Q 8
 #define HC_HB_NS 10000000ull    /* Heartbeat cycle, 10 ms (the DBC) */
 #define HC_HB_WALL_NS 100000000ull /* ... and at least every 100 ms of wall time */
@@ -50,8 +50,7 @@ typedef struct {
     unsigned qh, ql;
     int have_seq;
     uint8_t last_seq, ack, job_id;
-    wt_host_job *jobs;
-    int njobs;
+    hal_job_source jobs;      /* START's JobId names a slot of it */
     wt_job start;             /* the START command's job (a copy with the commanded speed) */
     /* transmit */
     wt_e2e_tx tx_volt, tx_hb, tx_fault;
@@ -77,6 +76,12 @@ typedef struct {
     double fault_t_s;         /* controller time when FAULT was first entered, -1 none */
     uint32_t fault_cycle;
     wt_hist late;             /* real time: wake-up lateness */
+    /* the job transfer (socket rx entry 1 + n) */
+    int job_rx;               /* its rx index */
+    int job_pending;          /* a complete job message waits for its verdict (in wait_period) */
+    uint32_t jobs_ready, jobs_refused;
+    wt_e2e_tx tx_ack;
+    wt_canjob_rx jobrx;       /* last: large (the message buffer) */
 } hal_can_ctx;
 
 static uint64_t ctl_now(const hal_can_ctx *c) { return c->lockstep ? c->t_ns : wt_mono_ns(); }
@@ -190,14 +195,17 @@ static void on_supcmd(hal_can_ctx *c, const wt_canmsg_supcmd *m)
         return;
     case WT_CANCMD_START:
         c->job_id = m->job_id;
-        if (m->job_id >= c->njobs || !(m->speed_m_s >= 0.0f) || m->speed_m_s > 2.0f) {
+    {
+        const struct wt_job *job = c->jobs.get && m->job_id < c->jobs.slots ? c->jobs.get(c->jobs.user, m->job_id) : NULL;
+        if (!job || !(m->speed_m_s >= 0.0f) || m->speed_m_s > 2.0f) {
             if (c->verbose)
                 fprintf(stderr, "ctrl --hal can: START job %u at %g m/s: %s\n", m->job_id, (double)m->speed_m_s,
-                        m->job_id >= c->njobs ? "no such job (--job)" : "speed out of range");
+                        !job ? "no such job (--job, or a job transfer)" : "speed out of range");
             push_cmd(c, HAL_CMD_START, NULL); /* the controller refuses a START without a job */
             return;
         }
-        c->start = c->jobs[m->job_id].job;
+        c->start = *job;
+    }
         if (m->speed_m_s > 0.0f) {
             c->start.travel.v_m_s = m->speed_m_s;
             if (c->start.force_mode) c->start.contact.v_pr_m_s = m->speed_m_s;
@@ -211,6 +219,13 @@ static void on_supcmd(hal_can_ctx *c, const wt_canmsg_supcmd *m)
 /* Handle one received frame (rx index i, E2E result r). 1 if it was a joint frame. */
 static int on_frame(hal_can_ctx *c, int i, const wt_can_frame *f, wt_e2e_result r)
 {
+    if (i == c->job_rx) {
+        wt_canmsg_jobdata m;
+        if (wt_e2e_usable(r) && wt_canmsg_jobdata_decode(&c->bus, f, &m) == 0 &&
+            wt_canjob_rx_segment(&c->jobrx, &m, wt_mono_ns()))
+            c->job_pending = 1;
+        return 0;
+    }
     if (i == 0) {
         wt_canmsg_supcmd m;
         if (wt_e2e_usable(r) && wt_canmsg_supcmd_decode(f, &m) == 0) on_supcmd(c, &m);
@@ -300,6 +315,11 @@ static void tick(hal_can_ctx *c)
      * of wall time (a slow plant must not make the controller look lost) */
     if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS || wall - c->last_hb_wall_ns >= HC_HB_WALL_NS)
         send_heartbeat(c, now);
+    wt_canmsg_joback ack;
+    if (wt_canjob_rx_ack(&c->jobrx, wall, &ack)) {
+        wt_can_frame f;
+        if (wt_canmsg_joback_encode(&c->bus, &ack, &c->tx_ack, &f) < 0 || wt_socketcan_send(&c->sock, &f) < 0) ++c->tx_errors;
+    }
     /* the Fault frames' minimum gap is a bus-load bound: wall time */
     if (c->el && (!c->have_emcy_t || wall - c->last_emcy_ns >= HC_EMCY_GAP_NS)) {
         wt_can_frame f;
@@ -509,9 +529,38 @@ static uint64_t lockstep_timeout_ns(const hal_can_ctx *c)
     return t < lo ? lo : t > hi ? hi : t;
 }
 
+/* A complete job message: its verdict, outside the control cycle (tracing
+ * and the reach check take long), and the JobAck that says it. */
+static void judge_job(hal_can_ctx *c)
+{
+    c->job_pending = 0;
+    wt_canjob_rx *r = &c->jobrx;
+    wt_jobmsg m;
+    const int rc = wt_jobmsg_decode(r->buf, r->total, &m, NULL);
+    uint8_t v = rc == -EILSEQ ? WT_CANJOB_CORRUPTED : rc < 0 ? WT_CANJOB_INVALID : WT_CANJOB_READY;
+    const wt_ctl_state_id st = c->st.state;
+    char text[256] = "";
+    if (v == WT_CANJOB_READY && !c->jobs.prepare) v = WT_CANJOB_NO_JOBS;
+    else if (v == WT_CANJOB_READY && c->have_st && st != WT_CTL_DISABLED && st != WT_CTL_READY && st != WT_CTL_FAULT)
+        v = WT_CANJOB_BUSY; /* moving: a job is not traced and reach-checked in a control loop's pauses */
+    if (v == WT_CANJOB_READY) {
+        const struct wt_job *job = NULL;
+        int reason = 0;
+        if (c->jobs.prepare(c->jobs.user, r->job_id, r->buf, r->total, &job, &reason, text, sizeof text) < 0)
+            v = reason == WT_R_UNREACHABLE ? WT_CANJOB_UNREACHABLE : WT_CANJOB_INVALID;
+    }
+    wt_canjob_rx_verdict(r, v);
+    if (v == WT_CANJOB_READY) ++c->jobs_ready;
+    else ++c->jobs_refused;
+    if (c->verbose)
+        fprintf(stderr, "ctrl --hal can: job %u: %zu bytes in %u segments: %s%s%s\n", r->job_id, r->total, r->expected,
+                wt_canjob_status_str(v), text[0] ? ": " : "", text);
+}
+
 static int op_wait(void *vc)
 {
     hal_can_ctx *c = vc;
+    if (c->job_pending) judge_job(c);
     if (c->lockstep) {
         c->t_ns += c->period_ns;
         const uint64_t deadline = c->sent_ns + lockstep_timeout_ns(c);
@@ -574,12 +623,10 @@ static void free_ctx(hal_can_ctx *c)
 {
     if (!c) return;
     wt_socketcan_close(&c->sock);
-    for (int i = 0; i < c->njobs; ++i) wt_host_job_free(&c->jobs[i]);
-    free(c->jobs);
     free(c);
 }
 
-int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err, size_t errlen)
+int hal_can_open(const hal_can_cfg *o, hal_t *hal, void **state, char *err, size_t errlen)
 {
     const wt_robot_desc *d = o->robot;
     const int n = d->robot.n;
@@ -589,10 +636,6 @@ int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **st
     }
     if (strlen(o->can_if) >= sizeof ((hal_can_ctx *)0)->ifname) {
         snprintf(err, errlen, "--can-if %s: name too long", o->can_if);
-        return -EINVAL;
-    }
-    if (o->njobs > HC_MAX_JOBS) {
-        snprintf(err, errlen, "at most %d --job entries", HC_MAX_JOBS);
         return -EINVAL;
     }
     hal_can_ctx *c = calloc(1, sizeof *c);
@@ -606,44 +649,20 @@ int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **st
     c->trip_cycle = -1;
     c->fault_t_s = -1;
     c->rep_reason = WT_R_NONE;
+    c->jobs = o->jobs;
     strcpy(c->ifname, o->can_if);
     if (wt_canbus_for(n, &c->bus) < 0) {
         snprintf(err, errlen, "robot %s has %d joints: the CAN protocol carries 1..%d", d->name, n, WT_CANMSG_MAX_JOINTS);
         free_ctx(c);
         return -EINVAL;
     }
-    /* the jobs, prepared and checked before anything is on the bus */
-    if (o->njobs > 0) {
-        c->jobs = calloc((size_t)o->njobs, sizeof *c->jobs);
-        if (!c->jobs) { free_ctx(c); return -ENOMEM; }
-    }
-    for (int i = 0; i < o->njobs; ++i) {
-        wt_job_args a;
-        memset(&a, 0, sizeof a);
-        a.seam_spec = o->jobs[i];
-        a.speed_m_s = o->speed_m_s;
-        char e2[1024];
-        if (wt_host_job_prepare(&c->jobs[i], d, &a, e2, sizeof e2)) {
-            snprintf(err, errlen, "--job %d '%s': %s", i, o->jobs[i], e2);
-            free_ctx(c);
-            return -EINVAL;
-        }
-        c->njobs = i + 1;
-        if (wt_ctl_check_job(ctl, &c->jobs[i].job) != WT_OK) {
-            snprintf(err, errlen, "--job %d '%s': the controller refuses this job for %s", i, o->jobs[i], d->name);
-            free_ctx(c);
-            return -EINVAL;
-        }
-        if (wt_host_job_check_reach(&c->jobs[i], &d->robot, NULL, e2, sizeof e2)) {
-            snprintf(err, errlen, "--job %d: refused before anything moved: %s cannot weld this seam: %s", i, d->name, e2);
-            free_ctx(c);
-            return -EINVAL;
-        }
-    }
-    wt_socketcan_rx_cfg rx[1 + WT_CANMSG_MAX_JOINTS];
+    wt_socketcan_rx_cfg rx[2 + WT_CANMSG_MAX_JOINTS];
     rx[0] = wt_canmsg_rx(WT_CAN_DB_SUP_CMD);
     for (int j = 0; j < n; ++j) rx[1 + j] = wt_canmsg_rx(WT_CAN_DB_JOINT_STATE0 + j);
-    const int rc = wt_socketcan_open(&c->sock, o->can_if, c->bus.fd, rx, 1 + n);
+    c->job_rx = 1 + n;
+    rx[c->job_rx] = wt_canmsg_rx(wt_canmsg_jobdata_msg(&c->bus));
+    wt_canjob_rx_init(&c->jobrx, (unsigned)wt_canmsg_jobdata_payload(&c->bus));
+    const int rc = wt_socketcan_open(&c->sock, o->can_if, c->bus.fd, rx, 2 + n);
     if (rc < 0) {
         if (rc == -ENODEV) snprintf(err, errlen, "--can-if %s: no such interface", o->can_if);
         else if (rc == -EAFNOSUPPORT)
@@ -659,8 +678,8 @@ int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **st
     hal->ctx = c;
     *state = c;
     if (c->verbose)
-        fprintf(stderr, "ctrl --hal can: %s, %s, %d joints, %s, %d job(s)\n", o->can_if, c->bus.fd ? "CAN FD" : "classic CAN",
-                n, c->lockstep ? "lockstep" : "real time", c->njobs);
+        fprintf(stderr, "ctrl --hal can: %s, %s, %d joints, %s\n", o->can_if, c->bus.fd ? "CAN FD" : "classic CAN", n,
+                c->lockstep ? "lockstep" : "real time");
     return 0;
 }
 
@@ -702,6 +721,9 @@ static void write_stats(const hal_can_ctx *c, FILE *f)
             (unsigned long long)c->tx_errors, (unsigned long long)c->hb_sent, (unsigned long long)c->emcy_sent,
             (unsigned long long)c->emcy_dropped);
     fprintf(f, "fault_t_s %.6f\nfault_cycle %u\n", c->fault_t_s, c->fault_cycle);
+    fprintf(f, "job_segments %u\njob_gaps %u\njob_duplicates %u\njobs_ready %u\njobs_refused %u\njob_status %s\n",
+            c->jobrx.segments, c->jobrx.gaps, c->jobrx.duplicates, c->jobs_ready, c->jobs_refused,
+            wt_canjob_status_str(c->jobrx.status));
     if (c->have_st) {
         const wt_ctl_status *st = &c->st;
         fprintf(f, "state %s\nreason %d\noverruns %u\nsensor_missing %u\nsensor_bad %u\nhal_errors %u\ncmd_rejected %u\n",

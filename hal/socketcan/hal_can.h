@@ -24,11 +24,10 @@
  *    counts); a Fault frame (PROTOCOL) reports the trip at once.
  *  - SupCmd: level-held; a new CommandSeq is executed once (ENABLE, START,
  *    STOP, QUICK_STOP, CLEAR, DISABLE), every usable SupCmd is also a
- *    HAL_CMD_HEARTBEAT. START names a job preloaded at open from the --job
- *    specs (prepared with host/job.h, reach-checked at startup; an
- *    unreachable or invalid job refuses to start the process) and carries
- *    the travel speed (0: the --speed given). An unknown JobId is handed to
- *    the controller as START without a job (it refuses). CLEAR also clears
+ *    HAL_CMD_HEARTBEAT. START names a job slot of cfg.jobs (preloaded from
+ *    `ctrl --job SPEC` by the host, host/ctrl_jobs.h) and carries the
+ *    travel speed (0: the job's own). An empty slot is handed to the
+ *    controller as START without a job (it refuses). CLEAR also clears
  *    the back end's latches (E2E watchdogs, bus fault). A SupCmd whose E2E
  *    watchdog trips (K = 3) becomes one QUICK_STOP and a PROTOCOL Fault
  *    frame, and re-arms (a later CLEAR must still get through).
@@ -71,17 +70,18 @@
  * wake-up lateness, Fault frames sent, the last status's counters.
  *
  * Errors: negative errno; open fails with a message for a missing or
- * non-CAN interface, a classic interface where FD is needed, or a job that
- * cannot be prepared or reached (no --job at all is allowed: START is then
- * refused).
+ * non-CAN interface, or a classic interface where FD is needed.
+ *
+ * The back end includes nothing of host/: the protocol is proto/can, the
+ * jobs come through the hal_job_source (hal/hal.h).
  */
 #ifndef WT_HAL_CAN_H
 #define WT_HAL_CAN_H
 
 #include <stddef.h>
 
-#include "ctrl_backend.h"
 #include "hal.h"
+#include "wt_ctl.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -90,8 +90,19 @@ extern "C" {
 #define HAL_CAN_LOCKSTEP_TIMEOUT_MS 100      /* lockstep: wall-clock wait for the plant's answer, at least ... */
 #define HAL_CAN_LOCKSTEP_TIMEOUT_MAX_MS 2000 /* ... and 8 x its slowest recent answer up to this */
 
-/* The ctrl_backend entry points (host/ctrl_backends.c). */
-int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err, size_t errlen);
+typedef struct {
+    const char *can_if;            /* the interface, e.g. vcan0 */
+    const wt_robot_desc *robot;    /* the controller's robot */
+    double rate_hz;                /* control rate */
+    int lockstep;                  /* 1 lockstep, 0 real time */
+    int verbose;                   /* events on stderr */
+    const char *stats_path;        /* the statistics at close (NULL: none) */
+    hal_job_source jobs;           /* START's JobId names one of its slots (get) */
+} hal_can_cfg;
+
+/* Open the back end: 0 with *hal and *state (for hal_can_close), or -errno
+ * with a message in err. */
+int hal_can_open(const hal_can_cfg *cfg, hal_t *hal, void **state, char *err, size_t errlen);
 void hal_can_close(void *state);
 
 #ifdef __cplusplus

@@ -86,6 +86,17 @@ void wt_sup_error(wt_sup *s, const char *fmt, ...)
     end(s, "error", "%s", buf);
 }
 
+void wt_sup_refused(wt_sup *s, const char *fmt, ...)
+{
+    char buf[sizeof s->sum.reason];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    cli_err("run", "%s", buf);
+    end(s, "refused", "%s", buf);
+}
+
 void wt_sup_lost(wt_sup *s, wt_sup_who who, const char *text)
 {
     cli_err("run", "%s", text);

@@ -31,6 +31,7 @@
 #include "stopsig.h"
 #include "transport.h"
 #include "wt_can_db.h"
+#include "wt_canjob.h"
 #include "wt_canmsg.h"
 #include "wt_clock.h"
 #include "wt_reason.h"
@@ -42,7 +43,10 @@
 #define KILL_WAIT_S 3.0
 #define FAULT_DRAIN_S 0.1      /* after the end: the last Fault frames (at least 10 ms apart) */
 
-enum { RX_HEARTBEAT = 0, RX_FAULT, RX_VOLT, RX_COUNT };
+enum { RX_HEARTBEAT = 0, RX_FAULT, RX_VOLT, RX_JOBACK, RX_COUNT };
+static const char *const rx_names[RX_COUNT] = { "heartbeat", "fault", "voltage", "joback" }; /* bus.txt keys */
+#define JOB_SLOT 0             /* the controller's job slot the run's job goes to */
+#define JOB_STALL_S 30.0       /* a job transfer without progress for this long: the run fails */
 
 /* The run's files, in dir. */
 enum { F_REC = 0, F_CSTATS, F_CLOG, F_TRUTH, F_SSTATS, F_SLOG, F_BUS, F_COUNT };
@@ -75,6 +79,20 @@ typedef struct {
     wt_sup_status st;
     int have_hb;
     double wall0;               /* open, wall s */
+    /* the job, sent over the bus before START (wt_canjob.h) */
+    wt_canjob_tx job;
+    wt_e2e_tx tx_job;
+    size_t job_len;
+    uint16_t job_acked;         /* progress seen, for the stall timeout */
+    double job_progress_wall;
+    /* --log FILE: every frame on the bus, candump -L lines */
+    wt_socketcan mon;
+    FILE *log;
+    uint64_t log_frames;
+    /* tests: --can-inject job-drop=K (segment K lost once), job-flip=B (a bit of message byte B
+     * flipped before the frame is protected: E2E-valid, the job's CRC-32 must catch it) */
+    int drop_seg, flip_byte;
+    uint8_t jobmsg[WT_JOBMSG_MAX];
 } can_t;
 
 /* ------------------------------------------------------------------ Fault frames */
@@ -142,7 +160,7 @@ static int open_bus(can_t *t, const wt_run_opts *o)
     const char *ifname = o->can_if ? o->can_if : getenv(t->bus.fd ? "WT_CANFD_IF" : "WT_CAN_IF");
     snprintf(t->ifname, sizeof t->ifname, "%s", ifname ? ifname : t->bus.fd ? "vcan1" : "vcan0");
     const wt_socketcan_rx_cfg rx[RX_COUNT] = { wt_canmsg_rx(WT_CAN_DB_HEARTBEAT), wt_canmsg_rx(WT_CAN_DB_FAULT),
-                                               wt_canmsg_rx(t->bus.volt_msg) };
+                                               wt_canmsg_rx(t->bus.volt_msg), wt_canmsg_rx(WT_CAN_DB_JOB_ACK) };
     const int rc = wt_socketcan_open(&t->sock, t->ifname, t->bus.fd, rx, RX_COUNT);
     if (rc < 0) {
         wt_sup_error(t->sup, "--transport can: %s: %s%s", t->ifname,
@@ -154,6 +172,60 @@ static int open_bus(can_t *t, const wt_run_opts *o)
     }
     t->sock_open = 1;
     return 0;
+}
+
+/* The supervisor's own injections: job-drop=K, job-flip=B. */
+static int job_injections(can_t *t, const wt_run_opts *o)
+{
+    t->drop_seg = t->flip_byte = -1;
+    for (int i = 0; i < o->n_can_inject; ++i) {
+        const char *v = o->can_inject[i];
+        long x;
+        int *dst = !strncmp(v, "job-drop=", 9) ? &t->drop_seg : !strncmp(v, "job-flip=", 9) ? &t->flip_byte : NULL;
+        if (!strncmp(v, "job-", 4) && (!dst || cli_parse_int(v + 9, 0, 65535, &x))) {
+            wt_sup_error(t->sup, "--can-inject %s: expected job-drop=SEGMENT or job-flip=BYTE", v);
+            return -1;
+        }
+        if (dst) *dst = (int)x;
+    }
+    if (t->flip_byte >= (int)t->job_len) {
+        wt_sup_error(t->sup, "--can-inject job-flip=%d: the job has %zu bytes", t->flip_byte, t->job_len);
+        return -1;
+    }
+    return 0;
+}
+
+/* --log FILE: a monitor socket and the file (checked writable before). */
+static int open_log(can_t *t, const wt_run_opts *o)
+{
+    if (!o->log_path) return 0;
+    const int rc = wt_socketcan_open_monitor(&t->mon, t->ifname, t->bus.fd);
+    if (rc < 0) {
+        wt_sup_error(t->sup, "--log: cannot listen on %s: %s", t->ifname, strerror(-rc));
+        return -1;
+    }
+    if (!(t->log = fopen(o->log_path, "w"))) {
+        wt_sup_error(t->sup, "--log %s: %s", o->log_path, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* Every frame the monitor has seen, as candump -L lines: "(s.us) IF ID#DATA",
+ * CAN FD "(s.us) IF ID##FDATA" (F: the flags nibble, 1 = bit-rate switch). */
+static void log_frames(can_t *t)
+{
+    if (!t->log) return;
+    wt_can_frame f;
+    for (int k = 0; k < 100000 && wt_socketcan_recv_raw(&t->mon, &f, 0) == 0; ++k) { /* all there is */
+        const int64_t us = wt_wall_us();
+        fprintf(t->log, "(%lld.%06lld) %s %03X#", (long long)(us / 1000000), (long long)(us % 1000000), t->ifname,
+                (unsigned)f.id);
+        if (f.flags & WT_CAN_FLAG_FD) fprintf(t->log, "#%X", (f.flags & WT_CAN_FLAG_BRS) ? 1u : 0u);
+        for (int i = 0; i < f.len; ++i) fprintf(t->log, "%02X", f.data[i]);
+        fputc('\n', t->log);
+        ++t->log_frames;
+    }
 }
 
 static int open_dir(can_t *t, const wt_run_opts *o)
@@ -197,12 +269,13 @@ static void child_argv(can_t *t, const wt_run_opts *o, const char *exe, const ch
     const char *s0[] = { exe, "sim", robot_opt, robot_val, "--io", "can", "--can-if", t->ifname, clock_opt,
                          "--period", bufs[0], "--dt", bufs[1], "--truth-out", t->path[F_TRUTH], "--stats", t->path[F_SSTATS] };
     for (size_t i = 0; i < sizeof s0 / sizeof s0[0]; ++i) sv[k++] = s0[i];
-    for (int i = 0; i < o->n_can_inject; ++i) { sv[k++] = "--inject"; sv[k++] = o->can_inject[i]; }
+    for (int i = 0; i < o->n_can_inject; ++i) /* the supervisor's own (job-...) stay here */
+        if (strncmp(o->can_inject[i], "job-", 4)) { sv[k++] = "--inject"; sv[k++] = o->can_inject[i]; }
+    if (o->job.force_mode) { sv[k++] = "--workpiece"; sv[k++] = wt_sup_job(t->sup)->spec_text; } /* the edge */
     sv[k] = NULL;
     k = 0;
     const char *c0[] = { exe, "ctrl", "--hal", "can", robot_opt, robot_val, "--can-if", t->ifname, clock_opt,
-                         "--rate", bufs[2], "--job", o->job.seam_spec, "--speed", bufs[3], "--heartbeat-timeout",
-                         HB_TIMEOUT_S, "--record", t->path[F_REC], "--stats", t->path[F_CSTATS], "--verbose" };
+                         "--rate", bufs[2], "--heartbeat-timeout", HB_TIMEOUT_S, "--record", t->path[F_REC], "--stats", t->path[F_CSTATS], "--verbose" };
     for (size_t i = 0; i < sizeof c0 / sizeof c0[0]; ++i) cv[k++] = c0[i];
     if (!o->model_ee) { cv[k++] = "--model-ee-mass"; cv[k++] = "off"; }
     /* lockstep: the plant waits for the controller, so an overrun costs no
@@ -290,7 +363,15 @@ static int can_open(wt_sup *s, void **out)
     t->T = 1.0 / o->rate_hz;
     t->cmd.speed_m_s = (float)o->job.speed_m_s;
     wt_e2e_tx_init(&t->tx);
-    if (open_bus(t, o) || open_dir(t, o) || spawn(t, o)) return -1;
+    char err[256];
+    const int n = wt_host_job_encode(wt_sup_job(s), t->jobmsg, sizeof t->jobmsg, err, sizeof err);
+    if (n < 0) {
+        wt_sup_error(s, "--transport can: %s", err);
+        return -1;
+    }
+    t->job_len = (size_t)n;
+    t->mon.fd = -1;
+    if (job_injections(t, o) || open_bus(t, o) || open_log(t, o) || open_dir(t, o) || spawn(t, o)) return -1;
     t->next_sup = wt_mono_s();
     return 0;
 }
@@ -342,10 +423,60 @@ static void reap(can_t *t)
         }
 }
 
+/* The job: started once the controller speaks, a segment when one is due;
+ * a refusal ends the run, a stall fails it. */
+static void job_transfer(can_t *t)
+{
+    const uint64_t now = wt_mono_ns();
+    if (!t->job.started) {
+        if (!t->have_hb) return;
+        wt_canjob_tx_start(&t->job, t->jobmsg, t->job_len, JOB_SLOT, (unsigned)wt_canmsg_jobdata_payload(&t->bus), now);
+        t->job_progress_wall = wt_mono_s();
+    }
+    if (t->job.done) return;
+    wt_canmsg_jobdata seg;
+    wt_can_frame f;
+    if (wt_canjob_tx_poll(&t->job, now, &seg)) {
+        const unsigned pl = t->job.payload;
+        if (t->flip_byte >= 0 && (unsigned)t->flip_byte / pl == seg.segment) seg.data[(unsigned)t->flip_byte % pl] ^= 0x10;
+        if (t->drop_seg == seg.segment) {
+            t->drop_seg = -1; /* lost once: the transfer must resume */
+            wt_sup_say(t->sup, "can: --can-inject: segment %u of the job not sent", seg.segment);
+        } else if (wt_canmsg_jobdata_encode(&t->bus, &seg, &t->tx_job, &f) == 0) {
+            wt_socketcan_send(&t->sock, &f);
+        }
+    }
+    if (t->job.acked != t->job_acked) {
+        t->job_acked = t->job.acked;
+        t->job_progress_wall = wt_mono_s();
+    } else if (wt_mono_s() - t->job_progress_wall > JOB_STALL_S) {
+        wt_sup_error(t->sup, "--transport can: the job transfer made no progress for %.0f s (segment %u of %u)",
+                     JOB_STALL_S, t->job.acked, t->job.nseg);
+    }
+}
+
+static void on_joback(can_t *t, const wt_can_frame *f)
+{
+    wt_canmsg_joback a;
+    if (wt_canmsg_joback_decode(f, &a) != 0) return;
+    const int was = t->job.done;
+    wt_canjob_tx_ack(&t->job, &a, wt_mono_ns());
+    if (was || !t->job.done) return;
+    if (t->job.status == WT_CANJOB_READY) {
+        wt_sup_say(t->sup, "can: the job (%zu bytes) is in the controller's slot %d: %u segments, %u resent", t->job_len,
+                   JOB_SLOT, t->job.sent, t->job.resent);
+        return;
+    }
+    wt_sup_refused(t->sup, "the controller refused the job sent over the bus: %s (see its log: --can-dir)",
+                   wt_canjob_status_str(t->job.status));
+}
+
 static int can_poll(void *vt, wt_sup_status *st)
 {
     can_t *t = vt;
     send_supcmd(t);
+    job_transfer(t);
+    log_frames(t);
     const int ms = (int)ceil((t->next_sup - wt_mono_s()) * 1e3);
     wt_can_frame f;
     wt_e2e_result res;
@@ -361,6 +492,8 @@ static int can_poll(void *vt, wt_sup_status *st)
         }
     } else if (i == RX_FAULT && wt_e2e_usable(res)) {
         fresh = on_fault(t, &f) && t->have_hb;
+    } else if (i == RX_JOBACK && wt_e2e_usable(res)) {
+        on_joback(t, &f);
     } else if (i < 0 && i != -EAGAIN) {
         wt_sup_error(t->sup, "the supervisor's socket failed: %s", strerror(-i));
         return -1;
@@ -374,8 +507,9 @@ static int can_poll(void *vt, wt_sup_status *st)
 static int can_send(void *vt, wt_sup_cmd cmd, uint32_t seq)
 {
     can_t *t = vt;
+    if (cmd == WT_SUP_START && !(t->job.done && t->job.status == WT_CANJOB_READY)) return -1; /* not yet there */
     t->cmd.command = cmd_code[cmd];
-    t->cmd.job_id = 0;
+    t->cmd.job_id = JOB_SLOT;
     ++t->cmd.seq;
     wt_seqmap_add(&t->sent, t->cmd.seq, seq);
     if (cmd == WT_SUP_START) { /* the reason the controller gives START is fresh */
@@ -448,11 +582,10 @@ static void bus_report(can_t *t, const merge_t *m, const wt_kv *cs, const wt_kv 
     if (!f) return;
     const wt_run_opts *o = wt_sup_opts(t->sup);
     uint64_t sup_err = 0;
-    static const char *const nm[RX_COUNT] = { "heartbeat", "fault", "voltage" };
     for (int i = 0; i < RX_COUNT; ++i) {
         const wt_e2e_rx *x = wt_socketcan_rx_state(&t->sock, i);
         for (int q = 0; q < WT_E2E_RESULT_COUNT; ++q)
-            fprintf(f, "sup_e2e_%s_%s %u\n", nm[i], wt_e2e_result_str((wt_e2e_result)q), x->count[q]);
+            fprintf(f, "sup_e2e_%s_%s %u\n", rx_names[i], wt_e2e_result_str((wt_e2e_result)q), x->count[q]);
         sup_err += (uint64_t)x->count[WT_E2E_REPEATED] + x->count[WT_E2E_WRONG_SEQUENCE] + x->count[WT_E2E_WRONG_CRC] +
                    x->count[WT_E2E_WRONG_LENGTH];
     }
@@ -466,6 +599,8 @@ static void bus_report(can_t *t, const merge_t *m, const wt_kv *cs, const wt_kv 
             wt_kv_num(cs, "rt_missed_periods", 0), wt_kv_num(ss, "rt_missed_periods", 0));
     fprintf(f, "sim_step_us_p50 %s\nsim_step_us_p99 %s\nsim_step_us_max %s\n", wt_kv_str(ss, "step_us_p50"),
             wt_kv_str(ss, "step_us_p99"), wt_kv_str(ss, "step_us_max"));
+    fprintf(f, "job_bytes %zu\njob_segments %u\njob_sent %u\njob_resent %u\njob_status %s\n", t->job_len, t->job.nseg,
+            t->job.sent, t->job.resent, t->job.done ? wt_canjob_status_str(t->job.status) : "none");
     fprintf(f, "fault_t_s %.6f\n", m->fault_t);
     const double t_inj = wt_kv_num(ss, "inject0_t_s", -1);
     fprintf(f, "inject0_t_s %.6f\n", t_inj);
@@ -479,6 +614,7 @@ static int can_finish(void *vt)
 {
     can_t *t = vt;
     drain_faults(t);
+    log_frames(t);
     wt_child_teardown(t->ch, 2, KILL_WAIT_S); /* the controller first: 0 V with brakes, its record and stats */
     if (t->trouble) {
         show_log(t->path[F_CLOG], "ctrl");
@@ -510,6 +646,12 @@ static void can_close(void *vt)
     if (!t) return;
     wt_child_teardown(t->ch, 2, KILL_WAIT_S);
     if (t->sock_open) wt_socketcan_close(&t->sock);
+    wt_socketcan_close(&t->mon);
+    if (t->log) {
+        log_frames(t);
+        if (fclose(t->log) != 0) cli_err("run", "--log: %s", strerror(errno));
+        else wt_sup_say(t->sup, "can: %llu frames logged", (unsigned long long)t->log_frames);
+    }
     if (t->dir[0] && !t->keep) {
         for (int i = 0; i < F_COUNT; ++i) unlink(t->path[i]);
         rmdir(t->dir);
@@ -524,6 +666,7 @@ const wt_transport wt_transport_can = {
     .summary = "`weldtrack ctrl --hal can` and `weldtrack sim --io can` on a CAN bus that must exist",
     .first_status_s = STARTUP_S, /* the controller's first Heartbeat after its start ... */
     .silence_s = 5.0,            /* ... and never 5 s without one: the controller is lost */
+    .log_live = 1,               /* --log FILE: every frame on the bus, candump -L */
     .open = can_open,
     .poll = can_poll,
     .send = can_send,

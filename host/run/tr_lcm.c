@@ -14,6 +14,7 @@
  *    every message on the bus as this process receives or sends it
  *    (lcm-logger's format and semantics). */
 #include <errno.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -134,58 +135,18 @@ static void on_rx(void *user, wt_lcm_kind kind, const void *msg)
 
 /* ------------------------------------------------------------------ open */
 
-/* A seam file's words on one line (comments dropped), as START carries them. */
-static int seam_text(wt_sup *s, const wt_run_opts *o, char *out, size_t cap)
+/* START carries the job message: everything the in-process run would give
+ * the controller, seam file, torch, weave and force mode included. */
+static int make_start(lcm_t *t)
 {
-    if (o->job.seam_spec) {
-        if (strlen(o->job.seam_spec) >= cap) {
-            wt_sup_error(s, "--transport lcm: the seam spec is %zu bytes; START carries at most %zu",
-                         strlen(o->job.seam_spec), cap - 1);
-            return -1;
-        }
-        snprintf(out, cap, "%s", o->job.seam_spec);
-        return 0;
-    }
-    FILE *f = fopen(o->job.seam_file, "r");
-    if (!f) { wt_sup_error(s, "%s: cannot open: %s", o->job.seam_file, strerror(errno)); return -1; }
-    size_t n = 0;
-    int c, comment = 0, space = 1;
-    while ((c = fgetc(f)) != EOF) {
-        if (c == '#') comment = 1;
-        if (c == '\n') comment = 0;
-        if (comment) continue;
-        if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-        if (c == ' ' && space) continue;
-        space = c == ' ';
-        if (n + 1 >= cap) {
-            fclose(f);
-            wt_sup_error(s, "--transport lcm: %s holds more than the %zu bytes START carries", o->job.seam_file, cap - 1);
-            return -1;
-        }
-        out[n++] = (char)c;
-    }
-    fclose(f);
-    while (n > 0 && out[n - 1] == ' ') --n;
-    out[n] = '\0';
-    return 0;
-}
-
-static int make_start(lcm_t *t, const wt_run_opts *o)
-{
-    wt_lcm_ctrl_cmd *c = &t->start;
-    memset(c, 0, sizeof *c);
-    if (seam_text(t->sup, o, c->seam, sizeof c->seam)) return -1;
-    if ((o->job.torch_spec && strlen(o->job.torch_spec) >= sizeof c->torch) ||
-        (o->job.weave_spec && strlen(o->job.weave_spec) >= sizeof c->weave)) {
-        wt_sup_error(t->sup, "--transport lcm: --torch is at most %zu and --weave at most %zu bytes over LCM",
-                     sizeof c->torch - 1, sizeof c->weave - 1);
+    memset(&t->start, 0, sizeof t->start);
+    char err[256];
+    const int n = wt_host_job_encode(wt_sup_job(t->sup), t->start.job, sizeof t->start.job, err, sizeof err);
+    if (n < 0) {
+        wt_sup_error(t->sup, "--transport lcm: %s", err);
         return -1;
     }
-    snprintf(c->torch, sizeof c->torch, "%s", o->job.torch_spec ? o->job.torch_spec : "");
-    snprintf(c->weave, sizeof c->weave, "%s", o->job.weave_spec ? o->job.weave_spec : "");
-    c->travel_speed_mps = o->job.speed_m_s;
-    c->force_control = o->job.force_mode != 0;
-    c->force_setpoint_N = o->job.force_mode ? o->job.force_N : 0.0;
+    t->start.job_size = n;
     return 0;
 }
 
@@ -239,7 +200,7 @@ static void child_argv(lcm_t *t, const wt_run_opts *o, const char **sim_argv, co
     for (size_t i = 0; i < sizeof sv / sizeof sv[0]; ++i) sim_argv[k++] = sv[i];
     if (o->job.force_mode) {
         sim_argv[k++] = "--workpiece";
-        sim_argv[k++] = t->start.seam;
+        sim_argv[k++] = wt_sup_job(t->sup)->spec_text;
     }
     sim_argv[k] = NULL;
     k = 0;
@@ -262,7 +223,11 @@ static int lcm_open(wt_sup *s, void **out)
     t->n = wt_sup_robot(s)->robot.n;
     t->wall0 = wt_mono_s();
     const wt_run_opts *o = wt_sup_opts(s);
-    if (make_start(t, o) || open_link(t, o)) return -1;
+    if (make_start(t) || open_link(t, o)) return -1;
+    if (o->lcm_remote) {
+        wt_sup_say(s, "lcm %s: supervising a controller and a simulator elsewhere on the network", t->url);
+        return 0;
+    }
     const char *sim_argv[24], *ctl_argv[32];
     char bufs[8][32];
     child_argv(t, o, sim_argv, ctl_argv, bufs);
@@ -349,8 +314,11 @@ static int lcm_send(void *vt, wt_sup_cmd cmd, uint32_t seq)
 {
     lcm_t *t = vt;
     wt_lcm_ctrl_cmd c;
-    if (cmd == WT_SUP_START) c = t->start;
-    else memset(&c, 0, sizeof c);
+    if (cmd == WT_SUP_START) {
+        c = t->start;
+    } else {
+        memset(&c, 0, offsetof(wt_lcm_ctrl_cmd, job)); /* no job: the header only */
+    }
     c.cmd = cmd_code[cmd];
     c.utime = wt_wall_us();
     int64_t lseq = 0;
@@ -367,7 +335,7 @@ static void drain(lcm_t *t)
     if (!t->have_last || t->last.cycles <= 0) return;
     const int64_t end_cycle = t->last.cycles;
     const double t0 = wt_mono_s();
-    while (wt_mono_s() - t0 < DRAIN_S && t->ch[0].alive) {
+    while (wt_mono_s() - t0 < DRAIN_S && (t->ch[0].alive || wt_sup_opts(t->sup)->lcm_remote)) {
         if (t->max_cycle >= end_cycle) {
             const sp_rec *lastrec = NULL;
             for (size_t i = t->nsp; i-- > 0;)

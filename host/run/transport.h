@@ -99,6 +99,9 @@ wt_host_job *wt_sup_job(const wt_sup *s);
 void wt_sup_note_fault(wt_sup *s, const char *text);
 /* The supervisor itself failed (socket, files, memory): the run ends "error". */
 void wt_sup_error(wt_sup *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The controller refused the job before START (a job transfer's verdict):
+ * the run ends "refused" with this reason. */
+void wt_sup_refused(wt_sup *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* A child is gone: the controller (the run ends "fault" with text as the
  * reason) or the plant (the controller must fault within 15 s, else the run
  * ends "fault" saying so). The text is also noted as a fault. */

@@ -17,6 +17,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "robotfile.h"
 #include "sim.h"
 
 static double clock_s(clockid_t id)

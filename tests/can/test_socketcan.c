@@ -25,7 +25,7 @@
 #include <time.h>
 
 #include "codec_probe.h"
-#include "socketcan/wt_socketcan.h"
+#include "can/wt_socketcan.h"
 #include "wt_test.h"
 
 #define SEED 20240613u

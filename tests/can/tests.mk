@@ -26,7 +26,7 @@ $(CANT_DIR)/codec_probe: $(BUILD)/obj/rel/tests/can/codec_probe.o $(BUILD)/obj/r
 	$(CC) $(OPT) -o $@ $^ -lcmocka -lm
 
 $(CANT_DIR)/test_socketcan: $(BUILD)/obj/rel/tests/can/test_socketcan.o $(BUILD)/obj/rel/tests/can/wt_can_probe_tab.o \
-                            $(SOCKETCAN_OBJS_rel) $(CAN_OBJS_rel) $(CANT_SUPPORT) $(CANT_LIBS)
+                            $(CAN_OBJS_rel) $(CANT_SUPPORT) $(CANT_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(OPT) -o $@ $^ -lcmocka -lm
 

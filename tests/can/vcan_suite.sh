@@ -47,6 +47,37 @@ echo "== CPU and timer benchmark ($WT_VCAN_PATH)"
 [ -n "${WT_VCAN_OUT:-}" ] && cp "$tmp/bench.txt" "$WT_VCAN_OUT/cpubench.$WT_VCAN_PATH"
 lap
 
+echo "== the whole job over CAN FD: the ur5 saddle, torch at 45 deg, a weave (weldtrack run --transport can)"
+# the job message travels in JobDataFD segments (segment 2 lost once: the
+# transfer resumes), the controller's log says what arrived, the run starts
+# and is stopped; then a job with one byte corrupted behind a valid E2E: the
+# controller refuses it by its CRC-32 and never moves
+J=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --weave "sine amp=0.001 freq=0.5"
+   --speed 0.01 --transport can --can-if "$WT_CANFD_IF" --quiet --json)
+jd=${WT_VCAN_OUT:-$tmp}
+"$B/bin/weldtrack" run "${J[@]}" --duration 3 --can-inject job-drop=2 --can-dir "$jd/job" --log "$jd/job.candump" \
+  > "$jd/job.json" 2> "$jd/job.err"
+rc=$?
+[ $rc -eq 0 ] || fail "saddle over CAN: exit $rc: $(head -c 600 "$jd/job.err")"
+grep -q '"status":"stopped"' "$jd/job.json" || fail "saddle over CAN: not stopped: $(head -c 400 "$jd/job.json")"
+grep -q '"faults":\[\]' "$jd/job.json" || fail "saddle over CAN: faults: $(head -c 400 "$jd/job.json")"
+grep -q 'job slot 0: .* bytes: saddle, 0.3197 m at 10.0 mm/s, torch work 45.0 deg travel 0.0 deg, weave sine 1.00 mm 0.50 Hz' \
+  "$jd/job/ctrl.log" || fail "the controller's log does not show the job as sent: $(grep 'job' "$jd/job/ctrl.log" | head -3)"
+grep -q '^job_status READY' "$jd/job/bus.txt" || fail "job transfer: $(grep '^job_' "$jd/job/bus.txt" | tr '\n' ' ')"
+awk '$1 == "job_resent" { exit !($2 >= 1) }' "$jd/job/bus.txt" || fail "the lost segment was not resent: $(grep '^job_' "$jd/job/bus.txt" | tr '\n' ' ')"
+grep -q '^job_gaps [1-9]' "$jd/job/ctrl.stats" || fail "the controller saw no gap: $(grep '^job' "$jd/job/ctrl.stats" | tr '\n' ' ')"
+[ "$(grep -c '##1' "$jd/job.candump")" -gt 100 ] || fail "--log: no candump lines of FD frames"
+grep -q ' 602##1' "$jd/job.candump" || fail "--log: no JobDataFD frame"
+echo "   $(grep '^job_' "$jd/job/bus.txt" | tr '\n' ' ')"
+"$B/bin/weldtrack" run "${J[@]}" --duration 3 --can-inject job-flip=30 --can-dir "$jd/jobbad" > "$jd/jobbad.json" 2> "$jd/jobbad.err"
+rc=$?
+[ $rc -eq 1 ] || fail "corrupted job: exit $rc, want 1"
+grep -q '"status":"refused"' "$jd/jobbad.json" && grep -q 'CORRUPTED' "$jd/jobbad.json" ||
+  fail "corrupted job: not refused as CORRUPTED: $(head -c 400 "$jd/jobbad.json")"
+grep -q '"weld_time_s":0,' "$jd/jobbad.json" || fail "corrupted job: the controller moved: $(head -c 400 "$jd/jobbad.json")"
+grep -q 'job 0: .*CORRUPTED' "$jd/jobbad/ctrl.log" || fail "corrupted job: the controller's log: $(grep 'job' "$jd/jobbad/ctrl.log" | head -3)"
+lap
+
 echo "== vcan-run.sh's native path, in this kernel"
 WT_VCAN=native scripts/vcan-run.sh sh -c 'ip -d link show vcan1 | grep -q "mtu 72 " && exit 7'
 rc=$?

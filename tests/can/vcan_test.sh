@@ -17,6 +17,19 @@ else
   echo "FAIL: no live capture in $out"
   rc=1
 fi
+if [ -f "$out/job.candump" ]; then
+  echo "== the whole-job run's --log (candump -L) decodes with cantools"
+  PY=${VENV:-.venv}/bin/python
+  n=$(wc -l < "$out/job.candump")
+  "$PY" -m cantools decode --single-line can/weldtrack.dbc < "$out/job.candump" > "$out/job.decoded" 2>&1 || { echo "FAIL: cantools decode of --log"; rc=1; }
+  ok=$(grep -c '::' "$out/job.decoded")
+  echo "   $n frames logged, $ok decoded; $(grep -c ':: JobDataFD(' "$out/job.decoded") JobDataFD, $(grep -c ':: JobAck(' "$out/job.decoded") JobAck"
+  [ "$n" -gt 100 ] && [ "$ok" -eq "$n" ] || { echo "FAIL: not every logged frame decoded"; rc=1; }
+  grep -q ':: JobDataFD(' "$out/job.decoded" && grep -q 'Status: READY' "$out/job.decoded" || { echo "FAIL: the job transfer is not in the log"; rc=1; }
+else
+  echo "FAIL: no --log of the whole-job run in $out"
+  rc=1
+fi
 "$B/tests/can/cpubench" > "$out/cpubench.host" || { echo "FAIL: cpubench on the host"; exit 1; }
 for p in vm native; do
   g=$out/cpubench.$p

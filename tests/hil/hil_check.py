@@ -73,6 +73,50 @@ def rt_possible(sim_p99_us, ctrl_p99_us, wake_p99_us, period_us=PERIOD_US):
     return sim_p99_us + wake_p99_us <= h and ctrl_p99_us + wake_p99_us <= h
 
 
+def check_saddle(out):
+    """The demo's ur5 saddle with its torch at 45 deg and a weave, over CAN FD:
+    the job went over the bus whole (the controller's log shows the torch and
+    the weave it received) and is welded within the in-process run's bounds
+    (tests/cli/test_run.sh: RMS <= 0.1 mm, max <= 0.3 mm, speed within 1 %,
+    orientation max < 0.01 rad)."""
+    j, cs, ss, bus = load(out, "saddle")
+    p = os.path.join(out, "saddle_duration.txt")
+    dur = open(p).read().strip() if os.path.exists(p) else "?"
+    print(f"== lockstep over CAN FD: the ur5 saddle, torch 45 deg, weave ({'the whole seam' if dur == 'full' else 'its first ' + dur + ' s'})")
+    check(j is not None, "saddle: a summary was printed")
+    if not j:
+        return
+    want = "completed" if dur == "full" else "stopped"
+    check(j["status"] == want and j["faults"] == [], f"saddle: status {want}, no faults", f"{j['status']} {j['reason']} {j['faults']}")
+    check(j["transport"] == "can" and bus.get("fd") == "1", "saddle: over CAN FD", f"fd {bus.get('fd')}")
+    log = ""
+    try:
+        log = open(os.path.join(out, "saddle", "ctrl.log")).read()
+    except OSError:
+        pass
+    check("saddle, 0.3197 m at 10.0 mm/s, torch work 45.0 deg travel 0.0 deg, weave sine 1.00 mm 0.50 Hz" in log,
+          "saddle: the controller received the whole job (seam, speed, torch angles, weave) over the bus",
+          next((l for l in log.splitlines() if "job slot" in l), "no job line in ctrl.log"))
+    check(bus.get("job_status") == "READY", "saddle: the job transfer acknowledged READY",
+          f"{bus.get('job_bytes')} bytes, {bus.get('job_segments')} segments, {bus.get('job_sent')} sent, status {bus.get('job_status')}")
+    ok = all(isinstance(j.get(k), (int, float)) for k in ("pos_err_rms_m", "pos_err_max_m", "speed_err_rel", "ori_err_max_rad"))
+    check(ok, "saddle: the weld was measured", str({k: j.get(k) for k in ("pos_err_rms_m", "speed_err_rel")}))
+    if not ok:
+        return
+    check(j["pos_err_rms_m"] <= 1e-4, "saddle: position error RMS <= 0.1 mm", f"{j['pos_err_rms_m'] * 1e3:.4f} mm")
+    check(j["pos_err_max_m"] <= 3e-4, "saddle: position error max <= 0.3 mm", f"{j['pos_err_max_m'] * 1e3:.4f} mm")
+    check(j["speed_err_rel"] <= 0.01, "saddle: travel speed within 1 %", f"{j['speed_err_rel'] * 100:.3f} %")
+    check(j["ori_err_max_rad"] < 0.01, "saddle: orientation error max < 0.01 rad", f"{j['ori_err_max_rad'] * 1e3:.3f} mrad")
+    if dur != "full":
+        check(j["weld_time_s"] > float(dur) - 7.0, f"saddle: welds for all but the approach (< 7 s) of {dur} s", f"{j['weld_time_s']} s")
+    check(num(bus, "e2e_frame_errors_total") == 0, "saddle: zero E2E frame errors", bus.get("e2e_frame_errors_total", "?"))
+    check(num(bus, "pairing_mismatches", 1) == 0, "saddle: every cycle's truth is the sample it used", bus.get("pairing_mismatches", "?"))
+    print(f"   tracking: RMS {j['pos_err_rms_m'] * 1e3:.4f} mm, max {j['pos_err_max_m'] * 1e3:.4f} mm, "
+          f"orientation max {j['ori_err_max_rad'] * 1e3:.3f} mrad, speed {j['speed_err_rel'] * 100:.3f} %, weld {j['weld_time_s']:.2f} s "
+          f"of {j['sim_time_s']:.2f} s simulated in {j['wall_time_s']:.1f} s wall; the job: {bus.get('job_bytes')} bytes in "
+          f"{bus.get('job_segments')} JobDataFD segments")
+
+
 def main(out):
     path = open(os.path.join(out, "path.txt")).read().strip() if os.path.exists(os.path.join(out, "path.txt")) else "?"
     print(f"hil-can: path {path} ({'a virtme-ng VM under QEMU TCG' if path == 'vm' else 'native vcan in a network namespace' if path == 'native' else 'unknown'})")
@@ -117,6 +161,9 @@ def main(out):
           f"controller cycle p50/p99/max {cyc} us, "
           f"overruns of the 1 ms budget {cs.get('overruns')} (counted, not latched, in lockstep), "
           f"lockstep timeouts {cs.get('lockstep_timeouts')}")
+
+    # ------------------------------------------------------------ the ur5 saddle, the whole job over CAN FD
+    check_saddle(out)
 
     # ------------------------------------------------------------ real time
     print("== real time at 1 kHz")

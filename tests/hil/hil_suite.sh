@@ -7,6 +7,9 @@
 # afterwards (Python is slow in an emulated guest). This script only fails
 # when a run could not be made at all.
 #
+#   saddle     the demo's ur5 saddle (R 0.1, r 0.05, 90 deg, torch at 45 deg) with a
+#              1 mm sine weave over CAN FD, the job sent over the bus: natively
+#              the whole seam, in the VM its first ${WT_HIL_SADDLE_S:-12} s
 #   lockstep   the demo helix (rtt, R 0.05 m, pitch 0.01 m, 2 turns, 10 mm/s):
 #              natively the whole seam; in the VM its first
 #              ${WT_HIL_LOCKSTEP_S:-10} s (the TCG guest runs the simulator at
@@ -29,12 +32,16 @@ bad=0
 echo "$WT_VCAN_PATH" > "$O/path.txt"
 echo "== HIL over CAN: path $WT_VCAN_PATH, kernel $(uname -r), $(nproc) CPUs, bus $WT_CAN_IF"
 
-run() { # NAME ARGS... : weldtrack run --transport can, summary to $O/NAME.json
+run() { # NAME ARGS... : weldtrack run --transport can, the rtt helix, summary to $O/NAME.json
+  local n=$1; shift
+  run_job "$n" --robot rtt --seam "$H" --speed 0.01 --can-if "$WT_CAN_IF" "$@"
+}
+
+run_job() { # NAME ARGS... : weldtrack run --transport can ARGS, summary to $O/NAME.json
   local n=$1; shift
   local t0 t1
   t0=$(date +%s%N)
-  "$W" run --robot rtt --seam "$H" --speed 0.01 --transport can --can-if "$WT_CAN_IF" --quiet --json \
-    --can-dir "$O/$n" "$@" > "$O/$n.json" 2> "$O/$n.err"
+  "$W" run --transport can --quiet --json --can-dir "$O/$n" "$@" > "$O/$n.json" 2> "$O/$n.err"
   local rc=$?
   t1=$(date +%s%N)
   echo "$rc" > "$O/$n.rc"
@@ -54,6 +61,19 @@ if [ "$WT_VCAN_PATH" = vm ] && [ "${WT_HIL_FULL:-0}" != 1 ]; then
 else
   echo "full" > "$O/lockstep_duration.txt"
   run lockstep
+fi
+
+echo "== lockstep: the demo's ur5 saddle, torch at 45 deg, with a weave, over CAN FD (the whole job sent over the bus)"
+S=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --weave "sine amp=0.001 freq=0.5" --speed 0.01
+   --can-if "$WT_CANFD_IF")
+if [ "$WT_VCAN_PATH" = vm ] && [ "${WT_HIL_FULL:-0}" != 1 ]; then
+  SS=${WT_HIL_SADDLE_S:-12}
+  echo "   (VM path: the first $SS s, the approach and 6 s of weld; WT_HIL_FULL=1 for all of it)"
+  echo "$SS" > "$O/saddle_duration.txt"
+  run_job saddle "${S[@]}" --duration "$SS"
+else
+  echo "full" > "$O/saddle_duration.txt"
+  run_job saddle "${S[@]}"
 fi
 
 echo "== timer probe (1 ms clock_nanosleep wake-ups) on this platform"

@@ -40,6 +40,12 @@ public class SpyCheck {
             }
             return b.append('"').toString();
         }
+        if (v instanceof byte[]) { // LCM `byte` arrays (ctrl_cmd_t.job): unsigned, as C and Python print them
+            StringBuilder b = new StringBuilder("[");
+            byte[] a = (byte[]) v;
+            for (int i = 0; i < a.length; i++) b.append(i > 0 ? "," : "").append(a[i] & 0xFF);
+            return b.append(']').toString();
+        }
         if (v.getClass().isArray()) {
             StringBuilder b = new StringBuilder("[");
             for (int i = 0; i < Array.getLength(v); i++) {

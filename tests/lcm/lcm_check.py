@@ -51,7 +51,9 @@ def decode(channel, data):
     fields = {}
     for name in t.__slots__:
         v = getattr(m, name)
-        if isinstance(v, (list, tuple)):
+        if isinstance(v, (bytes, bytearray)):
+            v = list(v)  # a byte array: its values 0..255, as the C tool prints them
+        elif isinstance(v, (list, tuple)):
             v = list(v)
         fields[name] = v
     return {"channel": channel, "type": "weldtrack." + t.__name__, "fields": fields}

@@ -3,11 +3,12 @@
 the lcm-gen Python types ($WT_LCM_PY, build/gen/python): an independent
 supervisor and log reader for tests/lcm/test_transport.sh.
 
-  sup_check.py log FILE [--state S] [--reason R] [--text T] [--ack-start]
+  sup_check.py log FILE [--state S] [--reason R] [--text T] [--ack-start] [--every-channel]
       Every event of a `weldtrack run --log` file decodes with the type of
       its channel; at least one ctrl_status_t has state S / reason R (and
       reason_text containing T) when given; --ack-start: that status
-      acknowledges the run's START (last_cmd_seq >= the START's seq).
+      acknowledges the run's START (last_cmd_seq >= the START's seq);
+      --every-channel: all six channels are in the log, none with a seq gap.
       Prints the message counts and the seq gaps per channel.
 
   sup_check.py cmds URL
@@ -16,7 +17,8 @@ supervisor and log reader for tests/lcm/test_transport.sh.
       START sent back to back (both must be handled: TRACKING, last_cmd_seq
       2), STOP (-> READY), a START with a bad key (READY, BAD_JOB, the key
       named), an unreachable START (READY, UNREACHABLE, the point named),
-      DISABLE, START while DISABLED (REJECTED, still DISABLED), ENABLE,
+      a START of speed 0 (the field named), a corrupted job (refused by its
+      CRC, never started), DISABLE, START while DISABLED (REJECTED), ENABLE,
       heartbeats withheld (FAULT, HEARTBEAT_TIMEOUT), CLEAR_FAULT (DISABLED).
 
   sup_check.py realtime URL
@@ -33,6 +35,9 @@ import time
 sys.path.insert(0, os.environ.get("WT_LCM_PY", "build/gen/python"))
 import lcm  # noqa: E402
 import weldtrack  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import jobmsg  # noqa: E402
 
 S = weldtrack.ctrl_status_t
 C = weldtrack.ctrl_cmd_t
@@ -61,7 +66,7 @@ def check(ok, what):
 # ---------------------------------------------------------------- log
 def cmd_log(path, args):
     want_state = want_reason = want_text = None
-    ack = False
+    ack = every = False
     i = 0
     while i < len(args):
         if args[i] == "--state":
@@ -72,11 +77,15 @@ def cmd_log(path, args):
             want_text = args[i + 1]; i += 2
         elif args[i] == "--ack-start":
             ack = True; i += 1
+        elif args[i] == "--every-channel":
+            every = True; i += 1
         else:
             raise SystemExit(f"unknown option {args[i]}")
     counts, last_seq, gaps, bad = {}, {}, {}, 0
     statuses, start_seq = [], None
     for ev in lcm.EventLog(path, "r"):
+        if ev.channel in ("WT_TEST_PROBE", "LCM_SELF_TEST"):  # a test's probe of lcm-logger; LCM's own (udpm, TTL > 0)
+            continue
         t = TYPES.get(ev.channel)
         if t is None:
             print(f"log: event on a channel not weldtrack's: {ev.channel}")
@@ -99,6 +108,8 @@ def cmd_log(path, args):
     check(bad == 0 and counts, f"every event of {os.path.basename(path)} decodes with the Python types: "
           + ", ".join(f"{k[10:].lower()} {v}" for k, v in sorted(counts.items()))
           + (f"; seq gaps {gaps}" if gaps else "; no seq gaps"))
+    if every:
+        check(set(counts) == set(TYPES), f"... every weldtrack channel is in it ({len(counts)} of {len(TYPES)})")
     match = [s for s in statuses
              if (want_state is None or s.state == want_state)
              and (want_reason is None or s.reason == want_reason)
@@ -124,12 +135,16 @@ class Sup:
         self.beat = True
         self.next_beat = 0.0
 
-    def send(self, cmd, seam="", speed=0.0):
+    def send(self, cmd, seam="", speed=0.0, job=None):
+        """A command; START carries a job message made by tests/lcm/jobmsg.py
+        (an encoder written apart from the C codec the controller decodes with),
+        or the bytes given."""
         m = C()
         self.seq += 1
         m.utime = int(time.time() * 1e6)
-        m.seq, m.cmd, m.seam, m.travel_speed_mps = self.seq, cmd, seam, speed
-        m.torch, m.weave = "", ""
+        m.seq, m.cmd = self.seq, cmd
+        m.job = job if job is not None else jobmsg.encode(seam, speed=speed) if cmd == C.START else b""
+        m.job_size = len(m.job)
         self.lc.publish("WELDTRACK_CTRL_CMD", m.encode())
         return self.seq
 
@@ -194,8 +209,17 @@ def cmd_cmds(url):
           f"START of an unreachable seam: refused, READY, the point named: {show(s)}")
     k = sp.send(C.START, "line A=0,0,0 B=0.02,0,0", 0)
     s = sp.wait(lambda s: s.last_cmd_seq >= k, 5)
-    check(s is not None and s.state == S.STATE_READY and s.reason == S.REASON_BAD_JOB and "--speed" in s.reason_text,
-          f"START at speed 0: refused: {show(s)}")
+    check(s is not None and s.state == S.STATE_READY and s.reason == S.REASON_BAD_JOB and "TRAVEL v_m_s = 0" in s.reason_text,
+          f"START at speed 0: refused, the field named: {show(s)}")
+    # a corrupted job (one bit of the travel speed flipped): refused by its CRC, never started
+    bad = bytearray(jobmsg.encode("line A=0,0,0 B=0.02,0,0", speed=0.01))
+    bad[len(bad) // 2] ^= 0x08
+    k = sp.send(C.START, job=bytes(bad))
+    s = sp.wait(lambda s: s.last_cmd_seq >= k, 5)
+    check(s is not None and s.state == S.STATE_READY and s.reason == S.REASON_BAD_JOB and "CRC mismatch" in s.reason_text,
+          f"START with a corrupted job: refused by the CRC, READY: {show(s)}")
+    sp.spin(0.3)
+    check(all(x.state == S.STATE_READY for x in sp.st[-10:]), "... and never started: READY throughout")
     k = sp.send(C.DISABLE)
     s = sp.wait(lambda s: s.last_cmd_seq >= k, 5)
     check(s is not None and s.state == S.STATE_DISABLED, f"DISABLE: {show(s)}")

@@ -7,7 +7,7 @@ include lcmtypes/lcm-env.mk
 LCM_TOOL := $(BUILD)/lcm/wt_lcm_tool
 $(LCM_TOOL): $(BUILD)/obj/rel/tests/lcm/wt_lcm_tool.o $(TLIB_OBJS_rel) $(HOST_EXTRA_OBJS) $(LIBS_rel)
 	@mkdir -p $(@D)
-	$(CXX) $(OPT) -o $@ $< $(TLIB_OBJS_rel) $(HOST_EXTRA_OBJS) $(LIBS_rel) $(HOST_EXTRA_LIBS) -lcmocka -lm -lpthread
+	$(CXX) $(OPT) -o $@ $< $(TLIB_OBJS_rel) $(LINK_rel) $(HOST_EXTRA_LIBS) -lcmocka -lm -lpthread
 
 SPYCHECK := $(BUILD)/lcm/spycheck/SpyCheck.class
 $(SPYCHECK): tests/lcm/SpyCheck.java | $(LCM_GEN)
@@ -31,3 +31,14 @@ lcm-transport-tests: $(BUILD)/bin/weldtrack $(SPYCHECK) $(LCM_TYPES_JAR) $(LCM_P
 	BUILD=$(BUILD) VENV=$(VENV) LCM_JAR=$(abspath $(LCM_JAR)) scripts/netns-run.sh bash tests/lcm/test_transport.sh
 
 TEST_STEPS += lcm-transport-tests
+
+# A controller across machines (tests/lcm/test_multihost.sh): the controller,
+# the simulator and the supervisor in three network namespaces on a virtual
+# bridge (TTL 1), lcm-logger in a fourth; the demo helix with the in-process
+# bounds. Inside scripts/netns-run.sh: the bridge never meets the host's network.
+.PHONY: lcm-multihost-test
+lcm-multihost-test: $(BUILD)/bin/weldtrack $(LCM_PY_STAMP)
+	@echo "== LCM across machines: three network namespaces on a bridge, lcm-logger in a fourth"
+	BUILD=$(BUILD) VENV=$(VENV) LCM_BIN=$(abspath $(LCM_BIN)) scripts/netns-run.sh bash tests/lcm/test_multihost.sh
+
+TEST_STEPS += lcm-multihost-test

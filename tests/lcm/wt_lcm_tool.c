@@ -105,9 +105,10 @@ static void json_msg(FILE *f, wt_lcm_kind k, const void *msg)
     }
     case WT_LCM_CTRL_CMD: {
         const wt_lcm_ctrl_cmd *m = msg;
-        KI("utime", m->utime); KI("seq", m->seq); KI("cmd", m->cmd); KS("seam", m->seam);
-        KD("travel_speed_mps", m->travel_speed_mps); KS("torch", m->torch); KS("weave", m->weave);
-        KB("force_control", m->force_control); KD("force_setpoint_N", m->force_setpoint_N);
+        KI("utime", m->utime); KI("seq", m->seq); KI("cmd", m->cmd); KI("job_size", m->job_size);
+        fprintf(f, "\"job\":[");
+        for (int i = 0; i < m->job_size; ++i) fprintf(f, "%s%u", i ? "," : "", (unsigned)m->job[i]);
+        fprintf(f, "],");
         break;
     }
     case WT_LCM_CTRL_STATUS: {

@@ -63,12 +63,8 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         m->utime = rnd_i64(g);
         m->seq = 1 + rnd_i64(g) % 1000000;
         m->cmd = 1 + (int)(wt_rng_u64(g) % 6);
-        rnd_text(g, m->seam, sizeof m->seam);
-        m->travel_speed_mps = rnd_d(g);
-        rnd_text(g, m->torch, sizeof m->torch);
-        rnd_text(g, m->weave, sizeof m->weave);
-        m->force_control = rnd_b(g);
-        m->force_setpoint_N = rnd_d(g);
+        m->job_size = (int32_t)(wt_rng_u64(g) % 300); /* the bytes are opaque here: the job codec's */
+        for (int i = 0; i < m->job_size; ++i) m->job[i] = (uint8_t)wt_rng_u64(g);
         break;
     }
     case WT_LCM_CTRL_STATUS: {

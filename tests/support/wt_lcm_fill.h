@@ -1,7 +1,7 @@
 /*
  * wt_lcm_fill.h — random weldtrack LCM messages for tests (host only).
  *
- * wt_lcm_fill_random fills the plain struct of a kind (hal/lcm/wt_lcm_msg.h)
+ * wt_lcm_fill_random fills the plain struct of a kind (proto/lcm/wt_lcm_msg.h)
  * with values drawn from the seeded PRNG: every field set, n_joints in 1..6,
  * unused joint entries 0 (as they travel), text of random length from the
  * printable ASCII range including spaces and '=' (the `KIND key=value`

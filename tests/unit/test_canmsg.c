@@ -1,4 +1,4 @@
-/* The protocol messages in physical units (hal/socketcan/wt_canmsg.h):
+/* The protocol messages in physical units (proto/can/wt_canmsg.h):
  * which bus a robot gets, every message encoded, E2E-checked and decoded
  * back within half a quantum, saturation counted, the brake bits and the
  * 15-bit voltages where the DBC puts them (read back bit by bit here, not

@@ -1,4 +1,4 @@
-/* Controller records <-> LCM messages (hal/lcm/wt_lcm_conv): the state,
+/* Controller records <-> LCM messages (proto/lcm/wt_lcm_conv): the state,
  * phase and reason codes travel unchanged; the reason text is the one
  * `weldtrack run` prints; a cycle's telemetry survives setpoint_t and back
  * (what the supervisor records over LCM); the orientation error is the

@@ -1,4 +1,4 @@
-/* The LCM link and log writer (hal/lcm/wt_lcm_link, wt_lcm_log) over memq://
+/* The LCM link and log writer (proto/lcm/wt_lcm_link, wt_lcm_log) over memq://
  * (in-process; the multicast and two-process cases are in tests/lcm/, inside
  * a private network namespace): mailboxes, seq stamping, loss / reordering /
  * restart accounting, rejection of bad messages, bounded waits, the lockstep

@@ -1,4 +1,4 @@
-/* The LCM codec (hal/lcm/wt_lcm_msg): round trips of random messages of every
+/* The LCM codec (proto/lcm/wt_lcm_msg): round trips of random messages of every
  * kind, the wire layout checked byte by byte against the .lcm definitions
  * (sizes counted by hand here, big-endian header fields read independently),
  * validity rules on both sides, and hostile input (every truncation, string
@@ -33,8 +33,7 @@ static size_t expected_size(wt_lcm_kind k, const void *msg)
     case WT_LCM_MOTOR_CMD: return 8 + 2 * 8 + 1 + 6 * 8 + 6 + 6 + 1;
     case WT_LCM_CTRL_CMD: {
         const wt_lcm_ctrl_cmd *m = msg;
-        return 8 + 2 * 8 + 1 + (4 + strlen(m->seam) + 1) + 8 + (4 + strlen(m->torch) + 1) +
-               (4 + strlen(m->weave) + 1) + 1 + 8;
+        return 8 + 2 * 8 + 1 + 4 + (size_t)m->job_size;
     }
     case WT_LCM_CTRL_STATUS: {
         /* utime seq | state phase | reason | reason_joint | reason_value | text |
@@ -169,17 +168,23 @@ static void test_encode_rejects_invalid(void **state)
 
     wt_lcm_ctrl_cmd c;
     wt_lcm_fill_random(&g, WT_LCM_CTRL_CMD, &c);
-    memset(c.seam, 'x', sizeof c.seam); /* not terminated */
+    c.job_size = WT_LCM_JOB_MAX + 1; /* longer than a job message may be */
     assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf), -EINVAL);
-    wt_lcm_fill_random(&g, WT_LCM_CTRL_CMD, &c);
-    memset(c.torch, 'x', sizeof c.torch); /* not terminated */
+    c.job_size = -1;
     assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf), -EINVAL);
     wt_lcm_fill_random(&g, WT_LCM_CTRL_CMD, &c);
     c.cmd = 300; /* does not fit int8 */
     assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf), -EINVAL);
-    wt_lcm_fill_random(&g, WT_LCM_CTRL_CMD, &c);
-    c.force_setpoint_N = NAN;
-    assert_int_equal(wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf), -EINVAL);
+    /* the longest job fits and round-trips */
+    c.cmd = WT_LCM_CMD_START;
+    c.job_size = WT_LCM_JOB_MAX;
+    memset(c.job, 0xA5, sizeof c.job);
+    const int nb = wt_lcm_encode(WT_LCM_CTRL_CMD, &c, buf, sizeof buf);
+    assert_int_equal(nb, 8 + 2 * 8 + 1 + 4 + WT_LCM_JOB_MAX);
+    wt_lcm_ctrl_cmd c2;
+    assert_int_equal(wt_lcm_decode(WT_LCM_CTRL_CMD, buf, (size_t)nb, &c2), 0);
+    assert_int_equal(c2.job_size, WT_LCM_JOB_MAX);
+    assert_memory_equal(c2.job, c.job, WT_LCM_JOB_MAX);
 
     wt_lcm_setpoint sp;
     wt_lcm_fill_random(&g, WT_LCM_SETPOINT, &sp);
@@ -263,6 +268,29 @@ static void test_decode_rejects(void **state)
                 fail_msg("%s: decoded from %d of %d bytes", wt_lcm_kind_name((wt_lcm_kind)k), len, n);
         buf[n] = 0;
         assert_int_equal(wt_lcm_decode((wt_lcm_kind)k, buf, (size_t)n + 1, &out), -EBADMSG);
+    }
+
+    /* forged job sizes in a ctrl_cmd: job_size at offset 25 (fingerprint, utime, seq, cmd) */
+    {
+        wt_lcm_ctrl_cmd cc;
+        memset(&cc, 0, sizeof cc);
+        cc.seq = 1;
+        cc.cmd = WT_LCM_CMD_START;
+        cc.job_size = 3;
+        memcpy(cc.job, "abc", 3);
+        n = wt_lcm_encode(WT_LCM_CTRL_CMD, &cc, buf, sizeof buf);
+        assert_int_equal(n, 8 + 16 + 1 + 4 + 3);
+        const int32_t bad_size[] = {-1, -2147483647 - 1, 2147483647, 4, WT_LCM_JOB_MAX + 1};
+        for (size_t f = 0; f < sizeof bad_size / sizeof bad_size[0]; ++f) {
+            unsigned char b2[64];
+            memcpy(b2, buf, (size_t)n);
+            const uint32_t v = (uint32_t)bad_size[f];
+            b2[25] = (unsigned char)(v >> 24);
+            b2[26] = (unsigned char)(v >> 16);
+            b2[27] = (unsigned char)(v >> 8);
+            b2[28] = (unsigned char)v;
+            assert_int_not_equal(wt_lcm_decode(WT_LCM_CTRL_CMD, b2, (size_t)n, &out), 0);
+        }
     }
 
     /* forged string lengths in a heartbeat: sender's length at offset 24 */

@@ -1500,8 +1500,6 @@ static void test_bad_input(void **state)
     bad = d;
     bad.robot.j[1].link.mass_kg = NAN;
     assert_int_equal(wt_sim_create(&bad, NULL, &s, err, sizeof err), -EINVAL);
-    assert_int_equal(wt_sim_create_from_file("/nonexistent/x.robot", NULL, &s, err, sizeof err), -EINVAL);
-    assert_non_null(strstr(err, "cannot open"));
 
     s = make_sim(&d, NULL);
     /* voltages: NaN → 0 V and counted; beyond the supply → clipped and counted */

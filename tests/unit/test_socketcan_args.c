@@ -7,7 +7,7 @@
 #include <errno.h>
 #include <string.h>
 
-#include "socketcan/wt_socketcan.h"
+#include "can/wt_socketcan.h"
 
 static const wt_socketcan_rx_cfg rx1[] = { { 0x101, { 0x101, 8, 3, 5 } } };
 

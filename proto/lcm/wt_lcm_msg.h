@@ -22,12 +22,15 @@
  * Validity (checked by both wt_lcm_encode and wt_lcm_decode, so a bad value
  * can neither leave nor enter a process): n_joints in 0..6, every double
  * finite, every text NUL-terminated within its buffer, every int8 field
- * (state, phase, cmd, reason_joint) within -128..127. A received message
- * that fails is rejected whole (-EINVAL), never half-applied.
+ * (state, phase, cmd, reason_joint) within -128..127, ctrl_cmd.job_size
+ * within 0..WT_LCM_JOB_MAX (the job's own content is the job codec's to
+ * check, at START). A received message that fails is rejected whole
+ * (-EINVAL), never half-applied.
  *
- * Cost: encode and decode are O(size of the message) (< 1 KiB, see
- * WT_LCM_MSG_MAX); decode of a type with text mallocs inside lcm-gen's
- * decoder and frees before returning. No global state; thread-safe.
+ * Cost: encode and decode are O(size of the message) (< 1 KiB but for
+ * ctrl_cmd, which carries a job of up to WT_LCM_JOB_MAX bytes); decode of a
+ * type with text or bytes mallocs inside lcm-gen's decoder and frees before
+ * returning. No global state; thread-safe.
  * Errors are negative errno values (the HAL convention).
  */
 #ifndef WT_LCM_MSG_H
@@ -37,6 +40,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "wt_jobmsg.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -44,14 +49,14 @@ extern "C" {
 #define WT_LCM_MAX_JOINTS 6
 
 /* Text buffer sizes, including the terminating NUL. */
-#define WT_LCM_SEAM_MAX   512   /* ctrl_cmd.seam */
-#define WT_LCM_TORCH_MAX  64    /* ctrl_cmd.torch */
-#define WT_LCM_WEAVE_MAX  128   /* ctrl_cmd.weave */
 #define WT_LCM_REASON_MAX 256   /* ctrl_status.reason_text */
 #define WT_LCM_SENDER_MAX 64    /* heartbeat.sender */
 
+/* ctrl_cmd.job: a job message (proto/common/wt_jobmsg.h), bytes. */
+#define WT_LCM_JOB_MAX WT_JOBMSG_MAX
+
 /* Upper bound of any encoded weldtrack message (fingerprint included), bytes. */
-#define WT_LCM_MSG_MAX 2048
+#define WT_LCM_MSG_MAX (WT_LCM_JOB_MAX + 1024)
 
 /* The channels: the one place their names are spelled. */
 #define WT_LCM_CH_JOINT_STATE "WELDTRACK_JOINT_STATE"
@@ -143,12 +148,8 @@ typedef struct {
     int64_t utime;                            /* µs */
     int64_t seq;
     int cmd;                                  /* WT_LCM_CMD_* */
-    char seam[WT_LCM_SEAM_MAX];               /* START: `KIND key=value …` */
-    double travel_speed_mps;                  /* START: m/s */
-    char torch[WT_LCM_TORCH_MAX];             /* START: "work=DEG travel=DEG", "" = the seam's */
-    char weave[WT_LCM_WEAVE_MAX];             /* START: `SHAPE key=value …`, "" = none */
-    bool force_control;
-    double force_setpoint_N;                  /* START: N */
+    int32_t job_size;                         /* START: bytes of job, 0..WT_LCM_JOB_MAX */
+    uint8_t job[WT_LCM_JOB_MAX];              /* START: the job message (wt_jobmsg.h) */
 } wt_lcm_ctrl_cmd;
 
 /* weldtrack.ctrl_status_t — controller status, decimated (50 Hz). */

@@ -68,7 +68,7 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
             return;
         }
     }
-    mb->msg = m;
+    memcpy(&mb->msg, &m, wt_lcm_msg_size((wt_lcm_kind)k)); /* this kind's part only (ctrl_cmd is large) */
     mb->have = true;
     mb->fresh = true;
     mb->st.seq = seq;

@@ -34,23 +34,10 @@ static uint32_t sat_inc(uint32_t v) { return v == UINT32_MAX ? v : v + 1u; }
 
 static int64_t now_ns(void) { return (int64_t)wt_mono_ns(); }
 
-int wt_socketcan_open(wt_socketcan *s, const char *ifname, int fd_mode, const wt_socketcan_rx_cfg *rx, int n_rx)
+/* A raw socket on ifname with these receive filters (before bind, so no
+ * foreign frame slips in between), error frames on. The fd, or -errno. */
+static int open_socket(const char *ifname, int fd_mode, const struct can_filter *flt, int nflt)
 {
-    if (!s) return -EINVAL;
-    memset(s, 0, sizeof *s);
-    s->fd = -1;
-    s->send_retries = 4;
-    s->retry_wait_us = 100;
-    if (!ifname || !ifname[0] || strlen(ifname) >= IFNAMSIZ || n_rx < 0 || n_rx > WT_SOCKETCAN_MAX_RX ||
-        (n_rx > 0 && !rx) || (fd_mode != 0 && fd_mode != 1))
-        return -EINVAL;
-    for (int i = 0; i < n_rx; ++i) {
-        if (rx[i].id > CAN_SFF_MASK || wt_e2e_cfg_check(&rx[i].e2e) != WT_OK) return -EINVAL;
-        if (!fd_mode && rx[i].e2e.length > CAN_MAX_DLEN) return -EINVAL;
-        for (int k = 0; k < i; ++k)
-            if (rx[k].id == rx[i].id) return -EINVAL;
-    }
-
     const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
     if (fd < 0) return -errno;
     int err = 0;
@@ -59,22 +46,13 @@ int wt_socketcan_open(wt_socketcan *s, const char *ifname, int fd_mode, const wt
     memcpy(ifr.ifr_name, ifname, strlen(ifname));
     if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) { err = errno == ENODEV ? -ENODEV : -errno; goto fail; }
     const int ifindex = ifr.ifr_ifindex;
-
     if (fd_mode) {
         if (ioctl(fd, SIOCGIFMTU, &ifr) < 0) { err = -errno; goto fail; }
         if (ifr.ifr_mtu != (int)CANFD_MTU) { err = -EOPNOTSUPP; goto fail; }
         const int on = 1;
         if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) < 0) { err = -errno; goto fail; }
     }
-
-    /* Filters before bind, so no foreign frame slips in between. Exact
-     * standard data frames only: EFF and RTR are part of the mask. */
-    struct can_filter flt[WT_SOCKETCAN_MAX_RX];
-    for (int i = 0; i < n_rx; ++i) {
-        flt[i].can_id = rx[i].id;
-        flt[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
-    }
-    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, n_rx ? flt : NULL, (socklen_t)(sizeof flt[0] * (size_t)n_rx)) < 0) {
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nflt ? flt : NULL, (socklen_t)(sizeof flt[0] * (size_t)nflt)) < 0) {
         err = -errno;
         goto fail;
     }
@@ -83,13 +61,45 @@ int wt_socketcan_open(wt_socketcan *s, const char *ifname, int fd_mode, const wt
     if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &emask, sizeof emask) < 0) { err = -errno; goto fail; }
     const int on = 1;
     (void)setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on); /* best effort: counter stays 0 */
-
     struct sockaddr_can addr;
     memset(&addr, 0, sizeof addr);
     addr.can_family = AF_CAN;
     addr.can_ifindex = ifindex;
     if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) { err = -errno; goto fail; }
+    return fd;
+fail:
+    close(fd);
+    return err;
+}
 
+static int open_args_ok(wt_socketcan *s, const char *ifname, int fd_mode)
+{
+    memset(s, 0, sizeof *s);
+    s->fd = -1;
+    s->send_retries = 4;
+    s->retry_wait_us = 100;
+    return ifname && ifname[0] && strlen(ifname) < IFNAMSIZ && (fd_mode == 0 || fd_mode == 1);
+}
+
+int wt_socketcan_open(wt_socketcan *s, const char *ifname, int fd_mode, const wt_socketcan_rx_cfg *rx, int n_rx)
+{
+    if (!s) return -EINVAL;
+    if (!open_args_ok(s, ifname, fd_mode) || n_rx < 0 || n_rx > WT_SOCKETCAN_MAX_RX || (n_rx > 0 && !rx)) return -EINVAL;
+    for (int i = 0; i < n_rx; ++i) {
+        if (rx[i].id > CAN_SFF_MASK || wt_e2e_cfg_check(&rx[i].e2e) != WT_OK) return -EINVAL;
+        if (!fd_mode && rx[i].e2e.length > CAN_MAX_DLEN) return -EINVAL;
+        for (int k = 0; k < i; ++k)
+            if (rx[k].id == rx[i].id) return -EINVAL;
+    }
+    /* exact standard data frames only: EFF and RTR are part of the mask */
+    struct can_filter flt[WT_SOCKETCAN_MAX_RX];
+    memset(flt, 0, sizeof flt);
+    for (int i = 0; i < n_rx; ++i) {
+        flt[i].can_id = rx[i].id;
+        flt[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    }
+    const int fd = open_socket(ifname, fd_mode, flt, n_rx);
+    if (fd < 0) return fd;
     s->fd = fd;
     s->fd_mode = fd_mode;
     s->n_rx = n_rx;
@@ -98,9 +108,19 @@ int wt_socketcan_open(wt_socketcan *s, const char *ifname, int fd_mode, const wt
         (void)wt_e2e_rx_init(&s->rx[i]);
     }
     return 0;
-fail:
-    close(fd);
-    return err;
+}
+
+int wt_socketcan_open_monitor(wt_socketcan *s, const char *ifname, int fd_mode)
+{
+    if (!s) return -EINVAL;
+    if (!open_args_ok(s, ifname, fd_mode)) return -EINVAL;
+    const struct can_filter all = { 0, CAN_EFF_FLAG | CAN_RTR_FLAG }; /* every standard data frame */
+    const int fd = open_socket(ifname, fd_mode, &all, 1);
+    if (fd < 0) return fd;
+    s->fd = fd;
+    s->fd_mode = fd_mode;
+    s->monitor = 1;
+    return 0;
 }
 
 void wt_socketcan_close(wt_socketcan *s)
@@ -227,7 +247,7 @@ static int read_one(wt_socketcan *s, wt_can_frame *f, wt_e2e_result *result, int
     const uint16_t id = (uint16_t)(cf.can_id & CAN_SFF_MASK);
     int i = 0;
     while (i < s->n_rx && s->rx_cfg[i].id != id) ++i;
-    if (i == s->n_rx) {
+    if (i == s->n_rx && !s->monitor) {
         s->foreign = sat_inc(s->foreign);
         return 0;
     }
@@ -236,6 +256,11 @@ static int read_one(wt_socketcan *s, wt_can_frame *f, wt_e2e_result *result, int
     f->flags = fd_frame ? (uint8_t)(WT_CAN_FLAG_FD | ((cf.flags & CANFD_BRS) ? WT_CAN_FLAG_BRS : 0)) : 0;
     memset(f->data, 0, sizeof f->data);
     memcpy(f->data, cf.data, cf.len);
+    if (s->monitor) { /* a bus log's view: every frame as it is, no E2E */
+        *result = WT_E2E_OK;
+        *idx = -1;
+        return 1;
+    }
     if (wt_e2e_check(&s->rx_cfg[i].e2e, &s->rx[i], f->data, f->len, result) != WT_OK) return -EINVAL;
     *idx = i;
     return 1;
@@ -260,6 +285,14 @@ int wt_socketcan_recv(wt_socketcan *s, wt_can_frame *f, wt_e2e_result *result, i
         const int pr = poll(&p, 1, (int)((left_ns + 999999) / 1000000));
         if (pr < 0 && errno != EINTR) return -errno;
     }
+}
+
+int wt_socketcan_recv_raw(wt_socketcan *s, wt_can_frame *f, int timeout_ms)
+{
+    if (!s || !s->monitor) return -EINVAL;
+    wt_e2e_result r;
+    const int rc = wt_socketcan_recv(s, f, &r, timeout_ms);
+    return rc == -1 ? 0 : rc;
 }
 
 int wt_socketcan_fault(const wt_socketcan *s, wt_can_fault *out)

@@ -14,19 +14,22 @@
 #include "lcmtypes/weldtrack_setpoint_t.h"
 
 #define NJ WT_LCM_MAX_JOINTS
+#define LAYOUT_BYTES_BASE 0x1000000
+#define LAYOUT_BYTES(max) (-(LAYOUT_BYTES_BASE + (max)))
 
 /* ------------------------------------------------------------ wire layouts
  * The byte layout of each type after the 8-byte fingerprint, as LCM encodes
  * it (big-endian, fields in declaration order, fixed arrays inline, a string
  * as int32 length including the NUL, then the bytes and the NUL): a positive
  * entry is that many fixed bytes, a negative entry a string whose buffer
- * holds -entry bytes. wt_lcm_decode checks a message against its layout
+ * holds -entry bytes, LAYOUT_BYTES(max) an int32 count 0..max then that many
+ * bytes (`int32_t n; byte b[n]`). wt_lcm_decode checks a message against its layout
  * before lcm-gen's decoder sees it, because that decoder trusts the string
  * lengths it reads (a hostile length makes it malloc and copy blindly). The
  * tables must follow the .lcm files; the round-trip tests fail otherwise. */
 static const int layout_joint_state[] = {8 + 8 + 8 + 1 + 4 * NJ + 8 * NJ * 3 + 1 + 8 * 3 + 8, 0};
 static const int layout_motor_cmd[] = {8 + 8 + 1 + 8 * NJ + NJ + NJ + 1, 0};
-static const int layout_ctrl_cmd[] = {8 + 8 + 1, -WT_LCM_SEAM_MAX, 8, -WT_LCM_TORCH_MAX, -WT_LCM_WEAVE_MAX, 1 + 8, 0};
+static const int layout_ctrl_cmd[] = {8 + 8 + 1, LAYOUT_BYTES(WT_LCM_JOB_MAX), 0};
 static const int layout_ctrl_status[] = {
     8 + 8 + 1 + 1 + 4 + 1 + 8, -WT_LCM_REASON_MAX,
     8 + 3 * 8 + 8 + 8 + 4 + 24 + 1 + 24 + 8 + 8 + 1 + NJ + NJ + 1 + 8 + 8 + 8 + 8 + 6 * 8, 0};
@@ -139,12 +142,8 @@ int wt_lcm_validate(wt_lcm_kind kind, const void *msg)
     }
     case WT_LCM_CTRL_CMD: {
         const wt_lcm_ctrl_cmd *m = msg;
-        if (!i8_ok(m->cmd)) return -EINVAL;
-        if (!text_ok(m->seam, sizeof m->seam) || !text_ok(m->torch, sizeof m->torch) ||
-            !text_ok(m->weave, sizeof m->weave))
-            return -EINVAL;
-        const double v[] = {m->travel_speed_mps, m->force_setpoint_N};
-        return finite_n(v, 2) ? 0 : -EINVAL;
+        if (!i8_ok(m->cmd) || m->job_size < 0 || m->job_size > WT_LCM_JOB_MAX) return -EINVAL;
+        return 0;
     }
     case WT_LCM_CTRL_STATUS: {
         const wt_lcm_ctrl_status *m = msg;
@@ -241,12 +240,8 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.utime = m->utime;
         w.seq = m->seq;
         w.cmd = (int8_t)m->cmd;
-        w.seam = unconst(m->seam);
-        w.travel_speed_mps = m->travel_speed_mps;
-        w.torch = unconst(m->torch);
-        w.weave = unconst(m->weave);
-        w.force_control = (int8_t)m->force_control;
-        w.force_setpoint_N = m->force_setpoint_N;
+        w.job_size = m->job_size;
+        w.job = (uint8_t *)(uintptr_t)m->job;
         return enc_result(weldtrack_ctrl_cmd_t_encode(buf, 0, maxlen, &w));
     }
     case WT_LCM_CTRL_STATUS: {
@@ -356,6 +351,13 @@ static int check_layout(wt_lcm_kind kind, const unsigned char *b, size_t len)
         if (*e > 0) {
             if (len - pos < (size_t)*e) return -EBADMSG;
             pos += (size_t)*e;
+        } else if (*e <= -LAYOUT_BYTES_BASE) {
+            if (len - pos < 4) return -EBADMSG;
+            const int32_t n = be32(b + pos);
+            pos += 4;
+            if (n < 0 || (size_t)n > len - pos) return -EBADMSG;
+            if (n > -*e - LAYOUT_BYTES_BASE) return -EMSGSIZE;
+            pos += (size_t)n;
         } else {
             if (len - pos < 4) return -EBADMSG;
             const int32_t n = be32(b + pos);
@@ -399,8 +401,8 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
     int st = check_layout(kind, buf, len);
     if (st != 0) return st;
     const int n = (int)len;
-    wt_lcm_any out;
-    memset(&out, 0, sizeof out);
+    wt_lcm_any out; /* only this kind's part is used: ctrl_cmd's job makes the union large */
+    memset(&out, 0, sizes[kind]);
     int r = -1;
     switch (kind) {
     case WT_LCM_JOINT_STATE: {
@@ -439,22 +441,16 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
         weldtrack_ctrl_cmd_t w;
         memset(&w, 0, sizeof w);
         r = weldtrack_ctrl_cmd_t_decode(buf, 0, n, &w);
-        if (r >= 0 && (!w.seam || !w.torch || !w.weave)) r = -ENOMEM;
+        if (r >= 0 && w.job_size > 0 && !w.job) r = -ENOMEM;
         if (r >= 0) {
             wt_lcm_ctrl_cmd *m = &out.ctrl_cmd;
             m->utime = w.utime;
             m->seq = w.seq;
             m->cmd = w.cmd;
-            get_s(m->seam, sizeof m->seam, w.seam);
-            m->travel_speed_mps = w.travel_speed_mps;
-            get_s(m->torch, sizeof m->torch, w.torch);
-            get_s(m->weave, sizeof m->weave, w.weave);
-            m->force_control = w.force_control != 0;
-            m->force_setpoint_N = w.force_setpoint_N;
+            m->job_size = w.job_size; /* check_layout: 0..WT_LCM_JOB_MAX */
+            if (w.job_size > 0) memcpy(m->job, w.job, (size_t)w.job_size);
         }
-        free(w.seam);
-        free(w.torch);
-        free(w.weave);
+        free(w.job);
         break;
     }
     case WT_LCM_CTRL_STATUS: {

@@ -16,8 +16,8 @@
  * bit-rate switch) — the DBC's WtMinJoints/WtMaxJoints (wt_canbus_for).
  *
  * No OS headers, no heap, no stdio; every function O(n_joints) or O(1). The
- * code is portable (it would run on the drive controller as it is), but it
- * lives in hal/socketcan/ because it uses the socket layer's frame type.
+ * code is portable (it would run on the drive controller as it is); it
+ * lives with the socket layer in proto/can/, whose frame type it uses.
  * Errors: negative errno (-EINVAL: NULL, joint index or count out of range,
  * wrong frame ID or length).
  */
@@ -131,6 +131,40 @@ typedef struct {
     uint32_t detail;       /* 24 bits: see the DBC's comment on Fault.Detail */
 } wt_canmsg_fault;
 
+/* JobData (classic, 4 bytes a segment) / JobDataFD (60): one segment of a
+ * job transfer (proto/can/wt_canjob.h). */
+#define WT_CANMSG_JOB_SEG_MAX 60
+typedef struct {
+    uint8_t job_id;        /* the job slot, 0..15 */
+    uint16_t segment;      /* k: bytes [k·payload, (k+1)·payload) of the job message */
+    uint8_t data[WT_CANMSG_JOB_SEG_MAX]; /* payload bytes (past the message's end: 0) */
+} wt_canmsg_jobdata;
+
+/* JobAck.Status */
+enum {
+    WT_CANJOB_RECEIVING = 0,
+    WT_CANJOB_READY = 1,        /* complete, CRC right, prepared: START may run it */
+    WT_CANJOB_CORRUPTED = 2,    /* the job message's CRC-32 is wrong: refused */
+    WT_CANJOB_INVALID = 3,      /* malformed, or a value out of range: refused */
+    WT_CANJOB_UNREACHABLE = 4,  /* refused */
+    WT_CANJOB_TOO_LONG = 5,     /* longer than a job message may be: refused */
+    WT_CANJOB_BUSY = 6,         /* the slot holds the job being welded */
+    WT_CANJOB_NO_JOBS = 7,      /* this controller takes no job transfers */
+    WT_CANJOB_ABORTED = 8       /* a new transfer (segment 0) replaced this one */
+};
+
+typedef struct {
+    uint8_t job_id;
+    uint16_t next_segment; /* the next segment expected: all before it arrived, in order */
+    uint8_t status;        /* WT_CANJOB_* */
+    uint32_t job_crc24;    /* low 24 bits of the job message's CRC-32 (complete jobs) */
+} wt_canmsg_joback;
+
+/* The payload bytes of one JobData segment on bus b (4 or 60), and its
+ * database message (WT_CAN_DB_JOB_DATA or _FD). */
+int wt_canmsg_jobdata_payload(const wt_canbus *b);
+int wt_canmsg_jobdata_msg(const wt_canbus *b);
+
 /* Encoders: pack the signals, then E2E-protect (counter from tx, advanced)
  * into *f with the bus's frame flags. Return the number of signals clamped
  * into their range (>= 0), or -EINVAL. */
@@ -139,6 +173,8 @@ int wt_canmsg_volt_encode(const wt_canbus *b, const wt_canmsg_volt *m, wt_e2e_tx
 int wt_canmsg_supcmd_encode(const wt_canbus *b, const wt_canmsg_supcmd *m, wt_e2e_tx *tx, wt_can_frame *f);
 int wt_canmsg_heartbeat_encode(const wt_canbus *b, const wt_canmsg_heartbeat *m, wt_e2e_tx *tx, wt_can_frame *f);
 int wt_canmsg_fault_encode(const wt_canbus *b, const wt_canmsg_fault *m, wt_e2e_tx *tx, wt_can_frame *f);
+int wt_canmsg_jobdata_encode(const wt_canbus *b, const wt_canmsg_jobdata *m, wt_e2e_tx *tx, wt_can_frame *f);
+int wt_canmsg_joback_encode(const wt_canbus *b, const wt_canmsg_joback *m, wt_e2e_tx *tx, wt_can_frame *f);
 
 /* Decoders of a frame that passed its E2E check (the caller checks
  * wt_e2e_usable first; these only unpack and scale). 0, -EINVAL (wrong ID or
@@ -150,6 +186,8 @@ int wt_canmsg_volt_decode(const wt_canbus *b, const wt_can_frame *f, wt_canmsg_v
 int wt_canmsg_supcmd_decode(const wt_can_frame *f, wt_canmsg_supcmd *m);
 int wt_canmsg_heartbeat_decode(const wt_can_frame *f, wt_canmsg_heartbeat *m);
 int wt_canmsg_fault_decode(const wt_can_frame *f, wt_canmsg_fault *m);
+int wt_canmsg_jobdata_decode(const wt_canbus *b, const wt_can_frame *f, wt_canmsg_jobdata *m);
+int wt_canmsg_joback_decode(const wt_can_frame *f, wt_canmsg_joback *m);
 
 /* The receive table entry (ID + E2E config) of database message idx
  * (WT_CAN_DB_*), for wt_socketcan_open. */

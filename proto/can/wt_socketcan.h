@@ -102,6 +102,7 @@ typedef struct {
     wt_can_fault fault;
     uint32_t foreign;    /* frames of no configured ID, or malformed: dropped */
     uint32_t tx_retries; /* EAGAIN/ENOBUFS retries done */
+    int monitor;         /* 1: opened by wt_socketcan_open_monitor */
     int send_retries;    /* retries after the first write, default 4 (<= 0: none) */
     int retry_wait_us;   /* sleep between them, default 100, clamped to 0..999999 */
 } wt_socketcan;
@@ -111,6 +112,16 @@ typedef struct {
  * fd_mode 1: CAN FD (the interface must have MTU 72, else -EOPNOTSUPP);
  * 0: classic. On failure *s is left closed (fd = -1). */
 int wt_socketcan_open(wt_socketcan *s, const char *ifname, int fd_mode, const wt_socketcan_rx_cfg *rx, int n_rx);
+
+/* A listening socket for every standard data frame on the bus, whatever
+ * its ID, without E2E state: a bus log (`weldtrack run --transport can
+ * --log FILE`, candump's view). Read with wt_socketcan_recv_raw. Errors as
+ * wt_socketcan_open. */
+int wt_socketcan_open_monitor(wt_socketcan *s, const char *ifname, int fd_mode);
+
+/* Monitor sockets: the next frame (waiting up to timeout_ms): 0 with *f,
+ * -EAGAIN if none came, -EINVAL (not a monitor socket), other -errno. */
+int wt_socketcan_recv_raw(wt_socketcan *s, wt_can_frame *f, int timeout_ms);
 
 /* Close (idempotent). */
 void wt_socketcan_close(wt_socketcan *s);

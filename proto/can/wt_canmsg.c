@@ -2,6 +2,7 @@
 #include "wt_canmsg.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "wt_can.h"
@@ -271,6 +272,93 @@ int wt_canmsg_fault_decode(const wt_can_frame *f, wt_canmsg_fault *m)
     m->error_register = s.error_register;
     m->detail = s.detail;
     return 0;
+}
+
+/* ---------------------------------------------------------------- job transfer */
+
+/* the segment's bytes are signals D0..Dk of one byte each, consecutive in the generated struct */
+_Static_assert(offsetof(struct wt_can_job_data_t, d3) - offsetof(struct wt_can_job_data_t, d0) == 3, "JobData D0..D3");
+_Static_assert(offsetof(struct wt_can_job_data_fd_t, d59) - offsetof(struct wt_can_job_data_fd_t, d0) == 59,
+               "JobDataFD D0..D59");
+
+int wt_canmsg_jobdata_msg(const wt_canbus *b) { return b && b->fd ? WT_CAN_DB_JOB_DATA_FD : WT_CAN_DB_JOB_DATA; }
+int wt_canmsg_jobdata_payload(const wt_canbus *b) { return b && b->fd ? 60 : 4; }
+
+int wt_canmsg_jobdata_encode(const wt_canbus *b, const wt_canmsg_jobdata *m, wt_e2e_tx *tx, wt_can_frame *f)
+{
+    if (!b || !m || !tx || !f || m->job_id > 15) return -EINVAL;
+    const int idx = wt_canmsg_jobdata_msg(b);
+    memset(f->data, 0, sizeof f->data);
+    int rc;
+    if (b->fd) {
+        struct wt_can_job_data_fd_t s;
+        wt_can_job_data_fd_init(&s);
+        s.job_id = m->job_id;
+        s.segment = m->segment;
+        memcpy(&s.d0, m->data, 60);
+        rc = wt_can_job_data_fd_pack(f->data, &s, wt_can_db_msgs[idx].length);
+    } else {
+        struct wt_can_job_data_t s;
+        wt_can_job_data_init(&s);
+        s.job_id = m->job_id;
+        s.segment = m->segment;
+        memcpy(&s.d0, m->data, 4);
+        rc = wt_can_job_data_pack(f->data, &s, wt_can_db_msgs[idx].length);
+    }
+    if (rc < 0) return -EINVAL;
+    return finish(b, idx, tx, f);
+}
+
+int wt_canmsg_jobdata_decode(const wt_canbus *b, const wt_can_frame *f, wt_canmsg_jobdata *m)
+{
+    if (!b || !f || !m) return -EINVAL;
+    const wt_can_db_msg *dm = &wt_can_db_msgs[wt_canmsg_jobdata_msg(b)];
+    if (f->id != dm->id || f->len != dm->length) return -EINVAL;
+    memset(m, 0, sizeof *m);
+    if (b->fd) {
+        struct wt_can_job_data_fd_t s;
+        if (wt_can_job_data_fd_unpack(&s, f->data, f->len) < 0) return -EINVAL;
+        m->job_id = s.job_id;
+        m->segment = s.segment;
+        memcpy(m->data, &s.d0, 60);
+    } else {
+        struct wt_can_job_data_t s;
+        if (wt_can_job_data_unpack(&s, f->data, f->len) < 0) return -EINVAL;
+        m->job_id = s.job_id;
+        m->segment = s.segment;
+        memcpy(m->data, &s.d0, 4);
+    }
+    return 0;
+}
+
+int wt_canmsg_joback_encode(const wt_canbus *b, const wt_canmsg_joback *m, wt_e2e_tx *tx, wt_can_frame *f)
+{
+    if (!b || !m || !tx || !f || m->job_id > 15) return -EINVAL;
+    int cl = 0;
+    struct wt_can_job_ack_t s;
+    wt_can_job_ack_init(&s);
+    s.job_id = m->job_id;
+    s.next_segment = m->next_segment;
+    s.status = (uint8_t)clamp_raw(&wt_cansig_job_ack_status, m->status, &cl);
+    s.job_crc = m->job_crc24 & 0xFFFFFFu;
+    memset(f->data, 0, sizeof f->data);
+    if (wt_can_job_ack_pack(f->data, &s, wt_can_db_msgs[WT_CAN_DB_JOB_ACK].length) < 0) return -EINVAL;
+    const int rc = finish(b, WT_CAN_DB_JOB_ACK, tx, f);
+    return rc < 0 ? rc : cl;
+}
+
+int wt_canmsg_joback_decode(const wt_can_frame *f, wt_canmsg_joback *m)
+{
+    if (!f || !m) return -EINVAL;
+    const wt_can_db_msg *dm = &wt_can_db_msgs[WT_CAN_DB_JOB_ACK];
+    if (f->id != dm->id || f->len != dm->length) return -EINVAL;
+    struct wt_can_job_ack_t s;
+    if (wt_can_job_ack_unpack(&s, f->data, f->len) < 0) return -EINVAL;
+    m->job_id = s.job_id;
+    m->next_segment = s.next_segment;
+    m->status = s.status;
+    m->job_crc24 = s.job_crc;
+    return s.status > WT_CANJOB_ABORTED ? -ERANGE : 0;
 }
 
 const char *wt_canmsg_fault_code_str(uint16_t code, char buf[8])

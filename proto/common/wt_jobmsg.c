@@ -1,0 +1,338 @@
+/* wt_jobmsg.c — the job message codec (wt_jobmsg.h). The sections are the
+ * table `sections` below; a section of fields is its row table. */
+#include "wt_jobmsg.h"
+
+#include <errno.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------ bytes */
+
+static void put16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+}
+static void put32(uint8_t *p, uint32_t v)
+{
+    put16(p, v);
+    put16(p + 2, v >> 16);
+}
+static uint32_t get16(const uint8_t *p) { return (uint32_t)p[0] | (uint32_t)p[1] << 8; }
+static uint32_t get32(const uint8_t *p) { return get16(p) | get16(p + 2) << 16; }
+
+uint32_t wt_crc32(uint32_t crc, const uint8_t *p, size_t n)
+{
+    /* reflected 0x04C11DB7, a nibble at a time */
+    static const uint32_t t[16] = { 0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u,
+                                    0x4DB26158u, 0x5005713Cu, 0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
+                                    0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu };
+    crc = ~crc;
+    for (size_t i = 0; i < n; ++i) {
+        crc ^= p[i];
+        crc = (crc >> 4) ^ t[crc & 15u];
+        crc = (crc >> 4) ^ t[crc & 15u];
+    }
+    return ~crc;
+}
+
+/* ------------------------------------------------------------------ fields */
+
+typedef enum { T_F32 = 0, T_F64, T_U8, T_I8, T_INT_U8 } ftype; /* T_INT_U8: a C int/enum sent as a u8 */
+
+typedef struct {
+    ftype type;
+    const char *name;
+    size_t off;           /* in wt_jobmsg */
+    double lo, hi, def;   /* accepted range (inclusive) and the value when a sender did not send it */
+} field_t;
+
+static size_t wire_size(ftype t) { return t == T_F32 ? 4u : t == T_F64 ? 8u : 1u; }
+
+#define J(member) offsetof(wt_jobmsg, job.member)
+#define DEG85 1.4835298641951802 /* 85°: the torch angles' bound (wt_torch.h) */
+
+static const field_t travel_rows[] = {
+    { T_F32, "v_m_s", J(travel.v_m_s), 1e-6, 2.0, 0.01 },
+    { T_F32, "a_m_s2", J(travel.a_m_s2), 1e-6, 100.0, 0.1 },
+    { T_F32, "j_m_s3", J(travel.j_m_s3), 1e-6, 1e4, 1.0 },
+    { T_F32, "overlap_m", J(overlap_m), 0.0, 10.0, 0.0 },
+};
+static const field_t torch_rows[] = {
+    { T_F32, "work_rad", J(torch.work_rad), -DEG85, DEG85, 0.0 },
+    { T_F32, "travel_rad", J(torch.travel_rad), -DEG85, DEG85, 0.0 },
+    { T_INT_U8, "bisect", J(torch.bisect), 0, 1, 0 },
+};
+/* wide sanity bounds on the wire; the weave's own check (wt_weave_check,
+ * inside wt_ctl_check_job) judges the values at START */
+static const field_t weave_rows[] = {
+    { T_INT_U8, "shape", J(weave.shape), 0, WT_WEAVE_SHAPE_COUNT - 1, 0 },
+    { T_F32, "amplitude_m", J(weave.amplitude_m), 0.0, 1.0, 0.0 },
+    { T_F32, "freq_hz", J(weave.freq_hz), 0.0, 1000.0, 0.0 },
+    { T_F32, "length_m", J(weave.length_m), 0.0, 10.0, 0.0 },
+    { T_F32, "height_m", J(weave.height_m), -1.0, 1.0, 0.0 },
+    { T_F32, "bias_m", J(weave.bias_m), -1.0, 1.0, 0.0 },
+    { T_F32, "dwell_left", J(weave.dwell_left), 0.0, 100.0, 0.0 },
+    { T_F32, "dwell_centre", J(weave.dwell_centre), 0.0, 100.0, 0.0 },
+    { T_F32, "dwell_right", J(weave.dwell_right), 0.0, 100.0, 0.0 },
+    { T_F32, "round", J(weave.round), 0.0, 0.5, 0.0 },
+    { T_F32, "ramp_m", J(weave.ramp_m), 0.0, 100.0, 0.0 },
+};
+static const field_t force_rows[] = {
+    { T_U8, "force_mode", J(force_mode), 0, 1, 0 },
+    { T_F32, "N_pr_N", J(contact.N_pr_N), 0.0, 1000.0, 40.0 },
+    { T_F32, "v_pr_m_s", J(contact.v_pr_m_s), 0.0, 2.0, 0.01 },
+    { T_F32, "lambda_per_s", J(contact.lambda_per_s), -1e4, 0.0, -20.0 },
+    { T_F32, "gamma_per_s", J(contact.gamma_per_s), -1e4, 0.0, -10.0 },
+    { T_F32, "N_max_N", J(contact.N_max_N), 0.0, 1e4, 200.0 },
+    { T_F32, "qd_band", J(contact.qd_band), 0.0, 10.0, 0.001 },
+    { T_F32, "delay_periods", J(contact.delay_periods), 0.0, 10.0, 1.0 },
+    { T_F32, "band_ref_m_s", J(contact.band_ref_m_s), 0.0, 1.0, 1e-4 },
+    { T_I8, "dir", J(contact.dir), -1, 1, 1 },
+    { T_U8, "model_ee", J(contact.model_ee), 0, 1, 1 },
+    { T_U8, "coulomb_ref", J(contact.coulomb_ref), 0, 1, 0 },
+    { T_F32, "standoff_m", J(standoff_m), 0.0, 1.0, 0.005 },
+    { T_F32, "clearance_m", J(clearance_m), 0.0, 1.0, 0.03 },
+};
+#define QROW(k) { T_F32, "q_start", J(q_start[k]), -1e3, 1e3, 0.0 }
+static const field_t qstart_rows[] = {
+    { T_U8, "has_q_start", J(has_q_start), 0, 1, 0 }, QROW(0), QROW(1), QROW(2), QROW(3), QROW(4), QROW(5),
+};
+#define PROW(k) { T_F64, "place", offsetof(wt_jobmsg, place[k]), -1e4, 1e4, (k) % 5 == 0 ? 1.0 : 0.0 }
+static const field_t place_rows[] = { PROW(0), PROW(1), PROW(2), PROW(3), PROW(4),  PROW(5),
+                                      PROW(6), PROW(7), PROW(8), PROW(9), PROW(10), PROW(11) };
+#undef J
+
+_Static_assert(WT_MAX_JOINTS == 6, "Q_START carries 6 joints: add rows");
+
+static void put_field(const field_t *f, const wt_jobmsg *m, uint8_t *p)
+{
+    const uint8_t *src = (const uint8_t *)m + f->off;
+    switch (f->type) {
+    case T_F32: { uint32_t u; memcpy(&u, src, 4); put32(p, u); break; }
+    case T_F64: { uint64_t u; memcpy(&u, src, 8); put32(p, (uint32_t)u); put32(p + 4, (uint32_t)(u >> 32)); break; }
+    case T_U8: case T_I8: p[0] = src[0]; break;
+    case T_INT_U8: { int v; memcpy(&v, src, sizeof v); p[0] = (uint8_t)v; break; }
+    }
+}
+
+/* The value of a field on the wire, as a double (for the range check). */
+static double wire_value(const field_t *f, const uint8_t *p)
+{
+    switch (f->type) {
+    case T_F32: { const uint32_t u = get32(p); float v; memcpy(&v, &u, 4); return (double)v; }
+    case T_F64: { const uint64_t u = (uint64_t)get32(p) | (uint64_t)get32(p + 4) << 32; double v; memcpy(&v, &u, 8); return v; }
+    case T_I8: return (double)(int8_t)p[0];
+    default: return (double)p[0];
+    }
+}
+
+static void set_field(const field_t *f, wt_jobmsg *m, double v)
+{
+    uint8_t *dst = (uint8_t *)m + f->off;
+    switch (f->type) {
+    case T_F32: { const float x = (float)v; memcpy(dst, &x, 4); break; }
+    case T_F64: memcpy(dst, &v, 8); break;
+    case T_U8: dst[0] = (uint8_t)v; break;
+    case T_I8: { const int8_t x = (int8_t)v; memcpy(dst, &x, 1); break; }
+    case T_INT_U8: { const int x = (int)v; memcpy(dst, &x, sizeof x); break; }
+    }
+}
+
+static int in_range(double v, double lo, double hi) { return v == v && v >= lo && v <= hi; }
+
+/* ------------------------------------------------------------------ sections */
+
+typedef struct section section_t;
+struct section {
+    uint8_t id;
+    const char *name;
+    const field_t *rows; /* NULL: the codec functions */
+    uint8_t nrows;
+    int (*present)(const wt_jobmsg *m);                                    /* NULL: always sent */
+    int (*enc)(const wt_jobmsg *m, uint8_t *p, size_t cap);
+    int (*dec)(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *m, wt_jobmsg_err *e);
+};
+
+static int err(wt_jobmsg_err *e, int code, const char *what, const char *section, const char *field, double v)
+{
+    if (e) {
+        e->what = what;
+        e->section = section;
+        e->field = field;
+        e->value = v;
+    }
+    return code;
+}
+
+static int seam_enc(const wt_jobmsg *m, uint8_t *p, size_t cap)
+{
+    if (m->seam_len > cap) return -ENOSPC;
+    memcpy(p, m->seam_text, m->seam_len);
+    return (int)m->seam_len;
+}
+
+static int seam_dec(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    if (n == 0 || n > (size_t)WT_JOBMSG_SEAM_MAX) return err(e, -EBADMSG, "seam text empty or too long", s->name, NULL, (double)n);
+    for (size_t i = 0; i < n; ++i)
+        if (p[i] == 0) return err(e, -EBADMSG, "NUL byte in the seam text", s->name, NULL, (double)i);
+    m->seam_text = (const char *)p;
+    m->seam_len = n;
+    return 0;
+}
+
+static int rows_dec(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    size_t at = 0;
+    for (unsigned i = 0; i < s->nrows; ++i) {
+        const field_t *f = &s->rows[i];
+        double v = f->def; /* an older sender's shorter section: the default */
+        if (at + wire_size(f->type) <= n) {
+            v = wire_value(f, p + at);
+            at += wire_size(f->type);
+            if (!in_range(v, f->lo, f->hi)) return err(e, -ERANGE, "value out of range", s->name, f->name, v);
+        } else if (at < n) {
+            return err(e, -EBADMSG, "a field cut short", s->name, f->name, 0);
+        }
+        set_field(f, m, v);
+    }
+    return 0; /* bytes beyond the known rows: a newer sender's fields, skipped */
+}
+
+static int place_dec(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    const int rc = rows_dec(s, p, n, m, e);
+    m->has_place = rc == 0;
+    return rc;
+}
+
+static int place_present(const wt_jobmsg *m) { return m->has_place != 0; }
+static int force_present(const wt_jobmsg *m) { return m->job.force_mode != 0; }
+static int qstart_present(const wt_jobmsg *m) { return m->job.has_q_start != 0; }
+
+#define ROWS(t) t, (uint8_t)(sizeof t / sizeof t[0])
+static const section_t sections[] = {
+    { WT_JOBSEC_SEAM_SPEC, "SEAM_SPEC", NULL, 0, NULL, seam_enc, seam_dec },
+    { WT_JOBSEC_PLACE, "PLACE", ROWS(place_rows), place_present, NULL, place_dec },
+    { WT_JOBSEC_TRAVEL, "TRAVEL", ROWS(travel_rows), NULL, NULL, rows_dec },
+    { WT_JOBSEC_TORCH, "TORCH", ROWS(torch_rows), NULL, NULL, rows_dec },
+    { WT_JOBSEC_WEAVE, "WEAVE", ROWS(weave_rows), NULL, NULL, rows_dec },
+    { WT_JOBSEC_FORCE, "FORCE", ROWS(force_rows), force_present, NULL, rows_dec },
+    { WT_JOBSEC_Q_START, "Q_START", ROWS(qstart_rows), qstart_present, NULL, rows_dec },
+};
+#define NSEC (sizeof sections / sizeof sections[0])
+/* sent as REQUIRED: every section but the start solution (a controller
+ * without it solves cold at START) */
+static uint8_t sec_flags(const section_t *s) { return (uint8_t)(s->id == WT_JOBSEC_Q_START ? 0u : WT_JOBSEC_REQUIRED); }
+/* absent on decode: PLACE (the receiver places the seam), FORCE (no force
+ * mode), Q_START (no start solution) */
+static int sec_optional(const section_t *s) { return s->present != NULL; }
+
+const char *wt_jobsec_name(int id)
+{
+    for (size_t i = 0; i < NSEC; ++i)
+        if (sections[i].id == id) return sections[i].name;
+    return "?";
+}
+
+/* ------------------------------------------------------------------ encode */
+
+static int section_enc(const section_t *s, const wt_jobmsg *m, uint8_t *p, size_t cap)
+{
+    if (cap < 4) return -ENOSPC;
+    int n = 0;
+    if (s->enc) {
+        n = s->enc(m, p + 4, cap - 4);
+        if (n < 0) return n;
+    } else {
+        for (unsigned i = 0; i < s->nrows; ++i) {
+            const size_t w = wire_size(s->rows[i].type);
+            if ((size_t)n + w > cap - 4) return -ENOSPC;
+            put_field(&s->rows[i], m, p + 4 + n);
+            n += (int)w;
+        }
+    }
+    p[0] = s->id;
+    p[1] = sec_flags(s);
+    put16(p + 2, (uint32_t)n);
+    return n + 4;
+}
+
+int wt_jobmsg_encode(const wt_jobmsg *m, uint8_t *buf, size_t cap)
+{
+    if (!m || !buf || !m->seam_text || m->seam_len == 0 || m->seam_len > (size_t)WT_JOBMSG_SEAM_MAX) return -EINVAL;
+    if (cap < 12) return -ENOSPC;
+    size_t at = 8;
+    for (size_t i = 0; i < NSEC; ++i) {
+        if (sections[i].present && !sections[i].present(m)) continue;
+        const int n = section_enc(&sections[i], m, buf + at, cap - 4 - at);
+        if (n < 0) return n;
+        at += (size_t)n;
+    }
+    buf[0] = 'W';
+    buf[1] = 'J';
+    buf[2] = WT_JOBMSG_VERSION;
+    buf[3] = 0;
+    put32(buf + 4, (uint32_t)(at + 4));
+    put32(buf + at, wt_crc32(0, buf, at));
+    return (int)(at + 4);
+}
+
+/* ------------------------------------------------------------------ decode */
+
+uint32_t wt_jobmsg_peek_length(const uint8_t *buf, size_t len)
+{
+    if (!buf || len < 8 || buf[0] != 'W' || buf[1] != 'J') return 0;
+    return get32(buf + 4);
+}
+
+static const section_t *find_section(uint8_t id)
+{
+    for (size_t i = 0; i < NSEC; ++i)
+        if (sections[i].id == id) return &sections[i];
+    return NULL;
+}
+
+/* Absent sections: their fields' defaults; then the required ones must have come. */
+static int absent_sections(unsigned seen, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    for (size_t i = 0; i < NSEC; ++i) {
+        const section_t *s = &sections[i];
+        if (seen >> i & 1u) continue;
+        if (!sec_optional(s)) return err(e, -EBADMSG, "a required section is missing", s->name, NULL, 0);
+        rows_dec(s, NULL, 0, m, NULL);
+    }
+    return 0;
+}
+
+int wt_jobmsg_decode(const uint8_t *buf, size_t len, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    if (!buf || !m) return err(e, -EINVAL, "no message", NULL, NULL, 0);
+    if (len < 12 || buf[0] != 'W' || buf[1] != 'J') return err(e, -EBADMSG, "not a job message", NULL, NULL, 0);
+    if (buf[2] != WT_JOBMSG_VERSION) return err(e, -EBADMSG, "unknown version", NULL, NULL, buf[2]);
+    if (get32(buf + 4) != len) return err(e, -EBADMSG, "length mismatch", NULL, NULL, (double)get32(buf + 4));
+    if (wt_crc32(0, buf, len - 4) != get32(buf + len - 4)) return err(e, -EILSEQ, "CRC mismatch", NULL, NULL, 0);
+    memset(m, 0, sizeof *m);
+    unsigned seen = 0;
+    for (size_t at = 8; at < len - 4;) {
+        if (at + 4 > len - 4) return err(e, -EBADMSG, "a section header cut short", NULL, NULL, (double)at);
+        const uint8_t id = buf[at], flags = buf[at + 1];
+        const size_t n = get16(buf + at + 2);
+        if (at + 4 + n > len - 4) return err(e, -EBADMSG, "a section beyond the message", wt_jobsec_name(id), NULL, (double)n);
+        const section_t *s = find_section(id);
+        if (!s && (flags & WT_JOBSEC_REQUIRED)) return err(e, -EBADMSG, "an unknown required section", NULL, NULL, id);
+        if (s) {
+            const unsigned bit = 1u << (unsigned)(s - sections);
+            if (seen & bit) return err(e, -EBADMSG, "a section twice", s->name, NULL, 0);
+            seen |= bit;
+            const int rc = s->dec(s, buf + at + 4, n, m, e);
+            if (rc < 0) return rc;
+        }
+        at += 4 + n;
+    }
+    const int rc = absent_sections(seen, m, e);
+    if (rc < 0) return rc;
+    m->place[15] = 1.0; /* row 3 of the placement */
+    m->job.seam = NULL;
+    return 0;
+}

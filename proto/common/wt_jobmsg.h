@@ -1,0 +1,137 @@
+/*
+ * wt_jobmsg.h — the job message: everything START needs, encoded once for
+ * every transport (LCM: one ctrl_cmd_t; CAN: a segmented transfer,
+ * proto/can/wt_canjob.h; a file: the same bytes).
+ *
+ * What it carries is the firmware's job (firmware/wt_ctl.h, wt_job) field for
+ * field — travel limits, overlap, torch angles, weave, force-mode parameters,
+ * the start solution — plus the seam: its spec text (a `--seam` or the words
+ * of a seam file) and the placement the sender resolved (world <- workpiece),
+ * so the receiver's robot file need not agree on work_origin. The receiver
+ * parses the seam text (host/job.h); everything else is numbers, checked
+ * against the ranges below, never parsed.
+ *
+ * ------------------------------------------------------------ wire format
+ * Little-endian, no padding, floats IEEE 754 (f32 / f64):
+ *
+ *     0   u8[2]  magic "WJ"
+ *     2   u8     version (WT_JOBMSG_VERSION)
+ *     3   u8     0
+ *     4   u32    total length L in bytes (header, sections and CRC)
+ *     8   sections, each:  u8 id | u8 flags | u16 length n | n bytes
+ *     L-4 u32    CRC-32 (IEEE 802.3: reflected 0x04C11DB7, init and final
+ *                XOR 0xFFFFFFFF; "123456789" -> 0xCBF43926) of bytes 0..L-5
+ *
+ * Section flags bit 0, REQUIRED: a receiver that does not know the id must
+ * refuse the job; without it an unknown section is skipped (an optional
+ * addition an older controller may ignore). Each id appears at most once.
+ *
+ *   id  section     content                                                 required
+ *   1   SEAM_SPEC   the spec text, UTF-8, not NUL-terminated, 1..65535 bytes  yes
+ *   2   PLACE       12 f64: world <- workpiece, rows 0..2 of the 4x4          no (absent: the
+ *                   spec's own placement, else the receiving robot's work_origin)
+ *   3   TRAVEL      f32 v_m_s, a_m_s2, j_m_s3, overlap_m                      yes
+ *   4   TORCH       f32 work_rad, travel_rad; u8 bisect                       yes
+ *   5   WEAVE       u8 shape; f32 amplitude_m, freq_hz, length_m, height_m,   yes
+ *                   bias_m, dwell_left, dwell_centre, dwell_right, round, ramp_m
+ *   6   FORCE       u8 force_mode; f32 N_pr, v_pr, lambda, gamma, N_max,      when force_mode
+ *                   qd_band, delay_periods, band_ref; i8 dir; u8 model_ee,
+ *                   coulomb_ref; f32 standoff_m, clearance_m
+ *   7   Q_START     u8 has_q_start; f32 q_start[6]                            no
+ * A section with fields (3..7) is decoded by its row table in wt_jobmsg.c:
+ * one row per field {type, offset in wt_job, min, max}; the decoder checks
+ * every value (finite, within [min, max]) and refuses the job naming the
+ * section and the field.
+ *
+ * ------------------------------------------------------------ growing it
+ * The sections other issues add (laser sensor settings, welding process,
+ * spin profile, speed scaling) are one section each, and adding a field is
+ * one row:
+ *   - a field of an existing wt_job struct: append a row to its section's
+ *     table (at the end: old receivers read the fields they know and skip
+ *     the rest of the section, so a longer section stays compatible);
+ *   - a new wt_job member: a new id in the enum below, a row table for it in
+ *     wt_jobmsg.c and one line in the section list there (its flags: REQUIRED
+ *     if a controller that ignored it would weld wrongly);
+ *   - variable data (a sampled seam's points): a section codec of its own,
+ *     the pattern of SEAM_SPEC.
+ * Bump WT_JOBMSG_VERSION only when an existing field changes meaning.
+ *
+ * Portable C: no heap, no stdio, no OS; encode and decode are O(length) with
+ * no loop beyond the sections and their rows. Errors: negative errno —
+ * -EINVAL (argument), -ENOSPC (encode: buffer too small), -EBADMSG (decode:
+ * malformed: length, magic, version, a section outside the message, a
+ * duplicate or an unknown required section, a missing required one),
+ * -EILSEQ (decode: CRC mismatch: corrupted), -ERANGE (decode: a value out of
+ * range or not finite). wt_jobmsg_err says which.
+ */
+#ifndef WT_JOBMSG_H
+#define WT_JOBMSG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "wt_ctl.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WT_JOBMSG_VERSION 1
+#define WT_JOBMSG_SEAM_MAX 65535   /* bytes of seam spec text (a seam file: at most 64 KiB) */
+#define WT_JOBMSG_MAX (WT_JOBMSG_SEAM_MAX + 1024) /* the longest message */
+
+typedef enum {
+    WT_JOBSEC_SEAM_SPEC = 1,
+    WT_JOBSEC_PLACE = 2,
+    WT_JOBSEC_TRAVEL = 3,
+    WT_JOBSEC_TORCH = 4,
+    WT_JOBSEC_WEAVE = 5,
+    WT_JOBSEC_FORCE = 6,
+    WT_JOBSEC_Q_START = 7
+} wt_jobsec;
+
+#define WT_JOBSEC_REQUIRED 0x01u
+
+/* A job as the message carries it. The seam text is not copied: after
+ * decode it points into the message buffer (seam_len bytes, no NUL). */
+typedef struct {
+    const char *seam_text;
+    size_t seam_len;
+    double place[16];     /* world <- workpiece, row-major (row 3 = 0 0 0 1) ... */
+    uint8_t has_place;    /* ... when 1 (the PLACE section); 0: the receiver places the seam */
+    wt_job job;           /* every field but .seam (decode sets it NULL) */
+} wt_jobmsg;
+
+/* Why decode refused: the section and field (NULL when not about one). */
+typedef struct {
+    const char *what;     /* "CRC mismatch", "value out of range", ... (static) */
+    const char *section;  /* "TRAVEL", ... */
+    const char *field;    /* "v_m_s", ... */
+    double value;         /* the offending value (out of range) */
+} wt_jobmsg_err;
+
+/* Encode m into buf (cap bytes). The number of bytes written (> 0), or
+ * -EINVAL (NULL, an empty or too long seam text), -ENOSPC. */
+int wt_jobmsg_encode(const wt_jobmsg *m, uint8_t *buf, size_t cap);
+
+/* Decode and check len bytes. 0 with *m filled, or the error above with *e
+ * (may be NULL) saying why; *m is then unspecified. */
+int wt_jobmsg_decode(const uint8_t *buf, size_t len, wt_jobmsg *m, wt_jobmsg_err *e);
+
+/* The declared total length of a message whose first 8 bytes are in buf
+ * (a receiver of segments learns how much is coming), or 0 if those bytes
+ * are not a job message header. */
+uint32_t wt_jobmsg_peek_length(const uint8_t *buf, size_t len);
+
+/* CRC-32 (IEEE 802.3) of n bytes, chainable: crc = wt_crc32(crc, p, n),
+ * starting from 0. */
+uint32_t wt_crc32(uint32_t crc, const uint8_t *p, size_t n);
+
+/* "SEAM_SPEC", "TRAVEL", ...; "?" for an unknown id. */
+const char *wt_jobsec_name(int id);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
