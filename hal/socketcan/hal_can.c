@@ -49,7 +49,9 @@ typedef struct {
     hal_command q[HC_QUEUE];
     unsigned qh, ql;
     int have_seq;
-    uint8_t last_seq, ack, job_id;
+    uint8_t last_seq;         /* CommandSeq of the last new SupCmd received */
+    uint8_t polled_seq;       /* ... of the last one the controller has taken (queue drained) */
+    uint8_t ack, job_id;      /* Heartbeat.CommandAck: polled_seq as of the last status */
     wt_host_job *jobs;
     int njobs;
     wt_job start;             /* the START command's job (a copy with the commanded speed) */
@@ -176,8 +178,7 @@ static void on_supcmd(hal_can_ctx *c, const wt_canmsg_supcmd *m)
     push_cmd(c, HAL_CMD_HEARTBEAT, NULL);
     if (c->have_seq && m->seq == c->last_seq) return; /* a repeat of the held command */
     c->have_seq = 1;
-    c->last_seq = m->seq;
-    c->ack = m->seq;
+    c->last_seq = m->seq; /* acknowledged once executed: op_poll, op_status */
     switch (m->command) {
     case WT_CANCMD_NONE: return;
     case WT_CANCMD_ENABLE: push_cmd(c, HAL_CMD_ENABLE, NULL); return;
@@ -458,7 +459,10 @@ static int op_write(void *vc, const hal_outputs *o)
 static int op_poll(void *vc, hal_command *out)
 {
     hal_can_ctx *c = vc;
-    if (c->ql == 0) return -EAGAIN; /* frames were received by read_sensors / wait_period */
+    if (c->ql == 0) { /* frames were received by read_sensors / wait_period */
+        c->polled_seq = c->last_seq; /* every command received so far is in the controller's hands */
+        return -EAGAIN;
+    }
     *out = c->q[c->qh];
     c->qh = (c->qh + 1) % HC_QUEUE;
     --c->ql;
@@ -474,6 +478,7 @@ static int op_status(void *vc, const struct wt_ctl_status *st)
     const wt_ctl_state_id prev = c->st.state;
     c->st = *st;
     c->have_st = 1;
+    c->ack = c->polled_seq; /* the state it reports is after those commands: the DBC's CommandAck */
     if (!had || prev != st->state) c->hb_due = 1;
     if (had && prev == WT_CTL_FAULT && st->state != WT_CTL_FAULT) {
         queue_emcy(c, WT_CANFAULT_NONE, 0, -1, 0); /* error reset */
