@@ -62,6 +62,13 @@
  * the one kept. After every stop the final reference is held until the arm
  * is at rest (or settle_s) before the brakes close.
  *
+ * Code: wt_ctl_step is a short sequence of stages (wt_ctl.c: clock, sense,
+ * sensor watchdog, commands, limits, motion, output, report, deadline,
+ * publish); each phase of a motion is one function (wt_ctl_phase.c; force
+ * mode in wt_ctl_force.c) found through one phase table; transitions in
+ * wt_ctl_trans.c, commands and START in wt_ctl_start.c. wt_ctl_int.h is the
+ * private interface between them and says how to add a phase.
+ *
  * Config/State split: wt_ctl_cfg is built once by wt_ctl_init and not
  * written by the cycle; wt_ctl is the cycle's state. No allocation, no
  * recursion, no OS; every loop is bounded by n <= 6 or a constant.

@@ -1,6 +1,7 @@
 #include "wt_obs.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #define TWO_PI 6.28318530717958647692f
 
@@ -24,6 +25,23 @@ int32_t wt_q_to_enc(const wt_robot *r, int j, double q)
     if (!(c > -2147483648.0)) return INT32_MIN;
     if (!(c < 2147483647.0)) return INT32_MAX;
     return (int32_t)c;
+}
+
+void wt_obs_predict_f32(int n, float q[], float qd[], const float qdd[], float T_s)
+{
+    for (int i = 0; i < n; ++i) {
+        const float a = qdd ? qdd[i] : 0.0f;
+        q[i] = q[i] + T_s * qd[i] + 0.5f * T_s * T_s * a;
+        qd[i] = qd[i] + T_s * a;
+    }
+}
+
+void wt_obs_coast_f32(wt_obs_state *s, int n, const float qdd_ff[], int held, float T_s)
+{
+    if (!s->init) return;
+    wt_obs_predict_f32(n, s->q, s->qd, held ? NULL : qdd_ff, T_s);
+    if (held)
+        for (int i = 0; i < n; ++i) s->qd[i] = 0.0f;
 }
 
 void wt_obs_reset(wt_obs_state *s)
@@ -54,13 +72,11 @@ wt_status wt_obs_step_f32(const wt_obs_cfg *cfg, wt_obs_state *s, int n, const f
         s->beta = (1.0f - p) * (1.0f - p);
         s->T_cached = T_s;
     }
+    wt_obs_predict_f32(n, s->q, s->qd, qdd_ff, T_s);
     for (int i = 0; i < n; ++i) {
-        const float a = qdd_ff ? qdd_ff[i] : 0.0f;
-        const float qp = s->q[i] + T_s * s->qd[i] + 0.5f * T_s * T_s * a;
-        const float vp = s->qd[i] + T_s * a;
-        const float res = q_meas[i] - qp;
-        s->q[i] = qp + s->alpha * res;
-        s->qd[i] = vp + s->beta / T_s * res;
+        const float res = q_meas[i] - s->q[i];
+        s->q[i] += s->alpha * res;
+        s->qd[i] += s->beta / T_s * res;
     }
     return WT_OK;
 }

@@ -19,6 +19,12 @@
  *     α = 1 − p²,  β = (1 − p)².
  * The first sample initialises q = q_meas, q̇ = 0.
  *
+ * Prediction. The predict step above is the model's one-period prediction
+ * at constant acceleration, wt_obs_predict_f32(); it is the only place that
+ * integrates it: the observer's predict, the controller's dead reckoning
+ * when a period brings no valid sample (wt_obs_coast_f32), and the
+ * loopback plant of the bare-metal image (hal/cortexm) all call it.
+ *
  * Cost: O(n), ~15 flops per joint; one expf per call (cached per period).
  * Errors: WT_E_ARG (NULL, n, T <= 0, bandwidth <= 0 or >= the Nyquist rate),
  * WT_E_NONFINITE (a measurement or feed-forward is not finite; the state is
@@ -50,7 +56,18 @@ typedef struct {
     uint8_t init;
 } wt_obs_state;
 
+/* The model's prediction one period T ahead at constant acceleration, in
+ * place for n joints:  q ← q + T q̇ + ½T² a,  q̇ ← q̇ + T a,  with a = qdd[i]
+ * (qdd NULL: a = 0). No checks (the callers' values are checked); ~6 flops
+ * per joint. */
+void wt_obs_predict_f32(int n, float q[], float qd[], const float qdd[], float T_s);
+
 void wt_obs_reset(wt_obs_state *s);
+/* A period without a measurement: the state advances by the prediction
+ * alone (dead reckoning) with the feed-forward qdd_ff (NULL: none). held = 1
+ * (the joints are braked, at rest): no feed-forward, and q̇ becomes 0 after
+ * the step. No-op before the first sample. */
+void wt_obs_coast_f32(wt_obs_state *s, int n, const float qdd_ff[], int held, float T_s);
 /* One observer step for n joints. qdd_ff may be NULL (no feed-forward). */
 wt_status wt_obs_step_f32(const wt_obs_cfg *cfg, wt_obs_state *s, int n, const float q_meas[],
                           const float qdd_ff[], float T_s);

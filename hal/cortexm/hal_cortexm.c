@@ -99,10 +99,9 @@ static int wait_period(void *vctx)
     hal_cm_ctx *c = vctx;
     const float T = c->period_s;
     const int moving = !c->out.brake;
+    wt_obs_predict_f32(c->r->n, c->q, c->qd, moving ? c->ctl->qdd_cmd : NULL, T);
     for (int j = 0; j < c->r->n; ++j) {
-        const float a = moving ? c->ctl->qdd_cmd[j] : 0.0f;
-        c->q[j] += T * c->qd[j] + 0.5f * T * T * a;
-        c->qd[j] = moving ? c->qd[j] + T * a : 0.0f;
+        if (!moving) c->qd[j] = 0.0f; /* braked */
         c->counts[j] = wt_q_to_enc(c->r, j, (double)c->q[j]); /* the drives' counts, plant side */
     }
     ++c->cycles;
