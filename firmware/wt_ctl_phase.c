@@ -45,6 +45,18 @@ static wt_status seam_target(wt_ctl *c, float t_w, float s, float sd, float sdd,
     return wt_torch_target_at_f32(&pt, &c->job.torch, sd, sdd, w, tg);
 }
 
+/* The travel state (s, ṡ, s̈) at weld time t_w becomes the controller's,
+ * and its torch target. */
+static wt_status travel_target(wt_ctl *c, float t_w, const wt_travel_state_f32 *ts, wt_ctl_sp *sp,
+                               wt_torch_target_f32 *tg)
+{
+    c->s_m = ts->s_m;
+    c->sd_m_s = ts->sd_m_s;
+    c->sdd_m_s2 = ts->sdd_m_s2;
+    sp->speed_set_m_s = ts->sd_m_s;
+    return seam_target(c, t_w, ts->s_m, ts->sd_m_s, ts->sdd_m_s2, tg);
+}
+
 /* The joint move of this cycle as the reference. */
 static void jmove_ref(const wt_ctl *c, wt_ctl_sp *sp)
 {
@@ -161,12 +173,8 @@ void wt_ctl_ph_weld(wt_ctl *c, wt_ctl_sp *sp)
     wt_travel_state_f32 ts;
     const float tw = c->t_s - c->t_weld_s;
     wt_travel_eval_f32(&c->travel, tw, &ts);
-    c->s_m = ts.s_m;
-    c->sd_m_s = ts.sd_m_s;
-    c->sdd_m_s2 = ts.sdd_m_s2;
-    sp->speed_set_m_s = ts.sd_m_s;
     wt_torch_target_f32 tg;
-    const wt_status st = seam_target(c, tw, ts.s_m, ts.sd_m_s, ts.sdd_m_s2, &tg);
+    const wt_status st = travel_target(c, tw, &ts, sp, &tg);
     if (st != WT_OK) {
         /* no seam reference: stop in joint space from here */
         wt_ctl_set_reason(c, WT_R_IK, -1, (float)st);
@@ -205,12 +213,8 @@ void wt_ctl_ph_stop(wt_ctl *c, wt_ctl_sp *sp)
         wt_travel_state_f32 ts;
         const float tw = c->t_s - c->t_weld_s;
         wt_travel_stop_eval_f32(&c->stop, tw, &ts);
-        c->s_m = ts.s_m;
-        c->sd_m_s = ts.sd_m_s;
-        c->sdd_m_s2 = ts.sdd_m_s2;
-        sp->speed_set_m_s = ts.sd_m_s;
         wt_torch_target_f32 tg;
-        if (seam_target(c, tw, ts.s_m, ts.sd_m_s, ts.sdd_m_s2, &tg) != WT_OK) {
+        if (travel_target(c, tw, &ts, sp, &tg) != WT_OK) {
             /* cannot follow the seam any more: stop in joint space */
             wt_ctl_stop_in_joint_space(c);
             jmove_ref(c, sp);
