@@ -451,12 +451,23 @@ int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t
             o->kind = WT_INJ_DROPOUT;
             o->v[0] = (double)(1u << (j - 1));
         }
+    } else if (!strcmp(kind, "jump")) {
+        double jc[2];
+        if (cli_parse_vec(val, jc, 2, 2, NULL, why, sizeof why) || !(jc[0] == floor(jc[0]) && jc[0] >= 1 && jc[0] <= n_joints) ||
+            !(jc[1] == floor(jc[1]) && fabs(jc[1]) >= 1 && fabs(jc[1]) <= 1e9)) {
+            snprintf(err, errlen, "--inject jump=J,COUNTS: '%s': J a joint 1..%d, COUNTS a whole number of counts, 1 <= |COUNTS| <= 1e9",
+                     val, n_joints);
+            return -1;
+        }
+        o->kind = WT_INJ_JUMP;
+        o->v[0] = jc[0] - 1;
+        o->v[1] = jc[1];
     } else if (!strcmp(kind, "stop") && !val[0]) {
         o->kind = WT_INJ_STOP;
     } else if (!strcmp(kind, "quickstop") && !val[0]) {
         o->kind = WT_INJ_QUICK_STOP;
     } else {
-        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, stop, quickstop)",
+        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, jump=J,COUNTS, stop, quickstop)",
                  s, kind);
         return -1;
     }
@@ -585,6 +596,8 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
                 irc = wt_sim_set_encoder_dropout(sim, (uint32_t)in->v[0], 0);
             } else if (in->kind == WT_INJ_FREEZE) {
                 irc = wt_sim_set_encoder_dropout(sim, (1u << r->n) - 1u, 1);
+            } else if (in->kind == WT_INJ_JUMP) {
+                irc = wt_sim_set_encoder_jump(sim, (int)in->v[0], (int64_t)in->v[1]);
             } else {
                 const hal_command cmd = { in->kind == WT_INJ_STOP ? HAL_CMD_STOP : HAL_CMD_QUICK_STOP, 4, NULL };
                 hal_sim_push(&hs, &cmd);

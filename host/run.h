@@ -25,17 +25,19 @@ extern "C" {
 typedef enum { WT_RUN_INPROC = 0, WT_RUN_LCM, WT_RUN_CAN } wt_run_transport;
 
 /* A disturbance injected at a simulated time (in-process transport). */
-typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP } wt_inject_kind;
+typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP,
+               WT_INJ_JUMP } wt_inject_kind;
 typedef struct {
     wt_inject_kind kind;
     double t_s;
-    double v[3];             /* payload kg; offset m; dropout joint mask */
+    double v[3];             /* payload kg; offset m; dropout joint mask; jump joint (0-based), counts */
     int done;
 } wt_inject;
 #define WT_RUN_MAX_INJECT 8
 
 /* Parse "KIND[=VALUE]@T": payload=KG, offset=dx,dy,dz, dropout=J (1-based
- * joint, or all: the frames stop), stop, quickstop. -1 with a message. */
+ * joint, or all: the frames stop), jump=J,COUNTS (joint J's counts jump by
+ * COUNTS and stay offset), stop, quickstop. -1 with a message. */
 int wt_inject_parse(const char *s, wt_inject *out, int n_joints, char *err, size_t errlen);
 
 typedef struct {

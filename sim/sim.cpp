@@ -296,6 +296,7 @@ struct wt_sim {
     // sensors
     wt_sim_sensors frame{};
     int64_t frozen[WT_MAX_JOINTS] = {};
+    int64_t enc_jump[WT_MAX_JOINTS] = {};   // wt_sim_set_encoder_jump
     uint32_t dropout_mask = 0;
     int frames_stop = 0;
     Rng rng;
@@ -784,7 +785,7 @@ void sample_frame(wt_sim *s, bool new_seq)
         const double noise = (s->cfg.encoder_noise_counts > 0 && j.motor.encoder_cpr > 0)
                                  ? s->cfg.encoder_noise_counts * s->rng.normal()
                                  : 0.0;
-        const int64_t c = encoder_counts(j, s->q[k], noise);
+        const int64_t c = encoder_counts(j, s->q[k], noise) + s->enc_jump[k];
         f.counts[k] = (s->dropout_mask >> k & 1u) ? s->frozen[k] : c;
         f.current_A[k] = s->i_A[k];
     }
@@ -1564,6 +1565,14 @@ int wt_sim_set_encoder_dropout(wt_sim *s, uint32_t joint_mask, int frames_stop)
         if ((joint_mask >> k & 1u) && !(s->dropout_mask >> k & 1u)) s->frozen[k] = s->frame.counts[k];
     s->dropout_mask = joint_mask;
     s->frames_stop = (joint_mask && frames_stop) ? 1 : 0;
+    return 0;
+}
+
+int wt_sim_set_encoder_jump(wt_sim *s, int joint, int64_t counts)
+{
+    if (!s || joint < 0 || joint >= s->n) return -EINVAL;
+    if (counts > (INT64_C(1) << 40) || counts < -(INT64_C(1) << 40)) return -ERANGE;
+    s->enc_jump[joint] = counts;
     return 0;
 }
 

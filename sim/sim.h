@@ -89,7 +89,8 @@
  *  - Motor currents (A), and the tool contact force.
  *  - Disturbance: encoder dropout (counts of the masked joints freeze at their
  *    last value, flagged; optionally the whole frame stops: seq freezes and
- *    `stale` is set).
+ *    `stale` is set); an encoder jump (a constant offset added to a joint's
+ *    counts, wt_sim_set_encoder_jump).
  *
  * Errors: functions return 0 or a negative errno: -EINVAL (NULL, wrong joint
  * count, bad config), -EDOM (NaN/Inf where a number is required), -ERANGE
@@ -351,6 +352,12 @@ int wt_sim_offset_workpiece(wt_sim *s, const double d_m[3]);
  * frame stops (seq and every value freeze, `stale` = 1). mask 0 restores
  * fresh frames. -EINVAL (bits beyond the joint count). */
 int wt_sim_set_encoder_dropout(wt_sim *s, uint32_t joint_mask, int frames_stop);
+
+/* Encoder jump: from the next frame on, the counts of joint (0-based) are
+ * offset by `counts` (lost or spurious counts, a slipped code disc); 0
+ * restores true counts. Held until changed. -EINVAL (joint), -ERANGE
+ * (|counts| > 2^40). */
+int wt_sim_set_encoder_jump(wt_sim *s, int joint, int64_t counts);
 
 /* A short description of a return code ("invalid argument", ...). */
 const char *wt_sim_strerror(int rc);
