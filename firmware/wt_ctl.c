@@ -65,6 +65,8 @@ const char *wt_ctl_reason_str(wt_ctl_reason r)
     case WT_R_BAD_JOB: return "start refused: invalid job";
     case WT_R_UNREACHABLE: return "start refused: the seam's start pose is unreachable";
     case WT_R_REJECTED: return "command not allowed in this state";
+    case WT_R_FOLLOWING_ERROR: return "following error: a stop did not follow its reference";
+    case WT_R_ENCODER: return "encoder implausible: its count disagrees with the motor's back-EMF";
     case WT_R_COUNT: break;
     }
     return "unknown";
@@ -72,7 +74,7 @@ const char *wt_ctl_reason_str(wt_ctl_reason r)
 
 int wt_ctl_reason_is_fault(wt_ctl_reason r)
 {
-    return r >= WT_R_SENSOR_TIMEOUT && r <= WT_R_HAL;
+    return (r >= WT_R_SENSOR_TIMEOUT && r <= WT_R_HAL) || r == WT_R_FOLLOWING_ERROR || r == WT_R_ENCODER;
 }
 
 /* ------------------------------------------------------------------ config */
@@ -109,6 +111,11 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->force_max_N = 2000.0f;
     cfg->contact_N = 2.0f;
     cfg->contact_lost_s = 0.25f;
+    cfg->follow_m = 2e-3f;
+    cfg->enc_tol_counts = 6.0f;
+    cfg->enc_tol_rel = 0.005f;
+    cfg->enc_window_s = 0.1f;
+    cfg->enc_tol_delay = 0.0f;
 }
 
 static int finite(float x) { return isfinite(x); }
@@ -123,7 +130,9 @@ static int cfg_ok(const wt_ctl_cfg *c)
            c->arc_end_s >= 0.0f && c->start_tol_m > 0.0f && c->start_tol_rad > 0.0f && c->settle_timeout_s > 0.0f &&
            c->quick_stop_per_s > 0.0f && c->settle_s > 0.0f && c->limit_margin_rad >= 0.0f &&
            c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f &&
-           c->contact_lost_s > 0.0f;
+           c->contact_lost_s > 0.0f && c->follow_m > 0.0f && c->enc_tol_counts > 0.0f && c->enc_tol_rel >= 0.0f &&
+           c->enc_tol_rel < 1.0f && c->enc_window_s > c->period_s && finite(c->enc_window_s) &&
+           c->enc_tol_delay >= 0.0f && c->enc_tol_delay <= 4.0f;
 }
 
 wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
@@ -145,6 +154,8 @@ wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
     wt_ik_default_config(&c->ik_start);
     wt_ik_tracking_config(&c->ik_verify, 50); /* START from the host's start solution */
     wt_law_state_init(&c->law_state);
+    wt_ctl_sup_init(c);
+    c->period_ns = (uint64_t)(cfg->period_s * 1e9f + 0.5f);
     c->obs_cfg.bandwidth_hz = cfg->obs_bw_hz;
     wt_obs_reset(&c->obs);
     wt_p2_init(&c->p99, 0.99f);
@@ -214,18 +225,26 @@ typedef struct {
 /* Stage 0: the clocks. The motion clock t_s counts from the last START. */
 static void stage_clock(wt_ctl *c, const hal_t *hal, cycle_ctx *cy)
 {
-    const float T = c->cfg.period_s;
     cy->state0 = c->state;
     cy->phase0 = c->phase;
     cy->perf0 = 0;
     cy->have_perf = hal->ops->perf_ns && hal->ops->perf_ns(hal->ctx, &cy->perf0) == 0;
+    /* a clock that fails (or goes backwards) is replaced by the last good
+     * time plus one period: the cycle is paced by the timer, and the
+     * watchdogs keep counting in periods */
     uint64_t now = 0;
-    if (hal->ops->now_ns(hal->ctx, &now) < 0) {
+    if (hal->ops->now_ns(hal->ctx, &now) < 0 || (c->have_t0 && now < c->now_ns)) {
         ++c->st.hal_errors;
-        now = c->t0_ns + (uint64_t)((double)c->t_s * 1e9) + (uint64_t)((double)T * 1e9);
+        now = c->now_ns + c->period_ns;
     }
     uint64_t hb_now = now;
-    if (hal->ops->wall_ns && hal->ops->wall_ns(hal->ctx, &hb_now) < 0) hb_now = now;
+    if (hal->ops->wall_ns) {
+        if (hal->ops->wall_ns(hal->ctx, &hb_now) < 0 || (c->have_t0 && hb_now < c->wall_ns)) {
+            ++c->st.hal_errors;
+            hb_now = c->wall_ns + c->period_ns;
+        }
+        c->wall_ns = hb_now;
+    }
     if (!c->have_t0) {
         c->t0_ns = now;
         c->have_t0 = 1;
@@ -301,6 +320,7 @@ static void stage_sense(wt_ctl *c, const hal_t *hal)
         float vbad;
         const wt_ctl_reason bad = check_sample(c, &s, qm, &jbad, &vbad);
         if (bad == WT_R_NONE) {
+            wt_ctl_enc_check(c, &s, qm);
             fresh = 1;
             c->last = s;
             c->last_sensor_ns = c->now_ns;
@@ -365,12 +385,15 @@ static void stage_limits(wt_ctl *c)
     for (int j = 0; j < r->n; ++j) {
         const wt_joint *jt = &r->j[j];
         const float margin = jt->type == WT_JOINT_REVOLUTE ? c->cfg.limit_margin_rad : c->cfg.limit_margin_m;
+        /* a limit in a quick stop (the arm does not stop as planned)
+         * escalates: 0 V and brakes */
+        const int stop_first = c->state != WT_CTL_QUICK_STOP;
         if (c->q[j] < jt->q_min - margin || c->q[j] > jt->q_max + margin) {
-            wt_ctl_fault(c, WT_R_JOINT_LIMIT, j, c->q[j], 1);
+            wt_ctl_fault(c, WT_R_JOINT_LIMIT, j, c->q[j], stop_first);
             return;
         }
         if (fabsf(c->qd[j]) > 1.2f * jt->qd_max) {
-            wt_ctl_fault(c, WT_R_VELOCITY_LIMIT, j, c->qd[j], 1);
+            wt_ctl_fault(c, WT_R_VELOCITY_LIMIT, j, c->qd[j], stop_first);
             return;
         }
     }
@@ -417,8 +440,11 @@ static void stage_output(wt_ctl *c, const hal_t *hal)
     }
     const int wr = hal->ops->write_outputs(hal->ctx, &c->out);
     if (wr < 0) {
+        /* the drives' state is unknown: FAULT, and from now on the demand
+         * is 0 V, brakes, arc off (written again every cycle) */
         ++c->st.hal_errors;
         wt_ctl_fault(c, WT_R_HAL, -1, (float)wr, 0);
+        wt_ctl_zero_outputs(c);
     }
 }
 
@@ -463,8 +489,16 @@ static void stage_report(wt_ctl *c, const cycle_ctx *cy)
 /* The deadline: this cycle's own execution time on the perf clock. */
 static void stage_deadline(wt_ctl *c, const hal_t *hal, const cycle_ctx *cy)
 {
+    if (!hal->ops->perf_ns) return; /* no execution clock: the deadline is not supervised */
     uint64_t perf1 = 0;
-    if (!(cy->have_perf && hal->ops->perf_ns(hal->ctx, &perf1) == 0 && perf1 >= cy->perf0)) return;
+    if (!(cy->have_perf && hal->ops->perf_ns(hal->ctx, &perf1) == 0 && perf1 >= cy->perf0)) {
+        /* the execution time is unknown: it counts as an overrun */
+        ++c->st.hal_errors;
+        ++c->st.overruns;
+        ++c->st.overruns_in_row;
+        if (c->st.overruns_in_row >= c->cfg.deadline_n) wt_ctl_fault(c, WT_R_DEADLINE, -1, -1.0f, 1);
+        return;
+    }
     const float us = (float)((double)(perf1 - cy->perf0) * 1e-3);
     c->st.exec_last_us = us;
     if (us > c->st.exec_max_us) c->st.exec_max_us = us;

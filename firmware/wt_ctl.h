@@ -9,8 +9,9 @@
  *   1. read sensors (HAL) and check them: finite, the joint count, decoded
  *      positions inside the limits plus a margin, currents and force inside
  *      their ranges. A bad sample is never used.
- *   2. joint state from encoder counts: decoding + α-β observer (wt_obs.h),
- *      fed forward with the acceleration commanded in the previous cycle.
+ *   2. the encoder plausibility check (see "Supervision"), then the joint
+ *      state from encoder counts: decoding + α-β observer (wt_obs.h), fed
+ *      forward with the acceleration commanded in the previous cycle.
  *   3. supervisor commands (HAL poll, at most WT_CTL_CMD_PER_CYCLE a cycle).
  *   4. the setpoint at the current time: in TRACKING the approach move
  *      (joint space), the arc-start dwell, then the seam: s(t) from the S-curve
@@ -24,9 +25,9 @@
  *   6. the tracking law, computed torque and voltages (wt_law.h — Cartesian
  *      for the seam, joint space for the approach and the stops; or the
  *      contact force/speed law, wt_contact.h, in force mode);
- *   7. limits: joint position and velocity (fault), the tracking error (the
- *      weld is aborted: STOPPING with the reason), voltage (saturated by the
- *      law, flagged);
+ *   7. limits: joint position and velocity (fault), the following error of
+ *      every motion (see "Supervision"), voltage (saturated by the law,
+ *      flagged);
  *   8. HAL outputs; status (decimated) and telemetry (every cycle).
  *   The cycle measures its own execution time with the HAL's perf clock; an
  *   overrun of the deadline is counted, cfg.deadline_n in a row latch FAULT.
@@ -40,6 +41,8 @@
  *      +----------------- DISABLED             STOPPING --(at rest)--> READY
  *   any motion --quick stop--> QUICK_STOP --(at rest)--> READY
  *   any state --fault--> (QUICK_STOP if the sensors can still be trusted) --> FAULT
+ *   STOPPING --fault or following error--> QUICK_STOP --fault the stop cannot
+ *      ride out (following error, joint or velocity limit)--> FAULT
  *   FAULT --clear--> DISABLED     (FAULT latches; only an explicit clear leaves)
  *
  *   Outputs: DISABLED, READY, FAULT: 0 V, brakes engaged, arc off.
@@ -57,10 +60,89 @@
  * rest in QUICK_STOP, then latches FAULT: deadline, heartbeat, joint or
  * velocity limit, and a bad sample (NaN, out of range — the sample is not
  * used; the quick stop runs on the model's prediction). With no samples at
- * all (the sensor watchdog) or a HAL or law failure nothing can be
- * controlled: straight to FAULT, 0 V and brakes. The first fault's cause is
- * the one kept. After every stop the final reference is held until the arm
- * is at rest (or settle_s) before the brakes close.
+ * all (the sensor watchdog), an implausible encoder, or a HAL or law failure
+ * nothing can be controlled: straight to FAULT, 0 V and brakes. A fault
+ * during a stop escalates: in STOPPING to QUICK_STOP, in QUICK_STOP a
+ * following error or a joint/velocity limit (the arm does not stop as
+ * planned) to FAULT at once. The first fault's cause is the one kept. After
+ * every stop the final reference is held until the arm is at rest (or
+ * settle_s) before the brakes close.
+ *
+ * Supervision (wt_ctl_sup.c), in every phase of every motion:
+ *  - Following error. Every cycle, against the reference the phase tracks:
+ *    joint space (the approach, the joint-space stops and holds) per joint,
+ *    |q*_j − q̂_j| <= follow_lim_j = follow_m / lever_j for a revolute joint
+ *    (lever_j: the longest possible reach from its axis to the TCP, so the
+ *    TCP lags by at most follow_m; prismatic: follow_m); Cartesian (arc
+ *    start, weld, arc end, the stop along the seam, force mode's contact
+ *    phase) |p* − p̂| <= err_abort_m and, for 6 axes, the rotation <=
+ *    err_abort_rad; the force-controlled weld: the tool's distance from the
+ *    programmed edge <= standoff_m + err_abort_m (the job allows the edge to
+ *    be off by its standoff). Beyond the limit: in TRACKING the weld is
+ *    aborted (WT_R_TRACKING_ERROR, joint = the joint in joint space, -1 on
+ *    the seam; STOPPING); in STOPPING and QUICK_STOP, where the stop starts
+ *    where the arm was, beyond twice the limits: WT_R_FOLLOWING_ERROR,
+ *    STOPPING -> QUICK_STOP -> FAULT. status.follow_ratio_max is the largest
+ *    error / limit since enable.
+ *  - Encoder plausibility. The motor's electrical equation over the last
+ *    period, L di/dt = u − R i − kw·gear·q̇, solved exactly for a rate
+ *    constant over the period, gives the motor's displacement from the
+ *    voltage written in the previous cycle and the two last measured
+ *    currents:  Δq_emf = T·(u − R (i_k − a i_{k−1})/(1 − a)) / (kw·gear),
+ *    a = e^(−RT/L). The encoder's Δq must agree: the residual r = Δq_enc −
+ *    Δq_emf is summed with a leak (window enc_window_s: S ← (1 − T/τ)S + r),
+ *    and |S| > enc_tol_counts·(one count) + enc_tol_rel·M (M the same leaky
+ *    sum of the resistive drop's share, |T R (i_k − a i_{k−1})/((1 − a) kw
+ *    gear)|: R's and the current sensor's errors scale with it) latches
+ *    WT_R_ENCODER: FAULT, 0 V and brakes (the joint's position is unknown).
+ *    The voltage is taken to act one period after it is written, as in a
+ *    synchronous drive and in lockstep; where that is uncertain (a plant
+ *    paced by its own clock) enc_tol_delay periods of it are allowed for:
+ *    + enc_tol_delay·D, D the leaky sum of |T (u_k − u_{k−1}) / (kw·gear)|.
+ *    Cost: ~15 flops per joint, no dynamics (measured: rtt +120, ur5 +280
+ *    M4F instructions a cycle). It needs currents (HAL_SENS_CURRENT) and two
+ *    consecutive samples (consecutive cycles and seq + 1: a missing or
+ *    skipped sample suspends it for that pair); it runs in every state but
+ *    DISABLED and FAULT (in READY it catches a count that moves while the
+ *    brakes hold). What it detects, and when:
+ *      - a jump of the count by more than the threshold (6–10 counts with
+ *        the defaults: 6 counts + the relative term): in the cycle that
+ *        reads it;
+ *      - a frozen count: once the joint's true motion since the freeze
+ *        exceeds the threshold, i.e. in the cycle after that (the motion
+ *        since the freeze is in S to one count). A joint that does not move
+ *        is not detected, and then its count is right to within the
+ *        threshold. Measured in closed loop on the ODE arm
+ *        (tests/unit/test_ctl_sup.c, every joint of the rtt and the ur5 in
+ *        every phase): 1–5 cycles on a joint that moves during the approach
+ *        or the weld, 23–245 on the slowest joints, at the start of the
+ *        motion in the holds; a jump in 1 cycle everywhere; the true TCP
+ *        never farther than 1.0 mm from its reference. On the simulated arm the model is exact and the nominal
+ *        residual stays within 0.17 of the threshold (one count); on a
+ *        drive set enc_tol_rel from the identification (R over temperature:
+ *        +0.4 %/K for copper, the current sensor's gain) and enc_tol_counts
+ *        from the timing jitter of sample and output.
+ *
+ * HAL failures (tests/unit/test_ctl_hal.c asserts each in each state:
+ * DISABLED, READY, every TRACKING phase, STOPPING, QUICK_STOP, FAULT). Every
+ * failure is counted in status.hal_errors.
+ *   now_ns       the last good time + T (also when it goes backwards): the
+ *                cycle is paced by the timer, the motion and the watchdogs
+ *                keep counting periods; no other effect.
+ *   perf_ns      the cycle's execution time is unknown: it counts as an
+ *                overrun; deadline_n in a row latch WT_R_DEADLINE (moving:
+ *                QUICK_STOP, then FAULT at rest). No perf_ns in the table:
+ *                the deadline is not supervised.
+ *   read_sensors no sample (as -EAGAIN): the observer coasts on the model;
+ *                the sensor watchdog latches FAULT (0 V, brakes) after
+ *                sensor_timeout_s, in every state but DISABLED and FAULT.
+ *   write_outputs FAULT at once (WT_R_HAL, every state): the demand becomes
+ *                0 V, brakes, arc off, written again every cycle.
+ *   poll_command no command this cycle; for good: the heartbeat watchdog
+ *                (if configured) latches FAULT (moving: QUICK_STOP first).
+ *   publish_status, publish_telemetry  counted, nothing else.
+ *   wall_ns      the last good wall time + T (also when it goes backwards)
+ *                for the heartbeat watchdog; no other effect.
  *
  * Code: wt_ctl_step is a short sequence of stages (wt_ctl.c: clock, sense,
  * sensor watchdog, commands, limits, motion, output, report, deadline,
@@ -148,6 +230,10 @@ typedef enum {
     WT_R_BAD_JOB,            /* start: the job is invalid */
     WT_R_UNREACHABLE,        /* start: the seam's start pose cannot be reached */
     WT_R_REJECTED,           /* a command not allowed in this state */
+    /* faults (appended: the numbers above are on the wire) */
+    WT_R_FOLLOWING_ERROR,    /* a stop does not follow its reference (joint, value: m | rad) */
+    WT_R_ENCODER,            /* an encoder count disagrees with the motor's back-EMF (joint,
+                                value: the residual, rad | m) */
     WT_R_COUNT
 } wt_ctl_reason;
 
@@ -202,6 +288,18 @@ typedef struct {
     float contact_N;              /* force mode: contact detected above this force */
     float contact_lost_s;         /* force mode: the weld is aborted when the force stays below
                                      contact_N/4 this long (the law pushes back meanwhile) */
+    /* supervision (see "Supervision" above) */
+    float follow_m;               /* following-error limit of the joint-space motions as a TCP distance:
+                                     joint j may lag its reference by follow_m / lever_j (revolute; lever_j
+                                     the longest possible reach from its axis to the TCP) or follow_m
+                                     (prismatic), > 0 */
+    float enc_tol_counts;         /* encoder plausibility: tolerance, encoder counts, > 0 */
+    float enc_tol_rel;            /* ... plus this fraction of the voltage terms (model error), [0, 1) */
+    float enc_window_s;           /* ... residuals summed over a window of about this length, > T */
+    float enc_tol_delay;          /* ... plus the effect of this many periods of uncertainty in when
+                                     the outputs act (the voltage's change times it), [0, 4]: 0 where
+                                     sample and output are synchronous (a drive, lockstep), 1 paced by
+                                     the wall clock over a network (weldtrack ctrl --realtime) */
 } wt_ctl_cfg;
 
 /* Defaults for a robot: 1 kHz, λ = (15, 25)/s, observer 60 Hz, 4 IK
@@ -209,7 +307,10 @@ typedef struct {
  * deadline = period with 10 in a row, status every 20 cycles (50 Hz),
  * approach at 30 % of vel_max, dwells 0.2 s, quick stop from vel_max in
  * 0.25 s (deceleration up to 6·vel_max per s), settle 0.5 s, margins
- * 0.02 rad / 2 mm, 50 A, 2 kN, contact at 2 N, contact lost after 0.25 s. */
+ * 0.02 rad / 2 mm, 50 A, 2 kN, contact at 2 N, contact lost after 0.25 s;
+ * following error 2 mm at the TCP in joint space; the encoder check at 6
+ * counts + 0.5 % of the resistive drop over a 0.1 s window, no delay
+ * uncertainty. */
 void wt_ctl_default_cfg(wt_ctl_cfg *cfg);
 
 /* Status, kept every cycle, published every status_every cycles. */
@@ -238,6 +339,10 @@ typedef struct wt_ctl_status {
     uint8_t sat_now;              /* joints saturated this cycle */
     uint8_t arc_on, brake;
     float force_N, force_set_N;   /* force mode */
+    float enc_ratio_max;          /* the encoder check's largest |residual| / threshold since enable
+                                     (> 1 trips WT_R_ENCODER; the margin a robot runs with) */
+    float follow_ratio_max;       /* the largest following error / its limit since enable (> 1 aborts
+                                     or escalates) */
     /* counters */
     uint32_t sensor_missing, sensor_bad, hal_errors, cmd_rejected;
     uint8_t n;
@@ -271,6 +376,25 @@ typedef struct {
     float c[WT_MAX_JOINTS][6];   /* q(τ) = Σ c_k τ^k, τ = t − t0 in [0, T] */
 } wt_ctl_jmove;
 
+/* Encoder plausibility (see "Supervision"): per joint the constants of the
+ * motor's electrical equation over one period, and the running sums. */
+typedef struct {
+    float k_u[WT_MAX_JOINTS];     /* T / (kw·gear): volts over a period -> joint displacement */
+    float k_i[WT_MAX_JOINTS];     /* k_u·R / (1 − a): the resistive drop's share */
+    float a[WT_MAX_JOINTS];       /* e^(−R T / L): the current's decay over a period (0 for L = 0) */
+    float tol_q[WT_MAX_JOINTS];   /* enc_tol_counts in joint units */
+    float leak;                   /* 1 − T / enc_window_s */
+} wt_ctl_enc_cfg;
+
+typedef struct {
+    float S[WT_MAX_JOINTS];       /* leaky sum of (Δq_encoder − Δq_back-EMF) */
+    float M[WT_MAX_JOINTS];       /* leaky sum of the resistive drop's share (joint units) */
+    float D[WT_MAX_JOINTS];       /* leaky sum of the voltage's change between the last two outputs */
+    float q_prev[WT_MAX_JOINTS], i_prev[WT_MAX_JOINTS], u_prev[WT_MAX_JOINTS];
+    uint32_t cycle_prev, seq_prev; /* the cycle and the seq of the previous valid sample */
+    uint8_t have_prev;
+} wt_ctl_enc_state;
+
 typedef struct {
     /* configuration (not written by the cycle) */
     wt_ctl_cfg cfg;
@@ -278,6 +402,8 @@ typedef struct {
     wt_law_cfg law_cart, law_joint;
     wt_ik_config ik_track, ik_start, ik_verify;
     wt_contact_cfg contact;        /* valid when job.force_mode (built at start) */
+    wt_ctl_enc_cfg enc_cfg;
+    float follow_lim[WT_MAX_JOINTS]; /* joint-space following-error limit per joint, rad | m */
     /* state */
     wt_ctl_state_id state;
     wt_ctl_phase phase;
@@ -292,6 +418,8 @@ typedef struct {
     float t_s;                     /* the motion clock, s since the last START (float keeps 0.1 ms
                                       resolution for 30 min however long the controller is up) */
     uint64_t t0_ns, tstart_ns, now_ns, last_sensor_ns, last_heartbeat_ns; /* init; the last START; now */
+    uint64_t wall_ns;              /* the last wall-clock reading (heartbeat) */
+    uint64_t period_ns;            /* T in ns (the clocks' fallback step) */
     uint8_t have_t0, have_sensor, have_heartbeat;
     float t_phase_s;               /* when the current phase began */
     float t_weld_s;                /* when the weld (travel) began */
@@ -311,6 +439,7 @@ typedef struct {
     wt_ik_path ikp;                /* the path predictor (eq. 19) along the seam */
     wt_law_state law_state;
     wt_contact_state contact_state;
+    wt_ctl_enc_state enc;
     float contact_dist_m;          /* force mode: distance travelled on the edge */
     float contact_lost_s;          /* force mode: how long the force has been lost */
     hal_sensors last;              /* last valid sample */

@@ -10,6 +10,7 @@
  *                   phase table, the tracking law, the telemetry's setpoint)
  *   wt_ctl_force.c  force mode (contact tracking): the edge, the contact
  *                   phase, the force-controlled weld
+ *   wt_ctl_sup.c    supervision: following-error limits, encoder plausibility
  *
  * Adding a phase (touch sensing, arc sequencing, ...):
  *   1. a value in wt_ctl_phase (wt_ctl.h), before WT_PH_COUNT, and its name
@@ -24,8 +25,10 @@
  *      sp->law = WT_SP_OWN;
  *   3. one row in the phase table (wt_ctl_phase.c): the function for the
  *      position-controlled job and, if it differs, for force mode.
- * The supervision (limits, following error, watchdogs), the outputs and the
- * status are the cycle's business, not the phase's.
+ * The supervision (limits, following error, watchdogs, encoder check), the
+ * outputs and the status are the cycle's business, not the phase's: the
+ * following error is checked on whatever reference the phase returned
+ * (joint-space limits for WT_SP_JOINT, Cartesian for WT_SP_CART).
  */
 #ifndef WT_CTL_INT_H
 #define WT_CTL_INT_H
@@ -100,6 +103,17 @@ void wt_ctl_ph_arc_start(wt_ctl *c, wt_ctl_sp *sp);
 void wt_ctl_ph_weld(wt_ctl *c, wt_ctl_sp *sp);
 void wt_ctl_ph_arc_end(wt_ctl *c, wt_ctl_sp *sp);
 void wt_ctl_ph_stop(wt_ctl *c, wt_ctl_sp *sp);
+
+/* ---------------------------------------------------------------- supervision (wt_ctl_sup.c) */
+/* The per-joint limits and the encoder check's constants (at init). */
+void wt_ctl_sup_init(wt_ctl *c);
+/* Clear the encoder check's sums (at enable). */
+void wt_ctl_enc_reset(wt_ctl *c);
+/* A valid new sample (qm decoded): its motion against the motors' back-EMF. */
+void wt_ctl_enc_check(wt_ctl *c, const hal_sensors *s, const float qm[]);
+/* This cycle's following error (e_joint = q* − q̂ for a joint-space law) against
+ * the limits: abort in TRACKING, escalate in the stops. */
+void wt_ctl_follow_check(wt_ctl *c, wt_ctl_sp_law law, const float e_joint[]);
 
 /* ---------------------------------------------------------------- force mode (wt_ctl_force.c) */
 /* The edge's implicit curve at a world point (x, y): f, ∇f, and the Hessian

@@ -250,7 +250,7 @@ static const struct {
 
 /* The tracking law on the phase's reference; the status's errors and the
  * telemetry's setpoint. */
-static wt_status track(wt_ctl *c, const wt_ctl_sp *sp)
+static wt_status track(wt_ctl *c, const wt_ctl_sp *sp, float e_joint[])
 {
     const wt_robot *r = c->robot;
     const int n = r->n;
@@ -263,6 +263,7 @@ static wt_status track(wt_ctl *c, const wt_ctl_sp *sp)
         c->out.u_V[j] = lo.u_V[j];
         c->st.sat_now |= (uint8_t)(lo.saturated[j] ? 1u << j : 0u);
         c->qdd_cmd[j] = lo.qdd_cmd[j];
+        e_joint[j] = lo.info.e[j]; /* joint mode: q* − q̂ */
     }
     if (cart) {
         const wt_law_ref *ref = &sp->ref;
@@ -309,18 +310,6 @@ static wt_status track(wt_ctl *c, const wt_ctl_sp *sp)
     return WT_OK;
 }
 
-/* The weld is aborted on a tracking error: on the seam, after the approach. */
-static void check_tracking(wt_ctl *c)
-{
-    if (!(c->state == WT_CTL_TRACKING && !c->job.force_mode &&
-          (c->phase == WT_PH_WELD || (c->phase == WT_PH_ARC_START && c->t_settled_s >= 0.0f))))
-        return;
-    if (c->st.err_pos_m > c->cfg.err_abort_m)
-        wt_ctl_abort(c, WT_R_TRACKING_ERROR, -1, c->st.err_pos_m);
-    else if (c->robot->task_dim == 6 && c->st.err_rot_rad > c->cfg.err_abort_rad)
-        wt_ctl_abort(c, WT_R_TRACKING_ERROR, -1, c->st.err_rot_rad);
-}
-
 void wt_ctl_run_motion(wt_ctl *c)
 {
     wt_ctl_sp sp;
@@ -332,7 +321,8 @@ void wt_ctl_run_motion(wt_ctl *c)
     if (!fn) return;
     fn(c, &sp);
     if (sp.law == WT_SP_ENDED || !wt_ctl_moving(c)) return; /* the motion ended */
-    const wt_status ls = sp.law == WT_SP_OWN ? sp.own_status : track(c, &sp);
+    float e_joint[WT_MAX_JOINTS];
+    const wt_status ls = sp.law == WT_SP_OWN ? sp.own_status : track(c, &sp, e_joint);
     if (ls != WT_OK) {
         wt_ctl_fault(c, WT_R_LAW, -1, (float)ls, 0);
         wt_ctl_zero_outputs(c);
@@ -342,5 +332,5 @@ void wt_ctl_run_motion(wt_ctl *c)
     ++c->phase_cycles;
     c->out.brake = 0;
     c->out.arc_on = (uint8_t)((c->state == WT_CTL_TRACKING) ? sp.arc : 0);
-    check_tracking(c);
+    wt_ctl_follow_check(c, sp.law, e_joint);
 }

@@ -96,6 +96,7 @@ void wt_ctl_handle_command(wt_ctl *c, const hal_command *cmd)
     case HAL_CMD_ENABLE:
         if (c->state == WT_CTL_DISABLED && c->have_sensor) {
             wt_ctl_go_rest_state(c, WT_CTL_READY);
+            wt_ctl_enc_reset(c);
             /* cycle-time statistics since enable */
             wt_p2_init(&c->p99, 0.99f);
             c->st.exec_max_us = 0.0f;

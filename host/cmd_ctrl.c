@@ -148,6 +148,9 @@ int cmd_ctrl(int argc, char **argv)
     cfg.deadline_s = cfg.period_s;
     cfg.law.model_ee = (uint8_t)model_ee;
     cfg.heartbeat_timeout_s = (float)hb;
+    /* paced by the wall clock, the plant applies the outputs up to a period
+     * later than in lockstep: the encoder check allows for it (wt_ctl.h) */
+    if (!o.lockstep) cfg.enc_tol_delay = 1.0f;
     if (abort_err > 0) cfg.err_abort_m = (float)abort_err;
     if (start_tol > 0) cfg.start_tol_m = (float)start_tol;
     if (start_tol_rad > 0) cfg.start_tol_rad = (float)start_tol_rad;

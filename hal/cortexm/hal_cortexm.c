@@ -2,6 +2,7 @@
 #include "hal_cortexm.h"
 
 #include <errno.h>
+#include <math.h>
 #include <string.h>
 
 #include "wt_obs.h"
@@ -69,8 +70,11 @@ static int read_sensors(void *vctx, hal_sensors *s)
     s->t_ns = c->cycles * (uint64_t)(c->period_s * 1e9f + 0.5f);
     s->seq = ++c->seq;
     s->n = c->r->n;
-    s->flags = 0u;
-    for (int j = 0; j < c->r->n; ++j) s->enc_counts[j] = c->counts[j];
+    s->flags = HAL_SENS_CURRENT;
+    for (int j = 0; j < c->r->n; ++j) {
+        s->enc_counts[j] = c->counts[j];
+        s->current_A[j] = c->i_A[j];
+    }
     return 0;
 }
 
@@ -93,16 +97,25 @@ static int poll_command(void *vctx, hal_command *out)
     return 0;
 }
 
-/* The loopback plant: one period of the commanded acceleration. */
+/* The loopback plant: one period of the commanded acceleration; the
+ * armature currents the applied voltages drive through the motors' circuit
+ * at that motion (L di/dt = u − R i − kw·gear·q̇, exact for the period's
+ * mean rate), as the drives' current sensors would report them. */
 static int wait_period(void *vctx)
 {
     hal_cm_ctx *c = vctx;
     const float T = c->period_s;
     const int moving = !c->out.brake;
+    float q0[WT_MAX_JOINTS];
+    memcpy(q0, c->q, sizeof q0);
     wt_obs_predict_f32(c->r->n, c->q, c->qd, moving ? c->ctl->qdd_cmd : NULL, T);
     for (int j = 0; j < c->r->n; ++j) {
         if (!moving) c->qd[j] = 0.0f; /* braked */
         c->counts[j] = wt_q_to_enc(c->r, j, (double)c->q[j]); /* the drives' counts, plant side */
+        const wt_motor *m = &c->r->j[j].motor;
+        const float a = m->L_H > 0.0f ? expf(-m->R_ohm * T / m->L_H) : 0.0f;
+        const float emf = m->kw_V_s_per_rad * m->gear * (c->q[j] - q0[j]) / T;
+        c->i_A[j] = a * c->i_A[j] + (1.0f - a) * (c->out.u_V[j] - emf) / m->R_ohm;
     }
     ++c->cycles;
     return 0;

@@ -12,7 +12,8 @@
  * hal_cm_plant, which on this board (QEMU mps2-an386, no CAN controller) is
  * the loopback plant below: an ideal arm that follows exactly the joint
  * acceleration the controller commanded, reporting encoder counts the way
- * the drives do. That makes the image a self-contained closed loop for
+ * the drives do and the armature currents the applied voltages drive at
+ * that motion (so the controller's encoder check runs as on a drive). That makes the image a self-contained closed loop for
  * self-tests and benchmarks of the whole control cycle on the real ISA and
  * FPU. On a drive with a CAN peripheral, the same ops carry the frames of
  * can/weldtrack.dbc (the codec and E2E are in firmware/ already); that
@@ -37,6 +38,7 @@ typedef struct {
     float period_s;
     uint64_t cycles;            /* control clock: cycles × period */
     float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
+    float i_A[WT_MAX_JOINTS];   /* armature currents (the circuit driven by the applied voltages) */
     uint32_t seq;
     int32_t counts[WT_MAX_JOINTS]; /* encoder counts of the plant's last step */
     hal_command queue[HAL_CM_QUEUE];

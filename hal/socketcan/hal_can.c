@@ -319,6 +319,7 @@ static uint32_t detail_value(const wt_ctl_status *st)
     double v = st->reason_value, k = 1;
     switch (st->reason) {
     case WT_R_TRACKING_ERROR: case WT_R_NOT_SETTLED: case WT_R_UNREACHABLE: k = 1e6; break; /* µm */
+    case WT_R_FOLLOWING_ERROR: case WT_R_ENCODER: k = 1e6; break;                           /* µm | µrad */
     case WT_R_SENSOR_TIMEOUT: case WT_R_HEARTBEAT_TIMEOUT: k = 1e3; break;                /* ms */
     case WT_R_JOINT_LIMIT: case WT_R_VELOCITY_LIMIT: k = 1e3; break;                      /* mrad | mm (/s) */
     case WT_R_HAL: v = -v; break;                                                          /* errno */
@@ -343,7 +344,11 @@ static void report_reason(hal_can_ctx *c, const wt_ctl_status *st)
         for (int j = 0; j < c->n && joint < 0; ++j)
             if (!c->fresh[j]) joint = j; /* the first joint whose frame is missing */
         break;
-    case WT_R_SENSOR_NONFINITE: case WT_R_SENSOR_RANGE: code = WT_CANFAULT_ENCODER; reg = WT_CANERR_PROFILE; break;
+    case WT_R_SENSOR_NONFINITE: case WT_R_SENSOR_RANGE: case WT_R_ENCODER:
+        code = WT_CANFAULT_ENCODER;
+        reg = WT_CANERR_PROFILE;
+        break;
+    case WT_R_FOLLOWING_ERROR: code = WT_CANFAULT_FOLLOWING_ERROR; reg = WT_CANERR_PROFILE; break;
     case WT_R_HEARTBEAT_TIMEOUT: code = WT_CANFAULT_HEARTBEAT_LOST; reg = WT_CANERR_COMM; break;
     case WT_R_DEADLINE: case WT_R_LAW: code = WT_CANFAULT_SOFTWARE; reg = WT_CANERR_MANUFACTURER; break;
     case WT_R_HAL:

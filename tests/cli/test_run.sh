@@ -84,7 +84,12 @@ json_check $tmp/saddle_off.json "d['status']=='stopped' and d['weld_time_s'] > 2
 run_fault frozen --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject dropout=all@8
 json_check $tmp/frozen.json "d['status']=='fault' and any('sensor watchdog' in f for f in d['faults'])" "sensor frames stop: watchdog fault"
 run_fault stuck --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject dropout=2@8
-json_check $tmp/stuck.json "d['status']=='aborted' and any('tracking error' in f for f in d['faults'])" "one encoder frozen: the weld is aborted on tracking error"
+json_check $tmp/stuck.json "d['status']=='fault' and any('encoder implausible' in f for f in d['faults']) and d['sim_time_s'] < 8.1" "one encoder frozen in the weld: FAULT (back-EMF check) within 100 cycles"
+# issue 15: a frozen ur5 encoder in the approach used to end "stopped", the tool ~1 m off
+run_fault ur5_frozen --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --duration 5 --inject dropout=1@1 --out "$tmp/ur5_frozen"
+json_check $tmp/ur5_frozen.json "d['status']=='fault' and any('encoder implausible (joint 1' in f for f in d['faults']) and d['sim_time_s'] < 1.01" "ur5 encoder 1 frozen in the approach: FAULT within 10 cycles"
+run_fault jump --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject jump=3,40@8
+json_check $tmp/jump.json "d['status']=='fault' and any('encoder implausible (joint 3' in f for f in d['faults']) and d['sim_time_s'] < 8.003" "an encoder count jump: FAULT in the cycle that reads it"
 run_json payload --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject payload=3@10
 json_check $tmp/payload.json "d['status']=='stopped' and d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "an unmodelled 3 kg payload raises the error"
 run_json qs --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject quickstop@8
@@ -93,6 +98,9 @@ run_json offset --robot pp_gantry --seam "curve shape=ellipse a=0.1 b=0.07" --fo
 json_check $tmp/offset.json "d['status']=='completed' and d['force_err_rms_N'] <= 0.05*40" "a 2 mm workpiece offset: force mode regains contact"
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject bogus@1
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject dropout=9@1
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject jump=4,10@1
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject jump=1,0.5@1
+expect_err "jump=J,COUNTS" "$WELDTRACK" run --robot rtt --seam helix --inject jump=1@1
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject payload=3
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject payload=3@1 --transport lcm
 

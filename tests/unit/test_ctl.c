@@ -3,125 +3,36 @@
  * watchdogs, the limits, deadline overruns, bad sensor values, no output
  * jump on enable/start/clear, and outputs that never leave the supply range.
  *
- * The fake plant is ideal: after each cycle it integrates exactly the joint
- * acceleration the controller commanded (c->qdd_cmd), and reports encoder
- * counts the way the drives do (floor(gear·q·cpr/2π)). That isolates the
- * state machine and the setpoint logic from the dynamics, which the
- * closed-loop tests (tests/cli/test_run.sh) cover on the ODE arm. */
+ * The fake plant is ideal (tests/support/wt_fakehal.h): after each cycle it
+ * integrates exactly the joint acceleration the controller commanded
+ * (c->qdd_cmd), and reports encoder counts the way the drives do
+ * (floor(gear·q·cpr/2π)) and the currents of the motors' circuits. That
+ * isolates the state machine and the setpoint logic from the dynamics,
+ * which the closed-loop tests (test_ctl_sup.c, tests/cli/test_run.sh) cover
+ * on the ODE arm. Every write is checked by the fake (finite, within the
+ * supply, 0 V + brakes + arc off at rest). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "hal.h"
 #include "seamspec.h"
 #include "wt_ctl.h"
 #include "wt_kin.h"
+#include "wt_fakehal.h"
 #include "wt_obs.h"
 #include "wt_test.h"
-
-/* ------------------------------------------------------------- fake HAL */
-
-typedef struct {
-    const wt_robot *r;
-    uint64_t t_ns;
-    uint64_t exec_ns;           /* perf clock advance during a cycle */
-    double q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
-    uint32_t seq;
-    int drop;                   /* read_sensors returns -EAGAIN */
-    int nan_current, nan_joint;
-    int32_t count_offset[WT_MAX_JOINTS];
-    int write_fails;
-    unsigned scripted;          /* joints moved by the test, not by the controller */
-    hal_command queue[8];
-    int qn;
-    hal_outputs out;
-    int outs;
-    int perf_phase;
-    int check_outputs;          /* CMocka: check_expected on every write */
-    const wt_ctl_status *last_status;
-    int statuses;
-} fake_t;
-
-static int f_now(void *ctx, uint64_t *t)
-{
-    *t = ((fake_t *)ctx)->t_ns;
-    return 0;
-}
-
-static int f_perf(void *ctx, uint64_t *t)
-{
-    fake_t *f = ctx;
-    /* wall time: the cycle starts with the control clock; the second call
-     * of a cycle is its end, exec_ns later */
-    if (f->perf_phase == 0) {
-        *t = f->t_ns;
-        f->perf_phase = 1;
-    } else {
-        *t = f->t_ns + f->exec_ns;
-        f->perf_phase = 0;
-    }
-    return 0;
-}
-
-static int f_read(void *ctx, hal_sensors *s)
-{
-    fake_t *f = ctx;
-    if (f->drop) return -EAGAIN;
-    memset(s, 0, sizeof *s);
-    s->t_ns = f->t_ns;
-    s->seq = ++f->seq;
-    s->n = f->r->n;
-    s->flags = HAL_SENS_CURRENT | HAL_SENS_FORCE;
-    for (int j = 0; j < f->r->n; ++j) {
-        s->enc_counts[j] = wt_q_to_enc(f->r, j, f->q[j]) + f->count_offset[j];
-        s->current_A[j] = 1.0f;
-    }
-    if (f->nan_current) s->current_A[f->nan_joint] = NAN;
-    return 0;
-}
-
-static int f_write(void *ctx, const hal_outputs *o)
-{
-    fake_t *f = ctx;
-    f->out = *o;
-    ++f->outs;
-    if (f->check_outputs) {
-        check_expected(o->brake);
-        check_expected(o->arc_on);
-    }
-    return f->write_fails ? -EIO : 0;
-}
-
-static int f_poll(void *ctx, hal_command *c)
-{
-    fake_t *f = ctx;
-    if (f->qn == 0) return -EAGAIN;
-    *c = f->queue[0];
-    memmove(f->queue, f->queue + 1, (size_t)(f->qn - 1) * sizeof f->queue[0]);
-    --f->qn;
-    return 0;
-}
-
-static int f_status(void *ctx, const struct wt_ctl_status *st)
-{
-    fake_t *f = ctx;
-    f->last_status = st;
-    ++f->statuses;
-    return 0;
-}
-
-static const hal_ops fake_ops = { .now_ns = f_now, .perf_ns = f_perf, .read_sensors = f_read, .write_outputs = f_write,
-                                  .poll_command = f_poll, .publish_status = f_status };
 
 /* ------------------------------------------------------------- fixture */
 
 typedef struct {
     wt_robot_desc d;
-    fake_t f;
+    wt_fake f;
     hal_t hal;
     wt_ctl c;
     wt_ctl_cfg cfg;
@@ -133,30 +44,13 @@ typedef struct {
 
 static fx_t FX;
 
-static void push(fx_t *x, hal_cmd_kind k, const wt_job *job)
-{
-    hal_command c = { k, 0, job };
-    assert_true(x->f.qn < 8);
-    x->f.queue[x->f.qn++] = c;
-}
+static void push(fx_t *x, hal_cmd_kind k, const wt_job *job) { wt_fake_push(&x->f, k, job); }
 
 /* One cycle and the ideal plant. */
 static void cycle(fx_t *x)
 {
     assert_int_equal(wt_ctl_step(&x->c, &x->hal), WT_OK);
-    const double T = x->cfg.period_s;
-    const int moving = x->c.state == WT_CTL_TRACKING || x->c.state == WT_CTL_STOPPING ||
-                       x->c.state == WT_CTL_QUICK_STOP;
-    for (int j = 0; j < x->d.robot.n; ++j) {
-        if (x->f.scripted & (1u << j)) continue;
-        const double a = moving ? x->c.qdd_cmd[j] : 0.0;
-        x->f.q[j] += T * x->f.qd[j] + 0.5 * T * T * a;
-        x->f.qd[j] = moving ? x->f.qd[j] + T * a : 0.0;
-        /* every output inside the supply, always */
-        assert_true(fabsf(x->f.out.u_V[j]) <= x->d.robot.j[j].motor.supply_V);
-        assert_true(isfinite(x->f.out.u_V[j]));
-    }
-    x->f.t_ns += (uint64_t)llround(T * 1e9);
+    wt_fake_plant(&x->f);
 }
 
 static void cycles(fx_t *x, int k)
@@ -168,12 +62,10 @@ static void setup_robot(fx_t *x, const char *robot, const char *seam)
 {
     memset(x, 0, sizeof *x);
     wt_test_preset(robot, &x->d);
-    x->f.r = &x->d.robot;
-    for (int j = 0; j < x->d.robot.n; ++j) x->f.q[j] = x->d.robot.j[j].q_home;
-    x->f.exec_ns = 20000; /* 20 µs */
-    x->hal.ops = &fake_ops;
-    x->hal.ctx = &x->f;
     wt_ctl_default_cfg(&x->cfg);
+    wt_fake_init(&x->f, &x->d.robot, &x->c, x->cfg.period_s);
+    x->hal.ops = &wt_fake_ops;
+    x->hal.ctx = &x->f;
     assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
     char err[512];
     assert_int_equal(wt_seamspec_parse(seam, NULL, &x->sp, err, sizeof err), 0);
@@ -538,6 +430,10 @@ static void test_velocity_limit(void **state)
     (void)state;
     fx_t *x = &FX;
     setup_rtt(x);
+    /* the following-error limits out of the way: the speed check is what trips */
+    x->cfg.err_abort_m = 1.0f;
+    x->cfg.follow_m = 1.0f;
+    assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
     to_weld(x);
     /* the plant suddenly moves joint 1 at twice its limit (a runaway) */
     for (int i = 0; i < 40 && x->c.st.reason != WT_R_VELOCITY_LIMIT; ++i) {
@@ -578,7 +474,7 @@ static void test_hal_write_failure(void **state)
     fx_t *x = &FX;
     setup_rtt(x);
     to_ready(x);
-    x->f.write_fails = 1;
+    x->f.fail[FH_WRITE] = -1;
     cycle(x);
     assert_int_equal(x->c.state, WT_CTL_FAULT);
     assert_int_equal(x->c.st.reason, WT_R_HAL);
@@ -591,7 +487,7 @@ static void test_bad_arguments(void **state)
     setup_rtt(x);
     assert_int_equal(wt_ctl_step(NULL, &x->hal), WT_E_ARG);
     assert_int_equal(wt_ctl_step(&x->c, NULL), WT_E_ARG);
-    hal_ops broken = fake_ops;
+    hal_ops broken = wt_fake_ops;
     broken.read_sensors = NULL;
     hal_t h = { &broken, &x->f };
     assert_int_equal(wt_ctl_step(&x->c, &h), WT_E_ARG);
@@ -676,6 +572,354 @@ static void test_ur5_saddle_ideal(void **state)
     assert_true(x->c.st.ik_iter_last >= 0 && x->c.st.ik_iter_last <= x->cfg.ik_iter);
 }
 
+
+/* ------------------------------------------------------------- clocks (15.4) */
+
+static fx_t REF;
+
+/* A copy of the fixture that runs the same cycles without the failure. */
+static void fork_ref(fx_t *x)
+{
+    memcpy(&REF, x, sizeof REF);
+    REF.hal.ctx = &REF.f;
+    REF.f.ctl = &REF.c;
+}
+
+static void same_outputs(const fx_t *a, const fx_t *b)
+{
+    for (int j = 0; j < a->d.robot.n; ++j) assert_true(a->f.out.u_V[j] == b->f.out.u_V[j]);
+    assert_int_equal(a->f.out.brake, b->f.out.brake);
+    assert_int_equal(a->f.out.arc_on, b->f.out.arc_on);
+    assert_int_equal(a->c.state, b->c.state);
+    assert_int_equal(a->c.phase, b->c.phase);
+}
+
+/* The control clock fails right after START (the motion clock restarted
+ * there): the fallback is the last good time + T, so nothing jumps, no
+ * watchdog trips and the outputs are those of a clock that works. */
+static void test_clock_failure_after_start(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    to_ready(x);
+    cycles(x, 500); /* the controller has been up a while: t since init != t since START */
+    push(x, HAL_CMD_START, &x->job);
+    cycles(x, 5);
+    fork_ref(x);
+    const uint32_t err0 = x->c.st.hal_errors;
+    const float t0 = x->c.t_s;
+    x->f.fail[FH_NOW] = 300;
+    for (int i = 0; i < 400; ++i) {
+        cycle(x);
+        cycle(&REF);
+        same_outputs(x, &REF);
+        assert_int_equal(x->c.state, WT_CTL_TRACKING);
+    }
+    assert_int_equal(x->c.st.hal_errors, err0 + 300);
+    assert_true(fabsf(x->c.t_s - (t0 + 400.0f * x->cfg.period_s)) < 1e-5f);
+    /* a clock that goes backwards is a failed clock too */
+    x->f.t_ns -= 1000000000ull;
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_TRACKING);
+    assert_int_equal(x->c.st.hal_errors, err0 + 301);
+    assert_true(fabsf(x->c.t_s - (t0 + 401.0f * x->cfg.period_s)) < 1e-5f);
+}
+
+/* No clock at all from the first cycle: the controller counts periods. */
+static void test_clock_never_works(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    x->f.fail[FH_NOW] = -1;
+    to_ready(x);
+    cycles(x, 100);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    assert_true(fabsf(x->c.st.t_s - 101.0f * x->cfg.period_s) < 1e-6f);
+}
+
+/* The heartbeat's wall clock fails or goes backwards: the last good wall
+ * time + T stands in, heartbeats keep the controller alive; without them the
+ * watchdog trips on time. */
+static void test_wall_clock_failure(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    x->cfg.heartbeat_timeout_s = 0.1f;
+    assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
+    to_ready(x);
+    x->f.fail[FH_WALL] = -1;
+    for (int k = 0; k < 20; ++k) {
+        push(x, HAL_CMD_HEARTBEAT, NULL);
+        cycles(x, 50);
+        assert_int_equal(x->c.state, WT_CTL_READY);
+    }
+    x->f.fail[FH_WALL] = 0;
+    x->f.wall_ns -= 3000000000ull; /* backwards */
+    push(x, HAL_CMD_HEARTBEAT, NULL);
+    cycles(x, 50);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    x->f.fail[FH_WALL] = -1;
+    push(x, HAL_CMD_HEARTBEAT, NULL);
+    cycles(x, 99);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    cycles(x, 3);
+    assert_int_equal(x->c.state, WT_CTL_FAULT);
+    assert_int_equal(x->c.st.reason, WT_R_HEARTBEAT_TIMEOUT);
+}
+
+/* The execution clock fails: an unmeasured cycle counts as an overrun. */
+static void test_perf_clock_failure(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    to_ready(x);
+    x->f.fail[FH_PERF] = x->cfg.deadline_n - 1;
+    cycles(x, x->cfg.deadline_n + 5);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    assert_int_equal(x->c.st.overruns, x->cfg.deadline_n - 1);
+    x->f.fail[FH_PERF] = -1;
+    cycles(x, x->cfg.deadline_n);
+    assert_int_equal(x->c.state, WT_CTL_FAULT);
+    assert_int_equal(x->c.st.reason, WT_R_DEADLINE);
+    /* a HAL without an execution clock: the deadline is not supervised */
+    setup_rtt(x);
+    x->hal.ops = &wt_fake_ops_min;
+    to_ready(x);
+    cycles(x, 100);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    assert_int_equal(x->c.st.overruns, 0);
+}
+
+/* ------------------------------------------------------------- supervision */
+
+/* A jump of the count (the ideal plant's currents say the motor did not
+ * move): FAULT in the cycle that reads it, 0 V, brakes, arc off. A jump
+ * below the tolerance is not a fault. */
+static void test_encoder_jump(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    for (int j = 0; j < 3; ++j) {
+        setup_rtt(x);
+        to_weld(x);
+        cycles(x, 100);
+        x->f.count_offset[j] = 3;
+        cycles(x, 50);
+        assert_int_equal(x->c.state, WT_CTL_TRACKING);
+        assert_true(x->c.st.enc_ratio_max < 1.0f);
+        x->f.count_offset[j] = 3 + 2 * (int32_t)x->cfg.enc_tol_counts;
+        cycle(x);
+        assert_int_equal(x->c.state, WT_CTL_FAULT);
+        assert_int_equal(x->c.st.reason, WT_R_ENCODER);
+        assert_int_equal(x->c.st.reason_joint, j);
+        assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+    }
+    /* at rest too (READY): the counts move, the motors did not */
+    setup_rtt(x);
+    to_ready(x);
+    cycles(x, 10);
+    x->f.count_offset[1] = -100;
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_FAULT);
+    assert_int_equal(x->c.st.reason, WT_R_ENCODER);
+    /* but not in DISABLED (nothing is powered; ENABLE starts afresh) */
+    setup_rtt(x);
+    cycles(x, 10);
+    x->f.count_offset[1] = -100;
+    cycles(x, 3);
+    assert_int_equal(x->c.state, WT_CTL_DISABLED);
+    push(x, HAL_CMD_ENABLE, NULL);
+    cycles(x, 10);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+}
+
+/* A frozen count while the joint moves: caught once the motion since the
+ * freeze exceeds the tolerance. */
+static void test_encoder_freeze(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    to_ready(x);
+    push(x, HAL_CMD_START, &x->job);
+    cycles(x, 100); /* in the approach, moving */
+    assert_int_equal(x->c.phase, WT_PH_APPROACH);
+    x->f.freeze_mask = 1u << 0;
+    const double q0 = x->f.q[0];
+    int i = 0;
+    for (; i < 100 && x->c.state != WT_CTL_FAULT; ++i) cycle(x);
+    assert_int_equal(x->c.st.reason, WT_R_ENCODER);
+    const wt_motor *m = &x->d.robot.j[0].motor;
+    const double count = 6.283185307179586 / ((double)m->encoder_cpr * (double)m->gear);
+    /* within one cycle of the true motion passing the threshold (6 counts
+     * and the small relative term) */
+    assert_true(fabs(x->f.q[0] - q0) < 3.0 * (double)x->cfg.enc_tol_counts * count);
+    assert_true(i <= 10);
+}
+
+/* Without current measurements the check cannot run: a jump is then not
+ * inferred (only the following error and the limits supervise). */
+static void test_encoder_no_currents(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    x->f.no_current = 1;
+    to_ready(x);
+    cycles(x, 5);
+    x->f.count_offset[0] = 500;
+    cycles(x, 5);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    assert_true(x->c.st.enc_ratio_max == 0.0f);
+    /* currents back: the first sample starts a pair, the next one judges */
+    x->f.no_current = 0;
+    cycles(x, 5);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    x->f.count_offset[0] = 0;
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_FAULT);
+    assert_int_equal(x->c.st.reason, WT_R_ENCODER);
+}
+
+/* A plant that applies the outputs a period later than the cycle assumes
+ * (paced by its own clock, weldtrack ctrl --realtime): enc_tol_delay = 1
+ * allows for it, the weld runs without a false encoder fault; the margin
+ * used without it is reported. */
+static void test_encoder_late_outputs(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    float ratio[2] = { 0, 0 };
+    for (int k = 0; k < 2; ++k) {
+        setup_rtt(x);
+        x->cfg.enc_tol_delay = (float)k;
+        x->cfg.enc_tol_counts = 1e6f; /* k = 0: measure, never trip */
+        if (k == 1) x->cfg.enc_tol_counts = 6.0f;
+        assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
+        x->f.late_outputs = 1;
+        to_weld(x);
+        cycles(x, 500);
+        assert_int_equal(x->c.state, WT_CTL_TRACKING);
+        ratio[k] = x->c.st.enc_ratio_max;
+    }
+    /* without the allowance the residual of the late voltage is
+     * 1e6 / 6 times smaller in the ratio; scale it back to counts */
+    const float counts0 = ratio[0] * 1e6f;
+    printf("late outputs: without the allowance the late voltage's residual reaches %.1f counts (threshold 6 + "
+           "0.5 %%); with enc_tol_delay 1 the check stays at %.2f of its threshold\n",
+           (double)counts0, (double)ratio[1]);
+    assert_true(ratio[1] < 1.0f);
+}
+
+/* A stop that does not follow its reference escalates: STOPPING ->
+ * QUICK_STOP -> FAULT (0 V, brakes). */
+static void test_stop_escalates(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    to_weld(x);
+    cycles(x, 300);
+    push(x, HAL_CMD_STOP, NULL);
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_STOPPING);
+    /* the radial axis slips away at 20 mm/s (its motor turns: the encoder
+     * and the currents agree, the arm does not obey) */
+    x->f.scripted = 1u << 2;
+    int saw_qs = 0, i = 0;
+    for (; i < 2000 && x->c.state != WT_CTL_FAULT; ++i) {
+        x->f.q[2] += 0.02 * x->cfg.period_s;
+        cycle(x);
+        if (x->c.state == WT_CTL_QUICK_STOP) {
+            saw_qs = 1;
+            assert_int_equal(x->c.st.reason, WT_R_FOLLOWING_ERROR);
+        }
+    }
+    assert_true(saw_qs);
+    assert_int_equal(x->c.state, WT_CTL_FAULT);
+    assert_int_equal(x->c.st.reason, WT_R_FOLLOWING_ERROR);
+    assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+    /* the stop's limits are twice the weld's: at most 2 × 2 mm each, and a
+     * cycle of 20 µm per step between the trips */
+    assert_true(i < 2 * (int)(2.0f * 2.0f * x->cfg.err_abort_m / (0.02f * x->cfg.period_s)));
+    /* a commanded quick stop with the same slip: FAULT directly */
+    setup_rtt(x);
+    to_weld(x);
+    cycles(x, 300);
+    push(x, HAL_CMD_QUICK_STOP, NULL);
+    cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_QUICK_STOP);
+    x->f.scripted = 1u << 2;
+    for (i = 0; i < 2000 && x->c.state == WT_CTL_QUICK_STOP; ++i) {
+        x->f.q[2] += 0.05 * x->cfg.period_s;
+        cycle(x);
+    }
+    assert_int_equal(x->c.state, WT_CTL_FAULT);
+    assert_int_equal(x->c.st.reason, WT_R_FOLLOWING_ERROR);
+}
+
+/* The approach (joint space) has its following-error limit: a blocked
+ * joint aborts the job (the joint named), the stop brings it to rest. */
+static void test_approach_following_error(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    to_ready(x);
+    push(x, HAL_CMD_START, &x->job);
+    cycles(x, 50);
+    assert_int_equal(x->c.phase, WT_PH_APPROACH);
+    x->f.scripted = 1u << 0; /* joint 1 blocked (its motor stalls: the currents agree) */
+    x->f.qd[0] = 0.0;
+    int i = 0;
+    for (; i < 1000 && x->c.state == WT_CTL_TRACKING; ++i) cycle(x);
+    assert_int_equal(x->c.st.reason, WT_R_TRACKING_ERROR);
+    assert_int_equal(x->c.st.reason_joint, 0);
+    assert_true(fabsf(x->c.st.reason_value) > x->c.follow_lim[0]);
+    for (i = 0; i < 3000 && (x->c.state == WT_CTL_STOPPING || x->c.state == WT_CTL_QUICK_STOP); ++i) cycle(x);
+    assert_true(x->c.state == WT_CTL_READY || x->c.state == WT_CTL_FAULT);
+    assert_true(all_braked(x) && zero_volts(x));
+}
+
+/* The new reasons: faults, with names; the config's new fields checked. */
+static void test_supervision_config(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    assert_true(wt_ctl_reason_is_fault(WT_R_FOLLOWING_ERROR));
+    assert_true(wt_ctl_reason_is_fault(WT_R_ENCODER));
+    assert_false(wt_ctl_reason_is_fault(WT_R_TRACKING_ERROR));
+    assert_false(wt_ctl_reason_is_fault(WT_R_REJECTED));
+    wt_ctl c2;
+    const float bad[][4] = { { 0, 6, 0.005f, 0.1f }, { 2e-3f, 0, 0.005f, 0.1f }, { 2e-3f, 6, -1, 0.1f },
+                             { 2e-3f, 6, 1, 0.1f }, { 2e-3f, 6, 0.005f, 1e-4f }, { 2e-3f, 6, 0.005f, NAN },
+                             { NAN, 6, 0.005f, 0.1f } };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+        wt_ctl_cfg cfg = x->cfg;
+        cfg.follow_m = bad[k][0];
+        cfg.enc_tol_counts = bad[k][1];
+        cfg.enc_tol_rel = bad[k][2];
+        cfg.enc_window_s = bad[k][3];
+        assert_int_equal(wt_ctl_init(&c2, &x->d.robot, &cfg), WT_E_ARG);
+    }
+    const float bad_delay[] = { -1.0f, 4.5f, NAN };
+    for (size_t k = 0; k < 3; ++k) {
+        wt_ctl_cfg cfg = x->cfg;
+        cfg.enc_tol_delay = bad_delay[k];
+        assert_int_equal(wt_ctl_init(&c2, &x->d.robot, &cfg), WT_E_ARG);
+    }
+    /* the joint-space limits: follow_m at the TCP through the longest lever */
+    for (int j = 0; j < x->d.robot.n; ++j) {
+        assert_true(x->c.follow_lim[j] > 0.0f);
+        assert_true(x->c.follow_lim[j] <= x->cfg.follow_m / 0.1f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -697,6 +941,17 @@ int main(void)
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_start_with_host_solution),
         cmocka_unit_test(test_ur5_saddle_ideal),
+        cmocka_unit_test(test_clock_failure_after_start),
+        cmocka_unit_test(test_clock_never_works),
+        cmocka_unit_test(test_wall_clock_failure),
+        cmocka_unit_test(test_perf_clock_failure),
+        cmocka_unit_test(test_encoder_jump),
+        cmocka_unit_test(test_encoder_freeze),
+        cmocka_unit_test(test_encoder_no_currents),
+        cmocka_unit_test(test_encoder_late_outputs),
+        cmocka_unit_test(test_stop_escalates),
+        cmocka_unit_test(test_approach_following_error),
+        cmocka_unit_test(test_supervision_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
