@@ -227,3 +227,57 @@ void wt_fake_set_q(wt_fake *f, const float q[])
         f->i_A[j] = 0.0;
     }
 }
+
+int wt_fake_outputs_safe(const wt_fake *f)
+{
+    if (f->out.brake != (1u << f->r->n) - 1u || f->out.arc_on) return 0;
+    for (int j = 0; j < f->r->n; ++j)
+        if (!(f->out.u_V[j] == 0.0f)) return 0;
+    return 1;
+}
+
+void wt_fake_fx_setup(wt_fake_fx *x, const char *robot, const char *seam, int force, const wt_ctl_cfg *cfg)
+{
+    memset(x, 0, sizeof *x);
+    wt_test_preset(robot, &x->d);
+    if (cfg) x->cfg = *cfg;
+    else wt_ctl_default_cfg(&x->cfg);
+    wt_fake_init(&x->f, &x->d.robot, &x->c, x->cfg.period_s);
+    x->hal.ops = &wt_fake_ops;
+    x->hal.ctx = &x->f;
+    assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
+    char err[512];
+    if (wt_seamspec_parse(seam, NULL, &x->sp, err, sizeof err) != 0) fail_msg("%s: %s", seam, err);
+    wt_seamspec_place_default(&x->sp, x->d.robot.work_origin);
+    if (wt_seamspec_init_f32(&x->sp, &x->seam, x->table, WT_FAKE_FX_NODES, err, sizeof err) != 0)
+        fail_msg("%s: %s", seam, err);
+    x->job.seam = &x->seam;
+    x->job.travel.v_m_s = 0.01f;
+    x->job.travel.a_m_s2 = 0.1f;
+    x->job.travel.j_m_s3 = 1.0f;
+    x->job.torch = x->sp.torch32;
+    x->job.weave.shape = WT_WEAVE_NONE;
+    if (force) {
+        x->job.force_mode = 1;
+        wt_contact_params_default(&x->job.contact);
+        x->job.contact.N_pr_N = 40.0f;
+        x->job.contact.v_pr_m_s = 0.01f;
+        x->job.contact.N_max_N = 180.0f;
+        x->job.contact.coulomb_ref = 1;
+        x->job.standoff_m = 0.005f;
+        x->job.clearance_m = 0.03f;
+    }
+}
+
+void wt_fake_fx_copy(wt_fake_fx *dst, const wt_fake_fx *src)
+{
+    memcpy(dst, src, sizeof *dst);
+    dst->hal.ctx = &dst->f;
+    dst->f.ctl = &dst->c;
+    dst->f.r = dst->c.robot = &dst->d.robot;
+    dst->job.seam = &dst->seam;
+    dst->c.job.seam = &dst->seam;
+    dst->seam.table = dst->table;
+    for (int k = 0; k < dst->f.qn; ++k)
+        if (dst->f.queue[k].job) dst->f.queue[k].job = &dst->job;
+}

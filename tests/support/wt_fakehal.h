@@ -29,6 +29,7 @@
 #include <stdint.h>
 
 #include "hal.h"
+#include "seamspec.h"
 #include "wt_ctl.h"
 #include "wt_test.h"
 
@@ -88,5 +89,31 @@ void wt_fake_push(wt_fake *f, hal_cmd_kind k, const wt_job *job);
 void wt_fake_plant(wt_fake *f);
 /* The plant at rest at q (counts, currents 0). */
 void wt_fake_set_q(wt_fake *f, const float q[]);
+/* 1 when the last outputs written are 0 V, every brake, arc off. */
+int wt_fake_outputs_safe(const wt_fake *f);
+
+/* A test fixture: a preset, the fake HAL, the controller, a seam placed at
+ * the robot's work origin and a job on it (10 mm/s, 0.1 m/s², 1 m/s³, the
+ * seam's torch angles, no weave; force != 0: the force-mode parameters of
+ * host/job.c at 40 N). Plain data: wt_fake_fx_copy makes an independent
+ * copy (a snapshot to run from). */
+#define WT_FAKE_FX_NODES 4096
+typedef struct {
+    wt_robot_desc d;
+    wt_fake f;
+    hal_t hal;
+    wt_ctl c;
+    wt_ctl_cfg cfg;
+    wt_seamspec sp;
+    wt_seam_f32 seam;
+    wt_seam_node_f32 table[WT_FAKE_FX_NODES];
+    wt_job job;
+} wt_fake_fx;
+
+/* cfg NULL: wt_ctl_default_cfg. The controller starts DISABLED; no cycle run. */
+void wt_fake_fx_setup(wt_fake_fx *x, const char *robot, const char *seam, int force, const wt_ctl_cfg *cfg);
+/* dst = src, with dst's pointers (HAL context, controller, robot, seam,
+ * job, queued jobs) pointing into dst. */
+void wt_fake_fx_copy(wt_fake_fx *dst, const wt_fake_fx *src);
 
 #endif

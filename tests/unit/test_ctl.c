@@ -30,18 +30,7 @@
 
 /* ------------------------------------------------------------- fixture */
 
-typedef struct {
-    wt_robot_desc d;
-    wt_fake f;
-    hal_t hal;
-    wt_ctl c;
-    wt_ctl_cfg cfg;
-    wt_seamspec sp;
-    wt_seam_f32 seam;
-    wt_seam_node_f32 table[4096];
-    wt_job job;
-} fx_t;
-
+typedef wt_fake_fx fx_t;
 static fx_t FX;
 
 static void push(fx_t *x, hal_cmd_kind k, const wt_job *job) { wt_fake_push(&x->f, k, job); }
@@ -58,27 +47,7 @@ static void cycles(fx_t *x, int k)
     for (int i = 0; i < k; ++i) cycle(x);
 }
 
-static void setup_robot(fx_t *x, const char *robot, const char *seam)
-{
-    memset(x, 0, sizeof *x);
-    wt_test_preset(robot, &x->d);
-    wt_ctl_default_cfg(&x->cfg);
-    wt_fake_init(&x->f, &x->d.robot, &x->c, x->cfg.period_s);
-    x->hal.ops = &wt_fake_ops;
-    x->hal.ctx = &x->f;
-    assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
-    char err[512];
-    assert_int_equal(wt_seamspec_parse(seam, NULL, &x->sp, err, sizeof err), 0);
-    wt_seamspec_place_default(&x->sp, x->d.robot.work_origin);
-    assert_int_equal(wt_seamspec_init_f32(&x->sp, &x->seam, x->table, 4096, err, sizeof err), 0);
-    memset(&x->job, 0, sizeof x->job);
-    x->job.seam = &x->seam;
-    x->job.travel.v_m_s = 0.01f;
-    x->job.travel.a_m_s2 = 0.1f;
-    x->job.travel.j_m_s3 = 1.0f;
-    x->job.torch = x->sp.torch32;
-    x->job.weave.shape = WT_WEAVE_NONE;
-}
+static void setup_robot(fx_t *x, const char *robot, const char *seam) { wt_fake_fx_setup(x, robot, seam, 0, NULL); }
 
 static void setup_rtt(fx_t *x) { setup_robot(x, "rtt", "line A=-0.02,0,0 B=0.02,0,0"); }
 
@@ -99,6 +68,15 @@ static void to_weld(fx_t *x)
     assert_int_equal(x->c.phase, WT_PH_WELD);
 }
 
+/* The rtt on its line, started, n cycles into the approach. */
+static void start_rtt(fx_t *x, int n)
+{
+    setup_rtt(x);
+    to_ready(x);
+    push(x, HAL_CMD_START, &x->job);
+    cycles(x, n);
+}
+
 static int all_braked(const fx_t *x) { return x->f.out.brake == (1u << x->d.robot.n) - 1u; }
 static int zero_volts(const fx_t *x)
 {
@@ -106,6 +84,7 @@ static int zero_volts(const fx_t *x)
         if (!(x->f.out.u_V[j] == 0.0f)) return 0;
     return 1;
 }
+static int safe(const fx_t *x) { return wt_fake_outputs_safe(&x->f); }
 
 /* ------------------------------------------------------------- tests */
 
@@ -120,10 +99,10 @@ static void test_disabled_ready_disabled(void **state)
     cycle(x);
     assert_int_equal(x->c.state, WT_CTL_DISABLED);
     assert_int_equal(x->c.st.reason, WT_R_REJECTED);
-    assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+    assert_true(safe(x));
     x->f.drop = 0;
     to_ready(x);
-    assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+    assert_true(safe(x));
     /* START in DISABLED, STOP in READY are rejected */
     push(x, HAL_CMD_DISABLE, NULL);
     cycle(x);
@@ -229,7 +208,7 @@ static void test_full_weld_and_no_jump(void **state)
     assert_true(saw_arc_start && saw_weld && !arc_outside);
     assert_int_equal(x->c.state, WT_CTL_READY);
     assert_int_equal(x->c.st.reason, WT_R_NONE);
-    assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+    assert_true(safe(x));
     /* the ideal plant ends where the seam ends */
     float T[16], q[3];
     for (int j = 0; j < 3; ++j) q[j] = (float)x->f.q[j];
@@ -270,10 +249,7 @@ static void test_quick_stop_command(void **state)
 {
     (void)state;
     fx_t *x = &FX;
-    setup_rtt(x);
-    to_ready(x);
-    push(x, HAL_CMD_START, &x->job);
-    cycles(x, 100); /* in the approach, moving */
+    start_rtt(x, 100); /* in the approach, moving */
     assert_int_equal(x->c.phase, WT_PH_APPROACH);
     push(x, HAL_CMD_QUICK_STOP, NULL);
     cycle(x);
@@ -325,7 +301,7 @@ static void test_sensor_watchdog_in_motion(void **state)
     cycles(x, 30);
     assert_int_equal(x->c.state, WT_CTL_FAULT);
     assert_int_equal(x->c.st.reason, WT_R_SENSOR_TIMEOUT);
-    assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+    assert_true(safe(x));
 }
 
 static void test_heartbeat_watchdog(void **state)
@@ -578,12 +554,7 @@ static void test_ur5_saddle_ideal(void **state)
 static fx_t REF;
 
 /* A copy of the fixture that runs the same cycles without the failure. */
-static void fork_ref(fx_t *x)
-{
-    memcpy(&REF, x, sizeof REF);
-    REF.hal.ctx = &REF.f;
-    REF.f.ctl = &REF.c;
-}
+static void fork_ref(fx_t *x) { wt_fake_fx_copy(&REF, x); }
 
 static void same_outputs(const fx_t *a, const fx_t *b)
 {
@@ -716,7 +687,7 @@ static void test_encoder_jump(void **state)
         assert_int_equal(x->c.state, WT_CTL_FAULT);
         assert_int_equal(x->c.st.reason, WT_R_ENCODER);
         assert_int_equal(x->c.st.reason_joint, j);
-        assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+        assert_true(safe(x));
     }
     /* at rest too (READY): the counts move, the motors did not */
     setup_rtt(x);
@@ -743,10 +714,7 @@ static void test_encoder_freeze(void **state)
 {
     (void)state;
     fx_t *x = &FX;
-    setup_rtt(x);
-    to_ready(x);
-    push(x, HAL_CMD_START, &x->job);
-    cycles(x, 100); /* in the approach, moving */
+    start_rtt(x, 100); /* in the approach, moving */
     assert_int_equal(x->c.phase, WT_PH_APPROACH);
     x->f.freeze_mask = 1u << 0;
     const double q0 = x->f.q[0];
@@ -842,7 +810,7 @@ static void test_stop_escalates(void **state)
     assert_true(saw_qs);
     assert_int_equal(x->c.state, WT_CTL_FAULT);
     assert_int_equal(x->c.st.reason, WT_R_FOLLOWING_ERROR);
-    assert_true(all_braked(x) && zero_volts(x) && !x->f.out.arc_on);
+    assert_true(safe(x));
     /* the stop's limits are twice the weld's: at most 2 × 2 mm each, and a
      * cycle of 20 µm per step between the trips */
     assert_true(i < 2 * (int)(2.0f * 2.0f * x->cfg.err_abort_m / (0.02f * x->cfg.period_s)));
@@ -868,10 +836,7 @@ static void test_approach_following_error(void **state)
 {
     (void)state;
     fx_t *x = &FX;
-    setup_rtt(x);
-    to_ready(x);
-    push(x, HAL_CMD_START, &x->job);
-    cycles(x, 50);
+    start_rtt(x, 50);
     assert_int_equal(x->c.phase, WT_PH_APPROACH);
     x->f.scripted = 1u << 0; /* joint 1 blocked (its motor stalls: the currents agree) */
     x->f.qd[0] = 0.0;

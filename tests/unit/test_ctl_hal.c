@@ -19,24 +19,12 @@
 #include <string.h>
 
 #include "hal.h"
-#include "seamspec.h"
 #include "wt_ctl.h"
 #include "wt_fakehal.h"
 #include "wt_test.h"
 
-typedef struct {
-    wt_robot_desc d;
-    wt_fake f;
-    hal_t hal;
-    wt_ctl c;
-    wt_ctl_cfg cfg;
-    wt_seamspec sp;
-    wt_seam_f32 seam;
-    wt_seam_node_f32 table[2048];
-    wt_job job;
-    int hb_every;               /* the supervisor's heartbeat period, cycles */
-    unsigned k;                 /* cycles run */
-} fx_t;
+typedef wt_fake_fx fx_t;
+#define HB_EVERY 10 /* the supervisor's heartbeat period, cycles */
 
 typedef enum { S_DISABLED = 0, S_READY, S_APPROACH, S_CONTACT, S_ARC_START, S_WELD, S_ARC_END, S_STOPPING,
                S_QUICK_STOP, S_FAULT, S_COUNT } state_case;
@@ -50,44 +38,17 @@ static fx_t SNAP[S_COUNT], RUN, REF;
 /* One cycle: the supervisor's heartbeat, the controller, the plant. */
 static void cycle(fx_t *x)
 {
-    if (x->hb_every && x->k % (unsigned)x->hb_every == 0 && x->f.qn < WT_FAKE_QUEUE)
-        wt_fake_push(&x->f, HAL_CMD_HEARTBEAT, NULL);
-    ++x->k;
+    if (x->c.st.cycles % HB_EVERY == 0 && x->f.qn < WT_FAKE_QUEUE) wt_fake_push(&x->f, HAL_CMD_HEARTBEAT, NULL);
     assert_int_equal(wt_ctl_step(&x->c, &x->hal), WT_OK);
     wt_fake_plant(&x->f);
 }
 
 static void setup(fx_t *x, const char *robot, const char *seam, int force)
 {
-    memset(x, 0, sizeof *x);
-    wt_test_preset(robot, &x->d);
-    wt_ctl_default_cfg(&x->cfg);
-    x->cfg.heartbeat_timeout_s = 0.05f; /* the supervisor's watchdog on: the poll failure's reaction */
-    x->hb_every = 10;
-    assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
-    wt_fake_init(&x->f, &x->d.robot, &x->c, x->cfg.period_s);
-    x->hal.ops = &wt_fake_ops;
-    x->hal.ctx = &x->f;
-    char err[512];
-    assert_int_equal(wt_seamspec_parse(seam, NULL, &x->sp, err, sizeof err), 0);
-    wt_seamspec_place_default(&x->sp, x->d.robot.work_origin);
-    assert_int_equal(wt_seamspec_init_f32(&x->sp, &x->seam, x->table, 2048, err, sizeof err), 0);
-    x->job.seam = &x->seam;
-    x->job.travel.v_m_s = 0.01f;
-    x->job.travel.a_m_s2 = 0.1f;
-    x->job.travel.j_m_s3 = 1.0f;
-    x->job.torch = x->sp.torch32;
-    x->job.weave.shape = WT_WEAVE_NONE;
-    if (force) {
-        x->job.force_mode = 1;
-        wt_contact_params_default(&x->job.contact);
-        x->job.contact.N_pr_N = 40.0f;
-        x->job.contact.v_pr_m_s = 0.01f;
-        x->job.contact.N_max_N = 180.0f;
-        x->job.contact.coulomb_ref = 1;
-        x->job.standoff_m = 0.005f;
-        x->job.clearance_m = 0.03f;
-    }
+    wt_ctl_cfg cfg;
+    wt_ctl_default_cfg(&cfg);
+    cfg.heartbeat_timeout_s = 0.05f; /* the supervisor's watchdog on: the poll failure's reaction */
+    wt_fake_fx_setup(x, robot, seam, force, &cfg);
     cycle(x);
 }
 
@@ -112,20 +73,7 @@ static void enable_start(fx_t *x)
     assert_int_equal(x->c.state, WT_CTL_TRACKING);
 }
 
-/* A struct copy keeps pointers into the fixture it came from: point the
- * copy's own at itself. */
-static void from_snapshot(fx_t *dst, const fx_t *src)
-{
-    memcpy(dst, src, sizeof *dst);
-    dst->hal.ctx = &dst->f;
-    dst->f.ctl = &dst->c;
-    dst->f.r = dst->c.robot = &dst->d.robot;
-    dst->job.seam = &dst->seam;
-    dst->c.job.seam = &dst->seam;
-    dst->seam.table = dst->table;
-    for (int k = 0; k < dst->f.qn; ++k)
-        if (dst->f.queue[k].job) dst->f.queue[k].job = &dst->job;
-}
+static void from_snapshot(fx_t *dst, const fx_t *src) { wt_fake_fx_copy(dst, src); }
 
 /* The snapshots: the fixture in each state. */
 static void build_snapshots(void)
@@ -175,13 +123,7 @@ static int same(const fx_t *a, const fx_t *b)
            a->c.phase == b->c.phase;
 }
 
-static int safe(const fx_t *x)
-{
-    if (x->f.out.brake != (1u << x->d.robot.n) - 1u || x->f.out.arc_on) return 0;
-    for (int j = 0; j < x->d.robot.n; ++j)
-        if (!(x->f.out.u_V[j] == 0.0f)) return 0;
-    return 1;
-}
+static int safe(const fx_t *x) { return wt_fake_outputs_safe(&x->f); }
 
 static int moving(wt_ctl_state_id s)
 {
@@ -291,8 +233,8 @@ static void check_case(state_case s, wt_fake_op op, int persistent)
             if (RUN.c.state != st0) CASE_FAIL("state changed to %s", wt_ctl_state_str(RUN.c.state));
         } else {
             if (RUN.c.st.reason != WT_R_HEARTBEAT_TIMEOUT) CASE_FAIL("reason %s", wt_ctl_reason_str(RUN.c.st.reason));
-            /* the last heartbeat came at most hb_every cycles before */
-            if (!(fault_at >= T_heartbeat - RUN.hb_every - 1)) CASE_FAIL("FAULT at %d", fault_at);
+            /* the last heartbeat came at most HB_EVERY cycles before */
+            if (!(fault_at >= T_heartbeat - HB_EVERY - 1)) CASE_FAIL("FAULT at %d", fault_at);
             if (!moving(st0) && !(fault_at <= T_heartbeat + 1)) CASE_FAIL("FAULT at %d", fault_at);
         }
         break;

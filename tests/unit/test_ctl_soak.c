@@ -31,11 +31,7 @@
 #define MAX_JOBS 4
 
 typedef struct {
-    wt_robot_desc d;
-    wt_fake f;
-    hal_t hal;
-    wt_ctl c;
-    wt_ctl_cfg cfg;
+    wt_fake_fx x;               /* robot, fake HAL, controller (its seam unused: the jobs below) */
     wt_host_job hj[MAX_JOBS];
     int njobs;
     wt_job garbage_job;
@@ -78,7 +74,7 @@ static const wt_job *random_job(soak_t *s)
     case 5: j->weave.shape = (wt_weave_shape)(wt_rng_u64(&s->g) % 6); j->weave.amplitude_m = odd_float(s); j->weave.ramp_m = odd_float(s); break;
     case 6: j->weave.freq_hz = odd_float(s); break;
     case 7: j->overlap_m = odd_float(s); break;
-    case 8: j->q_start[wt_rng_u64(&s->g) % (uint64_t)s->d.robot.n] = odd_float(s); break;
+    case 8: j->q_start[wt_rng_u64(&s->g) % (uint64_t)s->x.d.robot.n] = odd_float(s); break;
     case 9: j->has_q_start = 0; break; /* the cold solve */
     case 10: j->force_mode = (uint8_t)!j->force_mode; j->standoff_m = odd_float(s); break;
     default: j->contact.N_pr_N = odd_float(s); j->clearance_m = odd_float(s); break;
@@ -90,22 +86,22 @@ static const wt_job *random_job(soak_t *s)
  * controller going. */
 static void supervise(soak_t *s)
 {
-    if (s->f.qn >= WT_FAKE_QUEUE - 1) return;
+    if (s->x.f.qn >= WT_FAKE_QUEUE - 1) return;
     const double p = U(s);
-    const wt_ctl_state_id st = s->c.state;
+    const wt_ctl_state_id st = s->x.c.state;
     if (p < 0.0005) {
         /* anything, even out of the enum's range */
         const hal_cmd_kind k = (hal_cmd_kind)(wt_rng_u64(&s->g) % 10);
-        wt_fake_push(&s->f, k, k == HAL_CMD_START ? random_job(s) : NULL);
+        wt_fake_push(&s->x.f, k, k == HAL_CMD_START ? random_job(s) : NULL);
     } else if (p < 0.05 && st == WT_CTL_FAULT) {
-        wt_fake_push(&s->f, HAL_CMD_CLEAR_FAULT, NULL);
+        wt_fake_push(&s->x.f, HAL_CMD_CLEAR_FAULT, NULL);
     } else if (p < 0.08 && st == WT_CTL_DISABLED) {
-        wt_fake_push(&s->f, HAL_CMD_ENABLE, NULL);
+        wt_fake_push(&s->x.f, HAL_CMD_ENABLE, NULL);
     } else if (p < 0.10 && st == WT_CTL_READY) {
         ++s->starts;
-        wt_fake_push(&s->f, HAL_CMD_START, random_job(s));
+        wt_fake_push(&s->x.f, HAL_CMD_START, random_job(s));
     } else if (p > 0.9998 && st == WT_CTL_TRACKING) {
-        wt_fake_push(&s->f, U(s) < 0.5 ? HAL_CMD_STOP : HAL_CMD_QUICK_STOP, NULL);
+        wt_fake_push(&s->x.f, U(s) < 0.5 ? HAL_CMD_STOP : HAL_CMD_QUICK_STOP, NULL);
     }
 }
 
@@ -117,22 +113,22 @@ static void misbehave(soak_t *s, uint32_t k)
 {
     static const int rates[] = { 0, 1, 3, 10, 30 }; /* per mille of cycles */
     const int rate = rates[(k / 5000u) % (sizeof rates / sizeof rates[0])];
-    s->f.garbage = rate;
-    s->f.exec_ns = 20000;
-    if (k >= s->unfreeze_at) s->f.freeze_mask = 0;
+    s->x.f.garbage = rate;
+    s->x.f.exec_ns = 20000;
+    if (k >= s->unfreeze_at) s->x.f.freeze_mask = 0;
     if (!(U(s) * 1000.0 < rate)) return;
     static const int rcs[] = { -EIO, -EAGAIN, -ETIMEDOUT, -EINVAL, -ENODEV, -1, INT_MIN };
-    s->f.fail_rc = rcs[wt_rng_u64(&s->g) % (sizeof rcs / sizeof rcs[0])];
+    s->x.f.fail_rc = rcs[wt_rng_u64(&s->g) % (sizeof rcs / sizeof rcs[0])];
     switch (wt_rng_u64(&s->g) % 8) {
-    case 0: s->f.fail[wt_rng_u64(&s->g) % FH_OP_COUNT] = 1 + (int)(wt_rng_u64(&s->g) % 30); break;
-    case 1: s->f.t_ns += (uint64_t)(U(s) * 1e10); break;                   /* the clock jumps ahead (< 10 s) */
-    case 2: s->f.t_ns -= (uint64_t)(U(s) * 1e8); break;                    /* ... or back */
-    case 3: s->f.wall_ns += (uint64_t)(U(s) * 1e9); break;
-    case 4: s->f.exec_ns = (uint64_t)(U(s) * 5e6); break;                  /* an overrun */
-    case 5: s->f.q[wt_rng_u64(&s->g) % (uint64_t)s->d.robot.n] += U(s) * 0.01 - 0.005; break; /* a bump */
-    case 6: s->f.count_offset[wt_rng_u64(&s->g) % (uint64_t)s->d.robot.n] += (int32_t)(wt_rng_u64(&s->g) % 41) - 20; break;
+    case 0: s->x.f.fail[wt_rng_u64(&s->g) % FH_OP_COUNT] = 1 + (int)(wt_rng_u64(&s->g) % 30); break;
+    case 1: s->x.f.t_ns += (uint64_t)(U(s) * 1e10); break;                   /* the clock jumps ahead (< 10 s) */
+    case 2: s->x.f.t_ns -= (uint64_t)(U(s) * 1e8); break;                    /* ... or back */
+    case 3: s->x.f.wall_ns += (uint64_t)(U(s) * 1e9); break;
+    case 4: s->x.f.exec_ns = (uint64_t)(U(s) * 5e6); break;                  /* an overrun */
+    case 5: s->x.f.q[wt_rng_u64(&s->g) % (uint64_t)s->x.d.robot.n] += U(s) * 0.01 - 0.005; break; /* a bump */
+    case 6: s->x.f.count_offset[wt_rng_u64(&s->g) % (uint64_t)s->x.d.robot.n] += (int32_t)(wt_rng_u64(&s->g) % 41) - 20; break;
     default:                                                               /* a count freezes a while */
-        s->f.freeze_mask = 1u << (wt_rng_u64(&s->g) % (uint64_t)s->d.robot.n);
+        s->x.f.freeze_mask = 1u << (wt_rng_u64(&s->g) % (uint64_t)s->x.d.robot.n);
         s->unfreeze_at = k + 1u + (uint32_t)(wt_rng_u64(&s->g) % 200);
         break;
     }
@@ -142,15 +138,12 @@ static void soak(const char *robot, const char *const seams[], int nseams, const
 {
     soak_t *s = &S;
     memset(s, 0, sizeof *s);
-    wt_test_preset(robot, &s->d);
-    wt_ctl_default_cfg(&s->cfg);
-    s->cfg.heartbeat_timeout_s = 0.5f;
-    assert_int_equal(wt_ctl_init(&s->c, &s->d.robot, &s->cfg), WT_OK);
-    wt_fake_init(&s->f, &s->d.robot, &s->c, s->cfg.period_s);
-    wt_rng_seed(&s->f.rng, seed ^ 0x5eedu);
+    wt_ctl_cfg cfg;
+    wt_ctl_default_cfg(&cfg);
+    cfg.heartbeat_timeout_s = 0.5f;
+    wt_fake_fx_setup(&s->x, robot, seams[0], force, &cfg);
+    wt_rng_seed(&s->x.f.rng, seed ^ 0x5eedu);
     wt_rng_seed(&s->g, seed);
-    s->hal.ops = &wt_fake_ops;
-    s->hal.ctx = &s->f;
     for (int k = 0; k < nseams + (weave != NULL); ++k) {
         wt_job_args a;
         memset(&a, 0, sizeof a);
@@ -161,34 +154,34 @@ static void soak(const char *robot, const char *const seams[], int nseams, const
         a.force_mode = force;
         a.force_N = 40;
         char err[512];
-        if (wt_host_job_prepare(&s->hj[s->njobs], &s->d, &a, err, sizeof err) != 0 ||
-            wt_host_job_check_reach(&s->hj[s->njobs], &s->d.robot, NULL, err, sizeof err) != 0)
+        if (wt_host_job_prepare(&s->hj[s->njobs], &s->x.d, &a, err, sizeof err) != 0 ||
+            wt_host_job_check_reach(&s->hj[s->njobs], &s->x.d.robot, NULL, err, sizeof err) != 0)
             fail_msg("%s: %s: %s", robot, a.seam_spec, err);
         ++s->njobs;
     }
     for (uint32_t k = 0; k < SOAK_CYCLES; ++k) {
         supervise(s);
         misbehave(s, k);
-        if (U(s) < 0.001) wt_fake_push(&s->f, HAL_CMD_HEARTBEAT, NULL);
+        if (U(s) < 0.001) wt_fake_push(&s->x.f, HAL_CMD_HEARTBEAT, NULL);
         /* force mode: the ideal plant has no workpiece; a tool force of
          * 0..80 N in a random direction while the tool is near the edge */
-        if (s->c.job.force_mode && (s->c.phase == WT_PH_CONTACT || s->c.phase == WT_PH_WELD)) {
+        if (s->x.c.job.force_mode && (s->x.c.phase == WT_PH_CONTACT || s->x.c.phase == WT_PH_WELD)) {
             const double a = U(s) * 6.283185307179586, F = 80.0 * U(s);
-            s->f.force_N[0] = F * cos(a);
-            s->f.force_N[1] = F * sin(a);
+            s->x.f.force_N[0] = F * cos(a);
+            s->x.f.force_N[1] = F * sin(a);
         } else {
-            s->f.force_N[0] = s->f.force_N[1] = 0.0;
+            s->x.f.force_N[0] = s->x.f.force_N[1] = 0.0;
         }
-        assert_int_equal(wt_ctl_step(&s->c, &s->hal), WT_OK);
-        wt_fake_plant(&s->f);
+        assert_int_equal(wt_ctl_step(&s->x.c, &s->x.hal), WT_OK);
+        wt_fake_plant(&s->x.f);
         /* a plant that drifted far (garbage moved it) is put back home */
-        for (int j = 0; j < s->d.robot.n; ++j)
-            if (!(s->f.q[j] > s->d.robot.j[j].q_min - 0.5 && s->f.q[j] < s->d.robot.j[j].q_max + 0.5)) {
+        for (int j = 0; j < s->x.d.robot.n; ++j)
+            if (!(s->x.f.q[j] > s->x.d.robot.j[j].q_min - 0.5 && s->x.f.q[j] < s->x.d.robot.j[j].q_max + 0.5)) {
                 float qh[WT_MAX_JOINTS];
-                for (int i = 0; i < s->d.robot.n; ++i) qh[i] = s->d.robot.j[i].q_home;
-                wt_fake_set_q(&s->f, qh);
+                for (int i = 0; i < s->x.d.robot.n; ++i) qh[i] = s->x.d.robot.j[i].q_home;
+                wt_fake_set_q(&s->x.f, qh);
             }
-        const wt_ctl_status *st = wt_ctl_get_status(&s->c);
+        const wt_ctl_status *st = wt_ctl_get_status(&s->x.c);
         assert_true(isfinite(st->err_pos_m) && isfinite(st->err_rot_rad) && isfinite(st->speed_m_s) &&
                     isfinite(st->s_m) && isfinite(st->t_s) && isfinite(st->enc_ratio_max) &&
                     isfinite(st->follow_ratio_max));
