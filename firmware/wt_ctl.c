@@ -111,7 +111,6 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->force_max_N = 2000.0f;
     cfg->contact_N = 2.0f;
     cfg->contact_lost_s = 0.25f;
-    cfg->follow_m = 2e-3f;
     cfg->enc_tol_counts = 6.0f;
     cfg->enc_tol_rel = 0.005f;
     cfg->enc_window_s = 0.1f;
@@ -130,7 +129,7 @@ static int cfg_ok(const wt_ctl_cfg *c)
            c->arc_end_s >= 0.0f && c->start_tol_m > 0.0f && c->start_tol_rad > 0.0f && c->settle_timeout_s > 0.0f &&
            c->quick_stop_per_s > 0.0f && c->settle_s > 0.0f && c->limit_margin_rad >= 0.0f &&
            c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f &&
-           c->contact_lost_s > 0.0f && c->follow_m > 0.0f && c->enc_tol_counts > 0.0f && c->enc_tol_rel >= 0.0f &&
+           c->contact_lost_s > 0.0f && c->enc_tol_counts > 0.0f && c->enc_tol_rel >= 0.0f &&
            c->enc_tol_rel < 1.0f && c->enc_window_s > c->period_s && finite(c->enc_window_s) &&
            c->enc_tol_delay >= 0.0f && c->enc_tol_delay <= 4.0f;
 }

@@ -71,9 +71,9 @@
  * Supervision (wt_ctl_sup.c), in every phase of every motion:
  *  - Following error. Every cycle, against the reference the phase tracks:
  *    joint space (the approach, the joint-space stops and holds) per joint,
- *    |q*_j − q̂_j| <= follow_lim_j = follow_m / lever_j for a revolute joint
+ *    |q*_j − q̂_j| <= follow_lim_j = err_abort_m / lever_j for a revolute joint
  *    (lever_j: the longest possible reach from its axis to the TCP, so the
- *    TCP lags by at most follow_m; prismatic: follow_m); Cartesian (arc
+ *    TCP lags by at most err_abort_m; prismatic: err_abort_m); Cartesian (arc
  *    start, weld, arc end, the stop along the seam, force mode's contact
  *    phase) |p* − p̂| <= err_abort_m and, for 6 axes, the rotation <=
  *    err_abort_rad; the force-controlled weld: the tool's distance from the
@@ -98,9 +98,11 @@
  *    The voltage is taken to act one period after it is written, as in a
  *    synchronous drive and in lockstep; where that is uncertain (a plant
  *    paced by its own clock) enc_tol_delay periods of it are allowed for:
- *    + enc_tol_delay·D, D the leaky sum of |T (u_k − u_{k−1}) / (kw·gear)|.
- *    Cost: ~15 flops per joint, no dynamics (measured: rtt +120, ur5 +280
- *    M4F instructions a cycle). It needs currents (HAL_SENS_CURRENT) and two
+ *    enc_tol_delay × |T (u_k − u_{k−1}) / (kw·gear)| joins the allowance
+ *    that is summed with the leak.
+ *    Cost: ~15 flops per joint, no dynamics (measured on the M4F: +160
+ *    instructions a cycle for rtt, +320 for the ur5; the whole supervision
+ *    +320 / +560 on the p50 of 18 800 / 46 800). It needs currents (HAL_SENS_CURRENT) and two
  *    consecutive samples (consecutive cycles and seq + 1: a missing or
  *    skipped sample suspends it for that pair); it runs in every state but
  *    DISABLED and FAULT (in READY it catches a count that moves while the
@@ -263,7 +265,8 @@ typedef struct {
     int ik_iter;                  /* IK iterations per cycle, 1..20 */
     uint16_t ik_every;            /* run the IK every this many cycles, >= 1 (1: every cycle;
                                      e.g. 10 at 10 kHz keeps it at 1 kHz on a Cortex-M4F) */
-    float err_abort_m;            /* position tracking error that aborts the weld */
+    float err_abort_m;            /* position tracking error that aborts the weld; also the joint-space
+                                     motions' following-error limit, at the TCP ("Supervision") */
     float err_abort_rad;          /* orientation tracking error that aborts (6 axes) */
     float sensor_timeout_s;       /* watchdog on sensor samples, > 0 */
     float heartbeat_timeout_s;    /* watchdog on supervisor commands (HAL_CMD_HEARTBEAT or any
@@ -289,10 +292,6 @@ typedef struct {
     float contact_lost_s;         /* force mode: the weld is aborted when the force stays below
                                      contact_N/4 this long (the law pushes back meanwhile) */
     /* supervision (see "Supervision" above) */
-    float follow_m;               /* following-error limit of the joint-space motions as a TCP distance:
-                                     joint j may lag its reference by follow_m / lever_j (revolute; lever_j
-                                     the longest possible reach from its axis to the TCP) or follow_m
-                                     (prismatic), > 0 */
     float enc_tol_counts;         /* encoder plausibility: tolerance, encoder counts, > 0 */
     float enc_tol_rel;            /* ... plus this fraction of the voltage terms (model error), [0, 1) */
     float enc_window_s;           /* ... residuals summed over a window of about this length, > T */
@@ -308,7 +307,7 @@ typedef struct {
  * approach at 30 % of vel_max, dwells 0.2 s, quick stop from vel_max in
  * 0.25 s (deceleration up to 6·vel_max per s), settle 0.5 s, margins
  * 0.02 rad / 2 mm, 50 A, 2 kN, contact at 2 N, contact lost after 0.25 s;
- * following error 2 mm at the TCP in joint space; the encoder check at 6
+ * the encoder check at 6
  * counts + 0.5 % of the resistive drop over a 0.1 s window, no delay
  * uncertainty. */
 void wt_ctl_default_cfg(wt_ctl_cfg *cfg);
@@ -388,8 +387,8 @@ typedef struct {
 
 typedef struct {
     float S[WT_MAX_JOINTS];       /* leaky sum of (Δq_encoder − Δq_back-EMF) */
-    float M[WT_MAX_JOINTS];       /* leaky sum of the resistive drop's share (joint units) */
-    float D[WT_MAX_JOINTS];       /* leaky sum of the voltage's change between the last two outputs */
+    float W[WT_MAX_JOINTS];       /* the model's allowance: leaky sum of enc_tol_rel × the resistive drop's
+                                     share + enc_tol_delay × the last change of the voltage (joint units) */
     float q_prev[WT_MAX_JOINTS], i_prev[WT_MAX_JOINTS], u_prev[WT_MAX_JOINTS];
     uint32_t cycle_prev, seq_prev; /* the cycle and the seq of the previous valid sample */
     uint8_t have_prev;

@@ -7,7 +7,7 @@
 /* The longest possible distance from revolute joint j's axis to the TCP: the
  * DH lengths and offsets of the links after it (prismatic ones at their
  * longest), its own link length and the tool's offset. An upper bound, so
- * follow_m / lever_j never allows more than follow_m at the TCP. */
+ * err_abort_m / lever_j never allows more than err_abort_m at the TCP. */
 static float lever(const wt_robot *r, int j)
 {
     float L = fabsf(r->j[j].a_m);
@@ -32,7 +32,8 @@ void wt_ctl_sup_init(wt_ctl *c)
     wt_ctl_enc_cfg *e = &c->enc_cfg;
     for (int j = 0; j < r->n; ++j) {
         const wt_motor *m = &r->j[j].motor;
-        c->follow_lim[j] = r->j[j].type == WT_JOINT_REVOLUTE ? c->cfg.follow_m / lever(r, j) : c->cfg.follow_m;
+        const float lim = c->cfg.err_abort_m;
+        c->follow_lim[j] = r->j[j].type == WT_JOINT_REVOLUTE ? lim / lever(r, j) : lim;
         e->k_u[j] = T / (m->kw_V_s_per_rad * m->gear);
         e->a[j] = m->L_H > 0.0f ? expf(-m->R_ohm * T / m->L_H) : 0.0f;
         e->k_i[j] = e->k_u[j] * m->R_ohm / (1.0f - e->a[j]);
@@ -45,8 +46,7 @@ void wt_ctl_enc_reset(wt_ctl *c)
 {
     for (int j = 0; j < WT_MAX_JOINTS; ++j) {
         c->enc.S[j] = 0.0f;
-        c->enc.M[j] = 0.0f;
-        c->enc.D[j] = 0.0f;
+        c->enc.W[j] = 0.0f;
     }
     c->st.enc_ratio_max = 0.0f;
     c->st.follow_ratio_max = 0.0f;
@@ -77,12 +77,10 @@ void wt_ctl_enc_check(wt_ctl *c, const hal_sensors *s, const float qm[])
             const float di = s->current_A[j] - e->a[j] * st->i_prev[j];
             const float r = (qm[j] - st->q_prev[j]) - (e->k_u[j] * u - e->k_i[j] * di);
             const float S = leak * st->S[j] + r;
-            const float M = leak * st->M[j] + fabsf(e->k_i[j] * di);
-            const float D = leak * st->D[j] + fabsf(e->k_u[j] * (u - st->u_prev[j]));
+            const float W = leak * st->W[j] + rel * fabsf(e->k_i[j] * di) + del * fabsf(e->k_u[j] * (u - st->u_prev[j]));
             st->S[j] = S;
-            st->M[j] = M;
-            st->D[j] = D;
-            const float tol = e->tol_q[j] + rel * M + del * D, aS = fabsf(S);
+            st->W[j] = W;
+            const float tol = e->tol_q[j] + W, aS = fabsf(S);
             if (aS > worst * tol) worst = aS / tol; /* (a division only for a new maximum) */
             if (aS > tol && bad < 0) {
                 bad = j;

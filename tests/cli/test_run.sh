@@ -87,9 +87,9 @@ run_fault stuck --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 -
 json_check $tmp/stuck.json "d['status']=='fault' and any('encoder implausible' in f for f in d['faults']) and d['sim_time_s'] < 8.1" "one encoder frozen in the weld: FAULT (back-EMF check) within 100 cycles"
 # issue 15: a frozen ur5 encoder in the approach used to end "stopped", the tool ~1 m off
 run_fault ur5_frozen --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --duration 5 --inject dropout=1@1 --out "$tmp/ur5_frozen"
-json_check $tmp/ur5_frozen.json "d['status']=='fault' and any('encoder implausible (joint 1' in f for f in d['faults']) and d['sim_time_s'] < 1.01" "ur5 encoder 1 frozen in the approach: FAULT within 10 cycles"
+json_check $tmp/ur5_frozen.json "d['status']=='fault' and any('back-EMF (joint 1,' in f for f in d['faults']) and d['sim_time_s'] < 1.01" "ur5 encoder 1 frozen in the approach: FAULT within 10 cycles"
 run_fault jump --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject jump=3,40@8
-json_check $tmp/jump.json "d['status']=='fault' and any('encoder implausible (joint 3' in f for f in d['faults']) and d['sim_time_s'] < 8.003" "an encoder count jump: FAULT in the cycle that reads it"
+json_check $tmp/jump.json "d['status']=='fault' and any('back-EMF (joint 3,' in f for f in d['faults']) and d['sim_time_s'] < 8.003" "an encoder count jump: FAULT in the cycle that reads it"
 run_json payload --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject payload=3@10
 json_check $tmp/payload.json "d['status']=='stopped' and d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "an unmodelled 3 kg payload raises the error"
 run_json qs --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject quickstop@8

@@ -408,7 +408,6 @@ static void test_velocity_limit(void **state)
     setup_rtt(x);
     /* the following-error limits out of the way: the speed check is what trips */
     x->cfg.err_abort_m = 1.0f;
-    x->cfg.follow_m = 1.0f;
     assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
     to_weld(x);
     /* the plant suddenly moves joint 1 at twice its limit (a runaway) */
@@ -863,10 +862,10 @@ static void test_supervision_config(void **state)
     wt_ctl c2;
     const float bad[][4] = { { 0, 6, 0.005f, 0.1f }, { 2e-3f, 0, 0.005f, 0.1f }, { 2e-3f, 6, -1, 0.1f },
                              { 2e-3f, 6, 1, 0.1f }, { 2e-3f, 6, 0.005f, 1e-4f }, { 2e-3f, 6, 0.005f, NAN },
-                             { NAN, 6, 0.005f, 0.1f } };
+                             { NAN, 6, 0.005f, 0.1f }, { 2e-3f, NAN, 0.005f, 0.1f } };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
         wt_ctl_cfg cfg = x->cfg;
-        cfg.follow_m = bad[k][0];
+        cfg.err_abort_m = bad[k][0];
         cfg.enc_tol_counts = bad[k][1];
         cfg.enc_tol_rel = bad[k][2];
         cfg.enc_window_s = bad[k][3];
@@ -878,10 +877,10 @@ static void test_supervision_config(void **state)
         cfg.enc_tol_delay = bad_delay[k];
         assert_int_equal(wt_ctl_init(&c2, &x->d.robot, &cfg), WT_E_ARG);
     }
-    /* the joint-space limits: follow_m at the TCP through the longest lever */
+    /* the joint-space limits: err_abort_m at the TCP through the longest lever */
     for (int j = 0; j < x->d.robot.n; ++j) {
         assert_true(x->c.follow_lim[j] > 0.0f);
-        assert_true(x->c.follow_lim[j] <= x->cfg.follow_m / 0.1f);
+        assert_true(x->c.follow_lim[j] <= x->cfg.err_abort_m / 0.1f);
     }
 }
 

@@ -100,7 +100,7 @@ static case_out run_case(wt_loop *L, int j, fault_kind k, hal_cmd_kind cmd_first
     const double q0 = true_q(L, j);
     const double leak = (double)L->c.enc_cfg.leak;
     double S_true = 0.0, q_prev = q0; /* the leaky sum the check sees of a frozen count: the true motion */
-    const double theta = (double)L->c.enc_cfg.tol_q[j] + (double)L->cfg.enc_tol_rel * (double)L->c.enc.M[j];
+    const double theta = (double)L->c.enc_cfg.tol_q[j] + (double)L->c.enc.W[j];
     o.theta_counts = theta / count;
     if (k == K_FREEZE) wt_sim_set_encoder_dropout(L->sim, 1u << j, 0);
     else wt_sim_set_encoder_jump(L->sim, j, k == K_JUMP_BIG ? (int64_t)(3.0 * L->cfg.enc_tol_counts) + 1
@@ -113,7 +113,7 @@ static case_out run_case(wt_loop *L, int j, fault_kind k, hal_cmd_kind cmd_first
         if (moved > o.moved_max) o.moved_max = moved;
         S_true = leak * S_true + (qt - q_prev);
         q_prev = qt;
-        const double theta_now = (double)L->c.enc_cfg.tol_q[j] + (double)L->cfg.enc_tol_rel * (double)L->c.enc.M[j];
+        const double theta_now = (double)L->c.enc_cfg.tol_q[j] + (double)L->c.enc.W[j];
         if (o.moved_at < 0 && fabs(S_true) > theta_now + 2.0 * count) o.moved_at = i;
         if (o.detect < 0 && L->c.st.reason != r0 && L->c.st.reason != WT_R_NONE) o.detect = i;
         if (o.detect >= 0 && L->hs.last_out.arc_on) o.arc_after = 1;
