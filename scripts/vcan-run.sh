@@ -31,6 +31,9 @@
 #   WT_VCAN_KERNEL   kernel image for the VM (default: newest /boot/vmlinuz-*
 #                    whose modules include vcan)
 #   WT_VCAN_MEM      guest memory (default 1G); WT_VCAN_CPUS guest CPUs (default 2)
+#   WT_VCAN_LOCK     the file that lets only one VM run at a time on this
+#                    machine (default /tmp/weldtrack-vcan-vm.lock; a second
+#                    run waits, saying so)
 #   WT_VCAN_KVM=1    use KVM (default off: KVM hangs on the build machine; TCG
 #                    emulation is slower, see docs/can.md for the numbers)
 #   VENV             the venv holding virtme-ng (default: <checkout>/.venv)
@@ -117,6 +120,14 @@ vm_possible() {
 run_vm() {
   local mem=${WT_VCAN_MEM:-1G} cpus=${WT_VCAN_CPUS:-2} kvm=--disable-kvm
   [ "${WT_VCAN_KVM:-0}" = 1 ] && kvm=""
+  # One VM at a time on this machine: two TCG guests at once starve a 2-core
+  # host and turn lockstep timing tests into load tests. Wait for the other.
+  local lock=${WT_VCAN_LOCK:-/tmp/weldtrack-vcan-vm.lock}
+  exec 8>"$lock" || die "cannot open the VM lock $lock"
+  if ! flock -n 8; then
+    say "another weldtrack VM is running on this machine: waiting for it ($lock)"
+    flock 8 || die "cannot take the VM lock $lock"
+  fi
   say "path: VM (virtme-ng, kernel ${KERNEL##*/}, ${kvm:+TCG }${kvm:-KVM}, $cpus CPUs, $mem; vcan0 classic + vcan1 FD)"
   # The shared read-write directory for the status file: under the checkout's
   # build/ (not /tmp, which the guest overlays).

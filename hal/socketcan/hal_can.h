@@ -50,7 +50,8 @@
  *    a bus-load bound). Detail: the DBC's comment on Fault.Detail.
  *
  * Clocks (host/ctrl_backend.h): lockstep — now_ns advances one period per
- * cycle; wait_period waits (at most 100 ms wall) until every joint has
+ * cycle; wait_period waits (at most 1 s wall: a TCG guest on a loaded host
+ * stalls for 100 ms and more) until every joint has
  * answered every voltage command sent (a frame of any classification is an
  * answer), then returns; a timeout returns -ETIMEDOUT after counting the
  * missing joints as NO_DATA, and if some answers came, forgives the rest (a
@@ -83,7 +84,7 @@
 extern "C" {
 #endif
 
-#define HAL_CAN_LOCKSTEP_TIMEOUT_MS 100 /* lockstep: wall-clock wait for the plant's answer */
+#define HAL_CAN_LOCKSTEP_TIMEOUT_MS 1000 /* lockstep: wall-clock wait for the plant's answer */
 
 /* The ctrl_backend entry points (host/ctrl_backends.c). */
 int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err, size_t errlen);
