@@ -97,7 +97,12 @@ static void track_ik(wt_ctl *c, const float T[16])
         int jl = -1;
         for (int j = 0; j < c->robot->n; ++j)
             if (res.at_limit & (1u << j)) jl = j;
-        wt_ctl_abort(c, WT_R_LIMIT_AHEAD, jl, res.err_pos_m);
+        /* the seam goes on beyond the limit: a stop along it would follow it
+         * there, so the stop is in joint space (at the approach's
+         * deceleration, from where the arm is going) */
+        wt_ctl_set_reason(c, WT_R_LIMIT_AHEAD, jl, res.err_pos_m);
+        c->state = WT_CTL_STOPPING;
+        wt_ctl_stop_in_joint_space(c);
     } else {
         wt_ctl_abort(c, WT_R_IK, -1, (float)st);
     }

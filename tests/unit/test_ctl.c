@@ -884,6 +884,59 @@ static void test_supervision_config(void **state)
     }
 }
 
+/* A seam that leaves the workspace (the controller was given it without the
+ * host's reach check): the IK along the seam hits the radial axis's limit,
+ * the weld is aborted (the joint named) and the arm stops in joint space
+ * inside the limit's margin (a stop along the seam would follow it out). */
+static void test_limit_ahead(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_robot(x, "rtt", "line A=0,0.35,0 B=0,0.45,0"); /* the radius from 0.95 m to 1.05 m; its limit is 1 m */
+    to_weld(x);
+    int i = 0;
+    for (; i < 20000 && x->c.state == WT_CTL_TRACKING; ++i) cycle(x);
+    assert_int_equal(x->c.st.reason, WT_R_LIMIT_AHEAD);
+    assert_int_equal(x->c.st.reason_joint, 2);
+    for (i = 0; i < 3000 && x->c.state != WT_CTL_READY && x->c.state != WT_CTL_FAULT; ++i) cycle(x);
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    for (int j = 0; j < 3; ++j) assert_true(x->f.q[j] <= x->d.robot.j[j].q_max + x->cfg.limit_margin_m);
+}
+
+/* A weaving weld on the ideal plant: the weave is part of the reference
+ * (the error stays that of the plain weld), the job completes. */
+static void test_weave_weld(void **state)
+{
+    (void)state;
+    fx_t *x = &FX;
+    setup_rtt(x);
+    x->job.weave.shape = WT_WEAVE_SINE;
+    x->job.weave.amplitude_m = 1e-3f;
+    x->job.weave.freq_hz = 2.0f;
+    to_weld(x);
+    float err_max = 0.0f, lateral_max = 0.0f;
+    wt_seam_point_f32 p0;
+    assert_int_equal(wt_seam_eval_f32(&x->seam, 0.0f, &p0), WT_OK);
+    for (int i = 0; i < 20000 && x->c.state == WT_CTL_TRACKING; ++i) {
+        cycle(x);
+        if (x->c.phase != WT_PH_WELD) continue;
+        if (x->c.st.err_pos_m > err_max) err_max = x->c.st.err_pos_m;
+        /* the reference's distance from the straight seam (along the line's tangent) */
+        float d[3], along = 0.0f, lat2 = 0.0f;
+        for (int k = 0; k < 3; ++k) {
+            d[k] = x->c.tm.p_des_m[k] - p0.p_m[k];
+            along += d[k] * p0.t[k];
+        }
+        for (int k = 0; k < 3; ++k) lat2 += (d[k] - along * p0.t[k]) * (d[k] - along * p0.t[k]);
+        if (sqrtf(lat2) > lateral_max) lateral_max = sqrtf(lat2);
+    }
+    assert_int_equal(x->c.state, WT_CTL_READY);
+    assert_int_equal(x->c.st.reason, WT_R_NONE);
+    /* the reference weaved by its amplitude; the arm followed it within a quarter of it */
+    assert_true(fabsf(lateral_max - 1e-3f) < 0.05e-3f);
+    assert_true(err_max < 0.25e-3f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -916,6 +969,8 @@ int main(void)
         cmocka_unit_test(test_stop_escalates),
         cmocka_unit_test(test_approach_following_error),
         cmocka_unit_test(test_supervision_config),
+        cmocka_unit_test(test_limit_ahead),
+        cmocka_unit_test(test_weave_weld),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
