@@ -74,6 +74,16 @@
  *           pass 0, link 0, pass 1, … (links flagged). The seam has corners at
  *           the segment ends: the time law (wt_travel.h) stops there.
  *           ns = the surface's outward normal, e_B = the cutting plane's normal.
+ * POINTS    a curve fitted to points (taught, or sampled from CAD): a table of
+ *           quintic spline spans by arc length (wt_spline.h; the host fits it,
+ *           host/seam_points.h), C⁴ inside a piece, pieces joined at corners
+ *           where the time law stops (corner=split). ns = `normal` projected
+ *           ⊥ t (default: the plane's normal for a planar curve, else z), or
+ *           −e_N (`outward`, a pipe-like curve). Planar curves: signed-
+ *           curvature frame; others Frenet (fallback below). Taught torch
+ *           angles (work, travel offsets, and their s-derivatives) in the
+ *           point's taught_rad fields; wt_torch adds them. Eval: O(log₂
+ *           spans) + ≤ WT_SPLINE_NEWTON_MAX arc-length steps.
  *
  * Frenet fallback: where κ < WT_EPS·1000 on a non-planar curve the principal
  * normal is taken from the fixed reference us (so e_N = us, e_B = ns), τ = 0:
@@ -152,6 +162,7 @@
 #define WT_SEAM_H
 
 #include <stdint.h>
+#include "wt_spline.h"
 #include "wt_status.h"
 
 #ifdef __cplusplus
@@ -171,6 +182,7 @@ typedef enum {
     WT_SEAM_ISECT,
     WT_SEAM_SADDLE,
     WT_SEAM_PASSES,
+    WT_SEAM_POINTS,
     WT_SEAM_KIND_COUNT
 } wt_seam_kind;
 

@@ -81,6 +81,20 @@ typedef struct {
     WT_SD_R seed_m[3];     /* guess of pass 0's start point */
 } WT_SD_N(wt_seam_passes_def);
 
+/* A seam fitted to points (host/seam_points.h fits the table): quintic spans
+ * by arc length (wt_spline.h), split into pieces at corners the user chose to
+ * stop at (corner=split); the time law stops at the piece ends. */
+typedef struct {
+    const WT_SD_N(wt_spline_span) *spans; /* the caller's table, valid while the seam is used */
+    uint32_t nspans;
+    uint32_t nseg;                /* pieces, 1 … WT_SEAM_MAX_SEG */
+    uint32_t seg_span0[WT_SEAM_MAX_SEG]; /* first span of piece k: seg_span0[0] = 0, increasing */
+    int outward;                  /* 1: ns = −e_N (a pipe-like curve, needs κ > 0); 0: ns = normal ⊥ t */
+    WT_SD_R normal[3];            /* reference normal when outward = 0 (non-zero) */
+    int planar;                   /* 1: the curve lies in a plane ⊥ plane_n: signed-curvature frame */
+    WT_SD_R plane_n[3];
+} WT_SD_N(wt_seam_points_def);
+
 /* A seam definition: what the host parser (host/seamspec.h) fills. */
 typedef struct {
     wt_seam_kind kind;
@@ -92,6 +106,7 @@ typedef struct {
         WT_SD_N(wt_seam_isect_def) isect;
         WT_SD_N(wt_seam_saddle_def) saddle;
         WT_SD_N(wt_seam_passes_def) passes;
+        WT_SD_N(wt_seam_points_def) points;
     } u;
     WT_SD_R step_m;        /* traced kinds: node spacing, 0 = WT_SEAM_DEFAULT_STEP_M */
     WT_SD_R place[16];     /* world <- workpiece, rigid, row-major */
@@ -144,6 +159,8 @@ typedef struct {
     WT_SD_R corner_rad, dcorner, ddcorner; /* two-surface seams; 0 otherwise */
     uint8_t has_corner, is_link;
     uint16_t segment;
+    WT_SD_R taught_rad[2];      /* POINTS: taught (work, travel) angle offsets, rad; 0 otherwise */
+    WT_SD_R dtaught[2], ddtaught[2]; /* their s-derivatives (rad/m, rad/m²) */
 } WT_SD_N(wt_seam_point);
 
 /* Time derivatives at (ṡ, s̈). */

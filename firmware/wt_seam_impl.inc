@@ -111,6 +111,7 @@ const char *wt_seam_kind_str(wt_seam_kind k)
     case WT_SEAM_ISECT: return "intersect";
     case WT_SEAM_SADDLE: return "saddle";
     case WT_SEAM_PASSES: return "passes";
+    case WT_SEAM_POINTS: return "points";
     case WT_SEAM_KIND_COUNT: break;
     }
     return "unknown";
@@ -486,6 +487,7 @@ static void assemble(const SEAM *sm, const jet *J, real s, real side, int is_lin
     o->has_corner = (uint8_t)(J->has2 ? 1 : 0);
     o->is_link = (uint8_t)(is_link ? 1 : 0);
     o->segment = (uint16_t)seg;
+    for (int i = 0; i < 2; ++i) { o->taught_rad[i] = ZERO; o->dtaught[i] = ZERO; o->ddtaught[i] = ZERO; }
 }
 
 /* ============================================================ analytic */
@@ -982,6 +984,8 @@ static wt_status place_check(const real P[16])
     return WT_OK;
 }
 
+#include "wt_seam_points.inc"
+
 wt_status WT_SFX(wt_seam_def_default)(SDEF *def, wt_seam_kind kind)
 {
     if (!def || (unsigned)kind >= (unsigned)WT_SEAM_KIND_COUNT) return WT_E_ARG;
@@ -1035,6 +1039,10 @@ wt_status WT_SFX(wt_seam_def_default)(SDEF *def, wt_seam_kind kind)
         def->u.passes.count = 5;
         v_set(def->u.passes.travel, ONE, ZERO, ZERO);
         def->u.passes.to_m = WT_C(0.1);
+        break;
+    case WT_SEAM_POINTS: /* no default table: the host fits one */
+        def->u.points.nseg = 1;
+        v_set(def->u.points.normal, ZERO, ZERO, ONE);
         break;
     case WT_SEAM_KIND_COUNT: break;
     }
@@ -1350,12 +1358,15 @@ wt_status WT_SFX(wt_seam_init)(SEAM *sm, const SDEF *def, SNODE *table, uint32_t
         sm->planar = 1;
         break;
     }
+    case WT_SEAM_POINTS:
+        if ((st = points_init(sm)) != WT_OK) return st;
+        break;
     case WT_SEAM_KIND_COUNT:
     default:
         return WT_E_ARG;
     }
     if (!(sm->length_m > ZERO) || !WT_ISFINITE(sm->length_m)) return WT_E_ARG;
-    if (!sm->traced) {
+    if (!sm->traced && d->kind != WT_SEAM_POINTS) {
         sm->nseg = 1;
         sm->seg[0].s0_m = ZERO;
         sm->seg[0].length_m = sm->length_m;
@@ -1447,8 +1458,9 @@ wt_status WT_SFX(wt_seam_eval)(const SEAM *sm, real s, SPT *out)
     case WT_SEAM_CURVE:
     case WT_SEAM_ISECT:
     case WT_SEAM_SADDLE:
-    case WT_SEAM_PASSES: {
-        const wt_status st = traced_point(sm, s, &tmp);
+    case WT_SEAM_PASSES:
+    case WT_SEAM_POINTS: {
+        const wt_status st = sm->def.kind == WT_SEAM_POINTS ? points_point(sm, s, &tmp) : traced_point(sm, s, &tmp);
         if (st != WT_OK) return st;
         if (!v_finite(tmp.p_m, 3) || !v_finite(tmp.t, 3) || !v_finite(tmp.dW, 3) || !v_finite(tmp.ddW, 3) ||
             !WT_ISFINITE(tmp.kappa_per_m) || !WT_ISFINITE(tmp.tau_per_m) || !WT_ISFINITE(tmp.dtau_per_m2))

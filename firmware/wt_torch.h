@@ -28,8 +28,13 @@
  *   The Frenet frame alone would not give these (a space curve's e_B is not
  *   a surface normal), hence ns/us in every seam point.
  *
- * Angular velocity: ω = ṡ·dW − σ·ẇ·t,  ω̇ = s̈·dW + ṡ²·ddW − σ·ẅ·t − σ·ẇ·(ṡ dW × t),
- * with ẇ = ½ corner'·ṡ, ẅ = ½(corner''·ṡ² + corner'·s̈) when bisecting, else 0.
+ * Taught angles (POINTS seams, wt_seam_point.taught_rad): w += taught work
+ *   offset, γ += taught travel offset, both varying along s.
+ * Angular velocity: ω = ṡ·dW − σ·ẇ·t − γ̇·y1,
+ *   ω̇ = s̈·dW + ṡ²·ddW − σ·ẅ·t − σ·ẇ·(ṡ dW × t) − γ̈·y1 − γ̇·(ω1 × y1),
+ * with y1 = W·Rx(−σw)·e_y (the travel-angle axis), ω1 = ṡ dW − σẇ t,
+ * ẇ = ½ corner'·ṡ (bisecting) + taught'·ṡ, ẅ likewise with s̈; γ̇, γ̈ from
+ * the taught travel offset (0 on the other kinds).
  * Position, velocity and acceleration come from wt_weave_apply (the seam point
  * itself when the weave is NULL). 2–3 axis robots use only the position
  * rows; the 6-axis controller the whole target.

@@ -33,13 +33,17 @@ wt_status WT_SFX(wt_torch_target_at)(const WT_SFX(wt_seam_point) *pt, const TCFG
     if (st != WT_OK) return st;
     if (!WT_ISFINITE(sd) || !WT_ISFINITE(sdd)) return WT_E_NONFINITE;
     const int bis = c->bisect && pt->has_corner;
-    const real w = bis ? pt->corner_rad / 2 + c->work_rad : c->work_rad;
-    if (!(WT_FABS(w) < ANG_MAX)) return WT_E_ARG;
-    const real wd = bis ? pt->dcorner * sd / 2 : ZERO;
-    const real wdd = bis ? (pt->ddcorner * sd * sd + pt->dcorner * sdd) / 2 : ZERO;
+    /* taught angle offsets (POINTS seams; 0 for the others) */
+    const real w = (bis ? pt->corner_rad / 2 : ZERO) + c->work_rad + pt->taught_rad[0];
+    const real gam = c->travel_rad + pt->taught_rad[1];
+    if (!(WT_FABS(w) < ANG_MAX) || !(WT_FABS(gam) < ANG_MAX)) return WT_E_ARG;
+    const real wd = (bis ? pt->dcorner * sd / 2 : ZERO) + pt->dtaught[0] * sd;
+    const real wdd = (bis ? (pt->ddcorner * sd * sd + pt->dcorner * sdd) / 2 : ZERO) + pt->ddtaught[0] * sd * sd +
+                     pt->dtaught[0] * sdd;
+    const real gd = pt->dtaught[1] * sd, gdd = pt->ddtaught[1] * sd * sd + pt->dtaught[1] * sdd;
     const real sg = pt->side < ZERO ? -ONE : ONE;
     /* E⁻¹ = Rx(−σw)·Ry(−γ)·Rx(π) */
-    const real th = -sg * w, ga = -c->travel_rad;
+    const real th = -sg * w, ga = -gam;
     const real cx = WT_COS(th), sx = WT_SIN(th), cy = WT_COS(ga), sy = WT_SIN(ga);
     const real Rx[9] = { ONE, ZERO, ZERO, ZERO, cx, -sx, ZERO, sx, cx };
     const real Ry[9] = { cy, ZERO, sy, ZERO, ONE, ZERO, -sy, ZERO, cy };
@@ -65,9 +69,19 @@ wt_status WT_SFX(wt_torch_target_at)(const WT_SFX(wt_seam_point) *pt, const TCFG
     wxt[0] = wW[1] * pt->t[2] - wW[2] * pt->t[1];
     wxt[1] = wW[2] * pt->t[0] - wW[0] * pt->t[2];
     wxt[2] = wW[0] * pt->t[1] - wW[1] * pt->t[0];
+    /* the travel-angle turn is about y1 = W·Rx(−σw)·e_y, fixed in the frame
+     * turning at ω1 = ω_W − σẇ t */
+    real y1[3], w1[3], w1xy[3];
     for (int i = 0; i < 3; ++i) {
-        o->w[i] = wW[i] - sg * wd * pt->t[i];
-        o->dw[i] = wWd[i] - sg * wdd * pt->t[i] - sg * wd * wxt[i];
+        y1[i] = cx * pt->us[i] + sx * pt->ns[i];
+        w1[i] = wW[i] - sg * wd * pt->t[i];
+    }
+    w1xy[0] = w1[1] * y1[2] - w1[2] * y1[1];
+    w1xy[1] = w1[2] * y1[0] - w1[0] * y1[2];
+    w1xy[2] = w1[0] * y1[1] - w1[1] * y1[0];
+    for (int i = 0; i < 3; ++i) {
+        o->w[i] = w1[i] - gd * y1[i];
+        o->dw[i] = wWd[i] - sg * wdd * pt->t[i] - sg * wd * wxt[i] - gdd * y1[i] - gd * w1xy[i];
     }
     o->work_rad = w;
     return WT_OK;

@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "json.h"
+#include "seam_points.h"
 #include "seamspec.h"
 #include "wt_travel.h"
 #include "wt_weave.h"
@@ -52,7 +53,7 @@ static void help(FILE *f)
             "acceleration, and the trihedral's angular velocity.\n\n"
             "  --seam SPEC       KIND key=value ..., e.g. 'helix R=0.05 b=0.01 turns=2',\n"
             "                    'saddle R=0.1 r=0.05 angle=90', 'line A=0.3,0,0.2 B=0.4,0.1,0.2'\n"
-            "                    kinds: line arc helix curve intersect saddle passes (docs/seams.md)\n"
+            "                    kinds: line arc helix curve intersect saddle passes points (docs/seams.md)\n"
             "  --seam-file F     the same keys in a file (# comments, any layout)\n"
             "  --speed V         travel speed along the seam, m/s (> 0)\n"
             "  --dt DT           sample period, s (> 0); rows at k·DT and a last one at T\n"

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "seam_points.h"
 #include "wt_ik.h"
 
 /* "work=DEG travel=DEG" */
@@ -140,6 +141,7 @@ int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_s
                             size_t errlen)
 {
     const double L = hj->length_m;
+    if (r->task_dim == 6 && wt_seam_check_stops(&hj->seam, &hj->job.torch, err, errlen)) return -1; /* cad: corners */
     /* bounded by the 10 h cap of wt_host_job_prepare: at 2 m/s, 14.4e6 points */
     const long npts = (long)ceil(L / 0.005) + 1;
     wt_ik_config cold, warm, deep;
@@ -196,4 +198,5 @@ void wt_host_job_free(wt_host_job *hj)
 {
     free(hj->table);
     hj->table = NULL;
+    wt_seamspec_free(&hj->spec); /* cad: a points seam's table */
 }

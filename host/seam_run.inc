@@ -49,6 +49,11 @@ static int RUN_FN(const wt_seamspec *sp, const seam_opts *o)
         printf("start (%.6g, %.6g, %.6g) m, end (%.6g, %.6g, %.6g) m%s\n", (double)p0.p_m[0], (double)p0.p_m[1],
                (double)p0.p_m[2], (double)p1.p_m[0], (double)p1.p_m[1], (double)p1.p_m[2],
                sp->has_placement ? "" : " (workpiece frame: no placement keys)");
+        if (sp->points) {
+            char fit[1024];
+            wt_points_describe(sp->points, fit, sizeof fit);
+            printf("%s\n", fit);
+        }
         printf("travel %.6g m/s (accel %.6g m/s², jerk %.6g m/s³): total %.9g s, ramp %.6g s, peak %.6g m/s\n",
                o->speed, o->accel, o->jerk, total,
                (double)(2 * tr.seg[0].tj_s + tr.seg[0].ta_s), (double)tr.seg[0].v_peak_m_s);
@@ -71,6 +76,22 @@ static int RUN_FN(const wt_seamspec *sp, const seam_opts *o)
         jw_key(&jw, "closed"); jw_bool(&jw, N(wt_seam_is_closed)(&sm));
         jw_key(&jw, "placement"); jw_bool(&jw, sp->has_placement);
         jw_key(&jw, "nodes"); jw_int(&jw, N(wt_seam_nodes_used)(&sm));
+        if (sp->points) {
+            const wt_points_fit *f = sp->points;
+            jw_key(&jw, "fit"); jw_obj(&jw);
+            jw_key(&jw, "source"); jw_str(&jw, f->source);
+            jw_key(&jw, "rows"); jw_int(&jw, f->n_rows);
+            jw_key(&jw, "duplicates"); jw_int(&jw, f->n_dup);
+            jw_key(&jw, "spans"); jw_int(&jw, (long)f->nspans);
+            jw_key(&jw, "corners"); jw_int(&jw, f->n_corners);
+            jw_key(&jw, "dev_max_m"); jw_num(&jw, f->dev_max_m);
+            jw_key(&jw, "dev_max_row"); jw_int(&jw, f->dev_max_row);
+            jw_key(&jw, "dev_rms_m"); jw_num(&jw, f->dev_rms_m);
+            jw_key(&jw, "blend_cut_max_m"); jw_num(&jw, f->blend_cut_max_m);
+            jw_key(&jw, "planar"); jw_bool(&jw, f->planar);
+            jw_key(&jw, "angle_dev_max_rad"); if (f->has_angles) jw_num(&jw, f->ang_dev_max_rad); else jw_null(&jw);
+            jw_end(&jw);
+        }
         jw_key(&jw, "segments"); jw_arr(&jw);
         for (uint32_t k = 0; k < nseg; ++k) {
             R s0, len;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "robotfile.h" /* wt_parse_number */
+#include "seam_points.h"
 #include "wt_linalg.h"
 
 #define DEG (M_PI / 180.0)
@@ -352,7 +353,7 @@ static int tokenize(P *ps, const char *text, char *kind, size_t kindlen)
             if (strchr(tok, '=')) {
                 ps->kind = "seam";
                 return perr(ps, line, "'%s': the spec must start with the seam kind (line, arc, helix, curve, "
-                                      "intersect, saddle, passes)", tok);
+                                      "intersect, saddle, passes, points)", tok);
             }
             snprintf(kind, kindlen, "%s", tok);
             ps->kind = kind;
@@ -561,6 +562,60 @@ static int parse_passes(P *ps, wt_seam_def_f64 *d)
     return 0;
 }
 
+/* `points`: read and fit (host/seam_points.h); out->points owns the table */
+static int parse_points(P *ps, wt_seamspec *out)
+{
+    wt_points_opts o;
+    wt_points_opts_default(&o);
+    pair_t *fq = find(ps, "file");
+    if (!fq) return missing(ps, "file", "a CSV of x,y,z[,work,travel | ,rx,ry,rz] rows, or a DXF file");
+    if (g_num(ps, "fit_tol", &o.fit_tol_m, C_POS) < 0) return -1;
+    int r;
+    if ((r = g_ang(ps, "angle_tol", &o.angle_tol_rad)) < 0) return -1;
+    if (r && !(o.angle_tol_rad > 0)) return perr(ps, key_line(ps, "angle_tol"), "angle_tol: must be > 0");
+    if ((r = g_ang(ps, "corner_angle", &o.corner_angle_rad)) < 0) return -1;
+    if (r && !(o.corner_angle_rad > 0 && o.corner_angle_rad < M_PI))
+        return perr(ps, key_line(ps, "corner_angle"), "corner_angle: must be in (0, 180) degrees");
+    pair_t *cq = find(ps, "corner");
+    if (cq) {
+        if (!strcmp(cq->val, "split")) o.corner = WT_CORNER_SPLIT;
+        else if (!strncmp(cq->val, "blend:", 6)) {
+            o.corner = WT_CORNER_BLEND;
+            if (wt_parse_number(cq->val + 6, &o.blend_radius_m) || !(o.blend_radius_m > 0))
+                return perr(ps, cq->line, "corner=%s: blend:R needs a radius R > 0 in m, e.g. blend:0.005", cq->val);
+        } else {
+            return perr(ps, cq->line, "corner=%s: must be split or blend:R (R the blend radius, m)", cq->val);
+        }
+    }
+    pair_t *nq = find(ps, "normal");
+    if (nq && !strcmp(nq->val, "outward")) {
+        o.outward = 1;
+    } else if (nq) {
+        if (g_dir3(ps, "normal", o.normal) < 0) return -1;
+        o.has_normal = 1;
+    }
+    pair_t *eq = find(ps, "entity");
+    if (eq) o.entity = eq->val;
+    /* a relative file in a seam file: relative to that file's folder */
+    char path[1024];
+    const char *slash = ps->where ? strrchr(ps->where, '/') : NULL;
+    if (fq->val[0] != '/' && slash)
+        snprintf(path, sizeof path, "%.*s/%s", (int)(slash - ps->where), ps->where, fq->val);
+    else
+        snprintf(path, sizeof path, "%s", fq->val);
+    char e2[600];
+    if (wt_points_build(path, &o, &out->points, e2, sizeof e2)) return perr(ps, fq->line, "file=%s: %s", fq->val, e2);
+    wt_points_def(out->points, &out->def, NULL);
+    return 0;
+}
+
+void wt_seamspec_free(wt_seamspec *sp)
+{
+    if (!sp) return;
+    wt_points_free(sp->points);
+    sp->points = NULL;
+}
+
 /* ------------------------------------------------------------ conversion */
 
 static void surf_to_f32(const wt_surface_f64 *a, wt_surface_f32 *b)
@@ -656,10 +711,19 @@ int wt_seam_def_to_f32(const wt_seam_def_f64 *d, wt_seam_def_f32 *f)
 static const struct { const char *word; wt_seam_kind kind; } kinds[] = {
     { "line", WT_SEAM_LINE },     { "arc", WT_SEAM_ARC },     { "helix", WT_SEAM_HELIX },
     { "curve", WT_SEAM_CURVE },   { "intersect", WT_SEAM_ISECT }, { "isect", WT_SEAM_ISECT },
-    { "saddle", WT_SEAM_SADDLE }, { "passes", WT_SEAM_PASSES },
+    { "saddle", WT_SEAM_SADDLE }, { "passes", WT_SEAM_PASSES }, { "points", WT_SEAM_POINTS },
 };
 
+static int parse_spec(const char *text, const char *where, wt_seamspec *out, char *err, size_t errlen);
+
 int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, char *err, size_t errlen)
+{
+    const int rc = parse_spec(text, where, out, err, errlen);
+    if (rc) wt_seamspec_free(out);
+    return rc;
+}
+
+static int parse_spec(const char *text, const char *where, wt_seamspec *out, char *err, size_t errlen)
 {
     static P ps; /* large; not reentrant (host CLI) */
     memset(&ps, 0, sizeof ps);
@@ -676,7 +740,7 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
     if (ki < 0) {
         ps.kind = "seam";
         return perr(&ps, ps.kind_line, "unknown seam kind '%s' (known: line, arc, helix, curve, intersect, saddle, "
-                                       "passes)", out->kind);
+                                       "passes, points)", out->kind);
     }
     wt_seam_def_f64 *d = &out->def;
     wt_seam_def_default_f64(d, kinds[ki].kind);
@@ -689,11 +753,12 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
     case WT_SEAM_ISECT: rc = parse_isect(&ps, d); break;
     case WT_SEAM_SADDLE: rc = parse_saddle(&ps, d); break;
     case WT_SEAM_PASSES: rc = parse_passes(&ps, d); break;
+    case WT_SEAM_POINTS: rc = parse_points(&ps, out); break;
     default: rc = perr(&ps, 0, "unsupported kind");
     }
     if (rc) return -1;
     /* common keys */
-    if (d->kind >= WT_SEAM_CURVE && g_num(&ps, "step", &d->step_m, C_POS) < 0) return -1;
+    if (d->kind >= WT_SEAM_CURVE && d->kind != WT_SEAM_POINTS && g_num(&ps, "step", &d->step_m, C_POS) < 0) return -1;
     double org[3] = { 0, 0, 0 }, rot[3] = { 0, 0, 0 };
     int ro, rr, rf;
     if ((ro = g_vec3(&ps, "origin", org)) < 0 || (rr = g_vec3(&ps, "rot", rot)) < 0) return -1;
@@ -719,7 +784,12 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
     if (fabs(out->torch.travel_rad) >= 85 * DEG)
         return perr(&ps, key_line(&ps, "travel_angle"), "travel_angle: must be within ±85 degrees");
     if (unused(&ps)) return -1;
-    if (wt_seam_def_to_f32(d, &out->def32)) return perr(&ps, 0, "cannot convert to float");
+    if (d->kind == WT_SEAM_POINTS) {
+        memset(&out->def32, 0, sizeof out->def32);
+        wt_points_def(out->points, d, &out->def32);
+        out->def32.step_m = 0;
+        for (int i = 0; i < 16; ++i) out->def32.place[i] = (float)d->place[i];
+    } else if (wt_seam_def_to_f32(d, &out->def32)) return perr(&ps, 0, "cannot convert to float");
     out->torch32.work_rad = (float)out->torch.work_rad;
     out->torch32.travel_rad = (float)out->torch.travel_rad;
     out->torch32.bisect = out->torch.bisect;

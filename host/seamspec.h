@@ -12,6 +12,10 @@
  * (origin=, rot=, frame=) is meant to be placed at the robot's work_origin —
  * wt_seamspec_place_default() does that.
  *
+ * `points file=F.csv|F.dxf [fit_tol=M] [corner=split|blend:R] …` reads and fits
+ * points (host/seam_points.h); a relative file= in a seam file is relative to
+ * that file's folder. The spec then owns the table: wt_seamspec_free().
+ *
  * Errors: -1 with one line in err naming the offending key, e.g.
  * "helix: R=-1: must be > 0", "saddle: unknown key 'Q' (known: …)", or for
  * files "FILE:LINE: …". Angles are in degrees for keys without a unit
@@ -36,7 +40,12 @@ typedef struct {
     wt_torch_cfg_f32 torch32;
     int has_placement;           /* the spec contained origin=, rot= or frame=world */
     char kind[16];               /* the KIND word as written */
+    struct wt_points_fit *points; /* `points`: the fitted table (owned; host/seam_points.h), else NULL */
 } wt_seamspec;
+
+/* Release what a `points` spec holds (the fitted table); the seams built from
+ * it are unusable afterwards. Safe on any parsed or zeroed spec. */
+void wt_seamspec_free(wt_seamspec *sp);
 
 /* Parse a spec. `where` prefixes messages (a file name, or NULL). */
 int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, char *err, size_t errlen);

@@ -125,48 +125,6 @@ static void test_saddle_torch(void **state)
     assert_true(fabs(cmax - M_PI / 2) < 1e-3 && fabs(cmin - M_PI / 3) < 1e-3);
 }
 
-/* ω, ω̇ of the tool frame: ½ Σ X × Ẋ over the columns, differenced in time */
-static void check_tool_rates(const wt_seam_f64 *s, double s0, double sd, double sdd, const wt_torch_cfg_f64 *c,
-                             const wt_weave_cfg_f64 *wv)
-{
-    const double dt = 2e-3;
-    double T[5][16], W[5][3], P[5][3];
-    wt_torch_target_f64 mid;
-    const double L = wt_seam_length_f64(s);
-    for (int k = 0; k < 5; ++k) {
-        const double t = (k - 2) * dt, sk = s0 + sd * t + sdd * t * t / 2, sdk = sd + sdd * t;
-        const wt_seam_point_f64 p = pt_at(s, sk);
-        wt_weave_offset_f64 wo, *wop = NULL;
-        if (wv) {
-            assert_int_equal(wt_weave_eval_f64(wv, 1 + t, sk, sdk, sdd, L, &wo), WT_OK);
-            wop = &wo;
-        }
-        wt_torch_target_f64 o;
-        assert_int_equal(wt_torch_target_at_f64(&p, c, sdk, sdd, wop, &o), WT_OK);
-        memcpy(T[k], o.T, sizeof T[k]);
-        memcpy(W[k], o.w, sizeof W[k]);
-        P[k][0] = o.T[3]; P[k][1] = o.T[7]; P[k][2] = o.T[11];
-        if (k == 2) mid = o;
-    }
-    double w[3] = { 0, 0, 0 }, dw[3], v[3];
-    for (int cidx = 0; cidx < 3; ++cidx) {
-        double X[3], Xd[3], cr[3];
-        for (int i = 0; i < 3; ++i) {
-            X[i] = T[2][4 * i + cidx];
-            Xd[i] = (T[0][4 * i + cidx] - 8 * T[1][4 * i + cidx] + 8 * T[3][4 * i + cidx] - T[4][4 * i + cidx]) / (12 * dt);
-        }
-        x3(X, Xd, cr);
-        for (int i = 0; i < 3; ++i) w[i] += 0.5 * cr[i];
-    }
-    for (int i = 0; i < 3; ++i) {
-        dw[i] = (W[0][i] - 8 * W[1][i] + 8 * W[3][i] - W[4][i]) / (12 * dt);
-        v[i] = (P[0][i] - 8 * P[1][i] + 8 * P[3][i] - P[4][i]) / (12 * dt);
-    }
-    expect_close(w, mid.w, 3, 1e-7, "tool ω vs pose rotation rate", s0);
-    expect_close(dw, mid.dw, 3, 1e-6, "tool ω̇ vs d/dt ω", s0);
-    expect_close(v, mid.v, 3, 1e-7, "TCP velocity vs d/dt p", s0);
-}
-
 static void test_tool_rates(void **state)
 {
     (void)state;

@@ -1,0 +1,3 @@
+/* Single-precision instance of wt_spline_impl.inc. */
+#include "wt_real_f32.h"
+#include "wt_spline_impl.inc"
