@@ -57,7 +57,7 @@ objs = $(patsubst %.c,$(BUILD)/obj/$(1)/%.o,$(filter %.c,$(2))) \
 # Each module folder may add a fragment: can/can.mk, sim/sim.mk, lcmtypes/lcmtypes.mk,
 # hal/<backend>/backend.mk, tests/<kind>/tests.mk.  They are read here, before
 # the rules below expand the lists above.
-include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk))
+include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk host/*.mk))
 
 .PHONY: paper all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
 .DEFAULT_GOAL := all
@@ -208,5 +208,20 @@ help:
 	@echo "make firmware-arm  cross-compile firmware/ for Cortex-M4F (and M3), print sizes"
 	@echo "make bench      benchmarks (speed and memory targets)"
 	@echo "make clean      remove $(BUILD)/"
+	@echo ""
+	@echo "make unit / unit-asan    the unit tests (plain / ASan+UBSan)"
+	@echo "make cli-tests           the command-line tests (tests/cli/test_*.sh)"
+	@echo "make fw-symbols          check the firmware objects use no heap, stdio or exit"
+	@echo "make spy [LCM_URL=…]     lcm-spy on a live system, every weldtrack type decodable (needs a display)"
+	@echo "make lcm-tests, lcm-transport-tests   the LCM message and two-process transport tests"
+	@echo "make hil-can             hardware in the loop over (virtual) CAN: controller and simulator on vcan0"
+	@echo "make can-vcan-test       the live-bus CAN tests (in a VM where the kernel has no vcan)"
+	@echo "make can-codec-test, can-busload-test, can-vcan-run-test, can-arm   CAN codec, bus load, the vcan runner, the M4F CAN build"
+	@echo "make arm-selftest, arm-selftest-fixed, arm-ctl-check   the Cortex-M images' self-tests under QEMU"
+	@echo "make arm-bench-ctl, arm-bench-fixed, bench-m4-law, bench-seam, bench-seam-m4f, sim-bench   single benchmarks"
+	@echo "make seam-m4f-check      the f32 seam path's correctness on the M4F (under QEMU)"
+	@echo "make install PREFIX=/usr/local [DESTDIR=]   the command, the firmware library + headers + pkg-config, completion"
+	@echo "make uninstall PREFIX=…  remove what install put there"
+	@echo "make embed-test          docs/embedding.md's example: built from an installed prefix, a weld in a few thousand cycles"
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cad_cli.h"
 #include "cli.h"
 #include "json.h"
 #include "wt_kin.h"
@@ -81,7 +82,8 @@ static void help(FILE *f)
 {
     fprintf(f, "usage: weldtrack robot (--robot NAME | --robot-file F) [--q q1,...] [--json]\n"
                "       weldtrack robot (--robot NAME | --robot-file F) --emit-c SYMBOL\n"
-               "       weldtrack robot --list\n\n"
+               "       weldtrack robot --list\n"
+               "       weldtrack robot --from-urdf F --base LINK --tip LINK [--tool x,y,z,rx,ry,rz]\n\n"
                "Parse and validate a robot model and print its joints, limits and the TCP pose\n"
                "at --q (default: the home configuration). --emit-c prints the model as a C const\n"
                "initialiser named SYMBOL, for firmware images (the firmware never parses).\n"
@@ -90,6 +92,7 @@ static void help(FILE *f)
 
 int cmd_robot(int argc, char **argv)
 {
+    if (cad_has_opt(argc, argv, "--from-urdf")) return cmd_robot_from_urdf(argc, argv); /* cad: host/cad_cli.c */
     const char *name = NULL, *file = NULL, *qs = NULL, *emit = NULL;
     int json = 0;
     for (int i = 1; i < argc; ++i) {

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cad_cli.h"
 #include "cli.h"
 #include "json.h"
 #include "seam_points.h"
@@ -47,7 +48,8 @@ static void help(FILE *f)
 {
     fprintf(f,
             "usage: weldtrack seam (--seam SPEC | --seam-file F) --speed V --dt DT [--duration T]\n"
-            "                      [--weave SPEC] [--accel A] [--jerk J] [--overlap M] [--f32] [--csv | --json]\n\n"
+            "                      [--weave SPEC] [--accel A] [--jerk J] [--overlap M] [--f32] [--csv | --json]\n"
+            "       weldtrack seam --from-dxf F.dxf [--entity NAME] [--step M] > seam.csv\n\n"
             "Sample a welding seam along its time law (constant travel speed V with jerk-limited\n"
             "S-curve ramps): position, trihedral, curvature, torsion, programmed velocity and\n"
             "acceleration, and the trihedral's angular velocity.\n\n"
@@ -83,6 +85,7 @@ static int need_num(const char *opt, const char *val, double *v, int positive)
 
 int cmd_seam(int argc, char **argv)
 {
+    if (cad_has_opt(argc, argv, "--from-dxf")) return cmd_seam_from_dxf(argc, argv); /* cad: host/cad_cli.c */
     seam_opts o;
     memset(&o, 0, sizeof o);
     o.accel = 0.1;

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "paths.h"
 #include "robotfile.h" /* wt_parse_number */
 #include "wt_linalg.h"
 
@@ -1087,18 +1088,12 @@ static char *read_all(const char *path, char *err, size_t errlen)
 }
 
 /* The DXF converter's CSV on stdout (scripts/dxf_points.py, ezdxf in .venv). */
-char *wt_points_dxf_csv(const char *path, const char *entity, char *err, size_t errlen);
-char *wt_points_dxf_csv(const char *path, const char *entity, char *err, size_t errlen)
+char *wt_points_dxf_csv(const char *path, const char *entity, const char *step, char *err, size_t errlen)
 {
-    const char *py = getenv("WELDTRACK_PYTHON");
-    char pybuf[4096], script[4096];
-    if (!py) {
-        snprintf(pybuf, sizeof pybuf, "%s/.venv/bin/python", WT_SRC_DIR);
-        py = pybuf;
-    }
-    snprintf(script, sizeof script, "%s/scripts/dxf_points.py", WT_SRC_DIR);
-    if (access(py, X_OK) != 0) {
-        ferr(err, errlen, "%s: DXF needs %s with ezdxf (run `make deps`, or set WELDTRACK_PYTHON)", path, py);
+    char py[4096], script[4096];
+    wt_python_path(py, sizeof py);
+    if (wt_data_path("scripts/dxf_points.py", script, sizeof script)) {
+        ferr(err, errlen, "%s: the DXF converter %s is missing", path, script);
         return NULL;
     }
     char errpath[] = "/tmp/weldtrack-dxf-XXXXXX";
@@ -1111,8 +1106,16 @@ char *wt_points_dxf_csv(const char *path, const char *entity, char *err, size_t 
         dup2(efd, 2);
         close(pfd[0]);
         close(pfd[1]);
-        if (entity) execl(py, py, script, path, "--entity", entity, (char *)NULL);
-        else execl(py, py, script, path, (char *)NULL);
+        const char *av[8];
+        int k = 0;
+        av[k++] = py;
+        av[k++] = script;
+        av[k++] = path;
+        if (entity) { av[k++] = "--entity"; av[k++] = entity; }
+        if (step) { av[k++] = "--step"; av[k++] = step; }
+        av[k] = NULL;
+        execvp(py, (char *const *)av);
+        fprintf(stderr, "dxf: cannot run %s: %s (run `make deps`, or set WELDTRACK_PYTHON)\n", py, strerror(errno));
         _exit(127);
     }
     close(pfd[1]);
@@ -1160,7 +1163,7 @@ int wt_points_build(const char *path, const wt_points_opts *o, wt_points_fit **o
 {
     *out = NULL;
     const int dxf = has_suffix(path, ".dxf");
-    char *text = dxf ? wt_points_dxf_csv(path, o->entity, err, errlen) : read_all(path, err, errlen);
+    char *text = dxf ? wt_points_dxf_csv(path, o->entity, NULL, err, errlen) : read_all(path, err, errlen);
     if (!text) return -1;
     char where[600];
     snprintf(where, sizeof where, dxf ? "%s (converted)" : "%s", path);

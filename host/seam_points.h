@@ -113,6 +113,11 @@ void wt_points_describe(const wt_points_fit *f, char *buf, size_t len);
 
 void wt_points_free(wt_points_fit *f);
 
+/* The CSV the DXF converter prints for `path` (scripts/dxf_points.py, ezdxf
+ * in the project's Python): entity NULL = every entity, step NULL = 1 mm.
+ * malloc'd text, or NULL with the converter's message in err. */
+char *wt_points_dxf_csv(const char *path, const char *entity, const char *step, char *err, size_t errlen);
+
 /* A 6-axis job on a seam whose pieces meet at corners (corner=split, or
  * PASSES): the torch pose at each piece end and the next piece's start must
  * agree within 1° — the controller stops there but does not turn the torch in

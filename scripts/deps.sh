@@ -22,6 +22,9 @@ libglib2.0-0
 can-utils iproute2 kmod
 qemu-system-x86 linux-image-amd64 busybox-static
 valgrind
+liburdfdom-dev libtomlplusplus-dev libinih-dev
+libkdl-parser-dev
+chromium
 "
 
 missing_apt() {
@@ -34,7 +37,7 @@ missing_apt() {
 venv_ok() {
   [ -x "$VENV/bin/python" ] || return 1
   [ -f "$VENV/.requirements" ] && cmp -s "$VENV/.requirements" scripts/requirements.txt || return 1
-  "$VENV/bin/python" -c 'import lcm, cantools, matplotlib, numpy' 2>/dev/null || return 1
+  "$VENV/bin/python" -c 'import lcm, cantools, matplotlib, numpy, ezdxf' 2>/dev/null || return 1
   [ -x "$VENV/bin/lcm-gen" ] && [ -x "$VENV/bin/vng" ] || return 1
 }
 
