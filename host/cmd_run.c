@@ -9,7 +9,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cad_cli.h"
 #include "cli.h"
+#include "jobfile.h"
 #include "hal_sim.h"
 #include "job.h"
 #include "json.h"
@@ -19,10 +21,13 @@
 #include "wt_kin.h"
 #include "wt_linalg.h"
 
+static int cmd_run_args(int argc, char **argv);
+
 static void help(FILE *f)
 {
     fprintf(f,
             "usage: weldtrack run (--robot NAME | --robot-file F) (--seam SPEC | --seam-file F)\n"
+            "                     [--job F.toml|F.ini] [--accel A] [--jerk J] [--overlap M]\n"
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
@@ -33,6 +38,10 @@ static void help(FILE *f)
             "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
             "                     the seam is placed at the robot file's work_origin\n"
             "  --speed V          travel speed, m/s (default 0.01)\n"
+            "  --accel A, --jerk J  the ramps' bounds, m/s² (default 0.1) and m/s³ (default 1)\n"
+            "  --overlap M        weld a closed seam past its start by M m\n"
+            "  --job F            the job from a file (TOML or INI: robot, seam, placement, torch, weave,\n"
+            "                     travel, run); options given here override it (docs/run.md, \"Job files\")\n"
             "  --torch ...        work and travel angles in degrees (default: the seam kind's)\n"
             "  --weave SPEC       weaving across the seam (zigzag|sine|circle|trapezoid ...)\n"
             "  --transport T      inproc (default): controller and simulator in this process;\n"
@@ -49,7 +58,8 @@ static void help(FILE *f)
             "                     processes' statistics and the supervisor's bus.txt in DIR\n"
             "  --can-inject SPEC  can: a bus fault the simulator injects (weldtrack sim --help: --inject)\n"
             "  --duration T       stop the weld after T s of simulated time (default: the whole seam)\n"
-            "  --out DIR          write DIR/run.csv (every cycle), DIR/run.lcmlog and PNG plots\n"
+            "  --out DIR          write DIR/run.csv (every cycle), run.json, run.lcmlog, PNG plots and\n"
+            "                     report.html (docs/run.md, \"Plots and report\")\n"
             "  --log FILE         write an LCM log (lcm-logplayer replays it); over LCM: every\n"
             "                     message on the bus, as lcm-logger records it\n"
             "  --model-ee-mass X  off: leave the torch mass out of the controller's model (the\n"
@@ -73,6 +83,12 @@ static void help(FILE *f)
 
 int cmd_run(int argc, char **argv)
 {
+    if (cad_has_opt(argc, argv, "--job")) return wt_jobfile_run(argc, argv, cmd_run_args); /* cad: host/jobfile.c */
+    return cmd_run_args(argc, argv);
+}
+
+static int cmd_run_args(int argc, char **argv)
+{
     wt_run_opts o;
     wt_run_opts_default(&o);
     const char *injects[WT_RUN_MAX_INJECT];
@@ -87,7 +103,7 @@ int cmd_run(int argc, char **argv)
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
                                                   "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
-                                                  "--can-inject", NULL };
+                                                  "--can-inject", "--accel", "--jerk", "--overlap", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -152,6 +168,15 @@ int cmd_run(int argc, char **argv)
             } else if (!strcmp(a, "--start-tol-rad")) {
                 if (!(x > 0 && x <= 1)) { cli_err("run", "--start-tol-rad %g: must be in (0, 1] rad", x); return WT_EXIT_USAGE; }
                 o.start_tol_rad = x;
+            } else if (!strcmp(a, "--accel") || !strcmp(a, "--jerk") || !strcmp(a, "--overlap")) { /* cad: the ramps */
+                const int ov = a[2] == 'o';
+                if (!(ov ? (x >= 0 && x <= 1) : (x > 0 && x <= (a[2] == 'a' ? 100 : 10000)))) {
+                    cli_err("run", "%s %g: must be in %s", a, x, ov ? "[0, 1] m" : a[2] == 'a' ? "(0, 100] m/s²" : "(0, 10000] m/s³");
+                    return WT_EXIT_USAGE;
+                }
+                if (a[2] == 'a') o.job.accel_m_s2 = x;
+                else if (a[2] == 'j') o.job.jerk_m_s3 = x;
+                else o.job.overlap_m = x;
             } else if (!strcmp(a, "--rate")) {
                 if (!(x >= 100 && x <= 10000)) { cli_err("run", "--rate %g: must be in [100, 10000] Hz", x); return WT_EXIT_USAGE; }
                 o.rate_hz = x;
