@@ -1,5 +1,7 @@
 /* run.c — `weldtrack run` (run.h, docs/run.md). */
+#include "paths.h"
 #include "run.h"
+#include "run_report.h"
 
 #include <errno.h>
 #include <math.h>
@@ -359,7 +361,7 @@ int wt_run_write_outputs(const wt_run_log *L, const wt_robot_desc *d, const wt_r
     pid_t pid = fork();
     if (pid == 0) {
         char script[4096], csv[4096];
-        snprintf(script, sizeof script, "%s/scripts/plot_run.py", WT_SRC_DIR);
+        wt_data_path("scripts/plot_run.py", script, sizeof script); /* cad: installed or the source tree */
         snprintf(csv, sizeof csv, "%s/run.csv", o->out_dir);
         execl(py, py, script, csv, o->out_dir, (char *)NULL);
         _exit(127);
@@ -699,7 +701,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     }
     wt_run_summarise(r, &hj, &L, 1.0 / o->rate_hz, &sum);
     wt_run_print(&sum, d, o, stdout);
-    const int out_bad = wt_run_write_outputs(&L, d, o);
+    int out_bad = wt_run_write_sidecar(&sum, d, o, &hj); /* cad: run.json for the plots and report */
+    out_bad |= wt_run_write_outputs(&L, d, o);
     free(L.v);
     wt_host_job_free(&hj);
     if (out_bad) return WT_EXIT_FAIL;
