@@ -65,5 +65,4 @@ ALL_TARGETS += $(LCM_TYPES_JAR) $(LCM_PY_STAMP)
 
 # ---- lcm-spy with every weldtrack type decodable
 spy: $(LCM_TYPES_JAR)
-	@echo "lcm-spy on $(LCM_URL) (types: $(LCM_TYPES_JAR))"
-	CLASSPATH="$(abspath $(LCM_TYPES_JAR))$${CLASSPATH:+:$$CLASSPATH}" $(VENV)/bin/lcm-spy --lcm-url='$(LCM_URL)'
+	@scripts/spy.sh $(VENV) "$(abspath $(LCM_TYPES_JAR))" '$(LCM_URL)' # cad: a message, not a stack trace, without a display
