@@ -233,6 +233,9 @@ int cmd_ctrl(int argc, char **argv)
     rc = WT_EXIT_USAGE;
     wt_ctl_cfg cfg;
     wt_ctlcfg_build(&c.ca, &cfg);
+    /* paced by the wall clock, the plant applies the outputs up to a period
+     * later than in lockstep: the encoder check allows for it (wt_ctl.h) */
+    if (!c.o.lockstep) cfg.enc_tol_delay = 1.0f;
     if (cli_load_robot("ctrl", c.name, c.file, d)) goto out_nojobs;
     if (wt_ctl_init(ctl, &d->robot, &cfg) != WT_OK) {
         cli_err("ctrl", "controller: invalid configuration for robot %s (every joint needs a motor and an encoder)", d->name);

@@ -52,10 +52,10 @@
  * Clocks (host/ctrl_backend.h): lockstep — now_ns advances one period per
  * cycle; wait_period waits until every joint has answered every voltage
  * command sent (a frame of any classification is an answer), then returns:
- * the longer of 100 ms of wall time from the command and 8 times the
- * plant's slowest recent answer (a decaying maximum), at most 2 s, so a slow
- * plant (an emulated guest on a loaded host) is not taken for a silent one; a timeout
- * returns -ETIMEDOUT after counting the
+ * the longer of 1 s of wall time from the command (a TCG guest on a loaded
+ * host stalls for 100 ms and more) and 8 times the plant's slowest recent
+ * answer (a decaying maximum), at most 2 s, so a slow plant is not taken for
+ * a silent one; a timeout returns -ETIMEDOUT after counting the
  * missing joints as NO_DATA, and if some answers came, forgives the rest (a
  * lost command must not stall every later exchange). Real time — now_ns is
  * CLOCK_MONOTONIC; wait_period sleeps to the next period boundary; a
@@ -87,7 +87,7 @@
 extern "C" {
 #endif
 
-#define HAL_CAN_LOCKSTEP_TIMEOUT_MS 100      /* lockstep: wall-clock wait for the plant's answer, at least ... */
+#define HAL_CAN_LOCKSTEP_TIMEOUT_MS 1000     /* lockstep: wall-clock wait for the plant's answer, at least ... */
 #define HAL_CAN_LOCKSTEP_TIMEOUT_MAX_MS 2000 /* ... and 8 x its slowest recent answer up to this */
 
 typedef struct {

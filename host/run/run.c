@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "outputs.h"
+#include "run_report.h"
 #include "sup.h"
 
 void wt_run_opts_default(wt_run_opts *o)
@@ -69,12 +70,23 @@ int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t
         }
     } else if (!strcmp(kind, "dropout")) {
         return parse_dropout(s, val, o, n_joints, err, errlen);
+    } else if (!strcmp(kind, "jump")) {
+        double jc[2];
+        if (cli_parse_vec(val, jc, 2, 2, NULL, why, sizeof why) || !(jc[0] == floor(jc[0]) && jc[0] >= 1 && jc[0] <= n_joints) ||
+            !(jc[1] == floor(jc[1]) && fabs(jc[1]) >= 1 && fabs(jc[1]) <= 1e9)) {
+            snprintf(err, errlen, "--inject jump=J,COUNTS: '%s': J a joint 1..%d, COUNTS a whole number of counts, 1 <= |COUNTS| <= 1e9",
+                     val, n_joints);
+            return -1;
+        }
+        o->kind = WT_INJ_JUMP;
+        o->v[0] = jc[0] - 1;
+        o->v[1] = jc[1];
     } else if (!strcmp(kind, "stop") && !val[0]) {
         o->kind = WT_INJ_STOP;
     } else if (!strcmp(kind, "quickstop") && !val[0]) {
         o->kind = WT_INJ_QUICK_STOP;
     } else {
-        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, stop, quickstop)",
+        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, jump=J,COUNTS, stop, quickstop)",
                  s, kind);
         return -1;
     }
@@ -149,7 +161,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     wt_sup_run(s);
     wt_run_summarise(r, hj, &s->log, 1.0 / o->rate_hz, &s->sum);
     wt_run_print(&s->sum, d, o, stdout);
-    const int out_bad = wt_run_write_outputs(&s->log, d, o);
+    int out_bad = wt_run_write_sidecar(&s->sum, d, o, hj); /* cad: run.json for the plots and report */
+    out_bad |= wt_run_write_outputs(&s->log, d, o);
     rc = out_bad ? WT_EXIT_FAIL : exit_code(&s->sum);
     wt_sup_free(s);
     free(s);

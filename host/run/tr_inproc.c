@@ -123,6 +123,8 @@ static int ip_inject(void *vt, const wt_inject *in)
         rc = wt_sim_set_encoder_dropout(t->sim, (uint32_t)in->v[0], 0);
     } else if (in->kind == WT_INJ_FREEZE) {
         rc = wt_sim_set_encoder_dropout(t->sim, (1u << t->r->n) - 1u, 1);
+    } else if (in->kind == WT_INJ_JUMP) {
+        rc = wt_sim_set_encoder_jump(t->sim, (int)in->v[0], (int64_t)in->v[1]);
     }
     if (rc < 0) {
         char msg[200];

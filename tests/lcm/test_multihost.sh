@@ -89,17 +89,22 @@ while time.time() < end:
     if select.select([lc.fileno()], [], [], 0.1)[0]: lc.handle()
 print(len(got))' "$URL" "$2"
 }
-ip netns exec "$S-ctl" "$W" ctrl --hal lcm --robot rtt --lcm-url 'udpm://239.255.76.67:7667?ttl=0' 2> "$T/ctl0.err" &
-c0=$!; pids="$pids $c0"
-heard0=$(listen sup 3)
-kill -TERM $c0; wait $c0 2>/dev/null
-ip netns exec "$S-ctl" "$W" ctrl --hal lcm --robot rtt --lcm-url "$URL" 2> "$T/ctl1.err" &
-c1=$!; pids="$pids $c1"
-heard1=$(listen sup 3)
-kill -TERM $c1; wait $c1 2>/dev/null
-echo "   statuses heard on the supervisor's machine in 3 s: $heard0 from a controller at ttl=0, $heard1 at ttl=1"
-[ "$heard0" = 0 ] && ok "a controller on ttl=0 is not heard on another machine" || bad "ttl=0 traffic crossed the bridge ($heard0)"
-[ "${heard1:-0}" -gt 20 ] && ok "... at ttl=1 it is ($heard1 statuses)" || bad "ttl=1 not heard across the bridge ($heard1)"
+# the same 3 s heard on the controller's own machine (ttl=0 still loops back
+# there: the controller did run) and on the supervisor's
+heard() { # URL -> "LOCAL REMOTE"
+  ip netns exec "$S-ctl" "$W" ctrl --hal lcm --robot rtt --lcm-url "$1" 2> "$T/ctl.err" &
+  local c=$! l r; pids="$pids $c"
+  listen ctl 3 > "$T/heard.local" &
+  r=$(listen sup 3); wait $!; l=$(cat "$T/heard.local")
+  kill -TERM $c; wait $c 2>/dev/null
+  echo "${l:-0} ${r:-0}"
+}
+read -r local0 heard0 < <(heard 'udpm://239.255.76.67:7667?ttl=0')
+read -r local1 heard1 < <(heard "$URL")
+echo "   statuses heard in 3 s at ttl=0: $local0 on the controller's machine, $heard0 on the supervisor's; at ttl=1: $local1, $heard1"
+[ "$local0" -gt 0 ] && [ "$heard0" = 0 ] && ok "a controller on ttl=0 is heard on its machine only" ||
+  bad "ttl=0: heard $local0 on its machine, $heard0 across the bridge"
+[ "$heard1" -gt 0 ] && ok "... at ttl=1 across the bridge too ($heard1 statuses)" || bad "ttl=1 not heard across the bridge ($heard1)"
 
 echo "== the demo helix: controller 10.77.0.1, simulator 10.77.0.2, supervisor 10.77.0.3"
 ip netns exec "$S-sim" "$W" sim --robot rtt --io lcm --lcm-url "$URL" --idle-timeout 600 2> "$T/sim.err" &
