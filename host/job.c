@@ -188,11 +188,88 @@ int wt_host_job_encode(const wt_host_job *hj, uint8_t *buf, size_t cap, char *er
     m.has_place = 1;
     m.job = hj->job;
     m.job.seam = NULL;
+    const wt_points_fit *f = hj->spec.points;
+    if (f) { /* sampled: the fitted table, not the file's name */
+        if (f->nspans > WT_JOBMSG_POINTS_MAX_SPANS) {
+            snprintf(err, errlen, "the points seam has %u spans: a job message carries at most %d (a larger fit_tol= "
+                                  "needs fewer)", f->nspans, WT_JOBMSG_POINTS_MAX_SPANS);
+            return -1;
+        }
+        wt_jobmsg_points *q = &m.points;
+        m.has_points = 1;
+        q->nspans = f->nspans;
+        q->nseg = f->nseg;
+        memcpy(q->seg_span0, f->seg_span0, sizeof q->seg_span0);
+        q->outward = (uint8_t)f->outward;
+        q->planar = (uint8_t)f->planar;
+        for (int i = 0; i < 3; ++i) {
+            q->normal[i] = (float)f->normal[i];
+            q->plane_n[i] = (float)f->plane_n[i];
+        }
+        q->spans = f->spans32;
+    }
     const int n = wt_jobmsg_encode(&m, buf, cap);
     if (n < 0)
         snprintf(err, errlen, "the job does not fit a job message (%s)",
                  n == -ENOSPC ? "too long" : m.seam_len > (size_t)WT_JOBMSG_SEAM_MAX ? "the seam text is over 64 KiB" : "invalid");
     return n < 0 ? -1 : n;
+}
+
+/* A `points` seam as the message carries it: the fitted table (owned by the
+ * spec, as a parsed one's), the torch of the TORCH section. */
+static int spec_from_points(wt_seamspec *sp, const wt_jobmsg *m, char *err, size_t errlen)
+{
+    memset(sp, 0, sizeof *sp);
+    const wt_jobmsg_points *q = &m->points;
+    wt_points_fit *f = calloc(1, sizeof *f);
+    if (f) {
+        f->spans32 = malloc(q->nspans * sizeof *f->spans32);
+        f->spans64 = malloc(q->nspans * sizeof *f->spans64);
+    }
+    if (!f || !f->spans32 || !f->spans64) {
+        wt_points_free(f);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    sp->points = f;
+    f->nspans = q->nspans;
+    f->nseg = q->nseg;
+    for (uint32_t k = 0; k < q->nseg; ++k) f->seg_span0[k] = q->seg_span0[k];
+    f->outward = q->outward;
+    f->planar = q->planar;
+    for (int i = 0; i < 3; ++i) {
+        f->normal[i] = q->normal[i];
+        f->plane_n[i] = q->plane_n[i];
+    }
+    for (uint32_t i = 0; i < q->nspans; ++i) {
+        wt_spline_span_f32 *a = &f->spans32[i];
+        wt_spline_span_f64 *b = &f->spans64[i];
+        wt_jobmsg_points_span(m, i, a);
+        for (int k = 0; k < 6; ++k) {
+            for (int d = 0; d < 3; ++d) b->c[k][d] = a->c[k][d];
+            for (int d = 0; d < 2; ++d) {
+                b->ang[k][d] = a->ang[k][d];
+                f->has_angles |= a->ang[k][d] != 0.0f;
+            }
+        }
+        b->s0_m = a->s0_m;
+        b->len_m = a->len_m;
+    }
+    f->length_m = (double)f->spans32[q->nspans - 1].s0_m + (double)f->spans32[q->nspans - 1].len_m;
+    f->n_rows = f->n_used = -1; /* not known here: the sender fitted it */
+    snprintf(f->source, sizeof f->source, "the job message (%u spans)", q->nspans);
+    if (wt_seam_def_default_f64(&sp->def, WT_SEAM_POINTS) != WT_OK) {
+        snprintf(err, errlen, "points: no default definition");
+        return -1;
+    }
+    wt_points_def(f, &sp->def, &sp->def32);
+    sp->def32.step_m = 0;
+    sp->torch32 = m->job.torch;
+    sp->torch.work_rad = m->job.torch.work_rad;
+    sp->torch.travel_rad = m->job.torch.travel_rad;
+    sp->torch.bisect = m->job.torch.bisect;
+    snprintf(sp->kind, sizeof sp->kind, "points");
+    return 0;
 }
 
 /* A refused job message's reason, one line. */
@@ -222,7 +299,8 @@ int wt_host_job_from_msg(wt_host_job *hj, const wt_robot_desc *rd, const uint8_t
     hj->spec_text = strndup(m.seam_text, m.seam_len);
     if (!hj->spec_text) { snprintf(err, errlen, "out of memory"); return -1; }
     char e2[600];
-    if (wt_seamspec_parse(hj->spec_text, NULL, &hj->spec, e2, sizeof e2)) {
+    if (m.has_points ? spec_from_points(&hj->spec, &m, e2, sizeof e2)
+                     : wt_seamspec_parse(hj->spec_text, NULL, &hj->spec, e2, sizeof e2)) {
         snprintf(err, errlen, "--seam: %s", e2);
         wt_host_job_free(hj);
         return -1;

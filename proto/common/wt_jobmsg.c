@@ -3,6 +3,7 @@
 #include "wt_jobmsg.h"
 
 #include <errno.h>
+#include <math.h>
 #include <string.h>
 
 /* ------------------------------------------------------------------ bytes */
@@ -206,7 +207,88 @@ static int place_dec(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *
     return rc;
 }
 
+/* POINTS: the header, seg_span0, then the spans' 32 floats each */
+#define PTS_HEAD 34u /* u32 nspans, u32 nseg, u8 outward, u8 planar, f32 normal[3], f32 plane_n[3] */
+
+static void put_f32s(uint8_t *p, const float *v, unsigned n)
+{
+    for (unsigned i = 0; i < n; ++i) {
+        uint32_t u;
+        memcpy(&u, &v[i], 4);
+        put32(p + 4u * i, u);
+    }
+}
+static int get_f32s(const uint8_t *p, float *v, unsigned n)
+{
+    int finite = 1;
+    for (unsigned i = 0; i < n; ++i) {
+        const uint32_t u = get32(p + 4u * i);
+        memcpy(&v[i], &u, 4);
+        finite &= (u & 0x7F800000u) != 0x7F800000u;
+    }
+    return finite;
+}
+
+_Static_assert(sizeof(wt_spline_span_f32) == WT_JOBMSG_SPAN_BYTES, "a span is 32 floats, in order");
+
+static int points_enc(const wt_jobmsg *m, uint8_t *p, size_t cap)
+{
+    const wt_jobmsg_points *q = &m->points;
+    if (!q->spans || q->nspans == 0 || q->nspans > WT_JOBMSG_POINTS_MAX_SPANS || q->nseg == 0 || q->nseg > WT_SEAM_MAX_SEG)
+        return -EINVAL;
+    const size_t n = PTS_HEAD + 4u * q->nseg + (size_t)WT_JOBMSG_SPAN_BYTES * q->nspans;
+    if (n > cap) return -ENOSPC;
+    put32(p, q->nspans);
+    put32(p + 4, q->nseg);
+    p[8] = q->outward;
+    p[9] = q->planar;
+    put_f32s(p + 10, q->normal, 3);
+    put_f32s(p + 22, q->plane_n, 3);
+    for (uint32_t k = 0; k < q->nseg; ++k) put32(p + PTS_HEAD + 4u * k, q->seg_span0[k]);
+    uint8_t *sp = p + PTS_HEAD + 4u * q->nseg;
+    for (uint32_t i = 0; i < q->nspans; ++i)
+        put_f32s(sp + (size_t)WT_JOBMSG_SPAN_BYTES * i, (const float *)(const void *)&q->spans[i], WT_JOBMSG_SPAN_BYTES / 4);
+    return (int)n;
+}
+
+static int points_dec(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    wt_jobmsg_points *q = &m->points;
+    if (n < PTS_HEAD) return err(e, -EBADMSG, "a field cut short", s->name, "nspans", 0);
+    q->nspans = get32(p);
+    q->nseg = get32(p + 4);
+    if (q->nspans == 0 || q->nspans > WT_JOBMSG_POINTS_MAX_SPANS)
+        return err(e, -ERANGE, "value out of range", s->name, "nspans", q->nspans);
+    if (q->nseg == 0 || q->nseg > WT_SEAM_MAX_SEG) return err(e, -ERANGE, "value out of range", s->name, "nseg", q->nseg);
+    if (n != PTS_HEAD + 4u * q->nseg + (size_t)WT_JOBMSG_SPAN_BYTES * q->nspans)
+        return err(e, -EBADMSG, "length disagrees with nspans and nseg", s->name, NULL, (double)n);
+    q->outward = p[8];
+    q->planar = p[9];
+    if (q->outward > 1 || q->planar > 1) return err(e, -ERANGE, "value out of range", s->name, q->outward > 1 ? "outward" : "planar", 2);
+    if (!get_f32s(p + 10, q->normal, 3) || !get_f32s(p + 22, q->plane_n, 3))
+        return err(e, -ERANGE, "value out of range", s->name, "normal", NAN);
+    for (uint32_t k = 0; k < q->nseg; ++k) {
+        q->seg_span0[k] = get32(p + PTS_HEAD + 4u * k);
+        if (k == 0 ? q->seg_span0[0] != 0 : q->seg_span0[k] <= q->seg_span0[k - 1] || q->seg_span0[k] >= q->nspans)
+            return err(e, -ERANGE, "value out of range", s->name, "seg_span0", q->seg_span0[k]);
+    }
+    q->wire = p + PTS_HEAD + 4u * q->nseg;
+    q->spans = NULL;
+    float v[WT_JOBMSG_SPAN_BYTES / 4];
+    for (uint32_t i = 0; i < q->nspans; ++i)
+        if (!get_f32s(q->wire + (size_t)WT_JOBMSG_SPAN_BYTES * i, v, WT_JOBMSG_SPAN_BYTES / 4))
+            return err(e, -ERANGE, "value out of range", s->name, "span", i);
+    m->has_points = 1;
+    return 0;
+}
+
+void wt_jobmsg_points_span(const wt_jobmsg *m, uint32_t i, wt_spline_span_f32 *out)
+{
+    get_f32s(m->points.wire + (size_t)WT_JOBMSG_SPAN_BYTES * i, (float *)(void *)out, WT_JOBMSG_SPAN_BYTES / 4);
+}
+
 static int place_present(const wt_jobmsg *m) { return m->has_place != 0; }
+static int points_present(const wt_jobmsg *m) { return m->has_points != 0; }
 static int force_present(const wt_jobmsg *m) { return m->job.force_mode != 0; }
 static int qstart_present(const wt_jobmsg *m) { return m->job.has_q_start != 0; }
 
@@ -219,13 +301,14 @@ static const section_t sections[] = {
     { WT_JOBSEC_WEAVE, "WEAVE", ROWS(weave_rows), NULL, NULL, rows_dec },
     { WT_JOBSEC_FORCE, "FORCE", ROWS(force_rows), force_present, NULL, rows_dec },
     { WT_JOBSEC_Q_START, "Q_START", ROWS(qstart_rows), qstart_present, NULL, rows_dec },
+    { WT_JOBSEC_POINTS, "POINTS", NULL, 0, points_present, points_enc, points_dec },
 };
 #define NSEC (sizeof sections / sizeof sections[0])
 /* sent as REQUIRED: every section but the start solution (a controller
  * without it solves cold at START) */
 static uint8_t sec_flags(const section_t *s) { return (uint8_t)(s->id == WT_JOBSEC_Q_START ? 0u : WT_JOBSEC_REQUIRED); }
 /* absent on decode: PLACE (the receiver places the seam), FORCE (no force
- * mode), Q_START (no start solution) */
+ * mode), Q_START (no start solution), POINTS (the seam text says it all) */
 static int sec_optional(const section_t *s) { return s->present != NULL; }
 
 const char *wt_jobsec_name(int id)
@@ -332,6 +415,7 @@ int wt_jobmsg_decode(const uint8_t *buf, size_t len, wt_jobmsg *m, wt_jobmsg_err
     }
     const int rc = absent_sections(seen, m, e);
     if (rc < 0) return rc;
+    if (m->has_points && !m->has_place) return err(e, -EBADMSG, "POINTS without PLACE", "POINTS", NULL, 0);
     m->place[15] = 1.0; /* row 3 of the placement */
     m->job.seam = NULL;
     return 0;

@@ -38,6 +38,14 @@
  *                   qd_band, delay_periods, band_ref; i8 dir; u8 model_ee,
  *                   coulomb_ref; f32 standoff_m, clearance_m
  *   7   Q_START     u8 has_q_start; f32 q_start[6]                            no
+ *   8   POINTS      the fitted table of a `points` seam (firmware/wt_spline.h):  with a points seam
+ *                   u32 nspans (1..WT_JOBMSG_POINTS_MAX_SPANS), u32 nseg
+ *                   (1..WT_SEAM_MAX_SEG), u8 outward, u8 planar, f32 normal[3],
+ *                   f32 plane_n[3], u32 seg_span0[nseg] (0, increasing, < nspans),
+ *                   then nspans spans of WT_JOBMSG_SPAN_BYTES: f32 c[6][3],
+ *                   ang[6][2], s0_m, len_m (the span's own layout, in order);
+ *                   every number finite (the seam's init checks the rest:
+ *                   contiguity, lengths). Needs PLACE.
  * A section with fields (3..7) is decoded by its row table in wt_jobmsg.c:
  * one row per field {type, offset in wt_job, min, max}; the decoder checks
  * every value (finite, within [min, max]) and refuses the job naming the
@@ -79,7 +87,9 @@ extern "C" {
 
 #define WT_JOBMSG_VERSION 1
 #define WT_JOBMSG_SEAM_MAX 65535   /* bytes of seam spec text (a seam file: at most 64 KiB) */
-#define WT_JOBMSG_MAX (WT_JOBMSG_SEAM_MAX + 1024) /* the longest message */
+#define WT_JOBMSG_SPAN_BYTES 128   /* one spline span on the wire: 32 f32 */
+#define WT_JOBMSG_POINTS_MAX_SPANS 500 /* a POINTS section within 64 KiB (a 0.63 m helix fits in 32) */
+#define WT_JOBMSG_MAX (2 * 65535 + 1024) /* the longest message: SEAM_SPEC, POINTS, the rest */
 
 typedef enum {
     WT_JOBSEC_SEAM_SPEC = 1,
@@ -88,10 +98,23 @@ typedef enum {
     WT_JOBSEC_TORCH = 4,
     WT_JOBSEC_WEAVE = 5,
     WT_JOBSEC_FORCE = 6,
-    WT_JOBSEC_Q_START = 7
+    WT_JOBSEC_Q_START = 7,
+    WT_JOBSEC_POINTS = 8
 } wt_jobsec;
 
 #define WT_JOBSEC_REQUIRED 0x01u
+
+/* A `points` seam's fitted table (POINTS). Encode reads the spans from
+ * `spans`; decode leaves it NULL and points `wire` at the spans as sent
+ * (into the message): wt_jobmsg_points_span() reads one out. */
+typedef struct {
+    uint32_t nspans, nseg;
+    uint32_t seg_span0[WT_SEAM_MAX_SEG];
+    uint8_t outward, planar;
+    float normal[3], plane_n[3];
+    const wt_spline_span_f32 *spans; /* encode: nspans spans */
+    const uint8_t *wire;             /* decode: nspans x WT_JOBMSG_SPAN_BYTES */
+} wt_jobmsg_points;
 
 /* A job as the message carries it. The seam text is not copied: after
  * decode it points into the message buffer (seam_len bytes, no NUL). */
@@ -100,6 +123,8 @@ typedef struct {
     size_t seam_len;
     double place[16];     /* world <- workpiece, row-major (row 3 = 0 0 0 1) ... */
     uint8_t has_place;    /* ... when 1 (the PLACE section); 0: the receiver places the seam */
+    uint8_t has_points;   /* 1: the seam is `points` (the text names it) */
+    wt_jobmsg_points points;
     wt_job job;           /* every field but .seam (decode sets it NULL) */
 } wt_jobmsg;
 
@@ -112,7 +137,8 @@ typedef struct {
 } wt_jobmsg_err;
 
 /* Encode m into buf (cap bytes). The number of bytes written (> 0), or
- * -EINVAL (NULL, an empty or too long seam text), -ENOSPC. */
+ * -EINVAL (NULL, an empty or too long seam text, a points table out of its
+ * bounds), -ENOSPC. */
 int wt_jobmsg_encode(const wt_jobmsg *m, uint8_t *buf, size_t cap);
 
 /* Decode and check len bytes. 0 with *m filled, or the error above with *e
@@ -123,6 +149,9 @@ int wt_jobmsg_decode(const uint8_t *buf, size_t len, wt_jobmsg *m, wt_jobmsg_err
  * (a receiver of segments learns how much is coming), or 0 if those bytes
  * are not a job message header. */
 uint32_t wt_jobmsg_peek_length(const uint8_t *buf, size_t len);
+
+/* Span i (< m->points.nspans) of a decoded POINTS section. O(1). */
+void wt_jobmsg_points_span(const wt_jobmsg *m, uint32_t i, wt_spline_span_f32 *out);
 
 /* CRC-32 (IEEE 802.3) of n bytes, chainable: crc = wt_crc32(crc, p, n),
  * starting from 0. */

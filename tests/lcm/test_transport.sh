@@ -204,5 +204,31 @@ done
   && ok "--out run.lcmlog is the live log (decodes, has TRACKING statuses)" || bad "--out run.lcmlog"
 no_leftovers "seam file"
 
+echo "== a points seam over LCM: the fitted table travels, not the file's name"
+# the seam file names its points relative to its own folder: a controller
+# that parsed the text (in its own working directory) would not find them
+mkdir -p "$T/pts"
+"$PY" -c '
+import math, sys
+with open(sys.argv[1], "w") as f:
+    for i in range(201):
+        ph = 4 * math.pi * i / 200
+        f.write("%.12f,%.12f,%.12f\n" % (0.05 * math.cos(ph), 0.02 / (2 * math.pi) * ph, 0.05 * math.sin(ph)))
+' "$T/pts/helix.csv"
+printf 'points file=helix.csv normal=outward\n' > "$T/pts/helix.seam"
+"$W" run --robot rtt --seam-file "$T/pts/helix.seam" --duration 3 --json --quiet > "$T/pts_in.json" 2> "$T/pts_in.err"
+(cd / && "$W" run --robot rtt --seam-file "$T/pts/helix.seam" --duration 3 --transport lcm --json --quiet) \
+  > "$T/pts.json" 2> "$T/pts.err"; rc=$?
+[ $rc -eq 0 ] && ok "points seam over LCM: exit 0" || bad "points seam over LCM: exit $rc: $(cat "$T/pts.err")"
+json_check "$T/pts.json" "d['status']=='stopped' and d['faults']==[] and d['weld_time_s'] > 2 and d['pos_err_max_m'] <= 0.3e-3" \
+  "points seam: welds within the in-process bounds (max <= 0.3 mm)"
+"$PY" - "$T/pts_in.json" "$T/pts.json" <<'PYEOF' && ok "points seam: the same seam as in process (length to 1e-9 m)" || bad "points seam: another seam over LCM"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("   length in process %.9f m, over LCM %.9f m; RMS %.4f / %.4f mm" % (a["length_m"], b["length_m"], 1e3 * a["pos_err_rms_m"], 1e3 * b["pos_err_rms_m"]))
+sys.exit(0 if abs(a["length_m"] - b["length_m"]) < 1e-9 else 1)
+PYEOF
+no_leftovers "points"
+
 echo "$((checks - fails)) passed, $fails failed"
 [ $fails -eq 0 ]

@@ -5,7 +5,10 @@
  * unknown required ones refused, a missing or repeated section, a section
  * beyond the end, truncation at every length), compatibility both ways (a
  * longer section from a newer sender, a shorter one from an older sender
- * gets the defaults), and buffers too small. */
+ * gets the defaults), and buffers too small. A `points` seam travels as
+ * its fitted table (POINTS): the table bit for bit, its counts and numbers
+ * checked; and a host job fitted from a file, encoded, the file deleted,
+ * decoded on the "controller's" side evaluates to the same seam. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -15,6 +18,13 @@
 #include <stdint.h>
 #include <string.h>
 
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "job.h"
+#include "robotfile.h"
+#include "seam_points.h"
 #include "wt_jobmsg.h"
 
 static const char SEAM[] = "saddle R=0.1 r=0.05 angle=45";
@@ -331,6 +341,151 @@ static void test_encode_errors(void **state)
     assert_int_equal(wt_jobmsg_encode(NULL, buf, sizeof buf), -EINVAL);
 }
 
+/* A POINTS section of n spans, deterministic numbers. */
+static wt_spline_span_f32 SPANS[WT_JOBMSG_POINTS_MAX_SPANS + 1];
+static void sample_points(wt_jobmsg *m, uint32_t n)
+{
+    sample(m);
+    m->has_points = 1;
+    wt_jobmsg_points *q = &m->points;
+    q->nspans = n;
+    q->nseg = n >= 3 ? 3 : 1;
+    q->seg_span0[0] = 0;
+    if (q->nseg == 3) { q->seg_span0[1] = 1; q->seg_span0[2] = n - 1; }
+    q->outward = 1;
+    q->planar = 0;
+    q->normal[2] = 1.0f;
+    q->plane_n[1] = -1.0f;
+    for (uint32_t i = 0; i < n; ++i) {
+        float *f = (float *)(void *)&SPANS[i];
+        for (int k = 0; k < 32; ++k) f[k] = (float)(i + 1) * 0.001f + (float)k * 1e-5f;
+    }
+    q->spans = SPANS;
+}
+
+static void test_points_round_trip(void **state)
+{
+    (void)state;
+    static wt_jobmsg m, d;
+    static uint8_t buf[WT_JOBMSG_MAX];
+    for (uint32_t n = 1; n <= WT_JOBMSG_POINTS_MAX_SPANS; n += WT_JOBMSG_POINTS_MAX_SPANS - 1) {
+        sample_points(&m, n);
+        const int len = encode(&m, buf);
+        assert_true(find(buf, len, WT_JOBSEC_POINTS) > 0);
+        assert_int_equal(wt_jobmsg_decode(buf, (size_t)len, &d, NULL), 0);
+        assert_int_equal(d.has_points, 1);
+        assert_int_equal(d.points.nspans, n);
+        assert_int_equal(d.points.nseg, m.points.nseg);
+        assert_memory_equal(d.points.seg_span0, m.points.seg_span0, m.points.nseg * sizeof(uint32_t));
+        assert_int_equal(d.points.outward, 1);
+        assert_memory_equal(d.points.normal, m.points.normal, sizeof m.points.normal);
+        assert_memory_equal(d.points.plane_n, m.points.plane_n, sizeof m.points.plane_n);
+        for (uint32_t i = 0; i < n; ++i) {
+            wt_spline_span_f32 sp;
+            wt_jobmsg_points_span(&d, i, &sp);
+            assert_memory_equal(&sp, &SPANS[i], sizeof sp);
+        }
+    }
+    /* the largest fits the bound the header promises */
+    assert_true(encode(&m, buf) <= WT_JOBMSG_MAX);
+}
+
+static void test_points_refused(void **state)
+{
+    (void)state;
+    static wt_jobmsg m, d;
+    static uint8_t buf[WT_JOBMSG_MAX];
+    wt_jobmsg_err e;
+    sample_points(&m, 5);
+    /* encode: counts out of bounds */
+    m.points.nspans = WT_JOBMSG_POINTS_MAX_SPANS + 1;
+    assert_int_equal(wt_jobmsg_encode(&m, buf, sizeof buf), -EINVAL);
+    m.points.nspans = 5;
+    m.points.nseg = 0;
+    assert_int_equal(wt_jobmsg_encode(&m, buf, sizeof buf), -EINVAL);
+    m.points.nseg = 3;
+    const int n = encode(&m, buf);
+    const int at = find(buf, n, WT_JOBSEC_POINTS) + 4;
+    static uint8_t c[WT_JOBMSG_MAX];
+    /* nspans, nseg, seg_span0 (not 0 first, not increasing, beyond the table), a NaN span, a NaN normal */
+    const struct { int off; uint8_t v; const char *field; int rc; } bad[] = {
+        { 0, 0, "nspans", -ERANGE },         { 4, 0, "nseg", -ERANGE },     { 4, 64, "nseg", -ERANGE },
+        { 34, 1, "seg_span0", -ERANGE },     { 38, 0, "seg_span0", -ERANGE }, { 42, 5, "seg_span0", -ERANGE },
+        { 8, 2, "outward", -ERANGE },        { 13, 0xFF, "normal", -ERANGE },
+        { 34 + 12 + 128 * 2 + 3, 0x7F, "span", -ERANGE },
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+        memcpy(c, buf, (size_t)n);
+        c[at + bad[k].off] = bad[k].v;
+        if (bad[k].off == 13) c[at + 12] = 0xC0; /* the float's exponent all ones: NaN */
+        if (bad[k].field[0] == 's' && bad[k].field[1] == 'p') c[at + bad[k].off - 1] = 0xC0;
+        fix_crc(c, n);
+        memset(&e, 0, sizeof e);
+        assert_int_equal(wt_jobmsg_decode(c, (size_t)n, &d, &e), bad[k].rc);
+        assert_string_equal(e.section, "POINTS");
+        assert_string_equal(e.field, bad[k].field);
+    }
+    /* nspans that disagrees with the section's length */
+    memcpy(c, buf, (size_t)n);
+    c[at] = 4;
+    fix_crc(c, n);
+    assert_int_equal(wt_jobmsg_decode(c, (size_t)n, &d, &e), -EBADMSG);
+    /* POINTS needs PLACE */
+    m.has_place = 0;
+    const int n2 = encode(&m, buf);
+    assert_int_equal(wt_jobmsg_decode(buf, (size_t)n2, &d, &e), -EBADMSG);
+    assert_string_equal(e.what, "POINTS without PLACE");
+}
+
+/* A points seam fitted from a file on the sender; the receiver has only the
+ * message (the file is gone) and evaluates the same seam. */
+static void test_points_host_job(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/test_jobmsg_XXXXXX";
+    const int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    for (int i = 0; i <= 200; ++i) { /* a helix, R 0.05 m, pitch 0.02 m, two turns */
+        const double ph = 4.0 * M_PI * i / 200.0;
+        fprintf(f, "%.12f,%.12f,%.12f\n", 0.05 * cos(ph), 0.02 / (2 * M_PI) * ph, 0.05 * sin(ph));
+    }
+    fclose(f);
+    char spec[128], err[1200];
+    snprintf(spec, sizeof spec, "points file=%s normal=outward origin=0.4,0,0.3", path);
+    wt_robot_desc d;
+    assert_int_equal(wt_robot_preset("ur5", &d, err, sizeof err), 0);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = spec;
+    a.torch_spec = "work=10 travel=-5";
+    a.speed_m_s = 0.01;
+    static wt_host_job tx, rx;
+    assert_int_equal(wt_host_job_prepare(&tx, &d, &a, err, sizeof err), 0);
+    assert_non_null(tx.spec.points);
+    static uint8_t buf[WT_JOBMSG_MAX];
+    const int n = wt_host_job_encode(&tx, buf, sizeof buf, err, sizeof err);
+    assert_true(n > 0);
+    assert_true(find(buf, n, WT_JOBSEC_POINTS) > 0);
+    assert_int_equal(unlink(path), 0); /* the controller has no file */
+    assert_int_equal(wt_host_job_from_msg(&rx, &d, buf, (size_t)n, err, sizeof err), 0);
+    assert_string_equal(rx.spec.kind, "points");
+    assert_int_equal(rx.spec.def32.u.points.nspans, tx.spec.def32.u.points.nspans);
+    assert_true(rx.length_m == tx.length_m);
+    assert_true(rx.job.torch.work_rad == tx.job.torch.work_rad && rx.job.torch.travel_rad == tx.job.torch.travel_rad);
+    for (int k = 0; k <= 50; ++k) {
+        const float s = (float)(tx.length_m * k / 50.0);
+        wt_seam_point_f32 p, q;
+        assert_int_equal(wt_seam_eval_f32(&tx.seam, s, &p), WT_OK);
+        assert_int_equal(wt_seam_eval_f32(&rx.seam, s, &q), WT_OK);
+        assert_memory_equal(p.p_m, q.p_m, sizeof p.p_m); /* the same table, the same float arithmetic */
+        assert_memory_equal(p.t, q.t, sizeof p.t);
+        assert_memory_equal(p.ns, q.ns, sizeof p.ns);
+    }
+    wt_host_job_free(&tx);
+    wt_host_job_free(&rx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -338,7 +493,8 @@ int main(void)
         cmocka_unit_test(test_optional_sections_absent), cmocka_unit_test(test_every_bit_flip_refused),
         cmocka_unit_test(test_truncated_refused), cmocka_unit_test(test_ranges),
         cmocka_unit_test(test_framing),          cmocka_unit_test(test_compatibility),
-        cmocka_unit_test(test_encode_errors),
+        cmocka_unit_test(test_encode_errors),    cmocka_unit_test(test_points_round_trip),
+        cmocka_unit_test(test_points_refused),   cmocka_unit_test(test_points_host_job),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
