@@ -108,6 +108,23 @@ static int finish_job(wt_host_job *hj, char *err, size_t errlen)
     return 0;
 }
 
+/* Both ways in (arguments, a message): placed at rd's work_origin unless
+ * placed already, traced, finished; freed on failure. */
+static int place_trace_finish(wt_host_job *hj, const wt_robot_desc *rd, char *err, size_t errlen)
+{
+    wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
+    if (trace(hj, err, errlen)) {
+        wt_host_job_free(hj);
+        return -1;
+    }
+    hj->job.seam = &hj->seam;
+    if (finish_job(hj, err, errlen)) {
+        wt_host_job_free(hj);
+        return -1;
+    }
+    return 0;
+}
+
 /* The firmware job's fields from the command line's arguments. */
 static int job_fields(wt_host_job *hj, const wt_job_args *a, char *err, size_t errlen)
 {
@@ -165,17 +182,7 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
         wt_host_job_free(hj);
         return -1;
     }
-    wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
-    if (trace(hj, err, errlen)) {
-        wt_host_job_free(hj);
-        return -1;
-    }
-    hj->job.seam = &hj->seam;
-    if (finish_job(hj, err, errlen)) {
-        wt_host_job_free(hj);
-        return -1;
-    }
-    return 0;
+    return place_trace_finish(hj, rd, err, errlen);
 }
 
 int wt_host_job_encode(const wt_host_job *hj, uint8_t *buf, size_t cap, char *err, size_t errlen)
@@ -312,18 +319,8 @@ int wt_host_job_from_msg(wt_host_job *hj, const wt_robot_desc *rd, const uint8_t
         }
         hj->spec.has_placement = 1;
     }
-    wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
     hj->job = m.job;
-    if (trace(hj, err, errlen)) {
-        wt_host_job_free(hj);
-        return -1;
-    }
-    hj->job.seam = &hj->seam;
-    if (finish_job(hj, err, errlen)) {
-        wt_host_job_free(hj);
-        return -1;
-    }
-    return 0;
+    return place_trace_finish(hj, rd, err, errlen);
 }
 
 int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,

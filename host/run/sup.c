@@ -69,32 +69,36 @@ static void end(wt_sup *s, const char *status, const char *fmt, ...)
     }
 }
 
-void wt_sup_error(wt_sup *s, const char *fmt, ...)
+/* An end the transport reports, said on stderr too. */
+static void end_said(wt_sup *s, const char *status, const char *fmt, va_list ap) __attribute__((format(printf, 3, 0)));
+static void end_said(wt_sup *s, const char *status, const char *fmt, va_list ap)
 {
     char buf[sizeof s->sum.reason];
-    va_list ap;
-    va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
     cli_err("run", "%s", buf);
-    if (s->ended) {
+    if (s->ended && !strcmp(status, "error")) {
         /* a failure after the end (records, teardown): the run's result is unknown */
         s->sum.status = "error";
         snprintf(s->sum.reason, sizeof s->sum.reason, "%s", buf);
         return;
     }
-    end(s, "error", "%s", buf);
+    end(s, status, "%s", buf); /* nothing once ended */
+}
+
+void wt_sup_error(wt_sup *s, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    end_said(s, "error", fmt, ap);
+    va_end(ap);
 }
 
 void wt_sup_refused(wt_sup *s, const char *fmt, ...)
 {
-    char buf[sizeof s->sum.reason];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    end_said(s, "refused", fmt, ap);
     va_end(ap);
-    cli_err("run", "%s", buf);
-    end(s, "refused", "%s", buf);
 }
 
 void wt_sup_lost(wt_sup *s, wt_sup_who who, const char *text)
