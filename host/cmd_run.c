@@ -103,8 +103,20 @@ static int wants_json(int argc, char **argv)
 
 int cmd_run(int argc, char **argv)
 {
-    if (cad_has_opt(argc, argv, "--job")) return wt_jobfile_run(argc, argv, cmd_run_args); /* cad: host/jobfile.c */
-    return cmd_run_args(argc, argv);
+    if (!cad_has_opt(argc, argv, "--job")) return cmd_run_args(argc, argv);
+    /* cad: host/jobfile.c merges the file with the command line (the command line wins) */
+    int n;
+    char **v;
+    char err[1200];
+    if (wt_jobfile_argv(argc, argv, &n, &v, err, sizeof err)) {
+        wt_run_opts o;
+        wt_run_opts_default(&o);
+        o.json = wants_json(argc, argv);
+        return usage(NULL, &o, "%s", err); /* a bad job file is a refusal too: the JSON object with --json */
+    }
+    const int rc = cmd_run_args(n, v);
+    wt_jobfile_argv_free(n, v);
+    return rc;
 }
 
 static int cmd_run_args(int argc, char **argv)

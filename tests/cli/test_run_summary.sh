@@ -46,6 +46,11 @@ one_json unknownopt 2 --robot rtt --seam helix --bogus
 json_check "$tmp/unknownopt.json" "d['status']=='refused' and \"'--bogus'\" in d['reason']" "unknown option: refused, named"
 one_json badtransport 2 --robot rtt --seam helix --transport pigeon
 json_check "$tmp/badtransport.json" "d['status']=='refused' and 'inproc, lcm, can' in d['reason']" "unknown transport: the known ones listed"
+printf '[robot]\nname = "ur5"\n' > "$tmp/badkey.toml"
+one_json badjobfile 2 --job "$tmp/badkey.toml"
+json_check "$tmp/badjobfile.json" "d['status']=='refused' and 'badkey.toml:2' in d['reason'] and 'name' in d['reason']" "a bad job file: refused, FILE:LINE and the key named"
+one_json nojobfile 2 --job "$tmp/none.toml"
+json_check "$tmp/nojobfile.json" "d['status']=='refused' and 'none.toml' in d['reason']" "a missing job file: refused, named"
 one_json unreachable 1 --robot rtt --seam "$H origin=3,0,0" --quiet
 json_check "$tmp/unreachable.json" "d['status']=='refused' and 'unreachable: seam point s = 0.0000 m' in d['reason'] and abs(d['length_m']-0.6286)<1e-3 and d['pos_err_rms_m'] is None" "unreachable: refused, the point named, the length known, errors null"
 one_json noforce 2 --robot rtt --seam "curve" --force 40
