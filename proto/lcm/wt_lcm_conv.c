@@ -106,7 +106,7 @@ void wt_lcm_from_status(const wt_ctl_status *st, int has_orientation, int64_t ut
     o->cmd_rejected = st->cmd_rejected;
 }
 
-static void rotvec(const double R[9], double r[3])
+static void rotvec_of_R(const double R[9], double r[3])
 {
     double T[16] = { 0 };
     for (int a = 0; a < 3; ++a)
@@ -131,8 +131,8 @@ void wt_lcm_from_telemetry(const wt_ctl_telemetry *tm, int n, int has_orientatio
     for (int i = 0; i < 9; ++i) Rd[i] = tm->R_des[i];
     const int have_R = fabs(Rd[0]) + fabs(Rd[4]) + fabs(Rd[8]) + fabs(Rd[1]) + fabs(Rd[3]) > 0;
     double rd[3] = { 0, 0, 0 }, ra[3] = { 0, 0, 0 }, re[3] = { 0, 0, 0 };
-    if (have_R) rotvec(Rd, rd);
-    if (R_act) rotvec(R_act, ra);
+    if (have_R) rotvec_of_R(Rd, rd);
+    if (R_act) rotvec_of_R(R_act, ra);
     if (have_R && R_act && has_orientation) {
         /* rotation vector of R_desᵀ·R_act */
         double E[9];
@@ -142,7 +142,7 @@ void wt_lcm_from_telemetry(const wt_ctl_telemetry *tm, int n, int has_orientatio
                 for (int k = 0; k < 3; ++k) s += Rd[3 * k + a] * R_act[3 * k + b];
                 E[3 * a + b] = s;
             }
-        rotvec(E, re);
+        rotvec_of_R(E, re);
     }
     for (int k = 0; k < 3; ++k) {
         o->pos_des_m[k] = fin(tm->p_des_m[k]);
