@@ -570,7 +570,7 @@ static void judge_job(hal_can_ctx *c)
 static int op_wait(void *vc)
 {
     hal_can_ctx *c = vc;
-    if (c->job_pending) judge_job(c);
+    if (c->job_pending && !c->jobrx.ack_due) judge_job(c); /* after its "all in" JobAck: no resend meanwhile */
     if (c->lockstep) {
         c->t_ns += c->period_ns;
         const uint64_t deadline = c->sent_ns + lockstep_timeout_ns(c);

@@ -30,6 +30,9 @@ int wt_canjob_tx_poll(wt_canjob_tx *t, uint64_t now_ns, wt_canmsg_jobdata *out)
     if (t->acked < t->nseg && now_ns - t->last_progress_ns >= WT_CANJOB_RESEND_NS) {
         t->next = t->acked; /* silence: a segment or the acknowledgement was lost */
         t->last_progress_ns = now_ns;
+    } else if (t->acked >= t->nseg && now_ns - t->last_progress_ns >= WT_CANJOB_VERDICT_WAIT_NS) {
+        t->next = (uint16_t)(t->nseg - 1); /* all in, no verdict yet: the last segment again asks for it */
+        t->last_progress_ns = now_ns;
     }
     if (t->next >= t->nseg || t->next >= t->acked + WT_CANJOB_WINDOW) return 0;
     memset(out, 0, sizeof *out);
@@ -128,6 +131,7 @@ int wt_canjob_rx_segment(wt_canjob_rx *r, const wt_canmsg_jobdata *s, uint64_t n
     }
     if (r->total && r->have >= r->total) {
         r->complete = 1;
+        r->ack_due = 1; /* "all in" (RECEIVING, next = every segment) while it is judged: no resend */
         return 1;
     }
     return 0;
@@ -142,8 +146,8 @@ void wt_canjob_rx_verdict(wt_canjob_rx *r, uint8_t status)
 
 int wt_canjob_rx_ack(wt_canjob_rx *r, uint64_t now_ns, wt_canmsg_joback *out)
 {
-    if (!r->active || r->complete) return 0; /* a complete job is being judged */
-    const int idle = r->status == WT_CANJOB_RECEIVING && now_ns - r->last_ack_ns >= WT_CANJOB_ACK_IDLE_NS;
+    if (!r->active || (r->complete && !r->ack_due)) return 0; /* a complete job is being judged */
+    const int idle = r->status == WT_CANJOB_RECEIVING && !r->complete && now_ns - r->last_ack_ns >= WT_CANJOB_ACK_IDLE_NS;
     if (!r->ack_due && !idle) return 0;
     if (r->last_ack_ns && now_ns - r->last_ack_ns < WT_CANJOB_ACK_GAP_NS) return 0;
     memset(out, 0, sizeof *out);

@@ -10,9 +10,12 @@
  *     last acknowledged)                           segment dropped, JobAck(next
  *                                            ◀─    expected) at once; every 8 and
  *   JobAck(next k < sent): resume at k             every 100 ms: JobAck(progress)
- *   no progress for WT_CANJOB_RESEND_NS:           complete: the job's CRC-32 and
- *     resume at the last acknowledged               content checked, prepared
- *                                            ◀─    JobAck(READY | refusal)
+ *   no progress for WT_CANJOB_RESEND_NS:     ◀─    complete: JobAck(next = all) at once,
+ *     resume at the last acknowledged              then the job's CRC-32 and content
+ *   all acknowledged: nothing resent while         checked, the job prepared (this
+ *     it is judged; no verdict for                 takes long)
+ *     WT_CANJOB_VERDICT_WAIT_NS: the last    ◀─    JobAck(READY | refusal); a segment
+ *     segment again (asks for the verdict)         after the verdict: the verdict again
  *   READY: START JobId runs it.
  *
  * Resumable: a lost, corrupted (E2E: dropped) or duplicated segment costs a
@@ -47,6 +50,7 @@ extern "C" {
 #define WT_CANJOB_ACK_IDLE_NS 100000000ull  /* ... and every 100 ms while receiving */
 #define WT_CANJOB_WINDOW 16u                /* segments the sender runs ahead of the last acknowledged */
 #define WT_CANJOB_RESEND_NS 300000000ull    /* no progress for this long: resend from the last acknowledged */
+#define WT_CANJOB_VERDICT_WAIT_NS 2000000000ull /* all acknowledged, no verdict for this long: ask again */
 
 /* ---------------------------------------------------------------- sender */
 typedef struct {

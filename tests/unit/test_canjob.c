@@ -27,6 +27,8 @@ typedef struct {
     uint64_t acks_dead_until_ns; /* every JobAck lost before this */
     int dup_every;        /* send every k-th segment twice */
     int corrupt_byte;     /* flip a bit of this message byte before sending (the job CRC must catch it) */
+    uint64_t judge_ns;    /* the controller takes this long to judge a complete message (0: at once) */
+    int lose_verdict;     /* lose the first verdict JobAck */
 } channel;
 
 typedef struct {
@@ -36,7 +38,8 @@ typedef struct {
     wt_e2e_tx e_seg, e_ack;
     wt_e2e_rx r_seg, r_ack;
     uint64_t now;
-    uint32_t seg_frames, ack_frames, judged;
+    uint32_t seg_frames, ack_frames, judged, verdicts_lost;
+    uint64_t complete_ns;
     uint64_t first_ns, last_gap_ns;
 } link_t;
 
@@ -63,7 +66,7 @@ static void deliver_segment(link_t *L, const wt_canmsg_jobdata *seg)
     assert_int_equal(wt_canmsg_jobdata_decode(&L->bus, &f, &got), 0);
     if (wt_canjob_rx_segment(&L->rx, &got, L->now)) {
         ++L->judged;
-        wt_canjob_rx_verdict(&L->rx, verdict(&L->rx));
+        L->complete_ns = L->now;
     }
 }
 
@@ -109,8 +112,12 @@ static void run(link_t *L, const uint8_t *msg, size_t len, int fd, const channel
         wt_canmsg_joback a;
         if (wt_canjob_rx_ack(&L->rx, L->now, &a)) {
             ++L->ack_frames;
-            if (L->now >= ch->acks_dead_until_ns && !lost(&g, ch->p_ack)) deliver_ack(L, &a);
+            const int verdict_lost = a.status != WT_CANJOB_RECEIVING && ch->lose_verdict && !L->verdicts_lost++;
+            if (L->now >= ch->acks_dead_until_ns && !lost(&g, ch->p_ack) && !verdict_lost) deliver_ack(L, &a);
         }
+        /* the controller judges a complete message outside its cycle, after its "all in" JobAck */
+        if (L->rx.complete && !L->rx.ack_due && L->now >= L->complete_ns + ch->judge_ns)
+            wt_canjob_rx_verdict(&L->rx, verdict(&L->rx));
     }
 }
 
@@ -132,7 +139,7 @@ static int make_msg(uint8_t *buf, size_t n)
     return len;
 }
 
-static const channel CLEAN = { { 0 }, 0, 0, 0, 0, 0, 0, -1 };
+static const channel CLEAN = { { 0 }, 0, 0, 0, 0, 0, 0, -1, 0, 0 };
 
 static void expect_ready(const link_t *L, const uint8_t *msg, int len)
 {
@@ -206,6 +213,37 @@ static void test_periodic_and_random_loss(void **state)
         ch.p_ack = 0.2;
         run(&L, msg, (size_t)len, (int)(seed & 1), &ch, seed, 300);
         expect_ready(&L, msg, len);
+    }
+}
+
+/* Preparing a job takes long (tracing, the reach check: seconds in an
+ * emulated guest): the sender, told "all in", resends nothing meanwhile —
+ * no segment 0 that would restart the transfer and a second preparation;
+ * a lost verdict is asked for again and repeated. */
+static void test_slow_verdict(void **state)
+{
+    (void)state;
+    static uint8_t msg[WT_JOBMSG_MAX];
+    static link_t L;
+    const int len = make_msg(msg, 250);
+    for (int fd = 0; fd <= 1; ++fd) {
+        channel ch = CLEAN;
+        ch.judge_ns = 1500 * MS; /* five resend timeouts */
+        run(&L, msg, (size_t)len, fd, &ch, 7, 60);
+        expect_ready(&L, msg, len);
+        assert_int_equal(L.judged, 1);       /* prepared once */
+        assert_int_equal(L.tx.resent, 0);    /* nothing sent twice */
+        assert_int_equal(L.seg_frames, L.tx.nseg);
+        ch.judge_ns = 3000 * MS;             /* longer than the sender's patience: it asks once */
+        ch.lose_verdict = 1;                 /* and the first verdict is lost */
+        run(&L, msg, (size_t)len, fd, &ch, 8, 60);
+        expect_ready(&L, msg, len);
+        assert_int_equal(L.judged, 1);
+        assert_true(L.tx.resent >= 1 && L.tx.resent <= 3);
+        const double t = (double)(L.now - 1000 * MS) * 1e-9;
+        print_message("slow verdict (%s): %u segments, a lost verdict asked for again, READY after %.2f s\n",
+                      fd ? "FD" : "classic", L.tx.nseg, t);
+        assert_true(t < 3.0 + 2 * (double)WT_CANJOB_VERDICT_WAIT_NS * 1e-9 + (double)L.tx.nseg * 0.010);
     }
 }
 
@@ -287,7 +325,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lossless),         cmocka_unit_test(test_lost_segment_resumes),
         cmocka_unit_test(test_lost_acks),        cmocka_unit_test(test_periodic_and_random_loss),
-        cmocka_unit_test(test_duplicates),       cmocka_unit_test(test_corrupted_refused),
+        cmocka_unit_test(test_duplicates), cmocka_unit_test(test_slow_verdict),       cmocka_unit_test(test_corrupted_refused),
         cmocka_unit_test(test_restart_and_too_long),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
