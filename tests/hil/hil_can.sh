@@ -9,7 +9,10 @@ B=${1:?usage: hil_can.sh BUILD}
 cd "$(dirname "$0")/../.."
 out=$B/hil-out
 rm -rf "$out" && mkdir -p "$out"
-WT_VCAN_OUT=$out scripts/vcan-run.sh tests/hil/hil_suite.sh "$B"
+# the suite's runs take 5-15 minutes in a TCG guest on a loaded 2-core host
+# (the lockstep helix alone 100-310 s, the ur5 saddle 200-450 s): a longer
+# guard than vcan-run's 600 s default
+WT_VCAN_OUT=$out WT_VCAN_TIMEOUT=${WT_VCAN_TIMEOUT:-1500} scripts/vcan-run.sh tests/hil/hil_suite.sh "$B"
 rc=$?
 if [ $rc -ne 0 ]; then
   echo "hil-can: the suite on the bus failed (exit $rc)"

@@ -94,7 +94,7 @@ def check_saddle(out):
         log = open(os.path.join(out, "saddle", "ctrl.log")).read()
     except OSError:
         pass
-    check("saddle, 0.3197 m at 10.0 mm/s, torch work 45.0 deg travel 0.0 deg, weave sine 1.00 mm 0.50 Hz" in log,
+    check("saddle, 0.3197 m at 10.0 mm/s, torch work 45.0 deg travel 0.0 deg, weave sine 1.00 mm 1.00 Hz" in log,
           "saddle: the controller received the whole job (seam, speed, torch angles, weave) over the bus",
           next((l for l in log.splitlines() if "job slot" in l), "no job line in ctrl.log"))
     check(bus.get("job_status") == "READY", "saddle: the job transfer acknowledged READY",

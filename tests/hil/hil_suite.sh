@@ -7,9 +7,9 @@
 # afterwards (Python is slow in an emulated guest). This script only fails
 # when a run could not be made at all.
 #
-#   saddle     the demo's ur5 saddle (R 0.1, r 0.05, 90 deg, torch at 45 deg) with a
-#              1 mm sine weave over CAN FD, the job sent over the bus: natively
-#              the whole seam, in the VM its first ${WT_HIL_SADDLE_S:-12} s
+#   saddle     (last) the demo's ur5 saddle (R 0.1, r 0.05, 90 deg, torch at 45 deg)
+#              with a 1 mm 1 Hz sine weave over CAN FD, the job sent over the bus:
+#              natively the whole seam, in the VM its first ${WT_HIL_SADDLE_S:-9} s
 #   lockstep   the demo helix (rtt, R 0.05 m, pitch 0.01 m, 2 turns, 10 mm/s):
 #              natively the whole seam; in the VM its first
 #              ${WT_HIL_LOCKSTEP_S:-10} s (the TCG guest runs the simulator at
@@ -63,19 +63,6 @@ else
   run lockstep
 fi
 
-echo "== lockstep: the demo's ur5 saddle, torch at 45 deg, with a weave, over CAN FD (the whole job sent over the bus)"
-S=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --weave "sine amp=0.001 freq=0.5" --speed 0.01
-   --can-if "$WT_CANFD_IF")
-if [ "$WT_VCAN_PATH" = vm ] && [ "${WT_HIL_FULL:-0}" != 1 ]; then
-  SS=${WT_HIL_SADDLE_S:-12}
-  echo "   (VM path: the first $SS s, the approach and 6 s of weld; WT_HIL_FULL=1 for all of it)"
-  echo "$SS" > "$O/saddle_duration.txt"
-  run_job saddle "${S[@]}" --duration "$SS"
-else
-  echo "full" > "$O/saddle_duration.txt"
-  run_job saddle "${S[@]}"
-fi
-
 echo "== timer probe (1 ms clock_nanosleep wake-ups) on this platform"
 "$B/tests/can/cpubench" > "$O/cpubench.txt" || { echo "   cpubench failed"; bad=1; }
 cat "$O/cpubench.txt" | sed 's/^/   /'
@@ -109,6 +96,20 @@ run krow --duration 3 --can-inject flip,joint=2,at=1.0,count=4
 run silent --duration 3 --can-inject silent,at=1.0
 run busoff --duration 3 --can-inject busoff,at=1.0
 run passive --duration 3 --can-inject passive,at=1.0
+
+echo "== lockstep: the demo's ur5 saddle, torch at 45 deg, with a weave, over CAN FD (the whole job sent over the bus)"
+# last: the longest run (6 joints on FD; in a TCG guest about 0.02x real time)
+SADDLE=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --weave "sine amp=0.001 freq=1" --speed 0.01
+   --can-if "$WT_CANFD_IF")
+if [ "$WT_VCAN_PATH" = vm ] && [ "${WT_HIL_FULL:-0}" != 1 ]; then
+  SS=${WT_HIL_SADDLE_S:-9}
+  echo "   (VM path: the first $SS s, the approach and 3 s of weld, 3 weave periods; WT_HIL_FULL=1 for all of it)"
+  echo "$SS" > "$O/saddle_duration.txt"
+  run_job saddle "${SADDLE[@]}" --duration "$SS"
+else
+  echo "full" > "$O/saddle_duration.txt"
+  run_job saddle "${SADDLE[@]}"
+fi
 
 [ $bad -eq 0 ] && echo "hil suite: all runs made ($WT_VCAN_PATH)" || echo "hil suite: some runs could not be made"
 exit $bad
