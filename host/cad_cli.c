@@ -30,32 +30,40 @@ static int opt_val(int argc, char **argv, int *i, const char *opt, const char **
     return 1;
 }
 
-int cmd_robot_from_urdf(int argc, char **argv)
+/* Parse `--opt V` / `--opt=V` for the options names[k] into vals[k] (each at
+ * most once). 1: --help was asked (help printed), 0: parsed, -1: bad usage
+ * (reported). */
+static int parse_opts(int argc, char **argv, const char *cmd, const char *conv, const char *const *names,
+                      const char **vals, int n, const char *help)
 {
-    const char *file = NULL, *base = NULL, *tip = NULL, *tool = NULL;
     for (int i = 1; i < argc; ++i)
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) argv[1] = argv[i], argc = 2; /* help wins */
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { fputs(help, stdout); return 1; } /* help wins */
+    for (int k = 0; k < n; ++k) vals[k] = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *v = NULL, *a = argv[i];
-        const char **dst = NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("usage: weldtrack robot --from-urdf F --base LINK --tip LINK [--tool x,y,z,rx,ry,rz]\n\n"
-                   "Convert the serial chain from link --base to link --tip of a URDF file into a robot\n"
-                   "file (standard DH from the joint axes' common normals, base and tool transforms,\n"
-                   "limits, velocity limits, inertials lumped per moving link; motors and friction as\n"
-                   "commented defaults to fill in) on stdout. --tool: the TCP in the tip link's frame\n"
-                   "(m, rotation vector in rad). docs/robot-file.md, \"From URDF\".\n");
-            return WT_EXIT_OK;
-        }
-        if (opt_val(argc, argv, &i, "--from-urdf", &v)) dst = &file;
-        else if (opt_val(argc, argv, &i, "--base", &v)) dst = &base;
-        else if (opt_val(argc, argv, &i, "--tip", &v)) dst = &tip;
-        else if (opt_val(argc, argv, &i, "--tool", &v)) dst = &tool;
-        else { cli_err("robot", "--from-urdf: unknown argument '%s' (see weldtrack robot --from-urdf --help)", a); return WT_EXIT_USAGE; }
-        if (!v) { cli_err("robot", "%s needs a value", a); return WT_EXIT_USAGE; }
-        if (*dst) { cli_err("robot", "%s given twice", a); return WT_EXIT_USAGE; }
-        *dst = v;
+        int k = 0;
+        while (k < n && !opt_val(argc, argv, &i, names[k], &v)) ++k;
+        if (k == n) { cli_err(cmd, "%s: unknown argument '%s' (see weldtrack %s %s --help)", conv, a, cmd, conv); return -1; }
+        if (!v) { cli_err(cmd, "%s needs a value", a); return -1; }
+        if (vals[k]) { cli_err(cmd, "%s given twice", names[k]); return -1; }
+        vals[k] = v;
     }
+    return 0;
+}
+
+int cmd_robot_from_urdf(int argc, char **argv)
+{
+    static const char *const names[] = { "--from-urdf", "--base", "--tip", "--tool" };
+    const char *v[4];
+    const int pr = parse_opts(argc, argv, "robot", "--from-urdf", names, v, 4,
+                              "usage: weldtrack robot --from-urdf F --base LINK --tip LINK [--tool x,y,z,rx,ry,rz]\n\n"
+                              "Convert the serial chain from link --base to link --tip of a URDF file into a robot\n"
+                              "file (standard DH from the joint axes' common normals, base and tool transforms,\n"
+                              "limits, velocity limits, inertials lumped per moving link; motors and friction as\n"
+                              "commented defaults to fill in) on stdout. --tool: the TCP in the tip link's frame\n"
+                              "(m, rotation vector in rad). docs/robot-file.md, \"From URDF\".\n");
+    if (pr) return pr > 0 ? WT_EXIT_OK : WT_EXIT_USAGE;
+    const char *file = v[0], *base = v[1], *tip = v[2], *tool = v[3];
     if (!file || !base || !tip) {
         cli_err("robot", "--from-urdf F needs --base LINK and --tip LINK (the chain's first and last link)");
         return WT_EXIT_USAGE;
@@ -85,29 +93,17 @@ int cmd_robot_from_urdf(int argc, char **argv)
 
 int cmd_seam_from_dxf(int argc, char **argv)
 {
-    const char *file = NULL, *entity = NULL, *step = NULL;
-    for (int i = 1; i < argc; ++i)
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) argv[1] = argv[i], argc = 2; /* help wins */
-    for (int i = 1; i < argc; ++i) {
-        const char *v = NULL, *a = argv[i];
-        const char **dst = NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("usage: weldtrack seam --from-dxf F.dxf [--entity NAME] [--step M] > seam.csv\n\n"
-                   "Print the points CSV (x,y,z in m) of the seam drawn in a DXF file: lines, arcs,\n"
-                   "circles, ellipses, polylines (2-D with bulges, 3-D) and splines, chained end to start\n"
-                   "into one path, a row every M metres at most (default 0.001). --entity: a handle or a\n"
-                   "layer name (default: every entity). Use it as `points file=seam.csv`, or give the\n"
-                   "DXF itself: `points file=F.dxf [entity=NAME]` (docs/seams.md §11).\n");
-            return WT_EXIT_OK;
-        }
-        if (opt_val(argc, argv, &i, "--from-dxf", &v)) dst = &file;
-        else if (opt_val(argc, argv, &i, "--entity", &v)) dst = &entity;
-        else if (opt_val(argc, argv, &i, "--step", &v)) dst = &step;
-        else { cli_err("seam", "--from-dxf: unknown argument '%s' (see weldtrack seam --from-dxf --help)", a); return WT_EXIT_USAGE; }
-        if (!v) { cli_err("seam", "%s needs a value", a); return WT_EXIT_USAGE; }
-        if (*dst) { cli_err("seam", "%s given twice", a); return WT_EXIT_USAGE; }
-        *dst = v;
-    }
+    static const char *const names[] = { "--from-dxf", "--entity", "--step" };
+    const char *v[3];
+    const int pr = parse_opts(argc, argv, "seam", "--from-dxf", names, v, 3,
+                              "usage: weldtrack seam --from-dxf F.dxf [--entity NAME] [--step M] > seam.csv\n\n"
+                              "Print the points CSV (x,y,z in m) of the seam drawn in a DXF file: lines, arcs,\n"
+                              "circles, ellipses, polylines (2-D with bulges, 3-D) and splines, chained end to start\n"
+                              "into one path, a row every M metres at most (default 0.001). --entity: a handle or a\n"
+                              "layer name (default: every entity). Use it as `points file=seam.csv`, or give the\n"
+                              "DXF itself: `points file=F.dxf [entity=NAME]` (docs/seams.md §11).\n");
+    if (pr) return pr > 0 ? WT_EXIT_OK : WT_EXIT_USAGE;
+    const char *file = v[0], *entity = v[1], *step = v[2];
     double sv;
     if (step && (cli_parse_num(step, &sv) || !(sv > 0))) {
         cli_err("seam", "--step '%s': expected a length > 0 in m", step);
