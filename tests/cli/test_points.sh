@@ -70,6 +70,9 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 assert d["status"] == "completed" and d["pos_err_max_m"] < 1e-4, d
 PY
+# over LCM the controller process reads the points file itself
+"$W" run --robot ur5 --seam "points file=$D/taught_fillet.csv" --speed 0.02 --transport lcm --quiet --json > "$tmp/lcm.json" 2>/dev/null
+check "a points seam over --transport lcm: completed" python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["status"]=="completed" and d["transport"]=="lcm", d' "$tmp/lcm.json"
 # bad input: exit 2, file:line
 printf 'x,y,z\n0,0,0\n0.1,0,abc\n' > "$tmp/bad.csv"
 expect_exit 2 "$W" seam --seam "points file=$tmp/bad.csv" --speed 0.01 --dt 0.1
