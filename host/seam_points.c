@@ -760,7 +760,8 @@ int wt_points_fit_arrays(const double (*Pin)[3], const double (*angin)[2], const
         if (th > o->corner_angle_rad) {
             if (o->corner == WT_CORNER_NONE) {
                 ferr(err, errlen, "%s: row %d: a corner (the path turns by %.1f°, more than corner_angle=%.0f°): "
-                                  "choose corner=split (stop there) or corner=blend:R (round it with radius R)",
+                                  "choose corner=split (stop there) or corner=blend:R (round it with radius R), or a larger "
+                                  "corner_angle= if the points are only sparse on a smooth curve",
                      where, b.rows[i], th / DEG, o->corner_angle_rad / DEG);
                 goto done;
             }
@@ -904,6 +905,7 @@ int wt_points_fit_arrays(const double (*Pin)[3], const double (*angin)[2], const
     /* deviation of the given points from the curve (their projection onto the plane included) */
     {
         int cnt = 0;
+        f->dev_max_row = abs(b.rows[0]);
         for (int i = 0; i < b.n; ++i) {
             if (b.rows[i] < 0) continue; /* blend arc samples */
             const double d = sqrt(dev[i] * dev[i] + hoff[i] * hoff[i]);
