@@ -1211,7 +1211,7 @@ void wt_points_describe(const wt_points_fit *f, char *buf, size_t len)
     if (f->blend_cut_max_m > 0 && n < (int)len)
         n += snprintf(buf + n, len - (size_t)n, " (blended, corner cut up to %.3f mm)", f->blend_cut_max_m * 1e3);
     if (n < (int)len)
-        n += snprintf(buf + n, len - (size_t)n, "; deviation max %.4f mm (row %d), rms %.4f mm", f->dev_max_m * 1e3,
+        n += snprintf(buf + n, len - (size_t)n, "; deviation max %.3g mm (row %d), rms %.3g mm", f->dev_max_m * 1e3,
                       f->dev_max_row, f->dev_rms_m * 1e3);
     if (f->planar && n < (int)len) n += snprintf(buf + n, len - (size_t)n, "; planar (%.2g mm off the plane)", f->plane_dev_m * 1e3);
     if (f->has_angles && n < (int)len)
