@@ -218,6 +218,11 @@ static int ini_cb(void *user, const char *section, const char *name, const char 
                 if (end == t || *end || e.narr == 8 || !isfinite(x)) { e.narr = -1; break; }
                 e.arr[e.narr++] = x;
             }
+            if (e.narr < 0) { /* not a list of numbers: a string with commas (a seam spec) */
+                e.type = WT_JF_STR;
+                e.narr = 0;
+                snprintf(e.str, sizeof e.str, "%s", value);
+            }
         } else {
             e.type = WT_JF_STR;
             snprintf(e.str, sizeof e.str, "%s", value);

@@ -131,6 +131,11 @@ static void test_refusals(void **state)
     expect_err("e15.ini", "speed = 1\n", "e15.ini:1: speed: a key outside any [section]");
     expect_err("e16.toml", "[robot]\npreset = \"ur5\"\nfile = \"a.robot\"\n", "e16.toml:3: [robot] file: and preset (line 2)");
     expect_err("e17.json", "{}", "a job file ends in .toml or .ini");
+    /* INI: an unquoted spec with commas is a string, not a list */
+    const char *p = write_file("ok.ini", "[seam]\nspec = line A=0,0,0 B=0.05,0,0\n");
+    char o2[512], e2[600];
+    assert_int_equal(merged(p, NULL, 0, o2, sizeof o2, e2, sizeof e2), 0);
+    assert_string_equal(o2, "run|--seam|line A=0,0,0 B=0.05,0,0");
     char out[100], err[600];
     assert_int_not_equal(merged("build/tests/none.toml", NULL, 0, out, sizeof out, err, sizeof err), 0);
     assert_non_null(strstr(err, "none.toml: cannot open"));
