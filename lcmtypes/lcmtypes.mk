@@ -30,6 +30,11 @@ LCMT_OBJS_rel  := $(patsubst $(BUILD)/gen/%.c,$(BUILD)/obj/rel/gen/%.o,$(LCM_GEN
 LCMT_OBJS_asan := $(patsubst $(BUILD)/gen/%.c,$(BUILD)/obj/asan/gen/%.o,$(LCM_GEN_C))
 $(LCMT_OBJS_rel) $(LCMT_OBJS_asan): INC += -isystem $(LCM_INC)
 $(LCMT_OBJS_rel) $(LCMT_OBJS_asan): $(LCM_GEN_STAMP)
+# lcm-gen's decoder of an empty variable-length array (ctrl_cmd_t.job with
+# job_size 0) calls memcpy(lcm_malloc(0) = NULL, src, 0): harmless, but UBSan's
+# nonnull-attribute check aborts on it; the generated code is not ours to fix,
+# so that one check is off for these objects only (wt_lcm_msg.c checks sizes).
+$(LCMT_OBJS_asan): VAR_CFLAGS_asan += -fno-sanitize=nonnull-attribute
 
 $(BUILD)/lib/libwtlcmtypes.a: $(LCMT_OBJS_rel)
 	@mkdir -p $(@D)
