@@ -115,6 +115,8 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->enc_tol_rel = 0.005f;
     cfg->enc_window_s = 0.1f;
     cfg->enc_tol_delay = 0.0f;
+    cfg->enc_res_u_V = 0.0f;
+    cfg->enc_res_i_A = 0.0f;
 }
 
 static int finite(float x) { return isfinite(x); }
@@ -131,7 +133,8 @@ static int cfg_ok(const wt_ctl_cfg *c)
            c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f &&
            c->contact_lost_s > 0.0f && c->enc_tol_counts > 0.0f && c->enc_tol_rel >= 0.0f &&
            c->enc_tol_rel < 1.0f && c->enc_window_s > c->period_s && finite(c->enc_window_s) &&
-           c->enc_tol_delay >= 0.0f && c->enc_tol_delay <= 4.0f;
+           c->enc_tol_delay >= 0.0f && c->enc_tol_delay <= 4.0f && c->enc_res_u_V >= 0.0f &&
+           c->enc_res_u_V <= 1.0f && c->enc_res_i_A >= 0.0f && c->enc_res_i_A <= 1.0f;
 }
 
 wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)

@@ -99,7 +99,13 @@
  *    synchronous drive and in lockstep; where that is uncertain (a plant
  *    paced by its own clock) enc_tol_delay periods of it are allowed for:
  *    enc_tol_delay × |T (u_k − u_{k−1}) / (kw·gear)| joins the allowance
- *    that is summed with the leak.
+ *    that is summed with the leak. A drive path that rounds (a CAN bus:
+ *    enc_res_u_V, enc_res_i_A) adds its worst rounding per period,
+ *    T (res_u + R res_i) / (2 kw gear), to the same sum, and one current
+ *    step's share k_i res_i to the threshold: a slowly varying voltage or
+ *    current rounds the same way for many periods, so its error adds up
+ *    (measured on the ur5 saddle over CAN FD: a wrist joint tripped at 102 %
+ *    of the exact-path threshold without it).
  *    Cost: ~15 flops per joint, no dynamics (measured on the M4F: +160
  *    instructions a cycle for rtt, +320 for the ur5; the whole supervision
  *    +320 / +560 on the p50 of 18 800 / 46 800). It needs currents (HAL_SENS_CURRENT) and two
@@ -299,6 +305,11 @@ typedef struct {
                                      the outputs act (the voltage's change times it), [0, 4]: 0 where
                                      sample and output are synchronous (a drive, lockstep), 1 paced by
                                      the wall clock over a network (weldtrack ctrl --realtime) */
+    float enc_res_u_V;            /* ... plus the rounding of the voltage command on its way to the
+                                     drive (its resolution, V, >= 0; 0: exact, as in process) */
+    float enc_res_i_A;            /* ... and of the measured current (its resolution, A, >= 0): a CAN
+                                     bus carries 5 mV and 20 mA steps (can/weldtrack.dbc; set by
+                                     weldtrack ctrl --hal can) */
 } wt_ctl_cfg;
 
 /* Defaults for a robot: 1 kHz, λ = (15, 25)/s, observer 60 Hz, 4 IK
@@ -381,7 +392,8 @@ typedef struct {
     float k_u[WT_MAX_JOINTS];     /* T / (kw·gear): volts over a period -> joint displacement */
     float k_i[WT_MAX_JOINTS];     /* k_u·R / (1 − a): the resistive drop's share */
     float a[WT_MAX_JOINTS];       /* e^(−R T / L): the current's decay over a period (0 for L = 0) */
-    float tol_q[WT_MAX_JOINTS];   /* enc_tol_counts in joint units */
+    float tol_q[WT_MAX_JOINTS];   /* enc_tol_counts in joint units (+ one current step's k_i share) */
+    float w_res[WT_MAX_JOINTS];   /* the roundings' worst displacement per period: k_u (res_u + R res_i) / 2 */
     float leak;                   /* 1 − T / enc_window_s */
 } wt_ctl_enc_cfg;
 

@@ -37,7 +37,9 @@ void wt_ctl_sup_init(wt_ctl *c)
         e->k_u[j] = T / (m->kw_V_s_per_rad * m->gear);
         e->a[j] = m->L_H > 0.0f ? expf(-m->R_ohm * T / m->L_H) : 0.0f;
         e->k_i[j] = e->k_u[j] * m->R_ohm / (1.0f - e->a[j]);
-        e->tol_q[j] = c->cfg.enc_tol_counts * 6.28318530717958647692f / (m->encoder_cpr * fabsf(m->gear));
+        e->tol_q[j] = c->cfg.enc_tol_counts * 6.28318530717958647692f / (m->encoder_cpr * fabsf(m->gear)) +
+                      fabsf(e->k_i[j]) * c->cfg.enc_res_i_A;
+        e->w_res[j] = 0.5f * fabsf(e->k_u[j]) * (c->cfg.enc_res_u_V + m->R_ohm * c->cfg.enc_res_i_A);
     }
     e->leak = 1.0f - T / c->cfg.enc_window_s;
 }
@@ -77,7 +79,8 @@ void wt_ctl_enc_check(wt_ctl *c, const hal_sensors *s, const float qm[])
             const float di = s->current_A[j] - e->a[j] * st->i_prev[j];
             const float r = (qm[j] - st->q_prev[j]) - (e->k_u[j] * u - e->k_i[j] * di);
             const float S = leak * st->S[j] + r;
-            const float W = leak * st->W[j] + rel * fabsf(e->k_i[j] * di) + del * fabsf(e->k_u[j] * (u - st->u_prev[j]));
+            const float W = leak * st->W[j] + rel * fabsf(e->k_i[j] * di) + del * fabsf(e->k_u[j] * (u - st->u_prev[j])) +
+                            e->w_res[j];
             st->S[j] = S;
             st->W[j] = W;
             const float tol = e->tol_q[j] + W, aS = fabsf(S);

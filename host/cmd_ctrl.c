@@ -237,6 +237,10 @@ int cmd_ctrl(int argc, char **argv)
      * later than in lockstep: the encoder check allows for it (wt_ctl.h) */
     if (!c.o.lockstep) cfg.enc_tol_delay = 1.0f;
     if (cli_load_robot("ctrl", c.name, c.file, d)) goto out_nojobs;
+    if (be->resolution && be->resolution(d->robot.n, &cfg.enc_res_u_V, &cfg.enc_res_i_A) < 0) {
+        cli_err("ctrl", "--hal %s: robot %s has %d joints, the bus carries 1..6", be->name, d->name, d->robot.n);
+        goto out_nojobs;
+    }
     if (wt_ctl_init(ctl, &d->robot, &cfg) != WT_OK) {
         cli_err("ctrl", "controller: invalid configuration for robot %s (every joint needs a motor and an encoder)", d->name);
         goto out_nojobs;

@@ -58,6 +58,10 @@ typedef struct {
      * -errno with a message in err. */
     int (*open)(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err, size_t errlen);
     void (*close)(void *state);
+    /* Optional (NULL: values travel as floats): the resolution of the voltage
+     * command and of the measured current on this back end's drive path, V
+     * and A, for a robot of n joints (the encoder check allows for them). */
+    int (*resolution)(int n_joints, float *u_V, float *i_A);
 } wt_ctrl_backend;
 
 /* The table (host/ctrl_backends.c); NULL-terminated by name. */

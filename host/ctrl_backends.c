@@ -38,7 +38,7 @@ static int lcm_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void *
 static void lcm_close(void *state) { hal_lcm_close(state); }
 
 const wt_ctrl_backend wt_ctrl_backends[] = {
-    { "can", "SocketCAN (--can-if IF): the drive bus of can/weldtrack.dbc", can_open, hal_can_close },
-    { "lcm", "LCM over UDP multicast (hal/lcm/hal_lcm.h, docs/lcm.md)", lcm_open, lcm_close },
-    { NULL, NULL, NULL, NULL },
+    { "can", "SocketCAN (--can-if IF): the drive bus of can/weldtrack.dbc", can_open, hal_can_close, hal_can_resolution },
+    { "lcm", "LCM over UDP multicast (hal/lcm/hal_lcm.h, docs/lcm.md)", lcm_open, lcm_close, NULL },
+    { NULL, NULL, NULL, NULL, NULL },
 };

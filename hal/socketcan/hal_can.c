@@ -763,3 +763,12 @@ void hal_can_close(void *state)
     }
     free_ctx(c);
 }
+
+int hal_can_resolution(int n_joints, float *u_V, float *i_A)
+{
+    wt_canbus b;
+    if (!u_V || !i_A || wt_canbus_for(n_joints, &b) < 0) return -EINVAL;
+    *u_V = b.volt_msg == WT_CAN_DB_VOLTAGE_CMD3 ? wt_cansig_voltage_cmd3_u0.factor : wt_cansig_voltage_cmd6_u0.factor;
+    *i_A = wt_cansig_joint_state0_current.factor;
+    return 0;
+}

@@ -105,6 +105,12 @@ typedef struct {
 int hal_can_open(const hal_can_cfg *cfg, hal_t *hal, void **state, char *err, size_t errlen);
 void hal_can_close(void *state);
 
+/* The resolution the bus gives a robot of n_joints joints (1..6): one step
+ * of its voltage command (V) and of its measured current (A), from the
+ * DBC's scaling. The controller's encoder check allows for their rounding
+ * (wt_ctl_cfg.enc_res_u_V / enc_res_i_A). -EINVAL for n outside 1..6. */
+int hal_can_resolution(int n_joints, float *u_V, float *i_A);
+
 #ifdef __cplusplus
 }
 #endif
