@@ -40,6 +40,7 @@ HOST_EXTRA_OBJS_asan += $(CAN_OBJS_asan)
 
 # Sources that include the generated headers wait for them (the first build).
 $(BUILD)/obj/rel/tests/unit/test_can_db.o $(BUILD)/obj/asan/tests/unit/test_can_db.o: $(CAN_GEN_H)
+$(BUILD)/obj/rel/tests/unit/test_e2e_db.o $(BUILD)/obj/asan/tests/unit/test_e2e_db.o: $(CAN_GEN_H)
 
 # Cortex-M4F: the generated codec and database as firmware objects.
 CAN_ARM_OBJS := $(BUILD)/arm/m4f/can/wt_can.o $(BUILD)/arm/m4f/can/wt_can_db.o

@@ -6,8 +6,8 @@ generator and `cantools decode`) write into OUTDIR:
 
   wt_can_db.h, wt_can_db.c   firmware-side metadata: per message its ID,
                              length, FD flag, cycle / minimum gap, joint-count
-                             range, E2E config (data ID = CAN ID, max delta and
-                             K from the DBC attributes WtE2EMaxDelta and
+                             range, E2E config (data ID, max delta and K from
+                             the DBC attributes WtE2EDataId, WtE2EMaxDelta and
                              WtE2ETripAfter), and a wt_cansig descriptor
                              (factor, offset, raw range) for every signal but
                              Crc/Alive.
@@ -17,8 +17,17 @@ generator and `cantools decode`) write into OUTDIR:
 
 It refuses (exit 1, naming the message and signal) a DBC that breaks the
 protocol's rules: E2E header (Crc 0|8, Alive 8|4), little-endian integer
-signals within ±2^24, 11-bit IDs, CAN/CAN-FD lengths, a send rate for every
-frame, and JointState0..N-1 with one layout on consecutive IDs.
+signals within ±2^24, 11-bit IDs, CAN/CAN-FD lengths (E2E: at most 24
+bytes), a send rate for every frame, JointState0..N-1 with one layout on
+consecutive IDs, and the E2E data IDs (firmware/wt_e2e.h): every frame its
+own WtE2EDataId, and no two frames of one length that the CRC could mistake
+for each other under any sequence numbers (their data IDs' CRC contributions
+must lie in different cosets of the 16 contributions of the unsent sequence
+bits 4..7).
+
+gen_can_db.py DBC --suggest-data-ids prints, for every frame, a data ID that
+satisfies the rule given the frames before it (keeping those already valid):
+the way to pick one for a new frame.
 """
 import os
 import re
@@ -29,7 +38,59 @@ from cantools.database.can.c_source import camel_to_snake_case
 
 DB_NAME = "wt_can"  # the --database-name given to cantools' generator
 FD_LENGTHS = {12, 16, 20, 24, 32, 48, 64}
+E2E_FD_LENGTHS = {12, 16, 20, 24}  # firmware/wt_e2e.h: WT_E2E_MAX_LEN 24
+E2E_MAX_DELTA = 8                  # WT_E2E_MAX_DELTA
 RAW_LIMIT = 1 << 24
+
+
+def _crc_table():
+    t = []
+    for b in range(256):
+        r = b
+        for _ in range(8):
+            r = ((r << 1) ^ 0x1D) & 0xFF if r & 0x80 else (r << 1) & 0xFF
+        t.append(r)
+    return t
+
+
+CRC_T = _crc_table()
+
+
+def crc_raw(data, reg=0):
+    """CRC-8/SAE-J1850 register update (no init, no final XOR): linear from reg 0."""
+    for x in data:
+        reg = CRC_T[reg ^ x]
+    return reg
+
+
+def id_contribution(data_id, length):
+    """What the data ID adds to the CRC of a length-byte frame (linear part)."""
+    return crc_raw([data_id & 0xFF, data_id >> 8, 0] + [0] * (length - 1))
+
+
+def seq_contributions(length):
+    """What the 16 values of the unsent sequence bits 4..7 add (a 4-dim subspace)."""
+    return {crc_raw([0, 0, h] + [0] * (length - 1)) for h in range(16)}
+
+
+def coset(data_id, length):
+    """The data ID's contribution modulo the sequence subspace (its smallest representative)."""
+    a = id_contribution(data_id, length)
+    return min(a ^ v for v in seq_contributions(length))
+
+
+def data_id_problems(msgs, data_ids):
+    """Pairs (a, b, why) that break the data-ID rule; data_ids[i] for msgs[i]."""
+    out = []
+    for i, a in enumerate(msgs):
+        for j in range(i):
+            b = msgs[j]
+            if data_ids[i] == data_ids[j]:
+                out.append((a, b, f"the same data ID 0x{data_ids[i]:04x}"))
+            elif a.length == b.length and coset(data_ids[i], a.length) == coset(data_ids[j], b.length):
+                out.append((a, b, f"data IDs 0x{data_ids[i]:04x} and 0x{data_ids[j]:04x} differ in the CRC by "
+                                  "what a sequence-number difference adds: a frame of one would pass as the other"))
+    return out
 
 
 def fail(msg):
@@ -109,8 +170,16 @@ def check(db):
             fail(f"{w}: a cyclic frame needs GenMsgCycleTime")
         if cyc <= 0 and gap <= 0:
             fail(f"{w}: an event frame needs GenMsgDelayTime (its minimum gap bounds the bus load)")
-        if not 1 <= attr(db, m, "WtE2EMaxDelta") <= 15 or attr(db, m, "WtE2ETripAfter") < 1:
-            fail(f"{w}: WtE2EMaxDelta must be 1..15 and WtE2ETripAfter >= 1")
+        if not 1 <= attr(db, m, "WtE2EMaxDelta") <= E2E_MAX_DELTA or attr(db, m, "WtE2ETripAfter") < 2:
+            fail(f"{w}: WtE2EMaxDelta must be 1..{E2E_MAX_DELTA} and WtE2ETripAfter >= 2 (firmware/wt_e2e.h)")
+        if m.length > 8 and m.length not in E2E_FD_LENGTHS:
+            fail(f"{w}: an E2E-protected frame is at most 24 bytes (CRC-8 Hamming distance, firmware/wt_e2e.h)")
+        if not 1 <= attr(db, m, "WtE2EDataId") <= 0xFFFF:
+            fail(f"{w}: needs its own WtE2EDataId (1..65535; gen_can_db.py DBC --suggest-data-ids)")
+    bad = data_id_problems(db.messages, [attr(db, m, "WtE2EDataId") for m in db.messages])
+    if bad:
+        a, b, why = bad[0]
+        fail(f"{a.name} and {b.name}: {why} (gen_can_db.py DBC --suggest-data-ids)")
     joints = sorted((int(re.fullmatch(r"JointState(\d+)", m.name).group(1)), m)
                     for m in db.messages if re.fullmatch(r"JointState\d+", m.name))
     if not joints or [j for j, _ in joints] != list(range(len(joints))):
@@ -126,9 +195,27 @@ def check(db):
     return [m for _, m in joints]
 
 
+def suggest(db):
+    """A valid data ID per frame: kept if it already fits the frames before it,
+    else the first fit counting up from a hash of the name (not from the CAN ID)."""
+    chosen = []
+    for k, m in enumerate(db.messages):
+        d = attr(db, m, "WtE2EDataId")
+        if not (1 <= d <= 0xFFFF and not data_id_problems(db.messages[:k + 1], chosen + [d])):
+            d = (crc_raw(m.name.encode()) << 8 | crc_raw(m.name.encode()[::-1])) or 1
+            while d == 0 or data_id_problems(db.messages[:k + 1], chosen + [d]):
+                d = (d + 1) & 0xFFFF
+        chosen.append(d)
+        print(f'BA_ "WtE2EDataId" BO_ {m.frame_id} {d};  # {m.name} 0x{d:04x}')
+    return 0
+
+
 def main(argv):
     args = [a for a in argv if not a.startswith("--")]
-    if len(args) != 2 or any(a not in ("--probe",) for a in argv if a.startswith("--")):
+    flags = [a for a in argv if a.startswith("--")]
+    if flags == ["--suggest-data-ids"] and len(args) == 1:
+        return suggest(cantools.database.load_file(args[0], strict=True))
+    if len(args) != 2 or any(a not in ("--probe",) for a in flags):
         sys.stderr.write(__doc__)
         return 2
     dbc, out = args
@@ -145,14 +232,14 @@ def main(argv):
          "/* One frame type of the protocol. */",
          "typedef struct {",
          "    const char *name;    /* DBC message name */",
-         "    uint16_t id;         /* 11-bit CAN ID (= E2E data ID) */",
+         "    uint16_t id;         /* 11-bit CAN ID */",
          "    uint8_t length;      /* bytes */",
          "    uint8_t fd;          /* 1: needs CAN FD (longer than 8 bytes) */",
          "    uint16_t cycle_ms;   /* GenMsgCycleTime; 0: event frame */",
          "    uint16_t min_gap_ms; /* GenMsgDelayTime: least time between two frames, 0 none */",
          "    uint8_t min_joints;  /* on the bus of a robot with min_joints..max_joints joints */",
          "    uint8_t max_joints;",
-         "    wt_e2e_cfg e2e;      /* data ID, length, max delta, K */",
+         "    wt_e2e_cfg e2e;      /* data ID (WtE2EDataId), length, max delta, K */",
          "} wt_can_db_msg;", "",
          f"#define WT_CAN_DB_N_MSGS {len(msgs)}", "",
          "/* Indices into wt_can_db_msgs. */", "enum {"]
@@ -173,7 +260,7 @@ def main(argv):
         c.append(f'    {{ "{m.name}", 0x{m.frame_id:03x}u, {m.length}u, {int(m.is_fd)}u, '
                  f'{m.cycle_time or 0}u, {attr(db, m, "GenMsgDelayTime")}u, '
                  f'{attr(db, m, "WtMinJoints")}u, {attr(db, m, "WtMaxJoints")}u, '
-                 f'{{ 0x{m.frame_id:03x}u, {m.length}u, {attr(db, m, "WtE2EMaxDelta")}u, '
+                 f'{{ 0x{attr(db, m, "WtE2EDataId"):04x}u, {m.length}u, {attr(db, m, "WtE2EMaxDelta")}u, '
                  f'{attr(db, m, "WtE2ETripAfter")}u }} }},')
     c += ["};", "",
           "wt_status wt_can_db_find(uint32_t id, const wt_can_db_msg **out)",

@@ -38,10 +38,10 @@ uint8_t wt_crc8_j1850(const uint8_t *p, size_t n)
     return (uint8_t)(wt_crc8_j1850_update(0xFFu, p, n) ^ 0xFFu);
 }
 
-uint8_t wt_e2e_frame_crc(uint16_t data_id, const uint8_t *data, size_t len)
+uint8_t wt_e2e_frame_crc(uint16_t data_id, uint8_t seq, const uint8_t *data, size_t len)
 {
-    const uint8_t id[2] = { (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8) };
-    uint8_t reg = wt_crc8_j1850_update(0xFFu, id, 2);
+    const uint8_t pre[3] = { (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8), (uint8_t)(seq >> 4) };
+    uint8_t reg = wt_crc8_j1850_update(0xFFu, pre, 3);
     if (len > 1) reg = wt_crc8_j1850_update(reg, data + 1, len - 1);
     return (uint8_t)(reg ^ 0xFFu);
 }
@@ -50,14 +50,15 @@ static int valid_length(unsigned len)
 {
     if (len >= 2u && len <= 8u) return 1;
     switch (len) {
-    case 12u: case 16u: case 20u: case 24u: case 32u: case 48u: case 64u: return 1;
+    case 12u: case 16u: case 20u: case 24u: return 1;
     default: return 0;
     }
 }
 
 wt_status wt_e2e_cfg_check(const wt_e2e_cfg *c)
 {
-    if (!c || !valid_length(c->length) || c->max_delta < 1u || c->max_delta > 15u || c->trip_after < 1u)
+    if (!c || !valid_length(c->length) || c->max_delta < 1u || c->max_delta > WT_E2E_MAX_DELTA ||
+        c->trip_after < 2u)
         return WT_E_ARG;
     return WT_OK;
 }
@@ -80,51 +81,91 @@ wt_status wt_e2e_protect(const wt_e2e_cfg *c, wt_e2e_tx *tx, uint8_t *data, size
 {
     if (!tx || !data || wt_e2e_cfg_check(c) != WT_OK || len != c->length) return WT_E_ARG;
     data[1] = (uint8_t)((data[1] & 0xF0u) | (tx->counter & 0x0Fu));
-    data[0] = wt_e2e_frame_crc(c->data_id, data, len);
-    tx->counter = (uint8_t)((tx->counter + 1u) & 0x0Fu);
+    data[0] = wt_e2e_frame_crc(c->data_id, tx->counter, data, len);
+    tx->counter = (uint8_t)(tx->counter + 1u);
     return WT_OK;
 }
 
 static uint32_t sat_add(uint32_t a, uint32_t b) { return a > UINT32_MAX - b ? UINT32_MAX : a + b; }
 
-/* The watchdog and the statistics, for every result. */
+/* The watchdog and the statistics, for every result. The step that trips
+ * the watchdog (or makes WT_E2E_RESYNC_AFTER bad results in a row) also
+ * drops the reference — unless this very frame just gave it (INITIAL,
+ * WRONG_SEQUENCE): the receiver searches again. */
 static void account(const wt_e2e_cfg *c, wt_e2e_rx *rx, wt_e2e_result r)
 {
     rx->last = r;
     rx->count[r] = sat_add(rx->count[r], 1u);
     if (wt_e2e_usable(r)) {
         rx->bad_in_row = 0;
-    } else {
-        if (rx->bad_in_row < UINT8_MAX) rx->bad_in_row++;
-        if (rx->bad_in_row >= c->trip_after) rx->tripped = 1;
+        return;
     }
+    if (rx->bad_in_row == UINT8_MAX) return;
+    rx->bad_in_row++;
+    if ((rx->bad_in_row == c->trip_after || rx->bad_in_row == WT_E2E_RESYNC_AFTER) && r != WT_E2E_INITIAL &&
+        r != WT_E2E_WRONG_SEQUENCE)
+        rx->synced = 0;
+    if (rx->bad_in_row >= c->trip_after) rx->tripped = 1;
+}
+
+/* Searching: the one sequence with these bits 0..3 whose bits 4..7 make the
+ * CRC match. Returns 1 and the sequence, or 0. At most one can match for an
+ * intact frame: the 16 candidates change the CRC by 16 distinct values (the
+ * CRC is linear and detects every burst within 8 bits). */
+static int search(const wt_e2e_cfg *c, const uint8_t *data, size_t len, uint8_t *seq)
+{
+    const uint8_t id[2] = { (uint8_t)(c->data_id & 0xFFu), (uint8_t)(c->data_id >> 8) };
+    const uint8_t reg_id = wt_crc8_j1850_update(0xFFu, id, 2);
+    const uint8_t lo = (uint8_t)(data[1] & 0x0Fu);
+    const uint8_t want = (uint8_t)(data[0] ^ 0xFFu); /* the register before the final XOR */
+    for (unsigned hi = 0; hi < 16u; ++hi) {
+        const uint8_t h = (uint8_t)hi;
+        uint8_t reg = wt_crc8_j1850_update(reg_id, &h, 1);
+        reg = wt_crc8_j1850_update(reg, data + 1, len - 1);
+        if (reg == want) {
+            *seq = (uint8_t)((hi << 4) | lo);
+            return 1;
+        }
+    }
+    return 0;
 }
 
 wt_status wt_e2e_check(const wt_e2e_cfg *c, wt_e2e_rx *rx, const uint8_t *data, size_t len,
                        wt_e2e_result *result)
 {
     if (!rx || !result || (!data && len) || wt_e2e_cfg_check(c) != WT_OK) return WT_E_ARG;
-    wt_e2e_result r;
+    wt_e2e_result r = WT_E2E_WRONG_CRC;
+    int decided = 0;
     if (len != c->length) {
         r = WT_E2E_WRONG_LENGTH;
-    } else if (data[0] != wt_e2e_frame_crc(c->data_id, data, len)) {
-        r = WT_E2E_WRONG_CRC;
-    } else {
-        const uint8_t ctr = (uint8_t)(data[1] & 0x0Fu);
-        const uint8_t delta = (uint8_t)((ctr - rx->last_counter) & 0x0Fu);
-        if (!rx->synced) {
+        decided = 1;
+    } else if (rx->synced) {
+        const uint8_t delta = (uint8_t)(((data[1] & 0x0Fu) - rx->last_counter) & 0x0Fu);
+        const uint8_t expect = (uint8_t)(rx->last_counter + delta);
+        if (data[0] == wt_e2e_frame_crc(c->data_id, expect, data, len)) {
+            decided = 1;
+            if (delta == 0u) {
+                r = WT_E2E_REPEATED;
+            } else if (delta <= c->max_delta) {
+                r = WT_E2E_OK;
+                rx->lost = sat_add(rx->lost, (uint32_t)delta - 1u);
+                rx->last_counter = expect;
+                rx->synced = 2;
+            } else {
+                r = WT_E2E_WRONG_SEQUENCE;
+                rx->last_counter = expect;
+                rx->synced = 1;
+            }
+        } else if (rx->synced == 2) {
+            decided = 1; /* confirmed: a mismatch never moves the reference */
+        }
+    }
+    if (!decided) { /* searching, or the unconfirmed reference did not fit */
+        uint8_t seq;
+        if (search(c, data, len, &seq)) {
             r = WT_E2E_INITIAL;
+            rx->last_counter = seq;
             rx->synced = 1;
-            rx->last_counter = ctr;
-        } else if (delta == 0u) {
-            r = WT_E2E_REPEATED;
-        } else if (delta <= c->max_delta) {
-            r = WT_E2E_OK;
-            rx->lost = sat_add(rx->lost, (uint32_t)delta - 1u);
-            rx->last_counter = ctr;
-        } else {
-            r = WT_E2E_WRONG_SEQUENCE;
-            rx->last_counter = ctr;
         }
     }
     account(c, rx, r);
@@ -142,7 +183,6 @@ wt_status wt_e2e_rx_missed(const wt_e2e_cfg *c, wt_e2e_rx *rx)
 wt_status wt_e2e_rx_reset(wt_e2e_rx *rx)
 {
     if (!rx) return WT_E_ARG;
-    rx->synced = 0;
     rx->bad_in_row = 0;
     rx->tripped = 0;
     return WT_OK;

@@ -639,6 +639,10 @@ int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **st
         free_ctx(c);
         return rc;
     }
+    /* a Fault frame with code 0 at start: receivers learn its E2E sequence from it
+     * (the first frame of a type only teaches it, firmware/wt_e2e.h), so the
+     * first real fault report is usable */
+    queue_emcy(c, WT_CANFAULT_NONE, 0, -1, 0);
     hal->ops = &hal_can_ops;
     hal->ctx = c;
     *state = c;
@@ -671,7 +675,7 @@ static void write_stats(const hal_can_ctx *c, FILE *f)
                      rx->count[WT_E2E_WRONG_LENGTH];
         no_data += rx->count[WT_E2E_NO_DATA];
         lost += rx->lost;
-        ok += (uint64_t)rx->count[WT_E2E_OK] + rx->count[WT_E2E_INITIAL];
+        ok += (uint64_t)rx->count[WT_E2E_OK];
         if (rx->tripped) tripped |= 1u << i;
     }
     fprintf(f, "e2e_usable %llu\ne2e_frame_errors %llu\ne2e_no_data %llu\ne2e_lost %llu\ne2e_tripped_mask %u\n",

@@ -45,7 +45,8 @@
  *    saturation, CommLost (an E2E watchdog tripped), progress;
  *  - Fault (EMCY) for every fault, abort and refusal of the controller
  *    (a new reason/state pair; not for the supervisor's own stop commands),
- *    for an E2E trip and a bus fault, and Code 0 when FAULT is left; queued
+ *    for an E2E trip and a bus fault, and Code 0 when FAULT is left and once
+ *    at start (so receivers know its E2E sequence before a fault); queued
  *    (8) and at least 10 ms of wall time apart (the DBC's GenMsgDelayTime,
  *    a bus-load bound). Detail: the DBC's comment on Fault.Detail.
  *

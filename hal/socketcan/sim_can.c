@@ -238,7 +238,7 @@ static int send_states(simcan *c, uint64_t *mono_sent)
             if (!(act & (1u << i)) || c->o->inj[i].joint != j) continue;
             if (c->o->inj[i].kind == WT_SIMCAN_FLIP) flip = 1;
             if (c->o->inj[i].kind == WT_SIMCAN_REPEAT) repeat = 1;
-            if (c->o->inj[i].kind == WT_SIMCAN_JUMP) c->tx[j].counter = (uint8_t)((c->tx[j].counter + 5u) % 16u);
+            if (c->o->inj[i].kind == WT_SIMCAN_JUMP) c->tx[j].counter = (uint8_t)(c->tx[j].counter + 5u);
         }
         wt_can_frame f;
         if (wt_canmsg_joint_encode(&c->bus, j, &m, &c->tx[j], &f) < 0) return -EINVAL;

@@ -8,7 +8,8 @@
  *   encode MSG SIG PHYS        -> RAW STATUS          (wt_cansig_encode_f32)
  *   decode MSG SIG RAW         -> PHYS STATUS         (wt_cansig_decode_f32, %.9g)
  *   protect MSG COUNTER HEX    -> HEX                 (wt_e2e_protect, data ID from the db)
- *   check MSG HEX              -> RESULT              (wt_e2e_check, fresh receiver)
+ *   check MSG HEX [REF]        -> RESULT              (wt_e2e_check, fresh receiver, or
+ *                                                     one in step after sequence REF)
  *   gen SEED N                 -> N lines per message "MSG HEX v1 .. vN": raw values
  *                                 drawn with the seeded wt_rng, packed, protected
  * Errors answer "ERR what". Exit 0 at end of input. */
@@ -74,7 +75,7 @@ static void gen(uint64_t seed, int count)
                 v[i] = k == 0 ? m->raw_lo[i] : k == 1 ? m->raw_hi[i] : m->raw_lo[i] + (int64_t)(wt_rng_u64(&g) % span);
             }
             uint8_t buf[64];
-            if (pack_protected(m, v, (uint8_t)(k % 16), buf) != 0 || m->unpack(buf, d->length, v) != 0) {
+            if (pack_protected(m, v, (uint8_t)(k * 37), buf) != 0 || m->unpack(buf, d->length, v) != 0) {
                 printf("ERR %s pack\n", m->name);
                 continue;
             }
@@ -139,7 +140,12 @@ static void command(char *line)
         printf("\n");
     } else if (!strcmp(cmd, "check")) {
         const int n = parse_hex(strtok_r(NULL, " \t\n", &save), buf, sizeof buf);
+        const char *ref = strtok_r(NULL, " \t\n", &save);
         wt_e2e_rx rx = { 0 };
+        if (ref) { /* a receiver in step, its last frame sequence REF */
+            rx.synced = 2;
+            rx.last_counter = (uint8_t)atoi(ref);
+        }
         wt_e2e_result r;
         if (n < 0 || wt_e2e_check(&d->e2e, &rx, buf, (size_t)n, &r) != WT_OK) { printf("ERR check\n"); return; }
         printf("%s\n", wt_e2e_result_str(r));

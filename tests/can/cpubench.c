@@ -67,7 +67,8 @@ int main(void)
                 else buf[2] = (uint8_t)cycles;
                 wt_e2e_result r;
                 if (wt_e2e_protect(&m->e2e, &tx[k], buf, m->length) != WT_OK ||
-                    wt_e2e_check(&m->e2e, &rx[k], buf, m->length, &r) != WT_OK || !wt_e2e_usable(r))
+                    wt_e2e_check(&m->e2e, &rx[k], buf, m->length, &r) != WT_OK ||
+                    (!wt_e2e_usable(r) && !(cycles == 0 && r == WT_E2E_INITIAL))) /* the first teaches the sequence */
                     bad++;
             }
             sink += J[7] + T[3];

@@ -10,7 +10,9 @@ message of can/weldtrack.dbc:
                 wt_rng (seed 20240613; the range ends first) decode in
                 cantools to the same raw values and cantools re-encodes them
                 to the same bytes; their CRC (byte 0) equals a CRC-8/SAE-J1850
-                computed here, independently, over (ID low, ID high, bytes 1..).
+                computed here, independently, over (data ID low, data ID high,
+                sequence >> 4, bytes 1..), the data ID the DBC's WtE2EDataId
+                and the sequence k·37 mod 256 of the k-th frame.
   Python -> C   frames cantools encodes from random raw values (Python's
                 random, seed 20240613) unpack in C to the same values.
   scaling       random physical values, rounded to float32 (as C holds them)
@@ -19,8 +21,10 @@ message of can/weldtrack.dbc:
                 out-of-range values saturate in C where cantools refuses; raw
                 values decode in C to cantools' physical value within float
                 rounding (bound stated below).
-  E2E           protect sets counter and CRC as documented; check accepts the
-                result and flags a wrong length.
+  E2E           protect sets counter and CRC as documented; check learns the
+                result fresh (INITIAL), accepts it after its predecessor (OK),
+                refuses it 16 transmissions late, flags a wrong length and a
+                flipped bit.
   decode CLI    `python -m cantools decode` reads candump-format lines of the
                 probe's frames (the README's live-bus recipe, offline).
 """
@@ -68,8 +72,13 @@ def crc8_j1850(data):
     return reg ^ 0xFF
 
 
-def frame_crc(can_id, data):
-    return crc8_j1850(bytes([can_id & 0xFF, can_id >> 8]) + bytes(data[1:]))
+def data_id(m):
+    return m.dbc.attributes["WtE2EDataId"].value
+
+
+def frame_crc(m, seq, data):
+    d = data_id(m)
+    return crc8_j1850(bytes([d & 0xFF, d >> 8, seq >> 4]) + bytes(data[1:]))
 
 
 def raw_limits(s):
@@ -120,7 +129,8 @@ def main(argv):
         check(dec == want, f"{m.name} {parts[1]}: cantools decodes {dec}, C packed {want}")
         enc = m.encode(want, scaling=False, strict=False)
         check(enc == data, f"{m.name}: cantools encodes {enc.hex()}, C {data.hex()}")
-        check(data[0] == frame_crc(m.frame_id, data), f"{m.name} {parts[1]}: CRC byte")
+        seq = (seen[m.name] - 1) * 37 % 256
+        check(data[1] & 0x0F == seq & 0x0F and data[0] == frame_crc(m, seq, data), f"{m.name} {parts[1]}: CRC byte")
     for m in db.messages:
         check(seen.get(m.name) == N_GEN, f"{m.name}: {seen.get(m.name)} frames from C, want {N_GEN}")
 
@@ -199,19 +209,23 @@ def main(argv):
         for k in range(20):
             vals = {sg.name: rng.randint(*raw_limits(sg)) for sg in m.signals}
             data = bytearray(m.encode(vals, scaling=False, strict=False))
-            ctr = k % 16
+            ctr = k * 13 % 256
             cmds.append(f"protect {m.name} {ctr} {data.hex()}")
             want = bytearray(data)
-            want[1] = (want[1] & 0xF0) | ctr
-            want[0] = frame_crc(m.frame_id, want)
+            want[1] = (want[1] & 0xF0) | (ctr & 0x0F)
+            want[0] = frame_crc(m, ctr, want)
             expect.append(("protect", m, bytes(want)))
             cmds.append(f"check {m.name} {bytes(want).hex()}")
             expect.append(("check", m, "initial"))
+            cmds.append(f"check {m.name} {bytes(want).hex()} {(ctr - 1) % 256}")
+            expect.append(("check", m, "ok"))
+            cmds.append(f"check {m.name} {bytes(want).hex()} {(ctr + 15) % 256}")
+            expect.append(("check", m, "wrong-crc"))  # 16 older than expected: bits 4..7 differ
         cmds.append(f"check {m.name} {bytes(want[:-1]).hex()}")
         expect.append(("check", m, "wrong-length"))
         bad = bytearray(want)
         bad[-1] ^= 0x01
-        cmds.append(f"check {m.name} {bytes(bad).hex()}")
+        cmds.append(f"check {m.name} {bytes(bad).hex()} {(ctr - 1) % 256}")
         expect.append(("check", m, "wrong-crc"))
     for line, (kind, m, want) in zip(run_probe(probe, cmds), expect):
         if kind == "protect":

@@ -6,8 +6,9 @@
  *   valid E2E, sent on one socket and received on another; modes and
  *   refusals; kernel filters drop foreign IDs, extended and remote frames;
  *   frames injected with `cansend` (can-utils): a flipped bit, a repeat, a
- *   counter jump, a short frame — each classified and not applied; K bad in
- *   a row trip the watchdog; error frames (bus-off, error-passive, warning
+ *   counter jump, a short frame, a replay — each classified and not applied
+ *   (the first frame only teaches the sequence); K bad in a row trip the
+ *   watchdog and the receiver learns the sequence again; error frames (bus-off, error-passive, warning
  *   with counters, restart) latch the fault; a full device queue (tbf qdisc)
  *   gives bounded retries and -ENOBUFS; the receive timeout holds.
  *
@@ -287,33 +288,37 @@ static void test_injected_bad_frames(void **state)
     uint8_t d[8], bad[8];
     int32_t applied = 0;
 
-    joint_frame(0, 1000, d);
+    joint_frame(0, 500, d);
     cansend(can_if, 0x101, d, 8, 0);
-    assert_int_equal(deliver(&rx, &applied), WT_E2E_INITIAL);
+    assert_int_equal(deliver(&rx, &applied), WT_E2E_INITIAL); /* the sequence learned, not used */
+    assert_int_equal(applied, 0);
+    joint_frame(1, 1000, d);
+    cansend(can_if, 0x101, d, 8, 0);
+    assert_int_equal(deliver(&rx, &applied), WT_E2E_OK);
     assert_int_equal(applied, 1000);
 
-    joint_frame(1, 2000, d);
+    joint_frame(2, 2000, d);
     memcpy(bad, d, 8);
     bad[3] ^= 0x10; /* one flipped bit in the position */
     cansend(can_if, 0x101, bad, 8, 0);
     assert_int_equal(deliver(&rx, &applied), WT_E2E_WRONG_CRC);
     assert_int_equal(applied, 1000); /* not applied */
 
-    cansend(can_if, 0x101, d, 8, 0); /* the genuine frame 1 */
+    cansend(can_if, 0x101, d, 8, 0); /* the genuine frame 2 */
     assert_int_equal(deliver(&rx, &applied), WT_E2E_OK);
     assert_int_equal(applied, 2000);
 
-    joint_frame(1, 2500, bad); /* a repeat of counter 1 (new content, same counter) */
+    joint_frame(2, 2500, bad); /* a repeat of sequence 2 (new content, same sequence) */
     cansend(can_if, 0x101, bad, 8, 0);
     assert_int_equal(deliver(&rx, &applied), WT_E2E_REPEATED);
     assert_int_equal(applied, 2000);
 
-    joint_frame((uint8_t)(1 + MAXD + 1), 3000, d); /* jumped past max_delta */
+    joint_frame((uint8_t)(2 + MAXD + 1), 3000, d); /* jumped past max_delta */
     cansend(can_if, 0x101, d, 8, 0);
     assert_int_equal(deliver(&rx, &applied), WT_E2E_WRONG_SEQUENCE);
     assert_int_equal(applied, 2000);
 
-    joint_frame((uint8_t)(1 + MAXD + 2), 4000, d);
+    joint_frame((uint8_t)(2 + MAXD + 2), 4000, d);
     cansend(can_if, 0x101, d, 7, 0); /* a short frame */
     assert_int_equal(deliver(&rx, &applied), WT_E2E_WRONG_LENGTH);
     assert_int_equal(applied, 2000);
@@ -321,6 +326,17 @@ static void test_injected_bad_frames(void **state)
     cansend(can_if, 0x101, d, 8, 0); /* resynced on the jump: the next one is good */
     assert_int_equal(deliver(&rx, &applied), WT_E2E_OK);
     assert_int_equal(applied, 4000);
+
+    /* a replay of the frame 15 transmissions before that one (its 4-bit
+     * counter says "the next"): WRONG_CRC, and the genuine next is OK */
+    joint_frame((uint8_t)(2 + MAXD + 2 - 15), 4100, bad);
+    cansend(can_if, 0x101, bad, 8, 0);
+    assert_int_equal(deliver(&rx, &applied), WT_E2E_WRONG_CRC);
+    assert_int_equal(applied, 4000);
+    joint_frame((uint8_t)(2 + MAXD + 3), 4500, d);
+    cansend(can_if, 0x101, d, 8, 0);
+    assert_int_equal(deliver(&rx, &applied), WT_E2E_OK);
+    assert_int_equal(applied, 4500);
 
     /* K bad in a row trip the watchdog; the caller reads it */
     for (int k = 0; k < K; ++k) {
@@ -331,15 +347,20 @@ static void test_injected_bad_frames(void **state)
     const wt_e2e_rx *st = wt_socketcan_rx_state(&rx, 3);
     assert_int_equal(st->tripped, 1);
     assert_int_equal(st->bad_in_row, K);
-    joint_frame((uint8_t)(1 + MAXD + 3), 5000, d);
+    joint_frame((uint8_t)(2 + MAXD + 4), 5000, d); /* the trip dropped the reference: learned again */
+    cansend(can_if, 0x101, d, 8, 0);
+    assert_int_equal(deliver(&rx, &applied), WT_E2E_INITIAL);
+    joint_frame((uint8_t)(2 + MAXD + 5), 5000, d);
     cansend(can_if, 0x101, d, 8, 0);
     assert_int_equal(deliver(&rx, &applied), WT_E2E_OK);
+    assert_int_equal(applied, 5000);
     assert_int_equal(wt_socketcan_rx_state(&rx, 3)->tripped, 1); /* latched */
     assert_int_equal(wt_socketcan_rx_reset(&rx, 3), 0);
     assert_int_equal(wt_socketcan_rx_state(&rx, 3)->tripped, 0);
-    assert_int_equal(st->count[WT_E2E_WRONG_CRC], 1);
+    assert_int_equal(st->count[WT_E2E_WRONG_CRC], 2);
     assert_int_equal(st->count[WT_E2E_WRONG_SEQUENCE], 1);
     assert_int_equal(st->count[WT_E2E_WRONG_LENGTH], 1);
+    assert_int_equal(st->count[WT_E2E_INITIAL], 2);
     assert_int_equal(st->count[WT_E2E_REPEATED], 1 + K);
     wt_socketcan_close(&rx);
 }

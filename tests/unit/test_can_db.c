@@ -157,7 +157,7 @@ static void test_db_matches_cantools(void **state)
     for (int i = 0; i < WT_CAN_DB_N_MSGS; ++i) {
         const wt_can_db_msg *d = &wt_can_db_msgs[i], *f = NULL;
         assert_int_equal(wt_e2e_cfg_check(&d->e2e), WT_OK);
-        assert_int_equal(d->e2e.data_id, d->id); /* documented: data ID = CAN ID */
+        assert_true(d->e2e.data_id != 0); /* its own WtE2EDataId (distinct: tests/unit/test_e2e_db.c) */
         assert_int_equal(d->e2e.length, d->length);
         assert_int_equal(d->fd, d->length > 8);
         assert_true(d->cycle_ms > 0 || d->min_gap_ms > 0); /* every frame's rate is bounded */

@@ -38,7 +38,7 @@ static void check_e2e(const wt_can_frame *f, int idx)
     assert_int_equal(f->id, m->id);
     assert_int_equal(f->len, m->length);
     assert_int_equal(wt_e2e_check(&m->e2e, &rx, f->data, f->len, &r), WT_OK);
-    assert_true(wt_e2e_usable(r));
+    assert_int_equal(r, WT_E2E_INITIAL); /* a valid frame: a fresh receiver learns its sequence */
 }
 
 static void test_bus(void **state)

@@ -1,6 +1,9 @@
 /* End-to-end protection (firmware/wt_e2e.h): CRC-8/SAE-J1850 against its
- * catalogued check values and a bitwise reference, the data-ID inclusion,
- * every counter case, the watchdog (K bad in a row), bad arguments. */
+ * catalogued check values and a bitwise reference, the data-ID and sequence
+ * inclusion, every sequence case, the search, the watchdog (K bad in a row)
+ * and the reference drop, bad arguments. The properties over the DBC's
+ * frames (no masquerade, bit flips, replays, residual rates) are
+ * tests/unit/test_e2e_db.c. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -70,25 +73,29 @@ static void test_crc_table_and_chaining(void **state)
     }
 }
 
-/* The data-ID inclusion as documented: low byte, high byte, data[1..]. */
+/* The inclusion as documented: data ID low byte, high byte, seq >> 4, data[1..]. */
 static void test_frame_crc_layout(void **state)
 {
     (void)state;
     wt_rng g;
     wt_rng_seed(&g, 4242);
     for (int k = 0; k < 500; ++k) {
-        uint8_t f[64], seq[66];
-        const size_t len = 2 + (size_t)(wt_rng_u64(&g) % 63);
+        uint8_t f[24], seq[27];
+        const size_t len = 2 + (size_t)(wt_rng_u64(&g) % 23);
         const uint16_t id = (uint16_t)wt_rng_u64(&g);
+        const uint8_t sq = (uint8_t)wt_rng_u64(&g);
         for (size_t i = 0; i < len; ++i) f[i] = (uint8_t)wt_rng_u64(&g);
         seq[0] = (uint8_t)(id & 0xFF);
         seq[1] = (uint8_t)(id >> 8);
-        memcpy(seq + 2, f + 1, len - 1);
-        assert_int_equal(wt_e2e_frame_crc(id, f, len), ref_crc8(0xFF, seq, len + 1) ^ 0xFF);
-        /* byte 0 does not take part */
-        const uint8_t c = wt_e2e_frame_crc(id, f, len);
+        seq[2] = (uint8_t)(sq >> 4);
+        memcpy(seq + 3, f + 1, len - 1);
+        assert_int_equal(wt_e2e_frame_crc(id, sq, f, len), ref_crc8(0xFF, seq, len + 2) ^ 0xFF);
+        /* byte 0 and the sequence's bits 0..3 (sent in data[1]) do not take part otherwise */
+        const uint8_t c = wt_e2e_frame_crc(id, sq, f, len);
         f[0] ^= 0x5A;
-        assert_int_equal(wt_e2e_frame_crc(id, f, len), c);
+        assert_int_equal(wt_e2e_frame_crc(id, (uint8_t)(sq ^ 0x0F), f, len), c);
+        /* bits 4..7 do */
+        assert_int_not_equal(wt_e2e_frame_crc(id, (uint8_t)(sq ^ 0x10), f, len), c);
     }
 }
 
@@ -119,13 +126,13 @@ static void test_protect(void **state)
     wt_e2e_tx tx;
     assert_int_equal(wt_e2e_tx_init(&tx), WT_OK);
     uint8_t f[8];
-    for (int k = 0; k < 40; ++k) {
+    for (int k = 0; k < 600; ++k) {
         memset(f, 0xA7, sizeof f); /* high nibble of byte 1 is 0xA: kept */
         assert_int_equal(wt_e2e_protect(&c, &tx, f, 8), WT_OK);
         assert_int_equal(f[1], 0xA0 | (k % 16));
-        assert_int_equal(f[0], wt_e2e_frame_crc(0x101, f, 8));
+        assert_int_equal(f[0], wt_e2e_frame_crc(0x101, (uint8_t)(k % 256), f, 8));
         for (int i = 2; i < 8; ++i) assert_int_equal(f[i], 0xA7);
-        assert_int_equal(tx.counter, (k + 1) % 16);
+        assert_int_equal(tx.counter, (k + 1) % 256);
     }
     /* wrong length: refused, frame untouched */
     memset(f, 0x11, sizeof f);
@@ -133,36 +140,72 @@ static void test_protect(void **state)
     for (int i = 0; i < 8; ++i) assert_int_equal(f[i], 0x11);
 }
 
-/* Every (last, received) counter pair for every max_delta, against the
- * step-counting definition of delta. */
-static void test_counter_cases_exhaustive(void **state)
+/* Every (reference, received) sequence pair for every max_delta, against the
+ * step-counting definition: a receiver confirmed on `last` (INITIAL, then
+ * OK), then a frame with sequence `got`. */
+static void test_sequence_cases_exhaustive(void **state)
 {
     (void)state;
-    for (uint8_t md = 1; md <= 15; ++md) {
+    for (uint8_t md = 1; md <= WT_E2E_MAX_DELTA; ++md) {
         const wt_e2e_cfg c = cfg8(md, 255);
-        for (int last = 0; last < 16; ++last)
-            for (int got = 0; got < 16; ++got) {
+        for (int last = 0; last < 256; last += 7)
+            for (int got = 0; got < 256; ++got) {
                 wt_e2e_rx rx;
                 wt_e2e_rx_init(&rx);
                 uint8_t f[8];
-                make(&c, (uint8_t)last, 0x33, f);
+                make(&c, (uint8_t)(last - 1), 0x33, f);
                 assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
-                int steps = 0;
-                for (int x = last; x != got; x = (x + 1) % 16) steps++;
+                make(&c, (uint8_t)last, 0x33, f);
+                assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
+                assert_int_equal(rx.synced, 2);
+                const int steps = (got - last + 256) % 256;
                 const wt_e2e_result want = steps == 0 ? WT_E2E_REPEATED
                                            : steps <= md ? WT_E2E_OK
-                                                         : WT_E2E_WRONG_SEQUENCE;
+                                           : steps < 16  ? WT_E2E_WRONG_SEQUENCE
+                                                         : WT_E2E_WRONG_CRC; /* bits 4..7 differ */
                 make(&c, (uint8_t)got, 0x44, f);
                 const wt_e2e_result r = check(&c, &rx, f, 8);
                 if (r != want) fail_msg("max_delta %d last %d got %d: %s, want %s", md, last, got,
                                         wt_e2e_result_str(r), wt_e2e_result_str(want));
                 assert_int_equal(rx.lost, want == WT_E2E_OK ? (uint32_t)(steps - 1) : 0u);
-                assert_int_equal(rx.count[want], 1);
-                /* after any of them the sender's next frame is accepted: no lock-out */
-                const int next = (want == WT_E2E_REPEATED ? last : got) + 1;
-                make(&c, (uint8_t)(next % 16), 0x55, f);
+                assert_int_equal(rx.count[want], want == WT_E2E_OK ? 2 : 1);
+                /* the reference: moved by OK and WRONG_SEQUENCE only */
+                const int ref = (want == WT_E2E_OK || want == WT_E2E_WRONG_SEQUENCE) ? got : last;
+                assert_int_equal(rx.last_counter, ref);
+                assert_int_equal(rx.synced, want == WT_E2E_WRONG_SEQUENCE ? 1 : 2);
+                /* the sender's next frame after the reference is accepted: no lock-out */
+                make(&c, (uint8_t)(ref + 1), 0x55, f);
                 assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
             }
+    }
+}
+
+/* Searching: a frame of any sequence is INITIAL, learns that sequence (all
+ * 8 bits, from the CRC), and the next one is OK; unconfirmed, a frame that
+ * does not fit the reference is searched again. */
+static void test_search(void **state)
+{
+    (void)state;
+    const wt_e2e_cfg c = cfg8(3, 255);
+    for (int s = 0; s < 256; ++s) {
+        wt_e2e_rx rx = { 0 };
+        uint8_t f[8];
+        make(&c, (uint8_t)s, (uint8_t)(s * 7), f);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
+        assert_int_equal(rx.last_counter, s);
+        assert_int_equal(rx.synced, 1);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_REPEATED);
+        /* unconfirmed: a frame 100 transmissions later is searched: INITIAL again */
+        make(&c, (uint8_t)(s + 100), 0x11, f);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
+        assert_int_equal(rx.last_counter, (s + 100) % 256);
+        make(&c, (uint8_t)(s + 101), 0x12, f);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
+        assert_int_equal(rx.synced, 2);
+        /* confirmed: a frame 100 later is not searched, and does not move the reference */
+        make(&c, (uint8_t)(s + 201), 0x13, f);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_WRONG_CRC);
+        assert_int_equal(rx.last_counter, (s + 101) % 256);
     }
 }
 
@@ -172,15 +215,19 @@ static void test_bad_frames_leave_state(void **state)
     const wt_e2e_cfg c = cfg8(2, 100);
     wt_e2e_rx rx = { 0 };
     uint8_t f[8], g[8];
-    make(&c, 3, 0x10, f);
+    make(&c, 2, 0x10, f);
     assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
+    make(&c, 3, 0x10, f);
+    assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
     /* a corrupted copy of the next frame, then the next frame itself: OK */
     make(&c, 4, 0x20, g);
     for (int bit = 0; bit < 64; ++bit) {
         uint8_t h[8];
         memcpy(h, g, 8);
         h[bit / 8] ^= (uint8_t)(1u << (bit % 8));
-        assert_int_equal(check(&c, &rx, h, 8), WT_E2E_WRONG_CRC); /* every single-bit error */
+        wt_e2e_rx r1 = rx;
+        assert_int_equal(check(&c, &r1, h, 8), WT_E2E_WRONG_CRC); /* every single-bit error */
+        assert_int_equal(r1.last_counter, 3);
     }
     assert_int_equal(check(&c, &rx, g, 7), WT_E2E_WRONG_LENGTH);
     assert_int_equal(check(&c, &rx, NULL, 0), WT_E2E_WRONG_LENGTH);
@@ -190,23 +237,27 @@ static void test_bad_frames_leave_state(void **state)
     for (int bit = 0; bit < 16; ++bit) {
         wt_e2e_cfg other = c;
         other.data_id = (uint16_t)(c.data_id ^ (1u << bit));
-        wt_e2e_rx r2 = { 0 };
+        wt_e2e_rx r2 = rx;
+        r2.last_counter = 3;
         assert_int_equal(check(&other, &r2, g, 8), WT_E2E_WRONG_CRC);
     }
     /* all single-bit errors in frames of every legal length */
-    static const uint8_t lens[] = { 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64 };
+    static const uint8_t lens[] = { 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24 };
     for (size_t k = 0; k < sizeof lens; ++k) {
         const wt_e2e_cfg cl = { 0x0C1, lens[k], 3, 5 };
-        uint8_t b[64];
+        uint8_t b[24];
         memset(b, 0x6D, sizeof b);
         wt_e2e_tx tx = { 9 };
         assert_int_equal(wt_e2e_protect(&cl, &tx, b, lens[k]), WT_OK);
+        const wt_e2e_rx r3 = { .synced = 2, .last_counter = 8 };
         for (int bit = 0; bit < 8 * lens[k]; ++bit) {
-            wt_e2e_rx r3 = { 0 };
+            wt_e2e_rx r = r3;
             b[bit / 8] ^= (uint8_t)(1u << (bit % 8));
-            assert_int_equal(check(&cl, &r3, b, lens[k]), WT_E2E_WRONG_CRC);
+            assert_false(wt_e2e_usable(check(&cl, &r, b, lens[k])));
             b[bit / 8] ^= (uint8_t)(1u << (bit % 8));
         }
+        wt_e2e_rx r = r3;
+        assert_int_equal(check(&cl, &r, b, lens[k]), WT_E2E_OK);
         wt_e2e_rx r4 = { 0 };
         assert_int_equal(check(&cl, &r4, b, lens[k]), WT_E2E_INITIAL);
     }
@@ -215,7 +266,7 @@ static void test_bad_frames_leave_state(void **state)
 static void test_watchdog_k_in_a_row(void **state)
 {
     (void)state;
-    for (uint8_t k = 1; k <= 6; ++k) {
+    for (uint8_t k = 2; k <= 6; ++k) {
         const wt_e2e_cfg c = cfg8(2, k);
         wt_e2e_rx rx;
         wt_e2e_rx_init(&rx);
@@ -223,6 +274,9 @@ static void test_watchdog_k_in_a_row(void **state)
         uint8_t ctr = 0;
         make(&c, ctr, 1, f);
         assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
+        assert_int_equal(rx.bad_in_row, 1); /* INITIAL is not usable: it counts */
+        make(&c, ++ctr, 1, f);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
         /* k-1 bad ones of mixed kinds, then a good one: no trip */
         for (int round = 0; round < 3; ++round) {
             for (int i = 0; i < k - 1; ++i) {
@@ -240,22 +294,77 @@ static void test_watchdog_k_in_a_row(void **state)
             assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
             assert_int_equal(rx.bad_in_row, 0);
         }
-        /* k bad in a row (counter jumps): trips, and stays tripped */
+        /* k bad in a row (sequence jumps of 5): trips, and stays tripped */
         for (int i = 0; i < k; ++i) {
-            ctr = (uint8_t)((ctr + 5) % 16);
+            ctr = (uint8_t)(ctr + 5);
             make(&c, ctr, 3, f);
             assert_int_equal(check(&c, &rx, f, 8), WT_E2E_WRONG_SEQUENCE);
             assert_int_equal(rx.tripped, i + 1 >= k);
+            assert_int_equal(rx.synced, 1); /* each one the new reference */
         }
         make(&c, ++ctr, 4, f);
-        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK); /* resynced: usable again */
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK); /* usable again */
         assert_int_equal(rx.tripped, 1);                   /* but the latch holds */
+        /* K missing frames trip it and drop the reference: INITIAL, then OK */
+        wt_e2e_rx_reset(&rx);
+        for (int i = 0; i < k; ++i) {
+            assert_int_equal(rx.synced, 2);
+            wt_e2e_rx_missed(&c, &rx);
+        }
+        assert_int_equal(rx.tripped, 1);
+        assert_int_equal(rx.synced, 0);
+        make(&c, ++ctr, 4, f);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
+        make(&c, ++ctr, 4, f);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
         assert_int_equal(wt_e2e_rx_reset(&rx), WT_OK);
         assert_int_equal(rx.tripped, 0);
         make(&c, ++ctr, 5, f);
-        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
+        assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);  /* the reference kept */
         assert_int_equal(rx.count[WT_E2E_WRONG_SEQUENCE], k); /* statistics kept */
     }
+}
+
+/* A loss of L frames (the caller calls rx_missed for each overdue one): how
+ * many genuine frames after it are not usable, as documented in wt_e2e.h. */
+static void test_loss_resync(void **state)
+{
+    (void)state;
+    for (uint8_t md = 1; md <= WT_E2E_MAX_DELTA; ++md)
+        for (uint8_t k = 2; k <= 40; k = (uint8_t)(k + 19))
+            for (int L = 0; L <= 300; ++L) {
+                const wt_e2e_cfg c = cfg8(md, k);
+                wt_e2e_rx rx = { 0 };
+                wt_e2e_tx tx = { (uint8_t)(L * 31) };
+                uint8_t f[8];
+                memset(f, 0, sizeof f);
+                wt_e2e_protect(&c, &tx, f, 8);
+                check(&c, &rx, f, 8);
+                wt_e2e_protect(&c, &tx, f, 8);
+                assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
+                for (int i = 0; i < L; ++i) {
+                    wt_e2e_protect(&c, &tx, f, 8); /* sent, lost */
+                    wt_e2e_rx_missed(&c, &rx);
+                }
+                int unusable = 0;
+                while (1) {
+                    wt_e2e_protect(&c, &tx, f, 8);
+                    if (check(&c, &rx, f, 8) == WT_E2E_OK) break;
+                    if (++unusable > 40) fail_msg("md %d K %d loss %d: no resync", md, k, L);
+                }
+                /* a loss the window covers: nothing more lost; up to 14: one more
+                 * (WRONG_SEQUENCE); longer: WRONG_CRC until the reference is
+                 * dropped at the trip (or after 16 bad in a row), then INITIAL;
+                 * dropped during the loss: INITIAL */
+                const int drop = k < WT_E2E_RESYNC_AFTER ? k : (int)WT_E2E_RESYNC_AFTER;
+                int want;
+                if (L >= drop) want = 1;                     /* dropped during the loss: INITIAL */
+                else if (L + 1 <= md) want = 0;
+                else if (L + 1 < 16) want = 1;               /* WRONG_SEQUENCE */
+                else want = drop - L + 1;                    /* WRONG_CRC until the drop, then INITIAL */
+                if (unusable != want) fail_msg("md %d K %d loss %d: %d unusable, want %d", md, k, L, unusable, want);
+                assert_int_equal(rx.lost, L < drop && L + 1 <= md ? (uint32_t)L : 0u);
+            }
 }
 
 static void test_bad_arguments(void **state)
@@ -265,10 +374,10 @@ static void test_bad_arguments(void **state)
     wt_e2e_cfg bad[] = { ok, ok, ok, ok, ok, ok };
     bad[0].length = 1;
     bad[1].length = 9;
-    bad[2].length = 65;
+    bad[2].length = 32;
     bad[3].max_delta = 0;
-    bad[4].max_delta = 16;
-    bad[5].trip_after = 0;
+    bad[4].max_delta = WT_E2E_MAX_DELTA + 1;
+    bad[5].trip_after = 1;
     uint8_t f[8] = { 0 };
     wt_e2e_rx rx = { 0 };
     wt_e2e_tx tx = { 0 };
@@ -300,9 +409,11 @@ int main(void)
         cmocka_unit_test(test_crc_table_and_chaining),
         cmocka_unit_test(test_frame_crc_layout),
         cmocka_unit_test(test_protect),
-        cmocka_unit_test(test_counter_cases_exhaustive),
+        cmocka_unit_test(test_sequence_cases_exhaustive),
+        cmocka_unit_test(test_search),
         cmocka_unit_test(test_bad_frames_leave_state),
         cmocka_unit_test(test_watchdog_k_in_a_row),
+        cmocka_unit_test(test_loss_resync),
         cmocka_unit_test(test_bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
