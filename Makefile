@@ -122,6 +122,23 @@ $(BUILD)/bin/weldtrack: $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_r
 
 ALL_TARGETS += $(BUILD)/bin/weldtrack
 
+# The version `weldtrack --version` prints: VERSION (the release) and git
+# describe, in $(BUILD)/gen/version.h, rewritten only when it changes.
+WT_VERSION := $(strip $(shell cat VERSION 2>/dev/null || echo unknown))$(shell git describe --always --dirty 2>/dev/null | sed 's/^/ (git /;s/$$/)/')
+$(BUILD)/gen/version.h: FORCE
+	@mkdir -p $(@D)
+	@printf '#define WT_VERSION "%s"\n' '$(WT_VERSION)' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+$(BUILD)/obj/rel/host/main.o $(BUILD)/obj/asan/host/main.o: $(BUILD)/gen/version.h
+.PHONY: FORCE
+FORCE:
+
+# Bash completion, generated from the commands table (host/commands.def).
+$(BUILD)/share/bash-completion/completions/weldtrack: $(BUILD)/bin/weldtrack
+	@mkdir -p $(@D)
+	$(BUILD)/bin/weldtrack --bash-completion > $@.tmp && mv $@.tmp $@
+ALL_TARGETS += $(BUILD)/share/bash-completion/completions/weldtrack
+
 # ---------------------------------------------------------------- unit tests
 UNIT_NAMES := $(notdir $(basename $(UNIT_C) $(UNIT_CXX)))
 UNIT_BINS_rel  := $(addprefix $(BUILD)/tests/,$(UNIT_NAMES))

@@ -35,15 +35,17 @@
  * non-zero velocity; the host default is one weave period of travel).
  *
  * wt_weave_eval: O(1) (≤ 8 pattern pieces, no loop on the phase). Errors:
- * WT_E_ARG (NULL, amplitude <= 0 with a shape, freq and length both or neither
- * > 0, dwells < 0 or leaving no time to move, round outside (0, 0.5], ramp
- * < 0), WT_E_NONFINITE. wt_weave_apply adds the offset to a seam point:
+ * WT_E_ARG (NULL, freq and length both or neither > 0, dwells leaving no time
+ * to move), WT_E_RANGE (a field outside the range table below),
+ * WT_E_NONFINITE. wt_weave_apply adds the offset to a seam point:
  * position, velocity and acceleration including the rotation of W
  * (ω = ṡ·dW, ω̇ = s̈·dW + ṡ²·ddW): v = ṡ t + Rċ + ω×Rc,
  * a = ẍ* + Rc̈ + 2ω×Rċ + ω̇×Rc + ω×(ω×Rc).
  */
 #ifndef WT_WEAVE_H
 #define WT_WEAVE_H
+
+#include <stdint.h>
 
 #include "wt_seam.h"
 
@@ -62,6 +64,53 @@ typedef enum {
 
 /* "none", "zigzag", "sine", "circle", "trapezoid" */
 const char *wt_weave_shape_str(wt_weave_shape s);
+
+/*
+ * THE RANGE TABLE: the magnitude bounds of every configuration field, one
+ * row per field in wt_weave_cfg order. wt_weave_check (both precisions)
+ * refuses a value outside its row (WT_E_RANGE), and the host's spec parser
+ * (host/seamspec.h) checks the same rows to name the key — so a weave the
+ * host accepts, the firmware accepts (the host runs wt_weave_check_f32 on
+ * what it will send; tests/unit/test_seam_weave.c checks it on random specs).
+ * A value v is in range if min <= v <= max, or v == 0 where zero_ok (0 there
+ * means "off" or "the default"). Bounds in SI, as float (exact in both
+ * precisions). Why these:
+ *   amplitude  0.1 mm .. 50 mm   half the weave width: a groove is mm to cm
+ *                                wide (amp=2 means 2 m: refused)
+ *   freq       0.01 .. 20 Hz     welders weave at 0.5-5 Hz
+ *   length     1 mm .. 1 m       a distance-based period
+ *   height     ±50 mm, bias ±50 mm
+ *   dwells     0 .. 10 (s, or m for a distance-based weave)
+ *   round      0 (= 0.2) or 0.01 .. 0.5   of a move; below 0.01 the velocity
+ *                                ramps in a vanishing time (unbounded acceleration)
+ *   ramp       0 (no fade) or 1 mm .. 10 m   the envelope fade: below 1 mm its
+ *                                derivatives blow up (ramp=1e-30 made the
+ *                                control law fail at the weld's start)
+ */
+typedef enum {
+    WT_WEAVE_F_AMPLITUDE = 0,
+    WT_WEAVE_F_FREQ,
+    WT_WEAVE_F_LENGTH,
+    WT_WEAVE_F_HEIGHT,
+    WT_WEAVE_F_BIAS,
+    WT_WEAVE_F_DWELL_LEFT,
+    WT_WEAVE_F_DWELL_CENTRE,
+    WT_WEAVE_F_DWELL_RIGHT,
+    WT_WEAVE_F_ROUND,
+    WT_WEAVE_F_RAMP,
+    WT_WEAVE_F_COUNT
+} wt_weave_field;
+
+typedef struct {
+    const char *key;  /* the spec key ("amp", "freq", …) */
+    float min, max;   /* accepted range, SI */
+    uint8_t zero_ok;  /* 1: 0 is accepted too */
+} wt_weave_range;
+
+extern const wt_weave_range wt_weave_ranges[WT_WEAVE_F_COUNT];
+
+/* 1 if v is within row f of the table. */
+int wt_weave_in_range(wt_weave_field f, double v);
 
 #define WT_SD_R float
 #define WT_SD_N(n) n##_f32

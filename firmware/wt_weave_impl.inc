@@ -26,9 +26,38 @@ const char *wt_weave_shape_str(wt_weave_shape s)
     }
     return "unknown";
 }
+
+const wt_weave_range wt_weave_ranges[WT_WEAVE_F_COUNT] = {
+    [WT_WEAVE_F_AMPLITUDE] = { "amp", 1e-4f, 0.05f, 0 },
+    [WT_WEAVE_F_FREQ] = { "freq", 0.01f, 20.0f, 1 },
+    [WT_WEAVE_F_LENGTH] = { "length", 1e-3f, 1.0f, 1 },
+    [WT_WEAVE_F_HEIGHT] = { "height", -0.05f, 0.05f, 1 },
+    [WT_WEAVE_F_BIAS] = { "bias", -0.05f, 0.05f, 1 },
+    [WT_WEAVE_F_DWELL_LEFT] = { "dwell_left", 0.0f, 10.0f, 1 },
+    [WT_WEAVE_F_DWELL_CENTRE] = { "dwell_centre", 0.0f, 10.0f, 1 },
+    [WT_WEAVE_F_DWELL_RIGHT] = { "dwell_right", 0.0f, 10.0f, 1 },
+    [WT_WEAVE_F_ROUND] = { "round", 0.01f, 0.5f, 1 },
+    [WT_WEAVE_F_RAMP] = { "ramp", 1e-3f, 10.0f, 1 },
+};
 #else
 #define WS_FLOOR floor
+int wt_weave_in_range(wt_weave_field f, double v)
+{
+    if ((unsigned)f >= (unsigned)WT_WEAVE_F_COUNT) return 0;
+    const wt_weave_range *r = &wt_weave_ranges[f];
+    if (r->zero_ok && !(v < 0.0) && !(v > 0.0)) return 1;
+    return v >= (double)r->min && v <= (double)r->max;
+}
 #endif
+
+/* Row f of the range table in this precision (float -> double is exact:
+ * both precisions compare against the same bounds). */
+static int in_range(int f, real v)
+{
+    const wt_weave_range *r = &wt_weave_ranges[f];
+    if (r->zero_ok && !(v < ZERO) && !(v > ZERO)) return 1;
+    return v >= (real)r->min && v <= (real)r->max;
+}
 
 wt_status WT_SFX(wt_weave_check)(const WCFG *c)
 {
@@ -39,11 +68,9 @@ wt_status WT_SFX(wt_weave_check)(const WCFG *c)
                          c->dwell_left, c->dwell_centre, c->dwell_right, c->round, c->ramp_m };
     for (int i = 0; i < 10; ++i)
         if (!WT_ISFINITE(v[i])) return WT_E_NONFINITE;
-    if (!(c->amplitude_m > ZERO)) return WT_E_ARG;
-    if (c->freq_hz < ZERO || c->length_m < ZERO) return WT_E_ARG;
+    for (int i = 0; i < WT_WEAVE_F_COUNT; ++i) /* v[] is in table order */
+        if (!in_range(i, v[i])) return WT_E_RANGE;
     if ((c->freq_hz > ZERO) == (c->length_m > ZERO)) return WT_E_ARG; /* exactly one */
-    if (c->dwell_left < ZERO || c->dwell_centre < ZERO || c->dwell_right < ZERO || c->ramp_m < ZERO) return WT_E_ARG;
-    if (c->round < ZERO || c->round > WT_C(0.5)) return WT_E_ARG;
     const real P = c->freq_hz > ZERO ? ONE / c->freq_hz : c->length_m;
     real dl = c->dwell_left, dr = c->dwell_right;
     if (c->shape == WT_WEAVE_TRAPEZOID && !(dl > ZERO) && !(dr > ZERO)) dl = dr = P / 8;

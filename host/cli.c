@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -19,8 +20,19 @@ void cli_err(const char *cmd, const char *fmt, ...)
 
 int cli_parse_num(const char *s, double *v)
 {
-    if (!s || !*s) return -1;
-    return wt_parse_number(s, v) == 0 ? 0 : -1;
+    double x;
+    if (!s || !*s || wt_parse_number(s, &x) != WT_NUM_OK || fabs(x) > FLT_MAX) return -1;
+    *v = x;
+    return 0;
+}
+
+/* Why s is not a number cli_parse_num takes. */
+static void num_why(const char *s, char *why, size_t whylen)
+{
+    double x;
+    const int r = wt_parse_number(s, &x);
+    if (r == WT_NUM_OK) snprintf(why, whylen, "'%s' is out of range (|v| > %g does not fit the firmware's float)", s, (double)FLT_MAX);
+    else wt_qty_why(r, s, WT_Q_NONE, why, whylen);
 }
 
 int cli_parse_int(const char *s, long lo, long hi, long *v)
@@ -53,7 +65,7 @@ int cli_parse_vec(const char *s, double *v, int want, int max, int *n, char *why
             return -1;
         }
         if (cli_parse_num(t, &v[cnt])) {
-            snprintf(why, whylen, "'%s' is not a finite number", t);
+            num_why(t, why, whylen);
             return -1;
         }
         ++cnt;

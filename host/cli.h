@@ -21,12 +21,15 @@
 /* Print "weldtrack CMD: message" to stderr. */
 void cli_err(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Parse a comma-separated list of finite numbers ("1,2.5,-3"; "pi" forms as in
- * robot files). Exactly `want` values unless want < 0 (then 1..max, count in *n).
- * Returns 0, or -1 with a reason in why. */
+/* Parse a comma-separated list of numbers ("1,2.5,-3"; the "pi" forms of
+ * host/units.h), each within float's range (the firmware's type). Exactly
+ * `want` values unless want < 0 (then 1..max, count in *n). Returns 0, or -1
+ * with a reason naming the bad element in why ("'x' is not a number", "… is
+ * out of range"). */
 int cli_parse_vec(const char *s, double *v, int want, int max, int *n, char *why, size_t whylen);
 
-/* Parse one finite number; -1 on junk, NaN, Inf. */
+/* Parse one number (host/units.h) within float's range; -1 on junk, NaN,
+ * Inf, overflow or |v| > FLT_MAX. */
 int cli_parse_num(const char *s, double *v);
 
 /* Parse a positive integer within [lo, hi]; -1 otherwise. */

@@ -167,8 +167,9 @@ int cmd_ik(int argc, char **argv)
     if (!trace) { cli_err(C, "out of memory"); return WT_EXIT_FAIL; }
     wt_ik_result res;
     const wt_status st = wt_ik_solve_f32(&r, &cfg, T, q0, &res, trace, cap);
-    if (st == WT_E_ARG || st == WT_E_NONFINITE) { /* the inputs were checked: cannot happen */
-        cli_err(C, "%s", wt_status_str(st));
+    if (st == WT_E_ARG || st == WT_E_NONFINITE) { /* the inputs were checked: a value too large to compute with */
+        cli_err(C, "%s: the inputs are finite but too large to compute with (check %s%s)", wt_status_str(st),
+                target ? "--target" : "--pose", a.q0 ? " and --q0" : "");
         free(trace);
         return WT_EXIT_USAGE;
     }

@@ -50,8 +50,8 @@ int ikcli_setup(const char *cmd, const ikcli_args *a, wt_robot_desc *d, wt_ik_co
     }
     if (a->tol) {
         double t;
-        if (cli_parse_num(a->tol, &t) || !(t > 0) || t > 1e6) {
-            cli_err(cmd, "--tol: '%s' is not a positive number", a->tol);
+        if (cli_parse_num(a->tol, &t) || !(t >= 1e-12) || t > 1e6) {
+            cli_err(cmd, "--tol: '%s' is not a positive number in [1e-12, 1e6]", a->tol);
             return -1;
         }
         cfg->paper.tol_dq = cfg->paper.tol_task = (float)t;

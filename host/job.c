@@ -16,19 +16,25 @@ static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
     if (strlen(s) >= sizeof buf) { snprintf(err, errlen, "--torch: too long"); return -1; }
     strcpy(buf, s);
     char *save = NULL;
+    int seen = 0; /* bit 0 work, bit 1 travel */
     for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
         char *eq = strchr(t, '=');
-        double v;
-        if (!eq || cli_parse_num(eq + 1, &v)) {
-            snprintf(err, errlen, "--torch: '%s' is not key=DEG (keys: work, travel)", t);
+        double rad;
+        if (!eq || wt_parse_quantity(eq + 1, WT_Q_ANGLE, M_PI / 180.0, &rad) != WT_NUM_OK) { /* degrees, or 0.5rad */
+            snprintf(err, errlen, "--torch: '%s' is not key=DEG (keys: work, travel; e.g. work=45 or work=45deg)", t);
             return -1;
         }
         *eq = '\0';
-        if (!(fabs(v) < 85.0)) {
-            snprintf(err, errlen, "--torch: %s=%g: must be within ±85 degrees", t, v);
+        if (!(fabs(rad) < 85.0 * M_PI / 180.0)) {
+            snprintf(err, errlen, "--torch: %s=%s: must be within ±85 degrees", t, eq + 1);
             return -1;
         }
-        const double rad = v * M_PI / 180.0;
+        const int bit = !strcmp(t, "work") ? 1 : !strcmp(t, "travel") ? 2 : 0;
+        if (bit & seen) {
+            snprintf(err, errlen, "--torch: %s= given twice", t);
+            return -1;
+        }
+        seen |= bit;
         if (!strcmp(t, "work")) {
             sp->torch.work_rad = rad;
             sp->torch.bisect = 0;
@@ -38,6 +44,10 @@ static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
             snprintf(err, errlen, "--torch: unknown key '%s' (keys: work, travel)", t);
             return -1;
         }
+    }
+    if (!seen) {
+        snprintf(err, errlen, "--torch '%s': give work=DEG and/or travel=DEG", s);
+        return -1;
     }
     sp->torch32.work_rad = (float)sp->torch.work_rad;
     sp->torch32.travel_rad = (float)sp->torch.travel_rad;

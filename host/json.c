@@ -39,11 +39,34 @@ void jw_end(jw_t *w)
     --w->depth;
 }
 
+/* Length of the well-formed UTF-8 sequence at s (RFC 3629: no overlong
+ * forms, no surrogates, <= U+10FFFF), or 0 if s does not start one. */
+static int utf8_len(const unsigned char *s)
+{
+    const unsigned c = s[0];
+    int n;
+    unsigned lo = 0x80, hi = 0xBF; /* the range of the second byte */
+    if (c >= 0xC2 && c <= 0xDF) n = 2;
+    else if (c >= 0xE0 && c <= 0xEF) {
+        n = 3;
+        if (c == 0xE0) lo = 0xA0;      /* overlong */
+        else if (c == 0xED) hi = 0x9F; /* surrogates */
+    } else if (c >= 0xF0 && c <= 0xF4) {
+        n = 4;
+        if (c == 0xF0) lo = 0x90;      /* overlong */
+        else if (c == 0xF4) hi = 0x8F; /* > U+10FFFF */
+    } else return 0;
+    if (s[1] < lo || s[1] > hi) return 0;
+    for (int i = 2; i < n; ++i)
+        if (s[i] < 0x80 || s[i] > 0xBF) return 0;
+    return n;
+}
+
 static void putstr(FILE *f, const char *s)
 {
     fputc('"', f);
-    for (; s && *s; ++s) {
-        const unsigned char ch = (unsigned char)*s;
+    for (const unsigned char *p = (const unsigned char *)s; p && *p; ++p) {
+        const unsigned char ch = *p;
         switch (ch) {
         case '"': fputs("\\\"", f); break;
         case '\\': fputs("\\\\", f); break;
@@ -51,8 +74,19 @@ static void putstr(FILE *f, const char *s)
         case '\r': fputs("\\r", f); break;
         case '\t': fputs("\\t", f); break;
         default:
-            if (ch < 0x20) fprintf(f, "\\u%04x", ch);
-            else fputc(ch, f);
+            if (ch < 0x20 || ch == 0x7F) {
+                fprintf(f, "\\u%04x", ch);
+            } else if (ch < 0x80) {
+                fputc(ch, f);
+            } else {
+                const int n = utf8_len(p);
+                if (n) { /* well-formed: as is */
+                    fwrite(p, 1, (size_t)n, f);
+                    p += n - 1;
+                } else { /* a byte that is not UTF-8: its Latin-1 reading, escaped */
+                    fprintf(f, "\\u%04x", ch);
+                }
+            }
         }
     }
     fputc('"', f);

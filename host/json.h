@@ -3,7 +3,11 @@
  *
  * Commas and nesting are tracked for you (depth <= 32). Numbers: finite values
  * print with %.17g (round-trip exact for double), non-finite values print as
- * null (JSON has no NaN). Strings are escaped per RFC 8259.
+ * null (JSON has no NaN). Strings are escaped per RFC 8259, and the output is
+ * always valid JSON in UTF-8: well-formed UTF-8 passes as is, control bytes
+ * and DEL as \u00XX, and a byte that is not part of well-formed UTF-8 (a
+ * Latin-1 file name, a truncated sequence, an overlong form, a surrogate) as
+ * \u00XX of its value — its Latin-1 reading, so nothing is dropped.
  *
  *   jw_t w; jw_init(&w, stdout);
  *   jw_obj(&w); jw_key(&w, "q"); jw_arr(&w); jw_num(&w, 1.5); jw_end(&w); jw_end(&w);

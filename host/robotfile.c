@@ -3,12 +3,14 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "textfile.h"
 #include "wt_linalg.h"
 
 /* Generated from the files in robots/ by the Makefile (build/gen/presets.c). */
@@ -34,58 +36,42 @@ static int fail(ctx_t *c, const char *fmt, ...)
     return -1;
 }
 
-int wt_parse_number(const char *s, double *out)
-{
-    const char *p = s;
-    double sign = 1.0, k = 1.0, m = 1.0;
-    if (*p == '+' || *p == '-') {
-        if (*p == '-') sign = -1.0;
-        ++p;
-    }
-    const char *pi = strstr(p, "pi");
-    if (!pi) {
-        char *end;
-        errno = 0;
-        const double v = strtod(s, &end);
-        if (end == s || *end != '\0' || errno == ERANGE) return -1;
-        if (!isfinite(v)) return -2;
-        *out = v;
-        return 0;
-    }
-    if (pi != p) { /* "k*pi" */
-        char buf[64];
-        const size_t len = (size_t)(pi - p);
-        if (len < 2 || len >= sizeof buf || p[len - 1] != '*') return -1;
-        memcpy(buf, p, len - 1);
-        buf[len - 1] = '\0';
-        char *end;
-        k = strtod(buf, &end);
-        if (end == buf || *end != '\0' || !isfinite(k)) return -1;
-    }
-    const char *rest = pi + 2;
-    if (*rest == '/') {
-        char *end;
-        m = strtod(rest + 1, &end);
-        if (end == rest + 1 || *end != '\0' || !isfinite(m) || !(fabs(m) > 0.0)) return -1;
-    } else if (*rest != '\0') {
-        return -1;
-    }
-    *out = sign * k * 3.14159265358979323846 / m;
-    return 0;
-}
-
-static int nums(ctx_t *c, char **tok, int ntok, int want, const char *what, double *v)
+/* The values of a key, each a quantity of kind k[i] (NULL: all plain numbers;
+ * a bare number is SI), and within float's range (the firmware's type). */
+static int nums_q(ctx_t *c, char **tok, int ntok, int want, const char *what, const wt_qty *k, double *v)
 {
     if (ntok - 1 != want)
         return fail(c, "'%s' expects %d value%s (%s), got %d", tok[0], want, want == 1 ? "" : "s",
                     what, ntok - 1);
     for (int i = 0; i < want; ++i) {
-        const int r = wt_parse_number(tok[i + 1], &v[i]);
-        if (r == -2) return fail(c, "'%s' value %d is not a finite number: '%s'", tok[0], i + 1, tok[i + 1]);
+        const wt_qty q = k ? k[i] : WT_Q_NONE;
+        const int r = wt_parse_quantity(tok[i + 1], q, 1.0, &v[i]);
+        if (r == WT_NUM_RANGE) return fail(c, "'%s' value %d is not a finite number: '%s'", tok[0], i + 1, tok[i + 1]);
+        if (r == WT_NUM_UNIT) {
+            if (q == WT_Q_NONE) return fail(c, "'%s' value %d: '%s' takes no unit (%s)", tok[0], i + 1, tok[i + 1], what);
+            return fail(c, "'%s' value %d: '%s' is not in a unit of %s (%s)", tok[0], i + 1, tok[i + 1], wt_qty_name(q),
+                        wt_qty_units(q));
+        }
         if (r) return fail(c, "'%s' value %d is not a number: '%s'", tok[0], i + 1, tok[i + 1]);
+        if (fabs(v[i]) > FLT_MAX)
+            return fail(c, "'%s' value %d is out of range: '%s' does not fit a float (|v| <= %g)", tok[0], i + 1,
+                        tok[i + 1], (double)FLT_MAX);
     }
     return 0;
 }
+
+static int nums(ctx_t *c, char **tok, int ntok, int want, const char *what, double *v)
+{
+    return nums_q(c, tok, ntok, want, what, NULL, v);
+}
+
+/* A joint's position (rad | m by its type) and speed kinds. */
+static wt_qty pos_kind(const wt_joint *j) { return j->type == WT_JOINT_REVOLUTE ? WT_Q_ANGLE : WT_Q_LENGTH; }
+static wt_qty vel_kind(const wt_joint *j) { return j->type == WT_JOINT_REVOLUTE ? WT_Q_ANGULAR_SPEED : WT_Q_SPEED; }
+
+static const wt_qty K_POSE[6] = { WT_Q_LENGTH, WT_Q_LENGTH, WT_Q_LENGTH, WT_Q_ANGLE, WT_Q_ANGLE, WT_Q_ANGLE };
+static const wt_qty K_XYZ[3] = { WT_Q_LENGTH, WT_Q_LENGTH, WT_Q_LENGTH };
+static const wt_qty K_DH[4] = { WT_Q_LENGTH, WT_Q_ANGLE, WT_Q_LENGTH, WT_Q_ANGLE };
 
 /* A physical inertia about the COM: positive semi-definite and the triangle
  * inequality on the principal moments (docs/robot-file.md). Same tolerance as
@@ -193,7 +179,7 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
                 if (nums(&c, tok, ntok, 3, "gx gy gz in m/s^2", v)) return -1;
                 for (int i = 0; i < 3; ++i) r->gravity_m_s2[i] = (float)v[i];
             } else if (ri >= 1 && ri <= 3) {
-                if (nums(&c, tok, ntok, 6, "x y z in m, rx ry rz rotation vector in rad", v)) return -1;
+                if (nums_q(&c, tok, ntok, 6, "x y z in m, rx ry rz rotation vector in rad", K_POSE, v)) return -1;
                 pose_to_tf(v, ri == 1 ? r->base : ri == 2 ? r->tool : r->work_origin);
             } else if (ri == 4) {
                 static const char *const rows[] = { "x", "y", "z", "rx", "ry", "rz" };
@@ -223,7 +209,7 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
                     if (v[0] < 0) return fail(&c, "'%s' is negative (%g kg)", k, v[0]);
                     in->mass_kg = (float)v[0];
                 } else if (sub == 1) {
-                    if (nums(&c, tok, ntok, 3, "x y z in m, flange frame", v)) return -1;
+                    if (nums_q(&c, tok, ntok, 3, "x y z in m, flange frame", K_XYZ, v)) return -1;
                     for (int i = 0; i < 3; ++i) in->com_m[i] = (float)v[i];
                 } else {
                     if (nums(&c, tok, ntok, 6, "Ixx Iyy Izz Ixy Ixz Iyz in kg m^2", v)) return -1;
@@ -274,22 +260,31 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
         wt_joint *j = &r->j[nj - 1];
         switch (ji) {
         case 0:
-            if (nums(&c, tok, ntok, 4, "a_m alpha_rad d_m theta_rad", v)) return -1;
+            if (nums_q(&c, tok, ntok, 4, "a_m alpha_rad d_m theta_rad", K_DH, v)) return -1;
             j->a_m = (float)v[0]; j->alpha_rad = (float)v[1];
             j->d_m = (float)v[2]; j->theta_offset_rad = (float)v[3];
             break;
         case 1:
-            if (nums(&c, tok, ntok, 2, "min max, rad or m", v)) return -1;
+            {
+                const wt_qty k2[2] = { pos_kind(j), pos_kind(j) };
+                if (nums_q(&c, tok, ntok, 2, "min max, rad or m", k2, v)) return -1;
+            }
             if (!(v[0] < v[1])) return fail(&c, "limits min %g is not below max %g", v[0], v[1]);
             j->q_min = (float)v[0]; j->q_max = (float)v[1];
             break;
         case 2:
-            if (nums(&c, tok, ntok, 1, "rad/s or m/s", v)) return -1;
+            {
+                const wt_qty k1 = vel_kind(j);
+                if (nums_q(&c, tok, ntok, 1, "rad/s or m/s", &k1, v)) return -1;
+            }
             if (!(v[0] > 0)) return fail(&c, "vel_max must be positive, got %g", v[0]);
             j->qd_max = (float)v[0];
             break;
         case 3:
-            if (nums(&c, tok, ntok, 1, "rad or m", v)) return -1;
+            {
+                const wt_qty k1 = pos_kind(j);
+                if (nums_q(&c, tok, ntok, 1, "rad or m", &k1, v)) return -1;
+            }
             j->q_home = (float)v[0];
             home_set |= 1u << (nj - 1);
             break;
@@ -299,7 +294,7 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
             j->link.mass_kg = (float)v[0];
             break;
         case 5:
-            if (nums(&c, tok, ntok, 3, "x y z in m, DH frame of the link", v)) return -1;
+            if (nums_q(&c, tok, ntok, 3, "x y z in m, DH frame of the link", K_XYZ, v)) return -1;
             for (int i = 0; i < 3; ++i) j->link.com_m[i] = (float)v[i];
             break;
         case 6:
@@ -400,39 +395,8 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
 
 int wt_robotfile_load(const char *path, wt_robot_desc *out, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    char *buf = NULL;
-    size_t cap = 0, len = 0;
-    for (;;) {
-        if (len + 4096 + 1 > cap) {
-            cap = cap ? cap * 2 : 8192;
-            if (cap > (1u << 22)) {
-                fclose(f);
-                free(buf);
-                snprintf(err, errlen, "%s: file larger than 4 MiB", path);
-                return -1;
-            }
-            char *nb = realloc(buf, cap);
-            if (!nb) { fclose(f); free(buf); snprintf(err, errlen, "%s: out of memory", path); return -1; }
-            buf = nb;
-        }
-        const size_t got = fread(buf + len, 1, 4096, f);
-        len += got;
-        if (got < 4096) break;
-    }
-    const int rd_err = ferror(f);
-    fclose(f);
-    if (rd_err) { free(buf); snprintf(err, errlen, "%s: read error", path); return -1; }
-    buf[len] = '\0';
-    if (memchr(buf, '\0', len)) {
-        free(buf);
-        snprintf(err, errlen, "%s:0: file contains a NUL byte (not a text robot file)", path);
-        return -1;
-    }
+    char *buf;
+    if (wt_read_text_file(path, 1u << 22, &buf, NULL, err, errlen)) return -1; /* 4 MiB */
     const int rc = wt_robotfile_parse(buf, path, out, err, errlen);
     free(buf);
     return rc;

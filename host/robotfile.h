@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 #include "wt_robot.h"
+#include "units.h" /* wt_parse_number, wt_parse_quantity: the numbers robot files hold */
 
 #ifdef __cplusplus
 extern "C" {
@@ -44,11 +45,6 @@ int wt_robot_preset(const char *name, wt_robot_desc *out, char *err, size_t errl
 
 /* The embedded text of a preset, or NULL. */
 const char *wt_robot_preset_text(const char *name);
-
-/* A number as robot files and the command line write it: a decimal literal,
- * or [sign][k*]pi[/m] (k, m decimal), so angles can be exact: "pi/2", "-pi",
- * "2*pi", "3*pi/4". Returns 0, -1 for junk, -2 for NaN/Inf/overflow. */
-int wt_parse_number(const char *s, double *out);
 
 /* NULL-terminated list of preset names. */
 extern const char *const wt_robot_preset_names[];

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "robotfile.h" /* wt_parse_number */
+#include "textfile.h"
 #include "wt_linalg.h"
 
 #define DEG (M_PI / 180.0)
@@ -89,6 +90,20 @@ static int g_num(P *ps, const char *k, double *v, int cons)
     return 1;
 }
 
+/* A quantity of kind q (bare numbers times bare): 1 present, 0 absent, -1 error */
+static int g_qty(P *ps, const char *k, wt_qty q, double bare, double *v, int cons)
+{
+    pair_t *p = find(ps, k);
+    if (!p) return 0;
+    const int r = wt_parse_quantity(p->val, q, bare, v);
+    if (r == WT_NUM_RANGE) return perr(ps, p->line, "%s=%s: out of range (not a finite number)", p->key, p->val);
+    if (r == WT_NUM_UNIT)
+        return perr(ps, p->line, "%s=%s: not in a unit of %s (%s)", p->key, p->val, wt_qty_name(q), wt_qty_units(q));
+    if (r) return perr(ps, p->line, "%s=%s: not a number", p->key, p->val);
+    if (check_cons(ps, p, *v, cons)) return -1;
+    return 1;
+}
+
 static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_got)
 {
     pair_t *q = find(ps, k);
@@ -149,7 +164,7 @@ static int g_ang(P *ps, const char *k, double *v)
     }
     if (!kr_s) kr_s = "?_rad";
     double d = 0, r = 0;
-    const int a = g_num(ps, k, &d, C_ANY);
+    const int a = g_qty(ps, k, WT_Q_ANGLE, DEG, &d, C_ANY); /* degrees, or a unit: angle=1.2rad */
     if (a < 0) return -1;
     const int b = g_num(ps, kr_s, &r, C_ANY);
     if (b < 0) return -1;
@@ -157,7 +172,7 @@ static int g_ang(P *ps, const char *k, double *v)
         pair_t *q = find(ps, kr_s);
         return perr(ps, q->line, "%s and %s given: use one", k, kr_s);
     }
-    if (a) *v = d * DEG;
+    if (a) *v = d;
     if (b) *v = r;
     return a || b;
 }
@@ -728,21 +743,9 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
 
 int wt_seamspec_load(const char *path, wt_seamspec *out, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    char *buf = malloc(1 << 16);
-    if (!buf) { fclose(f); snprintf(err, errlen, "%s: out of memory", path); return -1; }
-    const size_t n = fread(buf, 1, (1 << 16) - 1, f);
-    const int toolong = !feof(f);
-    fclose(f);
-    buf[n] = '\0';
-    int rc;
-    if (toolong) { snprintf(err, errlen, "%s: larger than 64 KiB", path); rc = -1; }
-    else if (memchr(buf, '\0', n)) { snprintf(err, errlen, "%s: not a text file (NUL byte)", path); rc = -1; }
-    else rc = wt_seamspec_parse(buf, path, out, err, errlen);
+    char *buf;
+    if (wt_read_text_file(path, 1u << 16, &buf, NULL, err, errlen)) return -1; /* 64 KiB */
+    const int rc = wt_seamspec_parse(buf, path, out, err, errlen);
     free(buf);
     return rc;
 }
@@ -804,6 +807,21 @@ int wt_seamspec_init_f32(const wt_seamspec *sp, wt_seam_f32 *sm, wt_seam_node_f3
 
 /* ------------------------------------------------------------ weave */
 
+/* A weave key through the range table (firmware/wt_weave.h): its value
+ * (bare numbers SI; units of kind q), checked against row f. */
+static int w_key(P *ps, const char *key, wt_weave_field f, wt_qty q, double *v)
+{
+    const int r = g_qty(ps, key, q, 1.0, v, C_ANY);
+    if (r <= 0) return r;
+    if (!wt_weave_in_range(f, *v)) {
+        const wt_weave_range *g = &wt_weave_ranges[f];
+        pair_t *p = find(ps, key);
+        return perr(ps, p->line, "%s=%s: must be %swithin [%g, %g] %s", p->key, p->val, g->zero_ok && g->min > 0 ? "0 or " : "",
+                    (double)g->min, (double)g->max, q == WT_Q_LENGTH ? "m" : q == WT_Q_FREQUENCY ? "Hz" : q == WT_Q_TIME ? "s" : "");
+    }
+    return 1;
+}
+
 int wt_weavespec_parse(const char *text, double speed, wt_weave_cfg_f64 *w, wt_weave_cfg_f32 *w32, char *err,
                        size_t errlen)
 {
@@ -825,41 +843,66 @@ int wt_weavespec_parse(const char *text, double speed, wt_weave_cfg_f64 *w, wt_w
     w->shape = (wt_weave_shape)si;
     double amp = 0.0025, width = 0;
     int ra, rw, rf, rl;
-    if ((ra = g_num(&ps, "amp", &amp, C_POS)) < 0 || (rw = g_num(&ps, "width", &width, C_POS)) < 0) return -1;
-    if (ra && rw) return perr(&ps, key_line(&ps, "width"), "amp= and width= given: use one (width = 2·amp)");
-    if (rw) amp = width / 2;
-    w->amplitude_m = amp;
-    if ((rf = g_num(&ps, "freq", &w->freq_hz, C_POS)) < 0 || (rl = g_num(&ps, "length", &w->length_m, C_POS)) < 0)
+    if ((ra = w_key(&ps, "amp", WT_WEAVE_F_AMPLITUDE, WT_Q_LENGTH, &amp)) < 0 ||
+        (rw = g_qty(&ps, "width", WT_Q_LENGTH, 1.0, &width, C_POS)) < 0)
         return -1;
+    if (ra && rw) return perr(&ps, key_line(&ps, "width"), "amp= and width= given: use one (width = 2·amp)");
+    if (rw) {
+        amp = width / 2;
+        if (!wt_weave_in_range(WT_WEAVE_F_AMPLITUDE, amp)) {
+            const wt_weave_range *g = &wt_weave_ranges[WT_WEAVE_F_AMPLITUDE];
+            return perr(&ps, key_line(&ps, "width"), "width=%s: must be within [%g, %g] m (twice the amplitude)",
+                        find(&ps, "width")->val, 2 * (double)g->min, 2 * (double)g->max);
+        }
+    }
+    w->amplitude_m = amp;
+    if ((rf = w_key(&ps, "freq", WT_WEAVE_F_FREQ, WT_Q_FREQUENCY, &w->freq_hz)) < 0 ||
+        (rl = w_key(&ps, "length", WT_WEAVE_F_LENGTH, WT_Q_LENGTH, &w->length_m)) < 0)
+        return -1;
+    if (rf && !(w->freq_hz > 0)) return perr(&ps, key_line(&ps, "freq"), "freq=%s: must be > 0", find(&ps, "freq")->val);
+    if (rl && !(w->length_m > 0))
+        return perr(&ps, key_line(&ps, "length"), "length=%s: must be > 0", find(&ps, "length")->val);
     if (rf && rl) return perr(&ps, key_line(&ps, "length"), "freq= and length= given: use one");
     if (!rf && !rl) w->freq_hz = 2.0;
-    if (g_num(&ps, "height", &w->height_m, C_ANY) < 0 || g_num(&ps, "bias", &w->bias_m, C_ANY) < 0) return -1;
+    if (w_key(&ps, "height", WT_WEAVE_F_HEIGHT, WT_Q_LENGTH, &w->height_m) < 0 ||
+        w_key(&ps, "bias", WT_WEAVE_F_BIAS, WT_Q_LENGTH, &w->bias_m) < 0)
+        return -1;
+    /* dwells: seconds of a time-based weave, metres of a distance-based one */
+    const wt_qty dq = w->freq_hz > 0 ? WT_Q_TIME : WT_Q_LENGTH;
     double dw = 0;
     int rd;
-    if ((rd = g_num(&ps, "dwell", &dw, C_NONNEG)) < 0) return -1;
+    if ((rd = w_key(&ps, "dwell", WT_WEAVE_F_DWELL_LEFT, dq, &dw)) < 0) return -1;
     w->dwell_left = w->dwell_centre = w->dwell_right = dw;
     int r1, r2, r3;
-    if ((r1 = g_num(&ps, "dwell_left", &w->dwell_left, C_NONNEG)) < 0 ||
-        (r2 = g_num(&ps, "dwell_centre", &w->dwell_centre, C_NONNEG)) < 0 ||
-        (r3 = g_num(&ps, "dwell_right", &w->dwell_right, C_NONNEG)) < 0)
+    if ((r1 = w_key(&ps, "dwell_left", WT_WEAVE_F_DWELL_LEFT, dq, &w->dwell_left)) < 0 ||
+        (r2 = w_key(&ps, "dwell_centre", WT_WEAVE_F_DWELL_CENTRE, dq, &w->dwell_centre)) < 0 ||
+        (r3 = w_key(&ps, "dwell_right", WT_WEAVE_F_DWELL_RIGHT, dq, &w->dwell_right)) < 0)
         return -1;
     if (rd && (r1 || r2 || r3)) return perr(&ps, key_line(&ps, "dwell"), "dwell= sets all three: drop dwell_left/centre/right");
-    if (g_num(&ps, "round", &w->round, C_POS) < 0) return -1;
-    if (w->round > 0.5) return perr(&ps, key_line(&ps, "round"), "round: must be in (0, 0.5]");
     int rr;
-    if ((rr = g_num(&ps, "ramp", &w->ramp_m, C_NONNEG)) < 0) return -1;
-    if (!rr) w->ramp_m = w->freq_hz > 0 ? (speed > 0 ? speed / w->freq_hz : 0) : w->length_m;
+    if ((rr = w_key(&ps, "round", WT_WEAVE_F_ROUND, WT_Q_NONE, &w->round)) < 0) return -1;
+    if (rr && !(w->round > 0)) return perr(&ps, key_line(&ps, "round"), "round=%s: must be within [0.01, 0.5]", find(&ps, "round")->val);
+    if ((rr = w_key(&ps, "ramp", WT_WEAVE_F_RAMP, WT_Q_LENGTH, &w->ramp_m)) < 0) return -1;
+    if (!rr) { /* the default: one weave period of travel, within the table */
+        w->ramp_m = w->freq_hz > 0 ? (speed > 0 ? speed / w->freq_hz : 0) : w->length_m;
+        const wt_weave_range *g = &wt_weave_ranges[WT_WEAVE_F_RAMP];
+        if (w->ramp_m > 0 && w->ramp_m < (double)g->min) w->ramp_m = (double)g->min;
+        if (w->ramp_m > (double)g->max) w->ramp_m = (double)g->max;
+    }
     if (unused(&ps)) return -1;
-    const wt_status st = wt_weave_check_f64(w);
+    wt_status st = wt_weave_check_f64(w);
     if (st != WT_OK)
         return perr(&ps, 0, "the dwells leave no time to move (dwell_left + dwell_right + 2·dwell_centre must be "
                             "shorter than the period)");
-    if (w32) {
-        w32->shape = w->shape;
-        w32->amplitude_m = (float)w->amplitude_m; w32->freq_hz = (float)w->freq_hz; w32->length_m = (float)w->length_m;
-        w32->height_m = (float)w->height_m; w32->bias_m = (float)w->bias_m;
-        w32->dwell_left = (float)w->dwell_left; w32->dwell_centre = (float)w->dwell_centre;
-        w32->dwell_right = (float)w->dwell_right; w32->round = (float)w->round; w32->ramp_m = (float)w->ramp_m;
-    }
+    wt_weave_cfg_f32 f;
+    f.shape = w->shape;
+    f.amplitude_m = (float)w->amplitude_m; f.freq_hz = (float)w->freq_hz; f.length_m = (float)w->length_m;
+    f.height_m = (float)w->height_m; f.bias_m = (float)w->bias_m;
+    f.dwell_left = (float)w->dwell_left; f.dwell_centre = (float)w->dwell_centre;
+    f.dwell_right = (float)w->dwell_right; f.round = (float)w->round; f.ramp_m = (float)w->ramp_m;
+    /* what the firmware will check: accepted here only if accepted there */
+    if ((st = wt_weave_check_f32(&f)) != WT_OK)
+        return perr(&ps, 0, "the weave in single precision fails the firmware's check (%s)", wt_status_str(st));
+    if (w32) *w32 = f;
     return 0;
 }

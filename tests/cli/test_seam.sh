@@ -90,7 +90,7 @@ expect_exit 2 "$W" seam --seam "intersect s1=sphere s1.R=0.1 s2=plane s2.p=0,0,1
 expect_err "start=: the surfaces do not meet" "$W" seam --seam "intersect s1=sphere s1.R=0.1 s2=plane s2.p=0,0,1 start=0,0,1" --speed 0.01 --dt 0.01
 expect_err "unknown seam kind 'spiral'" "$W" seam --seam "spiral" --speed 0.01 --dt 0.01
 expect_exit 2 "$W" seam --seam "helix" --speed 0.01 --dt 0.01 --weave "zigzag amp=0"
-expect_err "--weave: zigzag: amp=0: must be > 0" "$W" seam --seam "helix" --speed 0.01 --dt 0.01 --weave "zigzag amp=0"
+expect_err "--weave: zigzag: amp=0: must be within [0.0001, 0.05] m" "$W" seam --seam "helix" --speed 0.01 --dt 0.01 --weave "zigzag amp=0"
 
 # bad usage
 expect_exit 2 "$W" seam --seam helix --dt 0.01

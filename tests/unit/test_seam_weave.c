@@ -1,6 +1,8 @@
 /* Weaving: amplitude, period and dwells as configured; position and velocity
  * continuous; derivatives against finite differences; the rotating-frame
- * application against differences of the woven position along a helix. */
+ * application against differences of the woven position along a helix; the
+ * range table: a weave the host's spec parser accepts, the firmware's check
+ * accepts (random specs around every bound), and the bounds named. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -8,8 +10,12 @@
 #include <math.h>
 #include <string.h>
 
+#include <stdio.h>
+
 #include "seam_checks.h"
+#include "seamspec.h"
 #include "wt_seam.h"
+#include "wt_test.h"
 #include "wt_weave.h"
 
 static wt_weave_cfg_f64 cfg(wt_weave_shape sh, double A, double f, double dl, double dc, double dr)
@@ -222,7 +228,7 @@ static void test_weave_bad(void **state)
 {
     (void)state;
     wt_weave_cfg_f64 c = cfg(WT_WEAVE_ZIGZAG, 0, 2, 0, 0, 0);
-    assert_int_equal(wt_weave_check_f64(&c), WT_E_ARG); /* no amplitude */
+    assert_int_equal(wt_weave_check_f64(&c), WT_E_RANGE); /* no amplitude: outside its row of the range table */
     c = cfg(WT_WEAVE_ZIGZAG, 0.002, 0, 0, 0, 0);
     assert_int_equal(wt_weave_check_f64(&c), WT_E_ARG); /* neither freq nor length */
     c.freq_hz = 2; c.length_m = 0.01;
@@ -230,10 +236,10 @@ static void test_weave_bad(void **state)
     c = cfg(WT_WEAVE_ZIGZAG, 0.002, 2, 0.2, 0.1, 0.1);
     assert_int_equal(wt_weave_check_f64(&c), WT_E_ARG); /* dwells fill the 0.5 s period */
     c = cfg(WT_WEAVE_ZIGZAG, 0.002, 2, -0.01, 0, 0);
-    assert_int_equal(wt_weave_check_f64(&c), WT_E_ARG);
+    assert_int_equal(wt_weave_check_f64(&c), WT_E_RANGE); /* a negative dwell */
     c = cfg(WT_WEAVE_ZIGZAG, 0.002, 2, 0, 0, 0);
     c.round = 0.7;
-    assert_int_equal(wt_weave_check_f64(&c), WT_E_ARG);
+    assert_int_equal(wt_weave_check_f64(&c), WT_E_RANGE);
     c.round = 0;
     c.amplitude_m = NAN;
     assert_int_equal(wt_weave_check_f64(&c), WT_E_NONFINITE);
@@ -254,12 +260,99 @@ static void test_weave_bad(void **state)
     }
 }
 
+
+/* The range table's rows at their ends: inside accepted, outside refused with
+ * WT_E_RANGE, in both precisions. */
+static void test_weave_range_table(void **state)
+{
+    (void)state;
+    for (int f = 0; f < WT_WEAVE_F_COUNT; ++f) {
+        const wt_weave_range *r = &wt_weave_ranges[f];
+        assert_non_null(r->key);
+        assert_true(r->min <= r->max);
+        const double probes[4] = { r->min, r->max, (double)r->min - 1e-3 * fabs((double)r->min) - 1e-12,
+                                   (double)r->max + 1e-3 * fabs((double)r->max) + 1e-12 };
+        for (int k = 0; k < 4; ++k) {
+            wt_weave_cfg_f64 c = cfg(WT_WEAVE_SINE, 0.002, 2, 0, 0, 0);
+            double *fld[WT_WEAVE_F_COUNT] = { &c.amplitude_m, &c.freq_hz, &c.length_m, &c.height_m, &c.bias_m,
+                                              &c.dwell_left, &c.dwell_centre, &c.dwell_right, &c.round, &c.ramp_m };
+            *fld[f] = probes[k];
+            if (f == WT_WEAVE_F_LENGTH) c.freq_hz = 0; /* exactly one of freq, length */
+            if (f == WT_WEAVE_F_FREQ && !(probes[k] > 0)) continue;
+            if (f >= WT_WEAVE_F_DWELL_LEFT && f <= WT_WEAVE_F_DWELL_RIGHT && k != 2) continue; /* the period bounds them */
+            const int in = k < 2;
+            assert_int_equal(wt_weave_in_range((wt_weave_field)f, probes[k]), in);
+            const wt_status st = wt_weave_check_f64(&c);
+            if (in != (st == WT_OK)) fail_msg("%s = %.9g: %s", r->key, probes[k], wt_status_str(st));
+            if (!in) assert_int_equal(st, WT_E_RANGE);
+        }
+    }
+}
+
+/* "A job the host accepts, the firmware accepts": random weave specs, every
+ * key drawn around its bounds (log-uniform over four decades each side, the
+ * ends themselves, 0, negatives), through the host parser; whatever it
+ * accepts converts to float and passes wt_weave_check_f32. And what it
+ * refuses names the key. Seed 1557. */
+static void test_weave_host_accepts_firmware_accepts(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 1557);
+    static const char *const shapes[] = { "zigzag", "sine", "circle", "trapezoid" };
+    int accepted = 0, refused = 0;
+    for (int n = 0; n < 20000; ++n) {
+        char spec[512];
+        int o = snprintf(spec, sizeof spec, "%s", shapes[wt_rng_u64(&g) % 4]);
+        for (int f = 0; f < WT_WEAVE_F_COUNT; ++f) {
+            if (wt_rng_u64(&g) % 3) continue; /* each key in a third of the specs */
+            if (f == WT_WEAVE_F_LENGTH && strstr(spec, "freq=")) continue;
+            const wt_weave_range *r = &wt_weave_ranges[f];
+            double v;
+            const double ref = fabs((double)r->max) > 0 ? fabs((double)r->max) : 1;
+            switch (wt_rng_u64(&g) % 6) {
+            case 0: v = r->min; break;
+            case 1: v = r->max; break;
+            case 2: v = 0; break;
+            case 3: v = -ref * pow(10, wt_rng_uniform(&g, -8, 1)); break;
+            default: v = (fabs((double)r->min) > 0 ? fabs((double)r->min) : 1e-6 * ref) * pow(10, wt_rng_uniform(&g, -4, 8)); break;
+            }
+            o += snprintf(spec + o, sizeof spec - (size_t)o, " %s=%.9g", r->key, v);
+        }
+        wt_weave_cfg_f64 w;
+        wt_weave_cfg_f32 w32;
+        char err[600];
+        const double speed = pow(10, wt_rng_uniform(&g, -3, 0));
+        if (wt_weavespec_parse(spec, speed, &w, &w32, err, sizeof err) == 0) {
+            ++accepted;
+            const wt_status st = wt_weave_check_f32(&w32);
+            if (st != WT_OK) fail_msg("host accepted '%s' (speed %g), firmware: %s", spec, speed, wt_status_str(st));
+            assert_int_equal(wt_weave_check_f64(&w), WT_OK);
+        } else {
+            ++refused;
+            int named = 0; /* the message names a key of the spec (or says what the dwells do) */
+            for (int f = 0; f < WT_WEAVE_F_COUNT; ++f) {
+                char k[32];
+                snprintf(k, sizeof k, "%s=", wt_weave_ranges[f].key);
+                named |= strstr(err, k) != NULL;
+            }
+            named |= strstr(err, "dwells") != NULL || strstr(err, "use one") != NULL;
+            if (!named) fail_msg("'%s' refused without naming the key: %s", spec, err);
+        }
+    }
+    print_message("weave specs around the range table: %d accepted (all pass the firmware's f32 check), %d refused\n",
+                  accepted, refused);
+    assert_true(accepted > 1000 && refused > 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_weave_shapes),   cmocka_unit_test(test_weave_distance),
         cmocka_unit_test(test_weave_envelope), cmocka_unit_test(test_weave_apply),
         cmocka_unit_test(test_weave_bad),
+        cmocka_unit_test(test_weave_range_table),
+        cmocka_unit_test(test_weave_host_accepts_firmware_accepts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -239,9 +239,24 @@ static void test_weave_spec(void **state)
     assert_int_equal(wt_weavespec_parse("sine freq=2 dwell=0.2", 0.01, &w, &w32, err, sizeof err), -1);
     assert_non_null(strstr(err, "dwells leave no time"));
     assert_int_equal(wt_weavespec_parse("sine amp=-1", 0.01, &w, &w32, err, sizeof err), -1);
-    assert_non_null(strstr(err, "amp=-1: must be > 0"));
+    assert_non_null(strstr(err, "amp=-1: must be within [0.0001, 0.05] m"));
     assert_int_equal(wt_weavespec_parse("circle round=0.9", 0.01, &w, &w32, err, sizeof err), -1);
-    assert_non_null(strstr(err, "round: must be in (0, 0.5]"));
+    assert_non_null(strstr(err, "round=0.9: must be 0 or within [0.01, 0.5]"));
+    /* the cases: magnitudes from the range table, units on the values */
+    assert_int_equal(wt_weavespec_parse("sine ramp=1e-300", 0.01, &w, &w32, err, sizeof err), -1);
+    assert_non_null(strstr(err, "ramp=1e-300: must be 0 or within [0.001, 10] m"));
+    assert_int_equal(wt_weavespec_parse("sine amp=2", 0.01, &w, &w32, err, sizeof err), -1); /* metres meant as mm */
+    assert_non_null(strstr(err, "amp=2: must be within [0.0001, 0.05] m"));
+    assert_int_equal(wt_weavespec_parse("sine amp=2mm freq=3Hz ramp=1cm", 0.01, &w, &w32, err, sizeof err), 0);
+    assert_true(fabs(w.amplitude_m - 0.002) < 1e-15 && w.freq_hz == 3 && fabs(w.ramp_m - 0.01) < 1e-15);
+    assert_int_equal(wt_weavespec_parse("sine dwell=50ms", 0.01, &w, &w32, err, sizeof err), 0);
+    assert_true(fabs(w.dwell_left - 0.05) < 1e-15);
+    assert_int_equal(wt_weavespec_parse("sine length=5mm dwell=1mm", 0.01, &w, &w32, err, sizeof err), 0);
+    assert_true(fabs(w.dwell_right - 0.001) < 1e-15); /* distance-based: dwells in length */
+    assert_int_equal(wt_weavespec_parse("sine length=5mm dwell=1s", 0.01, &w, &w32, err, sizeof err), -1);
+    assert_non_null(strstr(err, "dwell=1s: not in a unit of length"));
+    assert_int_equal(wt_weavespec_parse("sine amp=2deg", 0.01, &w, &w32, err, sizeof err), -1);
+    assert_non_null(strstr(err, "amp=2deg: not in a unit of length (m, cm, mm, um, in)"));
 }
 
 /* random specs from a vocabulary (seed 8080): parse never crashes; accepted
