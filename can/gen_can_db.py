@@ -170,8 +170,8 @@ def check(db):
             fail(f"{w}: a cyclic frame needs GenMsgCycleTime")
         if cyc <= 0 and gap <= 0:
             fail(f"{w}: an event frame needs GenMsgDelayTime (its minimum gap bounds the bus load)")
-        if not 1 <= attr(db, m, "WtE2EMaxDelta") <= E2E_MAX_DELTA or attr(db, m, "WtE2ETripAfter") < 2:
-            fail(f"{w}: WtE2EMaxDelta must be 1..{E2E_MAX_DELTA} and WtE2ETripAfter >= 2 (firmware/wt_e2e.h)")
+        if not 1 <= attr(db, m, "WtE2EMaxDelta") <= E2E_MAX_DELTA or attr(db, m, "WtE2ETripAfter") < 1:
+            fail(f"{w}: WtE2EMaxDelta must be 1..{E2E_MAX_DELTA} and WtE2ETripAfter >= 1 (firmware/wt_e2e.h)")
         if m.length > 8 and m.length not in E2E_FD_LENGTHS:
             fail(f"{w}: an E2E-protected frame is at most 24 bytes (CRC-8 Hamming distance, firmware/wt_e2e.h)")
         if not 1 <= attr(db, m, "WtE2EDataId") <= 0xFFFF:

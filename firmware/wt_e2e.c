@@ -58,7 +58,7 @@ static int valid_length(unsigned len)
 wt_status wt_e2e_cfg_check(const wt_e2e_cfg *c)
 {
     if (!c || !valid_length(c->length) || c->max_delta < 1u || c->max_delta > WT_E2E_MAX_DELTA ||
-        c->trip_after < 2u)
+        c->trip_after < 1u)
         return WT_E_ARG;
     return WT_OK;
 }
@@ -90,8 +90,8 @@ static uint32_t sat_add(uint32_t a, uint32_t b) { return a > UINT32_MAX - b ? UI
 
 /* The watchdog and the statistics, for every result. The step that trips
  * the watchdog (or makes WT_E2E_RESYNC_AFTER bad results in a row) also
- * drops the reference — unless this very frame just gave it (INITIAL,
- * WRONG_SEQUENCE): the receiver searches again. */
+ * drops the reference — unless this very frame just gave it
+ * (WRONG_SEQUENCE): the receiver searches again. INITIAL counts neither way. */
 static void account(const wt_e2e_cfg *c, wt_e2e_rx *rx, wt_e2e_result r)
 {
     rx->last = r;
@@ -100,10 +100,10 @@ static void account(const wt_e2e_cfg *c, wt_e2e_rx *rx, wt_e2e_result r)
         rx->bad_in_row = 0;
         return;
     }
+    if (r == WT_E2E_INITIAL) return; /* a valid frame that only taught the sequence: neither */
     if (rx->bad_in_row == UINT8_MAX) return;
     rx->bad_in_row++;
-    if ((rx->bad_in_row == c->trip_after || rx->bad_in_row == WT_E2E_RESYNC_AFTER) && r != WT_E2E_INITIAL &&
-        r != WT_E2E_WRONG_SEQUENCE)
+    if ((rx->bad_in_row == c->trip_after || rx->bad_in_row == WT_E2E_RESYNC_AFTER) && r != WT_E2E_WRONG_SEQUENCE)
         rx->synced = 0;
     if (rx->bad_in_row >= c->trip_after) rx->tripped = 1;
 }

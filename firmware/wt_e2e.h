@@ -27,7 +27,7 @@
  * length could be mistaken for each other: for every such pair the data IDs'
  * CRC contributions differ by a value no pair of sequence numbers can make
  * up, so a frame of type A checked as type B fails its CRC for EVERY payload,
- * sequence number and receiver state (tests/unit/test_e2e.c checks it for
+ * sequence number and receiver state (tests/unit/test_e2e_db.c checks it for
  * every pair of DBC frames). Hamming distance: a primitive CRC-8 detects
  * every 1- and 2-bit error within 255 bits; the CRC input from the
  * sequence byte on is 8·(len+1) bits, so len <= 24 (the longest legal
@@ -62,22 +62,25 @@
  * row), then INITIAL, then OK: two frames after the drop. A replay 1..240
  * frames old never moves the reference (WRONG_CRC), so it neither gets used
  * nor costs the genuine next frame. Residual: a frame exactly 256·m − j
- * transmissions old (j = 1..15) has the expected bits 4..7 again — a
- * 4-bit-sent, 8-bit-checked sequence has period 256 (0.256 s at 1 kHz): the
+ * transmissions old has the expected bits 4..7 again — a 4-bit-sent,
+ * 8-bit-checked sequence has period 256 (0.256 s at 1 kHz) — so it is used
+ * if j <= max_delta, and re-teaches the reference if j <= 15; the
  * deadline watchdog (the "timeout": wt_e2e_rx_missed for every overdue
  * frame, trip after K) bounds how long a receiver goes without a genuine
  * frame; docs/can.md has the measured rates.
  *
  * USE A FRAME ONLY IF wt_e2e_usable(result) (OK only).
  *
- * Watchdog: every result that is not usable (INITIAL, REPEATED,
- * WRONG_SEQUENCE, WRONG_CRC, WRONG_LENGTH, NO_DATA) counts as bad; OK resets
- * the run. cfg.trip_after (K) bad results in a row set rx.tripped, which stays
- * set (latched) until wt_e2e_rx_reset — the caller reads it and takes its
- * fault reaction (quick stop); the step that trips it also drops the
- * reference (unless that frame just gave one: INITIAL, WRONG_SEQUENCE), so
- * frames go on being classified and the receiver resynchronises meanwhile
- * (K >= 2: the INITIAL frame after a start counts).
+ * Watchdog: every result that is not usable (REPEATED, WRONG_SEQUENCE,
+ * WRONG_CRC, WRONG_LENGTH, NO_DATA) counts as bad; OK resets the run; INITIAL
+ * (a valid frame that only taught the sequence) does neither — so a start
+ * after a few missed deadlines is not a trip, and a stream that never gets
+ * in step still never gives a usable frame. cfg.trip_after (K) bad results
+ * in a row set rx.tripped, which stays set (latched) until wt_e2e_rx_reset —
+ * the caller reads it and takes its fault reaction (quick stop); the step
+ * that trips it also drops the reference (unless that frame just gave one:
+ * WRONG_SEQUENCE), so frames go on being classified and the receiver
+ * resynchronises meanwhile.
  *
  * Cost: wt_e2e_protect and a check with a reference are one CRC pass,
  * len + 2 table steps (len <= 24); a search (INITIAL) is at most 16 passes,
@@ -117,7 +120,7 @@ typedef struct {
     uint16_t data_id;   /* mixed into the CRC; weldtrack: the DBC's WtE2EDataId */
     uint8_t length;     /* exact frame length, bytes: 2..8, 12, 16, 20, 24 */
     uint8_t max_delta;  /* largest accepted sequence step, 1..8 (1: no loss tolerated) */
-    uint8_t trip_after; /* K: bad results in a row that trip the watchdog, >= 2 (INITIAL counts) */
+    uint8_t trip_after; /* K: bad results in a row that trip the watchdog, >= 1 */
 } wt_e2e_cfg;
 
 typedef enum {

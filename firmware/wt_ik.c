@@ -371,6 +371,7 @@ static void smallest_eigvec(const float H[36], int n, float v[6])
     for (int sweep = 0; sweep < 12; ++sweep) {
         float off = 0.0f, diag = 0.0f;
         for (int p = 0; p < n; ++p) {
+            /* cppcheck-suppress uninitvar ; M is written above for every index < n*n, the only ones read */
             diag += M[p * n + p] * M[p * n + p];
             for (int q = p + 1; q < n; ++q) off += M[p * n + q] * M[p * n + q];
         }

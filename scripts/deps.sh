@@ -22,6 +22,7 @@ libglib2.0-0
 can-utils iproute2 kmod
 qemu-system-x86 linux-image-amd64 busybox-static
 valgrind
+clang-16 libclang-rt-16-dev cppcheck gcovr stress-ng
 "
 
 missing_apt() {

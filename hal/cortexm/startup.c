@@ -16,7 +16,10 @@ void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
 __attribute__((noreturn)) void Reset_Handler(void)
 {
     const uint32_t *src = &_sidata;
+    /* the linker script's section bounds: one object to the linker, two symbols to C */
+    /* cppcheck-suppress comparePointers */
     for (uint32_t *dst = &_sdata; dst < &_edata;) *dst++ = *src++;
+    /* cppcheck-suppress comparePointers */
     for (uint32_t *dst = &_sbss; dst < &_ebss;) *dst++ = 0u;
 #if defined(__ARM_FP)
     /* CPACR: full access to CP10 and CP11 (the FPU). */

@@ -57,7 +57,7 @@ void wt_lcm_from_telemetry_cmd(const wt_ctl_telemetry *tm, int n, int64_t utime,
 
 /* motor_cmd_t from HAL outputs (voltages, brakes, arc; saturation from
  * sat_mask, bit i = joint i). */
-void wt_lcm_from_outputs(const hal_outputs *o, uint8_t sat_mask, int64_t utime, wt_lcm_motor_cmd *out);
+void wt_lcm_from_outputs(const hal_outputs *out, uint8_t sat_mask, int64_t utime, wt_lcm_motor_cmd *o);
 
 #ifdef __cplusplus
 }

@@ -266,7 +266,7 @@ static void test_bad_frames_leave_state(void **state)
 static void test_watchdog_k_in_a_row(void **state)
 {
     (void)state;
-    for (uint8_t k = 2; k <= 6; ++k) {
+    for (uint8_t k = 1; k <= 6; ++k) {
         const wt_e2e_cfg c = cfg8(2, k);
         wt_e2e_rx rx;
         wt_e2e_rx_init(&rx);
@@ -274,7 +274,7 @@ static void test_watchdog_k_in_a_row(void **state)
         uint8_t ctr = 0;
         make(&c, ctr, 1, f);
         assert_int_equal(check(&c, &rx, f, 8), WT_E2E_INITIAL);
-        assert_int_equal(rx.bad_in_row, 1); /* INITIAL is not usable: it counts */
+        assert_int_equal(rx.bad_in_row, 0); /* INITIAL only taught the sequence: not bad */
         make(&c, ++ctr, 1, f);
         assert_int_equal(check(&c, &rx, f, 8), WT_E2E_OK);
         /* k-1 bad ones of mixed kinds, then a good one: no trip */
@@ -377,7 +377,7 @@ static void test_bad_arguments(void **state)
     bad[2].length = 32;
     bad[3].max_delta = 0;
     bad[4].max_delta = WT_E2E_MAX_DELTA + 1;
-    bad[5].trip_after = 1;
+    bad[5].trip_after = 0;
     uint8_t f[8] = { 0 };
     wt_e2e_rx rx = { 0 };
     wt_e2e_tx tx = { 0 };

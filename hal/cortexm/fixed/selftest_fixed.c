@@ -86,6 +86,7 @@ static void ik_workspace(robot_case *c)
     for (int k = 0; k < 200; ++k) {
         double qt[3], p[3], qs[3];
         for (int j = 0; j < c->n; ++j) qt[j] = fx_uniform((double)c->r->j[j].q_min, (double)c->r->j[j].q_max);
+        /* cppcheck-suppress uninitvar ; kind 1 (rr_planar) has n = 2: qt[1] was drawn above */
         if (c->kind == 1 && fabs(sin(qt[1])) < 0.05) continue; /* no tracker seeds across a singularity */
         fx_ref_pos(c->r, qt, p);
         q31_t t[3], q[3];
