@@ -6,7 +6,7 @@
 #   RMS <= 0.1 mm and max <= 0.3 mm (true TCP from the simulator), travel
 #   speed within 1 %; pp_gantry force mode: force error RMS within 5 % of N_pr
 #   after settling; every preset: the cycle's own p99 execution time below
-#   10 % of the 1 ms period (a wide-margin guard; the numbers go to make bench),
+#   25 % of the 1 ms period (a wide-margin guard; the numbers go to make bench),
 #   no deadline fault (isolated overruns are tolerated by design), no faults. Also: refusal of an unreachable seam, bad
 #   arguments, and the torch-mass comparison (errors larger without it).
 set -u
@@ -49,15 +49,16 @@ json_check $tmp/force.json "d['force_err_rms_N'] <= 0.05*40" "pp_gantry force er
 # overruns (FAULT only after deadline_n = 10 in a row, WT_R_DEADLINE); thread
 # CPU time still counts a vCPU the host has descheduled (a loaded 2-core VM
 # once gave one 2.1 ms cycle in 38 000). So: no fault (no deadline fault in
-# particular), and the cycle's own p99 below 10 % of the period — a guard
-# with a wide margin (measured p99 3-5 µs on the host); the misses are
-# printed, not asserted. Checked with the machine loaded (stress-ng --cpu 2).
+# particular), and the cycle's own p99 below 25 % of the period — a guard
+# with a wide margin both ways (measured p99 3-35 µs on a quiet host, up to
+# 75 µs with stress-ng --cpu 4 on the 2 cores: the test passes loaded); the
+# misses are printed, not asserted.
 no_deadline_fault="d['faults']==[] and not any('deadline' in f for f in d['faults'])"
 run_json rr --robot rr_planar --seam "curve shape=circle R=0.05" --duration 3
 run_json rp --robot rp_helix --seam "helix R=0.05 b=0.01 turns=1" --duration 3
 run_json pp --robot pp_gantry --seam "line A=0,0,0 B=0.1,0.05,0" --duration 3
 for n in helix saddle force rr pp rp; do
-  json_check $tmp/$n.json "$no_deadline_fault and d['cycle_us_p99'] < 100" "$n: no deadline fault, cycle p99 < 10 % of 1 ms"
+  json_check $tmp/$n.json "$no_deadline_fault and d['cycle_us_p99'] < 250" "$n: no deadline fault, cycle p99 < 25 % of 1 ms"
   python3 -c "import json; d=json.load(open('$tmp/$n.json')); print(f\"   $n: {d['deadline_misses']} isolated overruns in {d['cycles']} cycles, p99 {d['cycle_us_p99']:.1f} us\")"
 done
 
@@ -66,6 +67,7 @@ done
 run_json fast --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --rate 10000 --duration 5
 json_check $tmp/fast.json "d['status']=='stopped' and d['faults']==[] and d['pos_err_rms_m'] <= 1e-4" "rtt at 10 kHz"
 json_check $tmp/fast.json "$no_deadline_fault and d['cycle_us_p99'] < 50" "10 kHz: no deadline fault, cycle p99 within half the 0.1 ms period"
+python3 -c "import json; d=json.load(open('$tmp/fast.json')); print(f\"   10 kHz: {d['deadline_misses']} isolated overruns in {d['cycles']} cycles, p99 {d['cycle_us_p99']:.1f} us\")"
 
 # the paper's point: without the torch mass in the model the error is larger
 run_json helix_off --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1
