@@ -96,7 +96,7 @@ static int g_qty(P *ps, const char *k, wt_qty q, double bare, double *v, int con
     pair_t *p = find(ps, k);
     if (!p) return 0;
     const int r = wt_parse_quantity(p->val, q, bare, v);
-    if (r == WT_NUM_RANGE) return perr(ps, p->line, "%s=%s: out of range (not a finite number)", p->key, p->val);
+    if (r == WT_NUM_RANGE) return perr(ps, p->line, "%s=%s: not a finite number (out of range)", p->key, p->val);
     if (r == WT_NUM_UNIT)
         return perr(ps, p->line, "%s=%s: not in a unit of %s (%s)", p->key, p->val, wt_qty_name(q), wt_qty_units(q));
     if (r) return perr(ps, p->line, "%s=%s: not a number", p->key, p->val);
@@ -104,7 +104,8 @@ static int g_qty(P *ps, const char *k, wt_qty q, double bare, double *v, int con
     return 1;
 }
 
-static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_got)
+/* A comma list of quantities of kind q (WT_Q_NONE: plain numbers; bare numbers SI). */
+static int g_vecq(P *ps, const char *k, wt_qty qk, double *v, int n_min, int n_max, int *n_got)
 {
     pair_t *q = find(ps, k);
     if (!q) return 0;
@@ -117,8 +118,11 @@ static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_g
     for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
         if (cnt >= n_max)
             return perr(ps, q->line, "%s=%s: has more than %d values", q->key, q->val, n_max);
-        const int r = wt_parse_number(t, &v[cnt]);
-        if (r == -2) return perr(ps, q->line, "%s=%s: '%s' is not a finite number", q->key, q->val, t);
+        const int r = wt_parse_quantity(t, qk, 1.0, &v[cnt]);
+        if (r == WT_NUM_RANGE) return perr(ps, q->line, "%s=%s: '%s' is not a finite number", q->key, q->val, t);
+        if (r == WT_NUM_UNIT)
+            return perr(ps, q->line, "%s=%s: '%s' is not in a unit of %s (%s)", q->key, q->val, t, wt_qty_name(qk),
+                        wt_qty_units(qk));
         if (r) return perr(ps, q->line, "%s=%s: '%s' is not a number", q->key, q->val, t);
         ++cnt;
     }
@@ -131,6 +135,19 @@ static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_g
     if (n_got) *n_got = cnt;
     return 1;
 }
+
+static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_got)
+{
+    return g_vecq(ps, k, WT_Q_NONE, v, n_min, n_max, n_got);
+}
+
+/* lengths (m, or with a unit: R=50mm) and points of them */
+static int g_len(P *ps, const char *k, double *v, int cons) { return g_qty(ps, k, WT_Q_LENGTH, 1.0, v, cons); }
+static int g_pt(P *ps, const char *k, double *v, int n_min, int n_max, int *n_got)
+{
+    return g_vecq(ps, k, WT_Q_LENGTH, v, n_min, n_max, n_got);
+}
+static int g_pt3(P *ps, const char *k, double v[3]) { return g_pt(ps, k, v, 3, 3, NULL); }
 
 static int g_vec3(P *ps, const char *k, double v[3]) { return g_vec(ps, k, v, 3, 3, NULL); }
 
@@ -231,7 +248,7 @@ static int missing(P *ps, const char *k, const char *why)
     return perr(ps, ps->kind_line, "missing key %s= (%s)", k, why);
 }
 
-/* Aliased vector keys (e.g. p / c / apex): at most one. */
+/* Aliased point keys (e.g. p / c / apex; lengths): at most one. */
 static int g_vec_alias(P *ps, const char *const *names, double *v, int n_min, int n_max)
 {
     int got = 0;
@@ -239,7 +256,7 @@ static int g_vec_alias(P *ps, const char *const *names, double *v, int n_min, in
     for (int i = 0; names[i]; ++i) {
         double t[3];
         int cnt = 0;
-        const int r = g_vec(ps, names[i], t, n_min, n_max, &cnt);
+        const int r = g_pt(ps, names[i], t, n_min, n_max, &cnt);
         if (r < 0) return -1;
         if (r) {
             if (got) return perr(ps, key_line(ps, names[i]), "%s= and %s= given: use one", first, names[i]);
@@ -312,7 +329,7 @@ static int parse_surface(P *ps, const char *sel, const char *prefix, wt_surface_
         }
     }
     if (kind == WT_SURF_SPHERE || kind == WT_SURF_CYLINDER) {
-        if ((rr = g_num(ps, K[6], &sf->radius_m, C_POS)) < 0) return -1;
+        if ((rr = g_len(ps, K[6], &sf->radius_m, C_POS)) < 0) return -1;
         if (!rr) return missing(ps, K[6], kind == WT_SURF_SPHERE ? "sphere radius, m" : "cylinder radius, m");
     }
     if (kind == WT_SURF_CONE) {
@@ -322,9 +339,9 @@ static int parse_surface(P *ps, const char *sel, const char *prefix, wt_surface_
             return perr(ps, key_line(ps, K[7]), "%s: the half angle must be in (0, 90) degrees", K[7]);
     }
     if (kind == WT_SURF_ELLIPSE || kind == WT_SURF_SUPERELLIPSE) {
-        if ((rr = g_num(ps, K[8], &sf->semi_m[0], C_POS)) < 0) return -1;
+        if ((rr = g_len(ps, K[8], &sf->semi_m[0], C_POS)) < 0) return -1;
         if (!rr) return missing(ps, K[8], "semi-axis along x, m");
-        if ((rr = g_num(ps, K[9], &sf->semi_m[1], C_POS)) < 0) return -1;
+        if ((rr = g_len(ps, K[9], &sf->semi_m[1], C_POS)) < 0) return -1;
         if (!rr) return missing(ps, K[9], "semi-axis along y, m");
         if (g_ang(ps, K[11], &sf->rot_rad) < 0) return -1;
         sf->exponent = 4;
@@ -417,7 +434,7 @@ static int parse_line(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_line_def_f64 *l = &d->u.line;
     int ra, rb;
-    if ((ra = g_vec3(ps, "A", l->A_m)) < 0 || (rb = g_vec3(ps, "B", l->B_m)) < 0) return -1;
+    if ((ra = g_pt3(ps, "A", l->A_m)) < 0 || (rb = g_pt3(ps, "B", l->B_m)) < 0) return -1;
     if (g_dir3(ps, "normal", l->normal) < 0) return -1;
     double ab[3] = { l->B_m[0] - l->A_m[0], l->B_m[1] - l->A_m[1], l->B_m[2] - l->A_m[2] };
     if (!(wt_norm3_f64(ab) > 1e-9)) return perr(ps, key_line(ps, "B"), "B: equals A (a zero-length line)");
@@ -432,8 +449,8 @@ static int parse_arc(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_arc_def_f64 *a = &d->u.arc;
     int r1, r2, r3;
-    if ((r1 = g_vec3(ps, "P1", a->P1_m)) < 0 || (r2 = g_vec3(ps, "P2", a->P2_m)) < 0 ||
-        (r3 = g_vec3(ps, "P3", a->P3_m)) < 0)
+    if ((r1 = g_pt3(ps, "P1", a->P1_m)) < 0 || (r2 = g_pt3(ps, "P2", a->P2_m)) < 0 ||
+        (r3 = g_pt3(ps, "P3", a->P3_m)) < 0)
         return -1;
     if (r1 || r2 || r3) {
         if (!(r1 && r2 && r3)) return missing(ps, !r1 ? "P1" : !r2 ? "P2" : "P3", "an arc through three points");
@@ -451,9 +468,9 @@ static int parse_arc(P *ps, wt_seam_def_f64 *d)
         return 0;
     }
     int r;
-    if (g_vec3(ps, "C", a->centre_m) < 0 || g_dir3(ps, "normal", a->normal) < 0 || g_dir3(ps, "ref", a->ref) < 0)
+    if (g_pt3(ps, "C", a->centre_m) < 0 || g_dir3(ps, "normal", a->normal) < 0 || g_dir3(ps, "ref", a->ref) < 0)
         return -1;
-    if ((r = g_num(ps, "R", &a->radius_m, C_POS)) < 0) return -1;
+    if ((r = g_len(ps, "R", &a->radius_m, C_POS)) < 0) return -1;
     if (g_ang(ps, "start", &a->start_rad) < 0) return -1;
     if ((r = g_ang(ps, "sweep", &a->sweep_rad)) < 0) return -1;
     if (r && (a->sweep_rad == 0 || fabs(a->sweep_rad) > 4 * M_PI + 1e-9))
@@ -469,13 +486,13 @@ static int parse_helix(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_helix_def_f64 *h = &d->u.helix;
     int rt, rl;
-    if (g_num(ps, "R", &h->radius_m, C_POS) < 0 || g_num(ps, "b", &h->pitch_m, C_ANY) < 0) return -1;
+    if (g_len(ps, "R", &h->radius_m, C_POS) < 0 || g_len(ps, "b", &h->pitch_m, C_ANY) < 0) return -1;
     if (g_ang(ps, "start", &h->start_rad) < 0) return -1;
-    if ((rt = g_num(ps, "turns", &h->turns, C_POS)) < 0 || (rl = g_num(ps, "length", &h->length_m, C_POS)) < 0)
+    if ((rt = g_num(ps, "turns", &h->turns, C_POS)) < 0 || (rl = g_len(ps, "length", &h->length_m, C_POS)) < 0)
         return -1;
     if (rt && rl) return perr(ps, key_line(ps, "length"), "turns= and length= given: use one");
     if (rl) h->turns = 0;
-    if (g_vec3(ps, "l", h->l_m) < 0) return -1;
+    if (g_pt3(ps, "l", h->l_m) < 0) return -1;
     static const char *const hw[] = { "left", "right", NULL };
     int hand = 0;
     if (g_word(ps, "hand", hw, &hand) < 0) return -1;
@@ -494,17 +511,17 @@ static int parse_curve(P *ps, wt_seam_def_f64 *d)
     sf->kind = sh == 2 ? WT_SURF_SUPERELLIPSE : WT_SURF_ELLIPSE;
     sf->exponent = 4;
     double cc[3] = { 0, 0, 0 };
-    if (g_vec(ps, "c", cc, 2, 2, NULL) < 0) return -1;
+    if (g_pt(ps, "c", cc, 2, 2, NULL) < 0) return -1;
     sf->p_m[0] = cc[0];
     sf->p_m[1] = cc[1];
     if (sh == 0) {
         double R = 0.05;
-        if (g_num(ps, "R", &R, C_POS) < 0) return -1;
+        if (g_len(ps, "R", &R, C_POS) < 0) return -1;
         sf->semi_m[0] = sf->semi_m[1] = R;
     } else {
-        if ((r = g_num(ps, "a", &sf->semi_m[0], C_POS)) < 0) return -1;
+        if ((r = g_len(ps, "a", &sf->semi_m[0], C_POS)) < 0) return -1;
         if (!r) return missing(ps, "a", "semi-axis along x, m");
-        if ((r = g_num(ps, "b", &sf->semi_m[1], C_POS)) < 0) return -1;
+        if ((r = g_len(ps, "b", &sf->semi_m[1], C_POS)) < 0) return -1;
         if (!r) return missing(ps, "b", "semi-axis along y, m");
         if (g_ang(ps, "phi", &sf->rot_rad) < 0) return -1;
         if (sh == 2) {
@@ -517,13 +534,13 @@ static int parse_curve(P *ps, wt_seam_def_f64 *d)
     c->start_m[0] = sf->p_m[0] + sf->semi_m[0] * cos(sf->rot_rad);
     c->start_m[1] = sf->p_m[1] + sf->semi_m[0] * sin(sf->rot_rad);
     double st[2];
-    if ((r = g_vec(ps, "start", st, 2, 2, NULL)) < 0) return -1;
+    if ((r = g_pt(ps, "start", st, 2, 2, NULL)) < 0) return -1;
     if (r) { c->start_m[0] = st[0]; c->start_m[1] = st[1]; }
     static const char *const dirs[] = { "ccw", "cw", NULL };
     int dw = 0;
     if (g_word(ps, "dir", dirs, &dw) < 0) return -1;
     c->dir = dw ? -1 : 1;
-    if (g_num(ps, "length", &c->length_m, C_POS) < 0) return -1;
+    if (g_len(ps, "length", &c->length_m, C_POS) < 0) return -1;
     return 0;
 }
 
@@ -533,21 +550,21 @@ static int parse_isect(P *ps, wt_seam_def_f64 *d)
     int r1, r2, rs;
     if ((r1 = parse_surface(ps, "s1", "s1", &x->s1)) < 0) return -1;
     if ((r2 = parse_surface(ps, "s2", "s2", &x->s2)) < 0) return -1;
-    if ((rs = g_vec3(ps, "start", x->start_m)) < 0) return -1;
+    if ((rs = g_pt3(ps, "start", x->start_m)) < 0) return -1;
     if ((r1 || r2) && !rs) return missing(ps, "start", "a point near the intersection curve, projected onto it");
     int rev = 0;
     if (g_bool(ps, "reverse", &rev) < 0) return -1;
     x->dir = rev ? -1 : 1;
-    if (g_num(ps, "length", &x->length_m, C_POS) < 0) return -1;
+    if (g_len(ps, "length", &x->length_m, C_POS) < 0) return -1;
     return 0;
 }
 
 static int parse_saddle(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_saddle_def_f64 *s = &d->u.saddle;
-    if (g_num(ps, "R", &s->R_main_m, C_POS) < 0 || g_num(ps, "r", &s->r_branch_m, C_POS) < 0) return -1;
+    if (g_len(ps, "R", &s->R_main_m, C_POS) < 0 || g_len(ps, "r", &s->r_branch_m, C_POS) < 0) return -1;
     if (g_ang(ps, "angle", &s->angle_rad) < 0) return -1;
-    if (g_num(ps, "offset", &s->offset_m, C_ANY) < 0) return -1;
+    if (g_len(ps, "offset", &s->offset_m, C_ANY) < 0) return -1;
     int rev = 0;
     if (g_bool(ps, "reverse", &rev) < 0) return -1;
     s->dir = rev ? -1 : 1;
@@ -565,10 +582,10 @@ static int parse_passes(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_passes_def_f64 *q = &d->u.passes;
     if (parse_surface(ps, "surf", "s", &q->surf) < 0) return -1;
-    if (g_dir3(ps, "normal", q->normal) < 0 || g_num(ps, "first", &q->first_m, C_ANY) < 0 ||
-        g_num(ps, "spacing", &q->spacing_m, C_NONZERO) < 0 || g_int(ps, "count", 1, WT_SEAM_MAX_PASSES, &q->count) < 0 ||
-        g_dir3(ps, "along", q->travel) < 0 || g_num(ps, "from", &q->from_m, C_ANY) < 0 ||
-        g_num(ps, "to", &q->to_m, C_ANY) < 0 || g_vec3(ps, "seed", q->seed_m) < 0)
+    if (g_dir3(ps, "normal", q->normal) < 0 || g_len(ps, "first", &q->first_m, C_ANY) < 0 ||
+        g_len(ps, "spacing", &q->spacing_m, C_NONZERO) < 0 || g_int(ps, "count", 1, WT_SEAM_MAX_PASSES, &q->count) < 0 ||
+        g_dir3(ps, "along", q->travel) < 0 || g_len(ps, "from", &q->from_m, C_ANY) < 0 ||
+        g_len(ps, "to", &q->to_m, C_ANY) < 0 || g_pt3(ps, "seed", q->seed_m) < 0)
         return -1;
     if (q->from_m == q->to_m) return perr(ps, key_line(ps, "to"), "to=: must differ from from=");
     const double c = fabs(wt_dot3_f64(q->normal, q->travel)) / (wt_norm3_f64(q->normal) * wt_norm3_f64(q->travel));
@@ -708,10 +725,10 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
     }
     if (rc) return -1;
     /* common keys */
-    if (d->kind >= WT_SEAM_CURVE && g_num(&ps, "step", &d->step_m, C_POS) < 0) return -1;
+    if (d->kind >= WT_SEAM_CURVE && g_len(&ps, "step", &d->step_m, C_POS) < 0) return -1;
     double org[3] = { 0, 0, 0 }, rot[3] = { 0, 0, 0 };
     int ro, rr, rf;
-    if ((ro = g_vec3(&ps, "origin", org)) < 0 || (rr = g_vec3(&ps, "rot", rot)) < 0) return -1;
+    if ((ro = g_pt3(&ps, "origin", org)) < 0 || (rr = g_vecq(&ps, "rot", WT_Q_ANGLE, rot, 3, 3, NULL)) < 0) return -1;
     static const char *const frames[] = { "world", "work", NULL };
     int fr = 0;
     if ((rf = g_word(&ps, "frame", frames, &fr)) < 0) return -1;

@@ -303,12 +303,38 @@ static void test_fuzz(void **state)
     assert_true(accepted > 100 && built > 50); /* the vocabulary reaches the builders */
 }
 
+/* Lengths, points and angles take units (host/units.h): the same seam as in SI. */
+static void test_units(void **state)
+{
+    (void)state;
+    static const char *const pairs[][2] = {
+        { "helix R=50mm b=1cm turns=2", "helix R=0.05 b=0.01 turns=2" },
+        { "line A=300mm,0,200mm B=0.4,100mm,0.2", "line A=0.3,0,0.2 B=0.4,0.1,0.2" },
+        { "saddle R=100mm r=5cm angle=1.5707963267948966rad", "saddle R=0.1 r=0.05 angle=90" },
+        { "line A=0,0,0 B=1,0,0 origin=10mm,0,0 rot=0,0,90deg", "line A=0,0,0 B=1,0,0 origin=0.01,0,0 rot=0,0,pi/2" },
+        { "passes first=2mm spacing=4mm count=3", "passes first=0.002 spacing=0.004 count=3" },
+    };
+    static wt_seamspec a, b;
+    char e[600];
+    for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; ++i) {
+        if (wt_seamspec_parse(pairs[i][0], NULL, &a, e, sizeof e)) fail_msg("'%s': %s", pairs[i][0], e);
+        if (wt_seamspec_parse(pairs[i][1], NULL, &b, e, sizeof e)) fail_msg("'%s': %s", pairs[i][1], e);
+        const double *x = (const double *)&a.def, *y = (const double *)&b.def;
+        for (size_t k = 0; k < sizeof a.def / sizeof(double); ++k)
+            if (fabs(x[k] - y[k]) > 1e-12 * (1 + fabs(y[k]))) fail_msg("'%s' differs from '%s' at %zu", pairs[i][0], pairs[i][1], k);
+    }
+    bad("helix R=50deg", "R=50deg: not in a unit of length (m, cm, mm, um, in)");
+    bad("helix R=0.05 turns=2mm", "turns=2mm: not a number");
+    bad("line A=0,0,1deg B=1,0,0", "A=0,0,1deg: '1deg' is not in a unit of length");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_demo_specs), cmocka_unit_test(test_every_kind), cmocka_unit_test(test_placement),
         cmocka_unit_test(test_errors),     cmocka_unit_test(test_file),       cmocka_unit_test(test_weave_spec),
         cmocka_unit_test(test_fuzz),
+        cmocka_unit_test(test_units),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
