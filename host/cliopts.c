@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "robotfile.h" /* wt_robot_preset_names */
 #include "units.h"
 
 #define WT_CMD(name, summary) int cmd_##name(int argc, char **argv);
@@ -46,7 +47,8 @@ static wt_qty qty_of(cli_kind k, int element)
     case K_ANGLE: return WT_Q_ANGLE;
     case K_TIME: return WT_Q_TIME;
     case K_POSE: return element < 3 ? WT_Q_LENGTH : WT_Q_ANGLE;
-    case K_NONE: break;
+    case K_NONE:
+    case K_FILE: break;
     }
     return WT_Q_NONE;
 }
@@ -70,7 +72,7 @@ int cli_convert(const char *value, cli_kind k, char *out, size_t outlen, char *w
         const wt_qty q = qty_of(k, element);
         int wrote;
         /* a bare number (or what is no number at all) as written: the command judges it */
-        if (k == K_NONE || wt_parse_number(tok, &v) == WT_NUM_OK || wt_parse_quantity(tok, q, 1.0, &v) == WT_NUM_JUNK) {
+        if (k == K_NONE || k == K_FILE || wt_parse_number(tok, &v) == WT_NUM_OK || wt_parse_quantity(tok, q, 1.0, &v) == WT_NUM_JUNK) {
             wrote = snprintf(out + o, outlen - o, "%s", tok);
         } else {
             const int r = wt_parse_quantity(tok, q, 1.0, &v);
@@ -145,7 +147,7 @@ int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***na
         }
         const char *v = eq ? eq + 1 : (i + 1 < argc ? argv[++i] : NULL);
         if (!v) continue; /* the command says it needs a value */
-        if (o->kind == K_NONE) {
+        if (o->kind == K_NONE || o->kind == K_FILE) {
             out[n++] = (char *)v;
             continue;
         }
@@ -176,11 +178,35 @@ void cli_print_bash_completion(FILE *f)
 {
     fprintf(f, "# bash completion for weldtrack — generated from host/commands.def by `weldtrack --bash-completion`\n"
                "_weldtrack() {\n"
-               "    local cur=\"${COMP_WORDS[COMP_CWORD]}\" cmd=\"${COMP_WORDS[1]}\" opts\n"
+               "    local cur=\"${COMP_WORDS[COMP_CWORD]}\" prev=\"${COMP_WORDS[COMP_CWORD-1]}\" cmd=\"${COMP_WORDS[1]:-}\" opts\n"
                "    if [ \"$COMP_CWORD\" -eq 1 ]; then\n"
                "        COMPREPLY=( $(compgen -W \"");
     for (int i = 0; i < cli_n_commands; ++i) fprintf(f, "%s ", cli_commands[i].name);
-    fprintf(f, "help version --help --version\" -- \"$cur\") )\n"
+    fprintf(f, "help version --help --version --bash-completion\" -- \"$cur\") )\n"
+               "        return\n"
+               "    fi\n"
+               "    case \"$cmd\" in\n");
+    for (int i = 0; i < cli_n_commands; ++i) {
+        const char *c = cli_commands[i].name;
+        /* the value of the previous word's option: a file, a preset */
+        int files = 0;
+        for (int k = 0; k < cli_n_opts; ++k) files |= !strcmp(cli_opts[k].cmd, c) && cli_opts[k].kind == K_FILE;
+        if (files) {
+            fprintf(f, "        %s) case \"$prev\" in ", c);
+            int first = 1;
+            for (int k = 0; k < cli_n_opts; ++k)
+                if (!strcmp(cli_opts[k].cmd, c) && cli_opts[k].kind == K_FILE) {
+                    fprintf(f, "%s%s", first ? "" : "|", cli_opts[k].name);
+                    first = 0;
+                }
+            fprintf(f, ") COMPREPLY=( $(compgen -f -- \"$cur\") ); return ;; esac ;;\n");
+        }
+    }
+    fprintf(f, "    esac\n"
+               "    if [ \"$prev\" = --robot ]; then\n"
+               "        COMPREPLY=( $(compgen -W \"");
+    for (int i = 0; wt_robot_preset_names[i]; ++i) fprintf(f, "%s ", wt_robot_preset_names[i]);
+    fprintf(f, "\" -- \"$cur\") )\n"
                "        return\n"
                "    fi\n"
                "    case \"$cmd\" in\n");

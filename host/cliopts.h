@@ -26,7 +26,9 @@
 #define O_MULTI 2u
 #define O_REP 4u
 
-typedef enum { K_NONE = 0, K_LENGTH, K_SPEED, K_ANGLE, K_TIME, K_POSE } cli_kind;
+/* What an option's value is: units to convert (K_LENGTH … K_POSE), a file
+ * (K_FILE: as given; the completion offers file names), or anything else. */
+typedef enum { K_NONE = 0, K_LENGTH, K_SPEED, K_ANGLE, K_TIME, K_POSE, K_FILE } cli_kind;
 
 typedef struct {
     const char *cmd, *name;
@@ -55,7 +57,9 @@ int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***na
  * 0, or -1 with the reason in why. out holds at least outlen bytes. */
 int cli_convert(const char *value, cli_kind k, char *out, size_t outlen, char *why, size_t whylen);
 
-/* A bash completion script for every command and option of the table. */
+/* A bash completion script for every command and option of the table:
+ * commands, their options, file names after a K_FILE option, the preset
+ * names after --robot. */
 void cli_print_bash_completion(FILE *f);
 
 #endif

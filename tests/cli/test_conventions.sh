@@ -64,6 +64,9 @@ check "completion: weldtrack se -> seam" test "$(compl weldtrack se)" = seam
 check "completion: weldtrack seam --sp -> --speed" test "$(compl weldtrack seam --sp)" = --speed
 check "completion: weldtrack run --can- lists its options" test "$(compl weldtrack run --can- | sort | tr '\n' ' ')" = "--can-dir --can-if --can-inject "
 check "completion: weldtrack help ct -> ctrl" test "$(compl weldtrack help ct)" = ctrl
+check "completion: weldtrack run --robot u -> ur5" test "$(compl weldtrack run --robot u)" = ur5
+touch "$tmp/zz_robot.robot"
+check "completion: a file after --robot-file" test "$(compl weldtrack robot --robot-file "$tmp/zz_r")" = "$tmp/zz_robot.robot"
 
 # ---- --opt=value, repeats
 "$W" robot --robot rtt > "$tmp/a" 2>&1
