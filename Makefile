@@ -35,7 +35,7 @@ KDL_LIBS   := $(shell pkg-config --libs orocos-kdl 2>/dev/null)
 
 # ---------------------------------------------------------------- sources
 FW_SRC      := $(sort $(wildcard firmware/*.c))
-HOST_SRC    := $(filter-out host/main.c,$(sort $(wildcard host/*.c)))
+HOST_SRC    := $(filter-out host/main.c,$(sort $(wildcard host/*.c host/*/*.c)))
 TESTLIB_SRC := $(sort $(wildcard tests/support/*.c))
 UNIT_C      := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_CXX    := $(sort $(wildcard tests/unit/test_*.cpp))
@@ -45,6 +45,8 @@ ROBOTS      := $(sort $(wildcard robots/*.robot))
 HOST_EXTRA_OBJS      :=  # extra objects linked into weldtrack and the unit tests
 HOST_EXTRA_OBJS_asan :=  # the same, sanitized, for the ASan unit tests
 HOST_EXTRA_LIBS      :=  # extra -l flags for weldtrack and tests
+HOST_LAYER_OBJS      :=  # host-layer objects a fragment builds (C++): archived into libwthost
+HOST_LAYER_OBJS_asan :=  # the same, sanitized
 ALL_TARGETS          :=  # built by `make all`
 TEST_STEPS           :=  # phony targets run by `make test` after the unit tests
 BENCH_STEPS          :=  # phony targets run by `make bench`
@@ -57,9 +59,9 @@ objs = $(patsubst %.c,$(BUILD)/obj/$(1)/%.o,$(filter %.c,$(2))) \
 # Each module folder may add a fragment: can/can.mk, sim/sim.mk, lcmtypes/lcmtypes.mk,
 # hal/<backend>/backend.mk, tests/<kind>/tests.mk.  They are read here, before
 # the rules below expand the lists above.
-include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk tests/*/tests.mk))
+include $(sort $(wildcard can/*.mk sim/*.mk lcmtypes/*.mk hal/*/backend.mk proto/*.mk tests/*/tests.mk host/*.mk))
 
-.PHONY: paper all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols
+.PHONY: paper all test demo deps deps-check firmware-arm bench clean help unit unit-asan cli-tests fw-symbols include-check
 .DEFAULT_GOAL := all
 
 # ---------------------------------------------------------------- generated
@@ -105,20 +107,25 @@ $(BUILD)/lib/libwtfw.a: $(FW_OBJS_rel)
 $(BUILD)/lib/libwtfw-asan.a: $(FW_OBJS_asan)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(BUILD)/lib/libwthost.a: $(HOST_OBJS_rel)
+$(BUILD)/lib/libwthost.a: $(HOST_OBJS_rel) $(HOST_LAYER_OBJS)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(BUILD)/lib/libwthost-asan.a: $(HOST_OBJS_asan)
+$(BUILD)/lib/libwthost-asan.a: $(HOST_OBJS_asan) $(HOST_LAYER_OBJS_asan)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
 LIBS_rel  = $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtfw.a
 LIBS_asan = $(BUILD)/lib/libwthost-asan.a $(BUILD)/lib/libwtfw-asan.a
+# The link line in the layers' order (docs/architecture.md): host, then what
+# the fragments add (HAL back ends, protocols, generated code, the simulator),
+# then the firmware; each only needs what comes after it, so no --start-group.
+LINK_rel  = $(BUILD)/lib/libwthost.a $(HOST_EXTRA_OBJS) $(BUILD)/lib/libwtfw.a
+LINK_asan = $(BUILD)/lib/libwthost-asan.a $(HOST_EXTRA_OBJS_asan) $(BUILD)/lib/libwtfw-asan.a
 
 # ---------------------------------------------------------------- programs
 $(BUILD)/bin/weldtrack: $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_rel)
 	@mkdir -p $(@D)
-	$(CXX) $(OPT) -o $@ $(BUILD)/obj/rel/host/main.o -Wl,--start-group $(HOST_EXTRA_OBJS) $(LIBS_rel) -Wl,--end-group $(HOST_EXTRA_LIBS) -lm -lpthread
+	$(CXX) $(OPT) -o $@ $(BUILD)/obj/rel/host/main.o $(LINK_rel) $(HOST_EXTRA_LIBS) -lm -lpthread
 
 ALL_TARGETS += $(BUILD)/bin/weldtrack
 
@@ -147,10 +154,10 @@ UNIT_BINS_asan := $(addprefix $(BUILD)/asan/tests/,$(UNIT_NAMES))
 define unit_rule
 $(BUILD)/tests/$(1): $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(LIBS_rel) $$(HOST_EXTRA_OBJS)
 	@mkdir -p $$(@D)
-	$$(CXX) $$(OPT) -o $$@ $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) -Wl,--start-group $$(HOST_EXTRA_OBJS) $$(LIBS_rel) -Wl,--end-group $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+	$$(CXX) $$(OPT) -o $$@ $$(call objs,rel,$(2)) $$(TLIB_OBJS_rel) $$(LINK_rel) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
 $(BUILD)/asan/tests/$(1): $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(LIBS_asan) $$(HOST_EXTRA_OBJS_asan)
 	@mkdir -p $$(@D)
-	$$(CXX) $$(SAN) -o $$@ $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) -Wl,--start-group $$(HOST_EXTRA_OBJS_asan) $$(LIBS_asan) -Wl,--end-group $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+	$$(CXX) $$(SAN) -o $$@ $$(call objs,asan,$(2)) $$(TLIB_OBJS_asan) $$(LINK_asan) $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
 endef
 $(foreach t,$(UNIT_C) $(UNIT_CXX),$(eval $(call unit_rule,$(notdir $(basename $(t))),$(t))))
 
@@ -176,6 +183,13 @@ cli-tests: $(BUILD)/bin/weldtrack
 	  WELDTRACK=$(CURDIR)/$(BUILD)/bin/weldtrack BUILD=$(BUILD) bash $$t || fails="$$fails $$t"; done; \
 	if [ -n "$$fails" ]; then echo "FAILED:$$fails"; exit 1; else echo "all $(words $(CLI_TESTS)) command-line tests passed"; fi
 
+# The folders depend only downward (docs/architecture.md): every include
+# checked against the layers' rules, and the checker against a tree of its own.
+.PHONY: include-check
+include-check:
+	$(PYTHON) scripts/check-includes.py --self-test
+	$(PYTHON) scripts/check-includes.py .
+
 # The firmware must not allocate or do stdio: check the objects, not the sources.
 fw-symbols: $(FW_OBJS_rel)
 	scripts/check-fw-symbols.sh $(FW_OBJS_rel)
@@ -194,6 +208,7 @@ test: deps-check
 	$(MAKE) --no-print-directory all
 	$(MAKE) --no-print-directory firmware-arm
 	$(MAKE) --no-print-directory fw-symbols
+	$(MAKE) --no-print-directory include-check
 	$(MAKE) --no-print-directory unit
 	$(MAKE) --no-print-directory unit-asan
 	$(MAKE) --no-print-directory cli-tests
@@ -225,5 +240,22 @@ help:
 	@echo "make firmware-arm  cross-compile firmware/ for Cortex-M4F (and M3), print sizes"
 	@echo "make bench      benchmarks (speed and memory targets)"
 	@echo "make clean      remove $(BUILD)/"
+	@echo ""
+	@echo "make unit / unit-asan    the unit tests (plain / ASan+UBSan)"
+	@echo "make cli-tests           the command-line tests (tests/cli/test_*.sh)"
+	@echo "make fw-symbols          check the firmware objects use no heap, stdio or exit"
+	@echo "make include-check       every #include against the folders' layers (docs/architecture.md)"
+	@echo "make spy [LCM_URL=…]     lcm-spy on a live system, every weldtrack type decodable (needs a display)"
+	@echo "make lcm-tests, lcm-transport-tests   the LCM message and two-process transport tests"
+	@echo "make lcm-multihost-test  controller, simulator, supervisor and lcm-logger on four network namespaces (docs/lcm.md)"
+	@echo "make hil-can             hardware in the loop over (virtual) CAN: controller and simulator on vcan0"
+	@echo "make can-vcan-test       the live-bus CAN tests (in a VM where the kernel has no vcan)"
+	@echo "make can-codec-test, can-busload-test, can-vcan-run-test, can-arm   CAN codec, bus load, the vcan runner, the M4F CAN build"
+	@echo "make arm-selftest, arm-selftest-fixed, arm-ctl-check   the Cortex-M images' self-tests under QEMU"
+	@echo "make arm-bench-ctl, arm-bench-fixed, bench-m4-law, bench-seam, bench-seam-m4f, sim-bench   single benchmarks"
+	@echo "make seam-m4f-check      the f32 seam path's correctness on the M4F (under QEMU)"
+	@echo "make install PREFIX=/usr/local [DESTDIR=]   the command, the firmware library + headers + pkg-config, completion"
+	@echo "make uninstall PREFIX=…  remove what install put there"
+	@echo "make embed-test          docs/embedding.md's example: built from an installed prefix, a weld in a few thousand cycles"
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

@@ -23,6 +23,9 @@ can-utils iproute2 kmod
 qemu-system-x86 linux-image-amd64 busybox-static
 valgrind
 clang-16 libclang-rt-16-dev cppcheck gcovr stress-ng
+liburdfdom-dev libtomlplusplus-dev libinih-dev
+libkdl-parser-dev
+chromium
 "
 
 missing_apt() {
@@ -35,7 +38,7 @@ missing_apt() {
 venv_ok() {
   [ -x "$VENV/bin/python" ] || return 1
   [ -f "$VENV/.requirements" ] && cmp -s "$VENV/.requirements" scripts/requirements.txt || return 1
-  "$VENV/bin/python" -c 'import lcm, cantools, matplotlib, numpy' 2>/dev/null || return 1
+  "$VENV/bin/python" -c 'import lcm, cantools, matplotlib, numpy, ezdxf' 2>/dev/null || return 1
   [ -x "$VENV/bin/lcm-gen" ] && [ -x "$VENV/bin/vng" ] || return 1
 }
 

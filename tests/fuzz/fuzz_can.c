@@ -1,5 +1,5 @@
 /* libFuzzer target: the CAN receive path — the E2E check (firmware/wt_e2e.h)
- * from any receiver state, then the frame decoders (hal/socketcan/
+ * from any receiver state, then the frame decoders (proto/can/
  * wt_canmsg.h, the cantools-generated unpack) on any frame of any length.
  * Input: byte 0 the frame type (DBC index), byte 1 the length, bytes 2..4
  * the receiver state (synced, reference, bad run), the rest the payload.
@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "fuzz.h"
-#include "socketcan/wt_canmsg.h"
+#include "wt_canmsg.h"
 #include "wt_can_db.h"
 #include "wt_e2e.h"
 

@@ -1,4 +1,4 @@
-/* libFuzzer target: the LCM message decoders (hal/lcm/wt_lcm_msg.h) on any
+/* libFuzzer target: the LCM message decoders (proto/lcm/wt_lcm_msg.h) on any
  * bytes as any kind. A decoded message is valid, and encoding it and
  * decoding that again gives the same encoding (a fixed point). Input: byte 0
  * the kind, the rest the message as on the wire. */

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "fuzz.h"
 #include "seamspec.h"
@@ -14,6 +15,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
 {
     if (n > 4096) return 0;
     char *t = fuzz_text(data, n);
+    if (strstr(t, "file")) { /* a points seam reads (and converts) files: not from a fuzzer */
+        free(t);
+        return 0;
+    }
     static wt_seamspec sp;
     static wt_seam_node_f64 table[CAP];
     static wt_seam_f64 sm;

@@ -7,7 +7,9 @@
 #   weave    host/seamspec.h    weave specs against the firmware's range table
 #   number   host/units.h       numbers and quantities; host/json.h strings
 #   can      firmware/wt_e2e.h  the E2E check from any state, the frame decoders
-#   lcm      hal/lcm/wt_lcm_msg.h  every message kind, decode/encode fixed point
+#            (proto/can/wt_canmsg.h)
+#   lcm      proto/lcm/wt_lcm_msg.h  every message kind, decode/encode fixed point
+#   job      proto/common/wt_jobmsg.h  the job message (with and without a right CRC)
 #
 #   make fuzz-test   (a make test step) replays every seed corpus
 #                    tests/fuzz/corpus/TARGET/ and fuzzes each target for
@@ -27,7 +29,7 @@ FUZZ_DIR     := $(BUILD)/fuzz
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FWFLAGS := -std=c11 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link
 FUZZ_CFLAGS  := $(FUZZ_FWFLAGS) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -DWT_SRC_DIR=\"$(CURDIR)\"
-FUZZ_TARGETS := robot seam weave number can lcm
+FUZZ_TARGETS := robot seam weave number can lcm job
 FUZZ_SECONDS ?= 30
 FUZZ_LONG_SECONDS ?= 1800
 
@@ -44,15 +46,17 @@ $(FUZZ_DIR)/obj/%.o: %.c $(BUILD)/gen/presets.c $(CAN_GEN_H) | $(LCM_GEN_STAMP)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(INC) -isystem $(LCM_INC) -Itests/fuzz -MMD -MP -c $< -o $@
 
-FUZZ_HOST := host/units.c host/robotfile.c host/textfile.c host/seamspec.c host/json.c $(BUILD)/gen/presets.c
+FUZZ_HOST := host/units.c host/robotfile.c host/textfile.c host/seamspec.c host/seam_points.c host/paths.c host/json.c \
+             $(BUILD)/gen/presets.c
 FUZZ_COMMON := $(call fuzz_obj,$(FW_SRC) $(FUZZ_HOST))
 FUZZ_OBJS_robot  := $(FUZZ_COMMON)
 FUZZ_OBJS_seam   := $(FUZZ_COMMON)
 FUZZ_OBJS_weave  := $(FUZZ_COMMON)
 FUZZ_OBJS_number := $(FUZZ_COMMON)
-FUZZ_OBJS_can    := $(FUZZ_COMMON) $(call fuzz_obj,hal/socketcan/wt_canmsg.c $(BUILD)/gen/wt_can.c $(BUILD)/gen/wt_can_db.c)
-FUZZ_OBJS_lcm    := $(FUZZ_COMMON) $(call fuzz_obj,hal/lcm/wt_lcm_msg.c $(LCM_GEN_C))
+FUZZ_OBJS_can    := $(FUZZ_COMMON) $(call fuzz_obj,proto/can/wt_canmsg.c $(BUILD)/gen/wt_can.c $(BUILD)/gen/wt_can_db.c)
+FUZZ_OBJS_lcm    := $(FUZZ_COMMON) $(call fuzz_obj,proto/lcm/wt_lcm_msg.c $(LCM_GEN_C))
 FUZZ_LIBS_lcm    := $(LCM_LDLIBS)  # the generated types' subscribe helpers (never called)
+FUZZ_OBJS_job    := $(FUZZ_COMMON) $(call fuzz_obj,proto/common/wt_jobmsg.c)
 
 FUZZ_BINS := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_TARGETS))
 define fuzz_target
