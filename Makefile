@@ -137,14 +137,8 @@ $(BUILD)/gen/version.h: FORCE
 	@printf '#define WT_VERSION "%s"\n' '$(WT_VERSION)' > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
 $(BUILD)/obj/rel/host/main.o $(BUILD)/obj/asan/host/main.o: $(BUILD)/gen/version.h
-.PHONY: FORCE
-FORCE:
+FORCE: # (no file of that name: always out of date)
 
-# Bash completion, generated from the commands table (host/commands.def).
-$(BUILD)/share/bash-completion/completions/weldtrack: $(BUILD)/bin/weldtrack
-	@mkdir -p $(@D)
-	$(BUILD)/bin/weldtrack --bash-completion > $@.tmp && mv $@.tmp $@
-ALL_TARGETS += $(BUILD)/share/bash-completion/completions/weldtrack
 
 # ---------------------------------------------------------------- unit tests
 UNIT_NAMES := $(notdir $(basename $(UNIT_C) $(UNIT_CXX)))
@@ -257,5 +251,9 @@ help:
 	@echo "make install PREFIX=/usr/local [DESTDIR=]   the command, the firmware library + headers + pkg-config, completion"
 	@echo "make uninstall PREFIX=…  remove what install put there"
 	@echo "make embed-test          docs/embedding.md's example: built from an installed prefix, a weld in a few thousand cycles"
+	@echo "make fuzz-test           the libFuzzer targets: seed corpora replayed + 30 s each (FUZZ_SECONDS); fuzz-build builds them"
+	@echo "make fuzz                the same, 1800 s per target (FUZZ_LONG_SECONDS); fuzz-seeds regenerates the binary seeds"
+	@echo "make analyze             cppcheck on firmware/ and hal/: no findings"
+	@echo "make coverage            firmware/ line coverage of the unit tests (gcovr), at least COV_MIN (90) %"
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

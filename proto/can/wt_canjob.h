@@ -57,7 +57,7 @@ typedef struct {
     const uint8_t *msg;        /* the job message (the caller's, valid until done) */
     size_t len;
     uint8_t job_id;
-    unsigned payload;          /* bytes per segment: 4 (classic) or 60 (FD) */
+    unsigned payload;          /* bytes per segment: 4 (classic) or 20 (FD) */
     uint16_t nseg;
     uint16_t next;             /* the next segment to send */
     uint16_t acked;            /* the receiver's next expected, as last acknowledged */

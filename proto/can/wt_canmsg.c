@@ -278,11 +278,11 @@ int wt_canmsg_fault_decode(const wt_can_frame *f, wt_canmsg_fault *m)
 
 /* the segment's bytes are signals D0..Dk of one byte each, consecutive in the generated struct */
 _Static_assert(offsetof(struct wt_can_job_data_t, d3) - offsetof(struct wt_can_job_data_t, d0) == 3, "JobData D0..D3");
-_Static_assert(offsetof(struct wt_can_job_data_fd_t, d59) - offsetof(struct wt_can_job_data_fd_t, d0) == 59,
-               "JobDataFD D0..D59");
+_Static_assert(offsetof(struct wt_can_job_data_fd_t, d19) - offsetof(struct wt_can_job_data_fd_t, d0) == 19,
+               "JobDataFD D0..D19");
 
 int wt_canmsg_jobdata_msg(const wt_canbus *b) { return b && b->fd ? WT_CAN_DB_JOB_DATA_FD : WT_CAN_DB_JOB_DATA; }
-int wt_canmsg_jobdata_payload(const wt_canbus *b) { return b && b->fd ? 60 : 4; }
+int wt_canmsg_jobdata_payload(const wt_canbus *b) { return b && b->fd ? 20 : 4; }
 
 int wt_canmsg_jobdata_encode(const wt_canbus *b, const wt_canmsg_jobdata *m, wt_e2e_tx *tx, wt_can_frame *f)
 {
@@ -295,7 +295,7 @@ int wt_canmsg_jobdata_encode(const wt_canbus *b, const wt_canmsg_jobdata *m, wt_
         wt_can_job_data_fd_init(&s);
         s.job_id = m->job_id;
         s.segment = m->segment;
-        memcpy(&s.d0, m->data, 60);
+        memcpy(&s.d0, m->data, 20);
         rc = wt_can_job_data_fd_pack(f->data, &s, wt_can_db_msgs[idx].length);
     } else {
         struct wt_can_job_data_t s;
@@ -320,7 +320,7 @@ int wt_canmsg_jobdata_decode(const wt_canbus *b, const wt_can_frame *f, wt_canms
         if (wt_can_job_data_fd_unpack(&s, f->data, f->len) < 0) return -EINVAL;
         m->job_id = s.job_id;
         m->segment = s.segment;
-        memcpy(m->data, &s.d0, 60);
+        memcpy(m->data, &s.d0, 20);
     } else {
         struct wt_can_job_data_t s;
         if (wt_can_job_data_unpack(&s, f->data, f->len) < 0) return -EINVAL;

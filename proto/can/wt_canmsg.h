@@ -131,9 +131,9 @@ typedef struct {
     uint32_t detail;       /* 24 bits: see the DBC's comment on Fault.Detail */
 } wt_canmsg_fault;
 
-/* JobData (classic, 4 bytes a segment) / JobDataFD (60): one segment of a
+/* JobData (classic, 4 bytes a segment) / JobDataFD (20): one segment of a
  * job transfer (proto/can/wt_canjob.h). */
-#define WT_CANMSG_JOB_SEG_MAX 60
+#define WT_CANMSG_JOB_SEG_MAX 20
 typedef struct {
     uint8_t job_id;        /* the job slot, 0..15 */
     uint16_t segment;      /* k: bytes [k·payload, (k+1)·payload) of the job message */
@@ -160,7 +160,7 @@ typedef struct {
     uint32_t job_crc24;    /* low 24 bits of the job message's CRC-32 (complete jobs) */
 } wt_canmsg_joback;
 
-/* The payload bytes of one JobData segment on bus b (4 or 60), and its
+/* The payload bytes of one JobData segment on bus b (4 or 20), and its
  * database message (WT_CAN_DB_JOB_DATA or _FD). */
 int wt_canmsg_jobdata_payload(const wt_canbus *b);
 int wt_canmsg_jobdata_msg(const wt_canbus *b);

@@ -8,7 +8,7 @@
 #include <stdint.h>
 #include "wt_can_db.h"
 
-#define PROBE_MAX_SIGNALS 64 /* JobDataFD: 4 + 60 byte signals */
+#define PROBE_MAX_SIGNALS 24 /* JobDataFD: 4 + 20 byte signals */
 
 typedef struct {
     const char *name;  /* DBC message name; NULL ends the table */

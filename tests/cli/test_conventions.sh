@@ -36,7 +36,7 @@ expect_err "unknown command 'nosuch'" "$W" help nosuch
 # ---- the table against each command's help and parser; the completion
 "$W" --bash-completion > "$tmp/compl.bash"
 check "the completion script is valid bash" bash -n "$tmp/compl.bash"
-check "make wrote the completion" cmp -s "$tmp/compl.bash" "$BUILD/share/bash-completion/completions/weldtrack"
+check "make wrote the completion" cmp -s "$tmp/compl.bash" "$BUILD/share/bash-completion/weldtrack"
 opts_of() { # the options the completion offers for command $1
   sed -n "s/^ *$1) opts=\"\\(.*\\)\" ;;\$/\\1/p" "$tmp/compl.bash"
 }
@@ -45,13 +45,18 @@ for c in $COMMANDS; do
   table=" $(opts_of "$c") "
   # every option the help names is in the table (help texts name other commands' options only
   # after "weldtrack OTHER")
-  for o in $("$W" "$c" --help | grep -v "weldtrack [a-z]* --" | grep -o -- '--[a-z][a-z0-9-]*' | sort -u); do
+  others=$(echo $COMMANDS | tr ' ' '\n' | grep -vx "$c" | paste -sd'|')
+  for o in $("$W" "$c" --help | grep -Ev "weldtrack ($others) --" | grep -o -- '--[a-z][a-z0-9-]*' | sort -u); do
     case "$table" in *" $o "*) ;; *) checks=$((checks+1)); fails=$((fails+1)); echo "FAIL: $c --help names $o, the commands table lacks it";; esac
   done
-  # every table option is one the command knows (not "unknown")
+  # every table option is one the command knows (not "unknown"); options of a
+  # command's converter mode are known after the mode's option
+  case "$c" in robot) mode="--from-urdf __probe__" ;; seam) mode="--from-dxf __probe__" ;; *) mode="" ;; esac
   for o in $table; do
     [ "$o" = --help ] && continue
     err=$(timeout 20 "$W" "$c" "$o" __probe__ 2>&1 >/dev/null </dev/null)
+    case "$err" in *"unknown argument '$o'"*|*"unknown option '$o'"*)
+      [ -n "$mode" ] && err=$(timeout 20 "$W" "$c" $mode "$o" __probe__ 2>&1 >/dev/null </dev/null);; esac
     checks=$((checks+1))
     case "$err" in *"unknown argument '$o'"*|*"unknown option '$o'"*) fails=$((fails+1)); echo "FAIL: $c does not know its table option $o: $err";; esac
   done

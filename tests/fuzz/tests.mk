@@ -68,11 +68,12 @@ $(foreach t,$(FUZZ_TARGETS),$(eval $(call fuzz_target,$(t))))
 # The binary seeds (can, lcm) from the protocols themselves: `make fuzz-seeds`.
 $(FUZZ_DIR)/seeds: $(BUILD)/obj/rel/tests/fuzz/seeds.o $(TLIB_OBJS_rel) $(HOST_EXTRA_OBJS) $(LIBS_rel)
 	@mkdir -p $(@D)
-	$(CXX) -o $@ $(BUILD)/obj/rel/tests/fuzz/seeds.o $(TLIB_OBJS_rel) -Wl,--start-group $(HOST_EXTRA_OBJS) $(LIBS_rel) -Wl,--end-group $(HOST_EXTRA_LIBS) -lcmocka -lm -lpthread
+	$(CXX) -o $@ $(BUILD)/obj/rel/tests/fuzz/seeds.o $(TLIB_OBJS_rel) $(LINK_rel) $(HOST_EXTRA_LIBS) -lcmocka -lm -lpthread
 $(BUILD)/obj/rel/tests/fuzz/seeds.o: $(CAN_GEN_H) | $(LCM_GEN_STAMP)
 .PHONY: fuzz-seeds
 fuzz-seeds: $(FUZZ_DIR)/seeds
-	$(FUZZ_DIR)/seeds tests/fuzz/corpus/can tests/fuzz/corpus/lcm
+	@mkdir -p tests/fuzz/corpus/job
+	$(FUZZ_DIR)/seeds tests/fuzz/corpus/can tests/fuzz/corpus/lcm tests/fuzz/corpus/job
 
 .PHONY: fuzz fuzz-test fuzz-build
 fuzz-build: $(FUZZ_BINS)

@@ -1,7 +1,7 @@
 # tests/quality — static analysis and line coverage, both `make test` steps:
 #
-#   analyze    cppcheck (warning, portability, performance) on firmware/ and
-#              hal/: no findings allowed. A false positive is suppressed inline
+#   analyze    cppcheck (warning, portability, performance) on firmware/,
+#              hal/ and proto/: no findings allowed. A false positive is suppressed inline
 #              (/* cppcheck-suppress ID */ on the line before) with its reason.
 #   coverage   firmware/ compiled again with --coverage into $(COV_DIR), every
 #              unit test relinked against it (its own objects and the host
@@ -26,15 +26,15 @@ $(COV_DIR)/lib/libwtfw.a: $(COV_FW_OBJS)
 define cov_rule
 $(COV_DIR)/tests/$(1): $(call objs,rel,$(2)) $(COV_TLIB) $(COV_DIR)/lib/libwtfw.a $(BUILD)/bin/weldtrack
 	@mkdir -p $$(@D)
-	$$(CXX) --coverage -o $$@ $$(call objs,rel,$(2)) $(COV_TLIB) -Wl,--start-group $$(HOST_EXTRA_OBJS) $(BUILD)/lib/libwthost.a $(COV_DIR)/lib/libwtfw.a -Wl,--end-group $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
+	$$(CXX) --coverage -o $$@ $$(call objs,rel,$(2)) $(COV_TLIB) $(BUILD)/lib/libwthost.a $$(HOST_EXTRA_OBJS) $(COV_DIR)/lib/libwtfw.a $$(HOST_EXTRA_LIBS) $$(KDL_LIBS) -lcmocka -lm -lpthread
 endef
 $(foreach t,$(UNIT_C) $(UNIT_CXX),$(eval $(call cov_rule,$(notdir $(basename $(t))),$(t))))
 
 .PHONY: analyze coverage
 analyze:
-	cppcheck -q --enable=warning,portability,performance --std=c11 --inline-suppr -Ifirmware -Ihal -I$(BUILD)/gen -Ihost -j2 \
-	  --error-exitcode=1 --template='{file}:{line}: {severity}: {id}: {message}' firmware hal
-	@echo "analyze: cppcheck on firmware/ and hal/: no findings"
+	cppcheck -q --enable=warning,portability,performance --std=c11 --inline-suppr -Ifirmware -Ihal -Iproto/common -Iproto/can \
+	  -Iproto/lcm -I$(BUILD)/gen -Ihost -j2 --error-exitcode=1 --template='{file}:{line}: {severity}: {id}: {message}' firmware hal proto
+	@echo "analyze: cppcheck on firmware/, hal/ and proto/: no findings"
 
 coverage: $(COV_BINS) $(BUILD)/bin/weldtrack
 	@find $(COV_DIR) -name '*.gcda' -delete

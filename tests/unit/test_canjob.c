@@ -88,6 +88,10 @@ static void run(link_t *L, const uint8_t *msg, size_t len, int fd, const channel
     assert_int_equal(wt_canbus_for(fd ? 6 : 3, &L->bus), 0);
     const unsigned payload = (unsigned)wt_canmsg_jobdata_payload(&L->bus);
     wt_canjob_rx_init(&L->rx, payload);
+    /* both receivers in step with their senders, as after the first frame of
+     * each type (which only teaches the E2E sequence: firmware/wt_e2e.h) */
+    L->r_seg = (wt_e2e_rx){ .synced = 2, .last_counter = (uint8_t)(L->e_seg.counter - 1u) };
+    L->r_ack = (wt_e2e_rx){ .synced = 2, .last_counter = (uint8_t)(L->e_ack.counter - 1u) };
     L->now = 1000 * MS;
     assert_int_equal(wt_canjob_tx_start(&L->tx, msg, len, 3, payload, L->now), 0);
     wt_rng g;
@@ -302,9 +306,9 @@ static void test_restart_and_too_long(void **state)
     assert_int_equal(rx.job_id, 4);
     assert_int_equal(rx.expected, 1);
     /* a declared length beyond any job message: refused at once */
-    wt_canjob_rx_init(&rx, 60);
+    wt_canjob_rx_init(&rx, WT_CANMSG_JOB_SEG_MAX);
     memset(&s, 0, sizeof s);
-    memcpy(s.data, msg, 60);
+    memcpy(s.data, msg, WT_CANMSG_JOB_SEG_MAX);
     const uint32_t huge = WT_JOBMSG_MAX + 100;
     memcpy(s.data + 4, &huge, 4);
     assert_int_equal(wt_canjob_rx_segment(&rx, &s, 0), 0);
@@ -316,7 +320,7 @@ static void test_restart_and_too_long(void **state)
     wt_canjob_tx tx;
     assert_int_equal(wt_canjob_tx_start(&tx, msg, 0, 0, 4, 0), -EINVAL);
     assert_int_equal(wt_canjob_tx_start(&tx, msg, (size_t)len, 16, 4, 0), -EINVAL);
-    assert_int_equal(wt_canjob_tx_start(&tx, msg, (size_t)len, 0, 61, 0), -EINVAL);
+    assert_int_equal(wt_canjob_tx_start(&tx, msg, (size_t)len, 0, WT_CANMSG_JOB_SEG_MAX + 1, 0), -EINVAL);
     (void)L;
 }
 
