@@ -29,6 +29,7 @@ typedef struct {
     int corrupt_byte;     /* flip a bit of this message byte before sending (the job CRC must catch it) */
     uint64_t judge_ns;    /* the controller takes this long to judge a complete message (0: at once) */
     int lose_verdict;     /* lose the first verdict JobAck */
+    int fresh;            /* both E2E receivers just started (not in step with their senders) */
 } channel;
 
 typedef struct {
@@ -76,6 +77,7 @@ static void deliver_ack(link_t *L, const wt_canmsg_joback *a)
     assert_int_equal(wt_canmsg_joback_encode(&L->bus, a, &L->e_ack, &f), 0);
     wt_e2e_result r;
     assert_int_equal(wt_e2e_check(&wt_can_db_msgs[WT_CAN_DB_JOB_ACK].e2e, &L->r_ack, f.data, f.len, &r), WT_OK);
+    if (!wt_e2e_usable(r)) return;
     wt_canmsg_joback got;
     assert_int_equal(wt_canmsg_joback_decode(&f, &got), 0);
     wt_canjob_tx_ack(&L->tx, &got, L->now);
@@ -89,9 +91,12 @@ static void run(link_t *L, const uint8_t *msg, size_t len, int fd, const channel
     const unsigned payload = (unsigned)wt_canmsg_jobdata_payload(&L->bus);
     wt_canjob_rx_init(&L->rx, payload);
     /* both receivers in step with their senders, as after the first frame of
-     * each type (which only teaches the E2E sequence: firmware/wt_e2e.h) */
-    L->r_seg = (wt_e2e_rx){ .synced = 2, .last_counter = (uint8_t)(L->e_seg.counter - 1u) };
-    L->r_ack = (wt_e2e_rx){ .synced = 2, .last_counter = (uint8_t)(L->e_ack.counter - 1u) };
+     * each type (which only teaches the E2E sequence: firmware/wt_e2e.h) —
+     * or, for a fresh link, just started */
+    if (!ch->fresh) {
+        L->r_seg = (wt_e2e_rx){ .synced = 2, .last_counter = (uint8_t)(L->e_seg.counter - 1u) };
+        L->r_ack = (wt_e2e_rx){ .synced = 2, .last_counter = (uint8_t)(L->e_ack.counter - 1u) };
+    }
     L->now = 1000 * MS;
     assert_int_equal(wt_canjob_tx_start(&L->tx, msg, len, 3, payload, L->now), 0);
     wt_rng g;
@@ -143,7 +148,7 @@ static int make_msg(uint8_t *buf, size_t n)
     return len;
 }
 
-static const channel CLEAN = { { 0 }, 0, 0, 0, 0, 0, 0, -1, 0, 0 };
+static const channel CLEAN = { { 0 }, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0 };
 
 static void expect_ready(const link_t *L, const uint8_t *msg, int len)
 {
@@ -169,6 +174,33 @@ static void test_lossless(void **state)
         const double t = (double)(L.now - 1000 * MS) * 1e-9;
         assert_true(t < (double)L.tx.nseg * 0.010 + 0.05);
         print_message("lossless %s: %d bytes, %u segments, %.2f s\n", fd ? "FD" : "classic", len, L.tx.nseg, t);
+    }
+}
+
+/* The first transfer after both ends start: the first JobData frame and the
+ * first JobAck only teach the receivers their E2E sequence (INITIAL is not
+ * used), so the sender goes back to segment 0 once (at most a window of
+ * frames resent) and nothing else is lost. */
+static void test_first_transfer(void **state)
+{
+    (void)state;
+    static uint8_t msg[WT_JOBMSG_MAX];
+    static link_t L;
+    for (int fd = 0; fd <= 1; ++fd) {
+        const int len = make_msg(msg, 250);
+        channel ch = CLEAN;
+        ch.fresh = 1;
+        run(&L, msg, (size_t)len, fd, &ch, 9, 60);
+        expect_ready(&L, msg, len);
+        assert_int_equal(L.judged, 1);
+        assert_int_equal(L.r_seg.count[WT_E2E_INITIAL], 1);
+        assert_int_equal(L.r_ack.count[WT_E2E_INITIAL], 1);
+        assert_true(L.seg_frames > L.tx.nseg);                            /* segment 0 again ... */
+        assert_true(L.seg_frames <= L.tx.nseg + WT_CANJOB_WINDOW);        /* ... by at most a window */
+        const double t = (double)(L.now - 1000 * MS) * 1e-9;
+        print_message("first transfer (%s): %d bytes, %u segments, %u frames sent, READY after %.2f s\n", fd ? "FD" : "classic", len,
+                      L.tx.nseg, L.seg_frames, t);
+        assert_true(t < (double)L.seg_frames * 0.010 + 0.5);
     }
 }
 
@@ -327,7 +359,8 @@ static void test_restart_and_too_long(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_lossless),         cmocka_unit_test(test_lost_segment_resumes),
+        cmocka_unit_test(test_lossless),         cmocka_unit_test(test_first_transfer),
+        cmocka_unit_test(test_lost_segment_resumes),
         cmocka_unit_test(test_lost_acks),        cmocka_unit_test(test_periodic_and_random_loss),
         cmocka_unit_test(test_duplicates), cmocka_unit_test(test_slow_verdict),       cmocka_unit_test(test_corrupted_refused),
         cmocka_unit_test(test_restart_and_too_long),
