@@ -47,6 +47,9 @@ static wt_qty qty_of(cli_kind k, int element)
     case K_ANGLE: return WT_Q_ANGLE;
     case K_TIME: return WT_Q_TIME;
     case K_POSE: return element < 3 ? WT_Q_LENGTH : WT_Q_ANGLE;
+    case K_ACCEL: return WT_Q_ACCEL;
+    case K_JERK: return WT_Q_JERK;
+    case K_FREQ: return WT_Q_FREQUENCY;
     case K_NONE:
     case K_FILE: break;
     }

@@ -6,10 +6,11 @@
  *   a repeated option   a usage error naming it (exit 2), unless the table
  *                       marks it repeatable (O_REP: --inject, --volts, --job …)
  *   a flag with =value  a usage error ("--json takes no value")
- *   unit suffixes       a value of a K_LENGTH, K_SPEED, K_ANGLE or K_TIME
- *                       option is converted to SI by the shared parser
- *                       (host/units.h): --speed 10mm/s -> 0.01, --duration
- *                       2min -> 120; every element of a list (x,y,z or
+ *   unit suffixes       a value of a K_LENGTH, K_SPEED, K_ANGLE, K_TIME,
+ *                       K_ACCEL, K_JERK or K_FREQ option is converted to SI
+ *                       by the shared parser (host/units.h): --speed 10mm/s
+ *                       -> 0.01, --duration 2min -> 120, --accel 100mm/s^2
+ *                       -> 0.1, --rate 2kHz -> 2000; every element of a list (x,y,z or
  *                       x,y,z:x,y,z). A bare number is passed as written.
  *   unknown options     passed through: the subcommand names them.
  *
@@ -26,9 +27,9 @@
 #define O_MULTI 2u
 #define O_REP 4u
 
-/* What an option's value is: units to convert (K_LENGTH … K_POSE), a file
+/* What an option's value is: units to convert (K_LENGTH … K_POSE, K_ACCEL … K_FREQ), a file
  * (K_FILE: as given; the completion offers file names), or anything else. */
-typedef enum { K_NONE = 0, K_LENGTH, K_SPEED, K_ANGLE, K_TIME, K_POSE, K_FILE } cli_kind;
+typedef enum { K_NONE = 0, K_LENGTH, K_SPEED, K_ANGLE, K_TIME, K_POSE, K_FILE, K_ACCEL, K_JERK, K_FREQ } cli_kind;
 
 typedef struct {
     const char *cmd, *name;

@@ -22,7 +22,12 @@ static const unit_t u_speed[] = { { "m/s", 1.0 },           { "cm/s", 1e-2 },   
 static const unit_t u_angle[] = { { "rad", 1.0 }, { "mrad", 1e-3 }, { "deg", PI / 180 }, { NULL, 0 } };
 static const unit_t u_angular_speed[] = { { "rad/s", 1.0 }, { "deg/s", PI / 180 }, { NULL, 0 } };
 static const unit_t u_time[] = { { "s", 1.0 }, { "ms", 1e-3 }, { "min", 60.0 }, { NULL, 0 } };
-static const unit_t u_frequency[] = { { "Hz", 1.0 }, { NULL, 0 } };
+static const unit_t u_frequency[] = { { "Hz", 1.0 }, { "kHz", 1e3 }, { NULL, 0 } };
+/* "\xc2\xb2", "\xc2\xb3": UTF-8 superscript two and three, as people paste them */
+static const unit_t u_accel[] = { { "m/s^2", 1.0 }, { "cm/s^2", 1e-2 },  { "mm/s^2", 1e-3 }, { "m/s\xc2\xb2", 1.0 },
+                                  { "cm/s\xc2\xb2", 1e-2 }, { "mm/s\xc2\xb2", 1e-3 }, { NULL, 0 } };
+static const unit_t u_jerk[] = { { "m/s^3", 1.0 }, { "cm/s^3", 1e-2 },  { "mm/s^3", 1e-3 }, { "m/s\xc2\xb3", 1.0 },
+                                 { "cm/s\xc2\xb3", 1e-2 }, { "mm/s\xc2\xb3", 1e-3 }, { NULL, 0 } };
 static const unit_t u_none[] = { { NULL, 0 } };
 
 static const struct {
@@ -35,7 +40,9 @@ static const struct {
     [WT_Q_ANGLE] = { u_angle, "angle", "rad, mrad, deg" },
     [WT_Q_ANGULAR_SPEED] = { u_angular_speed, "angular speed", "rad/s, deg/s" },
     [WT_Q_TIME] = { u_time, "time", "s, ms, min" },
-    [WT_Q_FREQUENCY] = { u_frequency, "frequency", "Hz" },
+    [WT_Q_FREQUENCY] = { u_frequency, "frequency", "Hz, kHz" },
+    [WT_Q_ACCEL] = { u_accel, "acceleration", "m/s^2, cm/s^2, mm/s^2" },
+    [WT_Q_JERK] = { u_jerk, "jerk", "m/s^3, cm/s^3, mm/s^3" },
 };
 
 static int digit(char c) { return c >= '0' && c <= '9'; }

@@ -21,8 +21,10 @@
  *   SPEED          m/s, cm/s, mm/s, m/min, cm/min, mm/min, in/min  -> m/s
  *   ANGLE          rad, mrad, deg                          -> rad
  *   ANGULAR_SPEED  rad/s, deg/s                            -> rad/s
+ *   ACCEL          m/s^2, cm/s^2, mm/s^2 (or m/s², …)      -> m/s²
+ *   JERK           m/s^3, cm/s^3, mm/s^3 (or m/s³, …)      -> m/s³
  *   TIME           s, ms, min                              -> s
- *   FREQUENCY      Hz                                      -> Hz
+ *   FREQUENCY      Hz, kHz                                 -> Hz
  *   NONE           no suffix
  * (the unit names are case-sensitive: "mm", not "MM"; "Hz".)
  */
@@ -43,6 +45,8 @@ typedef enum {
     WT_Q_ANGULAR_SPEED,
     WT_Q_TIME,
     WT_Q_FREQUENCY,
+    WT_Q_ACCEL,
+    WT_Q_JERK,
     WT_Q_KIND_COUNT
 } wt_qty;
 

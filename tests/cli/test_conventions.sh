@@ -7,7 +7,8 @@
 #   against its parser (every table option is known to the command); the bash
 #   completion generated from the table lists every command and option and
 #   completes; --opt=value; repeated options refused (repeatable ones not);
-#   unit suffixes on options (10mm/s, 60cm/min, 2mm, 45deg, 2min) give the
+#   unit suffixes on options (10mm/s, 60cm/min, 2mm, 45deg, 2min, 20mm/s^2,
+#   2kHz) give the
 #   same result as the SI value; --torch '' refused; a FIFO or a directory as
 #   a robot/seam file refused at once; non-UTF-8 bytes in JSON output still
 #   valid JSON; numbers: k*pi overflow, denormals, float overflow named.
@@ -97,6 +98,15 @@ for v in 10mm/s 60cm/min 0.01m/s 1cm/s 600mm/min; do
 done
 seam --speed=10mm/s --duration 2000ms > "$tmp/u2.csv"; seam --speed 0.01 --duration 2 > "$tmp/si2.csv"
 check "--duration 2000ms == 2" cmp -s "$tmp/si2.csv" "$tmp/u2.csv"
+seam --speed 0.01 --accel 0.02 --jerk 0.5 > "$tmp/si3.csv"; seam --speed 0.01 --accel 0.03 --jerk 0.5 > "$tmp/si4.csv"
+check "--accel changes the time law (so the next checks can fail)" test "$(cat "$tmp/si3.csv")" != "$(cat "$tmp/si4.csv")"
+for v in "--accel 20mm/s^2 --jerk 500mm/s^3" "--accel 2cm/s² --jerk 0.5m/s³" "--accel=0.02m/s^2 --jerk=50cm/s^3"; do
+  seam --speed 0.01 $v > "$tmp/u3.csv" 2>&1
+  check "seam $v == --accel 0.02 --jerk 0.5" cmp -s "$tmp/si3.csv" "$tmp/u3.csv"
+done
+expect_err "--accel: '2mm/s': 'mm/s' is not a unit of acceleration" "$W" seam --seam 'line A=0,0,0 B=0.1,0,0' --speed 0.01 --dt 1 --accel 2mm/s
+expect_err "--rate 50: must be in [100, 10000] Hz" "$W" ctrl --hal lcm --robot rtt --rate 50Hz
+expect_err "--rate 20000: must be in [100, 10000] Hz" "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --rate 20kHz
 "$W" seam --seam 'line A=0,0,0 B=0.1,0,0' --speed 0.01 --dt 1 --overlap 2mm > /dev/null 2>&1; checks=$((checks+1))
 expect_err "--speed: '10deg': 'deg' is not a unit of speed" "$W" seam --seam 'line A=0,0,0 B=0.1,0,0' --speed 10deg --dt 1
 "$W" ik --robot rtt --target 0.1,0.1,0.1 --json > "$tmp/ik1" 2>&1

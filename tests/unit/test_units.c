@@ -66,6 +66,8 @@ static void test_quantities(void **state)
         { "45deg", WT_Q_ANGLE, M_PI / 4 }, { "-90deg", WT_Q_ANGLE, -M_PI / 2 }, { "2mrad", WT_Q_ANGLE, 0.002 },
         { "pi/2rad", WT_Q_ANGLE, M_PI / 2 }, { "180deg/s", WT_Q_ANGULAR_SPEED, M_PI },
         { "2min", WT_Q_TIME, 120 },       { "50ms", WT_Q_TIME, 0.05 },      { "3Hz", WT_Q_FREQUENCY, 3 },
+        { "2kHz", WT_Q_FREQUENCY, 2000 }, { "100mm/s^2", WT_Q_ACCEL, 0.1 }, { "2cm/s\xc2\xb2", WT_Q_ACCEL, 0.02 },
+        { "1m/s^2", WT_Q_ACCEL, 1 },      { "5m/s\xc2\xb3", WT_Q_JERK, 5 },  { "500mm/s^3", WT_Q_JERK, 0.5 },
         { "7", WT_Q_LENGTH, 7 },          { "7", WT_Q_NONE, 7 },
     };
     for (size_t i = 0; i < sizeof ok / sizeof ok[0]; ++i) {
@@ -85,6 +87,10 @@ static void test_quantities(void **state)
     assert_int_equal(wt_parse_quantity("10MM", WT_Q_LENGTH, 1, &v), WT_NUM_UNIT);
     assert_int_equal(wt_parse_quantity("10 mm", WT_Q_LENGTH, 1, &v), WT_NUM_UNIT);
     assert_int_equal(wt_parse_quantity("2mm", WT_Q_NONE, 1, &v), WT_NUM_UNIT);
+    assert_int_equal(wt_parse_quantity("10mm/s", WT_Q_ACCEL, 1, &v), WT_NUM_UNIT);
+    assert_int_equal(wt_parse_quantity("1m/s^2", WT_Q_JERK, 1, &v), WT_NUM_UNIT);
+    assert_int_equal(wt_parse_quantity("1m/s2", WT_Q_ACCEL, 1, &v), WT_NUM_UNIT);
+    assert_int_equal(wt_parse_quantity("1kHZ", WT_Q_FREQUENCY, 1, &v), WT_NUM_UNIT);
     assert_int_equal(wt_parse_quantity("mm", WT_Q_LENGTH, 1, &v), WT_NUM_JUNK);
     assert_int_equal(wt_parse_quantity("1e308in/min", WT_Q_SPEED, 1, &v), WT_NUM_OK);
     assert_int_equal(wt_parse_quantity("1e308min", WT_Q_TIME, 1, &v), WT_NUM_RANGE); /* the conversion overflows */
