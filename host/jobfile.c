@@ -13,6 +13,10 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "seamspec.h"
+#include "textfile.h"
+
+#define WT_JOBFILE_MAX (1u << 20) /* 1 MiB: a job file names its seam file, it does not hold one */
 
 /* ------------------------------------------------------------ the keys */
 
@@ -234,6 +238,7 @@ static int ini_cb(void *user, const char *section, const char *name, const char 
 
 int wt_jf_read_ini(const char *path, wt_jf_entries *out, char *err, size_t errlen)
 {
+    if (wt_check_user_file(path, WT_JOBFILE_MAX, err, errlen)) return -1; /* a FIFO cannot hang */
     ini_src src = { fopen(path, "r"), 0 };
     if (!src.f) { snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno)); return -1; }
     ini_ctx c = { out, &src, 0 };
@@ -323,9 +328,7 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
     int rc;
     if (pl > 4 && !strcasecmp(path + pl - 4, ".ini")) rc = wt_jf_read_ini(path, &E, err, errlen);
     else if (pl > 5 && !strcasecmp(path + pl - 5, ".toml")) {
-        FILE *f = fopen(path, "r");
-        if (!f) { snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno)); return -1; }
-        fclose(f);
+        if (wt_check_user_file(path, WT_JOBFILE_MAX, err, errlen)) return -1; /* a FIFO cannot hang */
         rc = wt_jf_read_toml(path, &E, err, errlen);
     } else {
         snprintf(err, errlen, "--job %s: a job file ends in .toml or .ini", path);
@@ -511,15 +514,14 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                 if (!text) goto oom;
                 sprintf(text, "%s %s", out.v[i + 1], place);
             } else {
-                FILE *f = fopen(out.v[i + 1], "r");
-                if (!f) { snprintf(err, errlen, "%s:%d: [seam] file: %s: cannot open: %s", path, seam_line, out.v[i + 1], strerror(errno)); goto fail; }
-                text = malloc(65536 + sizeof place);
-                if (!text) { fclose(f); goto oom; }
-                const size_t n = fread(text, 1, 65535, f);
-                fclose(f);
-                text[n] = '\0';
-                strcat(text, "\n");
-                strcat(text, place);
+                /* the one seam-file reader (regular files of at most 64 KiB: a FIFO cannot hang) */
+                char why[512];
+                char *file = wt_seamspec_read(out.v[i + 1], why, sizeof why);
+                if (!file) { snprintf(err, errlen, "%s:%d: [seam] file: %s", path, seam_line, why); goto fail; }
+                text = malloc(strlen(file) + sizeof place + 2);
+                if (!text) { free(file); goto oom; }
+                sprintf(text, "%s\n%s", file, place);
+                free(file);
                 free(out.v[i]);
                 out.v[i] = strdup("--seam");
                 if (!out.v[i]) { free(text); goto oom; }

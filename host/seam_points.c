@@ -14,6 +14,7 @@
 
 #include "paths.h"
 #include "robotfile.h" /* wt_parse_number */
+#include "textfile.h"
 #include "wt_linalg.h"
 
 #define DEG (M_PI / 180.0)
@@ -1062,30 +1063,12 @@ out:
     return rc;
 }
 
+/* A points file: the one reader of user-named files (host/textfile.h:
+ * regular files only, a FIFO cannot hang), at most 64 MiB. */
 static char *read_all(const char *path, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) { ferr(err, errlen, "%s: cannot open: %s", path, strerror(errno)); return NULL; }
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    for (;;) {
-        if (!buf) break;
-        if (len + 4097 > cap) {
-            if (cap > (64u << 20)) { free(buf); fclose(f); ferr(err, errlen, "%s: larger than 64 MiB", path); return NULL; }
-            char *nb = realloc(buf, cap *= 2);
-            if (!nb) { free(buf); buf = NULL; break; }
-            buf = nb;
-        }
-        const size_t got = fread(buf + len, 1, 4096, f);
-        len += got;
-        if (got < 4096) break;
-    }
-    const int bad = ferror(f);
-    fclose(f);
-    if (!buf) { ferr(err, errlen, "%s: out of memory", path); return NULL; }
-    if (bad) { free(buf); ferr(err, errlen, "%s: read error", path); return NULL; }
-    buf[len] = '\0';
-    if (memchr(buf, '\0', len)) { free(buf); ferr(err, errlen, "%s: not a text file (NUL byte)", path); return NULL; }
+    char *buf;
+    if (wt_read_text_file(path, 64u << 20, &buf, NULL, err, errlen)) return NULL;
     return buf;
 }
 
@@ -1093,6 +1076,7 @@ static char *read_all(const char *path, char *err, size_t errlen)
 char *wt_points_dxf_csv(const char *path, const char *entity, const char *step, char *err, size_t errlen)
 {
     char py[4096], script[4096];
+    if (wt_check_user_file(path, 64u << 20, err, errlen)) return NULL; /* a FIFO would hang the converter */
     wt_python_path(py, sizeof py);
     if (wt_data_path("scripts/dxf_points.py", script, sizeof script)) {
         ferr(err, errlen, "%s: the DXF converter %s is missing", path, script);

@@ -16,10 +16,11 @@ static int refuse(char *err, size_t errlen, const char *path, const char *what, 
     return -1;
 }
 
-int wt_read_text_file(const char *path, size_t max_bytes, char **out, size_t *len, char *err, size_t errlen)
+/* Open path non-blocking (a FIFO without a writer cannot hang) and check it
+ * is a regular file of at most max_bytes: the fd (blocking again), or -1
+ * with err set. */
+static int open_checked(const char *path, size_t max_bytes, size_t *size, char *err, size_t errlen)
 {
-    *out = NULL;
-    if (len) *len = 0;
     if (!path || !*path) return refuse(err, errlen, path ? path : "", "cannot open: empty file name", -1);
     /* O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer */
     const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
@@ -49,11 +50,43 @@ int wt_read_text_file(const char *path, size_t max_bytes, char **out, size_t *le
     }
     const int fl = fcntl(fd, F_GETFL);
     if (fl >= 0) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
-    char *buf = malloc(max_bytes + 1);
+    if (size) *size = (size_t)st.st_size;
+    return fd;
+}
+
+int wt_check_user_file(const char *path, size_t max_bytes, char *err, size_t errlen)
+{
+    const int fd = open_checked(path, max_bytes, NULL, err, errlen);
+    if (fd < 0) return -1;
+    close(fd);
+    return 0;
+}
+
+int wt_read_text_file(const char *path, size_t max_bytes, char **out, size_t *len, char *err, size_t errlen)
+{
+    *out = NULL;
+    if (len) *len = 0;
+    size_t size = 0;
+    const int fd = open_checked(path, max_bytes, &size, err, errlen);
+    if (fd < 0) return -1;
+    /* the buffer: the file's size and one byte more (a file that grows while
+     * we read is then seen), grown up to max_bytes + 1 */
+    size_t cap = size + 2 < max_bytes + 1 ? size + 2 : max_bytes + 1;
+    char *buf = malloc(cap);
     if (!buf) return refuse(err, errlen, path, "out of memory", fd);
     size_t n = 0;
     for (;;) { /* a file that grows while we read is cut at max_bytes + 1: then too large */
-        const ssize_t r = read(fd, buf + n, max_bytes + 1 - n);
+        if (n == cap) {
+            const size_t nc = cap > (max_bytes + 1) / 2 ? max_bytes + 1 : 2 * cap;
+            char *nb = realloc(buf, nc);
+            if (!nb) {
+                free(buf);
+                return refuse(err, errlen, path, "out of memory", fd);
+            }
+            buf = nb;
+            cap = nc;
+        }
+        const ssize_t r = read(fd, buf + n, cap - n);
         if (r < 0 && errno == EINTR) continue;
         if (r < 0) {
             char m[160];

@@ -1,5 +1,6 @@
 // urdf.cpp — URDF serial chain → DH robot file (urdf.h, docs/robot-file.md "From URDF").
 #include "urdf.h"
+#include "textfile.h"
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -185,13 +186,13 @@ extern "C" int wt_urdf_to_robotfile(const char *path, const char *base, const ch
                                     char **text, char *err, size_t errlen)
 {
     *text = nullptr;
-    std::ifstream in(path);
-    if (!in) return fail(err, errlen, "%s: cannot open: %s", path, std::strerror(errno));
-    std::stringstream ss;
-    ss << in.rdbuf();
+    char *buf = nullptr; /* the one reader of user-named files: regular files only (a FIFO cannot hang) */
+    if (wt_read_text_file(path, 16u << 20, &buf, nullptr, err, errlen)) return -1;
+    const std::string xml(buf);
+    std::free(buf);
     Capture cap;
     console_bridge::useOutputHandler(&cap);
-    urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
+    urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
     console_bridge::restorePreviousOutputHandler();
     if (!model) return fail(err, errlen, "%s: not a valid URDF: %s", path, cap.last.empty() ? "parse error" : cap.last.c_str());
     auto lb = model->getLink(base), lt = model->getLink(tip);

@@ -140,9 +140,25 @@ start=$(date +%s)
 expect_err "is not a regular file (a FIFO)" timeout 10 "$W" robot --robot-file "$tmp/fifo"
 expect_err "is not a regular file (a FIFO)" timeout 10 "$W" seam --seam-file "$tmp/fifo" --speed 0.01 --dt 1
 expect_err "is not a regular file (a FIFO)" timeout 10 "$W" run --robot rtt --seam-file "$tmp/fifo"
+# the readers a library or a converter does (job files, URDF, DXF, points files)
+mkfifo "$tmp/fifo.toml" "$tmp/fifo.ini" "$tmp/fifo.dxf"
+printf '[robot]\npreset = "rtt"\n[seam]\nfile = "fifo"\n' > "$tmp/seamfifo.toml"
+expect_err "is not a regular file (a FIFO)" timeout 10 "$W" run --job "$tmp/fifo.toml"
+expect_err "is not a regular file (a FIFO)" timeout 10 "$W" run --job "$tmp/fifo.ini"
+expect_err "$tmp/fifo: is not a regular file (a FIFO)" timeout 10 "$W" run --job "$tmp/seamfifo.toml"
+printf '[placement]\norigin = [0.3, 0, 0.2]\n' >> "$tmp/seamfifo.toml"   # placed: the job file reads the seam file itself
+expect_err "seamfifo.toml:4: [seam] file: $tmp/fifo: is not a regular file (a FIFO)" timeout 10 "$W" run --job "$tmp/seamfifo.toml"
+expect_err "is not a regular file (a FIFO)" timeout 10 "$W" robot --from-urdf "$tmp/fifo" --base a --tip b
+expect_err "is not a regular file (a FIFO)" timeout 10 "$W" seam --from-dxf "$tmp/fifo.dxf"
+expect_err "is not a regular file (a FIFO)" timeout 10 "$W" seam --seam "points file=$tmp/fifo" --speed 0.01 --dt 1
+expect_err "is not a regular file (a FIFO)" timeout 10 "$W" seam --seam "points file=$tmp/fifo.dxf" --speed 0.01 --dt 1
 check "the FIFOs were refused at once (no hang)" test $(( $(date +%s) - start )) -lt 10
 expect_err "is a directory, not a file" "$W" robot --robot-file "$tmp"
 expect_err "is a directory, not a file" "$W" seam --seam-file "$tmp" --speed 0.01 --dt 1
+mkdir "$tmp/d.toml"
+expect_err "is a directory, not a file" "$W" run --job "$tmp/d.toml"
+expect_err "is a directory, not a file" "$W" robot --from-urdf "$tmp" --base a --tip b
+expect_err "is a directory, not a file" "$W" seam --from-dxf "$tmp"
 
 # ---- robot files: units, float overflow on the right key
 sed 's/^\( *\)limits -pi pi$/\1limits -170deg 170deg/' "$ROOT/robots/rtt.robot" > "$tmp/deg.robot"

@@ -98,6 +98,6 @@ check "ur5 welds the bracket seam from the DXF" "$PY" -c 'import json,sys; d=jso
 printf 'not a dxf\n' > "$tmp/bad.dxf"
 expect_exit 2 "$W" seam --from-dxf "$tmp/bad.dxf"
 expect_err "bad.dxf" "$W" seam --from-dxf "$tmp/bad.dxf"
-expect_err "cannot read" "$W" seam --from-dxf "$tmp/none.dxf"
+expect_err "none.dxf: cannot open: No such file or directory" "$W" seam --from-dxf "$tmp/none.dxf"
 expect_exit 2 "$W" seam --from-dxf "$tmp/slot.dxf" --step -1
 finish
