@@ -17,8 +17,9 @@ static void usage(FILE *f)
                "commands:\n");
     for (int i = 0; i < cli_n_commands; ++i) fprintf(f, "  %-8s %s\n", cli_commands[i].name, cli_commands[i].summary);
     fprintf(f, "\nOptions take --opt VALUE or --opt=VALUE; each is given once (those marked repeatable\n"
-               "may be repeated). Lengths, speeds, angles and times take a unit: 2mm, 10mm/s, 60cm/min,\n"
-               "45deg, 2min (a bare number is SI: m, m/s, rad, s — or what the option says).\n");
+               "may be repeated). Lengths, speeds, angles, times, accelerations and rates take a unit:\n"
+               "2mm, 10mm/s, 60cm/min, 45deg, 2min, 100mm/s^2, 2kHz (a bare number is SI: m, m/s, rad,\n"
+               "s, m/s^2, Hz — or what the option says).\n");
     fprintf(f, "\nrobots: %s (or --robot-file F, format in docs/robot-file.md)\n", cli_robot_list());
 }
 
