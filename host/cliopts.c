@@ -39,7 +39,7 @@ const cli_opt *cli_opt_find(const char *cmd, const char *name)
     return NULL;
 }
 
-static wt_qty qty_of(cli_kind k, int element)
+wt_qty cli_kind_qty(cli_kind k, int element)
 {
     switch (k) {
     case K_LENGTH: return WT_Q_LENGTH;
@@ -72,7 +72,7 @@ int cli_convert(const char *value, cli_kind k, char *out, size_t outlen, char *w
         memcpy(tok, p, n);
         tok[n] = '\0';
         double v;
-        const wt_qty q = qty_of(k, element);
+        const wt_qty q = cli_kind_qty(k, element);
         int wrote;
         /* a bare number (or what is no number at all) as written: the command judges it */
         if (k == K_NONE || k == K_FILE || wt_parse_number(tok, &v) == WT_NUM_OK || wt_parse_quantity(tok, q, 1.0, &v) == WT_NUM_JUNK) {

@@ -22,6 +22,8 @@
 
 #include <stdio.h>
 
+#include "units.h"
+
 #define O_FLAG 0u
 #define O_VAL 1u
 #define O_MULTI 2u
@@ -53,6 +55,10 @@ const cli_opt *cli_opt_find(const char *cmd, const char *name);
 /* Apply the conventions to argv of command cmd (argv[0] the command name).
  * 0 with nargc and nargv set, or WT_EXIT_USAGE after printing the error. */
 int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***nargv);
+
+/* The quantity (host/units.h) of element `element` of a value of kind k
+ * (K_POSE: 0..2 lengths, 3..5 angles); WT_Q_NONE for K_NONE and K_FILE. */
+wt_qty cli_kind_qty(cli_kind k, int element);
 
 /* Convert one value of kind k to SI text (bare numbers kept as written).
  * 0, or -1 with the reason in why. out holds at least outlen bytes. */

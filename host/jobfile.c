@@ -13,8 +13,10 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "cliopts.h"
 #include "seamspec.h"
 #include "textfile.h"
+#include "units.h"
 
 #define WT_JOBFILE_MAX (1u << 20) /* 1 MiB: a job file names its seam file, it does not hold one */
 
@@ -153,6 +155,47 @@ static void suggest(const char *word, const char *const *cand, int nc, char *out
     else out[0] = '\0';
 }
 
+/* The quantity of a key's value (host/units.h): a K_NUM key's is its run
+ * option's in the commands table (one meaning for a key and its option),
+ * a torch angle's an angle (bare: degrees), a weave key's what the weave
+ * spec gives it. */
+static wt_qty key_qty(const krow *k)
+{
+    if (k->type == K_TORCH) return WT_Q_ANGLE;
+    if (k->type == K_WEAVE) {
+        static const char *const len[] = { "amp", "width", "length", "height", "bias", "ramp" };
+        for (size_t i = 0; i < sizeof len / sizeof len[0]; ++i)
+            if (!strcmp(k->key, len[i])) return WT_Q_LENGTH;
+        return !strcmp(k->key, "freq") ? WT_Q_FREQUENCY : WT_Q_NONE;
+    }
+    const cli_opt *o = cli_opt_find("run", k->option);
+    return o ? cli_kind_qty(o->kind, 0) : WT_Q_NONE;
+}
+
+/* A key's number in SI (a torch angle in degrees): a number as such, or a
+ * string with a unit of the key's quantity ("10mm/s", "60cm/min", "45deg",
+ * "2mm"; a bare number in a string is in the key's own unit). 0; 1 if the
+ * value is no number at all; -1 with why for a wrong unit or number. */
+static int key_num(const krow *k, const wt_jf_entry *e, double *x, char *why, size_t whylen)
+{
+    if (e->type == WT_JF_NUM) {
+        *x = e->num;
+        return 0;
+    }
+    if (e->type != WT_JF_STR) return 1;
+    const wt_qty q = key_qty(k);
+    const double deg = 3.14159265358979323846 / 180;
+    double v;
+    const int rc = wt_parse_quantity(e->str, q, k->type == K_TORCH ? deg : 1.0, &v);
+    if (rc == WT_NUM_JUNK) return 1;
+    if (rc) {
+        wt_qty_why(rc, e->str, q, why, whylen);
+        return -1;
+    }
+    *x = k->type == K_TORCH ? v / deg : v;
+    return 0;
+}
+
 static int section_known(const char *s)
 {
     for (int i = 0; i < NKEYS; ++i)
@@ -199,10 +242,7 @@ static int ini_cb(void *user, const char *section, const char *name, const char 
         snprintf(e.str, sizeof e.str, "%s", v);
     } else {
         double x;
-        char *end;
-        errno = 0;
-        x = strtod(v, &end);
-        if (end != v && !*end && errno == 0 && isfinite(x)) {
+        if (wt_parse_number(v, &x) == WT_NUM_OK) { /* the one number parser (host/units.h): no hex, inf, nan */
             e.type = WT_JF_NUM;
             e.num = x;
         } else if (!strcasecmp(v, "true") || !strcasecmp(v, "yes") || !strcasecmp(v, "on")) {
@@ -216,10 +256,8 @@ static int ini_cb(void *user, const char *section, const char *name, const char 
             char *save = NULL;
             for (char *t = strtok_r(v, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
                 while (isspace((unsigned char)*t)) ++t;
-                errno = 0;
-                x = strtod(t, &end);
-                while (end && isspace((unsigned char)*end)) ++end;
-                if (end == t || *end || e.narr == 8 || !isfinite(x)) { e.narr = -1; break; }
+                for (size_t n = strlen(t); n && isspace((unsigned char)t[n - 1]);) t[--n] = '\0';
+                if (e.narr == 8 || wt_parse_number(t, &x) != WT_NUM_OK) { e.narr = -1; break; }
                 e.arr[e.narr++] = x;
             }
             if (e.narr < 0) { /* not a list of numbers: a string with commas (a seam spec) */
@@ -423,21 +461,26 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
         char val[3200];
         switch (k->type) {
         case K_NUM:
-        case K_TORCH:
-            if (e->type != WT_JF_NUM) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
-            if ((k->lo_open ? !(e->num > k->lo) : !(e->num >= k->lo)) || !(e->num <= k->hi) ||
-                (k->type == K_TORCH && !(e->num < k->hi))) {
-                jerr(err, errlen, path, e, "%g: must be in %c%g, %g%c %s", e->num, k->lo_open ? '(' : '[', k->lo, k->hi,
+        case K_TORCH: {
+            double x;
+            char why[256];
+            const int nr = key_num(k, e, &x, why, sizeof why);
+            if (nr > 0) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
+            if (nr < 0) { jerr(err, errlen, path, e, "%s", why); goto fail; }
+            if ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi) ||
+                (k->type == K_TORCH && !(x < k->hi))) {
+                jerr(err, errlen, path, e, "%g: must be in %c%g, %g%c %s", x, k->lo_open ? '(' : '[', k->lo, k->hi,
                      k->type == K_TORCH ? ')' : ']', k->what);
                 goto fail;
             }
-            fmt_num(val, sizeof val, e->num);
+            fmt_num(val, sizeof val, x);
             if (k->type == K_TORCH) {
                 char w[64];
                 snprintf(w, sizeof w, "%s%s=%.20s", torch[0] ? " " : "", k->option, val);
                 strncat(torch, w, sizeof torch - strlen(torch) - 1);
             } else if (sv_push(&out, k->option) || sv_push(&out, val)) goto oom;
             break;
+        }
         case K_STR:
         case K_PATH:
         case K_WORD:
@@ -483,13 +526,17 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                 if (!strstr(w, m)) { jerr(err, errlen, path, e, "'%s': must be one of %s", e->str, k->words); goto fail; }
                 snprintf(weave_shape, sizeof weave_shape, "%.31s", e->str);
             } else {
-                if (e->type != WT_JF_NUM) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
-                if ((k->lo_open ? !(e->num > k->lo) : !(e->num >= k->lo)) || !(e->num <= k->hi)) {
-                    jerr(err, errlen, path, e, "%g: must be in %c%g, %g] %s", e->num, k->lo_open ? '(' : '[', k->lo, k->hi, k->what);
+                double x;
+                char why[256];
+                const int nr = key_num(k, e, &x, why, sizeof why);
+                if (nr > 0) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
+                if (nr < 0) { jerr(err, errlen, path, e, "%s", why); goto fail; }
+                if ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi)) {
+                    jerr(err, errlen, path, e, "%g: must be in %c%g, %g] %s", x, k->lo_open ? '(' : '[', k->lo, k->hi, k->what);
                     goto fail;
                 }
                 char w[96];
-                snprintf(w, sizeof w, " %s=%.10g", e->key, e->num);
+                snprintf(w, sizeof w, " %s=%.10g", e->key, x);
                 strncat(weave, w, sizeof weave - strlen(weave) - 1);
             }
             break;
