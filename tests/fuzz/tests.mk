@@ -10,6 +10,7 @@
 #            (proto/can/wt_canmsg.h)
 #   lcm      proto/lcm/wt_lcm_msg.h  every message kind, decode/encode fixed point
 #   job      proto/common/wt_jobmsg.h  the job message (with and without a right CRC)
+#   jobfile  host/jobfile.h     job files (TOML by toml++, INI by inih) into run's options
 #
 #   make fuzz-test   (a make test step) replays every seed corpus
 #                    tests/fuzz/corpus/TARGET/ and fuzzes each target for
@@ -29,7 +30,8 @@ FUZZ_DIR     := $(BUILD)/fuzz
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FWFLAGS := -std=c11 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link
 FUZZ_CFLAGS  := $(FUZZ_FWFLAGS) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -DWT_SRC_DIR=\"$(CURDIR)\"
-FUZZ_TARGETS := robot seam weave number can lcm job
+FUZZ_TARGETS := robot seam weave number can lcm job jobfile
+FUZZ_CXX     ?= clang++-16
 FUZZ_SECONDS ?= 30
 FUZZ_LONG_SECONDS ?= 1800
 
@@ -45,6 +47,10 @@ $(FUZZ_DIR)/obj/gen/%.o: $(BUILD)/gen/%.c | $(LCM_GEN_STAMP)
 $(FUZZ_DIR)/obj/%.o: %.c $(BUILD)/gen/presets.c $(CAN_GEN_H) | $(LCM_GEN_STAMP)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(INC) -isystem $(LCM_INC) -Itests/fuzz -MMD -MP -c $< -o $@
+$(FUZZ_DIR)/obj/%.o: %.cpp $(BUILD)/gen/presets.c
+	@mkdir -p $(@D)
+	$(FUZZ_CXX) -std=c++17 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(CAD_CXXFLAGS) $(INC) \
+	  -DWT_SRC_DIR=\"$(CURDIR)\" -MMD -MP -c $< -o $@
 
 FUZZ_HOST := host/units.c host/robotfile.c host/textfile.c host/seamspec.c host/seam_points.c host/paths.c host/json.c \
              $(BUILD)/gen/presets.c
@@ -57,11 +63,15 @@ FUZZ_OBJS_can    := $(FUZZ_COMMON) $(call fuzz_obj,proto/can/wt_canmsg.c $(BUILD
 FUZZ_OBJS_lcm    := $(FUZZ_COMMON) $(call fuzz_obj,proto/lcm/wt_lcm_msg.c $(LCM_GEN_C))
 FUZZ_LIBS_lcm    := $(LCM_LDLIBS)  # the generated types' subscribe helpers (never called)
 FUZZ_OBJS_job    := $(FUZZ_COMMON) $(call fuzz_obj,proto/common/wt_jobmsg.c)
+FUZZ_OBJS_jobfile := $(FUZZ_COMMON) $(call fuzz_obj,host/jobfile.c host/cli.c host/cliopts.c) \
+                     $(FUZZ_DIR)/obj/host/jobfile_toml.o
+FUZZ_LIBS_jobfile := $(CAD_LIBS)
+FUZZ_LD_jobfile   := $(FUZZ_CXX)  # toml++: the C++ runtime
 
 FUZZ_BINS := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_TARGETS))
 define fuzz_target
 $(FUZZ_DIR)/fuzz_$(1): $(FUZZ_DIR)/obj/tests/fuzz/fuzz_$(1).o $$(FUZZ_OBJS_$(1))
-	$$(FUZZ_CC) $$(FUZZ_SAN) -fsanitize=fuzzer -o $$@ $$^ $$(FUZZ_LIBS_$(1)) -lm
+	$$(or $$(FUZZ_LD_$(1)),$$(FUZZ_CC)) $$(FUZZ_SAN) -fsanitize=fuzzer -o $$@ $$^ $$(FUZZ_LIBS_$(1)) -lm
 endef
 $(foreach t,$(FUZZ_TARGETS),$(eval $(call fuzz_target,$(t))))
 
