@@ -78,16 +78,19 @@ int cli_parse_vec(const char *s, double *v, int want, int max, int *n, char *why
     return 0;
 }
 
+int cli_load_robot_why(const char *name, const char *file, wt_robot_desc *out, char *why, size_t whylen)
+{
+    if ((name && file) || (!name && !file)) {
+        snprintf(why, whylen, "give exactly one of --robot NAME (%s) or --robot-file F", cli_robot_list());
+        return -1;
+    }
+    return name ? wt_robot_preset(name, out, why, whylen) : wt_robotfile_load(file, out, why, whylen);
+}
+
 int cli_load_robot(const char *cmd, const char *name, const char *file, wt_robot_desc *out)
 {
     char err[512];
-    if ((name && file) || (!name && !file)) {
-        cli_err(cmd, "give exactly one of --robot NAME (%s) or --robot-file F", cli_robot_list());
-        return -1;
-    }
-    const int rc = name ? wt_robot_preset(name, out, err, sizeof err)
-                        : wt_robotfile_load(file, out, err, sizeof err);
-    if (rc) {
+    if (cli_load_robot_why(name, file, out, err, sizeof err)) {
         cli_err(cmd, "%s", err);
         return -1;
     }

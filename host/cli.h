@@ -39,6 +39,10 @@ int cli_parse_int(const char *s, long lo, long hi, long *v);
  * them non-NULL). On failure prints the reason and returns -1. */
 int cli_load_robot(const char *cmd, const char *name, const char *file, wt_robot_desc *out);
 
+/* The same without printing: 0, or -1 with the reason in why (the file,
+ * line and key, or the unknown preset). */
+int cli_load_robot_why(const char *name, const char *file, wt_robot_desc *out, char *why, size_t whylen);
+
 /* The one-line list of preset names, for help texts. */
 const char *cli_robot_list(void);
 

@@ -217,8 +217,10 @@ static int cmd_run_args(int argc, char **argv)
     if (o.lcm_remote && (strcmp(o.transport->name, "lcm") || !o.lcm_url))
         return usage(NULL, &o, "--remote needs --transport lcm and --lcm-url URL (the network the controller is on)");
     wt_robot_desc d;
-    if (cli_load_robot("run", name, file, &d)) {
-        wt_run_print_refusal(NULL, &o, "refused", "the robot could not be loaded (see stderr)", NAN);
+    char why[512];
+    if (cli_load_robot_why(name, file, &d, why, sizeof why)) { /* the summary's reason names the file and key */
+        cli_err("run", "%s", why);
+        wt_run_print_refusal(NULL, &o, "refused", why, NAN);
         return WT_EXIT_USAGE;
     }
     o.robot_arg = name ? name : file;

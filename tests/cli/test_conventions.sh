@@ -141,6 +141,10 @@ printf '[robot]\npreset = rtt\n[seam]\nspec = helix R=0.05 b=0.01 turns=1\n[trav
 expect_err "hex.ini:6: [travel] speed: '0x1p-7'" "$W" run --job "$tmp/hex.ini"
 
 # ---- refusals name their argument
+printf 'robot big\njoint revolute\n dh 0 0 0 0\n limits -1 1\n mass 1e39\n' > "$tmp/bigmass.robot"
+"$W" run --robot-file "$tmp/bigmass.robot" --seam 'helix R=0.05 b=0.01 turns=1' --json 2>/dev/null > "$tmp/rf.json"
+check "run --json: a bad robot file's refusal names the file, line and key" python3 -c "
+import json,sys; d=json.load(open('$tmp/rf.json')); sys.exit(not (d['status']=='refused' and 'bigmass.robot:5' in d['reason'] and \"'mass'\" in d['reason']))"
 expect_exit 2 "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --torch ''
 expect_err "--torch '': give work=DEG and/or travel=DEG" "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --torch ''
 expect_err "--torch: work= given twice" "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --torch 'work=10 work=20'
