@@ -97,13 +97,13 @@ int cli_convert(const char *value, cli_kind k, char *out, size_t outlen, char *w
     return 0;
 }
 
-int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***nargv)
+int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***nargv, char *why, size_t whylen)
 {
     /* each argument yields at most two (--opt=value), plus the terminating NULL */
     char **out = calloc((size_t)(2 * argc + 1), sizeof *out);
     unsigned char *seen = calloc((size_t)cli_n_opts + 1, 1);
     if (!out || !seen) {
-        cli_err(cmd, "out of memory");
+        snprintf(why, whylen, "out of memory");
         free(out);
         free(seen);
         return WT_EXIT_USAGE;
@@ -132,14 +132,14 @@ int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***na
         }
         const int idx = (int)(o - cli_opts);
         if (seen[idx] && !(o->flags & O_REP)) {
-            cli_err(cmd, "%s given twice: give it once (see weldtrack %s --help)", name, cmd);
+            snprintf(why, whylen, "%s given twice: give it once (see weldtrack %s --help)", name, cmd);
             goto usage;
         }
         seen[idx] = 1;
         out[n++] = (char *)o->name;
         if (!(o->flags & (O_VAL | O_MULTI))) {
             if (eq) {
-                cli_err(cmd, "%s takes no value (got '%s')", name, eq + 1);
+                snprintf(why, whylen, "%s takes no value (got '%s')", name, eq + 1);
                 goto usage;
             }
             continue;
@@ -154,14 +154,14 @@ int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***na
             out[n++] = (char *)v;
             continue;
         }
-        char buf[1024], why[300];
-        if (cli_convert(v, o->kind, buf, sizeof buf, why, sizeof why)) {
-            cli_err(cmd, "%s: %s", name, why);
+        char buf[1024], cwhy[300];
+        if (cli_convert(v, o->kind, buf, sizeof buf, cwhy, sizeof cwhy)) {
+            snprintf(why, whylen, "%s: %s", name, cwhy);
             goto usage;
         }
         out[n] = strdup(buf);
         if (!out[n]) {
-            cli_err(cmd, "out of memory");
+            snprintf(why, whylen, "out of memory");
             goto usage;
         }
         ++n;

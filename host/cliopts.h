@@ -53,8 +53,10 @@ extern const int cli_n_opts;
 const cli_opt *cli_opt_find(const char *cmd, const char *name);
 
 /* Apply the conventions to argv of command cmd (argv[0] the command name).
- * 0 with nargc and nargv set, or WT_EXIT_USAGE after printing the error. */
-int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***nargv);
+ * 0 with nargc and nargv set, or WT_EXIT_USAGE with the error in why (not
+ * printed: the caller reports it, as the command would — run --json as
+ * its one JSON object). */
+int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***nargv, char *why, size_t whylen);
 
 /* The quantity (host/units.h) of element `element` of a value of kind k
  * (K_POSE: 0..2 lengths, 3..5 angles); WT_Q_NONE for K_NONE and K_FILE. */

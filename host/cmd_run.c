@@ -101,6 +101,16 @@ static int wants_json(int argc, char **argv)
     return 0;
 }
 
+/* A usage error found before run parses its arguments (host/main.c: the
+ * commands table's conventions): on stderr, and with --json the refusal object. */
+int cmd_run_refuse(int argc, char **argv, const char *why)
+{
+    wt_run_opts o;
+    wt_run_opts_default(&o);
+    o.json = wants_json(argc, argv);
+    return usage(NULL, &o, "%s", why);
+}
+
 int cmd_run(int argc, char **argv)
 {
     if (!cad_has_opt(argc, argv, "--job")) return cmd_run_args(argc, argv);

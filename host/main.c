@@ -23,6 +23,15 @@ static void usage(FILE *f)
     fprintf(f, "\nrobots: %s (or --robot-file F, format in docs/robot-file.md)\n", cli_robot_list());
 }
 
+/* Commands that report a usage error themselves (run --json: the one JSON
+ * object on every outcome): given the command's argv and the reason, they
+ * print it their way and return the exit code. */
+int cmd_run_refuse(int argc, char **argv, const char *why);
+static const struct {
+    const char *name;
+    int (*refuse)(int argc, char **argv, const char *why);
+} refusers[] = { { "run", cmd_run_refuse } };
+
 static const cli_command *find_command(const char *name)
 {
     for (int i = 0; i < cli_n_commands; ++i)
@@ -76,7 +85,14 @@ int main(int argc, char **argv)
     }
     int nargc;
     char **nargv;
-    const int rc = cli_normalize(c->name, argc - 1, argv + 1, &nargc, &nargv);
-    if (rc) return rc;
+    char why[512];
+    const int rc = cli_normalize(c->name, argc - 1, argv + 1, &nargc, &nargv, why, sizeof why);
+    if (rc) {
+        /* a command whose refusals are a JSON object (run --json) makes this one too */
+        for (size_t i = 0; i < sizeof refusers / sizeof refusers[0]; ++i)
+            if (!strcmp(refusers[i].name, c->name)) return refusers[i].refuse(argc - 1, argv + 1, why);
+        cli_err(c->name, "%s", why);
+        return rc;
+    }
     return c->fn(nargc, nargv);
 }

@@ -141,6 +141,12 @@ printf '[robot]\npreset = rtt\n[seam]\nspec = helix R=0.05 b=0.01 turns=1\n[trav
 expect_err "hex.ini:6: [travel] speed: '0x1p-7'" "$W" run --job "$tmp/hex.ini"
 
 # ---- refusals name their argument
+"$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --speed 1 --speed=2 --json 2>/dev/null > "$tmp/rep.json"; r=$?
+check "run --json: a repeated option (found by the conventions' pre-pass) is one refusal object, exit 2" python3 -c "
+import json,sys; d=json.load(open('$tmp/rep.json')); sys.exit(not ($r==2 and d['status']=='refused' and d['reason'].startswith('--speed given twice')))"
+"$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --speed 10deg --json 2>/dev/null > "$tmp/unit.json"
+check "run --json: a wrong unit is one refusal object naming it" python3 -c "
+import json,sys; d=json.load(open('$tmp/unit.json')); sys.exit(not (d['status']=='refused' and \"'deg' is not a unit of speed\" in d['reason']))"
 printf 'robot big\njoint revolute\n dh 0 0 0 0\n limits -1 1\n mass 1e39\n' > "$tmp/bigmass.robot"
 "$W" run --robot-file "$tmp/bigmass.robot" --seam 'helix R=0.05 b=0.01 turns=1' --json 2>/dev/null > "$tmp/rf.json"
 check "run --json: a bad robot file's refusal names the file, line and key" python3 -c "

@@ -246,10 +246,14 @@ static void test_json_utf8(void **state)
             }
 }
 
+static char why[512]; /* the last refusal's reason */
+
 static int norm(const char *cmd, int argc, const char **argv, char ***out)
 {
     int n;
-    const int rc = cli_normalize(cmd, argc, (char **)argv, &n, out);
+    why[0] = '\0';
+    const int rc = cli_normalize(cmd, argc, (char **)argv, &n, out, why, sizeof why);
+    if (rc) assert_true(why[0] != '\0'); /* a refusal says why */
     return rc ? -1 : n;
 }
 
@@ -295,10 +299,12 @@ static void test_conventions(void **state)
     /* refusals (usage, exit 2) */
     const char *b1[] = { "seam", "--speed", "1", "--speed=2", NULL };
     assert_int_equal(norm("seam", 4, b1, &o), -1); /* repeated */
+    assert_string_equal(why, "--speed given twice: give it once (see weldtrack seam --help)");
     const char *b2[] = { "seam", "--json=yes", NULL };
     assert_int_equal(norm("seam", 2, b2, &o), -1); /* a flag with a value */
     const char *b3[] = { "seam", "--speed", "10deg", NULL };
     assert_int_equal(norm("seam", 3, b3, &o), -1); /* not a speed */
+    assert_non_null(strstr(why, "--speed: '10deg': 'deg' is not a unit of speed"));
     const char *b4[] = { "run", "--torch", "work=1", "--torch", "travel=2", NULL };
     assert_int_equal(norm("run", 5, b4, &o), -1);
     /* every option row belongs to a command of the table, once */
