@@ -17,6 +17,7 @@
 #include "seamspec.h"
 #include "textfile.h"
 #include "units.h"
+#include "wt_weave.h" /* the weave range table: the firmware's check */
 
 #define WT_JOBFILE_MAX (1u << 20) /* 1 MiB: a job file names its seam file, it does not hold one */
 
@@ -194,6 +195,23 @@ static int key_num(const krow *k, const wt_jf_entry *e, double *x, char *why, si
     }
     *x = k->type == K_TORCH ? v / deg : v;
     return 0;
+}
+
+/* The row of the firmware's weave range table (firmware/wt_weave.h) a weave
+ * key is checked against, and the key's scale to the row's quantity (width
+ * = 2 amp; dwell = every dwell): a job the file accepts is one the
+ * firmware accepts. -1 for a key without a row. */
+static int weave_row(const char *key, double *scale)
+{
+    *scale = 1.0;
+    if (!strcmp(key, "width")) {
+        *scale = 2.0;
+        return WT_WEAVE_F_AMPLITUDE;
+    }
+    if (!strcmp(key, "dwell")) return WT_WEAVE_F_DWELL_LEFT;
+    for (int f = 0; f < WT_WEAVE_F_COUNT; ++f)
+        if (!strcmp(key, wt_weave_ranges[f].key)) return f;
+    return -1;
 }
 
 static int section_known(const char *s)
@@ -531,7 +549,15 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                 const int nr = key_num(k, e, &x, why, sizeof why);
                 if (nr > 0) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
                 if (nr < 0) { jerr(err, errlen, path, e, "%s", why); goto fail; }
-                if ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi)) {
+                double sc;
+                const int f = weave_row(e->key, &sc);
+                if (f >= 0 && !wt_weave_in_range((wt_weave_field)f, x / sc)) {
+                    const wt_weave_range *g = &wt_weave_ranges[f];
+                    jerr(err, errlen, path, e, "%g: must be %swithin [%g, %g] %s", x, g->zero_ok && g->min > 0 ? "0 or " : "",
+                         sc * (double)g->min, sc * (double)g->max, k->what);
+                    goto fail;
+                }
+                if (f < 0 && ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi))) {
                     jerr(err, errlen, path, e, "%g: must be in %c%g, %g] %s", x, k->lo_open ? '(' : '[', k->lo, k->hi, k->what);
                     goto fail;
                 }

@@ -138,6 +138,11 @@ printf '[robot]\npreset = rtt\n[seam]\nspec = helix R=0.05 b=0.01 turns=1\n[torc
 "$W" run --job "$tmp/u.ini" --json 2>/dev/null | python3 -c "import json,sys; d=json.load(sys.stdin); print(d['status'], d.get('reason'), d['weld_time_s'], d['pos_err_rms_m'], d['pos_err_max_m'], d['speed_err_rel'], d['cycles'])" > "$tmp/j_ini"
 check "INI job file speed = 10mm/s == 0.01" cmp -s "$tmp/j_si" "$tmp/j_ini"
 printf '[robot]\npreset = rtt\n[seam]\nspec = helix R=0.05 b=0.01 turns=1\n[travel]\nspeed = 0x1p-7\n' > "$tmp/hex.ini"
+# a job file's weave keys against the firmware's range table (firmware/wt_weave.h), named with FILE:LINE
+wv() { printf '[robot]\npreset = "rtt"\n[seam]\nspec = "helix R=0.05 b=0.01 turns=1"\n[weave]\nshape = "sine"\n%s\n' "$1" > "$tmp/w.toml"; }
+wv 'amp = 0.08'; expect_err "w.toml:7: [weave] amp: 0.08: must be within [0.0001, 0.05] m" "$W" run --job "$tmp/w.toml"
+wv 'ramp = 1e-30'; expect_err "w.toml:7: [weave] ramp: 1e-30: must be 0 or within [0.001, 10] m" "$W" run --job "$tmp/w.toml"
+wv 'width = "20cm"'; expect_err "w.toml:7: [weave] width: 0.2: must be within [0.0002, 0.1] m" "$W" run --job "$tmp/w.toml"
 expect_err "hex.ini:6: [travel] speed: '0x1p-7'" "$W" run --job "$tmp/hex.ini"
 
 # ---- refusals name their argument
