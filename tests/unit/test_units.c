@@ -190,6 +190,34 @@ static void test_text_files(void **state)
     fclose(f);
     assert_int_equal(wt_read_text_file(p, 1024, &buf, &n, err, sizeof err), -1);
     assert_non_null(strstr(err, "contains a NUL byte"));
+    /* a file of many reads, sized to the byte (the buffer is the file's size, not the limit),
+     * and exactly at the limit */
+    enum { BIG = 300001 };
+    static char big[BIG];
+    for (int i = 0; i < BIG; ++i) big[i] = (char)('a' + i % 26);
+    f = fopen(p, "wb");
+    assert_int_equal(fwrite(big, 1, BIG, f), BIG);
+    fclose(f);
+    assert_int_equal(wt_read_text_file(p, 64u << 20, &buf, &n, err, sizeof err), 0);
+    assert_int_equal(n, BIG);
+    assert_memory_equal(buf, big, BIG);
+    assert_int_equal(buf[BIG], '\0');
+    free(buf);
+    assert_int_equal(wt_read_text_file(p, BIG, &buf, &n, err, sizeof err), 0);
+    assert_int_equal(n, BIG);
+    free(buf);
+    assert_int_equal(wt_read_text_file(p, BIG - 1, &buf, &n, err, sizeof err), -1);
+    assert_non_null(strstr(err, "larger than"));
+    /* the check alone (for files a library reads) */
+    assert_int_equal(wt_check_user_file(p, BIG, err, sizeof err), 0);
+    assert_int_equal(wt_check_user_file(p, BIG - 1, err, sizeof err), -1);
+    assert_non_null(strstr(err, "larger than"));
+    assert_int_equal(wt_check_user_file("/tmp", 1 << 16, err, sizeof err), -1);
+    assert_string_equal(err, "/tmp: is a directory, not a file");
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(wt_check_user_file(fifo, 1 << 16, err, sizeof err), -1);
+    assert_non_null(strstr(err, "is not a regular file (a FIFO)"));
+    unlink(fifo);
     unlink(p);
 }
 
