@@ -30,7 +30,7 @@ static int RUN_FN(const wt_seamspec *sp, const seam_opts *o)
     const double T = o->has_duration ? o->duration : total;
     const double nrows_d = floor(T / o->dt + 1e-9) + 1;
     if (nrows_d > 5e6) {
-        cli_err("seam", "--dt %g over %g s gives %.0f rows (more than 5e6): use a larger --dt", o->dt, T, nrows_d);
+        cli_err("seam", "--dt %g over %g s gives %.3g rows (more than 5e6): use a larger --dt", o->dt, T, nrows_d);
         free(tab);
         return WT_EXIT_USAGE;
     }
