@@ -111,7 +111,10 @@ int cmd_robot(int argc, char **argv)
         else if (!strcmp(a, "--robot-file")) file = argv[++i];
         else if (!strcmp(a, "--q")) qs = argv[++i];
         else if (!strcmp(a, "--emit-c")) emit = argv[++i];
-        else { cli_err("robot", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
+        else if (!strcmp(a, "--base") || !strcmp(a, "--tip") || !strcmp(a, "--tool")) {
+            cli_err("robot", "%s: only with --from-urdf F (see weldtrack robot --from-urdf --help)", a);
+            return WT_EXIT_USAGE;
+        } else { cli_err("robot", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
     }
     wt_robot_desc d;
     if (cli_load_robot("robot", name, file, &d)) return WT_EXIT_USAGE;

@@ -107,7 +107,10 @@ int cmd_seam(int argc, char **argv)
         else if (!strcmp(a, "--f32")) use_f32 = 1;
         else if (!strcmp(a, "--csv")) { if (o.fmt == FMT_JSON) { cli_err("seam", "--csv and --json: choose one"); return 2; } o.fmt = FMT_CSV; }
         else if (!strcmp(a, "--json")) { if (o.fmt == FMT_CSV) { cli_err("seam", "--csv and --json: choose one"); return 2; } o.fmt = FMT_JSON; }
-        else { cli_err("seam", "unknown option '%s' (see weldtrack seam --help)", a); return WT_EXIT_USAGE; }
+        else if (!strcmp(a, "--entity") || !strcmp(a, "--step")) {
+            cli_err("seam", "%s: only with --from-dxf F (see weldtrack seam --from-dxf --help)", a);
+            return WT_EXIT_USAGE;
+        } else { cli_err("seam", "unknown option '%s' (see weldtrack seam --help)", a); return WT_EXIT_USAGE; }
     }
     if ((spec && file) || (!spec && !file)) {
         cli_err("seam", "give exactly one of --seam SPEC or --seam-file F");

@@ -146,6 +146,8 @@ wv 'width = "20cm"'; expect_err "w.toml:7: [weave] width: 0.2: must be within [0
 expect_err "hex.ini:6: [travel] speed: '0x1p-7'" "$W" run --job "$tmp/hex.ini"
 
 # ---- refusals name their argument
+expect_err "--tool: only with --from-urdf F" "$W" robot --robot ur5 --tool 0,0,0.1,0,0,0
+expect_err "--step: only with --from-dxf F" "$W" seam --seam 'line A=0,0,0 B=0.1,0,0' --speed 0.01 --dt 1 --step 1mm
 "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --speed 1 --speed=2 --json 2>/dev/null > "$tmp/rep.json"; r=$?
 check "run --json: a repeated option (found by the conventions' pre-pass) is one refusal object, exit 2" python3 -c "
 import json,sys; d=json.load(open('$tmp/rep.json')); sys.exit(not ($r==2 and d['status']=='refused' and d['reason'].startswith('--speed given twice')))"
