@@ -141,6 +141,7 @@ wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
     p.mode = WT_LAW_JOINT;
     if (wt_law_cfg_init(&c->law_joint, r, &p) != WT_OK) return WT_E_ARG;
     wt_ik_tracking_config(&c->ik_track, cfg->ik_iter);
+    if (wt_ik_config_bind(&c->ik_track, r) != WT_OK) return WT_E_ARG; /* the chain precomputed once */
     wt_ik_default_config(&c->ik_start);
     wt_ik_tracking_config(&c->ik_verify, 50); /* START from the host's start solution */
     wt_law_state_init(&c->law_state);
@@ -1222,7 +1223,7 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     /* deadline: this cycle's own execution time */
     uint64_t perf1 = 0;
     if (have_perf && hal->ops->perf_ns(hal->ctx, &perf1) == 0 && perf1 >= perf0) {
-        const float us = (float)((double)(perf1 - perf0) * 1e-3);
+        const float us = (float)(perf1 - perf0) * 1e-3f; /* no soft-float double in the cycle */
         c->st.exec_last_us = us;
         if (us > c->st.exec_max_us) c->st.exec_max_us = us;
         wt_p2_add(&c->p99, us);

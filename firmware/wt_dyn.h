@@ -57,6 +57,7 @@
 #define WT_DYN_H
 
 #include <stdint.h>
+#include "wt_kin.h"
 #include "wt_robot.h"
 
 #ifdef __cplusplus
@@ -75,28 +76,29 @@ extern "C" {
 /* The model and the workspace, for one scalar type. Fields are read-only for
  * callers: fill them with wt_dyn_model_init / wt_dyn_prepare. Per link i
  * (0-based; DH frame i+1 in the 1-based text of docs/dynamics.md):
- *   a, d0, th0, ca, sa  DH constants, cos/sin of alpha
+ *   kin                 the chain's constants (wt_kin.h: DH, cos/sin of α,
+ *                       base, tool), built once
  *   m, h, Io            mass, first moment m·c (frame i), inertia about the
  *                       frame origin (Ixx Iyy Izz Ixy Ixz Iyz, tensor elements)
  *   Jr                  gear²·J_rotor (0 without WT_DYN_ROTOR)
  * Workspace, per link: cos/sin θ, p* (origin i-1 → origin i in frame i), ω,
  * the velocity-product parts of α (= ω̇) and of the origin's acceleration, the
- * corresponding link force/moment, and the world frames Rw/ow of frames 0..n. */
+ * velocity-only force terms F = ω×(ω×h), N = ω×(Io ω) (the inverse pass adds
+ * the acceleration terms once, with the total α and a), and the world frames
+ * Rw/ow of frames 0..n. */
 #define WT_DYN_DECLARE_TYPES(real, sfx)                                                           \
     typedef struct {                                                                              \
         uint8_t n;                                                                                \
-        uint8_t prismatic[WT_MAX_JOINTS];                                                         \
         unsigned flags;                                                                           \
-        real a[WT_MAX_JOINTS], d0[WT_MAX_JOINTS], th0[WT_MAX_JOINTS];                             \
-        real ca[WT_MAX_JOINTS], sa[WT_MAX_JOINTS];                                                \
+        wt_kin_model##sfx kin;      /* the chain's constants (DH, twists, base, tool) */          \
         real m[WT_MAX_JOINTS], h[WT_MAX_JOINTS][3], Io[WT_MAX_JOINTS][6];                         \
         real Jr[WT_MAX_JOINTS];                                                                   \
         real g0[3];                 /* gravity in DH frame 0, m/s² */                             \
-        real Rb[9], pb[3];          /* world <- frame 0 */                                        \
-        real Rt[9], pt[3];          /* flange <- TCP */                                           \
     } wt_dyn_model##sfx;                                                                          \
     typedef struct {                                                                              \
         uint8_t n;                                                                                \
+        uint8_t moving;             /* q̇ given (else ω and the velocity terms are 0) */           \
+        uint8_t frames_ok;          /* the world frames were computed (wt_dyn_prepare) */         \
         real ct[WT_MAX_JOINTS], st[WT_MAX_JOINTS];                                                \
         real ps[WT_MAX_JOINTS][3];                                                                \
         real w[WT_MAX_JOINTS][3], wd[WT_MAX_JOINTS][3], acc[WT_MAX_JOINTS][3];                    \

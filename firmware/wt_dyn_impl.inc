@@ -16,9 +16,11 @@ typedef WT_REAL real;
 typedef WT_SFX(wt_dyn_model) model_t;
 typedef WT_SFX(wt_dyn_ws) ws_t;
 
+#include "wt_kin_step.inc"
+
 /* ---------------------------------------------------------------- 3-vectors */
 
-static void WT_SFX(dyn_cross)(const real a[3], const real b[3], real c[3])
+static inline void WT_SFX(dyn_cross)(const real a[3], const real b[3], real c[3])
 {
     c[0] = a[1] * b[2] - a[2] * b[1];
     c[1] = a[2] * b[0] - a[0] * b[2];
@@ -26,7 +28,7 @@ static void WT_SFX(dyn_cross)(const real a[3], const real b[3], real c[3])
 }
 
 /* c += a × b */
-static void WT_SFX(dyn_cross_add)(const real a[3], const real b[3], real c[3])
+static inline void WT_SFX(dyn_cross_add)(const real a[3], const real b[3], real c[3])
 {
     c[0] += a[1] * b[2] - a[2] * b[1];
     c[1] += a[2] * b[0] - a[0] * b[2];
@@ -34,7 +36,7 @@ static void WT_SFX(dyn_cross_add)(const real a[3], const real b[3], real c[3])
 }
 
 /* y = I·w for a symmetric tensor I = (xx yy zz xy xz yz). */
-static void WT_SFX(dyn_symv)(const real I[6], const real w[3], real y[3])
+static inline void WT_SFX(dyn_symv)(const real I[6], const real w[3], real y[3])
 {
     y[0] = I[0] * w[0] + I[3] * w[1] + I[4] * w[2];
     y[1] = I[3] * w[0] + I[1] * w[1] + I[5] * w[2];
@@ -42,7 +44,7 @@ static void WT_SFX(dyn_symv)(const real I[6], const real w[3], real y[3])
 }
 
 /* y = R_iᵀ v (frame i-1 → frame i): Rot_z(θ)ᵀ then Rot_x(α)ᵀ. y may alias v. */
-static void WT_SFX(dyn_rot_in)(real ct, real st, real ca, real sa, const real v[3], real y[3])
+static inline void WT_SFX(dyn_rot_in)(real ct, real st, real ca, real sa, const real v[3], real y[3])
 {
     const real u0 = ct * v[0] + st * v[1];
     const real u1 = ct * v[1] - st * v[0];
@@ -53,7 +55,7 @@ static void WT_SFX(dyn_rot_in)(real ct, real st, real ca, real sa, const real v[
 }
 
 /* y = R_i v (frame i → frame i-1): Rot_x(α) then Rot_z(θ). y may alias v. */
-static void WT_SFX(dyn_rot_out)(real ct, real st, real ca, real sa, const real v[3], real y[3])
+static inline void WT_SFX(dyn_rot_out)(real ct, real st, real ca, real sa, const real v[3], real y[3])
 {
     const real u0 = v[0];
     const real u1 = ca * v[1] - sa * v[2];
@@ -90,24 +92,16 @@ wt_status WT_SFX(wt_dyn_model_init)(model_t *m, const wt_robot *r, unsigned flag
     if (wt_robot_validate(r, NULL) != WT_OK) return WT_E_ARG;
     if (flags & ~(unsigned)WT_DYN_TRUE) return WT_E_ARG;
     const int n = r->n;
+    if (WT_SFX(wt_kin_model_init)(&m->kin, r) != WT_OK) return WT_E_ARG;
     m->n = r->n;
     m->flags = flags;
     for (int i = 0; i < WT_MAX_JOINTS; ++i) {
-        m->prismatic[i] = 0;
-        m->a[i] = m->d0[i] = m->th0[i] = m->sa[i] = WT_C(0.0);
-        m->ca[i] = WT_C(1.0);
         m->m[i] = m->Jr[i] = WT_C(0.0);
         for (int k = 0; k < 3; ++k) m->h[i][k] = WT_C(0.0);
         for (int k = 0; k < 6; ++k) m->Io[i][k] = WT_C(0.0);
     }
     for (int i = 0; i < n; ++i) {
         const wt_joint *j = &r->j[i];
-        m->prismatic[i] = j->type == WT_JOINT_PRISMATIC ? 1u : 0u;
-        m->a[i] = (real)j->a_m;
-        m->d0[i] = (real)j->d_m;
-        m->th0[i] = (real)j->theta_offset_rad;
-        m->ca[i] = WT_COS((real)j->alpha_rad);
-        m->sa[i] = WT_SIN((real)j->alpha_rad);
         WT_SFX(dyn_add_body)(&j->link, &m->m[i], m->h[i], m->Io[i]);
         if (flags & WT_DYN_ROTOR) {
             const real g = (real)j->motor.gear;
@@ -118,105 +112,109 @@ wt_status WT_SFX(wt_dyn_model_init)(model_t *m, const wt_robot *r, unsigned flag
         WT_SFX(dyn_add_body)(&r->torch, &m->m[n - 1], m->h[n - 1], m->Io[n - 1]);
         WT_SFX(dyn_add_body)(&r->payload, &m->m[n - 1], m->h[n - 1], m->Io[n - 1]);
     }
-    for (int rr = 0; rr < 3; ++rr) {
-        for (int c = 0; c < 3; ++c) {
-            m->Rb[3 * rr + c] = (real)r->base[4 * rr + c];
-            m->Rt[3 * rr + c] = (real)r->tool[4 * rr + c];
-        }
-        m->pb[rr] = (real)r->base[4 * rr + 3];
-        m->pt[rr] = (real)r->tool[4 * rr + 3];
-    }
     /* g0 = R_baseᵀ g_world */
+    const real *Rb = m->kin.Rb;
     for (int k = 0; k < 3; ++k)
-        m->g0[k] = m->Rb[k] * (real)r->gravity_m_s2[0] + m->Rb[3 + k] * (real)r->gravity_m_s2[1] +
-                   m->Rb[6 + k] * (real)r->gravity_m_s2[2];
+        m->g0[k] = Rb[k] * (real)r->gravity_m_s2[0] + Rb[3 + k] * (real)r->gravity_m_s2[1] +
+                   Rb[6 + k] * (real)r->gravity_m_s2[2];
     return WT_OK;
 }
 
 static int WT_SFX(dyn_model_ok)(const model_t *m)
 {
-    return m && m->n >= 1 && m->n <= WT_MAX_JOINTS;
+    return m && m->n >= 1 && m->n <= WT_MAX_JOINTS && m->kin.n == m->n;
+}
+
+/* Joint i's rotation cos/sin θ, d and p*_i = (a, d sin α, d cos α). */
+static inline real WT_SFX(dyn_joint)(const model_t *m, int i, real qi, real *ct, real *st, real ps[3])
+{
+    const WT_SFX(wt_kin_model) *k = &m->kin;
+    real th = k->th0[i], d = k->d0[i];
+    if (k->prismatic[i]) d += qi; else th += qi;
+    if (k->prismatic[i] && !(WT_FABS(th) > WT_C(0.0))) {
+        *ct = WT_C(1.0);
+        *st = WT_C(0.0);
+    } else {
+        WT_SINCOS(th, st, ct);
+    }
+    ps[0] = k->a[i];
+    ps[1] = d * k->sa[i];
+    ps[2] = d * k->ca[i];
+    return d;
 }
 
 /* ---------------------------------------------------------------- prepare */
 
-wt_status WT_SFX(wt_dyn_prepare)(const model_t *m, const real q[], const real qd[], ws_t *ws)
+/* The forward recursion of everything that depends on (q, q̇) only: ω, the
+ * velocity-product parts of α and of the origin's acceleration, the
+ * velocity-only force terms ω×(ω×h) and ω×(I ω), and (frames != 0) the
+ * world frames. */
+static wt_status WT_SFX(dyn_prepare)(const model_t *m, const real q[], const real qd[], ws_t *ws, int frames)
 {
     if (!WT_SFX(dyn_model_ok)(m) || !q || !ws) return WT_E_ARG;
     const int n = m->n;
     for (int i = 0; i < n; ++i)
         if (!WT_ISFINITE(q[i]) || (qd && !WT_ISFINITE(qd[i]))) return WT_E_NONFINITE;
+    const WT_SFX(wt_kin_model) *k = &m->kin;
     ws->n = m->n;
-    for (int k = 0; k < 9; ++k) ws->Rw[0][k] = m->Rb[k];
-    for (int k = 0; k < 3; ++k) ws->ow[0][k] = m->pb[k];
-    const real zero3[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
-    const real *w_p = zero3, *wd_p = zero3, *a_p = zero3; /* ω, α_vp, a_vp of frame i-1 */
+    ws->moving = (uint8_t)(qd != NULL);
+    ws->frames_ok = (uint8_t)(frames != 0);
+    if (frames) {
+        for (int c = 0; c < 9; ++c) ws->Rw[0][c] = k->Rb[c];
+        for (int c = 0; c < 3; ++c) ws->ow[0][c] = k->pb[c];
+    }
     for (int i = 0; i < n; ++i) {
-        const real qdi = qd ? qd[i] : WT_C(0.0);
-        const real ca = m->ca[i], sa = m->sa[i];
-        real th = m->th0[i], d = m->d0[i];
-        if (m->prismatic[i]) d += q[i]; else th += q[i];
-        const real ct = WT_COS(th), st = WT_SIN(th);
+        real ct, st;
+        real *ps = ws->ps[i];
+        const real d = WT_SFX(dyn_joint)(m, i, q[i], &ct, &st, ps);
         ws->ct[i] = ct;
         ws->st[i] = st;
-        real *ps = ws->ps[i];
-        ps[0] = m->a[i];
-        ps[1] = d * sa;
-        ps[2] = d * ca;
+        const real ca = k->ca[i], sa = k->sa[i];
+        if (frames)
+            WT_SFX(kin_step)(ws->Rw[i], ws->ow[i], ct, st, k->twist[i], ca, sa, k->a[i], d, ws->Rw[i + 1], ws->ow[i + 1]);
+        real *w = ws->w[i], *wd = ws->wd[i], *acc = ws->acc[i];
+        if (!qd) continue;
+        const real qdi = qd[i];
         /* z̃ q̇: the joint rate along the joint axis, in frame i */
         const real zq[3] = { WT_C(0.0), sa * qdi, ca * qdi };
-        real *w = ws->w[i], *wd = ws->wd[i], *acc = ws->acc[i];
         real wp[3];
-        WT_SFX(dyn_rot_in)(ct, st, ca, sa, w_p, wp);
-        WT_SFX(dyn_rot_in)(ct, st, ca, sa, wd_p, wd);
-        WT_SFX(dyn_rot_in)(ct, st, ca, sa, a_p, acc);
-        if (!m->prismatic[i]) {
+        if (i == 0) {
+            for (int c = 0; c < 3; ++c) wp[c] = wd[c] = acc[c] = WT_C(0.0);
+        } else {
+            WT_SFX(dyn_rot_in)(ct, st, ca, sa, ws->w[i - 1], wp);
+            WT_SFX(dyn_rot_in)(ct, st, ca, sa, ws->wd[i - 1], wd);
+            WT_SFX(dyn_rot_in)(ct, st, ca, sa, ws->acc[i - 1], acc);
+        }
+        if (!k->prismatic[i]) {
             /* ω_i = R_iᵀω_{i-1} + z̃q̇;  α_i = R_iᵀα_{i-1} + (R_iᵀω_{i-1}) × z̃q̇ */
-            for (int k = 0; k < 3; ++k) w[k] = wp[k] + zq[k];
+            for (int c = 0; c < 3; ++c) w[c] = wp[c] + zq[c];
             WT_SFX(dyn_cross_add)(wp, zq, wd);
         } else {
-            for (int k = 0; k < 3; ++k) w[k] = wp[k];
+            for (int c = 0; c < 3; ++c) w[c] = wp[c];
             /* a_i += 2 ω_i × z̃q̇ (Coriolis of the sliding origin) */
             real t[3];
             WT_SFX(dyn_cross)(w, zq, t);
-            for (int k = 0; k < 3; ++k) acc[k] += WT_C(2.0) * t[k];
+            for (int c = 0; c < 3; ++c) acc[c] += WT_C(2.0) * t[c];
         }
         /* a_i += α_i × p* + ω_i × (ω_i × p*) */
         real wxp[3];
         WT_SFX(dyn_cross_add)(wd, ps, acc);
         WT_SFX(dyn_cross)(w, ps, wxp);
         WT_SFX(dyn_cross_add)(w, wxp, acc);
-        /* Link force and moment about O_i (velocity-product part):
-         * F = m a + α × h + ω × (ω × h);  N = Io α + ω × (Io ω) + h × a */
+        /* the velocity-only force terms: F = ω × (ω × h), N = ω × (Io ω) */
         const real *h = m->h[i];
-        real *F = ws->F[i], *N = ws->N[i];
-        real wxh[3], Iw[3];
-        for (int k = 0; k < 3; ++k) F[k] = m->m[i] * acc[k];
-        WT_SFX(dyn_cross_add)(wd, h, F);
+        real *F = ws->F[i], *N = ws->N[i], wxh[3], Iw[3];
         WT_SFX(dyn_cross)(w, h, wxh);
-        WT_SFX(dyn_cross_add)(w, wxh, F);
-        WT_SFX(dyn_symv)(m->Io[i], wd, N);
+        WT_SFX(dyn_cross)(w, wxh, F);
         WT_SFX(dyn_symv)(m->Io[i], w, Iw);
-        WT_SFX(dyn_cross_add)(w, Iw, N);
-        WT_SFX(dyn_cross_add)(h, acc, N);
-        /* World frame i: Rw_i = Rw_{i-1} Rot_z(θ) Rot_x(α); ow_i = ow_{i-1} + Rw_{i-1}(a cθ, a sθ, d) */
-        const real *Rp = ws->Rw[i], *op = ws->ow[i];
-        real *Rn = ws->Rw[i + 1], *on = ws->ow[i + 1];
-        const real la[3] = { m->a[i] * ct, m->a[i] * st, d };
-        for (int r = 0; r < 3; ++r) {
-            const real x = Rp[3 * r + 0], y = Rp[3 * r + 1], z = Rp[3 * r + 2];
-            const real c0 = ct * x + st * y;  /* row r of Rw_{i-1} Rot_z(θ) */
-            const real c1 = ct * y - st * x;
-            Rn[3 * r + 0] = c0;
-            Rn[3 * r + 1] = ca * c1 + sa * z;
-            Rn[3 * r + 2] = ca * z - sa * c1;
-            on[r] = op[r] + x * la[0] + y * la[1] + z * la[2];
-        }
-        w_p = w;
-        wd_p = wd;
-        a_p = acc;
+        WT_SFX(dyn_cross)(w, Iw, N);
     }
     return WT_OK;
+}
+
+wt_status WT_SFX(wt_dyn_prepare)(const model_t *m, const real q[], const real qd[], ws_t *ws)
+{
+    return WT_SFX(dyn_prepare)(m, q, qd, ws, 1);
 }
 
 /* ---------------------------------------------------------------- inverse */
@@ -229,18 +227,20 @@ wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qd
     if (qdd)
         for (int i = 0; i < n; ++i)
             if (!WT_ISFINITE(qdd[i])) return WT_E_NONFINITE;
-    const int vel = (terms & WT_DYN_VELOCITY) != 0u;
+    const WT_SFX(wt_kin_model) *k = &m->kin;
+    const int vel = (terms & WT_DYN_VELOCITY) != 0u && ws->moving;
     real F[WT_MAX_JOINTS][3], N[WT_MAX_JOINTS][3];
     /* Forward: the part of α and a that is linear in q̈ and gravity
-     * (a_0 = −g: gravity as an upward acceleration of the base). */
+     * (a_0 = −g: gravity as an upward acceleration of the base); the total
+     * is that plus the velocity-product part of prepare (VELOCITY). */
     real da[3], dw[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
-    for (int k = 0; k < 3; ++k) da[k] = (terms & WT_DYN_GRAVITY) ? -m->g0[k] : WT_C(0.0);
+    for (int c = 0; c < 3; ++c) da[c] = (terms & WT_DYN_GRAVITY) ? -m->g0[c] : WT_C(0.0);
     for (int i = 0; i < n; ++i) {
-        const real ct = ws->ct[i], st = ws->st[i], ca = m->ca[i], sa = m->sa[i];
+        const real ct = ws->ct[i], st = ws->st[i], ca = k->ca[i], sa = k->sa[i];
         const real qi = qdd ? qdd[i] : WT_C(0.0);
         WT_SFX(dyn_rot_in)(ct, st, ca, sa, dw, dw);
         WT_SFX(dyn_rot_in)(ct, st, ca, sa, da, da);
-        if (!m->prismatic[i]) {
+        if (!k->prismatic[i]) {
             dw[1] += sa * qi;
             dw[2] += ca * qi;
         } else {
@@ -248,16 +248,21 @@ wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qd
             da[2] += ca * qi;
         }
         WT_SFX(dyn_cross_add)(dw, ws->ps[i], da);
-        /* δF = m δa + δα × h;  δN = Io δα + h × δa */
+        real al[3], ac[3];
+        for (int c = 0; c < 3; ++c) {
+            al[c] = vel ? dw[c] + ws->wd[i][c] : dw[c];
+            ac[c] = vel ? da[c] + ws->acc[i][c] : da[c];
+        }
+        /* F = m a + α × h [+ ω×(ω×h)];  N = Io α + h × a [+ ω×(Io ω)] */
         const real *h = m->h[i];
-        for (int k = 0; k < 3; ++k) F[i][k] = m->m[i] * da[k];
-        WT_SFX(dyn_cross_add)(dw, h, F[i]);
-        WT_SFX(dyn_symv)(m->Io[i], dw, N[i]);
-        WT_SFX(dyn_cross_add)(h, da, N[i]);
+        for (int c = 0; c < 3; ++c) F[i][c] = m->m[i] * ac[c];
+        WT_SFX(dyn_cross_add)(al, h, F[i]);
+        WT_SFX(dyn_symv)(m->Io[i], al, N[i]);
+        WT_SFX(dyn_cross_add)(h, ac, N[i]);
         if (vel)
-            for (int k = 0; k < 3; ++k) {
-                F[i][k] += ws->F[i][k];
-                N[i][k] += ws->N[i][k];
+            for (int c = 0; c < 3; ++c) {
+                F[i][c] += ws->F[i][c];
+                N[i][c] += ws->N[i][c];
             }
     }
     /* Backward: f_i = F_i + R_{i+1} f_{i+1};  n_i = N_i + R_{i+1} n_{i+1} + p*_i × f_i
@@ -265,17 +270,17 @@ wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qd
     real f[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, nm[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
     for (int i = n - 1; i >= 0; --i) {
         if (i + 1 < n) {
-            const real ct = ws->ct[i + 1], st = ws->st[i + 1], ca = m->ca[i + 1], sa = m->sa[i + 1];
+            const real ct = ws->ct[i + 1], st = ws->st[i + 1], ca = k->ca[i + 1], sa = k->sa[i + 1];
             WT_SFX(dyn_rot_out)(ct, st, ca, sa, f, f);
             WT_SFX(dyn_rot_out)(ct, st, ca, sa, nm, nm);
         }
-        for (int k = 0; k < 3; ++k) {
-            f[k] += F[i][k];
-            nm[k] += N[i][k];
+        for (int c = 0; c < 3; ++c) {
+            f[c] += F[i][c];
+            nm[c] += N[i][c];
         }
         WT_SFX(dyn_cross_add)(ws->ps[i], f, nm);
-        const real *v = m->prismatic[i] ? f : nm;
-        real t = m->sa[i] * v[1] + m->ca[i] * v[2];
+        const real *v = k->prismatic[i] ? f : nm;
+        real t = k->sa[i] * v[1] + k->ca[i] * v[2];
         if (qdd) t += m->Jr[i] * qdd[i];
         tau[i] = t;
     }
@@ -288,47 +293,30 @@ wt_status WT_SFX(wt_dyn_tcp)(const model_t *m, const ws_t *ws, real T[16], real 
 {
     if (!WT_SFX(dyn_model_ok)(m) || !ws || ws->n != m->n) return WT_E_ARG;
     const int n = m->n;
+    if (!ws->frames_ok) return WT_E_ARG;
+    const WT_SFX(wt_kin_model) *k = &m->kin;
     const real *Rn = ws->Rw[n], *on = ws->ow[n];
     real p[3];
     for (int r = 0; r < 3; ++r)
-        p[r] = on[r] + Rn[3 * r] * m->pt[0] + Rn[3 * r + 1] * m->pt[1] + Rn[3 * r + 2] * m->pt[2];
+        p[r] = on[r] + Rn[3 * r] * k->pt[0] + Rn[3 * r + 1] * k->pt[1] + Rn[3 * r + 2] * k->pt[2];
     if (T) {
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 3; ++c)
-                T[4 * r + c] = Rn[3 * r] * m->Rt[c] + Rn[3 * r + 1] * m->Rt[3 + c] +
-                               Rn[3 * r + 2] * m->Rt[6 + c];
+                T[4 * r + c] = Rn[3 * r] * k->Rt[c] + Rn[3 * r + 1] * k->Rt[3 + c] + Rn[3 * r + 2] * k->Rt[6 + c];
             T[4 * r + 3] = p[r];
         }
         T[12] = T[13] = T[14] = WT_C(0.0);
         T[15] = WT_C(1.0);
     }
-    if (J) {
-        for (int j = 0; j < n; ++j) {
-            const real *R = ws->Rw[j], *o = ws->ow[j];
-            const real z[3] = { R[2], R[5], R[8] };
-            if (!m->prismatic[j]) {
-                const real dd[3] = { p[0] - o[0], p[1] - o[1], p[2] - o[2] };
-                real v[3];
-                WT_SFX(dyn_cross)(z, dd, v);
-                for (int k = 0; k < 3; ++k) {
-                    J[k * n + j] = v[k];
-                    J[(k + 3) * n + j] = z[k];
-                }
-            } else {
-                for (int k = 0; k < 3; ++k) {
-                    J[k * n + j] = z[k];
-                    J[(k + 3) * n + j] = WT_C(0.0);
-                }
-            }
-        }
-    }
+    if (J) WT_SFX(wt_kin_jacobian_from_frames)(k, (const real(*)[9])ws->Rw, (const real(*)[3])ws->ow, p, J);
     if (jdqd) {
         /* TCP at offset t from O_n: a = a_n + α_n × t + ω_n × (ω_n × t), in frame n, then to world */
-        const real *w = ws->w[n - 1], *wd = ws->wd[n - 1];
+        const real zero3[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
+        const real *w = ws->moving ? ws->w[n - 1] : zero3, *wd = ws->moving ? ws->wd[n - 1] : zero3;
         real a[3], wxt[3];
-        for (int k = 0; k < 3; ++k) a[k] = ws->acc[n - 1][k];
-        WT_SFX(dyn_cross_add)(wd, m->pt, a);
-        WT_SFX(dyn_cross)(w, m->pt, wxt);
+        for (int c = 0; c < 3; ++c) a[c] = ws->moving ? ws->acc[n - 1][c] : WT_C(0.0);
+        WT_SFX(dyn_cross_add)(wd, k->pt, a);
+        WT_SFX(dyn_cross)(w, k->pt, wxt);
         WT_SFX(dyn_cross_add)(w, wxt, a);
         for (int r = 0; r < 3; ++r) {
             jdqd[r] = Rn[3 * r] * a[0] + Rn[3 * r + 1] * a[1] + Rn[3 * r + 2] * a[2];
@@ -345,33 +333,113 @@ wt_status WT_SFX(wt_dyn_rnea)(const model_t *m, const real q[], const real qd[],
 {
     ws_t ws;
     if (!tau) return WT_E_ARG;
-    const wt_status st = WT_SFX(wt_dyn_prepare)(m, q, qd, &ws);
+    const wt_status st = WT_SFX(dyn_prepare)(m, q, qd, &ws, 0);
     if (st != WT_OK) return st;
     return WT_SFX(wt_dyn_inverse)(m, &ws, qdd, WT_DYN_VELOCITY | WT_DYN_GRAVITY, tau);
 }
 
+/* I' = R I Rᵀ for a symmetric tensor (xx yy zz xy xz yz), R = Rot_z(θ)·Rot_x(α)
+ * (frame i → frame i-1). */
+static void WT_SFX(dyn_rot_tensor)(real ct, real st, real ca, real sa, const real I[6], real O[6])
+{
+    /* columns of I, each taken to frame i-1, then the rows the same way */
+    const real c0[3] = { I[0], I[3], I[4] }, c1[3] = { I[3], I[1], I[5] }, c2[3] = { I[4], I[5], I[2] };
+    real r0[3], r1[3], r2[3];
+    WT_SFX(dyn_rot_out)(ct, st, ca, sa, c0, r0);
+    WT_SFX(dyn_rot_out)(ct, st, ca, sa, c1, r1);
+    WT_SFX(dyn_rot_out)(ct, st, ca, sa, c2, r2);
+    /* (R I) has columns r0 r1 r2; (R I) Rᵀ = R (R I)ᵀ: rotate its rows */
+    const real x0[3] = { r0[0], r1[0], r2[0] }, x1[3] = { r0[1], r1[1], r2[1] }, x2[3] = { r0[2], r1[2], r2[2] };
+    real y0[3], y1[3], y2[3];
+    WT_SFX(dyn_rot_out)(ct, st, ca, sa, x0, y0);
+    WT_SFX(dyn_rot_out)(ct, st, ca, sa, x1, y1);
+    WT_SFX(dyn_rot_out)(ct, st, ca, sa, x2, y2);
+    O[0] = y0[0];
+    O[1] = y1[1];
+    O[2] = y2[2];
+    O[3] = y1[0];
+    O[4] = y2[0];
+    O[5] = y2[1];
+}
+
+/* M(q) by the composite-rigid-body algorithm (Featherstone's CRBA in this
+ * per-link form): the composite body C_i = link i ⊕ C_{i+1} (mass, first
+ * moment, inertia about O_i, frame i) is built tip to base; column j is the
+ * force C_j needs for a unit q̈_j, carried to the base like the RNEA's
+ * backward pass: M_ij = z̃_i·n_i (revolute) or z̃_i·f_i (prismatic), i <= j.
+ * O(n²), no velocities, no gravity, ≈ 40 % of n RNEA passes. */
 wt_status WT_SFX(wt_dyn_mass)(const model_t *m, const real q[], real M[])
 {
-    ws_t ws;
     if (!M) return WT_E_ARG;
-    wt_status st = WT_SFX(wt_dyn_prepare)(m, q, NULL, &ws);
-    if (st != WT_OK) return st;
+    if (!WT_SFX(dyn_model_ok)(m) || !q) return WT_E_ARG;
     const int n = m->n;
-    real e[WT_MAX_JOINTS], col[WT_MAX_JOINTS];
-    for (int i = 0; i < n; ++i) e[i] = WT_C(0.0);
-    for (int j = 0; j < n; ++j) {
-        e[j] = WT_C(1.0);
-        st = WT_SFX(wt_dyn_inverse)(m, &ws, e, 0u, col);
-        if (st != WT_OK) return st;
-        e[j] = WT_C(0.0);
-        for (int i = 0; i < n; ++i) M[i * n + j] = col[i];
-    }
-    /* symmetric by construction up to rounding: make it exactly so */
     for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j) {
-            const real s = WT_C(0.5) * (M[i * n + j] + M[j * n + i]);
-            M[i * n + j] = M[j * n + i] = s;
+        if (!WT_ISFINITE(q[i])) return WT_E_NONFINITE;
+    const WT_SFX(wt_kin_model) *k = &m->kin;
+    real ct[WT_MAX_JOINTS], st[WT_MAX_JOINTS], ps[WT_MAX_JOINTS][3];
+    for (int i = 0; i < n; ++i) (void)WT_SFX(dyn_joint)(m, i, q[i], &ct[i], &st[i], ps[i]);
+    /* composite bodies, tip to base */
+    real cm = WT_C(0.0), ch[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, cI[6];
+    for (int c = 0; c < 6; ++c) cI[c] = WT_C(0.0);
+    real Cm[WT_MAX_JOINTS], Ch[WT_MAX_JOINTS][3], CI[WT_MAX_JOINTS][6];
+    for (int i = n - 1; i >= 0; --i) {
+        if (i + 1 < n) {
+            /* C_{i+1} (frame i+1, about O_{i+1}) into frame i about O_i:
+             * rotate, then shift the origin by r = O_{i+1} − O_i = R_{i+1} p*_{i+1}:
+             * h' = R h + m r,  I' = R I Rᵀ + 2(r·Rh)1 − Rh rᵀ − r (Rh)ᵀ + m(|r|² 1 − r rᵀ) */
+            const real c1 = ct[i + 1], s1 = st[i + 1], ca = k->ca[i + 1], sa = k->sa[i + 1];
+            real hr[3], r[3], Ir[6];
+            WT_SFX(dyn_rot_out)(c1, s1, ca, sa, ch, hr);
+            WT_SFX(dyn_rot_out)(c1, s1, ca, sa, ps[i + 1], r);
+            WT_SFX(dyn_rot_tensor)(c1, s1, ca, sa, cI, Ir);
+            const real rh = r[0] * hr[0] + r[1] * hr[1] + r[2] * hr[2];
+            const real rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+            cI[0] = Ir[0] + WT_C(2.0) * (rh - hr[0] * r[0]) + cm * (rr - r[0] * r[0]);
+            cI[1] = Ir[1] + WT_C(2.0) * (rh - hr[1] * r[1]) + cm * (rr - r[1] * r[1]);
+            cI[2] = Ir[2] + WT_C(2.0) * (rh - hr[2] * r[2]) + cm * (rr - r[2] * r[2]);
+            cI[3] = Ir[3] - (hr[0] * r[1] + r[0] * hr[1]) - cm * r[0] * r[1];
+            cI[4] = Ir[4] - (hr[0] * r[2] + r[0] * hr[2]) - cm * r[0] * r[2];
+            cI[5] = Ir[5] - (hr[1] * r[2] + r[1] * hr[2]) - cm * r[1] * r[2];
+            for (int c = 0; c < 3; ++c) ch[c] = hr[c] + cm * r[c];
         }
+        cm += m->m[i];
+        for (int c = 0; c < 3; ++c) ch[c] += m->h[i][c];
+        for (int c = 0; c < 6; ++c) cI[c] += m->Io[i][c];
+        Cm[i] = cm;
+        for (int c = 0; c < 3; ++c) Ch[i][c] = ch[c];
+        for (int c = 0; c < 6; ++c) CI[i][c] = cI[c];
+    }
+    for (int j = 0; j < n; ++j) {
+        /* unit q̈_j: revolute α = z̃, a(O_j) = z̃ × p*_j; prismatic α = 0, a = z̃ */
+        const real z[3] = { WT_C(0.0), k->sa[j], k->ca[j] };
+        real al[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, ac[3];
+        if (!k->prismatic[j]) {
+            for (int c = 0; c < 3; ++c) al[c] = z[c];
+            WT_SFX(dyn_cross)(z, ps[j], ac);
+        } else {
+            for (int c = 0; c < 3; ++c) ac[c] = z[c];
+        }
+        real f[3], nm[3];
+        for (int c = 0; c < 3; ++c) f[c] = Cm[j] * ac[c];
+        WT_SFX(dyn_cross_add)(al, Ch[j], f);
+        WT_SFX(dyn_symv)(CI[j], al, nm);
+        WT_SFX(dyn_cross_add)(Ch[j], ac, nm);
+        for (int i = j; i >= 0; --i) {
+            if (i < j) {
+                WT_SFX(dyn_rot_out)(ct[i + 1], st[i + 1], k->ca[i + 1], k->sa[i + 1], f, f);
+                WT_SFX(dyn_rot_out)(ct[i + 1], st[i + 1], k->ca[i + 1], k->sa[i + 1], nm, nm);
+            }
+            /* n about O_{i-1} */
+            real nn[3] = { nm[0], nm[1], nm[2] };
+            WT_SFX(dyn_cross_add)(ps[i], f, nn);
+            const real *v = k->prismatic[i] ? f : nn;
+            const real mij = k->sa[i] * v[1] + k->ca[i] * v[2];
+            M[i * n + j] = mij;
+            M[j * n + i] = mij;
+            for (int c = 0; c < 3; ++c) nm[c] = nn[c];
+        }
+        M[j * n + j] += m->Jr[j];
+    }
     return WT_OK;
 }
 
@@ -379,7 +447,7 @@ wt_status WT_SFX(wt_dyn_coriolis)(const model_t *m, const real q[], const real q
 {
     ws_t ws;
     if (!c || !qd) return WT_E_ARG;
-    const wt_status st = WT_SFX(wt_dyn_prepare)(m, q, qd, &ws);
+    const wt_status st = WT_SFX(dyn_prepare)(m, q, qd, &ws, 0);
     if (st != WT_OK) return st;
     return WT_SFX(wt_dyn_inverse)(m, &ws, NULL, WT_DYN_VELOCITY, c);
 }
@@ -388,7 +456,7 @@ wt_status WT_SFX(wt_dyn_gravity)(const model_t *m, const real q[], real g[])
 {
     ws_t ws;
     if (!g) return WT_E_ARG;
-    const wt_status st = WT_SFX(wt_dyn_prepare)(m, q, NULL, &ws);
+    const wt_status st = WT_SFX(dyn_prepare)(m, q, NULL, &ws, 0);
     if (st != WT_OK) return st;
     return WT_SFX(wt_dyn_inverse)(m, &ws, NULL, WT_DYN_GRAVITY, g);
 }

@@ -12,6 +12,12 @@
 /* Damping of the Gauss–Newton retry at a stall, relative to max diag(JᵀJ). */
 #define GN_MU 1e-7f
 
+/* min/max of finite floats without libm calls (fminf/fmaxf are library
+ * functions on the Cortex-M4F) */
+static inline float min_f(float a, float b) { return a < b ? a : b; }
+static inline float max_f(float a, float b) { return a > b ? a : b; }
+static inline float clamp_f(float x, float lo, float hi) { return x < lo ? lo : x > hi ? hi : x; }
+
 
 
 void wt_ik_default_config(wt_ik_config *cfg)
@@ -33,6 +39,20 @@ void wt_ik_default_config(wt_ik_config *cfg)
     cfg->dls.max_iter = 500;
     cfg->dls.restarts = 16;
     cfg->dls.respect_limits = 1;
+    cfg->dls.newton = 0;
+    cfg->dls.bound = NULL;
+    cfg->dls.kin.n = 0;
+}
+
+wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
+{
+    if (!cfg || !r) return WT_E_ARG;
+    cfg->dls.bound = NULL;
+    cfg->dls.kin.n = 0;
+    const wt_status st = wt_kin_model_init_f32(&cfg->dls.kin, r);
+    if (st != WT_OK) return st;
+    cfg->dls.bound = r;
+    return WT_OK;
 }
 
 void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
@@ -40,6 +60,7 @@ void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
     if (!cfg) return;
     wt_ik_default_config(cfg);
     cfg->dls.restarts = 0;
+    cfg->dls.newton = 1;
     cfg->dls.max_iter = max_iter < 1 ? 1 : max_iter > WT_IK_MAX_ITER ? WT_IK_MAX_ITER : max_iter;
 }
 
@@ -62,12 +83,25 @@ static wt_status check_common(const wt_robot *r, const float T[16], const float 
     return WT_OK;
 }
 
-/* Position error p* − p and rotation error log(R* Rᵀ) (world axes). */
-static void pose_error(const float Tt[16], const float T[16], float dp[3], float rv[3])
+/* 1 if a task row is an orientation row. */
+static int task_orient(const wt_robot *r)
+{
+    for (int k = 0; k < r->task_dim; ++k)
+        if (r->task_rows[k] >= 3) return 1;
+    return 0;
+}
+
+/* Position error p* − p and (orient) rotation error log(R* Rᵀ) (world
+ * axes; 0 when the task has no orientation row). */
+static void pose_error(const float Tt[16], const float T[16], int orient, float dp[3], float rv[3])
 {
     dp[0] = Tt[3] - T[3];
     dp[1] = Tt[7] - T[7];
     dp[2] = Tt[11] - T[11];
+    if (!orient) {
+        rv[0] = rv[1] = rv[2] = 0.0f;
+        return;
+    }
     float E[16];
     for (int a = 0; a < 3; ++a) {
         for (int b = 0; b < 3; ++b) {
@@ -114,7 +148,7 @@ static void finish_result(const wt_robot *r, const float Tt[16], const float q[]
         res->in_limits = 0;
         return;
     }
-    pose_error(Tt, T, dp, rv);
+    pose_error(Tt, T, task_orient(r), dp, rv);
     task_norms(r, dp, rv, &res->err_pos_m, &res->err_rot_rad);
     res->p_m[0] = T[3];
     res->p_m[1] = T[7];
@@ -134,7 +168,7 @@ wt_status wt_ik_task_error_f32(const wt_robot *r, const float T_target[16], cons
     float T[16], dp[3], rv[3];
     const wt_status st = wt_fk_f32(r, q, T);
     if (st != WT_OK) return st;
-    pose_error(T_target, T, dp, rv);
+    pose_error(T_target, T, task_orient(r), dp, rv);
     task_norms(r, dp, rv, err_pos_m, err_rot_rad);
     if (p_m) { p_m[0] = T[3]; p_m[1] = T[7]; p_m[2] = T[11]; }
     return WT_OK;
@@ -240,14 +274,29 @@ typedef struct {
     float ep, er;     /* position / rotation error norms */
 } lm_eval;
 
-static wt_status lm_evaluate(const wt_robot *r, const float Tt[16], float w, const float q[], lm_eval *ev,
-                             int want_J)
+/* Everything one solve needs. */
+typedef struct {
+    const wt_robot *r;
+    const wt_kin_model_f32 *kin; /* the robot's precomputed chain */
+    const wt_ik_dls_config *cfg;
+    const float *Tt;
+    int orient;                  /* the task has orientation rows */
+    float lo[NJ], hi[NJ];
+    float (*trace)[NJ];
+    int trace_cap, trace_len;
+    int iters; /* used so far, all attempts */
+} lm_ctx;
+
+/* The error at q (FK), keeping the frames for lm_eval_jac. */
+static wt_status lm_eval_fk(const lm_ctx *cx, const float q[], lm_eval *ev, float R[][9], float o[][3])
 {
-    float J6[36], T[16], dp[3], rv[3];
-    const int n = r->n, m = r->task_dim;
-    wt_status st = want_J ? wt_jacobian_f32(r, q, J6, T) : wt_fk_f32(r, q, T);
+    const wt_robot *r = cx->r;
+    float T[16], dp[3], rv[3];
+    const int m = r->task_dim;
+    const float w = cx->cfg->rot_weight_m;
+    const wt_status st = wt_kin_frames_f32(cx->kin, q, R, o, T);
     if (st != WT_OK) return st;
-    pose_error(Tt, T, dp, rv);
+    pose_error(cx->Tt, T, cx->orient, dp, rv);
     task_norms(r, dp, rv, &ev->ep, &ev->er);
     ev->p[0] = T[3];
     ev->p[1] = T[7];
@@ -255,14 +304,48 @@ static wt_status lm_evaluate(const wt_robot *r, const float Tt[16], float w, con
     float c = 0.0f;
     for (int k = 0; k < m; ++k) {
         const int row = r->task_rows[k];
-        const float s = row < 3 ? 1.0f : w;
         ev->e[k] = row < 3 ? dp[row] : w * rv[row - 3];
         c += ev->e[k] * ev->e[k];
-        if (want_J)
-            for (int j = 0; j < n; ++j) ev->J[k * n + j] = s * J6[row * n + j];
     }
     ev->c = c;
     return WT_OK;
+}
+
+/* The weighted task Jacobian at the point lm_eval_fk evaluated (its frames). */
+static void lm_eval_jac(const lm_ctx *cx, lm_eval *ev, const float R[][9], const float o[][3])
+{
+    const wt_robot *r = cx->r;
+    const int n = r->n, m = r->task_dim;
+    const float w = cx->cfg->rot_weight_m;
+    float J6[36];
+    wt_kin_jacobian_from_frames_f32(cx->kin, R, o, ev->p, J6);
+    for (int k = 0; k < m; ++k) {
+        const int row = r->task_rows[k];
+        const float s = row < 3 ? 1.0f : w;
+        for (int j = 0; j < n; ++j) ev->J[k * n + j] = s * J6[row * n + j];
+    }
+}
+
+/* Error (and, want_J, the weighted task Jacobian) at q. */
+static wt_status lm_evaluate(const lm_ctx *cx, const float q[], lm_eval *ev, int want_J)
+{
+    float R[NJ + 1][9], o[NJ + 1][3];
+    const wt_status st = lm_eval_fk(cx, q, ev, R, o);
+    if (st != WT_OK) return st;
+    if (want_J) lm_eval_jac(cx, ev, (const float(*)[9])R, (const float(*)[3])o);
+    return WT_OK;
+}
+
+/* The diagnostic fields of res from an evaluation at q. */
+static void result_from_eval(const wt_robot *r, const float q[], const lm_eval *ev, wt_ik_result *res)
+{
+    for (int i = 0; i < NJ; ++i) res->q[i] = i < r->n ? q[i] : 0.0f;
+    res->err_pos_m = ev->ep;
+    res->err_rot_rad = ev->er;
+    res->p_m[0] = ev->p[0];
+    res->p_m[1] = ev->p[1];
+    res->p_m[2] = ev->p[2];
+    res->in_limits = (uint8_t)wt_robot_within_limits(r, q);
 }
 
 /* H = JᵀJ, g = Jᵀe */
@@ -270,10 +353,11 @@ static void lm_normal(const lm_eval *ev, int m, int n, float H[36], float g[6], 
 {
     *dmax = 0.0f;
     for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
+        for (int j = 0; j <= i; ++j) {
             float s = 0.0f;
             for (int k = 0; k < m; ++k) s += ev->J[k * n + i] * ev->J[k * n + j];
             H[i * n + j] = s;
+            H[j * n + i] = s;
         }
         float s = 0.0f;
         for (int k = 0; k < m; ++k) s += ev->J[k * n + i] * ev->e[k];
@@ -332,17 +416,6 @@ static wt_status lm_step(const float H[36], const float g[6], int n, float mu, c
     }
     return WT_OK;
 }
-
-/* Everything one LM attempt needs. */
-typedef struct {
-    const wt_robot *r;
-    const wt_ik_dls_config *cfg;
-    const float *Tt;
-    float lo[NJ], hi[NJ];
-    float (*trace)[NJ];
-    int trace_cap, trace_len;
-    int iters; /* used so far, all attempts */
-} lm_ctx;
 
 /* Cost decrease |e|² − |e'|², summed per row as (e − e')(e + e') so that a
  * small improvement next to a large residual that cannot change (a row held
@@ -429,7 +502,7 @@ static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const 
     smallest_eigvec(H, n, dirs[n]);
     size[n] = FLT_MAX;
     for (int i = 0; i < n; ++i)
-        if (fabsf(dirs[n][i]) > 0.0f) size[n] = fminf(size[n], probe_size(r, cx->cfg, cx->lo, cx->hi, i) / fabsf(dirs[n][i]));
+        if (fabsf(dirs[n][i]) > 0.0f) size[n] = min_f(size[n], probe_size(r, cx->cfg, cx->lo, cx->hi, i) / fabsf(dirs[n][i]));
     float best = 1e-3f * ev->c;
     int found = 0;
     for (int k = 0; k <= n; ++k) {
@@ -437,9 +510,9 @@ static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const 
         for (int sgn = -1; sgn <= 1; sgn += 2) {
             float qp[NJ] = { 0.0f };
             for (int i = 0; i < n; ++i)
-                qp[i] = fminf(fmaxf(q[i] + (float)sgn * size[k] * dirs[k][i], cx->lo[i]), cx->hi[i]);
+                qp[i] = clamp_f(q[i] + (float)sgn * size[k] * dirs[k][i], cx->lo[i], cx->hi[i]);
             lm_eval t;
-            if (lm_evaluate(r, cx->Tt, cx->cfg->rot_weight_m, qp, &t, 0) != WT_OK) continue;
+            if (lm_evaluate(cx, qp, &t, 0) != WT_OK) continue;
             const float dec = lm_decrease(r, ev, &t);
             if (dec > best) {
                 best = dec;
@@ -454,19 +527,18 @@ static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const 
 /* One Levenberg–Marquardt run from q (projected into the limits by the
  * caller) until convergence, a classified stall, or cx->iters reaches
  * cfg->max_iter. q is updated to the best point; *cost_out its |e|². */
-static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *blocked_out)
+static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float mu_rel, lm_eval *ev_out, uint8_t *blocked_out)
 {
     const wt_robot *r = cx->r;
     const wt_ik_dls_config *cfg = cx->cfg;
     const int n = r->n, m = r->task_dim;
-    const float w = cfg->rot_weight_m;
     const float *lo = cx->lo, *hi = cx->hi;
     lm_eval ev, trial;
-    wt_status st = lm_evaluate(r, cx->Tt, w, q, &ev, 1);
+    wt_status st = lm_evaluate(cx, q, &ev, 1);
     if (st != WT_OK) return st;
     float H[36], g[6], dmax;
     lm_normal(&ev, m, n, H, g, &dmax);
-    float mu = cfg->lambda0 * dmax, nu = 2.0f;
+    float mu = mu_rel * dmax, nu = 2.0f;
     unsigned blocked = 0; /* joints held by a limit in the last step */
     int probes_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, gn_tried = 0;
     wt_status out = WT_E_MAXITER;
@@ -485,7 +557,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
         } else if (lm_step(H, g, n, mu, q, lo, hi, d, &blocked) != WT_OK) {
             /* H_F + μI not numerically positive definite: damp more */
             mu *= nu;
-            nu = fminf(nu * 2.0f, 1e6f);
+            nu = min_f(nu * 2.0f, 1e6f);
             if (!(mu < 1e30f)) stationary = 1;
             else continue;
         }
@@ -514,13 +586,13 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
             for (int j = 0; j < n; ++j) {
                 s[j] = alpha * d[j];
                 if (fabsf(s[j]) > 4.0f * FLT_EPSILON * (1.0f + fabsf(q[j]))) tiny = 0;
-                qn[j] = fminf(fmaxf(q[j] + s[j], lo[j]), hi[j]);
+                qn[j] = clamp_f(q[j] + s[j], lo[j], hi[j]);
             }
             if (hit >= 0) qn[hit] = d[hit] > 0.0f ? hi[hit] : lo[hit];
             if (tiny) {
                 stationary = 1;
             } else {
-                st = lm_evaluate(r, cx->Tt, w, qn, &trial, 1);
+                st = lm_evaluate(cx, qn, &trial, 1);
                 if (st != WT_OK) { out = st; goto done; }
                 /* model decrease of |e − J s|²: 2 gᵀs − sᵀHs */
                 float gs = 0.0f, sHs = 0.0f;
@@ -532,7 +604,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
                 if (dec > 0.0f) {
                     const float rho = pred > 0.0f ? dec / pred : 1.0f;
                     const float t = 2.0f * rho - 1.0f;
-                    mu *= fmaxf(1.0f / 3.0f, 1.0f - t * t * t);
+                    mu *= max_f(1.0f / 3.0f, 1.0f - t * t * t);
                     nu = 2.0f;
                     for (int j = 0; j < n; ++j) q[j] = qn[j];
                     ev = trial;
@@ -542,7 +614,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
                     if (lm_converged(&ev, cfg)) { out = WT_OK; goto done; }
                 } else {
                     mu *= nu;
-                    nu = fminf(nu * 2.0f, 1e6f);
+                    nu = min_f(nu * 2.0f, 1e6f);
                     if (!(mu < 1e30f)) stationary = 1;
                 }
             }
@@ -562,7 +634,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
         float qp[NJ] = { 0.0f };
         if (probes_left > 0 && (--probes_left, lm_probe(cx, q, &ev, H, qp))) {
             for (int j = 0; j < n; ++j) q[j] = qp[j];
-            st = lm_evaluate(r, cx->Tt, w, q, &ev, 1);
+            st = lm_evaluate(cx, q, &ev, 1);
             if (st != WT_OK) { out = st; goto done; }
             lm_normal(&ev, m, n, H, g, &dmax);
             mu = cfg->lambda0 * dmax;
@@ -578,7 +650,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
         goto done;
     }
 done:
-    *cost_out = ev.c;
+    *ev_out = ev;
     *blocked_out = (uint8_t)blocked;
     return out;
 }
@@ -603,21 +675,84 @@ static void restart_seed(const wt_robot *r, int k, float q[NJ])
     }
 }
 
-wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const float T_target[16],
-                        const float q0[], wt_ik_result *res, float trace[][WT_MAX_JOINTS], int trace_cap)
+#define NEWTON_HANDOVER 1000 /* newton(): not converging by plain steps; LM takes over (not a wt_status) */
+/* Newton's steps stay within this fraction of max_step (0.1 rad, 1 cm by
+ * default; a tracking step at 1 kHz is ~1e-3 rad): a larger undamped step is
+ * the weak direction of a near-singular J, which damping handles better. */
+#define NEWTON_STEP_FRAC 0.1f
+
+/* Plain Newton steps from q — the warm start of a tracking solve, where the
+ * predictor is already close: FK at the seed (converged: no Jacobian at
+ * all), then per step the task Jacobian from the same frames and one solve
+ * (LU when square, else least squares / minimum norm), no damping, no gain
+ * ratio. The first step that meets a singular J, exceeds NEWTON_STEP_FRAC of the step cap, would
+ * leave the limits or does not lower the error hands over to LM (q, *ev the
+ * best point; the tried step counted); so does one that lowers |e|² by less
+ * than 4× (kept: progress too slow for Newton's region). Returns WT_OK, WT_E_MAXITER (the
+ * cycle's cap) or NEWTON_HANDOVER. */
+static int newton(lm_ctx *cx, float q[NJ], lm_eval *ev)
 {
-    wt_status st = check_common(r, T_target, q0, res, trace, trace_cap);
-    if (st != WT_OK) return st;
+    const wt_robot *r = cx->r;
+    const wt_ik_dls_config *cfg = cx->cfg;
+    const int n = r->n, m = r->task_dim;
+    float R[2][NJ + 1][9], o[2][NJ + 1][3];
+    int cur = 0;
+    if (lm_eval_fk(cx, q, ev, R[cur], o[cur]) != WT_OK) return NEWTON_HANDOVER;
+    if (lm_converged(ev, cfg)) return WT_OK;
+    while (cx->iters < cfg->max_iter) {
+        lm_eval_jac(cx, ev, (const float(*)[9])R[cur], (const float(*)[3])o[cur]);
+        ++cx->iters;
+        float d[6];
+        const wt_status st = m == n ? wt_lu_solve_f32(ev->J, n, ev->e, d, 0.0f) : wt_dls_solve_f32(ev->J, m, n, ev->e, 0.0f, d);
+        if (st != WT_OK) return NEWTON_HANDOVER;
+        float qn[NJ] = { 0.0f };
+        for (int j = 0; j < n; ++j) {
+            const float cap = NEWTON_STEP_FRAC * (r->j[j].type == WT_JOINT_REVOLUTE ? cfg->max_step_rad : cfg->max_step_m);
+            qn[j] = q[j] + d[j];
+            if (!(fabsf(d[j]) <= cap) || qn[j] < cx->lo[j] || qn[j] > cx->hi[j]) return NEWTON_HANDOVER;
+        }
+        lm_eval trial;
+        if (lm_eval_fk(cx, qn, &trial, R[1 - cur], o[1 - cur]) != WT_OK || !(trial.c < ev->c)) return NEWTON_HANDOVER;
+        const int slow = !(trial.c <= 0.25f * ev->c); /* near a solution Newton's error drops quadratically */
+        cur = 1 - cur;
+        for (int j = 0; j < n; ++j) q[j] = qn[j];
+        *ev = trial;
+        write_trace(cx->trace, cx->trace_cap, &cx->trace_len, q, n);
+        if (lm_converged(ev, cfg)) return WT_OK;
+        if (slow) return NEWTON_HANDOVER; /* far from one, or near a singularity: LM from this better point */
+    }
+    return WT_E_MAXITER;
+}
+
+static wt_status dls_check(const wt_ik_dls_config *cfg)
+{
     if (!cfg || !finite_pos(cfg->tol_pos_m) || !finite_pos(cfg->tol_rot_rad) || !finite_pos(cfg->rot_weight_m) ||
         !finite_pos(cfg->lambda0) || !finite_pos(cfg->max_step_rad) || !finite_pos(cfg->max_step_m) ||
         !isfinite(cfg->probe_rad) || cfg->probe_rad < 0.0f || !isfinite(cfg->probe_m) || cfg->probe_m < 0.0f ||
         cfg->max_iter < 1 || cfg->max_iter > WT_IK_MAX_ITER || cfg->restarts < 0 || cfg->restarts > WT_IK_MAX_ITER)
         return WT_E_ARG;
+    return WT_OK;
+}
+
+wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const float T_target[16],
+                        const float q0[], wt_ik_result *res, float trace[][WT_MAX_JOINTS], int trace_cap)
+{
+    wt_status st = check_common(r, T_target, q0, res, trace, trace_cap);
+    if (st != WT_OK) return st;
+    if (dls_check(cfg) != WT_OK) return WT_E_ARG;
     const int n = r->n;
     lm_ctx cx;
+    wt_kin_model_f32 kin_local;
+    if (cfg->bound == r && cfg->kin.n == r->n) {
+        cx.kin = &cfg->kin; /* precomputed by wt_ik_config_bind */
+    } else {
+        if (wt_kin_model_init_f32(&kin_local, r) != WT_OK) return WT_E_ARG;
+        cx.kin = &kin_local;
+    }
     cx.r = r;
     cx.cfg = cfg;
     cx.Tt = T_target;
+    cx.orient = task_orient(r);
     cx.trace = trace;
     cx.trace_cap = trace_cap;
     cx.trace_len = 0;
@@ -626,18 +761,32 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
         cx.lo[j] = cfg->respect_limits ? r->j[j].q_min : -FLT_MAX;
         cx.hi[j] = cfg->respect_limits ? r->j[j].q_max : FLT_MAX;
     }
-    float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f }, best_c = FLT_MAX;
+    float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f };
+    lm_eval best_ev = { .c = FLT_MAX }, ev;
     wt_status best_st = WT_E_MAXITER;
-    for (int j = 0; j < n; ++j) q[j] = q0[j];
+    for (int j = 0; j < n; ++j) q[j] = clamp_f(q0[j], cx.lo[j], cx.hi[j]); /* project into the limits */
     int k = 0, bounces_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, first = 1;
+    /* the first attempt's initial damping; after Newton's steps (it was
+     * making progress undamped) LM starts 1000× lighter */
+    float mu_rel = cfg->lambda0;
+    if (cfg->newton) {
+        const int it0 = cx.iters, ns = newton(&cx, q, &ev);
+        if (ns != NEWTON_HANDOVER) {
+            best_st = (wt_status)ns;
+            best_ev = ev;
+            for (int j = 0; j < n; ++j) best_q[j] = q[j];
+            goto out;
+        }
+        if (cx.iters > it0 + 1) mu_rel = 1e-3f * cfg->lambda0;
+    }
     for (;;) {
-        for (int j = 0; j < n; ++j) q[j] = fminf(fmaxf(q[j], cx.lo[j]), cx.hi[j]); /* project into the limits */
-        float c = FLT_MAX;
+        for (int j = 0; j < n; ++j) q[j] = clamp_f(q[j], cx.lo[j], cx.hi[j]); /* project into the limits */
         uint8_t blocked = 0;
-        st = lm_attempt(&cx, q, &c, &blocked);
+        st = lm_attempt(&cx, q, mu_rel, &ev, &blocked);
+        mu_rel = cfg->lambda0;
         if (st == WT_E_ARG || st == WT_E_NONFINITE) return st; /* cannot happen for checked input */
-        if (first || st == WT_OK || (best_st != WT_OK && c < best_c)) {
-            best_c = c;
+        if (first || st == WT_OK || (best_st != WT_OK && ev.c < best_ev.c)) {
+            best_ev = ev;
             best_st = st;
             for (int j = 0; j < n; ++j) best_q[j] = q[j];
         }
@@ -660,10 +809,11 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
         ++k;
         restart_seed(r, k, q);
     }
-    finish_result(r, T_target, best_q, res);
+out:
+    result_from_eval(r, best_q, &best_ev, res);
     res->iterations = cx.iters;
     res->trace_len = cx.trace_len;
-    res->err_task = sqrtf(best_c);
+    res->err_task = sqrtf(best_ev.c);
     res->at_limit = 0;
     if (cfg->respect_limits)
         for (int j = 0; j < n; ++j)

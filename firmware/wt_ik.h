@@ -122,6 +122,7 @@
 #define WT_IK_H
 
 #include <stdint.h>
+#include "wt_kin.h"
 #include "wt_robot.h"
 
 #ifdef __cplusplus
@@ -154,6 +155,9 @@ typedef struct {
     int max_iter;        /* 1..WT_IK_MAX_ITER, shared by all attempts */
     int restarts;        /* further attempts from fixed seeds after a stall, >= 0 (0 in a control loop) */
     int respect_limits;  /* 1: stay inside [q_min, q_max] (always, in production); 0: ignore */
+    int newton;          /* 1: plain Newton steps first (a warm start; see "Tracking" above), 0: LM only */
+    const wt_robot *bound;  /* wt_ik_config_bind: the robot kin was built for (NULL: none) */
+    wt_kin_model_f32 kin;   /* its precomputed chain; used only when solving for that robot */
 } wt_ik_dls_config;
 
 typedef struct {
@@ -183,9 +187,15 @@ typedef struct {
 void wt_ik_default_config(wt_ik_config *cfg);
 
 /* The defaults for a warm-started solve once per control cycle: restarts 0
- * (a restart could jump to another branch of the arm), max_iter clamped to
- * 1..WT_IK_MAX_ITER. */
+ * (a restart could jump to another branch of the arm), newton 1, max_iter
+ * clamped to 1..WT_IK_MAX_ITER. */
 void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter);
+
+/* Precompute the robot's chain (wt_kin_model_init) into cfg once, so that a
+ * solve for that robot (the same pointer) skips it: n sin/cos pairs and the
+ * model's fill per call. A solve for any other robot ignores the binding.
+ * WT_E_ARG for NULL or an invalid n. */
+wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r);
 
 /* The paper's successive-approximation method (section 1 above). */
 wt_status wt_ik_paper_f32(const wt_robot *r, const wt_ik_paper_config *cfg, const float T_target[16],

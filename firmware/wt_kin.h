@@ -18,9 +18,21 @@
  *    d/dd of Trans_z). Equivalently [ [ω_j]× R , v_j ; 0 0 0 0 ] with
  *    (v_j, ω_j) column j of J (tested both ways).
  *
- * Cost: O(n) 4×4 products for each call (n <= 6): FK ≈ 64·(n+2) multiply-adds.
- * Errors: WT_E_ARG (NULL, n out of range, j out of range), WT_E_NONFINITE
- * (q contains NaN/Inf). Outputs are not written on error.
+ * The model. wt_kin_model_init builds the per-robot constants once — each
+ * DH twist's cos/sin (none for α = 0), the base and tool as rotation +
+ * translation (skipped when identity) — and the wt_kin_* functions take it;
+ * the wt_fk/wt_jacobian/… functions that take the robot build it on the
+ * stack per call (n sin/cos pairs more) and are otherwise the same code.
+ * The frame recursion works on rotation + origin, not 4×4 products:
+ *     R_i = R_{i-1}·Rot_z(θ_i)·Rot_x(α_i),  o_i = o_{i-1} + a_i·c0 + d_i·z,
+ * c0 = R_{i-1}·(cos θ_i, sin θ_i, 0), z = R_{i-1}'s third column: 12
+ * multiplies per joint (+12 when α_i ≠ 0) and one sin/cos pair
+ * (wt_sincos_f32, no libm in the f32 path).
+ *
+ * Cost (Cortex-M4F, make bench): FK from the model ≈ 80 + 75·n instructions
+ * (ur5 ≈ 500), the Jacobian ≈ 60·n more. Errors: WT_E_ARG (NULL, n out of
+ * range, j out of range, a model not built by init), WT_E_NONFINITE (q
+ * contains NaN/Inf). Outputs are not written on error.
  */
 #ifndef WT_KIN_H
 #define WT_KIN_H
@@ -30,6 +42,44 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The per-robot constants (see the top). Fields are read-only for callers. */
+#define WT_KIN_DECLARE_TYPES(real, sfx)                                                          \
+    typedef struct {                                                                             \
+        uint8_t n;                                                                               \
+        uint8_t prismatic[WT_MAX_JOINTS];                                                        \
+        uint8_t twist[WT_MAX_JOINTS];     /* 1: α ≠ 0 */                                         \
+        uint8_t base_id, tool_id;         /* 1: the base / tool is the identity */               \
+        real a[WT_MAX_JOINTS], d0[WT_MAX_JOINTS], th0[WT_MAX_JOINTS];                            \
+        real ca[WT_MAX_JOINTS], sa[WT_MAX_JOINTS]; /* cos α, sin α */                            \
+        real Rb[9], pb[3];                /* world <- frame 0 */                                 \
+        real Rt[9], pt[3];                /* flange <- TCP */                                    \
+        uint32_t magic;                                                                          \
+    } wt_kin_model##sfx;
+WT_KIN_DECLARE_TYPES(float, _f32)
+WT_KIN_DECLARE_TYPES(double, _f64)
+
+/* Build the model of r (n in 1..WT_MAX_JOINTS; the robot is not otherwise
+ * validated here). O(n), n sin/cos pairs. WT_E_ARG for NULL or a bad n. */
+wt_status wt_kin_model_init_f32(wt_kin_model_f32 *m, const wt_robot *r);
+wt_status wt_kin_model_init_f64(wt_kin_model_f64 *m, const wt_robot *r);
+
+/* From the model: T = world <- TCP; J as wt_jacobian (6×n) and T if non-NULL;
+ * the world frames of DH frames 0..n as rotation R[k] (row-major 3×3) and
+ * origin o[k], k = 0..n (n+1 slots each), and the TCP pose T if non-NULL. */
+wt_status wt_kin_fk_f32(const wt_kin_model_f32 *m, const float q[], float T[16]);
+wt_status wt_kin_fk_f64(const wt_kin_model_f64 *m, const double q[], double T[16]);
+wt_status wt_kin_jacobian_f32(const wt_kin_model_f32 *m, const float q[], float J[], float T[16]);
+wt_status wt_kin_jacobian_f64(const wt_kin_model_f64 *m, const double q[], double J[], double T[16]);
+wt_status wt_kin_frames_f32(const wt_kin_model_f32 *m, const float q[], float R[][9], float o[][3], float T[16]);
+wt_status wt_kin_frames_f64(const wt_kin_model_f64 *m, const double q[], double R[][9], double o[][3],
+                            double T[16]);
+/* J (6×n) from frames of wt_kin_frames (R, o of frames 0..n-1) and the TCP
+ * position p: O(n), no trigonometry. Cannot fail for a valid model. */
+void wt_kin_jacobian_from_frames_f32(const wt_kin_model_f32 *m, const float R[][9], const float o[][3],
+                                     const float p[3], float J[]);
+void wt_kin_jacobian_from_frames_f64(const wt_kin_model_f64 *m, const double R[][9], const double o[][3],
+                                     const double p[3], double J[]);
 
 /* One DH link transform A_i(q_i) (frame i-1 <- frame i). i is 0-based. */
 wt_status wt_dh_link_f32(const wt_robot *r, int i, float qi, float A[16]);

@@ -50,7 +50,7 @@ wt_status wt_track_cart_f32(const wt_track_cfg *c, int n, int task_dim, const ui
     float e[6], ed[6], sigma, damp, qdd[WT_MAX_JOINTS];
     const wt_status st = ctrl_track_cart_f32(c->lambda1_per_s, c->lambda2_per_s, c->sigma_damp, c->damp_max,
                                              n, task_dim, task_rows, T, J, jdqd, qd, ref->p_m, ref->R, v6,
-                                             a6, qdd, e, ed, &sigma, &damp);
+                                             a6, NULL, NULL, qdd, e, ed, &sigma, &damp);
     if (st != WT_OK) return st;
     for (int i = 0; i < n; ++i) qdd_cmd[i] = qdd[i];
     if (info) {
@@ -155,6 +155,16 @@ static wt_status fault(wt_law_state *s, wt_law_out *o, wt_status st)
     return st;
 }
 
+static int ref_finite(const wt_law_cfg *c, const wt_law_ref *ref)
+{
+    if (c->p.mode == WT_LAW_CARTESIAN) {
+        const wt_cart_ref *r = &ref->cart;
+        return finite_n(r->p_m, 3) && finite_n(r->R, 9) && finite_n(r->v_m_s, 3) && finite_n(r->w_rad_s, 3) &&
+               finite_n(r->a_m_s2, 3) && finite_n(r->wd_rad_s2, 3);
+    }
+    return finite_n(ref->q, c->n) && finite_n(ref->qd, c->n) && finite_n(ref->qdd, c->n);
+}
+
 wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[], const float qd[],
                            const wt_law_ref *ref, float dt_s, wt_law_out *o)
 {
@@ -162,16 +172,26 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     const int n = c->n;
     if (!s || !q || !qd || !ref || !o || !isfinite(dt_s) || !(dt_s > 0.0f)) return fault(s, o, WT_E_ARG);
     ++s->steps;
+    /* the configuration was validated by init; only the inputs are checked
+     * here (q, q̇ by prepare, the reference below) */
+    if (!ref_finite(c, ref)) return fault(s, o, WT_E_NONFINITE);
     wt_dyn_ws_f32 ws;
     wt_status st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
     if (st != WT_OK) return fault(s, o, st);
-    float T[16], J[6 * WT_MAX_JOINTS]; /* Cartesian mode: also used by the friction feed-forward */
+    float qr[WT_MAX_JOINTS]; /* coulomb_ref: the reference joint rate */
     if (c->p.mode == WT_LAW_CARTESIAN) {
-        float jdqd[6];
+        float T[16], J[6 * WT_MAX_JOINTS], jdqd[6], vt[6];
+        const wt_cart_ref *cr = &ref->cart;
         st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
-        if (st == WT_OK)
-            st = wt_track_cart_f32(&c->p.track, n, c->task_dim, c->task_rows, T, J, jdqd, qd, &ref->cart,
-                                   o->qdd_cmd, &o->info);
+        if (st != WT_OK) return fault(s, o, st);
+        const float v6[6] = { cr->v_m_s[0], cr->v_m_s[1], cr->v_m_s[2], cr->w_rad_s[0], cr->w_rad_s[1], cr->w_rad_s[2] };
+        const float a6[6] = { cr->a_m_s2[0], cr->a_m_s2[1], cr->a_m_s2[2],
+                              cr->wd_rad_s2[0], cr->wd_rad_s2[1], cr->wd_rad_s2[2] };
+        for (int k = 0; k < c->task_dim; ++k) vt[k] = v6[c->task_rows[k]];
+        const wt_track_cfg *tc = &c->p.track;
+        st = ctrl_track_cart_f32(tc->lambda1_per_s, tc->lambda2_per_s, tc->sigma_damp, tc->damp_max, n, c->task_dim,
+                                 c->task_rows, T, J, jdqd, qd, cr->p_m, cr->R, v6, a6, c->p.coulomb_ref ? vt : NULL, qr,
+                                 o->qdd_cmd, o->info.e, o->info.ed, &o->info.sigma_min, &o->info.damping);
         if (st != WT_OK) return fault(s, o, st);
         if (o->info.damping > 0.0f) ++s->damped_steps;
     } else {
@@ -181,6 +201,7 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
         for (int i = 0; i < n; ++i) {
             o->info.e[i] = ref->q[i] - q[i];
             o->info.ed[i] = ref->qd[i] - qd[i];
+            qr[i] = ref->qd[i];
         }
         o->info.sigma_min = o->info.damping = 0.0f;
     }
@@ -196,20 +217,6 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     const float *tau_for_u = o->tau;
     if (c->p.coulomb_ref) {
         /* Coulomb feed-forward at the reference rate (wt_law.h) */
-        float qr[WT_MAX_JOINTS];
-        if (c->p.mode == WT_LAW_CARTESIAN) {
-            float Jt[6 * WT_MAX_JOINTS], vt[6];
-            const int m = c->task_dim;
-            for (int k = 0; k < m; ++k) {
-                const int row = c->task_rows[k];
-                vt[k] = row < 3 ? ref->cart.v_m_s[row] : ref->cart.w_rad_s[row - 3];
-                for (int i = 0; i < n; ++i) Jt[k * n + i] = J[row * n + i];
-            }
-            st = wt_dls_solve_f32(Jt, m, n, vt, o->info.damping, qr);
-            if (st != WT_OK) return fault(s, o, st);
-        } else {
-            for (int i = 0; i < n; ++i) qr[i] = ref->qd[i];
-        }
         for (int i = 0; i < n; ++i) {
             float sg = qr[i] / c->band_ref[i];
             sg = sg > 1.0f ? 1.0f : (sg < -1.0f ? -1.0f : sg);

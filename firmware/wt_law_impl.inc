@@ -9,12 +9,16 @@
 typedef WT_REAL real;
 
 /* Cartesian law (wt_law.h, law 1). v_ref/a_ref are 6-vectors (linear,
- * angular). e, ed: the 6-row error and its rate (rows not computed are 0). */
+ * angular). e, ed: the 6-row error and its rate (rows not computed are 0).
+ * v2 (m entries, task-row order, may be NULL): a second right-hand side
+ * solved with the same J_task and damping into x2 (the friction
+ * feed-forward's q̇* = J_task⁺ ẋ*), sharing the factorisation. */
 static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, int n, int m,
                                          const uint8_t rows[], const real T[16], const real J[],
                                          const real jdqd[6], const real qd[], const real p_ref[3],
                                          const real R_ref[9], const real v_ref[6], const real a_ref[6],
-                                         real qdd[], real e[6], real ed[6], real *sigma, real *damp)
+                                         const real v2[], real x2[], real qdd[], real e[6], real ed[6],
+                                         real *sigma, real *damp)
 {
     int orient = 0, need[6] = { 0, 0, 0, 0, 0, 0 };
     for (int k = 0; k < m; ++k) {
@@ -56,40 +60,65 @@ static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, i
         for (int j = 0; j < n; ++j) Jt[k * n + j] = J[r * n + j];
     }
     /* Damping is needed only where σ_min(J_task) < σ_damp. One Cholesky
-     * factorisation of G − σ_damp²·I (G the smaller Gram matrix) decides that:
-     * it succeeds exactly when every eigenvalue of G exceeds σ_damp², i.e. in
-     * the common, well-conditioned case — then no Jacobi sweeps (≈ 4 300
-     * multiplies for 6 axes) are spent. Otherwise σ_min is computed. For
-     * k <= 3 the sweeps are cheaper than the test: σ_min directly. */
-    real s = sd;
+     * factorisation of G − σ_damp²·I (G the smaller Gram matrix, formed
+     * once) decides that: it succeeds exactly when every eigenvalue of G
+     * exceeds σ_damp², i.e. in the common, well-conditioned case — then no
+     * Jacobi sweeps (≈ 4 300 multiplies for 6 axes) are spent. Otherwise
+     * σ_min is computed. */
     const int kk = m < n ? m : n;
-    if (kk <= 3) {
-        s = WT_SFX(wt_sigma_min)(Jt, m, n);
-    } else {
-        const int k = kk;
-        real G[WT_LA_MAX * WT_LA_MAX], z[WT_LA_MAX], x[WT_LA_MAX];
-        for (int a = 0; a < k; ++a) {
-            z[a] = WT_C(1.0);
-            for (int c = 0; c < k; ++c) {
-                real g = WT_C(0.0);
-                if (n <= m)
-                    for (int r = 0; r < m; ++r) g += Jt[r * n + a] * Jt[r * n + c];
-                else
-                    for (int j = 0; j < n; ++j) g += Jt[a * n + j] * Jt[c * n + j];
-                G[a * k + c] = g - (a == c ? sd * sd : WT_C(0.0));
-            }
-        }
-        if (WT_SFX(wt_chol_solve)(G, k, z, x) != WT_OK) s = WT_SFX(wt_sigma_min)(Jt, m, n);
-    }
+    real G[WT_LA_MAX * WT_LA_MAX], A[WT_LA_MAX * WT_LA_MAX];
+    WT_SFX(wt_gram)(Jt, m, n, G);
+    for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
+    for (int i = 0; i < kk; ++i) A[i * kk + i] -= sd * sd;
+    real s = sd, L[WT_LA_MAX * WT_LA_MAX];
+    if (WT_SFX(wt_chol_factor)(A, kk, L) != WT_OK) s = WT_SFX(wt_sigma_min)(Jt, m, n);
     real lam = WT_C(0.0);
     if (s < sd) {
         const real x = s / sd;
         lam = dmax * WT_SQRT(WT_C(1.0) - x * x);
     }
-    wt_status st = WT_SFX(wt_dls_solve)(Jt, m, n, b, lam, qdd);
-    if (st == WT_E_SINGULAR && lam < dmax) {
-        lam = dmax;
-        st = WT_SFX(wt_dls_solve)(Jt, m, n, b, lam, qdd);
+    wt_status st = WT_E_SINGULAR;
+    if (!(lam > WT_C(0.0)) && m == n) {
+        /* square and well-conditioned: LU of J_task itself (not of the
+         * normal equations: the condition number is not squared) */
+        uint8_t piv[WT_LA_MAX];
+        for (int i = 0; i < m * n; ++i) A[i] = Jt[i];
+        st = WT_SFX(wt_lu_factor)(A, n, piv, WT_C(0.0));
+        if (st == WT_OK) {
+            WT_SFX(wt_lu_subst)(A, n, piv, b, qdd);
+            if (v2) WT_SFX(wt_lu_subst)(A, n, piv, v2, x2);
+        }
+    }
+    for (int attempt = 0; st != WT_OK && attempt < 2; ++attempt) {
+        if (attempt == 1) {
+            if (!(lam < dmax)) break;
+            lam = dmax;
+        }
+        /* (JᵀJ + λ²I) q̈ = Jᵀ b, or q̈ = Jᵀ (JJᵀ + λ²I)⁻¹ b (non-square or damped) */
+        for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
+        for (int i = 0; i < kk; ++i) A[i * kk + i] += lam * lam;
+        st = WT_SFX(wt_chol_factor)(A, kk, L);
+        if (st != WT_OK) continue;
+        for (int h = 0; h < (v2 ? 2 : 1); ++h) {
+            const real *rhs = h ? v2 : b;
+            real *x = h ? x2 : qdd, y[WT_LA_MAX];
+            if (n <= m) {
+                real g[WT_LA_MAX];
+                for (int i = 0; i < n; ++i) {
+                    real t = WT_C(0.0);
+                    for (int r = 0; r < m; ++r) t += Jt[r * n + i] * rhs[r];
+                    g[i] = t;
+                }
+                WT_SFX(wt_chol_subst)(L, n, g, x);
+            } else {
+                WT_SFX(wt_chol_subst)(L, m, rhs, y);
+                for (int c = 0; c < n; ++c) {
+                    real t = WT_C(0.0);
+                    for (int i = 0; i < m; ++i) t += Jt[i * n + c] * y[i];
+                    x[c] = t;
+                }
+            }
+        }
     }
     *sigma = s;
     *damp = lam;

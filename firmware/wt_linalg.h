@@ -17,6 +17,8 @@
 #ifndef WT_LINALG_H
 #define WT_LINALG_H
 
+#include <stdint.h>
+
 #include "wt_status.h"
 
 #ifdef __cplusplus
@@ -47,6 +49,16 @@ void wt_tf_from_pose_f64(const double p[3], const double r[3], double T[16]);
 void wt_rotvec_from_tf_f32(const float T[16], float r[3]);
 void wt_rotvec_from_tf_f64(const double T[16], double r[3]);
 
+/* sin x and cos x at once (x in rad). _f32: Cody–Waite reduction by π/2
+ * (three-part constant, exact for |x| <= 8192) and the minimax polynomials
+ * of Cephes' sinf/cosf on [−π/4, π/4]; measured error against double
+ * <= 1.2e-7 absolute on [−8192, 8192] (tests/unit/test_kin.c); |x| > 8192
+ * and NaN/Inf fall back to libm's sinf/cosf (a NaN gives NaN). About 40
+ * instructions on the Cortex-M4F, against ~210 for newlib's sinf + cosf.
+ * _f64: libm's sin and cos. */
+void wt_sincos_f32(float x, float *s, float *c);
+void wt_sincos_f64(double x, double *s, double *c);
+
 /* 3-vectors. */
 void wt_cross3_f32(const float a[3], const float b[3], float c[3]);
 void wt_cross3_f64(const double a[3], const double b[3], double c[3]);
@@ -67,10 +79,34 @@ wt_status wt_lu_solve_f64(const double *A, int n, const double *b, double *x, do
 wt_status wt_chol_solve_f32(const float *A, int n, const float *b, float *x);
 wt_status wt_chol_solve_f64(const double *A, int n, const double *b, double *x);
 
+/* The same in two steps, to solve several right-hand sides with one
+ * factorisation. No finiteness checks (the caller's inputs are finite);
+ * sizes as above. wt_lu_factor: M (n×n, row-major) is overwritten by its LU
+ * factors (unit-lower multipliers below the diagonal), piv[k] the row
+ * swapped with k; WT_E_SINGULAR as wt_lu_solve. wt_lu_subst: x = A⁻¹ b.
+ * wt_chol_factor: L (n×n, lower triangle used) with L_jj stored as 1/L_jj;
+ * WT_E_SINGULAR as wt_chol_solve (A need not be finite-checked again).
+ * wt_chol_subst: x = A⁻¹ b. Cost n³/3 resp. n³/6 multiply-adds, then n² per
+ * right-hand side. */
+wt_status wt_lu_factor_f32(float *M, int n, uint8_t piv[], float rel_tol);
+wt_status wt_lu_factor_f64(double *M, int n, uint8_t piv[], double rel_tol);
+void wt_lu_subst_f32(const float *M, int n, const uint8_t piv[], const float *b, float *x);
+void wt_lu_subst_f64(const double *M, int n, const uint8_t piv[], const double *b, double *x);
+wt_status wt_chol_factor_f32(const float *A, int n, float *L);
+wt_status wt_chol_factor_f64(const double *A, int n, double *L);
+void wt_chol_subst_f32(const float *L, int n, const float *b, float *x);
+void wt_chol_subst_f64(const double *L, int n, const double *b, double *x);
+
+/* G = the smaller Gram matrix of J (m×n): JᵀJ (n <= m, n×n) or JJᵀ (m×m),
+ * symmetric, computed once per pair. */
+void wt_gram_f32(const float *J, int m, int n, float *G);
+void wt_gram_f64(const double *J, int m, int n, double *G);
+
 /* Damped least squares for J (m×n, m, n <= WT_LA_MAX):
  *     dq = argmin |J dq − e|² + λ²|dq|²  = (JᵀJ + λ²I)⁻¹ Jᵀ e
- * solved in whichever of the m×m / n×n forms is smaller. λ = 0 gives the
- * least-squares / minimum-norm solution and can return WT_E_SINGULAR. */
+ * solved in whichever of the m×m / n×n forms is smaller (Cholesky). λ = 0
+ * gives the least-squares / minimum-norm solution and can return
+ * WT_E_SINGULAR. */
 wt_status wt_dls_solve_f32(const float *J, int m, int n, const float *e, float lambda, float *dq);
 wt_status wt_dls_solve_f64(const double *J, int m, int n, const double *e, double lambda, double *dq);
 

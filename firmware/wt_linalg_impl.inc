@@ -2,6 +2,8 @@
  * wt_linalg_f32.c and wt_linalg_f64.c (see wt_real_f32.h). Not a header. */
 #include "wt_linalg.h"
 
+#include <stdint.h>
+
 typedef WT_REAL real;
 
 void WT_SFX(wt_tf_mul)(const real A[16], const real B[16], real C[16])
@@ -117,122 +119,173 @@ real WT_SFX(wt_norm3)(const real a[3])
     return WT_SQRT(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
 }
 
-wt_status WT_SFX(wt_lu_solve)(const real *A, int n, const real *b, real *x, real rel_tol)
+wt_status WT_SFX(wt_lu_factor)(real *M, int n, uint8_t piv[], real rel_tol)
 {
-    if (!A || !b || !x || n < 1 || n > WT_LA_MAX) return WT_E_ARG;
-    real M[WT_LA_MAX * WT_LA_MAX], y[WT_LA_MAX];
     real amax = WT_C(0.0);
-    for (int i = 0; i < n; ++i) {
-        if (!WT_ISFINITE(b[i])) return WT_E_NONFINITE;
-        y[i] = b[i];
-        for (int j = 0; j < n; ++j) {
-            const real v = A[i * n + j];
-            if (!WT_ISFINITE(v)) return WT_E_NONFINITE;
-            M[i * n + j] = v;
-            if (WT_FABS(v) > amax) amax = WT_FABS(v);
-        }
-    }
+    for (int i = 0; i < n * n; ++i)
+        if (WT_FABS(M[i]) > amax) amax = WT_FABS(M[i]);
     if (rel_tol <= WT_C(0.0)) rel_tol = WT_C(16.0) * WT_EPS * (real)n;
     if (!(amax > WT_C(0.0))) return WT_E_SINGULAR;
     const real tiny = rel_tol * amax;
     for (int k = 0; k < n; ++k) {
         int p = k;
+        real best = WT_FABS(M[k * n + k]);
         for (int i = k + 1; i < n; ++i)
-            if (WT_FABS(M[i * n + k]) > WT_FABS(M[p * n + k])) p = i;
-        if (!(WT_FABS(M[p * n + k]) > tiny)) return WT_E_SINGULAR;
-        if (p != k) {
+            if (WT_FABS(M[i * n + k]) > best) {
+                best = WT_FABS(M[i * n + k]);
+                p = i;
+            }
+        if (!(best > tiny)) return WT_E_SINGULAR;
+        piv[k] = (uint8_t)p;
+        if (p != k)
             for (int j = 0; j < n; ++j) {
                 const real t = M[k * n + j]; M[k * n + j] = M[p * n + j]; M[p * n + j] = t;
             }
-            const real t = y[k]; y[k] = y[p]; y[p] = t;
-        }
+        const real inv = WT_C(1.0) / M[k * n + k];
         for (int i = k + 1; i < n; ++i) {
-            const real f = M[i * n + k] / M[k * n + k];
-            for (int j = k; j < n; ++j) M[i * n + j] -= f * M[k * n + j];
-            y[i] -= f * y[k];
+            const real f = M[i * n + k] * inv;
+            M[i * n + k] = f;
+            for (int j = k + 1; j < n; ++j) M[i * n + j] -= f * M[k * n + j];
         }
     }
+    return WT_OK;
+}
+
+void WT_SFX(wt_lu_subst)(const real *M, int n, const uint8_t piv[], const real *b, real *x)
+{
+    real y[WT_LA_MAX];
+    for (int i = 0; i < n; ++i) y[i] = b[i];
+    /* P b first (the factorisation swapped whole rows, multipliers too), then L */
+    for (int k = 0; k < n; ++k) {
+        const int p = piv[k];
+        if (p != k) { const real t = y[k]; y[k] = y[p]; y[p] = t; }
+    }
+    for (int k = 0; k < n; ++k)
+        for (int i = k + 1; i < n; ++i) y[i] -= M[i * n + k] * y[k];
     for (int i = n - 1; i >= 0; --i) {
         real s = y[i];
         for (int j = i + 1; j < n; ++j) s -= M[i * n + j] * x[j];
         x[i] = s / M[i * n + i];
     }
+}
+
+wt_status WT_SFX(wt_lu_solve)(const real *A, int n, const real *b, real *x, real rel_tol)
+{
+    if (!A || !b || !x || n < 1 || n > WT_LA_MAX) return WT_E_ARG;
+    real M[WT_LA_MAX * WT_LA_MAX];
+    uint8_t piv[WT_LA_MAX];
+    for (int i = 0; i < n; ++i) {
+        if (!WT_ISFINITE(b[i])) return WT_E_NONFINITE;
+        for (int j = 0; j < n; ++j) {
+            const real v = A[i * n + j];
+            if (!WT_ISFINITE(v)) return WT_E_NONFINITE;
+            M[i * n + j] = v;
+        }
+    }
+    const wt_status st = WT_SFX(wt_lu_factor)(M, n, piv, rel_tol);
+    if (st != WT_OK) return st;
+    WT_SFX(wt_lu_subst)(M, n, piv, b, x);
     return WT_OK;
+}
+
+wt_status WT_SFX(wt_chol_factor)(const real *A, int n, real *L)
+{
+    real dmax = WT_C(0.0);
+    for (int i = 0; i < n; ++i)
+        if (WT_FABS(A[i * n + i]) > dmax) dmax = WT_FABS(A[i * n + i]);
+    const real tiny = WT_C(64.0) * WT_EPS * dmax;
+    for (int j = 0; j < n; ++j) {
+        real s = A[j * n + j];
+        for (int k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
+        if (!(s > tiny)) return WT_E_SINGULAR;
+        const real dinv = WT_C(1.0) / WT_SQRT(s);
+        L[j * n + j] = dinv;
+        for (int i = j + 1; i < n; ++i) {
+            real t = A[i * n + j];
+            for (int k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
+            L[i * n + j] = t * dinv;
+        }
+    }
+    return WT_OK;
+}
+
+void WT_SFX(wt_chol_subst)(const real *L, int n, const real *b, real *x)
+{
+    real y[WT_LA_MAX];
+    for (int i = 0; i < n; ++i) {
+        real s = b[i];
+        for (int k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
+        y[i] = s * L[i * n + i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+        real s = y[i];
+        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * x[k];
+        x[i] = s * L[i * n + i];
+    }
 }
 
 wt_status WT_SFX(wt_chol_solve)(const real *A, int n, const real *b, real *x)
 {
     if (!A || !b || !x || n < 1 || n > WT_LA_MAX) return WT_E_ARG;
     real L[WT_LA_MAX * WT_LA_MAX];
-    real dmax = WT_C(0.0);
     for (int i = 0; i < n; ++i) {
         if (!WT_ISFINITE(b[i])) return WT_E_NONFINITE;
         for (int j = 0; j < n; ++j)
             if (!WT_ISFINITE(A[i * n + j])) return WT_E_NONFINITE;
-        if (WT_FABS(A[i * n + i]) > dmax) dmax = WT_FABS(A[i * n + i]);
     }
-    const real tiny = WT_C(64.0) * WT_EPS * dmax;
-    for (int j = 0; j < n; ++j) {
-        real s = A[j * n + j];
-        for (int k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
-        if (!(s > tiny)) return WT_E_SINGULAR;
-        const real d = WT_SQRT(s);
-        L[j * n + j] = d;
-        for (int i = j + 1; i < n; ++i) {
-            real t = A[i * n + j];
-            for (int k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
-            L[i * n + j] = t / d;
-        }
-    }
-    real y[WT_LA_MAX];
-    for (int i = 0; i < n; ++i) {
-        real s = b[i];
-        for (int k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
-        y[i] = s / L[i * n + i];
-    }
-    for (int i = n - 1; i >= 0; --i) {
-        real s = y[i];
-        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * x[k];
-        x[i] = s / L[i * n + i];
-    }
+    const wt_status st = WT_SFX(wt_chol_factor)(A, n, L);
+    if (st != WT_OK) return st;
+    WT_SFX(wt_chol_subst)(L, n, b, x);
     return WT_OK;
+}
+
+void WT_SFX(wt_gram)(const real *J, int m, int n, real *G)
+{
+    if (n <= m) {
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j <= i; ++j) {
+                real s = WT_C(0.0);
+                for (int k = 0; k < m; ++k) s += J[k * n + i] * J[k * n + j];
+                G[i * n + j] = G[j * n + i] = s;
+            }
+    } else {
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j <= i; ++j) {
+                real s = WT_C(0.0);
+                for (int k = 0; k < n; ++k) s += J[i * n + k] * J[j * n + k];
+                G[i * m + j] = G[j * m + i] = s;
+            }
+    }
 }
 
 wt_status WT_SFX(wt_dls_solve)(const real *J, int m, int n, const real *e, real lambda, real *dq)
 {
     if (!J || !e || !dq || m < 1 || n < 1 || m > WT_LA_MAX || n > WT_LA_MAX) return WT_E_ARG;
-    real G[WT_LA_MAX * WT_LA_MAX], y[WT_LA_MAX];
+    real G[WT_LA_MAX * WT_LA_MAX], L[WT_LA_MAX * WT_LA_MAX], y[WT_LA_MAX];
     const real l2 = lambda * lambda;
-    wt_status st;
+    const int k = n <= m ? n : m;
+    WT_SFX(wt_gram)(J, m, n, G);
+    for (int i = 0; i < k; ++i) G[i * k + i] += l2;
+    /* G + λ²I is symmetric positive (semi)definite: Cholesky; an LU would
+     * not help where it is singular */
+    const wt_status st = WT_SFX(wt_chol_factor)(G, k, L);
+    if (st != WT_OK) return st;
     if (n <= m) {
         /* (JᵀJ + λ²I) dq = Jᵀ e */
         for (int i = 0; i < n; ++i) {
-            for (int j = 0; j < n; ++j) {
-                real s = WT_C(0.0);
-                for (int k = 0; k < m; ++k) s += J[k * n + i] * J[k * n + j];
-                G[i * n + j] = s + (i == j ? l2 : WT_C(0.0));
-            }
             real s = WT_C(0.0);
-            for (int k = 0; k < m; ++k) s += J[k * n + i] * e[k];
+            for (int r = 0; r < m; ++r) s += J[r * n + i] * e[r];
             y[i] = s;
         }
-        st = WT_SFX(wt_lu_solve)(G, n, y, dq, WT_C(0.0));
-        return st;
+        WT_SFX(wt_chol_subst)(L, n, y, dq);
+        return WT_OK;
     }
     /* dq = Jᵀ (JJᵀ + λ²I)⁻¹ e */
-    real w[WT_LA_MAX];
-    for (int i = 0; i < m; ++i)
-        for (int j = 0; j < m; ++j) {
-            real s = WT_C(0.0);
-            for (int k = 0; k < n; ++k) s += J[i * n + k] * J[j * n + k];
-            G[i * m + j] = s + (i == j ? l2 : WT_C(0.0));
-        }
-    st = WT_SFX(wt_lu_solve)(G, m, e, w, WT_C(0.0));
-    if (st != WT_OK) return st;
-    for (int k = 0; k < n; ++k) {
+    WT_SFX(wt_chol_subst)(L, m, e, y);
+    for (int c = 0; c < n; ++c) {
         real s = WT_C(0.0);
-        for (int i = 0; i < m; ++i) s += J[i * n + k] * w[i];
-        dq[k] = s;
+        for (int i = 0; i < m; ++i) s += J[i * n + c] * y[i];
+        dq[c] = s;
     }
     return WT_OK;
 }
@@ -283,21 +336,7 @@ real WT_SFX(wt_sigma_min)(const real *J, int m, int n)
     if (!J || m < 1 || n < 1 || m > WT_LA_MAX || n > WT_LA_MAX) return WT_C(0.0);
     real G[WT_LA_MAX * WT_LA_MAX], w[WT_LA_MAX];
     const int k = m < n ? m : n;
-    if (n <= m) {
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j) {
-                real s = WT_C(0.0);
-                for (int r = 0; r < m; ++r) s += J[r * n + i] * J[r * n + j];
-                G[i * n + j] = s;
-            }
-    } else {
-        for (int i = 0; i < m; ++i)
-            for (int j = 0; j < m; ++j) {
-                real s = WT_C(0.0);
-                for (int c = 0; c < n; ++c) s += J[i * n + c] * J[j * n + c];
-                G[i * m + j] = s;
-            }
-    }
+    WT_SFX(wt_gram)(J, m, n, G);
     WT_SFX(wt_sym_eig)(G, k, w);
     return w[0] > WT_C(0.0) ? WT_SQRT(w[0]) : WT_C(0.0);
 }

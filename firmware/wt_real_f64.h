@@ -21,6 +21,7 @@
 #define WT_ATAN2 atan2
 #define WT_ACOS acos
 #define WT_ASIN asin
+#define WT_SINCOS(x, s, c) wt_sincos_f64((x), (s), (c)) /* wt_linalg.h */
 #define WT_SQRT sqrt
 #define WT_FABS fabs
 #define WT_FMAX fmax

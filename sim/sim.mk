@@ -40,7 +40,8 @@ $(SIM_BENCH): $(BUILD)/obj/rel/sim/bench/sim_bench.o $(SIM_OBJS_rel) $(BUILD)/li
 
 .PHONY: sim-bench
 sim-bench: $(SIM_BENCH)
-	$(SIM_BENCH)
+	@mkdir -p $(BUILD)/bench
+	$(SIM_BENCH) --json $(BUILD)/bench/sim.json
 
 ALL_TARGETS += $(SIM_BENCH)
 BENCH_STEPS += sim-bench

@@ -11,7 +11,7 @@
 ARM_CC   := $(ARM_PREFIX)gcc
 ARM_AR   := $(ARM_PREFIX)ar
 ARM_SIZE := $(ARM_PREFIX)size
-M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffp-contract=fast
 ARM_CFLAGS = $(FW_WARN) -O2 -g -ffunction-sections -fdata-sections -fno-math-errno \
              -fno-common -Ifirmware -Ihal -Ihal/cortexm
 
@@ -22,9 +22,15 @@ FW_M4F_OBJS := $(patsubst firmware/%.c,$(BUILD)/arm/m4f/obj/%.o,$(FW_ARM_SRC))
 CM_SRC := $(sort $(wildcard hal/cortexm/*.c))
 CM_M4F_OBJS := $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m4f/hal/%.o,$(CM_SRC))
 
+# The per-cycle numeric kernels are built with -O3 (complete unrolling of
+# their fixed-size loops, ~15 % fewer instructions per control cycle, make
+# bench), the rest -O2. FP contraction (VFMA) is on for the M4F.
+M4F_O3_SRC := wt_linalg_f32 wt_kin_f32 wt_dyn_f32 wt_dyn_closed_f32 wt_law wt_ik wt_drive wt_seam_f32 wt_torch_f32 \
+              wt_travel_f32 wt_weave_f32 wt_obs
+$(patsubst %,$(BUILD)/arm/m4f/obj/%.o,$(M4F_O3_SRC)): M4F_OPT := -O3
 $(BUILD)/arm/m4f/obj/%.o: firmware/%.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) $(M4F_OPT) -MMD -MP -c $< -o $@
 $(BUILD)/arm/m4f/hal/%.o: hal/cortexm/%.c
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
@@ -186,11 +192,31 @@ $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf: $(patsubst hal/cortexm/%.c,$(BUILD)/ar
 	  $(filter %.o,$^) $(BUILD)/arm/m4f/libwtfw.a -lm -lc -lgcc
 .SECONDARY: $(BUILD)/arm/gen/robot_ur5.c
 
-.PHONY: arm-bench-ctl arm-ctl-check
-arm-bench-ctl arm-ctl-check: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
+# One run gives both the counts (bench-ctl.log) and, through the profiling
+# plugin (tests/bench/qemu_prof.c), the instructions and calls per function
+# and weld cycle of each run (bench-ctl.prof); the gates in
+# hal/cortexm/ctl/gates.txt hold both (tests/bench/check_gates.py).
+QEMU_PROF_SO := $(BUILD)/bench/qemu_prof.so
+$(QEMU_PROF_SO): tests/bench/qemu_prof.c
+	@mkdir -p $(@D)
+	$(CC) -std=c11 -O2 -Wall -Wextra -Werror -shared -fPIC -fvisibility=hidden -o $@ $<
+
+CTL_PROF_RUNS := prof_on_rtt:prof_on_ur5:prof_on_rtt_10khz:prof_on_ur5_10khz
+$(BUILD)/arm/m4f/bench-ctl.log: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf $(QEMU_PROF_SO)
 	@echo "== the control cycle on the Cortex-M4F (QEMU mps2-an386, -icount shift=0: instructions)"
-	timeout 300 $(QEMU_ARM) -icount shift=0 -kernel $< 2>&1 | tee $(BUILD)/arm/m4f/bench-ctl.log
-	grep -q '^bench-ctl: ok' $(BUILD)/arm/m4f/bench-ctl.log
+	$(ARM_PREFIX)nm -S -n $< > $(BUILD)/arm/m4f/bench-ctl.nm
+	timeout 300 $(QEMU_ARM) -icount shift=0 -kernel $< \
+	  -plugin $(QEMU_PROF_SO),syms=$(BUILD)/arm/m4f/bench-ctl.nm,on=$(CTL_PROF_RUNS),off=prof_off,per=wt_ctl_step,out=$(BUILD)/arm/m4f/bench-ctl.prof \
+	  > $@.tmp 2>&1; rc=$$?; cat $@.tmp; mv $@.tmp $@; [ $$rc -eq 0 ]
+
+.PHONY: arm-bench-ctl arm-ctl-check prof-m4f
+arm-bench-ctl arm-ctl-check: $(BUILD)/arm/m4f/bench-ctl.log
+	@grep -q '^bench-ctl: ok' $<
+	$(PYTHON) tests/bench/check_gates.py hal/cortexm/ctl/gates.txt $< $(BUILD)/arm/m4f/bench-ctl.prof
+
+# Where the instructions go: the top of each run's profile (per weld cycle).
+prof-m4f: $(BUILD)/arm/m4f/bench-ctl.log
+	@awk '/^qemu_prof section/{n=0} {if (n++ < 28) print}' $(BUILD)/arm/m4f/bench-ctl.prof
 
 ARM_IMAGES += $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 # (the firmware-arm rule above expanded ARM_IMAGES already: its recipe sizes

@@ -17,6 +17,9 @@ void hal_cm_init(hal_cm_ctx *c, const wt_robot *r, const wt_ctl *ctl, float peri
     c->r = r;
     c->ctl = ctl;
     c->period_s = period_s;
+    /* once, here: a float -> uint64 conversion is a libgcc call that goes
+     * through soft-float double on the M4F, too costly for every cycle */
+    c->period_ns = (uint64_t)(period_s * 1e9f + 0.5f);
     for (int j = 0; j < r->n; ++j) {
         c->q[j] = r->j[j].q_home;
         c->counts[j] = wt_q_to_enc(r, j, (double)c->q[j]);
@@ -47,7 +50,7 @@ int hal_cm_push(hal_cm_ctx *c, hal_cmd_kind kind, const struct wt_job *job)
 static int now_ns(void *vctx, uint64_t *t)
 {
     const hal_cm_ctx *c = vctx;
-    *t = c->cycles * (uint64_t)(c->period_s * 1e9f + 0.5f);
+    *t = c->cycles * c->period_ns;
     return 0;
 }
 
@@ -66,7 +69,7 @@ static int read_sensors(void *vctx, hal_sensors *s)
 {
     hal_cm_ctx *c = vctx;
     memset(s, 0, sizeof *s);
-    s->t_ns = c->cycles * (uint64_t)(c->period_s * 1e9f + 0.5f);
+    s->t_ns = c->cycles * c->period_ns;
     s->seq = ++c->seq;
     s->n = c->r->n;
     s->flags = 0u;

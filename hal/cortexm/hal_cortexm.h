@@ -35,6 +35,7 @@ typedef struct {
     const wt_robot *r;
     const wt_ctl *ctl;          /* loopback: the commanded acceleration is read from here */
     float period_s;
+    uint64_t period_ns;         /* the period in ns (computed once: no float -> uint64 per cycle) */
     uint64_t cycles;            /* control clock: cycles × period */
     float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
     uint32_t seq;

@@ -1,7 +1,7 @@
 /* sim_bench — real-time factor of lockstep simulation for every preset at
  * 1 kHz control with 0.1 ms physics steps (the defaults), the arm driven by
  * slow sinusoidal voltages (motors, friction and rotor inertia on).
- * Targets (issue 5): >= 50x real time for the 2-3 axis robots, >= 10x for ur5.
+ * Targets: >= 100x real time for the 2-3 axis robots (issue 16), >= 10x for ur5.
  * A benchmark, not a test: it prints numbers and always exits 0 unless the
  * simulator fails.
  *
@@ -10,7 +10,10 @@
  *                                       joint (not merged into link n)
  *   sim_bench --per-link                a body per link, hinges and sliders
  *                                       (no cylindrical base: sim.h)
- *   sim_bench --robot NAME              one preset only (for profiling) */
+ *   sim_bench --robot NAME              one preset only (for profiling)
+ *   sim_bench --json PATH               also write {"sim_rtf": {robot: RTF(cpu)}, …}
+ *                                       (make bench merges it into
+ *                                       build/bench/results.json) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,13 +34,14 @@ int main(int argc, char **argv)
     wt_sim_config cfg;
     wt_sim_config_default(&cfg);
     cfg.brakes_engaged_at_start = 0; /* the arm moves */
-    const char *only = NULL;
+    const char *only = NULL, *json = NULL;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--torch-body")) cfg.merge_end_effector = 0;
         else if (!strcmp(argv[i], "--per-link")) cfg.cylindrical_base = 0;
         else if (!strcmp(argv[i], "--dt") && i + 1 < argc) cfg.dt_s = atof(argv[++i]);
         else if (!strcmp(argv[i], "--robot") && i + 1 < argc) only = argv[++i];
-        else { fprintf(stderr, "usage: sim_bench [--dt S] [--torch-body] [--per-link] [--robot NAME]\n"); return 2; }
+        else if (!strcmp(argv[i], "--json") && i + 1 < argc) json = argv[++i];
+        else { fprintf(stderr, "usage: sim_bench [--dt S] [--torch-body] [--per-link] [--robot NAME] [--json PATH]\n"); return 2; }
     }
     const long spp = (long)(cfg.period_s / cfg.dt_s + 0.5);
     printf("sim benchmark: lockstep, period 1 ms, physics step %g ms%s%s (machine may be shared)\n", cfg.dt_s * 1e3,
@@ -46,6 +50,7 @@ int main(int argc, char **argv)
     printf("  %-10s %6s %8s %8s %9s %8s %8s %9s\n", "robot", "joints", "sim_s", "wall_s", "us/step", "RTF",
            "cpu_s", "RTF(cpu)");
     int fails = 0, ran = 0;
+    char js_rtf[1024] = "", js_wall[1024] = "", js_us[1024] = "";
     for (int p = 0; wt_robot_preset_names[p]; ++p) {
         const char *name = wt_robot_preset_names[p];
         if (only && strcmp(only, name)) continue;
@@ -74,13 +79,25 @@ int main(int argc, char **argv)
         }
         printf("  %-10s %6d %8.2f %8.3f %9.2f %7.1fx %8.3f %8.1fx\n", name, n, T, best,
                best / ((double)periods * (double)spp) * 1e6, T / best, best_cpu, T / best_cpu);
+        const char *sep = js_rtf[0] ? ", " : "";
+        snprintf(js_rtf + strlen(js_rtf), sizeof js_rtf - strlen(js_rtf), "%s\"%s\": %.2f", sep, name, T / best_cpu);
+        snprintf(js_wall + strlen(js_wall), sizeof js_wall - strlen(js_wall), "%s\"%s\": %.2f", sep, name, T / best);
+        snprintf(js_us + strlen(js_us), sizeof js_us - strlen(js_us), "%s\"%s\": %.3f", sep, name,
+                 best_cpu / ((double)periods * (double)spp) * 1e6);
         wt_sim_destroy(s);
     }
     if (!ran) {
         fprintf(stderr, "sim_bench: no preset named '%s'\n", only);
         return 2;
     }
-    printf("  targets: >= 50x (2-3 axes), >= 10x (ur5); best of 7 runs each; RTF(cpu) uses this\n"
+    printf("  targets: >= 100x (2-3 axes), >= 10x (ur5); best of 7 runs each; RTF(cpu) uses this\n"
            "  thread's CPU time, less sensitive to other load on a shared machine\n");
+    if (json) {
+        FILE *f = fopen(json, "w");
+        if (!f) { fprintf(stderr, "sim_bench: cannot write %s\n", json); return 1; }
+        fprintf(f, "{\"sim_rtf\": {%s}, \"sim_rtf_wall\": {%s}, \"sim_us_per_step\": {%s}, \"sim_dt_s\": %g}\n", js_rtf,
+                js_wall, js_us, cfg.dt_s);
+        fclose(f);
+    }
     return fails ? 1 : 0;
 }

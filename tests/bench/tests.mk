@@ -27,3 +27,28 @@ bench-m4-law: $(BENCH_M4_ELF)
 
 BENCH_STEPS += bench-m4-law
 .SECONDARY: $(BUILD)/arm/gen/robot_ur5.c
+
+# ---------------------------------------------------------------- weldtrack beside Orocos KDL (host)
+# kdl_bench: FK, Jacobian, dynamics, cold and warm IK against KDL, and the
+# host control cycle in process (tests/bench/kdl_bench.cpp explains the method).
+KDL_BENCH := $(BUILD)/bench/kdl_bench
+$(KDL_BENCH): $(BUILD)/obj/rel/tests/bench/kdl_bench.o $(LIBS_rel) $(HOST_EXTRA_OBJS)
+	@mkdir -p $(@D)
+	$(CXX) $(OPT) -o $@ $< -Wl,--start-group $(HOST_EXTRA_OBJS) $(LIBS_rel) -Wl,--end-group $(HOST_EXTRA_LIBS) $(KDL_LIBS) -lm -lpthread
+
+.PHONY: bench-kdl
+bench-kdl: $(KDL_BENCH)
+	@mkdir -p $(BUILD)/bench
+	$(KDL_BENCH) --json $(BUILD)/bench/kdl.json
+
+BENCH_STEPS += bench-kdl
+
+# ---------------------------------------------------------------- build/bench/results.json
+# The numbers of every benchmark above in one file (a contract: its keys are
+# listed in tests/bench/results.py). Runs last: it needs the others' outputs.
+.PHONY: bench-results
+bench-results: bench-kdl sim-bench arm-bench-ctl arm-bench-fixed
+	$(PYTHON) tests/bench/results.py --out $(BUILD)/bench/results.json --kdl $(BUILD)/bench/kdl.json \
+	  --sim $(BUILD)/bench/sim.json --m4f $(BUILD)/arm/m4f/bench-ctl.log --m3 $(BUILD)/arm/m3/bench_fixed.log
+
+BENCH_STEPS += bench-results

@@ -52,6 +52,7 @@ static bool operator>=(cnt a, cnt b) { return a.v >= b.v; }
 [[maybe_unused]] static cnt c_tan(cnt a) { ++cnt::trig; return cnt(std::tan(a.v)); }
 [[maybe_unused]] static cnt c_exp(cnt a) { ++cnt::trig; return cnt(std::exp(a.v)); }
 [[maybe_unused]] static cnt c_sqrt(cnt a) { ++cnt::sq; return cnt(std::sqrt(a.v)); }
+[[maybe_unused]] static void c_sincos(cnt a, cnt *s, cnt *c) { cnt::trig += 2; *s = cnt(std::sin(a.v)); *c = cnt(std::cos(a.v)); }
 [[maybe_unused]] static cnt c_fabs(cnt a) { return cnt(std::fabs(a.v)); }
 [[maybe_unused]] static cnt c_fmax(cnt a, cnt b) { return cnt(std::fmax(a.v, b.v)); }
 [[maybe_unused]] static cnt c_fmin(cnt a, cnt b) { return cnt(std::fmin(a.v, b.v)); }
@@ -68,6 +69,7 @@ static bool operator>=(cnt a, cnt b) { return a.v >= b.v; }
 #define WT_ACOS c_acos
 #define WT_ASIN c_asin
 #define WT_SQRT c_sqrt
+#define WT_SINCOS(x, s, c) c_sincos((x), (s), (c))
 #define WT_FABS c_fabs
 #define WT_FMAX c_fmax
 #define WT_FMIN c_fmin
@@ -75,9 +77,11 @@ static bool operator>=(cnt a, cnt b) { return a.v >= b.v; }
 #define WT_ISFINITE(x) (std::isfinite((x).v))
 
 #include "wt_dyn.h"
+WT_KIN_DECLARE_TYPES(cnt, _cnt)
 WT_DYN_DECLARE_TYPES(cnt, _cnt)
 
 #include "wt_linalg_impl.inc"
+#include "wt_kin_impl.inc"
 #include "wt_dyn_impl.inc"
 #include "wt_law_impl.inc"
 
@@ -123,13 +127,13 @@ static stepcount count_step(const wt_robot *r, wt_rng *g, int cartesian)
         cnt T[16], J[36], jd[6];
         assert_int_equal(wt_dyn_tcp_cnt(&m, &ws, T, J, jd), WT_OK);
         s.tcp = take();
-        cnt p[3] = { T[3] + 0.01, T[7] - 0.02, T[11] + 0.005 }, R[9], v6[6], a6[6], e[6], ed[6], sig, dmp;
+        cnt p[3] = { T[3] + 0.01, T[7] - 0.02, T[11] + 0.005 }, R[9], v6[6], a6[6], e[6], ed[6], sig, dmp, qr[6];
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) R[3 * a + b] = T[4 * a + b];
         for (int k = 0; k < 6; ++k) { v6[k] = 0.01 * k; a6[k] = 0.1; }
         cnt::reset();
         const wt_status st = ctrl_track_cart_cnt(15.0, 25.0, 0.02f, 0.05f, n, r->task_dim, r->task_rows, T, J, jd, qd,
-                                                 p, R, v6, a6, qdd, e, ed, &sig, &dmp);
+                                                 p, R, v6, a6, v6, qr, qdd, e, ed, &sig, &dmp);
         assert_int_equal(st, WT_OK);
         s.law = take();
     } else {
@@ -183,13 +187,14 @@ static void test_counts(void **)
     report("ur5", "Cartesian", c6, 6);
     report("rtt", "joint", j3, 3);
     report("ur5", "joint", j6, 6);
-    /* wt_dyn.h: prepare ≤ 160 n, inverse ≤ 80 n, tcp ≤ 90 + 6 n multiplies */
-    assert_true(c3.prep.mul <= 160 * 3 && c6.prep.mul <= 160 * 6);
-    assert_true(c3.inv.mul <= 80 * 3 && c6.inv.mul <= 80 * 6);
+    /* wt_dyn.h: prepare ≤ 100 n, inverse ≤ 72 n, tcp ≤ 90 + 6 n multiplies */
+    assert_true(c3.prep.mul <= 100 * 3 && c6.prep.mul <= 100 * 6);
+    assert_true(c3.inv.mul <= 72 * 3 && c6.inv.mul <= 72 * 6);
     assert_true(c3.tcp.mul <= 90 + 6 * 3 && c6.tcp.mul <= 90 + 6 * 6);
-    /* one sin/cos pair per joint in the step, none elsewhere except the rotation
-     * error (atan2 in the log map, 6 axes only) */
-    assert_true(c3.total.trig == 2 * 3);
+    /* one sin/cos pair per revolute joint in the step (rtt's two prismatic
+     * joints have θ = 0: none), none elsewhere except the rotation error
+     * (atan2 in the log map, 6 axes only) */
+    assert_true(c3.total.trig == 2 * 1);
     assert_true(c6.total.trig <= 2 * 6 + 1);
     /* wt_law.h: the whole Cartesian step */
     assert_true(c3.total.mul <= 900);

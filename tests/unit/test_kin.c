@@ -179,9 +179,114 @@ static void test_rotvec(void **state)
         }
 }
 
+/* wt_sincos_f32 against double sin/cos: <= 1.2e-7 absolute on [-8192, 8192]
+ * (a dense sweep near 0 and the quadrant boundaries, and random points),
+ * exact quadrant signs, and the library's answers beyond (incl. NaN). */
+static void test_sincos(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 31337);
+    double worst = 0, worst_x = 0;
+    for (int k = 0; k < 400000; ++k) {
+        float x;
+        if (k < 100000) x = (float)(-7.0 + 14.0 * k / 100000.0);                        /* dense near 0 */
+        else if (k < 120000) x = (float)((k - 110000) * (M_PI / 4)) + (float)wt_rng_uniform(&g, -1e-6, 1e-6);
+        else x = (float)wt_rng_uniform(&g, -8192, 8192);
+        float s, c;
+        wt_sincos_f32(x, &s, &c);
+        const double es = fabs((double)s - sin((double)x)), ec = fabs((double)c - cos((double)x));
+        if (es > worst) { worst = es; worst_x = x; }
+        if (ec > worst) { worst = ec; worst_x = x; }
+    }
+    if (worst > 1.2e-7) fail_msg("wt_sincos_f32: error %g at x = %.9g", worst, worst_x);
+    float s, c;
+    wt_sincos_f32(0.0f, &s, &c);
+    assert_true(s == 0.0f && c == 1.0f);
+    wt_sincos_f32(1e6f, &s, &c); /* beyond the reduction: libm */
+    assert_true(fabs(s - sin(1e6)) < 1e-6 && fabs(c - cos(1e6)) < 1e-6);
+    wt_sincos_f32(NAN, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+    double sd, cd;
+    wt_sincos_f64(0.7, &sd, &cd);
+    assert_true(sd == sin(0.7) && cd == cos(0.7));
+}
+
+/* wt_lu_factor/subst and wt_chol_factor/subst against the residual, random
+ * systems that need pivoting (a zero leading entry), several right-hand
+ * sides per factorisation; wt_dls_solve against its normal equations. */
+static void test_factorisations(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 4242);
+    for (int trial = 0; trial < 500; ++trial) {
+        const int n = 1 + trial % 6;
+        double A[36], S[36];
+        for (int i = 0; i < n * n; ++i) A[i] = wt_rng_uniform(&g, -1, 1);
+        A[0] = 0.0; /* forces a row swap at the first step */
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                double t = i == j ? 0.5 : 0.0;
+                for (int k = 0; k < n; ++k) t += A[k * n + i] * A[k * n + j];
+                S[i * n + j] = t; /* symmetric positive definite */
+            }
+        double M[36], L[36];
+        float Mf[36];
+        uint8_t piv[6];
+        for (int i = 0; i < n * n; ++i) { M[i] = A[i]; Mf[i] = (float)A[i]; }
+        if (wt_lu_factor_f64(M, n, piv, 0.0) != WT_OK) continue; /* a random singular draw */
+        assert_int_equal(wt_lu_factor_f32(Mf, n, piv, 0.0f), WT_OK);
+        assert_int_equal(wt_chol_factor_f64(S, n, L), WT_OK);
+        for (int rhs = 0; rhs < 3; ++rhs) {
+            double b[6], x[6], y[6];
+            float bf[6], xf[6];
+            for (int i = 0; i < n; ++i) { b[i] = wt_rng_uniform(&g, -1, 1); bf[i] = (float)b[i]; }
+            wt_lu_subst_f64(M, n, piv, b, x);
+            wt_lu_subst_f32(Mf, n, piv, bf, xf);
+            wt_chol_subst_f64(L, n, b, y);
+            double r = 0, rs = 0, xn = 0, rf = 0;
+            for (int i = 0; i < n; ++i) {
+                double t = -b[i], ts = -b[i], tf = -b[i];
+                for (int j = 0; j < n; ++j) {
+                    t += A[i * n + j] * x[j];
+                    ts += S[i * n + j] * y[j];
+                    tf += A[i * n + j] * xf[j];
+                }
+                r = fmax(r, fabs(t));
+                rs = fmax(rs, fabs(ts));
+                rf = fmax(rf, fabs(tf));
+                xn = fmax(xn, fabs(x[i]));
+            }
+            if (r > 1e-10 * (1 + xn) || rs > 1e-10 || rf > 1e-4 * (1 + xn))
+                fail_msg("n %d: residuals LU %g, Cholesky %g, LU f32 %g", n, r, rs, rf);
+        }
+    }
+    /* dls: (JᵀJ + λ²I) x = Jᵀ e for tall, square and wide J */
+    for (int trial = 0; trial < 200; ++trial) {
+        const int m = 1 + trial % 6, n = 1 + (trial / 6) % 6;
+        double J[36], e[6], x[6];
+        for (int i = 0; i < m * n; ++i) J[i] = wt_rng_uniform(&g, -1, 1);
+        for (int i = 0; i < m; ++i) e[i] = wt_rng_uniform(&g, -1, 1);
+        const double lam = 0.3;
+        assert_int_equal(wt_dls_solve_f64(J, m, n, e, lam, x), WT_OK);
+        for (int i = 0; i < n; ++i) {
+            double t = lam * lam * x[i];
+            for (int r = 0; r < m; ++r) {
+                double jx = 0;
+                for (int c = 0; c < n; ++c) jx += J[r * n + c] * x[c];
+                t += J[r * n + i] * (jx - e[r]);
+            }
+            if (fabs(t) > 1e-10) fail_msg("dls %dx%d: normal-equation residual %g", m, n, t);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_factorisations),
+        cmocka_unit_test(test_sincos),
         cmocka_unit_test(test_fk_vs_reference),
         cmocka_unit_test(test_closed_forms),
         cmocka_unit_test(test_jacobian_fd),

@@ -1,16 +1,32 @@
 /* bench_ctl.c — the whole control cycle (wt_ctl_step) on the Cortex-M4F
  * instruction set and FPU, in closed loop with the loopback plant of
- * hal_cortexm.h: rtt on the demo helix and ur5 on the demo saddle.
+ * hal_cortexm.h: rtt on the demo helix and ur5 on the demo saddle at 1 kHz,
+ * and both at 10 kHz with the IK decimated to 1 kHz (ik_every = 10).
  *
- * Run under QEMU with `-icount shift=0` (make bench: arm-bench-ctl): the
- * controller's execution clock then counts instructions, and each cycle's
- * count during the weld is collected; p50/p99/max are exact (sorted).
- * Instructions, not cycles: on a Cortex-M4F most FPU and integer
- * instructions take 1 cycle, VDIV/VSQRT 14, loads 2, taken branches 2–4, so
- * cycles are roughly 1.2–1.5× the count; at 168 MHz, 1000 instructions are
- * about 6–9 µs. As a check it also asserts the weld runs with no fault and
- * the controller's estimate of the tracking error stays below 0.1 mm.
- * Prints "bench-ctl: ok" at the end. */
+ * Run under QEMU with `-icount shift=0` (make bench: arm-bench-ctl; make
+ * test: arm-ctl-check, which also holds the counts to the gates in
+ * hal/cortexm/ctl/gates.txt): the controller's execution clock then counts
+ * instructions (SysTick, 40 per tick), and each weld cycle's count is
+ * collected; p50/p99/max/mean are exact (sorted). Instructions, not cycles:
+ * on a Cortex-M4F most FPU and integer instructions take 1 cycle, VDIV/VSQRT
+ * 14, loads 2, taken branches 2–4, so cycles are roughly 1.2–1.5× the count;
+ * at 168 MHz, 1000 instructions are about 6–9 µs.
+ *
+ * Per-stage split. After each weld cycle the bench replays the cycle's
+ * three numeric stages on copies of the state they started from — the
+ * setpoint (travel time law, seam point, torch pose), the IK (the path
+ * predictor and the bounded solve, on a copy of the path state from before
+ * the cycle) and the law (on a copy of the law state from before the cycle,
+ * at the state estimate the cycle used) — each timed alone. The same inputs
+ * give the same work, so these are the stages' counts inside the cycle (to
+ * the 40-instruction tick); "rest" is the cycle minus the three (sensors,
+ * observer, commands, checks, outputs, status). Each stage's p50/p99 is over
+ * the weld cycles (they need not be the same cycles as the total's p99).
+ *
+ * Checks: the weld runs with no fault and the controller's estimate of the
+ * tracking error stays below 0.1 mm. Output: a table, one line
+ * "bench-ctl-json {…}" per run for scripts (make bench collects them into
+ * build/bench/results.json), and "bench-ctl: ok" at the end. */
 #include <math.h>
 #include <string.h>
 
@@ -23,16 +39,30 @@
 extern const wt_robot wt_robot_rtt, wt_robot_ur5;
 
 #define NREC 3000
-static uint32_t rec[NREC];
+enum { ST_TOTAL, ST_SETPOINT, ST_IK, ST_LAW, ST_REST, ST_N };
+static const char *const stage_name[ST_N] = { "total", "setpoint", "ik", "law", "rest" };
+static uint32_t rec[ST_N][NREC];
+static uint8_t iters[NREC];
 static wt_ctl ctl;
 static hal_cm_ctx hc;
 static wt_seam_f32 seam;
 static wt_seam_node_f32 table[512];
 static int fails;
 
+/* Profiling markers (tests/bench/qemu_prof.c counts between an on= and the
+ * off= function): the weld cycles of one run, nothing else. noipa keeps
+ * each a function of its own that every call enters at its first
+ * instruction. */
+#define PROF_MARK(name) static __attribute__((noipa)) void name(void) { __asm volatile("" ::: "memory"); }
+PROF_MARK(prof_on_rtt)
+PROF_MARK(prof_on_ur5)
+PROF_MARK(prof_on_rtt_10khz)
+PROF_MARK(prof_on_ur5_10khz)
+PROF_MARK(prof_off)
+
 static void sort_u32(uint32_t *v, int n)
 {
-    for (int i = 1; i < n; ++i) { /* insertion sort: once, 3000 entries */
+    for (int i = 1; i < n; ++i) { /* insertion sort: once per run, 3000 entries */
         const uint32_t x = v[i];
         int j = i - 1;
         while (j >= 0 && v[j] > x) { v[j + 1] = v[j]; --j; }
@@ -47,19 +77,91 @@ static void line(const char *a, long v, const char *b)
     semihost_write0(b);
 }
 
-static void run(const char *name, const wt_robot *r, wt_seam_kind kind, float work_rad)
+static uint64_t perf(void)
+{
+    uint64_t t;
+    hal_cm_ops.perf_ns(&hc, &t);
+    return t;
+}
+
+/* The law's reference from a torch target (as the controller builds it). */
+static void ref_from(const wt_torch_target_f32 *tg, wt_law_ref *ref)
+{
+    memset(ref, 0, sizeof *ref);
+    for (int k = 0; k < 3; ++k) {
+        ref->cart.p_m[k] = tg->T[4 * k + 3];
+        ref->cart.v_m_s[k] = tg->v[k];
+        ref->cart.a_m_s2[k] = tg->a[k];
+        ref->cart.w_rad_s[k] = tg->w[k];
+        ref->cart.wd_rad_s2[k] = tg->dw[k];
+        for (int l = 0; l < 3; ++l) ref->cart.R[3 * k + l] = tg->T[4 * k + l];
+    }
+}
+
+/* Replay the numeric stages of the weld cycle just run (see the top). */
+static void replay(int k, const wt_ik_path *ikp0, const wt_law_state *law0)
+{
+    uint64_t a = perf();
+    wt_travel_state_f32 ts;
+    wt_seam_point_f32 pt;
+    wt_torch_target_f32 tg;
+    const float tw = ctl.t_s - ctl.t_weld_s;
+    wt_travel_eval_f32(&ctl.travel, tw, &ts);
+    wt_seam_eval_f32(ctl.job.seam, ts.s_m, &pt);
+    wt_torch_target_at_f32(&pt, &ctl.job.torch, ts.sd_m_s, ts.sdd_m_s2, NULL, &tg);
+    uint64_t b = perf();
+    rec[ST_SETPOINT][k] = (uint32_t)(b - a);
+    iters[k] = 0;
+    rec[ST_IK][k] = 0;
+    if (ctl.st.cycles % ctl.cfg.ik_every == 0) {
+        wt_ik_path p = *ikp0;
+        wt_ik_result res;
+        float q_pred[WT_MAX_JOINTS];
+        const float dt = ctl.cfg.period_s * (float)ctl.cfg.ik_every;
+        a = perf();
+        (void)wt_ik_path_step(&p, ctl.robot, &ctl.ik_track, dt, tg.T, q_pred, &res, NULL, 0);
+        b = perf();
+        rec[ST_IK][k] = (uint32_t)(b - a);
+        iters[k] = (uint8_t)(res.iterations > 255 ? 255 : res.iterations);
+    }
+    wt_law_ref ref;
+    ref_from(&tg, &ref);
+    wt_law_state ls = *law0;
+    wt_law_out lo;
+    a = perf();
+    (void)wt_law_step_f32(&ctl.law_cart, &ls, ctl.q, ctl.qd, &ref, ctl.cfg.period_s, &lo);
+    b = perf();
+    rec[ST_LAW][k] = (uint32_t)(b - a);
+    const uint32_t parts = rec[ST_SETPOINT][k] + rec[ST_IK][k] + rec[ST_LAW][k];
+    rec[ST_REST][k] = rec[ST_TOTAL][k] > parts ? rec[ST_TOTAL][k] - parts : 0u;
+}
+
+typedef struct {
+    const char *key;       /* the JSON name of the run */
+    const char *title;
+    const wt_robot *r;
+    wt_seam_kind kind;
+    float work_rad;
+    float period_s;
+    uint16_t ik_every;
+    void (*prof_on)(void);
+} run_def;
+
+static void run(const run_def *d)
 {
     wt_ctl_cfg cfg;
     wt_ctl_default_cfg(&cfg);
+    cfg.period_s = d->period_s;
+    cfg.ik_every = d->ik_every;
     cfg.deadline_s = 1.0f; /* instructions, not time: no deadline faults here */
-    if (wt_ctl_init(&ctl, r, &cfg) != WT_OK) {
+    if (wt_ctl_init(&ctl, d->r, &cfg) != WT_OK) {
         semihost_write0("bench-ctl FAIL: init\n");
         ++fails;
         return;
     }
     wt_seam_def_f32 def;
-    wt_seam_def_default_f32(&def, kind);
-    memcpy(def.place, r->work_origin, sizeof def.place);
+    wt_seam_def_default_f32(&def, d->kind);
+    memcpy(def.place, d->r->work_origin, sizeof def.place);
     if (wt_seam_init_f32(&seam, &def, table, 512) != WT_OK) {
         semihost_write0("bench-ctl FAIL: seam init\n");
         ++fails;
@@ -71,15 +173,24 @@ static void run(const char *name, const wt_robot *r, wt_seam_kind kind, float wo
     job.travel.v_m_s = 0.01f;
     job.travel.a_m_s2 = 0.1f;
     job.travel.j_m_s3 = 1.0f;
-    job.torch.work_rad = work_rad;
+    job.torch.work_rad = d->work_rad;
     job.weave.shape = WT_WEAVE_NONE;
-    hal_cm_init(&hc, r, &ctl, cfg.period_s);
+    hal_cm_init(&hc, d->r, &ctl, cfg.period_s);
     hal_t hal = { &hal_cm_ops, &hc };
     hal_cm_push(&hc, HAL_CMD_ENABLE, NULL);
     int n = 0, started = 0;
     float err_max = 0.0f;
-    for (long k = 0; k < 200000 && n < NREC; ++k) {
+    static wt_ik_path ikp0;
+    static wt_law_state law0;
+    for (long k = 0; k < 400000 && n < NREC; ++k) {
+        const int weld0 = ctl.state == WT_CTL_TRACKING && ctl.phase == WT_PH_WELD;
+        if (weld0) {
+            ikp0 = ctl.ikp;
+            law0 = ctl.law_state;
+            d->prof_on();
+        }
         wt_ctl_step(&ctl, &hal);
+        if (weld0) prof_off();
         const wt_ctl_status *st = wt_ctl_get_status(&ctl);
         if (!started && st->state == WT_CTL_READY) {
             hal_cm_push(&hc, HAL_CMD_START, &job);
@@ -87,67 +198,83 @@ static void run(const char *name, const wt_robot *r, wt_seam_kind kind, float wo
         }
         if (st->state == WT_CTL_FAULT || (started && st->state == WT_CTL_READY && st->reason != WT_R_NONE)) {
             semihost_write0("bench-ctl FAIL: ");
-            semihost_write0(name);
+            semihost_write0(d->title);
             semihost_write0(": ");
             semihost_write0(wt_ctl_reason_str(st->reason));
             semihost_write0("\n");
             ++fails;
             return;
         }
-        if (st->state == WT_CTL_TRACKING && st->phase == WT_PH_WELD) {
-            rec[n++] = (uint32_t)(st->exec_last_us * 1000.0f + 0.5f); /* ns = instructions */
+        if (weld0 && st->state == WT_CTL_TRACKING && st->phase == WT_PH_WELD) {
+            rec[ST_TOTAL][n] = (uint32_t)(st->exec_last_us * 1000.0f + 0.5f); /* ns = instructions */
+            replay(n, &ikp0, &law0);
+            ++n;
             if (st->err_pos_m > err_max) err_max = st->err_pos_m;
         }
         hal.ops->wait_period(hal.ctx);
     }
-    sort_u32(rec, n);
+    if (n < NREC) {
+        semihost_write0("bench-ctl FAIL: ");
+        semihost_write0(d->title);
+        line(": only ", n, " weld cycles recorded\n");
+        ++fails;
+        return;
+    }
+    long it_sum = 0, it_calls = 0, it_max = 0;
+    for (int k = 0; k < n; ++k)
+        if (rec[ST_IK][k]) {
+            it_sum += iters[k];
+            ++it_calls;
+            if (iters[k] > it_max) it_max = iters[k];
+        }
+    uint32_t p50[ST_N], p99[ST_N], mx[ST_N];
+    unsigned long long sum[ST_N];
+    for (int s = 0; s < ST_N; ++s) {
+        sum[s] = 0;
+        for (int k = 0; k < n; ++k) sum[s] += rec[s][k];
+        sort_u32(rec[s], n);
+        p50[s] = rec[s][n / 2];
+        p99[s] = rec[s][(n * 99) / 100];
+        mx[s] = rec[s][n - 1];
+    }
     semihost_write0("bench-ctl m4f ");
-    semihost_write0(name);
-    line(": weld cycles ", n, "");
-    line(", instructions per control cycle p50 ", (long)rec[n / 2], "");
-    line(" p99 ", (long)rec[(n * 99) / 100], "");
-    line(" max ", (long)rec[n - 1], "\n");
-    semihost_write0("bench-ctl m4f ");
-    semihost_write0(name);
-    semihost_write0(": controller's tracking error estimate max ");
+    semihost_write0(d->title);
+    line(": ", n, " weld cycles; instructions per control cycle p50 / p99 / max / mean:\n");
+    for (int s = 0; s < ST_N; ++s) {
+        semihost_write0("    ");
+        semihost_write0(stage_name[s]);
+        line(" ", (long)p50[s], "");
+        line(" / ", (long)p99[s], "");
+        line(" / ", (long)mx[s], "");
+        line(" / ", (long)(sum[s] / (unsigned long long)n), "\n");
+    }
+    line("    IK calls ", it_calls, "");
+    semihost_write0(", iterations mean ");
+    semihost_write_float(it_calls ? (float)it_sum / (float)it_calls : 0.0f);
+    line(" max ", it_max, "");
+    semihost_write0("; controller's tracking error estimate max ");
     semihost_write_float(err_max * 1e3f);
     semihost_write0(" mm\n");
-    /* where the cycle's instructions go: the pieces, at the final state */
-    {
-        wt_travel_state_f32 ts;
-        wt_seam_point_f32 pt;
-        wt_torch_target_f32 tg;
-        uint64_t a, b;
-        hal_cm_ops.perf_ns(&hc, &a);
-        for (int k = 0; k < 20; ++k) {
-            wt_travel_eval_f32(&ctl.travel, 1.0f + 0.01f * (float)k, &ts);
-            wt_seam_eval_f32(&seam, ts.s_m, &pt);
-            wt_torch_target_at_f32(&pt, &job.torch, ts.sd_m_s, ts.sdd_m_s2, NULL, &tg);
-        }
-        hal_cm_ops.perf_ns(&hc, &b);
-        line("  setpoint (travel+seam+torch) ", (long)((b - a) / 20u), "");
-        wt_ik_result res;
-        float qk[WT_MAX_JOINTS];
-        memcpy(qk, ctl.q_ik, sizeof qk);
-        hal_cm_ops.perf_ns(&hc, &a);
-        for (int k = 0; k < 20; ++k) wt_ik_dls_f32(r, &ctl.ik_track.dls, tg.T, qk, &res, NULL, 0);
-        hal_cm_ops.perf_ns(&hc, &b);
-        line(", IK (tracking cfg) ", (long)((b - a) / 20u), "");
-        line(" (", res.iterations, " iter)");
-        wt_law_ref ref;
-        memset(&ref, 0, sizeof ref);
-        for (int k = 0; k < 3; ++k) {
-            ref.cart.p_m[k] = tg.T[4 * k + 3];
-            for (int l = 0; l < 3; ++l) ref.cart.R[3 * k + l] = tg.T[4 * k + l];
-            ref.cart.v_m_s[k] = tg.v[k];
-        }
-        wt_law_out lo;
-        wt_law_state ls = ctl.law_state;
-        hal_cm_ops.perf_ns(&hc, &a);
-        for (int k = 0; k < 20; ++k) wt_law_step_f32(&ctl.law_cart, &ls, ctl.q, ctl.qd, &ref, 1e-3f, &lo);
-        hal_cm_ops.perf_ns(&hc, &b);
-        line(", law (Cartesian) ", (long)((b - a) / 20u), "\n");
+    /* machine-readable: one line per run */
+    semihost_write0("bench-ctl-json {\"run\": \"");
+    semihost_write0(d->key);
+    line("\", \"period_us\": ", (long)(d->period_s * 1e6f + 0.5f), "");
+    line(", \"ik_every\": ", d->ik_every, "");
+    line(", \"cycles\": ", n, "");
+    for (int s = 0; s < ST_N; ++s) {
+        semihost_write0(", \"");
+        semihost_write0(stage_name[s]);
+        line("\": {\"p50\": ", (long)p50[s], "");
+        line(", \"p99\": ", (long)p99[s], "");
+        line(", \"max\": ", (long)mx[s], "");
+        line(", \"mean\": ", (long)(sum[s] / (unsigned long long)n), "}");
     }
+    semihost_write0(", \"ik_iter_mean\": ");
+    semihost_write_float(it_calls ? (float)it_sum / (float)it_calls : 0.0f);
+    line(", \"ik_iter_max\": ", it_max, "");
+    semihost_write0(", \"err_max_mm\": ");
+    semihost_write_float(err_max * 1e3f);
+    semihost_write0("}\n");
     if (!(err_max < 1e-4f)) {
         semihost_write0("bench-ctl FAIL: tracking error estimate too large\n");
         ++fails;
@@ -158,29 +285,38 @@ static volatile float vsink;
 int main(void)
 {
     {
-        uint64_t a, b;
         hal_cm_init(&hc, &wt_robot_rtt, &ctl, 1e-3f);
         float x = 0.1f, acc = 0.0f;
-        hal_cm_ops.perf_ns(&hc, &a);
+        uint64_t a = perf();
         for (int k = 0; k < 100; ++k) { acc += sinf(x); x += 0.37f; }
-        hal_cm_ops.perf_ns(&hc, &b);
+        uint64_t b = perf();
         vsink = acc;
         line("  sinf: ", (long)((b - a) / 100u), " instructions per call\n");
-        float T[16], q[3] = { 0.1f, 0.4f, 0.6f };
-        hal_cm_ops.perf_ns(&hc, &a);
-        for (int k = 0; k < 100; ++k) { wt_fk_f32(&wt_robot_rtt, q, T); q[0] += 0.01f; }
-        hal_cm_ops.perf_ns(&hc, &b);
-        vsink = T[3];
-        line("  fk rtt: ", (long)((b - a) / 100u), "");
-        float J[18];
-        hal_cm_ops.perf_ns(&hc, &a);
-        for (int k = 0; k < 100; ++k) { wt_jacobian_f32(&wt_robot_rtt, q, J, T); q[0] += 0.01f; }
-        hal_cm_ops.perf_ns(&hc, &b);
-        vsink = J[3];
-        line(", jacobian rtt: ", (long)((b - a) / 100u), "\n");
+        const wt_robot *rs[2] = { &wt_robot_rtt, &wt_robot_ur5 };
+        const char *names[2] = { "rtt", "ur5" };
+        for (int i = 0; i < 2; ++i) {
+            float T[16], J[36], q[6] = { 0.1f, 0.4f, 0.6f, 0.2f, -0.3f, 0.5f };
+            a = perf();
+            for (int k = 0; k < 100; ++k) { wt_fk_f32(rs[i], q, T); q[0] += 0.01f; }
+            b = perf();
+            vsink = T[3];
+            semihost_write0("  ");
+            semihost_write0(names[i]);
+            line(": fk ", (long)((b - a) / 100u), "");
+            a = perf();
+            for (int k = 0; k < 100; ++k) { wt_jacobian_f32(rs[i], q, J, T); q[0] += 0.01f; }
+            b = perf();
+            vsink = J[3];
+            line(", jacobian ", (long)((b - a) / 100u), " instructions\n");
+        }
     }
-    run("rtt helix", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f);
-    run("ur5 saddle", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f);
+    static const run_def runs[] = {
+        { "rtt", "rtt helix, 1 kHz", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f, 1e-3f, 1, prof_on_rtt },
+        { "ur5", "ur5 saddle, 1 kHz", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f, 1e-3f, 1, prof_on_ur5 },
+        { "rtt_10khz", "rtt helix, 10 kHz, IK every 10th cycle", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f, 1e-4f, 10, prof_on_rtt_10khz },
+        { "ur5_10khz", "ur5 saddle, 10 kHz, IK every 10th cycle", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f, 1e-4f, 10, prof_on_ur5_10khz },
+    };
+    for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; ++i) run(&runs[i]);
     semihost_write0(fails ? "bench-ctl: FAILED\n" : "bench-ctl: ok\n");
     return fails ? 1 : 0;
 }
