@@ -56,6 +56,22 @@ wt_status wt_drive_cfg_from_motor(const wt_motor *m, float qd_band, wt_drive_cfg
 wt_status wt_drive_voltage_f32(const wt_drive_cfg cfg[], int n, const float tau[], const float qd[],
                                float u_V[], uint8_t saturated[]);
 
+/* The same law with each joint's constants folded once, for a control cycle:
+ *     u = A·(τ + k_v·q̇ + τ_c·s) + B·q̇,   A = R_a/(k·k_M), B = k·k_ω,
+ *     s = clamp(q̇·inv_band, −1, 1)  (q̇_band = 0: the sign),
+ * the same arithmetic as wt_drive_voltage_f32 (which folds per call), with
+ * the configuration checked once by wt_drive_prep_init (WT_E_ARG as above).
+ * wt_drive_voltage_prep_f32: errors WT_E_ARG (NULL, n out of range),
+ * WT_E_NONFINITE (as above). About 25 instructions per joint on the
+ * Cortex-M4F (the per-call form ≈ 120: checks and two divisions). */
+typedef struct {
+    float A, B, kv, coulomb, inv_band, supply_V;
+    uint8_t pure_sign;    /* q̇_band = 0 */
+} wt_drive_prep;
+wt_status wt_drive_prep_init(const wt_drive_cfg *c, wt_drive_prep *p);
+wt_status wt_drive_voltage_prep_f32(const wt_drive_prep p[], int n, const float tau[], const float qd[],
+                                    float u_V[], uint8_t saturated[]);
+
 /* ---------------------------------------------------------------- fixed point
  * wt_drive_voltage_q31 (firmware/wt_drive_q31.c): the same law, integer only
  * (Cortex-M3 without FPU), same argument list with Q types.

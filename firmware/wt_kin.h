@@ -81,6 +81,16 @@ void wt_kin_jacobian_from_frames_f32(const wt_kin_model_f32 *m, const float R[][
 void wt_kin_jacobian_from_frames_f64(const wt_kin_model_f64 *m, const double R[][9], const double o[][3],
                                      const double p[3], double J[]);
 
+/* J̇q̇ (6 rows, as wt_dyn_tcp's: the TCP's linear and the tool's angular
+ * acceleration at q̈ = 0, world axes) from the frames of wt_kin_frames, the
+ * TCP position p and the joint rates qd: the time derivative of each column
+ * of J from the frames' angular velocities and the origins' velocities,
+ * O(n), ≈ 35 multiplies per joint, no trigonometry. */
+void wt_kin_jdot_qdot_from_frames_f32(const wt_kin_model_f32 *m, const float R[][9], const float o[][3],
+                                      const float p[3], const float qd[], float jdqd[6]);
+void wt_kin_jdot_qdot_from_frames_f64(const wt_kin_model_f64 *m, const double R[][9], const double o[][3],
+                                      const double p[3], const double qd[], double jdqd[6]);
+
 /* One DH link transform A_i(q_i) (frame i-1 <- frame i). i is 0-based. */
 wt_status wt_dh_link_f32(const wt_robot *r, int i, float qi, float A[16]);
 wt_status wt_dh_link_f64(const wt_robot *r, int i, double qi, double A[16]);

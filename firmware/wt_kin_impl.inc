@@ -146,6 +146,68 @@ void WT_SFX(wt_kin_jacobian_from_frames)(const kmodel_t *m, const real R[][9], c
     }
 }
 
+static inline void WT_SFX(kcross)(const real a[3], const real b[3], real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+void WT_SFX(wt_kin_jdot_qdot_from_frames)(const kmodel_t *m, const real R[][9], const real o[][3], const real p[3],
+                                          const real qd[], real jdqd[6])
+{
+    /* ω_i, v_i: angular velocity of frame i and velocity of its origin
+     * (world); joint i turns/slides about z_i through o_i. ż_i = ω_i × z_i;
+     * revolute column (z × (p − o); z): its rate is
+     * (ż × (p − o) + z × (ṗ − v_i); ż); prismatic (z; 0): (ż; 0). */
+    const int n = m->n;
+    real w[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, v[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
+    real wi[WT_MAX_JOINTS][3], vi[WT_MAX_JOINTS][3];
+    for (int i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            wi[i][c] = w[c];
+            vi[i][c] = v[c];
+        }
+        const real z[3] = { R[i][2], R[i][5], R[i][8] };
+        if (!m->prismatic[i])
+            for (int c = 0; c < 3; ++c) w[c] += z[c] * qd[i];
+        else
+            for (int c = 0; c < 3; ++c) v[c] += z[c] * qd[i];
+        /* the next origin is fixed in link i: v += ω_{i+1} × (o_{i+1} − o_i) */
+        const real d[3] = { o[i + 1][0] - o[i][0], o[i + 1][1] - o[i][1], o[i + 1][2] - o[i][2] };
+        real t[3];
+        WT_SFX(kcross)(w, d, t);
+        for (int c = 0; c < 3; ++c) v[c] += t[c];
+    }
+    /* the TCP's velocity */
+    real pd[3], t[3];
+    {
+        const real d[3] = { p[0] - o[n][0], p[1] - o[n][1], p[2] - o[n][2] };
+        WT_SFX(kcross)(w, d, t);
+        for (int c = 0; c < 3; ++c) pd[c] = v[c] + t[c];
+    }
+    for (int c = 0; c < 6; ++c) jdqd[c] = WT_C(0.0);
+    for (int i = 0; i < n; ++i) {
+        const real z[3] = { R[i][2], R[i][5], R[i][8] };
+        real zd[3];
+        WT_SFX(kcross)(wi[i], z, zd);
+        const real q = qd[i];
+        if (!m->prismatic[i]) {
+            const real d[3] = { p[0] - o[i][0], p[1] - o[i][1], p[2] - o[i][2] };
+            const real e[3] = { pd[0] - vi[i][0], pd[1] - vi[i][1], pd[2] - vi[i][2] };
+            real a[3], b[3];
+            WT_SFX(kcross)(zd, d, a);
+            WT_SFX(kcross)(z, e, b);
+            for (int c = 0; c < 3; ++c) {
+                jdqd[c] += q * (a[c] + b[c]);
+                jdqd[3 + c] += q * zd[c];
+            }
+        } else {
+            for (int c = 0; c < 3; ++c) jdqd[c] += q * zd[c];
+        }
+    }
+}
+
 wt_status WT_SFX(wt_kin_jacobian)(const kmodel_t *m, const real q[], real J[], real T[16])
 {
     real R[WT_MAX_JOINTS + 1][9], o[WT_MAX_JOINTS + 1][3], Tt[16];

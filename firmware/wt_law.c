@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 
+#include "wt_kin.h"
 #include "wt_law.h"
 
 #define WT_LAW_MAGIC 0x57435431u /* "WCT1" */
@@ -112,12 +113,17 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
     const unsigned flags = WT_DYN_ROTOR | (p->model_ee ? WT_DYN_EE : 0u);
     wt_status st = wt_dyn_model_init_f32(&c->model, r, flags);
     if (st != WT_OK) return st;
+    if (wt_dyn_closed_init_f32(&c->closed, r, flags) != WT_OK) c->closed.kind = 0; /* not one of them: the RNEA */
     for (int i = 0; i < r->n; ++i) {
         st = wt_drive_cfg_from_motor(&r->j[i].motor, p->qd_band, &c->drive[i]);
         if (st != WT_OK) return st;
         c->drive_nc[i] = c->drive[i];
         c->drive_nc[i].coulomb = 0.0f;
         c->band_ref[i] = p->band_ref_frac * r->j[i].qd_max;
+        c->inv_band_ref[i] = 1.0f / c->band_ref[i];
+        if (wt_drive_prep_init(&c->drive[i], &c->dprep[i]) != WT_OK ||
+            wt_drive_prep_init(&c->drive_nc[i], &c->dprep_nc[i]) != WT_OK)
+            return WT_E_ARG;
     }
     c->p = *p;
     c->n = r->n;
@@ -175,15 +181,33 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     /* the configuration was validated by init; only the inputs are checked
      * here (q, q̇ by prepare, the reference below) */
     if (!ref_finite(c, ref)) return fault(s, o, WT_E_NONFINITE);
+    /* The state-dependent part: the RNEA's forward recursion (frames, ω,
+     * velocity products), or for the small robots the chain's frames (the
+     * closed forms need no recursion). */
+    const int closed = c->closed.kind != 0;
     wt_dyn_ws_f32 ws;
-    wt_status st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
+    float R[WT_MAX_JOINTS + 1][9], ow[WT_MAX_JOINTS + 1][3], T[16];
+    wt_status st;
+    if (closed) {
+        for (int i = 0; i < n; ++i)
+            if (!isfinite(qd[i])) return fault(s, o, WT_E_NONFINITE);
+        st = wt_kin_frames_f32(&c->model.kin, q, R, ow, T); /* (checks q) */
+    } else {
+        st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
+    }
     if (st != WT_OK) return fault(s, o, st);
     float qr[WT_MAX_JOINTS]; /* coulomb_ref: the reference joint rate */
     if (c->p.mode == WT_LAW_CARTESIAN) {
-        float T[16], J[6 * WT_MAX_JOINTS], jdqd[6], vt[6];
+        float J[6 * WT_MAX_JOINTS], jdqd[6], vt[6];
         const wt_cart_ref *cr = &ref->cart;
-        st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
-        if (st != WT_OK) return fault(s, o, st);
+        if (closed) {
+            const float p[3] = { T[3], T[7], T[11] };
+            wt_kin_jacobian_from_frames_f32(&c->model.kin, (const float(*)[9])R, (const float(*)[3])ow, p, J);
+            wt_kin_jdot_qdot_from_frames_f32(&c->model.kin, (const float(*)[9])R, (const float(*)[3])ow, p, qd, jdqd);
+        } else {
+            st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
+            if (st != WT_OK) return fault(s, o, st);
+        }
         const float v6[6] = { cr->v_m_s[0], cr->v_m_s[1], cr->v_m_s[2], cr->w_rad_s[0], cr->w_rad_s[1], cr->w_rad_s[2] };
         const float a6[6] = { cr->a_m_s2[0], cr->a_m_s2[1], cr->a_m_s2[2],
                               cr->wd_rad_s2[0], cr->wd_rad_s2[1], cr->wd_rad_s2[2] };
@@ -205,27 +229,38 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
         }
         o->info.sigma_min = o->info.damping = 0.0f;
     }
-    st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
-    if (st != WT_OK) return fault(s, o, st);
+    /* τ = M̂ q̈_cmd + ĉ + Ĝ: one RNEA pass, or the closed forms */
+    if (closed) {
+        float M[9], cv[3], G[3];
+        (void)wt_dyn_closed_eval_f32(&c->closed, q, qd, M, cv, G);
+        for (int i = 0; i < n; ++i) {
+            float t = cv[i] + G[i];
+            for (int j = 0; j < n; ++j) t += M[i * n + j] * o->qdd_cmd[j];
+            o->tau[i] = t;
+        }
+    } else {
+        st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
+        if (st != WT_OK) return fault(s, o, st);
+    }
     /* Back-EMF and friction at the joint rate predicted for the middle of the
      * period in which this voltage will act (wt_law.h, "delay"). */
     float qdp[WT_MAX_JOINTS];
     const float dly = c->p.delay_periods * dt_s, half = 0.5f * dt_s;
     for (int i = 0; i < n; ++i) qdp[i] = qd[i] + dly * s->qdd_prev[i] + half * o->qdd_cmd[i];
-    const wt_drive_cfg *drive = c->drive;
+    const wt_drive_prep *drive = c->dprep;
     float tau_v[WT_MAX_JOINTS];
     const float *tau_for_u = o->tau;
     if (c->p.coulomb_ref) {
         /* Coulomb feed-forward at the reference rate (wt_law.h) */
         for (int i = 0; i < n; ++i) {
-            float sg = qr[i] / c->band_ref[i];
+            float sg = qr[i] * c->inv_band_ref[i];
             sg = sg > 1.0f ? 1.0f : (sg < -1.0f ? -1.0f : sg);
             tau_v[i] = o->tau[i] + c->drive[i].coulomb * sg;
         }
-        drive = c->drive_nc;
+        drive = c->dprep_nc;
         tau_for_u = tau_v;
     }
-    st = wt_drive_voltage_f32(drive, n, tau_for_u, qdp, o->u_V, o->saturated);
+    st = wt_drive_voltage_prep_f32(drive, n, tau_for_u, qdp, o->u_V, o->saturated);
     for (int i = 0; i < n; ++i) s->qdd_prev[i] = o->qdd_cmd[i];
     if (st != WT_OK) return fault(s, o, st);
     for (int i = 0; i < n; ++i)

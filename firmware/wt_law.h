@@ -81,6 +81,7 @@
 #include <stdint.h>
 #include "wt_drive.h"
 #include "wt_dyn.h"
+#include "wt_dyn_closed.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -166,9 +167,15 @@ typedef struct {
     wt_law_params p;
     uint8_t n, task_dim, task_rows[6];
     wt_dyn_model_f32 model;                 /* the controller's model */
+    wt_dyn_closed_model_f32 closed;         /* the paper's small robots (rr, rtt, pp, recognised by
+                                               structure): closed-form M, c, G and the TCP from the
+                                               chain's frames instead of the RNEA; kind 0: the RNEA */
     wt_drive_cfg drive[WT_MAX_JOINTS];
     wt_drive_cfg drive_nc[WT_MAX_JOINTS];   /* the same without Coulomb (coulomb_ref) */
     float band_ref[WT_MAX_JOINTS];          /* coulomb_ref ramp per joint, rad/s | m/s */
+    float inv_band_ref[WT_MAX_JOINTS];      /* 1/band_ref */
+    wt_drive_prep dprep[WT_MAX_JOINTS];     /* drive[] folded once (wt_drive_prep_init) */
+    wt_drive_prep dprep_nc[WT_MAX_JOINTS];  /* drive_nc[] folded */
     uint32_t magic;                         /* set by init */
 } wt_law_cfg;
 

@@ -8,17 +8,25 @@
 
 typedef WT_REAL real;
 
+#ifndef WT_LA_CORE /* as in wt_linalg_impl.inc */
+#if defined(__GNUC__)
+#define WT_LA_CORE static inline __attribute__((always_inline))
+#else
+#define WT_LA_CORE static inline
+#endif
+#endif
+
 /* Cartesian law (wt_law.h, law 1). v_ref/a_ref are 6-vectors (linear,
  * angular). e, ed: the 6-row error and its rate (rows not computed are 0).
  * v2 (m entries, task-row order, may be NULL): a second right-hand side
  * solved with the same J_task and damping into x2 (the friction
  * feed-forward's q̇* = J_task⁺ ẋ*), sharing the factorisation. */
-static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, int n, int m,
-                                         const uint8_t rows[], const real T[16], const real J[],
-                                         const real jdqd[6], const real qd[], const real p_ref[3],
-                                         const real R_ref[9], const real v_ref[6], const real a_ref[6],
-                                         const real v2[], real x2[], real qdd[], real e[6], real ed[6],
-                                         real *sigma, real *damp)
+WT_LA_CORE wt_status WT_SFX(ctrl_track_cart_core)(real l1, real l2, real sd, real dmax, int n, int m,
+                                                  const uint8_t rows[], const real T[16], const real J[],
+                                                  const real jdqd[6], const real qd[], const real p_ref[3],
+                                                  const real R_ref[9], const real v_ref[6], const real a_ref[6],
+                                                  const real v2[], real x2[], real qdd[], real e[6], real ed[6],
+                                                  real *sigma, real *damp)
 {
     int orient = 0, need[6] = { 0, 0, 0, 0, 0, 0 };
     for (int k = 0; k < m; ++k) {
@@ -59,46 +67,66 @@ static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, i
         b[k] = a_ref[r] + kd * ed[r] + kp * e[r] - jdqd[r];
         for (int j = 0; j < n; ++j) Jt[k * n + j] = J[r * n + j];
     }
-    /* Damping is needed only where σ_min(J_task) < σ_damp. One Cholesky
-     * factorisation of G − σ_damp²·I (G the smaller Gram matrix, formed
-     * once) decides that: it succeeds exactly when every eigenvalue of G
-     * exceeds σ_damp², i.e. in the common, well-conditioned case — then no
-     * Jacobi sweeps (≈ 4 300 multiplies for 6 axes) are spent. Otherwise
-     * σ_min is computed. */
+    /* Damping is needed only where σ_min(J_task) < σ_damp, i.e. where the
+     * smallest eigenvalue of G (the smaller Gram matrix, formed once) is
+     * below σ_damp². G's Cholesky factor L is needed for the undamped solve
+     * anyway; it also bounds that eigenvalue from below for free:
+     * λ_min ≥ 1/trace(G⁻¹) = 1/‖L⁻¹‖_F² (L⁻¹ is n³/6 multiply-adds). In the
+     * common, well-conditioned case that settles it; otherwise one Cholesky
+     * factorisation of G − σ_damp²·I decides exactly, and only where that
+     * fails (near a singularity) σ_min is computed (Jacobi sweeps, ≈ 4 300
+     * multiplies for 6 axes) to set the damping. The solves use the normal
+     * equations (JᵀJ + λ²I) q̈ = Jᵀ b, or q̈ = Jᵀ (JJᵀ + λ²I)⁻¹ b when J_task
+     * is wide; both right-hand sides share the factorisation. */
     const int kk = m < n ? m : n;
-    real G[WT_LA_MAX * WT_LA_MAX], A[WT_LA_MAX * WT_LA_MAX];
+    real G[WT_LA_MAX * WT_LA_MAX], A[WT_LA_MAX * WT_LA_MAX], L[WT_LA_MAX * WT_LA_MAX];
     WT_SFX(wt_gram)(Jt, m, n, G);
-    for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
-    for (int i = 0; i < kk; ++i) A[i * kk + i] -= sd * sd;
-    real s = sd, L[WT_LA_MAX * WT_LA_MAX];
-    if (WT_SFX(wt_chol_factor)(A, kk, L) != WT_OK) s = WT_SFX(wt_sigma_min)(Jt, m, n);
-    real lam = WT_C(0.0);
-    if (s < sd) {
-        const real x = s / sd;
-        lam = dmax * WT_SQRT(WT_C(1.0) - x * x);
-    }
-    wt_status st = WT_E_SINGULAR;
-    if (!(lam > WT_C(0.0)) && m == n) {
-        /* square and well-conditioned: LU of J_task itself (not of the
-         * normal equations: the condition number is not squared) */
-        uint8_t piv[WT_LA_MAX];
-        for (int i = 0; i < m * n; ++i) A[i] = Jt[i];
-        st = WT_SFX(wt_lu_factor)(A, n, piv, WT_C(0.0));
-        if (st == WT_OK) {
-            WT_SFX(wt_lu_subst)(A, n, piv, b, qdd);
-            if (v2) WT_SFX(wt_lu_subst)(A, n, piv, v2, x2);
+    real s = sd, lam = WT_C(0.0);
+    wt_status st = WT_SFX(wt_chol_factor)(G, kk, L);
+    int undamped = 0;
+    if (st == WT_OK) {
+        /* ‖L⁻¹‖_F²: column by column of the inverse of the lower triangle
+         * (L stores 1/L_jj on its diagonal) */
+        real tr = WT_C(0.0);
+        for (int j = 0; j < kk; ++j) {
+            real y[WT_LA_MAX];
+            for (int i = 0; i < j; ++i) y[i] = WT_C(0.0);
+            y[j] = L[j * kk + j];
+            tr += y[j] * y[j];
+            for (int i = j + 1; i < kk; ++i) {
+                real t = WT_C(0.0);
+                for (int c = j; c < i; ++c) t -= L[i * kk + c] * y[c];
+                y[i] = t * L[i * kk + i];
+                tr += y[i] * y[i];
+            }
+        }
+        undamped = tr * sd * sd <= WT_C(1.0);
+        if (!undamped) {
+            for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
+            for (int i = 0; i < kk; ++i) A[i * kk + i] -= sd * sd;
+            real Ls[WT_LA_MAX * WT_LA_MAX];
+            undamped = WT_SFX(wt_chol_factor)(A, kk, Ls) == WT_OK;
         }
     }
-    for (int attempt = 0; st != WT_OK && attempt < 2; ++attempt) {
-        if (attempt == 1) {
-            if (!(lam < dmax)) break;
-            lam = dmax;
+    if (!undamped) {
+        s = WT_SFX(wt_sigma_min)(Jt, m, n);
+        if (s < sd) {
+            const real x = s / sd;
+            lam = dmax * WT_SQRT(WT_C(1.0) - x * x);
         }
-        /* (JᵀJ + λ²I) q̈ = Jᵀ b, or q̈ = Jᵀ (JJᵀ + λ²I)⁻¹ b (non-square or damped) */
-        for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
-        for (int i = 0; i < kk; ++i) A[i * kk + i] += lam * lam;
-        st = WT_SFX(wt_chol_factor)(A, kk, L);
-        if (st != WT_OK) continue;
+        st = WT_E_SINGULAR;
+    }
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        if (st != WT_OK) {
+            if (attempt == 1) {
+                if (!(lam < dmax)) break;
+                lam = dmax;
+            }
+            for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
+            for (int i = 0; i < kk; ++i) A[i * kk + i] += lam * lam;
+            st = WT_SFX(wt_chol_factor)(A, kk, L);
+            if (st != WT_OK) continue;
+        }
         for (int h = 0; h < (v2 ? 2 : 1); ++h) {
             const real *rhs = h ? v2 : b;
             real *x = h ? x2 : qdd, y[WT_LA_MAX];
@@ -119,10 +147,33 @@ static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, i
                 }
             }
         }
+        break;
     }
     *sigma = s;
     *damp = lam;
     return st;
+}
+
+/* The core instantiated for the task shapes of the presets (square 6, 3, 2;
+ * least squares 3×2; and 5×6, a pose with a free spin), where the compiler
+ * unrolls its small loops, and once with run-time sizes for the rest. */
+static wt_status WT_SFX(ctrl_track_cart)(real l1, real l2, real sd, real dmax, int n, int m,
+                                         const uint8_t rows[], const real T[16], const real J[],
+                                         const real jdqd[6], const real qd[], const real p_ref[3],
+                                         const real R_ref[9], const real v_ref[6], const real a_ref[6],
+                                         const real v2[], real x2[], real qdd[], real e[6], real ed[6],
+                                         real *sigma, real *damp)
+{
+#define WT_TRACK_AT(M_, N_)                                                                                      \
+    WT_SFX(ctrl_track_cart_core)(l1, l2, sd, dmax, N_, M_, rows, T, J, jdqd, qd, p_ref, R_ref, v_ref, a_ref, v2, x2, \
+                                 qdd, e, ed, sigma, damp)
+    if (m == 6 && n == 6) return WT_TRACK_AT(6, 6);
+    if (m == 3 && n == 3) return WT_TRACK_AT(3, 3);
+    if (m == 2 && n == 2) return WT_TRACK_AT(2, 2);
+    if (m == 3 && n == 2) return WT_TRACK_AT(3, 2);
+    if (m == 5 && n == 6) return WT_TRACK_AT(5, 6);
+    return WT_TRACK_AT(m, n);
+#undef WT_TRACK_AT
 }
 
 /* Joint-space law. */

@@ -6,6 +6,28 @@
 
 typedef WT_REAL real;
 
+/* The factorisations below are written once as always-inline cores taking
+ * the size, and instantiated for the sizes the control cycle uses (2, 3, 6):
+ * with a constant size the compiler unrolls the small loops completely
+ * (about 3× fewer instructions on the Cortex-M4F than the loop with a
+ * run-time bound); other sizes run the same core with the bound at run time. */
+#ifndef WT_LA_CORE
+#if defined(__GNUC__)
+#define WT_LA_CORE static inline __attribute__((always_inline))
+#else
+#define WT_LA_CORE static inline
+#endif
+#define WT_LA_BY_SIZE(n, call2, call3, call6, callx) \
+    do {                                            \
+        switch (n) {                                \
+        case 2: call2; break;                       \
+        case 3: call3; break;                       \
+        case 6: call6; break;                       \
+        default: callx; break;                      \
+        }                                           \
+    } while (0)
+#endif
+
 void WT_SFX(wt_tf_mul)(const real A[16], const real B[16], real C[16])
 {
     for (int r = 0; r < 4; ++r)
@@ -119,7 +141,7 @@ real WT_SFX(wt_norm3)(const real a[3])
     return WT_SQRT(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
 }
 
-wt_status WT_SFX(wt_lu_factor)(real *M, int n, uint8_t piv[], real rel_tol)
+WT_LA_CORE wt_status WT_SFX(lu_factor_core)(real *M, int n, uint8_t piv[], real rel_tol)
 {
     real amax = WT_C(0.0);
     for (int i = 0; i < n * n; ++i)
@@ -151,7 +173,7 @@ wt_status WT_SFX(wt_lu_factor)(real *M, int n, uint8_t piv[], real rel_tol)
     return WT_OK;
 }
 
-void WT_SFX(wt_lu_subst)(const real *M, int n, const uint8_t piv[], const real *b, real *x)
+WT_LA_CORE void WT_SFX(lu_subst_core)(const real *M, int n, const uint8_t piv[], const real *b, real *x)
 {
     real y[WT_LA_MAX];
     for (int i = 0; i < n; ++i) y[i] = b[i];
@@ -166,6 +188,99 @@ void WT_SFX(wt_lu_subst)(const real *M, int n, const uint8_t piv[], const real *
         real s = y[i];
         for (int j = i + 1; j < n; ++j) s -= M[i * n + j] * x[j];
         x[i] = s / M[i * n + i];
+    }
+}
+
+WT_LA_CORE wt_status WT_SFX(chol_factor_core)(const real *A, int n, real *L)
+{
+    real dmax = WT_C(0.0);
+    for (int i = 0; i < n; ++i)
+        if (WT_FABS(A[i * n + i]) > dmax) dmax = WT_FABS(A[i * n + i]);
+    const real tiny = WT_C(64.0) * WT_EPS * dmax;
+    for (int j = 0; j < n; ++j) {
+        real s = A[j * n + j];
+        for (int k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
+        if (!(s > tiny)) return WT_E_SINGULAR;
+        const real dinv = WT_C(1.0) / WT_SQRT(s);
+        L[j * n + j] = dinv;
+        for (int i = j + 1; i < n; ++i) {
+            real t = A[i * n + j];
+            for (int k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
+            L[i * n + j] = t * dinv;
+        }
+    }
+    return WT_OK;
+}
+
+WT_LA_CORE void WT_SFX(chol_subst_core)(const real *L, int n, const real *b, real *x)
+{
+    real y[WT_LA_MAX];
+    for (int i = 0; i < n; ++i) {
+        real s = b[i];
+        for (int k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
+        y[i] = s * L[i * n + i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+        real s = y[i];
+        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * x[k];
+        x[i] = s * L[i * n + i];
+    }
+}
+
+WT_LA_CORE void WT_SFX(gram_core)(const real *J, int m, int n, real *G)
+{
+    if (n <= m) {
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j <= i; ++j) {
+                real s = WT_C(0.0);
+                for (int k = 0; k < m; ++k) s += J[k * n + i] * J[k * n + j];
+                G[i * n + j] = G[j * n + i] = s;
+            }
+    } else {
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j <= i; ++j) {
+                real s = WT_C(0.0);
+                for (int k = 0; k < n; ++k) s += J[i * n + k] * J[j * n + k];
+                G[i * m + j] = G[j * m + i] = s;
+            }
+    }
+}
+
+wt_status WT_SFX(wt_lu_factor)(real *M, int n, uint8_t piv[], real rel_tol)
+{
+    wt_status st;
+    WT_LA_BY_SIZE(n, st = WT_SFX(lu_factor_core)(M, 2, piv, rel_tol), st = WT_SFX(lu_factor_core)(M, 3, piv, rel_tol),
+                  st = WT_SFX(lu_factor_core)(M, 6, piv, rel_tol), st = WT_SFX(lu_factor_core)(M, n, piv, rel_tol));
+    return st;
+}
+
+void WT_SFX(wt_lu_subst)(const real *M, int n, const uint8_t piv[], const real *b, real *x)
+{
+    WT_LA_BY_SIZE(n, WT_SFX(lu_subst_core)(M, 2, piv, b, x), WT_SFX(lu_subst_core)(M, 3, piv, b, x),
+                  WT_SFX(lu_subst_core)(M, 6, piv, b, x), WT_SFX(lu_subst_core)(M, n, piv, b, x));
+}
+
+wt_status WT_SFX(wt_chol_factor)(const real *A, int n, real *L)
+{
+    wt_status st;
+    WT_LA_BY_SIZE(n, st = WT_SFX(chol_factor_core)(A, 2, L), st = WT_SFX(chol_factor_core)(A, 3, L),
+                  st = WT_SFX(chol_factor_core)(A, 6, L), st = WT_SFX(chol_factor_core)(A, n, L));
+    return st;
+}
+
+void WT_SFX(wt_chol_subst)(const real *L, int n, const real *b, real *x)
+{
+    WT_LA_BY_SIZE(n, WT_SFX(chol_subst_core)(L, 2, b, x), WT_SFX(chol_subst_core)(L, 3, b, x),
+                  WT_SFX(chol_subst_core)(L, 6, b, x), WT_SFX(chol_subst_core)(L, n, b, x));
+}
+
+void WT_SFX(wt_gram)(const real *J, int m, int n, real *G)
+{
+    if (m == n) {
+        WT_LA_BY_SIZE(n, WT_SFX(gram_core)(J, 2, 2, G), WT_SFX(gram_core)(J, 3, 3, G), WT_SFX(gram_core)(J, 6, 6, G),
+                      WT_SFX(gram_core)(J, n, n, G));
+    } else {
+        WT_SFX(gram_core)(J, m, n, G);
     }
 }
 
@@ -188,42 +303,6 @@ wt_status WT_SFX(wt_lu_solve)(const real *A, int n, const real *b, real *x, real
     return WT_OK;
 }
 
-wt_status WT_SFX(wt_chol_factor)(const real *A, int n, real *L)
-{
-    real dmax = WT_C(0.0);
-    for (int i = 0; i < n; ++i)
-        if (WT_FABS(A[i * n + i]) > dmax) dmax = WT_FABS(A[i * n + i]);
-    const real tiny = WT_C(64.0) * WT_EPS * dmax;
-    for (int j = 0; j < n; ++j) {
-        real s = A[j * n + j];
-        for (int k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
-        if (!(s > tiny)) return WT_E_SINGULAR;
-        const real dinv = WT_C(1.0) / WT_SQRT(s);
-        L[j * n + j] = dinv;
-        for (int i = j + 1; i < n; ++i) {
-            real t = A[i * n + j];
-            for (int k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
-            L[i * n + j] = t * dinv;
-        }
-    }
-    return WT_OK;
-}
-
-void WT_SFX(wt_chol_subst)(const real *L, int n, const real *b, real *x)
-{
-    real y[WT_LA_MAX];
-    for (int i = 0; i < n; ++i) {
-        real s = b[i];
-        for (int k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
-        y[i] = s * L[i * n + i];
-    }
-    for (int i = n - 1; i >= 0; --i) {
-        real s = y[i];
-        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * x[k];
-        x[i] = s * L[i * n + i];
-    }
-}
-
 wt_status WT_SFX(wt_chol_solve)(const real *A, int n, const real *b, real *x)
 {
     if (!A || !b || !x || n < 1 || n > WT_LA_MAX) return WT_E_ARG;
@@ -237,25 +316,6 @@ wt_status WT_SFX(wt_chol_solve)(const real *A, int n, const real *b, real *x)
     if (st != WT_OK) return st;
     WT_SFX(wt_chol_subst)(L, n, b, x);
     return WT_OK;
-}
-
-void WT_SFX(wt_gram)(const real *J, int m, int n, real *G)
-{
-    if (n <= m) {
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j <= i; ++j) {
-                real s = WT_C(0.0);
-                for (int k = 0; k < m; ++k) s += J[k * n + i] * J[k * n + j];
-                G[i * n + j] = G[j * n + i] = s;
-            }
-    } else {
-        for (int i = 0; i < m; ++i)
-            for (int j = 0; j <= i; ++j) {
-                real s = WT_C(0.0);
-                for (int k = 0; k < n; ++k) s += J[i * n + k] * J[j * n + k];
-                G[i * m + j] = G[j * m + i] = s;
-            }
-    }
 }
 
 wt_status WT_SFX(wt_dls_solve)(const real *J, int m, int n, const real *e, real lambda, real *dq)

@@ -2,6 +2,7 @@
  * wt_torch_f64.c). Not a header. */
 #include <stddef.h>
 
+#include "wt_linalg.h" /* wt_sincos */
 #include "wt_torch.h"
 
 typedef WT_REAL real;
@@ -19,12 +20,6 @@ wt_status WT_SFX(wt_torch_check)(const TCFG *c)
     return WT_OK;
 }
 
-static void m3mul(const real A[9], const real B[9], real C[9])
-{
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) C[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
-}
-
 wt_status WT_SFX(wt_torch_target_at)(const WT_SFX(wt_seam_point) *pt, const TCFG *c, real sd, real sdd,
                                      const WT_SFX(wt_weave_offset) *wv, TTGT *o)
 {
@@ -38,17 +33,19 @@ wt_status WT_SFX(wt_torch_target_at)(const WT_SFX(wt_seam_point) *pt, const TCFG
     const real wd = bis ? pt->dcorner * sd / 2 : ZERO;
     const real wdd = bis ? (pt->ddcorner * sd * sd + pt->dcorner * sdd) / 2 : ZERO;
     const real sg = pt->side < ZERO ? -ONE : ONE;
-    /* E⁻¹ = Rx(−σw)·Ry(−γ)·Rx(π) */
-    const real th = -sg * w, ga = -c->travel_rad;
-    const real cx = WT_COS(th), sx = WT_SIN(th), cy = WT_COS(ga), sy = WT_SIN(ga);
-    const real Rx[9] = { ONE, ZERO, ZERO, ZERO, cx, -sx, ZERO, sx, cx };
-    const real Ry[9] = { cy, ZERO, sy, ZERO, ONE, ZERO, -sy, ZERO, cy };
-    const real Rpi[9] = { ONE, ZERO, ZERO, ZERO, -ONE, ZERO, ZERO, ZERO, -ONE };
-    real M1[9], Ei[9], RW[9], Rt[9];
-    m3mul(Rx, Ry, M1);
-    m3mul(M1, Rpi, Ei);
-    for (int i = 0; i < 3; ++i) { RW[3 * i] = pt->t[i]; RW[3 * i + 1] = pt->us[i]; RW[3 * i + 2] = pt->ns[i]; }
-    m3mul(RW, Ei, Rt);
+    /* E⁻¹ = Rx(θ)·Ry(γ)·Rx(π), θ = −σw, γ = −travel, in closed form:
+     * Rx(θ)Ry(γ) = [cγ 0 sγ; sθsγ cθ −sθcγ; −cθsγ sθ cθcγ], and Rx(π)
+     * negates its last two columns */
+    real sx, cx, sy, cy;
+    WT_SINCOS(-sg * w, &sx, &cx);
+    WT_SINCOS(-c->travel_rad, &sy, &cy);
+    const real Ei[9] = { cy, ZERO, -sy, sx * sy, -cx, sx * cy, -cx * sy, -sx, -cx * cy };
+    /* Rt = [t us ns]·E⁻¹ */
+    real Rt[9];
+    for (int r = 0; r < 3; ++r) {
+        const real a = pt->t[r], b = pt->us[r], d = pt->ns[r];
+        for (int k = 0; k < 3; ++k) Rt[3 * r + k] = a * Ei[k] + b * Ei[3 + k] + d * Ei[6 + k];
+    }
     real p[3];
     st = WT_SFX(wt_weave_apply)(pt, sd, sdd, wv, p, o->v, o->a);
     if (st != WT_OK) return st;

@@ -199,6 +199,14 @@ wt_status WT_SFX(wt_weave_apply)(const WT_SFX(wt_seam_point) *pt, real sd, real 
 {
     if (!pt || !p || !v || !a) return WT_E_ARG;
     if (!WT_ISFINITE(sd) || !WT_ISFINITE(sdd)) return WT_E_NONFINITE;
+    if (!off) { /* no weave: the seam point's own motion (the terms below with c = 0) */
+        for (int i = 0; i < 3; ++i) {
+            p[i] = pt->p_m[i];
+            v[i] = sd * pt->t[i];
+            a[i] = sdd * pt->t[i] + sd * sd * pt->d2p[i];
+        }
+        return WT_OK;
+    }
     real Rc[3], Rcd[3], Rcdd[3], w[3], wd[3];
     for (int i = 0; i < 3; ++i) {
         if (off) {

@@ -201,6 +201,15 @@ static void test_tcp_kinematics(void **state)
             double a2[6];
             assert_int_equal(wt_dyn_jdot_qdot_f64(&m, q, qd, a2), WT_OK);
             assert_true(wt_max_abs_diff(a, a2, 6) < 1e-15);
+            /* the kinematic form (wt_kin.h: from the frames alone) */
+            wt_kin_model_f64 km;
+            double R[7][9], o[7][3], Tf[16], a3[6];
+            assert_int_equal(wt_kin_model_init_f64(&km, r), WT_OK);
+            assert_int_equal(wt_kin_frames_f64(&km, q, R, o, Tf), WT_OK);
+            const double pt[3] = { Tf[3], Tf[7], Tf[11] };
+            wt_kin_jdot_qdot_from_frames_f64(&km, (const double(*)[9])R, (const double(*)[3])o, pt, qd, a3);
+            if (wt_max_abs_diff(a, a3, 6) > 1e-12)
+                fail_msg("%s: J'q' from the frames off the RNEA's by %g", d.name, wt_max_abs_diff(a, a3, 6));
         }
     }
 }
@@ -272,6 +281,57 @@ static void closed_case(const char *name, const wt_robot *r, closed_fn fn, wt_rn
                 wt_max_abs_diff(G, Gr, n) > 1e-9)
                 fail_msg("%s flags %u: closed form differs: M %g c %g G %g", name, flag_sets[fs],
                          wt_max_abs_diff(M, Mr, n * n), wt_max_abs_diff(c, cr, n), wt_max_abs_diff(G, Gr, n));
+        }
+    }
+}
+
+/* The prepared form (init once, eval per call) is the same arithmetic as
+ * the per-call functions, recognises each small preset's kind by structure
+ * and refuses the others; its float instance matches the double one. */
+static void test_closed_prepared(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 2718);
+    const char *names[5] = { "rr_planar", "rtt", "pp_gantry", "rp_helix", "ur5" };
+    const int kinds[5] = { WT_DYN_CLOSED_RR, WT_DYN_CLOSED_RTT, WT_DYN_CLOSED_PP, 0, 0 };
+    for (int k = 0; k < 5; ++k) {
+        wt_robot_desc d;
+        wt_test_preset(names[k], &d);
+        const wt_robot *r = &d.robot;
+        wt_dyn_closed_model_f64 m64;
+        wt_dyn_closed_model_f32 m32;
+        const wt_status st = wt_dyn_closed_init_f64(&m64, r, WT_DYN_TRUE);
+        if (!kinds[k]) {
+            assert_int_equal(st, WT_E_ARG);
+            assert_int_equal(wt_dyn_closed_init_f32(&m32, r, WT_DYN_TRUE), WT_E_ARG);
+            assert_int_equal(wt_dyn_closed_eval_f32(&m32, (const float[6]){ 0 }, NULL, NULL, NULL, NULL), WT_E_ARG);
+            continue;
+        }
+        assert_int_equal(st, WT_OK);
+        assert_int_equal(m64.kind, kinds[k]);
+        assert_int_equal(wt_dyn_closed_init_f32(&m32, r, WT_DYN_TRUE), WT_OK);
+        wt_dyn_model_f64 dm;
+        assert_int_equal(wt_dyn_model_init_f64(&dm, r, WT_DYN_TRUE), WT_OK);
+        const int n = r->n;
+        for (int s = 0; s < 50; ++s) {
+            double q[6], qd[6], qdd[6], M[9], c[3], G[3], tau[6], t2[6];
+            float qf[6], qdf[6], Mf[9], cf[3], Gf[3];
+            random_q(&g, r, q, qd, qdd);
+            for (int i = 0; i < n; ++i) { qf[i] = (float)q[i]; qdf[i] = (float)qd[i]; q[i] = qf[i]; qd[i] = qdf[i]; }
+            assert_int_equal(wt_dyn_closed_eval_f64(&m64, q, qd, M, c, G), WT_OK);
+            assert_int_equal(wt_dyn_closed_eval_f32(&m32, qf, qdf, Mf, cf, Gf), WT_OK);
+            for (int i = 0; i < n; ++i) {
+                tau[i] = c[i] + G[i];
+                for (int j = 0; j < n; ++j) tau[i] += M[i * n + j] * qdd[j];
+            }
+            wt_dyn_rnea_f64(&dm, q, qd, qdd, t2);
+            const double sc = 1 + max_abs(t2, n);
+            if (wt_max_abs_diff(tau, t2, n) > 1e-9 * sc) fail_msg("%s: prepared closed form off the RNEA", names[k]);
+            for (int i = 0; i < n * n; ++i)
+                if (fabs(Mf[i] - M[i]) > 1e-5 * (1 + fabs(M[i]))) fail_msg("%s: f32 M off f64", names[k]);
+            for (int i = 0; i < n; ++i)
+                if (fabs(cf[i] - c[i]) > 1e-5 * sc || fabs(Gf[i] - G[i]) > 1e-5 * sc) fail_msg("%s: f32 c/G off f64", names[k]);
         }
     }
 }
@@ -391,6 +451,7 @@ int main(void)
         cmocka_unit_test(test_tcp_kinematics),
         cmocka_unit_test(test_flags),
         cmocka_unit_test(test_closed_forms),
+        cmocka_unit_test(test_closed_prepared),
         cmocka_unit_test(test_closed_f32_and_structure),
         cmocka_unit_test(test_bad_input),
     };

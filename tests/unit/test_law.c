@@ -461,6 +461,71 @@ static void ee_case(const char *name, const ref_t *rf, const double qguess[], do
     }
 }
 
+/* The small robots' closed-form path (rr, rtt, pp: closed-form M, c, G and
+ * the TCP from the chain's frames) gives the RNEA path's step: the same
+ * config with the closed form switched off, random states and references,
+ * both modes, coulomb_ref on and off; rp_helix and ur5 have no closed form. */
+static void test_closed_path_equals_rnea(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 606);
+    const char *names[5] = { "rtt", "rr_planar", "pp_gantry", "rp_helix", "ur5" };
+    for (int k = 0; k < 5; ++k) {
+        wt_robot_desc d;
+        wt_test_preset(names[k], &d);
+        const wt_robot *r = &d.robot;
+        const int n = r->n;
+        for (int mode = 0; mode < 2; ++mode)
+            for (int cref = 0; cref < 2; ++cref) {
+                wt_law_params p;
+                wt_law_params_default(&p);
+                p.mode = mode ? WT_LAW_JOINT : WT_LAW_CARTESIAN;
+                p.coulomb_ref = (uint8_t)cref;
+                static wt_law_cfg a, b;
+                assert_int_equal(wt_law_cfg_init(&a, r, &p), WT_OK);
+                assert_int_equal(a.closed.kind != 0, k < 3);
+                b = a;
+                b.closed.kind = 0; /* the RNEA */
+                for (int t = 0; t < 30; ++t) {
+                    float q[6], qd[6], T[16];
+                    for (int i = 0; i < n; ++i) {
+                        double lo = r->j[i].q_min, hi = r->j[i].q_max;
+                        const double mid = 0.5 * (lo + hi), half = 0.4 * (hi - lo);
+                        q[i] = (float)wt_rng_uniform(&g, mid - half, mid + half);
+                        qd[i] = (float)wt_rng_uniform(&g, -0.3, 0.3) * r->j[i].qd_max;
+                    }
+                    wt_fk_f32(r, q, T);
+                    wt_law_ref ref;
+                    memset(&ref, 0, sizeof ref);
+                    for (int c = 0; c < 3; ++c) {
+                        ref.cart.p_m[c] = T[4 * c + 3] + (float)wt_rng_uniform(&g, -1e-3, 1e-3);
+                        ref.cart.v_m_s[c] = (float)wt_rng_uniform(&g, -0.02, 0.02);
+                        ref.cart.a_m_s2[c] = (float)wt_rng_uniform(&g, -0.1, 0.1);
+                        for (int l = 0; l < 3; ++l) ref.cart.R[3 * c + l] = T[4 * c + l];
+                    }
+                    for (int i = 0; i < n; ++i) {
+                        ref.q[i] = q[i] + (float)wt_rng_uniform(&g, -1e-3, 1e-3);
+                        ref.qd[i] = (float)wt_rng_uniform(&g, -0.1, 0.1);
+                        ref.qdd[i] = (float)wt_rng_uniform(&g, -1, 1);
+                    }
+                    wt_law_state sa, sb;
+                    wt_law_state_init(&sa);
+                    wt_law_state_init(&sb);
+                    wt_law_out oa, ob;
+                    assert_int_equal(wt_law_step_f32(&a, &sa, q, qd, &ref, 1e-3f, &oa), WT_OK);
+                    assert_int_equal(wt_law_step_f32(&b, &sb, q, qd, &ref, 1e-3f, &ob), WT_OK);
+                    for (int i = 0; i < n; ++i) {
+                        const double tt = fabs((double)oa.tau[i] - ob.tau[i]), tu = fabs((double)oa.u_V[i] - ob.u_V[i]);
+                        if (tt > 1e-4 * (1 + fabs(ob.tau[i])) || tu > 1e-3 || oa.saturated[i] != ob.saturated[i])
+                            fail_msg("%s mode %d cref %d: joint %d tau %g vs %g, u %g vs %g", names[k], mode, cref, i,
+                                     (double)oa.tau[i], (double)ob.tau[i], (double)oa.u_V[i], (double)ob.u_V[i]);
+                    }
+                }
+            }
+    }
+}
+
 static void test_ee_mass_matters(void **state)
 {
     (void)state;
@@ -598,6 +663,7 @@ int main(void)
         cmocka_unit_test(test_cartesian_decay_ur5),
         cmocka_unit_test(test_cartesian_least_squares),
         cmocka_unit_test(test_joint_decay),
+        cmocka_unit_test(test_closed_path_equals_rnea),
         cmocka_unit_test(test_ee_mass_matters),
         cmocka_unit_test(test_saturation_reported),
         cmocka_unit_test(test_bad_input_and_singularity),
