@@ -42,6 +42,7 @@ void wt_ik_default_config(wt_ik_config *cfg)
     cfg->dls.newton = 0;
     cfg->dls.bound = NULL;
     cfg->dls.kin.n = 0;
+    cfg->dls.ikx_kind = 0;
 }
 
 wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
@@ -49,8 +50,14 @@ wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
     if (!cfg || !r) return WT_E_ARG;
     cfg->dls.bound = NULL;
     cfg->dls.kin.n = 0;
+    cfg->dls.ikx_kind = 0;
     const wt_status st = wt_kin_model_init_f32(&cfg->dls.kin, r);
     if (st != WT_OK) return st;
+    /* a closed-form class, recognised from the structure (the builders fit
+     * and verify the model); none is an answer too */
+    if (wt_ikx_rtt_cfg_init(r, &cfg->dls.ikx.rtt) == WT_OK) cfg->dls.ikx_kind = 1;
+    else if (wt_ikx_rr_cfg_init(r, &cfg->dls.ikx.rr) == WT_OK) cfg->dls.ikx_kind = 2;
+    else if (wt_ikx_pp_cfg_init(r, &cfg->dls.ikx.pp) == WT_OK) cfg->dls.ikx_kind = 3;
     cfg->dls.bound = r;
     return WT_OK;
 }
@@ -690,38 +697,126 @@ static void restart_seed(const wt_robot *r, int k, float q[NJ])
  * best point; the tried step counted); so does one that lowers |e|² by less
  * than 4× (kept: progress too slow for Newton's region). Returns WT_OK, WT_E_MAXITER (the
  * cycle's cap) or NEWTON_HANDOVER. */
-static int newton(lm_ctx *cx, float q[NJ], lm_eval *ev)
+static int newton(lm_ctx *cx, float q[NJ], lm_eval *ev_out)
 {
     const wt_robot *r = cx->r;
     const wt_ik_dls_config *cfg = cx->cfg;
     const int n = r->n, m = r->task_dim;
     float R[2][NJ + 1][9], o[2][NJ + 1][3];
-    int cur = 0;
-    if (lm_eval_fk(cx, q, ev, R[cur], o[cur]) != WT_OK) return NEWTON_HANDOVER;
-    if (lm_converged(ev, cfg)) return WT_OK;
+    lm_eval evs[2];
+    int cur = 0, out = WT_E_MAXITER;
+    if (lm_eval_fk(cx, q, &evs[0], R[0], o[0]) != WT_OK) return NEWTON_HANDOVER;
+    if (lm_converged(&evs[0], cfg)) {
+        out = WT_OK;
+        goto done;
+    }
     while (cx->iters < cfg->max_iter) {
+        lm_eval *ev = &evs[cur], *trial = &evs[1 - cur];
         lm_eval_jac(cx, ev, (const float(*)[9])R[cur], (const float(*)[3])o[cur]);
         ++cx->iters;
+        /* J d = e: LU in place when square (J is not needed afterwards), else
+         * least squares / minimum norm (J and e are finite: FK of a finite q) */
         float d[6];
-        const wt_status st = m == n ? wt_lu_solve_f32(ev->J, n, ev->e, d, 0.0f) : wt_dls_solve_f32(ev->J, m, n, ev->e, 0.0f, d);
-        if (st != WT_OK) return NEWTON_HANDOVER;
+        if (m == n) {
+            uint8_t piv[NJ];
+            if (wt_lu_factor_f32(ev->J, n, piv, 0.0f) != WT_OK) { out = NEWTON_HANDOVER; break; }
+            wt_lu_subst_f32(ev->J, n, piv, ev->e, d);
+        } else if (wt_dls_solve_f32(ev->J, m, n, ev->e, 0.0f, d) != WT_OK) {
+            out = NEWTON_HANDOVER;
+            break;
+        }
         float qn[NJ] = { 0.0f };
+        int ok = 1;
         for (int j = 0; j < n; ++j) {
             const float cap = NEWTON_STEP_FRAC * (r->j[j].type == WT_JOINT_REVOLUTE ? cfg->max_step_rad : cfg->max_step_m);
             qn[j] = q[j] + d[j];
-            if (!(fabsf(d[j]) <= cap) || qn[j] < cx->lo[j] || qn[j] > cx->hi[j]) return NEWTON_HANDOVER;
+            if (!(fabsf(d[j]) <= cap) || qn[j] < cx->lo[j] || qn[j] > cx->hi[j]) ok = 0;
         }
-        lm_eval trial;
-        if (lm_eval_fk(cx, qn, &trial, R[1 - cur], o[1 - cur]) != WT_OK || !(trial.c < ev->c)) return NEWTON_HANDOVER;
-        const int slow = !(trial.c <= 0.25f * ev->c); /* near a solution Newton's error drops quadratically */
+        if (!ok || lm_eval_fk(cx, qn, trial, R[1 - cur], o[1 - cur]) != WT_OK || !(trial->c < ev->c)) {
+            out = NEWTON_HANDOVER;
+            break;
+        }
+        const int slow = !(trial->c <= 0.25f * ev->c); /* near a solution Newton's error drops quadratically */
         cur = 1 - cur;
         for (int j = 0; j < n; ++j) q[j] = qn[j];
-        *ev = trial;
         write_trace(cx->trace, cx->trace_cap, &cx->trace_len, q, n);
-        if (lm_converged(ev, cfg)) return WT_OK;
-        if (slow) return NEWTON_HANDOVER; /* far from one, or near a singularity: LM from this better point */
+        if (lm_converged(trial, cfg)) { out = WT_OK; break; }
+        if (slow) { out = NEWTON_HANDOVER; break; } /* far from one, or near a singularity: LM from this better point */
     }
-    return WT_E_MAXITER;
+done:
+    *ev_out = evs[cur];
+    return out;
+}
+
+/* The closed-form Newton of the bound robot's class (wt_ikx.h) from q, with
+ * the solve's tolerance and cap (the class's fitted model is the robot's
+ * chain to float rounding; its step is clamped to NEWTON_STEP_FRAC of
+ * max_step). Returns WT_OK / WT_E_MAXITER with q the solution / last
+ * iterate and *ev its error (position rows; the classes have no
+ * orientation row), or NEWTON_HANDOVER (q unchanged). */
+static int newton_closed(lm_ctx *cx, float q[NJ], lm_eval *ev)
+{
+    const wt_robot *r = cx->r;
+    const wt_ik_dls_config *cfg = cx->cfg;
+    const float *Tt = cx->Tt;
+    float qk[3] = { q[0], q[1], r->n > 2 ? q[2] : 0.0f }, p[3] = { 0.0f, 0.0f, 0.0f };
+    int it = 0;
+    wt_status st;
+    const int left = cfg->max_iter - cx->iters;
+    if (left < 1 || left > WT_IKX_MAX_ITER) return NEWTON_HANDOVER;
+    if (cfg->ikx_kind == 1) {
+        wt_ikx_rtt_cfg c = cfg->ikx.rtt;
+        c.tol_m = cfg->tol_pos_m;
+        c.max_iter = left;
+        c.max_step_rad = NEWTON_STEP_FRAC * cfg->max_step_rad;
+        const float t[3] = { Tt[3], Tt[7], Tt[11] };
+        st = wt_ikx_rtt_f32(&c, t, qk, &it);
+        if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_rtt_fk_f32(&c, qk, p);
+    } else {
+        const uint8_t *rows = cfg->ikx_kind == 2 ? cfg->ikx.rr.rows : cfg->ikx.pp.rows;
+        const float t[2] = { Tt[4 * rows[0] + 3], Tt[4 * rows[1] + 3] };
+        float f[2] = { 0.0f, 0.0f };
+        if (cfg->ikx_kind == 2) {
+            wt_ikx_rr_cfg c = cfg->ikx.rr;
+            c.tol_m = cfg->tol_pos_m;
+            c.max_iter = left;
+            c.max_step_rad = NEWTON_STEP_FRAC * cfg->max_step_rad;
+            st = wt_ikx_rr_f32(&c, t, qk, &it);
+            if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_rr_fk_f32(&c, qk, f);
+        } else {
+            wt_ikx_pp_cfg c = cfg->ikx.pp;
+            c.tol_m = cfg->tol_pos_m;
+            c.max_iter = left;
+            st = wt_ikx_pp_f32(&c, t, qk, &it);
+            if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_pp_fk_f32(&c, qk, f);
+        }
+        /* the task rows measured; the third position row is not tracked */
+        p[0] = Tt[3];
+        p[1] = Tt[7];
+        p[2] = Tt[11];
+        p[rows[0]] = f[0];
+        p[rows[1]] = f[1];
+    }
+    if (st != WT_OK && st != WT_E_MAXITER) return NEWTON_HANDOVER; /* limit, singular, unreachable: LM decides */
+    for (int j = 0; j < r->n; ++j)
+        if (qk[j] < cx->lo[j] || qk[j] > cx->hi[j]) return NEWTON_HANDOVER;
+    cx->iters += it;
+    for (int j = 0; j < r->n; ++j) q[j] = qk[j];
+    if (it > 0) write_trace(cx->trace, cx->trace_cap, &cx->trace_len, q, r->n);
+    float sp = 0.0f;
+    ev->c = 0.0f;
+    for (int k = 0; k < r->task_dim; ++k) {
+        const int row = r->task_rows[k];
+        ev->e[k] = Tt[4 * row + 3] - p[row];
+        sp += ev->e[k] * ev->e[k];
+    }
+    ev->c = sp;
+    ev->ep = sqrtf(sp);
+    ev->er = 0.0f;
+    ev->p[0] = p[0];
+    ev->p[1] = p[1];
+    ev->p[2] = p[2];
+    return st;
 }
 
 static wt_status dls_check(const wt_ik_dls_config *cfg)
@@ -762,7 +857,10 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
         cx.hi[j] = cfg->respect_limits ? r->j[j].q_max : FLT_MAX;
     }
     float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f };
-    lm_eval best_ev = { .c = FLT_MAX }, ev;
+    lm_eval best_ev, ev;
+    best_ev.c = FLT_MAX; /* (written by the first attempt) */
+    best_ev.ep = best_ev.er = FLT_MAX;
+    best_ev.p[0] = best_ev.p[1] = best_ev.p[2] = 0.0f;
     wt_status best_st = WT_E_MAXITER;
     for (int j = 0; j < n; ++j) q[j] = clamp_f(q0[j], cx.lo[j], cx.hi[j]); /* project into the limits */
     int k = 0, bounces_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, first = 1;
@@ -770,7 +868,10 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
      * making progress undamped) LM starts 1000× lighter */
     float mu_rel = cfg->lambda0;
     if (cfg->newton) {
-        const int it0 = cx.iters, ns = newton(&cx, q, &ev);
+        const int it0 = cx.iters;
+        int ns = NEWTON_HANDOVER;
+        if (cfg->ikx_kind && cx.kin == &cfg->kin) ns = newton_closed(&cx, q, &ev);
+        if (ns == NEWTON_HANDOVER) ns = newton(&cx, q, &ev);
         if (ns != NEWTON_HANDOVER) {
             best_st = (wt_status)ns;
             best_ev = ev;

@@ -79,6 +79,23 @@
  *   >= 99.9 % from the mid-limit seed with the defaults (~20 iterations),
  *   88 % from the mid-limit seed without restarts.
  *
+ * Tracking (newton = 1, wt_ik_tracking_config)
+ *   A warm start from the path predictor is already within a few µm at
+ *   1 kHz. The solve then first evaluates the FK at the seed only (WT_OK with
+ *   0 iterations, no Jacobian, when it is within tolerance), then takes plain
+ *   Newton steps: the task Jacobian from the same frames, one square solve
+ *   (LU; least squares or minimum norm when the task has fewer or more rows
+ *   than joints, e.g. a 5-row pose with a free spin), no damping. For a robot
+ *   bound with wt_ik_config_bind that is one of wt_ikx.h's closed-form
+ *   classes (rtt, rr, pp) the Newton step is that class's closed-form one
+ *   instead (a few multiplies and one sin/cos pair per iteration). The first
+ *   step that meets a singular Jacobian, would move a joint more than 0.1
+ *   of max_step, would leave the limits, or lowers |e|² by less than 4× hands
+ *   over to the Levenberg–Marquardt solver below (from the best point; the
+ *   steps tried count). Measured on the Cortex-M4F (make bench, the
+ *   controller's cycle): ur5 ≈ 2 600 instructions for a converged seed,
+ *   ≈ 6 000 with one step; rtt ≈ 700 / 900.
+ *
  * 3. Along a path (§4.1, corrected eq. 19)
  *   q⁽⁰⁾(t_l) = q(t_{l−1}) + (q(t_{l−1}) − q(t_{l−2}))·(t_l − t_{l−1})/(t_{l−1} − t_{l−2}).
  *   wt_ik_path holds the last two solved points; the times enter only as the
@@ -122,6 +139,7 @@
 #define WT_IK_H
 
 #include <stdint.h>
+#include "wt_ikx.h"
 #include "wt_kin.h"
 #include "wt_robot.h"
 
@@ -158,6 +176,12 @@ typedef struct {
     int newton;          /* 1: plain Newton steps first (a warm start; see "Tracking" above), 0: LM only */
     const wt_robot *bound;  /* wt_ik_config_bind: the robot kin was built for (NULL: none) */
     wt_kin_model_f32 kin;   /* its precomputed chain; used only when solving for that robot */
+    uint8_t ikx_kind;       /* the bound robot's closed-form class (wt_ikx.h): 0 none, 1 rtt, 2 rr, 3 pp */
+    union {
+        wt_ikx_rtt_cfg rtt;
+        wt_ikx_rr_cfg rr;
+        wt_ikx_pp_cfg pp;
+    } ikx;                  /* its fitted model (newton: the closed-form Newton step, see "Tracking") */
 } wt_ik_dls_config;
 
 typedef struct {

@@ -152,6 +152,13 @@ wt_status wt_ikx_rtt_cfg_init(const wt_robot *r, wt_ikx_rtt_cfg *cfg);
 wt_status wt_ikx_rr_cfg_init(const wt_robot *r, wt_ikx_rr_cfg *cfg);
 wt_status wt_ikx_pp_cfg_init(const wt_robot *r, wt_ikx_pp_cfg *cfg);
 
+/* The fitted models themselves (float): the TCP position (rtt, world) or
+ * the two task rows (rr, pp) at q. O(1): one or two sin/cos pairs
+ * (wt_sincos_f32), a few multiplies. */
+void wt_ikx_rtt_fk_f32(const wt_ikx_rtt_cfg *cfg, const float q[3], float p[3]);
+void wt_ikx_rr_fk_f32(const wt_ikx_rr_cfg *cfg, const float q[2], float f[2]);
+void wt_ikx_pp_fk_f32(const wt_ikx_pp_cfg *cfg, const float q[2], float f[2]);
+
 /* ---------------------------------------------------------------- q31 cfgs */
 
 typedef struct {

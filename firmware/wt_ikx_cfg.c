@@ -2,6 +2,7 @@
  * canonical model to the chain's forward kinematics, verify it, and convert
  * to fixed point. Init time, float (soft-float on the M3). */
 #include "wt_ikx.h"
+#include "wt_linalg.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -68,10 +69,12 @@ static wt_status common_checks(const wt_robot *r, int n, wt_joint_type t0, wt_jo
 
 /* ---------------------------------------------------------------- rtt */
 
-static void rtt_model(const wt_ikx_rtt_cfg *c, const float q[3], float p[3])
+void wt_ikx_rtt_fk_f32(const wt_ikx_rtt_cfg *c, const float q[3], float p[3])
 {
     const float rho = q[2] + c->rho0_m;
-    const float l[3] = { -rho * sinf(q[0]), rho * cosf(q[0]), q[1] };
+    float s, co;
+    wt_sincos_f32(q[0], &s, &co);
+    const float l[3] = { -rho * s, rho * co, q[1] };
     for (int i = 0; i < 3; ++i)
         p[i] = c->o_m[i] + c->R[3 * i] * l[0] + c->R[3 * i + 1] * l[1] + c->R[3 * i + 2] * l[2];
 }
@@ -119,7 +122,7 @@ wt_status wt_ikx_rtt_cfg_init(const wt_robot *r, wt_ikx_rtt_cfg *c)
         float q[3], p[3], m[3];
         for (int j = 0; j < 3; ++j) q[j] = sample_q(r, k, j);
         if ((st = fk3(r, q, p)) != WT_OK) return st;
-        rtt_model(c, q, m);
+        wt_ikx_rtt_fk_f32(c, q, m);
         const float ext = fabsf(p[0]) + fabsf(p[1]) + fabsf(p[2]);
         for (int i = 0; i < 3; ++i)
             if (!(fabsf(p[i] - m[i]) <= fit_tol(ext))) return WT_E_ARG;
@@ -129,12 +132,20 @@ wt_status wt_ikx_rtt_cfg_init(const wt_robot *r, wt_ikx_rtt_cfg *c)
 
 /* ---------------------------------------------------------------- rr */
 
-static void rr_model(const wt_ikx_rr_cfg *c, const float q[2], float f[2])
+void wt_ikx_rr_fk_f32(const wt_ikx_rr_cfg *c, const float q[2], float f[2])
 {
-    const float th = q[0] + q[1] + c->a2_rad;
-    const float l[2] = { c->l1_m * cosf(q[0]) + c->l2_m * cosf(th), c->l1_m * sinf(q[0]) + c->l2_m * sinf(th) };
+    float s1, c1, s12, c12;
+    wt_sincos_f32(q[0], &s1, &c1);
+    wt_sincos_f32(q[0] + q[1] + c->a2_rad, &s12, &c12);
+    const float l[2] = { c->l1_m * c1 + c->l2_m * c12, c->l1_m * s1 + c->l2_m * s12 };
     f[0] = c->o_m[0] + c->M[0] * l[0] + c->M[1] * l[1];
     f[1] = c->o_m[1] + c->M[2] * l[0] + c->M[3] * l[1];
+}
+
+void wt_ikx_pp_fk_f32(const wt_ikx_pp_cfg *c, const float q[2], float f[2])
+{
+    f[0] = c->o_m[0] + c->A[0] * q[0] + c->A[1] * q[1];
+    f[1] = c->o_m[1] + c->A[2] * q[0] + c->A[3] * q[1];
 }
 
 static wt_status task_rows2(const wt_robot *r, uint8_t rows[2])
@@ -190,7 +201,7 @@ wt_status wt_ikx_rr_cfg_init(const wt_robot *r, wt_ikx_rr_cfg *c)
         const float q[2] = { sample_q(r, k, 0), sample_q(r, k, 1) };
         float f[2], m[2];
         if ((st = fk2(r, c->rows, q[0], q[1], f)) != WT_OK) return st;
-        rr_model(c, q, m);
+        wt_ikx_rr_fk_f32(c, q, m);
         const float ext = fabsf(f[0]) + fabsf(f[1]);
         if (!(fabsf(f[0] - m[0]) <= fit_tol(ext)) || !(fabsf(f[1] - m[1]) <= fit_tol(ext))) return WT_E_ARG;
     }

@@ -4,6 +4,8 @@
 
 #include <math.h>
 
+#include "wt_linalg.h" /* wt_sincos_f32: no libm in the per-cycle path */
+
 #define PI_F 3.14159265358979f
 #define TWO_PI_F 6.28318530717959f
 /* Inputs beyond this (m) are rejected: keeps every square far from FLT_MAX. */
@@ -11,8 +13,9 @@
 
 static float wrap_pi(float a)
 {
-    a = remainderf(a, TWO_PI_F); /* [−π, π] */
+    if (!(a >= -3.0f * PI_F && a < 3.0f * PI_F)) a = remainderf(a, TWO_PI_F); /* far: the library, [−π, π] */
     if (a >= PI_F) a -= TWO_PI_F;
+    else if (a < -PI_F) a += TWO_PI_F;
     return a;
 }
 
@@ -54,13 +57,15 @@ wt_status wt_ikx_rtt_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q
     float dlo, dhi;
     if (rlo >= 0.0f) { dlo = rlo; dhi = rhi; }
     else if (rhi <= 0.0f) { dlo = -rhi; dhi = -rlo; }
-    else { dlo = 0.0f; dhi = fmaxf(-rlo, rhi); }
+    else { dlo = 0.0f; dhi = -rlo > rhi ? -rlo : rhi; }
     const float r2 = L[0] * L[0] + L[1] * L[1];
     if (L[2] < c->q_min[1] || L[2] > c->q_max[1] || r2 < dlo * dlo || r2 > dhi * dhi) return WT_E_UNREACHABLE;
     float q1 = wrap_pi(q[0]), q2 = q[1], q3 = q[2];
     const float tol2 = c->tol_m * c->tol_m;
     for (int it = 0; it <= c->max_iter; ++it) {
-        const float s = sinf(q1), co = cosf(q1), rho = q3 + c->rho0_m;
+        float s, co;
+        wt_sincos_f32(q1, &s, &co);
+        const float rho = q3 + c->rho0_m;
         const float ex = L[0] + rho * s, ey = L[1] - rho * co, ez = L[2] - q2;
         q[0] = q1;
         q[1] = q2;
@@ -99,8 +104,9 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2
     float q1 = wrap_pi(q[0]), q2 = wrap_pi(q[1]);
     const float tol2 = c->tol_m * c->tol_m;
     for (int it = 0; it <= c->max_iter; ++it) {
-        const float s1 = sinf(q1), c1 = cosf(q1);
-        const float th = q1 + q2 + c->a2_rad, s12 = sinf(th), c12 = cosf(th);
+        float s1, c1, s12, c12;
+        wt_sincos_f32(q1, &s1, &c1);
+        wt_sincos_f32(q1 + q2 + c->a2_rad, &s12, &c12);
         const float ex = X - (c->l1_m * c1 + c->l2_m * c12), ey = Y - (c->l1_m * s1 + c->l2_m * s12);
         q[0] = q1;
         q[1] = q2;
@@ -116,7 +122,7 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2
         const float u12 = c12 * ex + s12 * ey, u1 = c1 * ex + s1 * ey;
         float dq1 = u12 / (c->l1_m * sn);
         float dq2 = -u1 / (c->l2_m * sn) - dq1;
-        const float big = fmaxf(fabsf(dq1), fabsf(dq2));
+        const float big = fabsf(dq1) > fabsf(dq2) ? fabsf(dq1) : fabsf(dq2);
         if (big > c->max_step_rad) { /* shortened, direction kept */
             const float f = c->max_step_rad / big;
             dq1 *= f;

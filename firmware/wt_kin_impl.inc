@@ -6,6 +6,7 @@ typedef WT_REAL real;
 typedef WT_SFX(wt_kin_model) kmodel_t;
 
 #include "wt_kin_step.inc"
+#include "wt_template.h"
 
 #define WT_KIN_MAGIC 0x4B494E31u /* "KIN1" */
 
@@ -70,11 +71,11 @@ wt_status WT_SFX(wt_kin_model_init)(kmodel_t *m, const wt_robot *r)
 }
 
 /* Frames 0..n (rotation, origin), q checked by the caller. */
-static void WT_SFX(frames)(const kmodel_t *m, const real q[], real R[][9], real o[][3])
+WT_LA_CORE void WT_SFX(frames_core)(const kmodel_t *m, int n, const real q[], real R[][9], real o[][3])
 {
     for (int k = 0; k < 9; ++k) R[0][k] = m->Rb[k];
     for (int k = 0; k < 3; ++k) o[0][k] = m->pb[k];
-    for (int i = 0; i < m->n; ++i) {
+    for (int i = 0; i < n; ++i) {
         real th = m->th0[i], d = m->d0[i];
         if (m->prismatic[i]) d += q[i]; else th += q[i];
         real st = WT_C(0.0), ct = WT_C(1.0);
@@ -84,6 +85,12 @@ static void WT_SFX(frames)(const kmodel_t *m, const real q[], real R[][9], real 
         }
         WT_SFX(kin_step)(R[i], o[i], ct, st, m->twist[i], m->ca[i], m->sa[i], m->a[i], d, R[i + 1], o[i + 1]);
     }
+}
+
+static void WT_SFX(frames)(const kmodel_t *m, const real q[], real R[][9], real o[][3])
+{
+    WT_LA_BY_SIZE(m->n, WT_SFX(frames_core)(m, 2, q, R, o), WT_SFX(frames_core)(m, 3, q, R, o),
+                  WT_SFX(frames_core)(m, 6, q, R, o), WT_SFX(frames_core)(m, m->n, q, R, o));
 }
 
 /* The TCP pose from the flange frame. */
@@ -123,10 +130,9 @@ wt_status WT_SFX(wt_kin_fk)(const kmodel_t *m, const real q[], real T[16])
     return st;
 }
 
-void WT_SFX(wt_kin_jacobian_from_frames)(const kmodel_t *m, const real R[][9], const real o[][3], const real p[3],
-                                         real J[])
+WT_LA_CORE void WT_SFX(jac_core)(const kmodel_t *m, int n, const real R[][9], const real o[][3], const real p[3],
+                                  real J[])
 {
-    const int n = m->n;
     for (int j = 0; j < n; ++j) {
         const real z0 = R[j][2], z1 = R[j][5], z2 = R[j][8];
         if (!m->prismatic[j]) {
@@ -146,6 +152,13 @@ void WT_SFX(wt_kin_jacobian_from_frames)(const kmodel_t *m, const real R[][9], c
     }
 }
 
+void WT_SFX(wt_kin_jacobian_from_frames)(const kmodel_t *m, const real R[][9], const real o[][3], const real p[3],
+                                         real J[])
+{
+    WT_LA_BY_SIZE(m->n, WT_SFX(jac_core)(m, 2, R, o, p, J), WT_SFX(jac_core)(m, 3, R, o, p, J),
+                  WT_SFX(jac_core)(m, 6, R, o, p, J), WT_SFX(jac_core)(m, m->n, R, o, p, J));
+}
+
 static inline void WT_SFX(kcross)(const real a[3], const real b[3], real c[3])
 {
     c[0] = a[1] * b[2] - a[2] * b[1];
@@ -153,14 +166,13 @@ static inline void WT_SFX(kcross)(const real a[3], const real b[3], real c[3])
     c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-void WT_SFX(wt_kin_jdot_qdot_from_frames)(const kmodel_t *m, const real R[][9], const real o[][3], const real p[3],
-                                          const real qd[], real jdqd[6])
+WT_LA_CORE void WT_SFX(jdot_core)(const kmodel_t *m, int n, const real R[][9], const real o[][3], const real p[3],
+                                   const real qd[], real jdqd[6])
 {
     /* ω_i, v_i: angular velocity of frame i and velocity of its origin
      * (world); joint i turns/slides about z_i through o_i. ż_i = ω_i × z_i;
      * revolute column (z × (p − o); z): its rate is
      * (ż × (p − o) + z × (ṗ − v_i); ż); prismatic (z; 0): (ż; 0). */
-    const int n = m->n;
     real w[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, v[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
     real wi[WT_MAX_JOINTS][3], vi[WT_MAX_JOINTS][3];
     for (int i = 0; i < n; ++i) {
@@ -206,6 +218,13 @@ void WT_SFX(wt_kin_jdot_qdot_from_frames)(const kmodel_t *m, const real R[][9], 
             for (int c = 0; c < 3; ++c) jdqd[c] += q * zd[c];
         }
     }
+}
+
+void WT_SFX(wt_kin_jdot_qdot_from_frames)(const kmodel_t *m, const real R[][9], const real o[][3], const real p[3],
+                                          const real qd[], real jdqd[6])
+{
+    WT_LA_BY_SIZE(m->n, WT_SFX(jdot_core)(m, 2, R, o, p, qd, jdqd), WT_SFX(jdot_core)(m, 3, R, o, p, qd, jdqd),
+                  WT_SFX(jdot_core)(m, 6, R, o, p, qd, jdqd), WT_SFX(jdot_core)(m, m->n, R, o, p, qd, jdqd));
 }
 
 wt_status WT_SFX(wt_kin_jacobian)(const kmodel_t *m, const real q[], real J[], real T[16])

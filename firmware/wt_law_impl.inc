@@ -8,13 +8,7 @@
 
 typedef WT_REAL real;
 
-#ifndef WT_LA_CORE /* as in wt_linalg_impl.inc */
-#if defined(__GNUC__)
-#define WT_LA_CORE static inline __attribute__((always_inline))
-#else
-#define WT_LA_CORE static inline
-#endif
-#endif
+#include "wt_template.h" /* WT_LA_CORE */
 
 /* Cartesian law (wt_law.h, law 1). v_ref/a_ref are 6-vectors (linear,
  * angular). e, ed: the 6-row error and its rate (rows not computed are 0).

@@ -6,27 +6,7 @@
 
 typedef WT_REAL real;
 
-/* The factorisations below are written once as always-inline cores taking
- * the size, and instantiated for the sizes the control cycle uses (2, 3, 6):
- * with a constant size the compiler unrolls the small loops completely
- * (about 3× fewer instructions on the Cortex-M4F than the loop with a
- * run-time bound); other sizes run the same core with the bound at run time. */
-#ifndef WT_LA_CORE
-#if defined(__GNUC__)
-#define WT_LA_CORE static inline __attribute__((always_inline))
-#else
-#define WT_LA_CORE static inline
-#endif
-#define WT_LA_BY_SIZE(n, call2, call3, call6, callx) \
-    do {                                            \
-        switch (n) {                                \
-        case 2: call2; break;                       \
-        case 3: call3; break;                       \
-        case 6: call6; break;                       \
-        default: callx; break;                      \
-        }                                           \
-    } while (0)
-#endif
+#include "wt_template.h" /* WT_LA_CORE, WT_LA_BY_SIZE */
 
 void WT_SFX(wt_tf_mul)(const real A[16], const real B[16], real C[16])
 {
@@ -87,7 +67,20 @@ void WT_SFX(wt_rotvec_from_tf)(const real T[16], real r[3])
     if (c > WT_C(1.0)) c = WT_C(1.0);
     if (c < WT_C(-1.0)) c = WT_C(-1.0);
     const real vx = R21 - R12, vy = R02 - R20, vz = R10 - R01; /* 2 sin θ · axis */
-    const real s2 = WT_SQRT(vx * vx + vy * vy + vz * vz);     /* 2 sin θ */
+    const real v2 = vx * vx + vy * vy + vz * vz;              /* 4 sin² θ */
+    /* Small angles (the tracking errors, every cycle): θ/(2 sin θ) =
+     * asin(x)/(2x), x = sin θ, from its series — no atan2. Its first
+     * omitted term, (35/1152) x⁸, is below the precision's epsilon for
+     * x² < 0.01 (float) / 2e-4 (double). */
+    const real x2max = WT_EPS > WT_C(1e-10) ? WT_C(1e-2) : WT_C(2e-4);
+    if (c > WT_C(0.0) && v2 < WT_C(4.0) * x2max) {
+        const real x2 = WT_C(0.25) * v2;
+        const real k = WT_C(0.5) * (WT_C(1.0) + x2 * (WT_C(1.0) / WT_C(6.0) +
+                                               x2 * (WT_C(3.0) / WT_C(40.0) + x2 * (WT_C(5.0) / WT_C(112.0)))));
+        r[0] = k * vx; r[1] = k * vy; r[2] = k * vz;
+        return;
+    }
+    const real s2 = WT_SQRT(v2); /* 2 sin θ */
     const real th = WT_ATAN2(s2, WT_C(2.0) * c);
     if (th < WT_C(1e-3)) {
         /* θ/(2 sin θ) ≈ 1/2 + θ²/12 */

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "wt_linalg.h" /* wt_sincos */
 #include "wt_seam.h"
 
 typedef WT_REAL real;
@@ -513,7 +514,8 @@ static void arc_jet(const SEAM *sm, real s, jet *J)
 {
     jet_clear(J);
     const real R = sm->a_R, sg = sm->a_sgn, th = sm->a_th0 + sg * s / R;
-    const real c = WT_COS(th), sn = WT_SIN(th);
+    real c, sn;
+    WT_SINCOS(th, &sn, &c);
     real rad[3], tan_[3];
     for (int i = 0; i < 3; ++i) {
         rad[i] = c * sm->a_e0[i] + sn * sm->a_e1[i];
@@ -534,7 +536,9 @@ static void helix_jet(const SEAM *sm, real s, jet *J)
     jet_clear(J);
     const WT_SFX(wt_seam_helix_def) *hd = &sm->def.u.helix;
     const real R = hd->radius_m, c = sm->h_c, h = sm->h_h, w = sm->h_w;
-    const real ph = hd->start_rad + s / w, cp = WT_COS(ph), sp = WT_SIN(ph);
+    const real ph = hd->start_rad + s / w;
+    real cp, sp;
+    WT_SINCOS(ph, &sp, &cp);
     const real w2 = w * w, w3 = w2 * w, w4 = w2 * w2;
     v_set(J->p, R * cp - hd->l_m[0], c * ph - hd->l_m[1], h * R * sp - hd->l_m[2]);
     v_set(J->d1, -R * sp / w, c / w, h * R * cp / w);
@@ -1460,8 +1464,7 @@ wt_status WT_SFX(wt_seam_eval)(const SEAM *sm, real s, SPT *out)
     default:
         return WT_E_ARG;
     }
-    assemble(sm, &J, s, ONE, 0, 0, &tmp);
-    *out = tmp;
+    assemble(sm, &J, s, ONE, 0, 0, out); /* cannot fail: straight into out */
     return WT_OK;
 }
 

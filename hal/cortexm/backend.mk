@@ -26,7 +26,7 @@ CM_M4F_OBJS := $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m4f/hal/%.o,$(CM_SRC))
 # their fixed-size loops, ~15 % fewer instructions per control cycle, make
 # bench), the rest -O2. FP contraction (VFMA) is on for the M4F.
 M4F_O3_SRC := wt_linalg_f32 wt_kin_f32 wt_dyn_f32 wt_dyn_closed_f32 wt_law wt_ik wt_drive wt_seam_f32 wt_torch_f32 \
-              wt_travel_f32 wt_weave_f32 wt_obs
+              wt_travel_f32 wt_weave_f32 wt_obs wt_ctl wt_p2
 $(patsubst %,$(BUILD)/arm/m4f/obj/%.o,$(M4F_O3_SRC)): M4F_OPT := -O3
 $(BUILD)/arm/m4f/obj/%.o: firmware/%.c
 	@mkdir -p $(@D)
@@ -201,7 +201,7 @@ $(QEMU_PROF_SO): tests/bench/qemu_prof.c
 	@mkdir -p $(@D)
 	$(CC) -std=c11 -O2 -Wall -Wextra -Werror -shared -fPIC -fvisibility=hidden -o $@ $<
 
-CTL_PROF_RUNS := prof_on_rtt:prof_on_ur5:prof_on_rtt_10khz:prof_on_ur5_10khz
+CTL_PROF_RUNS := prof_on_rtt:prof_on_ur5:prof_on_rtt_10khz:prof_on_ur5_10khz:prof_on_rtt_setpoint:prof_on_rtt_ik:prof_on_rtt_law:prof_on_ur5_setpoint:prof_on_ur5_ik:prof_on_ur5_law
 $(BUILD)/arm/m4f/bench-ctl.log: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf $(QEMU_PROF_SO)
 	@echo "== the control cycle on the Cortex-M4F (QEMU mps2-an386, -icount shift=0: instructions)"
 	$(ARM_PREFIX)nm -S -n $< > $(BUILD)/arm/m4f/bench-ctl.nm

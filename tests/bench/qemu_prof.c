@@ -53,7 +53,7 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
                                                                int argc, char **argv);
 /* ---------------------------------------------------------------------- */
 
-#define MAX_SEC 8
+#define MAX_SEC 16
 
 typedef struct {
     uint64_t addr, end;

@@ -177,6 +177,24 @@ static void test_rotvec(void **state)
                 fail_msg("angle %g: rotation round trip off by %g", angles[a], wt_max_abs_diff(T, T2, 16));
             assert_true(wt_norm3_f64(r2) <= M_PI + 1e-12);
         }
+    /* f32 (the series for small angles, atan2 beyond) against f64 of the
+     * same float matrix: within the float rounding of the matrix entries */
+    const double small[] = { 1e-7, 1e-5, 1e-3, 0.02, 0.0999, 0.1001, 0.15, 0.3 };
+    for (size_t a = 0; a < sizeof small / sizeof small[0]; ++a)
+        for (int k = 0; k < 50; ++k) {
+            double ax[3] = { wt_rng_uniform(&g, -1, 1), wt_rng_uniform(&g, -1, 1), wt_rng_uniform(&g, -1, 1) };
+            const double nn = wt_norm3_f64(ax);
+            double r[3], p[3] = { 0, 0, 0 }, T[16], Td[16], rd[3];
+            for (int i = 0; i < 3; ++i) r[i] = ax[i] / nn * small[a];
+            wt_tf_from_pose_f64(p, r, T);
+            float Tf[16], rf[3];
+            for (int i = 0; i < 16; ++i) { Tf[i] = (float)T[i]; Td[i] = Tf[i]; }
+            wt_rotvec_from_tf_f32(Tf, rf);
+            wt_rotvec_from_tf_f64(Td, rd);
+            for (int i = 0; i < 3; ++i)
+                if (fabs(rf[i] - rd[i]) > 2e-7 * (1 + small[a]))
+                    fail_msg("angle %g: f32 rotation vector off f64 by %g", small[a], fabs(rf[i] - rd[i]));
+        }
 }
 
 /* wt_sincos_f32 against double sin/cos: <= 1.2e-7 absolute on [-8192, 8192]

@@ -59,6 +59,13 @@ PROF_MARK(prof_on_ur5)
 PROF_MARK(prof_on_rtt_10khz)
 PROF_MARK(prof_on_ur5_10khz)
 PROF_MARK(prof_off)
+/* the stages of the 1 kHz runs, in the replay */
+PROF_MARK(prof_on_rtt_setpoint)
+PROF_MARK(prof_on_rtt_ik)
+PROF_MARK(prof_on_rtt_law)
+PROF_MARK(prof_on_ur5_setpoint)
+PROF_MARK(prof_on_ur5_ik)
+PROF_MARK(prof_on_ur5_law)
 
 static void sort_u32(uint32_t *v, int n)
 {
@@ -98,9 +105,19 @@ static void ref_from(const wt_torch_target_f32 *tg, wt_law_ref *ref)
     }
 }
 
-/* Replay the numeric stages of the weld cycle just run (see the top). */
-static void replay(int k, const wt_ik_path *ikp0, const wt_law_state *law0)
+/* The stage profiling markers of a run (NULL: none). */
+typedef struct {
+    void (*setpoint)(void), (*ik)(void), (*law)(void);
+} stage_marks;
+static void mark(void (*f)(void))
 {
+    if (f) f();
+}
+
+/* Replay the numeric stages of the weld cycle just run (see the top). */
+static void replay(int k, const wt_ik_path *ikp0, const wt_law_state *law0, const stage_marks *sm)
+{
+    mark(sm->setpoint);
     uint64_t a = perf();
     wt_travel_state_f32 ts;
     wt_seam_point_f32 pt;
@@ -110,6 +127,7 @@ static void replay(int k, const wt_ik_path *ikp0, const wt_law_state *law0)
     wt_seam_eval_f32(ctl.job.seam, ts.s_m, &pt);
     wt_torch_target_at_f32(&pt, &ctl.job.torch, ts.sd_m_s, ts.sdd_m_s2, NULL, &tg);
     uint64_t b = perf();
+    prof_off();
     rec[ST_SETPOINT][k] = (uint32_t)(b - a);
     iters[k] = 0;
     rec[ST_IK][k] = 0;
@@ -118,9 +136,11 @@ static void replay(int k, const wt_ik_path *ikp0, const wt_law_state *law0)
         wt_ik_result res;
         float q_pred[WT_MAX_JOINTS];
         const float dt = ctl.cfg.period_s * (float)ctl.cfg.ik_every;
+        mark(sm->ik);
         a = perf();
         (void)wt_ik_path_step(&p, ctl.robot, &ctl.ik_track, dt, tg.T, q_pred, &res, NULL, 0);
         b = perf();
+        prof_off();
         rec[ST_IK][k] = (uint32_t)(b - a);
         iters[k] = (uint8_t)(res.iterations > 255 ? 255 : res.iterations);
     }
@@ -128,9 +148,11 @@ static void replay(int k, const wt_ik_path *ikp0, const wt_law_state *law0)
     ref_from(&tg, &ref);
     wt_law_state ls = *law0;
     wt_law_out lo;
+    mark(sm->law);
     a = perf();
     (void)wt_law_step_f32(&ctl.law_cart, &ls, ctl.q, ctl.qd, &ref, ctl.cfg.period_s, &lo);
     b = perf();
+    prof_off();
     rec[ST_LAW][k] = (uint32_t)(b - a);
     const uint32_t parts = rec[ST_SETPOINT][k] + rec[ST_IK][k] + rec[ST_LAW][k];
     rec[ST_REST][k] = rec[ST_TOTAL][k] > parts ? rec[ST_TOTAL][k] - parts : 0u;
@@ -145,6 +167,7 @@ typedef struct {
     float period_s;
     uint16_t ik_every;
     void (*prof_on)(void);
+    stage_marks stages;
 } run_def;
 
 static void run(const run_def *d)
@@ -207,7 +230,7 @@ static void run(const run_def *d)
         }
         if (weld0 && st->state == WT_CTL_TRACKING && st->phase == WT_PH_WELD) {
             rec[ST_TOTAL][n] = (uint32_t)(st->exec_last_us * 1000.0f + 0.5f); /* ns = instructions */
-            replay(n, &ikp0, &law0);
+            replay(n, &ikp0, &law0, &d->stages);
             ++n;
             if (st->err_pos_m > err_max) err_max = st->err_pos_m;
         }
@@ -311,10 +334,12 @@ int main(void)
         }
     }
     static const run_def runs[] = {
-        { "rtt", "rtt helix, 1 kHz", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f, 1e-3f, 1, prof_on_rtt },
-        { "ur5", "ur5 saddle, 1 kHz", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f, 1e-3f, 1, prof_on_ur5 },
-        { "rtt_10khz", "rtt helix, 10 kHz, IK every 10th cycle", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f, 1e-4f, 10, prof_on_rtt_10khz },
-        { "ur5_10khz", "ur5 saddle, 10 kHz, IK every 10th cycle", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f, 1e-4f, 10, prof_on_ur5_10khz },
+        { "rtt", "rtt helix, 1 kHz", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f, 1e-3f, 1, prof_on_rtt,
+          { prof_on_rtt_setpoint, prof_on_rtt_ik, prof_on_rtt_law } },
+        { "ur5", "ur5 saddle, 1 kHz", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f, 1e-3f, 1, prof_on_ur5,
+          { prof_on_ur5_setpoint, prof_on_ur5_ik, prof_on_ur5_law } },
+        { "rtt_10khz", "rtt helix, 10 kHz, IK every 10th cycle", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f, 1e-4f, 10, prof_on_rtt_10khz, { NULL, NULL, NULL } },
+        { "ur5_10khz", "ur5 saddle, 10 kHz, IK every 10th cycle", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f, 1e-4f, 10, prof_on_ur5_10khz, { NULL, NULL, NULL } },
     };
     for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; ++i) run(&runs[i]);
     semihost_write0(fails ? "bench-ctl: FAILED\n" : "bench-ctl: ok\n");
