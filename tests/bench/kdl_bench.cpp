@@ -23,6 +23,8 @@
 //                  limits, from a fixed seed (home) and from random seeds;
 //                  success = within 1e-5 m and 1e-5 rad by double FK, inside
 //                  the limits, in <= 5 ms; weldtrack with and without restarts
+//                  (its float criterion at 8e-6, inside the double check's
+//                  1e-5; KDL's eps 1e-7), at most 1000 iterations each
 //                  vs KDL NR_JL (pinv velocity solver) and LMA
 //   ik_warm        ur5 along the demo saddle (torch work 45 deg) at 1 kHz,
 //                  each solver from the eq. 19 predictor of its own last two
@@ -432,10 +434,14 @@ static ColdResult bench_ik_cold(const wt_robot &r)
     for (int i = 0; i < n; ++i) { qmin(i) = r.j[i].q_min; qmax(i) = r.j[i].q_max; }
     KDL::ChainFkSolverPos_recursive kfk(kc);
     KDL::ChainIkSolverVel_pinv kvel(kc);
-    KDL::ChainIkSolverPos_NR_JL knrjl(kc, qmin, qmax, kfk, kvel, 500, 1e-7);
-    KDL::ChainIkSolverPos_LMA klma(kc, 1e-8, 500, 1e-15); // default weights (rotation 0.01): 1e-8 is < 1e-5 rad
+    KDL::ChainIkSolverPos_NR_JL knrjl(kc, qmin, qmax, kfk, kvel, WT_IK_MAX_ITER, 1e-7);
+    KDL::ChainIkSolverPos_LMA klma(kc, 1e-8, WT_IK_MAX_ITER, 1e-15); // default weights (rotation 0.01): 1e-8 is < 1e-5 rad
     wt_ik_config with, without;
     wt_ik_default_config(&with);
+    /* the float solver's criterion 20 % inside the 1e-5 m / 1e-5 rad that
+     * the double check applies (its float FK is off by up to ~2e-6) */
+    with.dls.tol_pos_m = with.dls.tol_rot_rad = 8e-6f;
+    with.dls.max_iter = WT_IK_MAX_ITER; /* the cap is the 5 ms, for every solver */
     without = with;
     without.dls.restarts = 0;
     ColdResult R;
@@ -465,6 +471,9 @@ static ColdResult bench_ik_cold(const wt_robot &r)
                 pose_err(r, qa, Tt, &ep, &er);
                 const bool good = st == WT_OK && ep <= TOL_P && er <= TOL_R && in_limits(r, qa);
                 (w ? R.ours_nr : R.ours_r)[sk].add(good, t);
+                if (!good && std::getenv("KDL_BENCH_DEBUG"))
+                    std::fprintf(stderr, "cold %d seed %d restarts %d: status %d, %.3g m %.3g rad, %d iterations, %.0f us\n", k,
+                                 sk, !w, (int)st, ep, er, res.iterations, t * 1e-3);
             }
             KDL::JntArray qi(n), qo(n);
             for (int i = 0; i < n; ++i) qi(i) = seed[i];
@@ -735,6 +744,7 @@ int main(int argc, char **argv)
     cold_line("KDL NR_JL", C.nrjl);
     cold_line("KDL LMA", C.lma);
     const double cold_ratio = C.ours_r[1].mean() / C.nrjl[1].mean();
+    const double cold_ratio_lma = C.ours_r[1].mean() / C.lma[1].mean();
 
     std::printf("\n  the control cycle on the host (in process with the simulator; weld cycles; CLOCK_MONOTONIC):\n");
     const CycleResult cr = bench_cycle("rtt", "helix R=0.05 b=0.01 turns=2", nullptr);
@@ -756,8 +766,8 @@ int main(int argc, char **argv)
             const Row *r = row("ur5", op);
             std::fprintf(f, "\"%s\": %.4f, ", op, r->ours_ns / r->kdl_ns);
         }
-        std::fprintf(f, "\"ik_warm\": %.4f, \"ik_warm_nr\": %.4f, \"ik_cold\": %.4f},\n", W.ours_ns / W.nrjl_ns,
-                     W.ours_ns / W.nr_ns, cold_ratio);
+        std::fprintf(f, "\"ik_warm\": %.4f, \"ik_warm_nr\": %.4f, \"ik_cold\": %.4f, \"ik_cold_lma\": %.4f},\n",
+                     W.ours_ns / W.nrjl_ns, W.ours_ns / W.nr_ns, cold_ratio, cold_ratio_lma);
         std::fprintf(f, "  \"kdl_ns\": {");
         for (size_t i = 0; i < g_rows.size(); ++i) {
             const Row &r = g_rows[i];
