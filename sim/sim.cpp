@@ -1418,6 +1418,13 @@ int wt_sim_truth_get(const wt_sim *s, wt_sim_truth *out)
     return 0;
 }
 
+int wt_sim_time_get(const wt_sim *s, double *t_s)
+{
+    if (!s || !t_s) return -EINVAL;
+    *t_s = (double)s->steps * s->cfg.dt_s;
+    return 0;
+}
+
 int wt_sim_get_stats(const wt_sim *s, wt_sim_stats *out)
 {
     if (!s || !out) return -EINVAL;

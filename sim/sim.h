@@ -273,6 +273,11 @@ typedef struct {
 
 int wt_sim_truth_get(const wt_sim *s, wt_sim_truth *out);
 
+/* The simulated time alone (what wt_sim_truth_get's t_s says), without the
+ * TCP pose and energies the truth computes: for a clock read every cycle.
+ * -EINVAL for NULL. */
+int wt_sim_time_get(const wt_sim *s, double *t_s);
+
 typedef struct {
     uint64_t nan_inputs;      /* voltage entries that were NaN/Inf (treated as 0 V) */
     uint64_t clipped_inputs;  /* voltage entries beyond the supply (clipped) */

@@ -35,10 +35,10 @@ void hal_sim_inject(hal_sim_ctx *ctx, hal_sim_fault f, int joint, uint32_t cycle
 static int now_ns(void *vctx, uint64_t *t)
 {
     hal_sim_ctx *ctx = vctx;
-    wt_sim_truth tr;
-    const int rc = wt_sim_truth_get(ctx->sim, &tr);
+    double t_s;
+    const int rc = wt_sim_time_get(ctx->sim, &t_s); /* the clock alone, not the whole truth */
     if (rc < 0) return rc;
-    *t = (uint64_t)llround(tr.t_s * 1e9);
+    *t = (uint64_t)llround(t_s * 1e9);
     return 0;
 }
 
