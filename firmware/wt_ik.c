@@ -40,6 +40,7 @@ void wt_ik_default_config(wt_ik_config *cfg)
     cfg->dls.restarts = 16;
     cfg->dls.respect_limits = 1;
     cfg->dls.newton = 0;
+    cfg->dls.wrap_turns = 1;
     cfg->dls.bound = NULL;
     cfg->dls.kin.n = 0;
     cfg->dls.ikx_kind = 0;
@@ -68,6 +69,7 @@ void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
     wt_ik_default_config(cfg);
     cfg->dls.restarts = 0;
     cfg->dls.newton = 1;
+    cfg->dls.wrap_turns = 0;
     cfg->dls.max_iter = max_iter < 1 ? 1 : max_iter > WT_IK_MAX_ITER ? WT_IK_MAX_ITER : max_iter;
 }
 
@@ -581,7 +583,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float mu_rel, int may_quit,
     while (cx->iters < cfg->max_iter) {
         if (may_quit && cx->iters - checkpoint >= LM_CRAWL_ITERS) {
             if (!(ev.c < 0.5f * c_checkpoint)) {
-                out = WT_E_UNREACHABLE;
+                out = blocked ? WT_E_LIMIT : WT_E_UNREACHABLE; /* classified as a stall */
                 goto done;
             }
             checkpoint = cx->iters;
@@ -889,7 +891,8 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
     for (int j = 0; j < n; ++j) {
         cx.lo[j] = cfg->respect_limits ? r->j[j].q_min : -FLT_MAX;
         cx.hi[j] = cfg->respect_limits ? r->j[j].q_max : FLT_MAX;
-        if (cfg->respect_limits && r->j[j].type == WT_JOINT_REVOLUTE && r->j[j].q_max - r->j[j].q_min >= 6.28318531f)
+        if (cfg->wrap_turns && cfg->respect_limits && r->j[j].type == WT_JOINT_REVOLUTE &&
+            r->j[j].q_max - r->j[j].q_min >= 6.28318531f)
             cx.wraps |= 1u << j;
     }
     float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f };
@@ -1048,8 +1051,9 @@ wt_status wt_ik_path_solve_f32(const wt_robot *r, const wt_ik_config *cfg, const
     }
     const int n = r->n;
     wt_ik_path path;
-    wt_ik_config along = *cfg; /* after point 0: no restarts (they could jump to another branch) */
+    wt_ik_config along = *cfg; /* after point 0: no restarts, no turn jumps (they would break continuity) */
     along.dls.restarts = 0;
+    along.dls.wrap_turns = 0;
     for (int l = 0; l < count; ++l) {
         float (*tr)[NJ] = trace_cap > 0 ? traces + (long)l * trace_cap : NULL;
         wt_status st;

@@ -174,6 +174,10 @@ typedef struct {
     int restarts;        /* further attempts from fixed seeds after a stall, >= 0 (0 in a control loop) */
     int respect_limits;  /* 1: stay inside [q_min, q_max] (always, in production); 0: ignore */
     int newton;          /* 1: plain Newton steps first (a warm start; see "Tracking" above), 0: LM only */
+    int wrap_turns;      /* 1: a revolute joint whose range spans a full turn is never held at a limit:
+                            a step past it lands a turn away inside (the same pose) — for a cold solve,
+                            where any solution inside the limits will do; 0: continuity (paths, tracking:
+                            the arm cannot jump a turn) */
     const wt_robot *bound;  /* wt_ik_config_bind: the robot kin was built for (NULL: none) */
     wt_kin_model_f32 kin;   /* its precomputed chain; used only when solving for that robot */
     uint8_t ikx_kind;       /* the bound robot's closed-form class (wt_ikx.h): 0 none, 1 rtt, 2 rr, 3 pp */
@@ -207,12 +211,13 @@ typedef struct {
  * 1e-5 rad (5× the float FK error of a 1 m arm, ~2e-6, and 10–50× finer than
  * a weld needs; docs/kinematics.md), rot_weight 0.2 m/rad, lambda0 1e-2,
  * max_step 1 rad / 0.1 m, probe 0.1 rad / 0.01 m, max_iter 500, restarts 16,
- * respect_limits 1 — a cold solve from anywhere (CLI, path start). */
+ * respect_limits 1, newton 0, wrap_turns 1 — a cold solve from anywhere (CLI,
+ * path start). */
 void wt_ik_default_config(wt_ik_config *cfg);
 
 /* The defaults for a warm-started solve once per control cycle: restarts 0
- * (a restart could jump to another branch of the arm), newton 1, max_iter
- * clamped to 1..WT_IK_MAX_ITER. */
+ * (a restart could jump to another branch of the arm), newton 1, wrap_turns
+ * 0, max_iter clamped to 1..WT_IK_MAX_ITER. */
 void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter);
 
 /* Precompute the robot's chain (wt_kin_model_init) into cfg once, so that a

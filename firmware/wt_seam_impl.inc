@@ -11,7 +11,14 @@ typedef WT_REAL real;
 
 #if WT_REAL_INSTANCE == 32
 #define WS_POW powf
-#define WS_FLOOR floorf
+/* floor without a libm call for the per-cycle lookups (|x| < 2^23: exact) */
+static inline float ws_floorf(float x)
+{
+    if (!(x > -8388608.0f && x < 8388608.0f)) return floorf(x);
+    const float t = (float)(int32_t)x;
+    return t > x ? t - 1.0f : t;
+}
+#define WS_FLOOR ws_floorf
 #else
 #define WS_POW pow
 #define WS_FLOOR floor

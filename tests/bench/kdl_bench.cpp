@@ -540,7 +540,8 @@ static WarmResult bench_ik_warm(const wt_robot_desc &d)
     // the start: a cold solve, shared by every method
     wt_ik_config cold, track;
     wt_ik_default_config(&cold);
-    wt_ik_tracking_config(&track, 4); // the controller's
+    wt_ik_tracking_config(&track, 4); // the controller's: tracking config, bound to the robot
+    if (wt_ik_config_bind(&track, &r) != WT_OK) die("bind");
     wt_ik_result res;
     if (wt_ik_dls_f32(&r, &cold.dls, Tf[0].data(), g_hj.job.q_start, &res, nullptr, 0) != WT_OK) die("start solve");
     double q0[6];

@@ -32,7 +32,7 @@ BENCH_STEPS += bench-m4-law
 # kdl_bench: FK, Jacobian, dynamics, cold and warm IK against KDL, and the
 # host control cycle in process (tests/bench/kdl_bench.cpp explains the method).
 KDL_BENCH := $(BUILD)/bench/kdl_bench
-$(KDL_BENCH): $(BUILD)/obj/rel/tests/bench/kdl_bench.o $(LIBS_rel) $(HOST_EXTRA_OBJS)
+$(KDL_BENCH): $(BUILD)/obj/rel/tests/bench/kdl_bench.o $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtfw.a $(HOST_EXTRA_OBJS)
 	@mkdir -p $(@D)
 	$(CXX) $(OPT) -o $@ $< -Wl,--start-group $(HOST_EXTRA_OBJS) $(LIBS_rel) -Wl,--end-group $(HOST_EXTRA_LIBS) $(KDL_LIBS) -lm -lpthread
 
