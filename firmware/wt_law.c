@@ -85,6 +85,19 @@ wt_status wt_computed_torque_f32(const wt_dyn_model_f32 *m, const wt_dyn_ws_f32 
     return wt_dyn_inverse_f32(m, ws, qdd_cmd, WT_DYN_VELOCITY | WT_DYN_GRAVITY, tau);
 }
 
+void wt_cart_ref_set(wt_cart_ref *ref, const float T[16], const float v[3], const float a[3], const float w[3],
+                     const float dw[3])
+{
+    for (int k = 0; k < 3; ++k) {
+        ref->p_m[k] = T[4 * k + 3];
+        ref->v_m_s[k] = v[k];
+        ref->a_m_s2[k] = a[k];
+        ref->w_rad_s[k] = w[k];
+        ref->wd_rad_s2[k] = dw[k];
+        for (int l = 0; l < 3; ++l) ref->R[3 * k + l] = T[4 * k + l];
+    }
+}
+
 void wt_law_params_default(wt_law_params *p)
 {
     if (!p) return;

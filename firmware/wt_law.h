@@ -109,6 +109,12 @@ typedef struct {
     float wd_rad_s2[3];
 } wt_cart_ref;
 
+/* Fill a Cartesian reference from a pose T (world <- tool, row-major 4×4)
+ * and its rates: v, a (m/s, m/s²), w, dw (rad/s, rad/s²), world axes (e.g. a
+ * torch target of wt_torch.h). O(1). */
+void wt_cart_ref_set(wt_cart_ref *ref, const float T[16], const float v[3], const float a[3], const float w[3],
+                     const float dw[3]);
+
 /* What the Cartesian law reports besides q̈_cmd. */
 typedef struct {
     float e[6];       /* x* − x: position (m), rotation vector (rad); all 6 rows */

@@ -95,14 +95,7 @@ static uint64_t perf(void)
 static void ref_from(const wt_torch_target_f32 *tg, wt_law_ref *ref)
 {
     memset(ref, 0, sizeof *ref);
-    for (int k = 0; k < 3; ++k) {
-        ref->cart.p_m[k] = tg->T[4 * k + 3];
-        ref->cart.v_m_s[k] = tg->v[k];
-        ref->cart.a_m_s2[k] = tg->a[k];
-        ref->cart.w_rad_s[k] = tg->w[k];
-        ref->cart.wd_rad_s2[k] = tg->dw[k];
-        for (int l = 0; l < 3; ++l) ref->cart.R[3 * k + l] = tg->T[4 * k + l];
-    }
+    wt_cart_ref_set(&ref->cart, tg->T, tg->v, tg->a, tg->w, tg->dw);
 }
 
 /* The stage profiling markers of a run (NULL: none). */
