@@ -224,3 +224,35 @@ ARM_IMAGES += $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 firmware-arm: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 TEST_STEPS += arm-ctl-check
 BENCH_STEPS += arm-bench-ctl
+
+# ---------------------------------------------------------------- the float cycle on the Cortex-M3
+# The whole float controller compiled soft-float for a Cortex-M3 and run by
+# the same bench (300 weld cycles of rtt and ur5 at 1 kHz): the per-stage
+# table of what an M3 would spend without the fixed-point path (make bench:
+# arm-bench-ctl-m3, build/bench/results.json m3_instr.*.float_soft). Not a
+# product image: the M3 product runs the q31 kernels (above).
+FW_M3F_OBJS := $(patsubst firmware/%.c,$(BUILD)/arm/m3/fobj/%.o,$(FW_ARM_SRC))
+$(patsubst %,$(BUILD)/arm/m3/fobj/%.o,$(M4F_O3_SRC)): M3F_OPT := -O3
+$(BUILD)/arm/m3/fobj/%.o: firmware/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) $(M3F_OPT) -MMD -MP -c $< -o $@
+$(BUILD)/arm/m3/libwtfw-float.a: $(FW_M3F_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && $(ARM_AR) rcs $@ $^
+$(BUILD)/arm/m3/hal/ctl/bench_ctl.o: hal/cortexm/ctl/bench_ctl.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -Ihal -DBENCH_NREC=300 -DBENCH_RUNS=3u -MMD -MP -c $< -o $@
+$(BUILD)/arm/m3/weldtrack-bench-ctl.elf: $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m3/hal/%.o,$(CM_BASE_SRC) hal/cortexm/hal_cortexm.c) \
+    $(BUILD)/arm/m3/hal/ctl/bench_ctl.o $(BUILD)/arm/m3/gen/robot_rtt.o $(BUILD)/arm/m3/gen/robot_ur5.o \
+    $(BUILD)/arm/m3/libwtfw-float.a hal/cortexm/mps2_an386.ld
+	$(ARM_CC) $(M3_FLAGS) -nostartfiles -Wl,--gc-sections -T hal/cortexm/mps2_an386.ld -o $@ \
+	  $(filter %.o,$^) $(BUILD)/arm/m3/libwtfw-float.a -lm -lc -lgcc
+
+.PHONY: arm-bench-ctl-m3
+arm-bench-ctl-m3: $(BUILD)/arm/m3/weldtrack-bench-ctl.elf
+	@echo "== the float control cycle on a Cortex-M3, soft float (QEMU mps2-an385, -icount shift=0)"
+	timeout 900 $(QEMU_ARM_M3) -icount shift=0 -kernel $< > $(BUILD)/arm/m3/bench-ctl.log 2>&1; rc=$$?; \
+	  cat $(BUILD)/arm/m3/bench-ctl.log; [ $$rc -eq 0 ] && grep -q '^bench-ctl: ok' $(BUILD)/arm/m3/bench-ctl.log
+
+BENCH_STEPS += arm-bench-ctl-m3
+-include $(shell find $(BUILD)/arm/m3/fobj -name '*.d' 2>/dev/null)

@@ -11,7 +11,11 @@ Keys (a benchmark that did not run gives null, never a made-up number):
                    max, mean instructions per weld cycle on the Cortex-M4F
                    (QEMU -icount), and "stages": setpoint, ik, law, rest, each
                    {p50, p99, max, mean}; ik_iter_mean, ik_iter_max
-  m3_instr         the Cortex-M3 fixed-point path, per robot: its stages
+  m3_instr         the Cortex-M3, per robot: "q31" — the fixed-point path's
+                   stages (ik_q31: the IK tracking call, law_voltage_q31: the
+                   voltage law, with their float twins soft-float, *_f32), and
+                   "float_soft" — the whole float cycle compiled for the M3
+                   (soft float) with the same per-stage split as m4f_instr
   kdl_ratio        fk, jacobian, rnea, mass, ik_warm, ik_cold (weldtrack / KDL
                    time, ur5; < 1 is faster), and the rest the KDL bench wrote
   ik_warm_us       weldtrack's warm IK per solve along the saddle at 1 kHz
@@ -47,15 +51,21 @@ def m4f_runs(path):
     return runs or None
 
 
-def m3_stages(path):
-    if not path or not os.path.exists(path):
-        return None
+def m3_stages(fixed_log, float_log):
+    """The Cortex-M3 path per robot: the fixed-point stages (bench_fixed) and,
+    for the whole float cycle compiled soft-float, its per-stage split (the
+    M3 build of bench_ctl)."""
     out = {}
-    with open(path, errors="replace") as f:
-        for line in f:
-            if line.startswith("bench-fixed-json "):
-                d = json.loads(line[len("bench-fixed-json "):])
-                out[d.pop("robot")] = d
+    if fixed_log and os.path.exists(fixed_log):
+        with open(fixed_log, errors="replace") as f:
+            for line in f:
+                if line.startswith("bench-fixed-json "):
+                    d = json.loads(line[len("bench-fixed-json "):])
+                    d.pop("core", None)
+                    out.setdefault(d.pop("robot"), {})["q31"] = d
+    soft = m4f_runs(float_log)
+    for run, d in (soft or {}).items():
+        out.setdefault(run, {})["float_soft"] = d
     return out or None
 
 
@@ -66,12 +76,13 @@ def main():
     ap.add_argument("--sim")
     ap.add_argument("--m4f")
     ap.add_argument("--m3")
+    ap.add_argument("--m3-float")
     a = ap.parse_args()
     kdl = load_json(a.kdl) or {}
     sim = load_json(a.sim) or {}
     res = {
         "m4f_instr": m4f_runs(a.m4f),
-        "m3_instr": m3_stages(a.m3),
+        "m3_instr": m3_stages(a.m3, a.m3_float),
         "kdl_ratio": kdl.get("kdl_ratio"),
         "ik_warm_us": kdl.get("ik_warm_us"),
         "ik_cold_success": kdl.get("ik_cold_success"),
@@ -99,8 +110,17 @@ def main():
             print("    %-10s %6d / %6d / %6d   setpoint %5d/%5d  ik %5d/%5d  law %5d/%5d  rest %5d/%5d" % (
                 k, v["p50"], v["p99"], v["mean"], st["setpoint"]["p50"], st["setpoint"]["p99"], st["ik"]["p50"],
                 st["ik"]["p99"], st["law"]["p50"], st["law"]["p99"], st["rest"]["p50"], st["rest"]["p99"]))
-    if res["m3_instr"]:
-        print("  Cortex-M3 fixed point:", json.dumps(res["m3_instr"]))
+    for robot, v in (res["m3_instr"] or {}).items():
+        q = v.get("q31")
+        if q:
+            print("  Cortex-M3 %-10s fixed point: IK %d (soft float %d), voltage law %d (soft float %d)" % (
+                robot, q["ik_q31"], q["ik_f32"], q["law_voltage_q31"], q["law_voltage_f32"]))
+        fs = v.get("float_soft")
+        if fs:
+            st = fs["stages"]
+            print("  Cortex-M3 %-10s float cycle, soft float: %d / %d   setpoint %d  ik %d/%d  law %d  rest %d" % (
+                robot, fs["p50"], fs["p99"], st["setpoint"]["p50"], st["ik"]["p50"], st["ik"]["p99"],
+                st["law"]["p50"], st["rest"]["p50"]))
     for key in ("kdl_ratio", "ik_warm_us", "ik_cold_success", "host_cycle_us", "sim_rtf"):
         print("  %-16s %s" % (key, json.dumps(res[key])))
     return 0

@@ -47,8 +47,9 @@ BENCH_STEPS += bench-kdl
 # The numbers of every benchmark above in one file (a contract: its keys are
 # listed in tests/bench/results.py). Runs last: it needs the others' outputs.
 .PHONY: bench-results
-bench-results: bench-kdl sim-bench arm-bench-ctl arm-bench-fixed
+bench-results: bench-kdl sim-bench arm-bench-ctl arm-bench-fixed arm-bench-ctl-m3
 	$(PYTHON) tests/bench/results.py --out $(BUILD)/bench/results.json --kdl $(BUILD)/bench/kdl.json \
-	  --sim $(BUILD)/bench/sim.json --m4f $(BUILD)/arm/m4f/bench-ctl.log --m3 $(BUILD)/arm/m3/bench_fixed.log
+	  --sim $(BUILD)/bench/sim.json --m4f $(BUILD)/arm/m4f/bench-ctl.log --m3 $(BUILD)/arm/m3/bench_fixed.log \
+	  --m3-float $(BUILD)/arm/m3/bench-ctl.log
 
 BENCH_STEPS += bench-results

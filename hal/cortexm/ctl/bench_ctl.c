@@ -38,7 +38,15 @@
 
 extern const wt_robot wt_robot_rtt, wt_robot_ur5;
 
-#define NREC 3000
+/* BENCH_NREC weld cycles per run; BENCH_RUNS a mask of runs[] (the
+ * Cortex-M3 build, soft float, runs fewer: hal/cortexm/backend.mk) */
+#ifndef BENCH_NREC
+#define BENCH_NREC 3000
+#endif
+#ifndef BENCH_RUNS
+#define BENCH_RUNS 0xFu
+#endif
+#define NREC BENCH_NREC
 enum { ST_TOTAL, ST_SETPOINT, ST_IK, ST_LAW, ST_REST, ST_N };
 static const char *const stage_name[ST_N] = { "total", "setpoint", "ik", "law", "rest" };
 static uint32_t rec[ST_N][NREC];
@@ -253,7 +261,11 @@ static void run(const run_def *d)
         p99[s] = rec[s][(n * 99) / 100];
         mx[s] = rec[s][n - 1];
     }
+#if defined(__ARM_FP)
     semihost_write0("bench-ctl m4f ");
+#else
+    semihost_write0("bench-ctl m3 (soft float) ");
+#endif
     semihost_write0(d->title);
     line(": ", n, " weld cycles; instructions per control cycle p50 / p99 / max / mean:\n");
     for (int s = 0; s < ST_N; ++s) {
@@ -334,7 +346,8 @@ int main(void)
         { "rtt_10khz", "rtt helix, 10 kHz, IK every 10th cycle", &wt_robot_rtt, WT_SEAM_HELIX, 0.0f, 1e-4f, 10, prof_on_rtt_10khz, { NULL, NULL, NULL } },
         { "ur5_10khz", "ur5 saddle, 10 kHz, IK every 10th cycle", &wt_robot_ur5, WT_SEAM_SADDLE, 0.7853982f, 1e-4f, 10, prof_on_ur5_10khz, { NULL, NULL, NULL } },
     };
-    for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; ++i) run(&runs[i]);
+    for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; ++i)
+        if (BENCH_RUNS & (1u << i)) run(&runs[i]);
     semihost_write0(fails ? "bench-ctl: FAILED\n" : "bench-ctl: ok\n");
     return fails ? 1 : 0;
 }

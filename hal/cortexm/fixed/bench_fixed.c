@@ -195,7 +195,7 @@ static void per_iteration(const char *name, work_fn f1, work_fn fk)
     report(name, (tk - t1) / (float)KITER, "Newton iteration (residual + step)");
 }
 
-static void per_call(const char *name, work_fn f, const char *per)
+static float per_call(const char *name, work_fn f, const char *per)
 {
     last_it = -1;
     const float t = measure(f, w_empty);
@@ -213,6 +213,7 @@ static void per_call(const char *name, work_fn f, const char *per)
         ++fails;
     }
     report(name, t, per);
+    return t;
 }
 
 static void setup(void)
@@ -311,17 +312,43 @@ int main(void)
     per_iteration("wt_ikx_rtt_f32", w_rtt_f1, w_rtt_fk);
     per_iteration("wt_ikx_rr_q31 ", w_rr_q1, w_rr_qk);
     per_iteration("wt_ikx_rr_f32 ", w_rr_f1, w_rr_fk);
-    per_call("wt_ikx_rtt_q31 tracking", w_rtt_qn, "call (seed 6 mm / 0.009 rad off)");
-    per_call("wt_ikx_rtt_f32 tracking", w_rtt_fn, "call (seed 6 mm / 0.009 rad off)");
-    per_call("wt_ikx_rr_q31 tracking", w_rr_qn, "call (seed 0.03 rad off)");
-    per_call("wt_ikx_rr_f32 tracking", w_rr_fn, "call (seed 0.03 rad off)");
-    per_call("wt_ikx_pp_q31", w_pp_q, "call (one update, converged)");
-    per_call("wt_ikx_pp_f32", w_pp_f, "call (one update, converged)");
+    const float ik_rtt_q = per_call("wt_ikx_rtt_q31 tracking", w_rtt_qn, "call (seed 6 mm / 0.009 rad off)");
+    const float ik_rtt_f = per_call("wt_ikx_rtt_f32 tracking", w_rtt_fn, "call (seed 6 mm / 0.009 rad off)");
+    const float ik_rr_q = per_call("wt_ikx_rr_q31 tracking", w_rr_qn, "call (seed 0.03 rad off)");
+    const float ik_rr_f = per_call("wt_ikx_rr_f32 tracking", w_rr_fn, "call (seed 0.03 rad off)");
+    const float ik_pp_q = per_call("wt_ikx_pp_q31", w_pp_q, "call (one update, converged)");
+    const float ik_pp_f = per_call("wt_ikx_pp_f32", w_pp_f, "call (one update, converged)");
     const float v1 = measure(w_volt_q1, w_empty), v3 = measure(w_volt_q3, w_empty);
     report("wt_drive_voltage_q31", (v3 - v1) / 2.0f, "joint");
     report("wt_drive_voltage_q31 n=3", v3, "call");
     const float f3 = measure(w_volt_f3, w_empty);
     report("wt_drive_voltage_f32 n=3", f3, "call");
+    /* machine-readable, per robot: the fixed-point path's stages (the IK
+     * tracking call and the voltage law, per call for the robot's joints)
+     * beside their float twins on the same core (make bench:
+     * build/bench/results.json, m3_instr) */
+    const char *names[3] = { "rtt", "rr_planar", "pp_gantry" };
+    const float ikq[3] = { ik_rtt_q, ik_rr_q, ik_pp_q }, ikf[3] = { ik_rtt_f, ik_rr_f, ik_pp_f };
+    const int nj[3] = { 3, 2, 2 };
+    const float vj = (v3 - v1) / 2.0f, vjf = f3 / 3.0f;
+    for (int k = 0; k < 3; ++k) {
+        semihost_write0("bench-fixed-json {\"robot\": \"");
+        semihost_write0(names[k]);
+#if defined(__ARM_FP)
+        semihost_write0("\", \"core\": \"m4f\"");
+#else
+        semihost_write0("\", \"core\": \"m3\"");
+#endif
+        semihost_write0(", \"ik_q31\": ");
+        semihost_write_int((long)(ikq[k] + 0.5f));
+        semihost_write0(", \"ik_f32\": ");
+        semihost_write_int((long)(ikf[k] + 0.5f));
+        semihost_write0(", \"law_voltage_q31\": ");
+        semihost_write_int((long)(v1 + vj * (float)(nj[k] - 1) + 0.5f));
+        semihost_write0(", \"law_voltage_f32\": ");
+        semihost_write_int((long)(vjf * (float)nj[k] + 0.5f));
+        semihost_write0("}\n");
+    }
     semihost_write0(fails ? "bench: FAILED\n" : "bench: done\n");
     return fails ? 1 : 0;
 }
