@@ -143,6 +143,107 @@ static inline real WT_SFX(dyn_joint)(const model_t *m, int i, real qi, real *ct,
     return d;
 }
 
+/* One link of the forward recursion, in frame i: from frame i-1's ω, α and
+ * origin acceleration a (w_p, al_p, a_p; NULL: the base at rest) and the
+ * joint's rate and acceleration, this link's
+ *   revolute:  ω = Rᵀω_p + z̃q̇,  α = Rᵀα_p + (Rᵀω_p) × z̃q̇ + z̃q̈,  a = Rᵀa_p
+ *   prismatic: ω = Rᵀω_p,       α = Rᵀα_p,                    a = Rᵀa_p + 2ω × z̃q̇ + z̃q̈
+ *   then a += α × p* + ω × (ω × p*).
+ * With no q̈ and a_p the velocity-product part these are the velocity
+ * products (wt_dyn_prepare); with the full a_p (gravity as −g0 at the base)
+ * and q̈ the total accelerations (the single-pass RNEA). */
+static inline void WT_SFX(dyn_fwd_link)(const WT_SFX(wt_kin_model) *k, int i, real ct, real st, const real ps[3],
+                                        const real *qd, const real *qdd, const real *w_p, const real *al_p,
+                                        const real *a_p, real w[3], real al[3], real a[3])
+{
+    /* qd / qdd NULL: no joint rates (ω = 0: the velocity terms vanish) / no q̈ */
+    const real ca = k->ca[i], sa = k->sa[i];
+    real wp[3];
+    if (w_p) {
+        if (qd) WT_SFX(dyn_rot_in)(ct, st, ca, sa, w_p, wp);
+        WT_SFX(dyn_rot_in)(ct, st, ca, sa, al_p, al);
+        WT_SFX(dyn_rot_in)(ct, st, ca, sa, a_p, a);
+    } else {
+        for (int c = 0; c < 3; ++c) wp[c] = al[c] = a[c] = WT_C(0.0);
+    }
+    if (qd) {
+        const real zq[3] = { WT_C(0.0), sa * qd[i], ca * qd[i] }; /* z̃ q̇ in frame i */
+        if (!k->prismatic[i]) {
+            for (int c = 0; c < 3; ++c) w[c] = wp[c] + zq[c];
+            WT_SFX(dyn_cross_add)(wp, zq, al);
+        } else {
+            for (int c = 0; c < 3; ++c) w[c] = wp[c];
+            /* a += 2 ω × z̃q̇ (Coriolis of the sliding origin) */
+            real t[3];
+            WT_SFX(dyn_cross)(w, zq, t);
+            for (int c = 0; c < 3; ++c) a[c] += WT_C(2.0) * t[c];
+        }
+    } else {
+        w[0] = w[1] = w[2] = WT_C(0.0);
+    }
+    if (qdd) { /* + z̃ q̈: to α (revolute) or a (prismatic) */
+        real *t = k->prismatic[i] ? a : al;
+        t[1] += sa * qdd[i];
+        t[2] += ca * qdd[i];
+    }
+    WT_SFX(dyn_cross_add)(al, ps, a);
+    if (qd) {
+        real wxp[3];
+        WT_SFX(dyn_cross)(w, ps, wxp);
+        WT_SFX(dyn_cross_add)(w, wxp, a);
+    }
+}
+
+/* The velocity-only force terms of link i: F = ω × (ω × h), N = ω × (Io ω). */
+static inline void WT_SFX(dyn_vel_force)(const model_t *m, int i, const real w[3], real F[3], real N[3])
+{
+    const real *h = m->h[i];
+    real wxh[3], Iw[3];
+    WT_SFX(dyn_cross)(w, h, wxh);
+    WT_SFX(dyn_cross)(w, wxh, F);
+    WT_SFX(dyn_symv)(m->Io[i], w, Iw);
+    WT_SFX(dyn_cross)(w, Iw, N);
+}
+
+/* The acceleration terms, added: F += m a + α × h, N += Io α + h × a. */
+static inline void WT_SFX(dyn_acc_force)(const model_t *m, int i, const real al[3], const real a[3], real F[3],
+                                         real N[3])
+{
+    const real *h = m->h[i];
+    real Ia[3];
+    for (int c = 0; c < 3; ++c) F[c] += m->m[i] * a[c];
+    WT_SFX(dyn_cross_add)(al, h, F);
+    WT_SFX(dyn_symv)(m->Io[i], al, Ia);
+    for (int c = 0; c < 3; ++c) N[c] += Ia[c];
+    WT_SFX(dyn_cross_add)(h, a, N);
+}
+
+/* Backward: f_i = F_i + R_{i+1} f_{i+1};  n_i = N_i + R_{i+1} n_{i+1} + p*_i × f_i
+ * (n_i about O_{i-1}, on joint i's axis); τ_i = z̃_i·n_i or z̃_i·f_i
+ * (+ the rotor's gear²·J·q̈_i). */
+static inline void WT_SFX(dyn_backward)(const model_t *m, const real ct[], const real st[], const real ps[][3],
+                                        const real F[][3], const real N[][3], const real qdd[], real tau[])
+{
+    const WT_SFX(wt_kin_model) *k = &m->kin;
+    real f[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, nm[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
+    for (int i = m->n - 1; i >= 0; --i) {
+        if (i + 1 < m->n) {
+            const real c1 = ct[i + 1], s1 = st[i + 1], ca = k->ca[i + 1], sa = k->sa[i + 1];
+            WT_SFX(dyn_rot_out)(c1, s1, ca, sa, f, f);
+            WT_SFX(dyn_rot_out)(c1, s1, ca, sa, nm, nm);
+        }
+        for (int c = 0; c < 3; ++c) {
+            f[c] += F[i][c];
+            nm[c] += N[i][c];
+        }
+        WT_SFX(dyn_cross_add)(ps[i], f, nm);
+        const real *v = k->prismatic[i] ? f : nm;
+        real t = k->sa[i] * v[1] + k->ca[i] * v[2];
+        if (qdd) t += m->Jr[i] * qdd[i];
+        tau[i] = t;
+    }
+}
+
 /* ---------------------------------------------------------------- prepare */
 
 /* The forward recursion of everything that depends on (q, q̇) only: ω, the
@@ -172,42 +273,10 @@ static wt_status WT_SFX(dyn_prepare)(const model_t *m, const real q[], const rea
         const real ca = k->ca[i], sa = k->sa[i];
         if (frames)
             WT_SFX(kin_step)(ws->Rw[i], ws->ow[i], ct, st, k->twist[i], ca, sa, k->a[i], d, ws->Rw[i + 1], ws->ow[i + 1]);
-        real *w = ws->w[i], *wd = ws->wd[i], *acc = ws->acc[i];
         if (!qd) continue;
-        const real qdi = qd[i];
-        /* z̃ q̇: the joint rate along the joint axis, in frame i */
-        const real zq[3] = { WT_C(0.0), sa * qdi, ca * qdi };
-        real wp[3];
-        if (i == 0) {
-            for (int c = 0; c < 3; ++c) wp[c] = wd[c] = acc[c] = WT_C(0.0);
-        } else {
-            WT_SFX(dyn_rot_in)(ct, st, ca, sa, ws->w[i - 1], wp);
-            WT_SFX(dyn_rot_in)(ct, st, ca, sa, ws->wd[i - 1], wd);
-            WT_SFX(dyn_rot_in)(ct, st, ca, sa, ws->acc[i - 1], acc);
-        }
-        if (!k->prismatic[i]) {
-            /* ω_i = R_iᵀω_{i-1} + z̃q̇;  α_i = R_iᵀα_{i-1} + (R_iᵀω_{i-1}) × z̃q̇ */
-            for (int c = 0; c < 3; ++c) w[c] = wp[c] + zq[c];
-            WT_SFX(dyn_cross_add)(wp, zq, wd);
-        } else {
-            for (int c = 0; c < 3; ++c) w[c] = wp[c];
-            /* a_i += 2 ω_i × z̃q̇ (Coriolis of the sliding origin) */
-            real t[3];
-            WT_SFX(dyn_cross)(w, zq, t);
-            for (int c = 0; c < 3; ++c) acc[c] += WT_C(2.0) * t[c];
-        }
-        /* a_i += α_i × p* + ω_i × (ω_i × p*) */
-        real wxp[3];
-        WT_SFX(dyn_cross_add)(wd, ps, acc);
-        WT_SFX(dyn_cross)(w, ps, wxp);
-        WT_SFX(dyn_cross_add)(w, wxp, acc);
-        /* the velocity-only force terms: F = ω × (ω × h), N = ω × (Io ω) */
-        const real *h = m->h[i];
-        real *F = ws->F[i], *N = ws->N[i], wxh[3], Iw[3];
-        WT_SFX(dyn_cross)(w, h, wxh);
-        WT_SFX(dyn_cross)(w, wxh, F);
-        WT_SFX(dyn_symv)(m->Io[i], w, Iw);
-        WT_SFX(dyn_cross)(w, Iw, N);
+        WT_SFX(dyn_fwd_link)(k, i, ct, st, ps, qd, NULL, i ? ws->w[i - 1] : NULL, i ? ws->wd[i - 1] : NULL,
+                             i ? ws->acc[i - 1] : NULL, ws->w[i], ws->wd[i], ws->acc[i]);
+        WT_SFX(dyn_vel_force)(m, i, ws->w[i], ws->F[i], ws->N[i]);
     }
     return WT_OK;
 }
@@ -252,38 +321,13 @@ wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qd
         for (int c = 0; c < 3; ++c) {
             al[c] = vel ? dw[c] + ws->wd[i][c] : dw[c];
             ac[c] = vel ? da[c] + ws->acc[i][c] : da[c];
+            F[i][c] = vel ? ws->F[i][c] : WT_C(0.0);
+            N[i][c] = vel ? ws->N[i][c] : WT_C(0.0);
         }
         /* F = m a + α × h [+ ω×(ω×h)];  N = Io α + h × a [+ ω×(Io ω)] */
-        const real *h = m->h[i];
-        for (int c = 0; c < 3; ++c) F[i][c] = m->m[i] * ac[c];
-        WT_SFX(dyn_cross_add)(al, h, F[i]);
-        WT_SFX(dyn_symv)(m->Io[i], al, N[i]);
-        WT_SFX(dyn_cross_add)(h, ac, N[i]);
-        if (vel)
-            for (int c = 0; c < 3; ++c) {
-                F[i][c] += ws->F[i][c];
-                N[i][c] += ws->N[i][c];
-            }
+        WT_SFX(dyn_acc_force)(m, i, al, ac, F[i], N[i]);
     }
-    /* Backward: f_i = F_i + R_{i+1} f_{i+1};  n_i = N_i + R_{i+1} n_{i+1} + p*_i × f_i
-     * (n_i about O_{i-1}, on joint i's axis); τ_i = z̃_i·n_i or z̃_i·f_i. */
-    real f[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, nm[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
-    for (int i = n - 1; i >= 0; --i) {
-        if (i + 1 < n) {
-            const real ct = ws->ct[i + 1], st = ws->st[i + 1], ca = k->ca[i + 1], sa = k->sa[i + 1];
-            WT_SFX(dyn_rot_out)(ct, st, ca, sa, f, f);
-            WT_SFX(dyn_rot_out)(ct, st, ca, sa, nm, nm);
-        }
-        for (int c = 0; c < 3; ++c) {
-            f[c] += F[i][c];
-            nm[c] += N[i][c];
-        }
-        WT_SFX(dyn_cross_add)(ws->ps[i], f, nm);
-        const real *v = k->prismatic[i] ? f : nm;
-        real t = k->sa[i] * v[1] + k->ca[i] * v[2];
-        if (qdd) t += m->Jr[i] * qdd[i];
-        tau[i] = t;
-    }
+    WT_SFX(dyn_backward)(m, ws->ct, ws->st, (const real(*)[3])ws->ps, (const real(*)[3])F, (const real(*)[3])N, qdd, tau);
     return WT_OK;
 }
 
@@ -328,14 +372,40 @@ wt_status WT_SFX(wt_dyn_tcp)(const model_t *m, const ws_t *ws, real T[16], real 
 
 /* ---------------------------------------------------------------- convenience */
 
+/* The RNEA in one forward and one backward pass, for a state given whole
+ * (the convenience functions; the control step's prepare/inverse split
+ * exists because J̇q̇ is needed before q̈): total accelerations, gravity as
+ * the base's upward acceleration (grav), each link's force formed once. */
+static wt_status WT_SFX(dyn_rnea1)(const model_t *m, const real q[], const real qd[], const real qdd[], int grav,
+                                   real tau[])
+{
+    if (!WT_SFX(dyn_model_ok)(m) || !q || !tau) return WT_E_ARG;
+    const int n = m->n;
+    for (int i = 0; i < n; ++i)
+        if (!WT_ISFINITE(q[i]) || (qd && !WT_ISFINITE(qd[i])) || (qdd && !WT_ISFINITE(qdd[i]))) return WT_E_NONFINITE;
+    const WT_SFX(wt_kin_model) *k = &m->kin;
+    real ct[WT_MAX_JOINTS], st[WT_MAX_JOINTS], ps[WT_MAX_JOINTS][3];
+    real w[WT_MAX_JOINTS][3], al[WT_MAX_JOINTS][3], a[WT_MAX_JOINTS][3], F[WT_MAX_JOINTS][3], N[WT_MAX_JOINTS][3];
+    const real zero3[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
+    real a0[3];
+    for (int c = 0; c < 3; ++c) a0[c] = grav ? -m->g0[c] : WT_C(0.0);
+    for (int i = 0; i < n; ++i) {
+        (void)WT_SFX(dyn_joint)(m, i, q[i], &ct[i], &st[i], ps[i]);
+        WT_SFX(dyn_fwd_link)(k, i, ct[i], st[i], ps[i], qd, qdd, i ? w[i - 1] : zero3, i ? al[i - 1] : zero3,
+                             i ? a[i - 1] : a0, w[i], al[i], a[i]);
+        if (qd) WT_SFX(dyn_vel_force)(m, i, w[i], F[i], N[i]);
+        else
+            for (int c = 0; c < 3; ++c) F[i][c] = N[i][c] = WT_C(0.0);
+        WT_SFX(dyn_acc_force)(m, i, al[i], a[i], F[i], N[i]);
+    }
+    WT_SFX(dyn_backward)(m, ct, st, (const real(*)[3])ps, (const real(*)[3])F, (const real(*)[3])N, qdd, tau);
+    return WT_OK;
+}
+
 wt_status WT_SFX(wt_dyn_rnea)(const model_t *m, const real q[], const real qd[], const real qdd[],
                               real tau[])
 {
-    ws_t ws;
-    if (!tau) return WT_E_ARG;
-    const wt_status st = WT_SFX(dyn_prepare)(m, q, qd, &ws, 0);
-    if (st != WT_OK) return st;
-    return WT_SFX(wt_dyn_inverse)(m, &ws, qdd, WT_DYN_VELOCITY | WT_DYN_GRAVITY, tau);
+    return WT_SFX(dyn_rnea1)(m, q, qd, qdd, 1, tau);
 }
 
 /* I' = R I Rᵀ for a symmetric tensor (xx yy zz xy xz yz), R = Rot_z(θ)·Rot_x(α)
@@ -445,20 +515,14 @@ wt_status WT_SFX(wt_dyn_mass)(const model_t *m, const real q[], real M[])
 
 wt_status WT_SFX(wt_dyn_coriolis)(const model_t *m, const real q[], const real qd[], real c[])
 {
-    ws_t ws;
     if (!c || !qd) return WT_E_ARG;
-    const wt_status st = WT_SFX(dyn_prepare)(m, q, qd, &ws, 0);
-    if (st != WT_OK) return st;
-    return WT_SFX(wt_dyn_inverse)(m, &ws, NULL, WT_DYN_VELOCITY, c);
+    return WT_SFX(dyn_rnea1)(m, q, qd, NULL, 0, c);
 }
 
 wt_status WT_SFX(wt_dyn_gravity)(const model_t *m, const real q[], real g[])
 {
-    ws_t ws;
     if (!g) return WT_E_ARG;
-    const wt_status st = WT_SFX(dyn_prepare)(m, q, NULL, &ws, 0);
-    if (st != WT_OK) return st;
-    return WT_SFX(wt_dyn_inverse)(m, &ws, NULL, WT_DYN_GRAVITY, g);
+    return WT_SFX(dyn_rnea1)(m, q, NULL, NULL, 1, g);
 }
 
 wt_status WT_SFX(wt_dyn_jdot_qdot)(const model_t *m, const real q[], const real qd[], real jdqd[6])
