@@ -144,7 +144,7 @@ static inline real WT_SFX(dyn_joint)(const model_t *m, int i, real qi, real *ct,
 }
 
 /* One link of the forward recursion, in frame i: from frame i-1's ω, α and
- * origin acceleration a (w_p, al_p, a_p; NULL: the base at rest) and the
+ * origin acceleration a (w_p, al_p, a_p; zeros for the base at rest) and the
  * joint's rate and acceleration, this link's
  *   revolute:  ω = Rᵀω_p + z̃q̇,  α = Rᵀα_p + (Rᵀω_p) × z̃q̇ + z̃q̈,  a = Rᵀa_p
  *   prismatic: ω = Rᵀω_p,       α = Rᵀα_p,                    a = Rᵀa_p + 2ω × z̃q̇ + z̃q̈
@@ -159,13 +159,9 @@ static inline void WT_SFX(dyn_fwd_link)(const WT_SFX(wt_kin_model) *k, int i, re
     /* qd / qdd NULL: no joint rates (ω = 0: the velocity terms vanish) / no q̈ */
     const real ca = k->ca[i], sa = k->sa[i];
     real wp[3];
-    if (w_p) {
-        if (qd) WT_SFX(dyn_rot_in)(ct, st, ca, sa, w_p, wp);
-        WT_SFX(dyn_rot_in)(ct, st, ca, sa, al_p, al);
-        WT_SFX(dyn_rot_in)(ct, st, ca, sa, a_p, a);
-    } else {
-        for (int c = 0; c < 3; ++c) wp[c] = al[c] = a[c] = WT_C(0.0);
-    }
+    if (qd) WT_SFX(dyn_rot_in)(ct, st, ca, sa, w_p, wp);
+    WT_SFX(dyn_rot_in)(ct, st, ca, sa, al_p, al);
+    WT_SFX(dyn_rot_in)(ct, st, ca, sa, a_p, a);
     if (qd) {
         const real zq[3] = { WT_C(0.0), sa * qd[i], ca * qd[i] }; /* z̃ q̇ in frame i */
         if (!k->prismatic[i]) {
@@ -274,8 +270,9 @@ static wt_status WT_SFX(dyn_prepare)(const model_t *m, const real q[], const rea
         if (frames)
             WT_SFX(kin_step)(ws->Rw[i], ws->ow[i], ct, st, k->twist[i], ca, sa, k->a[i], d, ws->Rw[i + 1], ws->ow[i + 1]);
         if (!qd) continue;
-        WT_SFX(dyn_fwd_link)(k, i, ct, st, ps, qd, NULL, i ? ws->w[i - 1] : NULL, i ? ws->wd[i - 1] : NULL,
-                             i ? ws->acc[i - 1] : NULL, ws->w[i], ws->wd[i], ws->acc[i]);
+        static const real zero3[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
+        WT_SFX(dyn_fwd_link)(k, i, ct, st, ps, qd, NULL, i ? ws->w[i - 1] : zero3, i ? ws->wd[i - 1] : zero3,
+                             i ? ws->acc[i - 1] : zero3, ws->w[i], ws->wd[i], ws->acc[i]);
         WT_SFX(dyn_vel_force)(m, i, ws->w[i], ws->F[i], ws->N[i]);
     }
     return WT_OK;
