@@ -45,10 +45,10 @@
  * tests/unit/test_dyn_count.cpp, which instantiates this template with a
  * counting scalar and fails if the numbers grow past what is written here:
  *   wt_dyn_model_init   O(n), ≈ 40 n and one sin/cos pair per joint (not per step)
- *   wt_dyn_prepare      O(n), ≤ 160 n (measured 140 n) and one sin/cos pair per joint
+ *   wt_dyn_prepare      O(n), ≤ 24 + 100 n (measured 100 n) and one sin/cos pair per revolute joint
  *   wt_dyn_inverse      O(n), ≤ 80 n (measured 70 n)
  *   wt_dyn_tcp          O(n), ≤ 90 + 6 n
- *   wt_dyn_mass         O(n²): prepare + n passes of ≤ 80 n
+ *   wt_dyn_mass         O(n²): the composite-rigid-body algorithm, ≈ 25 % of n RNEA passes
  * Errors: WT_E_ARG (NULL, n out of range, a robot that fails
  * wt_robot_validate), WT_E_NONFINITE (q, q̇ or q̈ contains NaN/Inf). On error
  * the outputs are not written.

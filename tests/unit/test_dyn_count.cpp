@@ -187,8 +187,10 @@ static void test_counts(void **)
     report("ur5", "Cartesian", c6, 6);
     report("rtt", "joint", j3, 3);
     report("ur5", "joint", j6, 6);
-    /* wt_dyn.h: prepare ≤ 100 n, inverse ≤ 72 n, tcp ≤ 90 + 6 n multiplies */
-    assert_true(c3.prep.mul <= 100 * 3 && c6.prep.mul <= 100 * 6);
+    /* wt_dyn.h: prepare ≤ 24 + 100 n (the base link rotates zeros: 24
+     * multiplies that cost fewer instructions than a branch around them),
+     * inverse ≤ 72 n, tcp ≤ 90 + 6 n multiplies */
+    assert_true(c3.prep.mul <= 24 + 100 * 3 && c6.prep.mul <= 24 + 100 * 6);
     assert_true(c3.inv.mul <= 72 * 3 && c6.inv.mul <= 72 * 6);
     assert_true(c3.tcp.mul <= 90 + 6 * 3 && c6.tcp.mul <= 90 + 6 * 6);
     /* one sin/cos pair per revolute joint in the step (rtt's two prismatic
