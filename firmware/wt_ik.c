@@ -12,6 +12,12 @@
 /* Damping of the Gauss–Newton retry at a stall, relative to max diag(JᵀJ). */
 #define GN_MU 1e-7f
 
+#define NEWTON_HANDOVER 1000 /* newton(): not converging by plain steps; LM takes over (not a wt_status) */
+/* Newton's steps stay within this fraction of max_step (0.1 rad, 1 cm by
+ * default; a tracking step at 1 kHz is ~1e-3 rad): a larger undamped step is
+ * the weak direction of a near-singular J, which damping handles better. */
+#define NEWTON_STEP_FRAC 0.1f
+
 /* min/max of finite floats without libm calls (fminf/fmaxf are library
  * functions on the Cortex-M4F) */
 static inline float min_f(float a, float b) { return a < b ? a : b; }
@@ -56,9 +62,17 @@ wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
     if (st != WT_OK) return st;
     /* a closed-form class, recognised from the structure (the builders fit
      * and verify the model); none is an answer too */
-    if (wt_ikx_rtt_cfg_init(r, &cfg->dls.ikx.rtt) == WT_OK) cfg->dls.ikx_kind = 1;
-    else if (wt_ikx_rr_cfg_init(r, &cfg->dls.ikx.rr) == WT_OK) cfg->dls.ikx_kind = 2;
-    else if (wt_ikx_pp_cfg_init(r, &cfg->dls.ikx.pp) == WT_OK) cfg->dls.ikx_kind = 3;
+    if (wt_ikx_rtt_cfg_init(r, &cfg->dls.ikx.rtt) == WT_OK) {
+        cfg->dls.ikx_kind = 1;
+        /* the solve's parameters (newton_closed uses them as they are) */
+        cfg->dls.ikx.rtt.tol_m = cfg->dls.tol_pos_m;
+        cfg->dls.ikx.rtt.max_iter = cfg->dls.max_iter <= WT_IKX_MAX_ITER ? cfg->dls.max_iter : WT_IKX_MAX_ITER;
+        cfg->dls.ikx.rtt.max_step_rad = NEWTON_STEP_FRAC * cfg->dls.max_step_rad;
+    } else if (wt_ikx_rr_cfg_init(r, &cfg->dls.ikx.rr) == WT_OK) {
+        cfg->dls.ikx_kind = 2;
+    } else if (wt_ikx_pp_cfg_init(r, &cfg->dls.ikx.pp) == WT_OK) {
+        cfg->dls.ikx_kind = 3;
+    }
     cfg->dls.bound = r;
     return WT_OK;
 }
@@ -75,6 +89,15 @@ void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
 
 /* ------------------------------------------------------------- helpers */
 
+/* 1 if every v[i] is finite: x·0 is NaN exactly for an infinite or NaN x,
+ * and a NaN survives the sum (one compare instead of one per entry). */
+static inline int all_finite(const float *v, int n)
+{
+    float z = 0.0f;
+    for (int i = 0; i < n; ++i) z += v[i] * 0.0f;
+    return !isnan(z);
+}
+
 static int finite_pos(float v) { return isfinite(v) && v > 0.0f; }
 
 static wt_status check_common(const wt_robot *r, const float T[16], const float q0[], const wt_ik_result *res,
@@ -85,10 +108,7 @@ static wt_status check_common(const wt_robot *r, const float T[16], const float 
     for (int k = 0; k < r->task_dim; ++k)
         if (r->task_rows[k] > 5) return WT_E_ARG;
     if (trace_cap < 0 || (trace_cap > 0 && !trace)) return WT_E_ARG;
-    for (int i = 0; i < 16; ++i)
-        if (!isfinite(T[i])) return WT_E_NONFINITE;
-    for (int i = 0; i < r->n; ++i)
-        if (!isfinite(q0[i])) return WT_E_NONFINITE;
+    if (!all_finite(T, 16) || !all_finite(q0, r->n)) return WT_E_NONFINITE;
     return WT_OK;
 }
 
@@ -278,10 +298,23 @@ wt_status wt_ik_paper_f32(const wt_robot *r, const wt_ik_paper_config *cfg, cons
 typedef struct {
     float e[6];       /* weighted task error */
     float p[3];       /* TCP position (for accurate decreases of the position rows) */
-    float J[36];      /* weighted task Jacobian, m×n */
     float c;          /* |e|² */
     float ep, er;     /* position / rotation error norms */
+    float J[36];      /* weighted task Jacobian, m×n (last: eval_copy leaves it) */
 } lm_eval;
+
+/* Copy an evaluation without its Jacobian (what the results and the
+ * decrease need; the 36 floats of J are not copied every accepted step). */
+static inline void eval_copy(lm_eval *dst, const lm_eval *src)
+{
+    for (int k = 0; k < 6; ++k) dst->e[k] = src->e[k];
+    dst->p[0] = src->p[0];
+    dst->p[1] = src->p[1];
+    dst->p[2] = src->p[2];
+    dst->c = src->c;
+    dst->ep = src->ep;
+    dst->er = src->er;
+}
 
 /* Everything one solve needs. */
 typedef struct {
@@ -717,11 +750,7 @@ static void restart_seed(const wt_robot *r, int k, float q[NJ])
     }
 }
 
-#define NEWTON_HANDOVER 1000 /* newton(): not converging by plain steps; LM takes over (not a wt_status) */
-/* Newton's steps stay within this fraction of max_step (0.1 rad, 1 cm by
- * default; a tracking step at 1 kHz is ~1e-3 rad): a larger undamped step is
- * the weak direction of a near-singular J, which damping handles better. */
-#define NEWTON_STEP_FRAC 0.1f
+
 
 /* Plain Newton steps from q — the warm start of a tracking solve, where the
  * predictor is already close: FK at the seed (converged: no Jacobian at
@@ -779,9 +808,12 @@ static int newton(lm_ctx *cx, float q[NJ], lm_eval *ev_out)
         if (slow) { out = NEWTON_HANDOVER; break; } /* far from one, or near a singularity: LM from this better point */
     }
 done:
-    *ev_out = evs[cur];
+    eval_copy(ev_out, &evs[cur]);
     return out;
 }
+
+/* a == b for finite floats (no -Wfloat-equal: neither is less) */
+static inline int same_f(float a, float b) { return !(a < b) && !(a > b); }
 
 /* The closed-form Newton of the bound robot's class (wt_ikx.h) from q, with
  * the solve's tolerance and cap (the class's fitted model is the robot's
@@ -800,13 +832,21 @@ static int newton_closed(lm_ctx *cx, float q[NJ], lm_eval *ev)
     const int left = cfg->max_iter - cx->iters;
     if (left < 1 || left > WT_IKX_MAX_ITER) return NEWTON_HANDOVER;
     if (cfg->ikx_kind == 1) {
-        wt_ikx_rtt_cfg c = cfg->ikx.rtt;
-        c.tol_m = cfg->tol_pos_m;
-        c.max_iter = left;
-        c.max_step_rad = NEWTON_STEP_FRAC * cfg->max_step_rad;
+        /* the bound cfg carries the solve's parameters (wt_ik_config_bind);
+         * a copy only if they were changed since */
+        const wt_ikx_rtt_cfg *c = &cfg->ikx.rtt;
+        wt_ikx_rtt_cfg cc;
+        if (!same_f(c->tol_m, cfg->tol_pos_m) || c->max_iter != left ||
+            !same_f(c->max_step_rad, NEWTON_STEP_FRAC * cfg->max_step_rad)) {
+            cc = *c;
+            cc.tol_m = cfg->tol_pos_m;
+            cc.max_iter = left;
+            cc.max_step_rad = NEWTON_STEP_FRAC * cfg->max_step_rad;
+            c = &cc;
+        }
         const float t[3] = { Tt[3], Tt[7], Tt[11] };
-        st = wt_ikx_rtt_f32(&c, t, qk, &it);
-        if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_rtt_fk_f32(&c, qk, p);
+        st = wt_ikx_rtt_f32(c, t, qk, &it);
+        if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_rtt_fk_f32(c, qk, p);
     } else {
         const uint8_t *rows = cfg->ikx_kind == 2 ? cfg->ikx.rr.rows : cfg->ikx.pp.rows;
         const float t[2] = { Tt[4 * rows[0] + 3], Tt[4 * rows[1] + 3] };
@@ -897,9 +937,10 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
     }
     float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f };
     lm_eval best_ev, ev;
-    best_ev.c = FLT_MAX; /* (written by the first attempt) */
-    best_ev.ep = best_ev.er = FLT_MAX;
+    for (int k = 0; k < 6; ++k) best_ev.e[k] = 0.0f; /* (written by the first attempt) */
+    best_ev.c = best_ev.ep = best_ev.er = FLT_MAX;
     best_ev.p[0] = best_ev.p[1] = best_ev.p[2] = 0.0f;
+    eval_copy(&ev, &best_ev);
     wt_status best_st = WT_E_MAXITER;
     for (int j = 0; j < n; ++j) q[j] = clamp_f(q0[j], cx.lo[j], cx.hi[j]); /* project into the limits */
     int k = 0, bounces_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, first = 1;
@@ -913,7 +954,7 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
         if (ns == NEWTON_HANDOVER) ns = newton(&cx, q, &ev);
         if (ns != NEWTON_HANDOVER) {
             best_st = (wt_status)ns;
-            best_ev = ev;
+            eval_copy(&best_ev, &ev);
             for (int j = 0; j < n; ++j) best_q[j] = q[j];
             goto out;
         }
@@ -926,7 +967,7 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
         mu_rel = cfg->lambda0;
         if (st == WT_E_ARG || st == WT_E_NONFINITE) return st; /* cannot happen for checked input */
         if (first || st == WT_OK || (best_st != WT_OK && ev.c < best_ev.c)) {
-            best_ev = ev;
+            eval_copy(&best_ev, &ev);
             best_st = st;
             for (int j = 0; j < n; ++j) best_q[j] = q[j];
         }
