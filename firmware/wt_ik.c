@@ -89,15 +89,6 @@ void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
 
 /* ------------------------------------------------------------- helpers */
 
-/* 1 if every v[i] is finite: x·0 is NaN exactly for an infinite or NaN x,
- * and a NaN survives the sum (one compare instead of one per entry). */
-static inline int all_finite(const float *v, int n)
-{
-    float z = 0.0f;
-    for (int i = 0; i < n; ++i) z += v[i] * 0.0f;
-    return !isnan(z);
-}
-
 static int finite_pos(float v) { return isfinite(v) && v > 0.0f; }
 
 static wt_status check_common(const wt_robot *r, const float T[16], const float q0[], const wt_ik_result *res,
@@ -108,7 +99,7 @@ static wt_status check_common(const wt_robot *r, const float T[16], const float 
     for (int k = 0; k < r->task_dim; ++k)
         if (r->task_rows[k] > 5) return WT_E_ARG;
     if (trace_cap < 0 || (trace_cap > 0 && !trace)) return WT_E_ARG;
-    if (!all_finite(T, 16) || !all_finite(q0, r->n)) return WT_E_NONFINITE;
+    if (!wt_all_finite_f32(T, 16) || !wt_all_finite_f32(q0, r->n)) return WT_E_NONFINITE;
     return WT_OK;
 }
 

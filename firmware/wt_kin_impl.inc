@@ -78,11 +78,12 @@ WT_LA_CORE void WT_SFX(frames_core)(const kmodel_t *m, int n, const real q[], re
     for (int i = 0; i < n; ++i) {
         real th = m->th0[i], d = m->d0[i];
         if (m->prismatic[i]) d += q[i]; else th += q[i];
-        real st = WT_C(0.0), ct = WT_C(1.0);
-        if (m->prismatic[i] && !(WT_FABS(th) > WT_C(0.0))) { /* θ = 0 exactly: no trigonometry */
-        } else {
-            WT_SINCOS(th, &st, &ct);
+        if (m->prismatic[i] && !(WT_FABS(th) > WT_C(0.0))) { /* θ = 0 exactly: no trigonometry, no Rot_z */
+            WT_SFX(kin_step_slide)(R[i], o[i], m->twist[i], m->ca[i], m->sa[i], m->a[i], d, R[i + 1], o[i + 1]);
+            continue;
         }
+        real st, ct;
+        WT_SINCOS(th, &st, &ct);
         WT_SFX(kin_step)(R[i], o[i], ct, st, m->twist[i], m->ca[i], m->sa[i], m->a[i], d, R[i + 1], o[i + 1]);
     }
 }

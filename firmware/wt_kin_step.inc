@@ -28,4 +28,23 @@ static inline void WT_SFX(kin_step)(const real Rp[9], const real op[3], real ct,
         on[r] = op[r] + a * c0 + d * z;
     }
 }
+
+/* The same for θ = 0 exactly (a prismatic joint without a DH angle: the
+ * rtt's slides): no Rot_z. */
+static inline void WT_SFX(kin_step_slide)(const real Rp[9], const real op[3], int twist, real ca, real sa, real a,
+                                          real d, real Rn[9], real on[3])
+{
+    for (int r = 0; r < 3; ++r) {
+        const real x = Rp[3 * r + 0], y = Rp[3 * r + 1], z = Rp[3 * r + 2];
+        Rn[3 * r + 0] = x;
+        if (twist) {
+            Rn[3 * r + 1] = ca * y + sa * z;
+            Rn[3 * r + 2] = ca * z - sa * y;
+        } else {
+            Rn[3 * r + 1] = y;
+            Rn[3 * r + 2] = z;
+        }
+        on[r] = op[r] + a * x + d * z;
+    }
+}
 #endif

@@ -5,16 +5,12 @@
 #include <stddef.h>
 
 #include "wt_kin.h"
+#include "wt_linalg.h"
 #include "wt_law.h"
 
 #define WT_LAW_MAGIC 0x57435431u /* "WCT1" */
 
-static int finite_n(const float *v, int n)
-{
-    for (int i = 0; i < n; ++i)
-        if (!isfinite(v[i])) return 0;
-    return 1;
-}
+static int finite_n(const float *v, int n) { return wt_all_finite_f32(v, n); }
 
 static int track_ok(const wt_track_cfg *c)
 {
@@ -202,8 +198,7 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     float R[WT_MAX_JOINTS + 1][9], ow[WT_MAX_JOINTS + 1][3], T[16];
     wt_status st;
     if (closed) {
-        for (int i = 0; i < n; ++i)
-            if (!isfinite(qd[i])) return fault(s, o, WT_E_NONFINITE);
+        if (!finite_n(qd, n)) return fault(s, o, WT_E_NONFINITE);
         st = wt_kin_frames_f32(&c->model.kin, q, R, ow, T); /* (checks q) */
     } else {
         st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);

@@ -59,6 +59,17 @@ void wt_rotvec_from_tf_f64(const double T[16], double r[3]);
 void wt_sincos_f32(float x, float *s, float *c);
 void wt_sincos_f64(double x, double *s, double *c);
 
+/* 1 if every v[i] (n >= 0) is finite: x·0 is NaN exactly for an infinite
+ * or NaN x, and a NaN survives the sum — one compare for the whole vector
+ * (input validation in the control cycle). Valid under FP contraction, not
+ * under -ffinite-math-only. */
+static inline int wt_all_finite_f32(const float *v, int n)
+{
+    float z = 0.0f;
+    for (int i = 0; i < n; ++i) z += v[i] * 0.0f;
+    return !__builtin_isnan(z);
+}
+
 /* 3-vectors. */
 void wt_cross3_f32(const float a[3], const float b[3], float c[3]);
 void wt_cross3_f64(const double a[3], const double b[3], double c[3]);

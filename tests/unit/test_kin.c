@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -225,6 +226,19 @@ static void test_sincos(void **state)
     assert_true(fabs(s - sin(1e6)) < 1e-6 && fabs(c - cos(1e6)) < 1e-6);
     wt_sincos_f32(NAN, &s, &c);
     assert_true(isnan(s) && isnan(c));
+    /* wt_all_finite_f32: every non-finite class anywhere in the vector */
+    float v[16];
+    for (int i = 0; i < 16; ++i) v[i] = (i % 2 ? 1.0f : -1.0f) * (i % 3 ? FLT_MAX : 1e-45f);
+    assert_true(wt_all_finite_f32(v, 16));
+    assert_true(wt_all_finite_f32(v, 0));
+    const float bad[3] = { NAN, INFINITY, -INFINITY };
+    for (int b = 0; b < 3; ++b)
+        for (int i = 0; i < 16; ++i) {
+            const float keep = v[i];
+            v[i] = bad[b];
+            assert_false(wt_all_finite_f32(v, 16));
+            v[i] = keep;
+        }
     double sd, cd;
     wt_sincos_f64(0.7, &sd, &cd);
     assert_true(sd == sin(0.7) && cd == cos(0.7));
