@@ -142,9 +142,11 @@ WT_LA_CORE wt_status WT_SFX(lu_factor_core)(real *M, int n, uint8_t piv[], real 
     if (rel_tol <= WT_C(0.0)) rel_tol = WT_C(16.0) * WT_EPS * (real)n;
     if (!(amax > WT_C(0.0))) return WT_E_SINGULAR;
     const real tiny = rel_tol * amax;
+    WT_UNROLL
     for (int k = 0; k < n; ++k) {
         int p = k;
         real best = WT_FABS(M[k * n + k]);
+        WT_UNROLL
         for (int i = k + 1; i < n; ++i)
             if (WT_FABS(M[i * n + k]) > best) {
                 best = WT_FABS(M[i * n + k]);

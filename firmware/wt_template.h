@@ -18,6 +18,14 @@
 #define WT_LA_CORE static inline
 #endif
 
+/* Unroll the next loop completely where its bound is a constant (GCC; the
+ * other compilers decide alone). */
+#if defined(__GNUC__) && !defined(__clang__)
+#define WT_UNROLL _Pragma("GCC unroll 6")
+#else
+#define WT_UNROLL
+#endif
+
 #define WT_LA_BY_SIZE(n, call2, call3, call6, callx) \
     do {                                            \
         switch (n) {                                \

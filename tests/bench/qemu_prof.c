@@ -13,6 +13,9 @@
  *   off   counting stops when this function is entered
  *   per   divide every count by the calls of this function (e.g. wt_ctl_step)
  *   out   write the tables here (default: QEMU's plugin log, stderr)
+ *   edges =1: also list, per section, the calls by caller (caller -> callee:
+ *         calls per PER-call; the caller is the function of the block that ran
+ *         just before the callee's entry)
  *
  * Output, per section: "qemu_prof section NAME: TOTAL instructions, CALLS x PER",
  * then one line per function, sorted: instructions per PER-call, calls per
@@ -78,6 +81,26 @@ static int sec = 0;         /* the section being counted, -1: none */
 static count *cnt[MAX_SEC]; /* [section][function] */
 static uint64_t total[MAX_SEC], outside[MAX_SEC];
 static char out_path[512];
+static int want_edges, last_f = -1;
+#define EDGE_CAP 8192
+typedef struct { int from, to; uint64_t n; } edge;
+static edge *edges[MAX_SEC]; /* open addressing on (from, to) */
+
+static void edge_add(int s, int from, int to)
+{
+    edge *t = edges[s];
+    unsigned h = ((unsigned)from * 2654435761u ^ (unsigned)to * 40503u) & (EDGE_CAP - 1);
+    for (int k = 0; k < EDGE_CAP; ++k, h = (h + 1) & (EDGE_CAP - 1)) {
+        if (t[h].n && t[h].from == from && t[h].to == to) { ++t[h].n; return; }
+        if (!t[h].n) { t[h].from = from; t[h].to = to; t[h].n = 1; return; }
+    }
+}
+
+static int cmp_edge(const void *a, const void *b)
+{
+    const edge *x = a, *y = b;
+    return x->n < y->n ? 1 : x->n > y->n ? -1 : 0;
+}
 
 static int find(uint64_t a)
 {
@@ -108,7 +131,9 @@ static void exec_cb(unsigned int vcpu, void *ud)
             for (int i = 0; i < n_on; ++i)
                 if (b->f == f_on[i]) sec = i;
     }
-    if (sec < 0) return;
+    if (sec < 0) { last_f = b->f; return; }
+    if (want_edges && b->entry) edge_add(sec, last_f, b->f);
+    last_f = b->f;
     total[sec] += b->n;
     if (b->f < 0) {
         outside[sec] += b->n;
@@ -169,6 +194,15 @@ static void at_exit(qemu_plugin_id_t id, void *ud)
             snprintf(line, sizeof line, "%12.1f %10s %6.2f  (no symbol)\n", (double)outside[s] / per, "",
                      100.0 * (double)outside[s] / all);
             emit(o, line);
+        }
+        if (want_edges) {
+            qsort(edges[s], EDGE_CAP, sizeof *edges[s], cmp_edge);
+            for (int k = 0; k < EDGE_CAP && edges[s][k].n; ++k) {
+                const edge *e = &edges[s][k];
+                snprintf(line, sizeof line, "edge %10.2f  %s -> %s\n", (double)e->n / per,
+                         e->from >= 0 ? funcs[e->from].name : "?", funcs[e->to].name);
+                emit(o, line);
+            }
         }
     }
     if (o) fclose(o);
@@ -232,6 +266,7 @@ int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, 
         else if (!strncmp(argv[i], "on=", 3)) on = argv[i] + 3;
         else if (!strncmp(argv[i], "off=", 4)) off = argv[i] + 4;
         else if (!strncmp(argv[i], "per=", 4)) per = argv[i] + 4;
+        else if (!strncmp(argv[i], "edges=", 6)) want_edges = atoi(argv[i] + 6);
         else if (!strncmp(argv[i], "out=", 4)) snprintf(out_path, sizeof out_path, "%s", argv[i] + 4);
         else { fprintf(stderr, "qemu_prof: unknown argument '%s'\n", argv[i]); return -1; }
     }
@@ -239,6 +274,9 @@ int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, 
         fprintf(stderr, "qemu_prof: syms=FILE (nm -S -n output) is required and must be readable\n");
         return -1;
     }
+    if (want_edges)
+        for (int s = 0; s < MAX_SEC; ++s)
+            if (!(edges[s] = calloc(EDGE_CAP, sizeof *edges[s]))) return -1;
     if (on) {
         char buf[512];
         snprintf(buf, sizeof buf, "%s", on);
