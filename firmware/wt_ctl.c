@@ -736,7 +736,7 @@ static void zero_outputs(wt_ctl *c)
  * ~100 instructions an operation on the M4F): float has 24 bits, which for
  * the differences taken here (since init or START, a watchdog age) is
  * 0.1 ms at 30 min. */
-static float ns_to_s(uint64_t dns) { return (float)dns * 1e-9f; }
+static float ns_to_s(uint64_t dns) { return wt_u64_to_f32(dns) * 1e-9f; }
 
 /* Run the law for the current state and phase; fills out.u_V and the
  * telemetry's setpoint fields. */
@@ -1216,7 +1216,7 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     /* deadline: this cycle's own execution time */
     uint64_t perf1 = 0;
     if (have_perf && hal->ops->perf_ns(hal->ctx, &perf1) == 0 && perf1 >= perf0) {
-        const float us = (float)(perf1 - perf0) * 1e-3f; /* no soft-float double in the cycle */
+        const float us = wt_u64_to_f32(perf1 - perf0) * 1e-3f; /* no soft-float double or int64 conversion */
         c->st.exec_last_us = us;
         if (us > c->st.exec_max_us) c->st.exec_max_us = us;
         wt_p2_add(&c->p99, us);

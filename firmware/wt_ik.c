@@ -836,32 +836,31 @@ static int newton_closed(lm_ctx *cx, float q[NJ], lm_eval *ev)
             c = &cc;
         }
         const float t[3] = { Tt[3], Tt[7], Tt[11] };
-        st = wt_ikx_rtt_f32(c, t, qk, &it);
-        if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_rtt_fk_f32(c, qk, p);
+        float e[3] = { 0.0f, 0.0f, 0.0f }; /* the kernel's residual at its q: p = t − e, no FK again */
+        st = wt_ikx_rtt_solve_f32(c, t, qk, &it, e);
+        for (int i = 0; i < 3; ++i) p[i] = t[i] - e[i];
     } else {
         const uint8_t *rows = cfg->ikx_kind == 2 ? cfg->ikx.rr.rows : cfg->ikx.pp.rows;
         const float t[2] = { Tt[4 * rows[0] + 3], Tt[4 * rows[1] + 3] };
-        float f[2] = { 0.0f, 0.0f };
+        float e[2] = { 0.0f, 0.0f };
         if (cfg->ikx_kind == 2) {
             wt_ikx_rr_cfg c = cfg->ikx.rr;
             c.tol_m = cfg->tol_pos_m;
             c.max_iter = left;
             c.max_step_rad = NEWTON_STEP_FRAC * cfg->max_step_rad;
-            st = wt_ikx_rr_f32(&c, t, qk, &it);
-            if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_rr_fk_f32(&c, qk, f);
+            st = wt_ikx_rr_solve_f32(&c, t, qk, &it, e);
         } else {
             wt_ikx_pp_cfg c = cfg->ikx.pp;
             c.tol_m = cfg->tol_pos_m;
             c.max_iter = left;
-            st = wt_ikx_pp_f32(&c, t, qk, &it);
-            if (st == WT_OK || st == WT_E_MAXITER) wt_ikx_pp_fk_f32(&c, qk, f);
+            st = wt_ikx_pp_solve_f32(&c, t, qk, &it, e);
         }
         /* the task rows measured; the third position row is not tracked */
         p[0] = Tt[3];
         p[1] = Tt[7];
         p[2] = Tt[11];
-        p[rows[0]] = f[0];
-        p[rows[1]] = f[1];
+        p[rows[0]] = t[0] - e[0];
+        p[rows[1]] = t[1] - e[1];
     }
     if (st != WT_OK && st != WT_E_MAXITER) return NEWTON_HANDOVER; /* limit, singular, unreachable: LM decides */
     for (int j = 0; j < r->n; ++j)

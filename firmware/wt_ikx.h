@@ -219,7 +219,16 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *cfg, const float target[2], float q
 wt_status wt_ikx_rr_q31(const wt_ikx_rr_cfg_q31 *cfg, const q31_t target[2], q31_t q[2], int *iters);
 
 wt_status wt_ikx_pp_f32(const wt_ikx_pp_cfg *cfg, const float target[2], float q[2], int *iters);
+
 wt_status wt_ikx_pp_q31(const wt_ikx_pp_cfg_q31 *cfg, const q31_t target[2], q31_t q[2], int *iters);
+
+/* The same kernels with the residual target − p(q) at the returned q (the
+ * last evaluation: valid on WT_OK, WT_E_LIMIT, WT_E_MAXITER; rtt: world x y
+ * z, rr/pp: the two task rows), so a caller needs no FK of its own
+ * afterwards. err may be NULL (then these are the functions above). */
+wt_status wt_ikx_rtt_solve_f32(const wt_ikx_rtt_cfg *cfg, const float target[3], float q[3], int *iters, float err[3]);
+wt_status wt_ikx_rr_solve_f32(const wt_ikx_rr_cfg *cfg, const float target[2], float q[2], int *iters, float err[2]);
+wt_status wt_ikx_pp_solve_f32(const wt_ikx_pp_cfg *cfg, const float target[2], float q[2], int *iters, float err[2]);
 
 #ifdef __cplusplus
 }

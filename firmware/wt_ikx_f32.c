@@ -3,6 +3,7 @@
 #include "wt_ikx.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #include "wt_linalg.h" /* wt_sincos_f32: no libm in the per-cycle path */
 
@@ -40,6 +41,11 @@ static int iter_ok(int max_iter) { return max_iter >= 1 && max_iter <= WT_IKX_MA
 
 wt_status wt_ikx_rtt_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q[3], int *iters)
 {
+    return wt_ikx_rtt_solve_f32(c, target, q, iters, NULL);
+}
+
+wt_status wt_ikx_rtt_solve_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q[3], int *iters, float err[3])
+{
     if (iters) *iters = 0;
     if (!c || !target || !q || !iter_ok(c->max_iter) || !(c->tol_m > 0.0f) || !(c->sing_m > 0.0f) ||
         !(c->max_step_rad > 0.0f))
@@ -71,7 +77,10 @@ wt_status wt_ikx_rtt_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q
         q[1] = q2;
         q[2] = q3;
         if (iters) *iters = it;
-        if (ex * ex + ey * ey + ez * ez <= tol2) {
+        const int done = ex * ex + ey * ey + ez * ez <= tol2;
+        if ((done || it == c->max_iter) && err) /* the residual in the world: R·(local residual) */
+            for (int i = 0; i < 3; ++i) err[i] = c->R[3 * i] * ex + c->R[3 * i + 1] * ey + c->R[3 * i + 2] * ez;
+        if (done) {
             for (int j = 0; j < 3; ++j)
                 if (!in_limits(q[j], c->q_min[j], c->q_max[j], j == 0)) return WT_E_LIMIT;
             return WT_OK;
@@ -89,6 +98,11 @@ wt_status wt_ikx_rtt_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q
 }
 
 wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2], int *iters)
+{
+    return wt_ikx_rr_solve_f32(c, target, q, iters, NULL);
+}
+
+wt_status wt_ikx_rr_solve_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2], int *iters, float err[2])
 {
     if (iters) *iters = 0;
     if (!c || !target || !q || !iter_ok(c->max_iter) || !(c->tol_m > 0.0f) || !(c->sing > 0.0f) ||
@@ -111,7 +125,12 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2
         q[0] = q1;
         q[1] = q2;
         if (iters) *iters = it;
-        if (ex * ex + ey * ey <= tol2) {
+        const int done = ex * ex + ey * ey <= tol2;
+        if ((done || it == c->max_iter) && err) { /* in the task rows: M·(local residual) */
+            err[0] = c->M[0] * ex + c->M[1] * ey;
+            err[1] = c->M[2] * ex + c->M[3] * ey;
+        }
+        if (done) {
             for (int j = 0; j < 2; ++j)
                 if (!in_limits(q[j], c->q_min[j], c->q_max[j], 1)) return WT_E_LIMIT;
             return WT_OK;
@@ -136,6 +155,11 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2
 
 wt_status wt_ikx_pp_f32(const wt_ikx_pp_cfg *c, const float target[2], float q[2], int *iters)
 {
+    return wt_ikx_pp_solve_f32(c, target, q, iters, NULL);
+}
+
+wt_status wt_ikx_pp_solve_f32(const wt_ikx_pp_cfg *c, const float target[2], float q[2], int *iters, float err[2])
+{
     if (iters) *iters = 0;
     if (!c || !target || !q || !iter_ok(c->max_iter) || !(c->tol_m > 0.0f)) return WT_E_ARG;
     wt_status st = WT_OK;
@@ -148,6 +172,10 @@ wt_status wt_ikx_pp_f32(const wt_ikx_pp_cfg *c, const float target[2], float q[2
         q[0] = q1;
         q[1] = q2;
         if (iters) *iters = it;
+        if (err) {
+            err[0] = ex;
+            err[1] = ey;
+        }
         if (ex * ex + ey * ey <= tol2) {
             for (int j = 0; j < 2; ++j)
                 if (!in_limits(q[j], c->q_min[j], c->q_max[j], 0)) return WT_E_UNREACHABLE;

@@ -70,6 +70,28 @@ static inline int wt_all_finite_f32(const float *v, int n)
     return !__builtin_isnan(z);
 }
 
+/* (float)v, correctly rounded, without the soft 64-bit conversion
+ * (__floatundisf, ~35 instructions on a Cortex-M4F): a value that fits 32
+ * bits converts in one instruction; a larger one is shifted into 32 bits
+ * with a sticky bit for what was shifted out (round to odd: 32 >= 24 + 2
+ * bits, so the one rounding of the float conversion is the correct one) and
+ * scaled back by an exact power of two. */
+static inline float wt_u64_to_f32(uint64_t v)
+{
+    const uint32_t hi = (uint32_t)(v >> 32);
+    if (!hi) return (float)(uint32_t)v;
+#if defined(__GNUC__)
+    const int s = 32 - __builtin_clz(hi); /* shift so that v >> s fits 32 bits: s = bits of hi */
+#else
+    int s = 1;
+    for (uint32_t h = hi >> 1; h; h >>= 1) ++s;
+#endif
+    const uint32_t y = (uint32_t)(v >> s) | (uint32_t)((v & ((1ull << s) - 1u)) != 0u);
+    union { uint32_t u; float f; } p2;
+    p2.u = (uint32_t)(127 + s) << 23; /* 2^s, s <= 32 */
+    return (float)y * p2.f;
+}
+
 /* 3-vectors. */
 void wt_cross3_f32(const float a[3], const float b[3], float c[3]);
 void wt_cross3_f64(const double a[3], const double b[3], double c[3]);

@@ -26,7 +26,7 @@ CM_M4F_OBJS := $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m4f/hal/%.o,$(CM_SRC))
 # their fixed-size loops, ~15 % fewer instructions per control cycle, make
 # bench), the rest -O2. FP contraction (VFMA) is on for the M4F.
 M4F_O3_SRC := wt_linalg_f32 wt_kin_f32 wt_dyn_f32 wt_dyn_closed_f32 wt_law wt_ik wt_drive wt_seam_f32 wt_torch_f32 \
-              wt_travel_f32 wt_weave_f32 wt_obs wt_ctl wt_p2
+              wt_travel_f32 wt_weave_f32 wt_obs wt_ctl wt_p2 wt_ikx_f32
 $(patsubst %,$(BUILD)/arm/m4f/obj/%.o,$(M4F_O3_SRC)): M4F_OPT := -O3
 $(BUILD)/arm/m4f/obj/%.o: firmware/%.c
 	@mkdir -p $(@D)

@@ -13,6 +13,8 @@
  *   off   counting stops when this function is entered
  *   per   divide every count by the calls of this function (e.g. wt_ctl_step)
  *   out   write the tables here (default: QEMU's plugin log, stderr)
+ *   blocks FUNC: also list that function's translated blocks (start address,
+ *         instructions, executions per PER-call) for addr2line
  *   edges =1: also list, per section, the calls by caller (caller -> callee:
  *         calls per PER-call; the caller is the function of the block that ran
  *         just before the callee's entry)
@@ -72,6 +74,7 @@ typedef struct {
     int f;          /* function index, -1: none */
     uint32_t n;     /* instructions in the block */
     uint8_t entry;  /* the block starts at the function's first instruction */
+    int rec;        /* blocks=FUNC: its record, else -1 */
 } block;
 
 static func *funcs;
@@ -81,7 +84,11 @@ static int sec = 0;         /* the section being counted, -1: none */
 static count *cnt[MAX_SEC]; /* [section][function] */
 static uint64_t total[MAX_SEC], outside[MAX_SEC];
 static char out_path[512];
-static int want_edges, last_f = -1;
+static int want_edges, last_f = -1, f_blocks = -1;
+#define BLK_CAP 4096
+typedef struct { uint64_t pc; uint32_t n; uint64_t execs[MAX_SEC]; } blk_rec;
+static blk_rec *blks;
+static int nblks;
 #define EDGE_CAP 8192
 typedef struct { int from, to; uint64_t n; } edge;
 static edge *edges[MAX_SEC]; /* open addressing on (from, to) */
@@ -141,6 +148,7 @@ static void exec_cb(unsigned int vcpu, void *ud)
     }
     cnt[sec][b->f].insns += b->n;
     if (b->entry) ++cnt[sec][b->f].calls;
+    if (b->rec >= 0) ++blks[b->rec].execs[sec];
 }
 
 static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
@@ -152,6 +160,16 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
     b->f = find(pc);
     b->n = (uint32_t)qemu_plugin_tb_n_insns(tb);
     b->entry = (uint8_t)(b->f >= 0 && funcs[b->f].addr == pc);
+    b->rec = -1;
+    if (b->f >= 0 && b->f == f_blocks && blks) {
+        for (int i = 0; i < nblks; ++i)
+            if (blks[i].pc == pc && blks[i].n == b->n) { b->rec = i; break; }
+        if (b->rec < 0 && nblks < BLK_CAP) {
+            blks[nblks].pc = pc;
+            blks[nblks].n = b->n;
+            b->rec = nblks++;
+        }
+    }
     qemu_plugin_register_vcpu_tb_exec_cb(tb, exec_cb, QEMU_PLUGIN_CB_NO_REGS, b);
 }
 
@@ -195,6 +213,12 @@ static void at_exit(qemu_plugin_id_t id, void *ud)
                      100.0 * (double)outside[s] / all);
             emit(o, line);
         }
+        for (int i = 0; i < nblks; ++i)
+            if (blks[i].execs[s]) {
+                snprintf(line, sizeof line, "block 0x%08" PRIx64 " %4u %10.2f %10.1f\n", blks[i].pc, blks[i].n,
+                         (double)blks[i].execs[s] / per, (double)blks[i].execs[s] * blks[i].n / per);
+                emit(o, line);
+            }
         if (want_edges) {
             qsort(edges[s], EDGE_CAP, sizeof *edges[s], cmp_edge);
             for (int k = 0; k < EDGE_CAP && edges[s][k].n; ++k) {
@@ -260,12 +284,13 @@ static int load_syms(const char *path)
 int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, char **argv)
 {
     (void)info;
-    const char *syms = NULL, *on = NULL, *off = NULL, *per = NULL;
+    const char *syms = NULL, *on = NULL, *off = NULL, *per = NULL, *blocks_name = NULL;
     for (int i = 0; i < argc; ++i) {
         if (!strncmp(argv[i], "syms=", 5)) syms = argv[i] + 5;
         else if (!strncmp(argv[i], "on=", 3)) on = argv[i] + 3;
         else if (!strncmp(argv[i], "off=", 4)) off = argv[i] + 4;
         else if (!strncmp(argv[i], "per=", 4)) per = argv[i] + 4;
+        else if (!strncmp(argv[i], "blocks=", 7)) blocks_name = argv[i] + 7;
         else if (!strncmp(argv[i], "edges=", 6)) want_edges = atoi(argv[i] + 6);
         else if (!strncmp(argv[i], "out=", 4)) snprintf(out_path, sizeof out_path, "%s", argv[i] + 4);
         else { fprintf(stderr, "qemu_prof: unknown argument '%s'\n", argv[i]); return -1; }
@@ -273,6 +298,10 @@ int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, 
     if (!syms || load_syms(syms) != 0) {
         fprintf(stderr, "qemu_prof: syms=FILE (nm -S -n output) is required and must be readable\n");
         return -1;
+    }
+    if (blocks_name) {
+        if ((f_blocks = by_name(blocks_name)) < 0) { fprintf(stderr, "qemu_prof: no function '%s'\n", blocks_name); return -1; }
+        if (!(blks = calloc(BLK_CAP, sizeof *blks))) return -1;
     }
     if (want_edges)
         for (int s = 0; s < MAX_SEC; ++s)

@@ -73,11 +73,37 @@ static void solve_both(const wt_ikfixed *fx, const wt_robot *r, const double tar
     float tf[3], qf[3];
     for (int i = 0; i < fx->task_dim; ++i) tf[i] = (float)target[i];
     for (int i = 0; i < fx->n; ++i) qf[i] = (float)seed[i];
+    float qs[3], res[3] = { 0.0f, 0.0f, 0.0f }, fk[3] = { 0.0f, 0.0f, 0.0f };
+    for (int i = 0; i < fx->n; ++i) qs[i] = qf[i];
+    wt_status st_s;
     switch (fx->kind) {
-    case WT_IKFIXED_RTT: *st_f = wt_ikx_rtt_f32(&fx->rtt, tf, qf, &it); break;
-    case WT_IKFIXED_RR: *st_f = wt_ikx_rr_f32(&fx->rr, tf, qf, &it); break;
-    default: *st_f = wt_ikx_pp_f32(&fx->pp, tf, qf, &it); break;
+    case WT_IKFIXED_RTT:
+        *st_f = wt_ikx_rtt_f32(&fx->rtt, tf, qf, &it);
+        st_s = wt_ikx_rtt_solve_f32(&fx->rtt, tf, qs, NULL, res);
+        wt_ikx_rtt_fk_f32(&fx->rtt, qs, fk);
+        break;
+    case WT_IKFIXED_RR:
+        *st_f = wt_ikx_rr_f32(&fx->rr, tf, qf, &it);
+        st_s = wt_ikx_rr_solve_f32(&fx->rr, tf, qs, NULL, res);
+        wt_ikx_rr_fk_f32(&fx->rr, qs, fk);
+        break;
+    default:
+        *st_f = wt_ikx_pp_f32(&fx->pp, tf, qf, &it);
+        st_s = wt_ikx_pp_solve_f32(&fx->pp, tf, qs, NULL, res);
+        wt_ikx_pp_fk_f32(&fx->pp, qs, fk);
+        break;
     }
+    /* the _solve variant: the same answer, and its residual is target − the
+     * fitted model's FK at that answer (to float rounding of the target) */
+    assert_int_equal(st_s, *st_f);
+    for (int i = 0; i < fx->n; ++i) assert_true(!(qs[i] < qf[i]) && !(qs[i] > qf[i]));
+    if (st_s == WT_OK || st_s == WT_E_MAXITER || st_s == WT_E_LIMIT)
+        for (int i = 0; i < fx->task_dim; ++i) {
+            const float want = tf[i] - fk[i];
+            if (!(fabsf(res[i] - want) <= 1e-6f * (1.0f + fabsf(tf[i]))))
+                fail_msg("%s residual row %d: %.9g, target - fk %.9g", wt_ikfixed_kind_name(fx->kind), i, (double)res[i],
+                         (double)want);
+        }
     if (*st_f == WT_OK) {
         double qd[3], got[3];
         for (int i = 0; i < fx->n; ++i) qd[i] = qf[i];

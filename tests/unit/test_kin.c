@@ -239,6 +239,22 @@ static void test_sincos(void **state)
             assert_false(wt_all_finite_f32(v, 16));
             v[i] = keep;
         }
+    /* wt_u64_to_f32: the compiler's (correctly rounded) conversion, at every
+     * magnitude, at the rounding ties and next to them, and random values */
+    uint64_t x = 0x9E3779B97F4A7C15ull;
+    for (int k = 0; k < 200000; ++k) {
+        x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+        const int sh = k % 64;
+        uint64_t u = x >> sh;
+        if (k % 5 == 1) u = (u | 1ull) << (sh / 2); /* near powers of two */
+        if (k % 5 == 2 && sh < 40) u = ((u >> 8) << 8) | 0x80u; /* a tie at 2^8 spacing */
+        const float want = (float)u, got = wt_u64_to_f32(u);
+        if (!(got == want)) fail_msg("wt_u64_to_f32(%llu) = %.9g, want %.9g", (unsigned long long)u, (double)got, (double)want);
+    }
+    const uint64_t edge[] = { 0u, 1u, 0xFFFFFFFFull, 0x100000000ull, 0x100000001ull, 0xFFFFFFFFFFFFFFFFull,
+                              0x8000000000000000ull, (1ull << 24) + 1u, ((1ull << 24) + 1u) << 20, 0x1000000800000000ull,
+                              0x1000000800000001ull, 0x1000001800000000ull };
+    for (unsigned k = 0; k < sizeof edge / sizeof edge[0]; ++k) assert_true(wt_u64_to_f32(edge[k]) == (float)edge[k]);
     double sd, cd;
     wt_sincos_f64(0.7, &sd, &cd);
     assert_true(sd == sin(0.7) && cd == cos(0.7));
