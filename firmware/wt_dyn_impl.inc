@@ -9,6 +9,7 @@
  * Every per-link vector below is in its own frame i. */
 #include "wt_dyn.h"
 #include "wt_linalg.h"
+#include "wt_template.h" /* WT_LA_CORE, WT_UNROLL */
 
 #include <stddef.h>
 
@@ -217,13 +218,14 @@ static inline void WT_SFX(dyn_acc_force)(const model_t *m, int i, const real al[
 /* Backward: f_i = F_i + R_{i+1} f_{i+1};  n_i = N_i + R_{i+1} n_{i+1} + p*_i × f_i
  * (n_i about O_{i-1}, on joint i's axis); τ_i = z̃_i·n_i or z̃_i·f_i
  * (+ the rotor's gear²·J·q̈_i). */
-static inline void WT_SFX(dyn_backward)(const model_t *m, const real ct[], const real st[], const real ps[][3],
-                                        const real F[][3], const real N[][3], const real qdd[], real tau[])
+WT_LA_CORE void WT_SFX(dyn_backward)(const model_t *m, int n, const real ct[], const real st[], const real ps[][3],
+                                     const real F[][3], const real N[][3], const real qdd[], real tau[])
 {
     const WT_SFX(wt_kin_model) *k = &m->kin;
     real f[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) }, nm[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
-    for (int i = m->n - 1; i >= 0; --i) {
-        if (i + 1 < m->n) {
+    WT_UNROLL
+    for (int i = n - 1; i >= 0; --i) {
+        if (i + 1 < n) {
             const real c1 = ct[i + 1], s1 = st[i + 1], ca = k->ca[i + 1], sa = k->sa[i + 1];
             WT_SFX(dyn_rot_out)(c1, s1, ca, sa, f, f);
             WT_SFX(dyn_rot_out)(c1, s1, ca, sa, nm, nm);
@@ -246,20 +248,11 @@ static inline void WT_SFX(dyn_backward)(const model_t *m, const real ct[], const
  * velocity-product parts of α and of the origin's acceleration, the
  * velocity-only force terms ω×(ω×h) and ω×(I ω), and (frames != 0) the
  * world frames. */
-static wt_status WT_SFX(dyn_prepare)(const model_t *m, const real q[], const real qd[], ws_t *ws, int frames)
+WT_LA_CORE void WT_SFX(dyn_prepare_core)(const model_t *m, int n, const real q[], const real qd[], ws_t *ws,
+                                          int frames)
 {
-    if (!WT_SFX(dyn_model_ok)(m) || !q || !ws) return WT_E_ARG;
-    const int n = m->n;
-    for (int i = 0; i < n; ++i)
-        if (!WT_ISFINITE(q[i]) || (qd && !WT_ISFINITE(qd[i]))) return WT_E_NONFINITE;
     const WT_SFX(wt_kin_model) *k = &m->kin;
-    ws->n = m->n;
-    ws->moving = (uint8_t)(qd != NULL);
-    ws->frames_ok = (uint8_t)(frames != 0);
-    if (frames) {
-        for (int c = 0; c < 9; ++c) ws->Rw[0][c] = k->Rb[c];
-        for (int c = 0; c < 3; ++c) ws->ow[0][c] = k->pb[c];
-    }
+    WT_UNROLL
     for (int i = 0; i < n; ++i) {
         real ct, st;
         real *ps = ws->ps[i];
@@ -275,6 +268,24 @@ static wt_status WT_SFX(dyn_prepare)(const model_t *m, const real q[], const rea
                              i ? ws->acc[i - 1] : zero3, ws->w[i], ws->wd[i], ws->acc[i]);
         WT_SFX(dyn_vel_force)(m, i, ws->w[i], ws->F[i], ws->N[i]);
     }
+}
+
+static wt_status WT_SFX(dyn_prepare)(const model_t *m, const real q[], const real qd[], ws_t *ws, int frames)
+{
+    if (!WT_SFX(dyn_model_ok)(m) || !q || !ws) return WT_E_ARG;
+    const int n = m->n;
+    for (int i = 0; i < n; ++i)
+        if (!WT_ISFINITE(q[i]) || (qd && !WT_ISFINITE(qd[i]))) return WT_E_NONFINITE;
+    const WT_SFX(wt_kin_model) *k = &m->kin;
+    ws->n = m->n;
+    ws->moving = (uint8_t)(qd != NULL);
+    ws->frames_ok = (uint8_t)(frames != 0);
+    if (frames) {
+        for (int c = 0; c < 9; ++c) ws->Rw[0][c] = k->Rb[c];
+        for (int c = 0; c < 3; ++c) ws->ow[0][c] = k->pb[c];
+    }
+    if (n == 6) WT_SFX(dyn_prepare_core)(m, 6, q, qd, ws, frames);
+    else WT_SFX(dyn_prepare_core)(m, n, q, qd, ws, frames);
     return WT_OK;
 }
 
@@ -285,14 +296,11 @@ wt_status WT_SFX(wt_dyn_prepare)(const model_t *m, const real q[], const real qd
 
 /* ---------------------------------------------------------------- inverse */
 
-wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qdd[], unsigned terms,
-                                 real tau[])
+/* The passes of wt_dyn_inverse for n links (a constant for 6: the link
+ * loops unrolled, their indices folded). */
+WT_LA_CORE void WT_SFX(dyn_inverse_core)(const model_t *m, int n, const ws_t *ws, const real qdd[], unsigned terms,
+                                         real tau[])
 {
-    if (!WT_SFX(dyn_model_ok)(m) || !ws || !tau || ws->n != m->n) return WT_E_ARG;
-    const int n = m->n;
-    if (qdd)
-        for (int i = 0; i < n; ++i)
-            if (!WT_ISFINITE(qdd[i])) return WT_E_NONFINITE;
     const WT_SFX(wt_kin_model) *k = &m->kin;
     const int vel = (terms & WT_DYN_VELOCITY) != 0u && ws->moving;
     real F[WT_MAX_JOINTS][3], N[WT_MAX_JOINTS][3];
@@ -301,6 +309,7 @@ wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qd
      * is that plus the velocity-product part of prepare (VELOCITY). */
     real da[3], dw[3] = { WT_C(0.0), WT_C(0.0), WT_C(0.0) };
     for (int c = 0; c < 3; ++c) da[c] = (terms & WT_DYN_GRAVITY) ? -m->g0[c] : WT_C(0.0);
+    WT_UNROLL
     for (int i = 0; i < n; ++i) {
         const real ct = ws->ct[i], st = ws->st[i], ca = k->ca[i], sa = k->sa[i];
         const real qi = qdd ? qdd[i] : WT_C(0.0);
@@ -324,7 +333,20 @@ wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qd
         /* F = m a + α × h [+ ω×(ω×h)];  N = Io α + h × a [+ ω×(Io ω)] */
         WT_SFX(dyn_acc_force)(m, i, al, ac, F[i], N[i]);
     }
-    WT_SFX(dyn_backward)(m, ws->ct, ws->st, (const real(*)[3])ws->ps, (const real(*)[3])F, (const real(*)[3])N, qdd, tau);
+    WT_SFX(dyn_backward)(m, n, ws->ct, ws->st, (const real(*)[3])ws->ps, (const real(*)[3])F, (const real(*)[3])N, qdd,
+                         tau);
+}
+
+wt_status WT_SFX(wt_dyn_inverse)(const model_t *m, const ws_t *ws, const real qdd[], unsigned terms,
+                                 real tau[])
+{
+    if (!WT_SFX(dyn_model_ok)(m) || !ws || !tau || ws->n != m->n) return WT_E_ARG;
+    const int n = m->n;
+    if (qdd)
+        for (int i = 0; i < n; ++i)
+            if (!WT_ISFINITE(qdd[i])) return WT_E_NONFINITE;
+    if (n == 6) WT_SFX(dyn_inverse_core)(m, 6, ws, qdd, terms, tau);
+    else WT_SFX(dyn_inverse_core)(m, n, ws, qdd, terms, tau);
     return WT_OK;
 }
 
@@ -395,7 +417,7 @@ static wt_status WT_SFX(dyn_rnea1)(const model_t *m, const real q[], const real 
             for (int c = 0; c < 3; ++c) F[i][c] = N[i][c] = WT_C(0.0);
         WT_SFX(dyn_acc_force)(m, i, al[i], a[i], F[i], N[i]);
     }
-    WT_SFX(dyn_backward)(m, ct, st, (const real(*)[3])ps, (const real(*)[3])F, (const real(*)[3])N, qdd, tau);
+    WT_SFX(dyn_backward)(m, m->n, ct, st, (const real(*)[3])ps, (const real(*)[3])F, (const real(*)[3])N, qdd, tau);
     return WT_OK;
 }
 

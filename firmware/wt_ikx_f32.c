@@ -70,7 +70,7 @@ wt_status wt_ikx_rtt_solve_f32(const wt_ikx_rtt_cfg *c, const float target[3], f
     const float tol2 = c->tol_m * c->tol_m;
     for (int it = 0; it <= c->max_iter; ++it) {
         float s, co;
-        wt_sincos_f32(q1, &s, &co);
+        wt_sincos_f32_inline(q1, &s, &co);
         const float rho = q3 + c->rho0_m;
         const float ex = L[0] + rho * s, ey = L[1] - rho * co, ez = L[2] - q2;
         q[0] = q1;
@@ -119,8 +119,8 @@ wt_status wt_ikx_rr_solve_f32(const wt_ikx_rr_cfg *c, const float target[2], flo
     const float tol2 = c->tol_m * c->tol_m;
     for (int it = 0; it <= c->max_iter; ++it) {
         float s1, c1, s12, c12;
-        wt_sincos_f32(q1, &s1, &c1);
-        wt_sincos_f32(q1 + q2 + c->a2_rad, &s12, &c12);
+        wt_sincos_f32_inline(q1, &s1, &c1);
+        wt_sincos_f32_inline(q1 + q2 + c->a2_rad, &s12, &c12);
         const float ex = X - (c->l1_m * c1 + c->l2_m * c12), ey = Y - (c->l1_m * s1 + c->l2_m * s12);
         q[0] = q1;
         q[1] = q2;

@@ -23,24 +23,30 @@ WT_LA_CORE wt_status WT_SFX(ctrl_track_cart_core)(real l1, real l2, real sd, rea
                                                   real *sigma, real *damp)
 {
     int orient = 0, need[6] = { 0, 0, 0, 0, 0, 0 };
+    WT_UNROLL
     for (int k = 0; k < m; ++k) {
         need[rows[k]] = 1;
         if (rows[k] >= 3) orient = 1;
     }
     /* ẋ = J q̇ on the tracked rows; errors e = x* − x, ė = ẋ* − ẋ */
+    WT_UNROLL
     for (int r = 0; r < 6; ++r) {
         e[r] = ed[r] = WT_C(0.0);
         if (!need[r]) continue;
         real xd = WT_C(0.0);
+        WT_UNROLL
         for (int j = 0; j < n; ++j) xd += J[r * n + j] * qd[j];
         ed[r] = v_ref[r] - xd;
     }
+    WT_UNROLL
     for (int r = 0; r < 3; ++r)
         if (need[r]) e[r] = p_ref[r] - T[4 * r + 3];
     if (orient) {
         /* e_R = log(R* Rᵀ)^∨, world axes */
         real Te[16];
+        WT_UNROLL
         for (int a = 0; a < 3; ++a) {
+            WT_UNROLL
             for (int b = 0; b < 3; ++b)
                 Te[4 * a + b] = R_ref[3 * a] * T[4 * b] + R_ref[3 * a + 1] * T[4 * b + 1] +
                                 R_ref[3 * a + 2] * T[4 * b + 2];
@@ -50,15 +56,18 @@ WT_LA_CORE wt_status WT_SFX(ctrl_track_cart_core)(real l1, real l2, real sd, rea
         Te[15] = WT_C(1.0);
         real rv[3];
         WT_SFX(wt_rotvec_from_tf)(Te, rv);
+        WT_UNROLL
         for (int a = 0; a < 3; ++a)
             if (need[3 + a]) e[3 + a] = rv[a];
     }
     /* ẍ_cmd − J̇q̇ on the task rows, and the task Jacobian */
     const real kd = l1 + l2, kp = l1 * l2;
     real Jt[WT_LA_MAX * WT_LA_MAX], b[WT_LA_MAX];
+    WT_UNROLL
     for (int k = 0; k < m; ++k) {
         const int r = rows[k];
         b[k] = a_ref[r] + kd * ed[r] + kp * e[r] - jdqd[r];
+        WT_UNROLL
         for (int j = 0; j < n; ++j) Jt[k * n + j] = J[r * n + j];
     }
     /* Damping is needed only where σ_min(J_task) < σ_damp, i.e. where the
@@ -82,13 +91,17 @@ WT_LA_CORE wt_status WT_SFX(ctrl_track_cart_core)(real l1, real l2, real sd, rea
         /* ‖L⁻¹‖_F²: column by column of the inverse of the lower triangle
          * (L stores 1/L_jj on its diagonal) */
         real tr = WT_C(0.0);
+        WT_UNROLL
         for (int j = 0; j < kk; ++j) {
             real y[WT_LA_MAX];
+            WT_UNROLL
             for (int i = 0; i < j; ++i) y[i] = WT_C(0.0);
             y[j] = L[j * kk + j];
             tr += y[j] * y[j];
+            WT_UNROLL
             for (int i = j + 1; i < kk; ++i) {
                 real t = WT_C(0.0);
+                WT_UNROLL
                 for (int c = j; c < i; ++c) t -= L[i * kk + c] * y[c];
                 y[i] = t * L[i * kk + i];
                 tr += y[i] * y[i];
@@ -96,7 +109,9 @@ WT_LA_CORE wt_status WT_SFX(ctrl_track_cart_core)(real l1, real l2, real sd, rea
         }
         undamped = tr * sd * sd <= WT_C(1.0);
         if (!undamped) {
+            WT_UNROLL
             for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
+            WT_UNROLL
             for (int i = 0; i < kk; ++i) A[i * kk + i] -= sd * sd;
             real Ls[WT_LA_MAX * WT_LA_MAX];
             undamped = WT_SFX(wt_chol_factor)(A, kk, Ls) == WT_OK;
@@ -116,7 +131,9 @@ WT_LA_CORE wt_status WT_SFX(ctrl_track_cart_core)(real l1, real l2, real sd, rea
                 if (!(lam < dmax)) break;
                 lam = dmax;
             }
+            WT_UNROLL
             for (int i = 0; i < kk * kk; ++i) A[i] = G[i];
+            WT_UNROLL
             for (int i = 0; i < kk; ++i) A[i * kk + i] += lam * lam;
             st = WT_SFX(wt_chol_factor)(A, kk, L);
             if (st != WT_OK) continue;
@@ -126,16 +143,20 @@ WT_LA_CORE wt_status WT_SFX(ctrl_track_cart_core)(real l1, real l2, real sd, rea
             real *x = h ? x2 : qdd, y[WT_LA_MAX];
             if (n <= m) {
                 real g[WT_LA_MAX];
+                WT_UNROLL
                 for (int i = 0; i < n; ++i) {
                     real t = WT_C(0.0);
+                    WT_UNROLL
                     for (int r = 0; r < m; ++r) t += Jt[r * n + i] * rhs[r];
                     g[i] = t;
                 }
                 WT_SFX(wt_chol_subst)(L, n, g, x);
             } else {
                 WT_SFX(wt_chol_subst)(L, m, rhs, y);
+                WT_UNROLL
                 for (int c = 0; c < n; ++c) {
                     real t = WT_C(0.0);
+                    WT_UNROLL
                     for (int i = 0; i < m; ++i) t += Jt[i * n + c] * y[i];
                     x[c] = t;
                 }

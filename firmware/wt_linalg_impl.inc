@@ -189,17 +189,22 @@ WT_LA_CORE void WT_SFX(lu_subst_core)(const real *M, int n, const uint8_t piv[],
 WT_LA_CORE wt_status WT_SFX(chol_factor_core)(const real *A, int n, real *L)
 {
     real dmax = WT_C(0.0);
+    WT_UNROLL
     for (int i = 0; i < n; ++i)
         if (WT_FABS(A[i * n + i]) > dmax) dmax = WT_FABS(A[i * n + i]);
     const real tiny = WT_C(64.0) * WT_EPS * dmax;
+    WT_UNROLL
     for (int j = 0; j < n; ++j) {
         real s = A[j * n + j];
+        WT_UNROLL
         for (int k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
         if (!(s > tiny)) return WT_E_SINGULAR;
         const real dinv = WT_C(1.0) / WT_SQRT(s);
         L[j * n + j] = dinv;
+        WT_UNROLL
         for (int i = j + 1; i < n; ++i) {
             real t = A[i * n + j];
+            WT_UNROLL
             for (int k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
             L[i * n + j] = t * dinv;
         }
@@ -225,16 +230,22 @@ WT_LA_CORE void WT_SFX(chol_subst_core)(const real *L, int n, const real *b, rea
 WT_LA_CORE void WT_SFX(gram_core)(const real *J, int m, int n, real *G)
 {
     if (n <= m) {
+        WT_UNROLL
         for (int i = 0; i < n; ++i)
+            WT_UNROLL
             for (int j = 0; j <= i; ++j) {
                 real s = WT_C(0.0);
+                WT_UNROLL
                 for (int k = 0; k < m; ++k) s += J[k * n + i] * J[k * n + j];
                 G[i * n + j] = G[j * n + i] = s;
             }
     } else {
+        WT_UNROLL
         for (int i = 0; i < m; ++i)
+            WT_UNROLL
             for (int j = 0; j <= i; ++j) {
                 real s = WT_C(0.0);
+                WT_UNROLL
                 for (int k = 0; k < n; ++k) s += J[i * n + k] * J[j * n + k];
                 G[i * m + j] = G[j * m + i] = s;
             }

@@ -21,7 +21,7 @@
 #define WT_ATAN2 atan2f
 #define WT_ACOS acosf
 #define WT_ASIN asinf
-#define WT_SINCOS(x, s, c) wt_sincos_f32((x), (s), (c)) /* wt_linalg.h */
+#define WT_SINCOS(x, s, c) wt_sincos_f32_inline((x), (s), (c)) /* wt_linalg.h */
 #define WT_SQRT sqrtf
 #define WT_FABS fabsf
 #define WT_FMAX fmaxf

@@ -11,7 +11,7 @@
 ARM_CC   := $(ARM_PREFIX)gcc
 ARM_AR   := $(ARM_PREFIX)ar
 ARM_SIZE := $(ARM_PREFIX)size
-M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffp-contract=fast
+M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffp-contract=fast -fno-tree-loop-distribute-patterns
 ARM_CFLAGS = $(FW_WARN) -O2 -g -ffunction-sections -fdata-sections -fno-math-errno \
              -fno-common -Ifirmware -Ihal -Ihal/cortexm
 

@@ -68,12 +68,17 @@ static int perf_ns(void *vctx, uint64_t *t)
 static int read_sensors(void *vctx, hal_sensors *s)
 {
     hal_cm_ctx *c = vctx;
-    memset(s, 0, sizeof *s);
+    /* every field written (no memset of the whole sample: ~90 instructions
+     * of the cycle on the Cortex-M4F) */
     s->t_ns = c->cycles * c->period_ns;
     s->seq = ++c->seq;
     s->n = c->r->n;
     s->flags = 0u;
-    for (int j = 0; j < c->r->n; ++j) s->enc_counts[j] = c->counts[j];
+    for (int j = 0; j < WT_MAX_JOINTS; ++j) {
+        s->enc_counts[j] = j < c->r->n ? c->counts[j] : 0;
+        s->current_A[j] = 0.0f;
+    }
+    s->force_N[0] = s->force_N[1] = s->force_N[2] = 0.0f;
     return 0;
 }
 
