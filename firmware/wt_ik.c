@@ -50,6 +50,7 @@ void wt_ik_default_config(wt_ik_config *cfg)
     cfg->dls.bound = NULL;
     cfg->dls.kin.n = 0;
     cfg->dls.ikx_kind = 0;
+    cfg->dls.ur.ok = 0;
 }
 
 wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
@@ -58,6 +59,7 @@ wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
     cfg->dls.bound = NULL;
     cfg->dls.kin.n = 0;
     cfg->dls.ikx_kind = 0;
+    cfg->dls.ur.ok = 0;
     const wt_status st = wt_kin_model_init_f32(&cfg->dls.kin, r);
     if (st != WT_OK) return st;
     /* a closed-form class, recognised from the structure (the builders fit
@@ -73,6 +75,7 @@ wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
     } else if (wt_ikx_pp_cfg_init(r, &cfg->dls.ikx.pp) == WT_OK) {
         cfg->dls.ikx_kind = 3;
     }
+    (void)wt_ik_ur_init(r, &cfg->dls.ur); /* ur.ok says whether it is of that family */
     cfg->dls.bound = r;
     return WT_OK;
 }
@@ -884,6 +887,58 @@ static int newton_closed(lm_ctx *cx, float q[NJ], lm_eval *ev)
     return st;
 }
 
+/* A cold solve of a UR-family arm (wt_ik_ur.h): its closed-form answers,
+ * each joint moved by whole turns to the value nearest the seed's inside
+ * the limits (an answer with a joint that fits nowhere is dropped), tried
+ * nearest first, each polished by newton() (float answers near a
+ * singularity are off by up to ~1e-4; Newton also verifies them). Returns
+ * WT_OK with q, *ev the solution, or NEWTON_HANDOVER (q unchanged). */
+static int closed_ur(lm_ctx *cx, const wt_ik_ur *ur, float q[NJ], lm_eval *ev)
+{
+    float sol[8][6], cand[8][6], dist[8];
+    int order[8], nc = 0;
+    const int m = wt_ik_ur_solve_f32(ur, cx->kin, cx->Tt, q, sol);
+    for (int i = 0; i < m; ++i) {
+        float d2 = 0.0f;
+        int ok = 1;
+        for (int j = 0; j < 6 && ok; ++j) {
+            const float v = sol[i][j];
+            const float k0 = roundf((q[j] - v) * 0.159154943f);
+            float best = 0.0f, bd = FLT_MAX;
+            for (int dk = -1; dk <= 1; ++dk) {
+                const float x = v + (k0 + (float)dk) * 6.28318531f;
+                if (x < cx->lo[j] || x > cx->hi[j]) continue;
+                if (fabsf(x - q[j]) < bd) {
+                    bd = fabsf(x - q[j]);
+                    best = x;
+                }
+            }
+            if (!(bd < FLT_MAX)) ok = 0;
+            cand[nc][j] = best;
+            d2 += bd * bd;
+        }
+        if (!ok) continue;
+        dist[nc] = d2;
+        int at = nc++;
+        while (at > 0 && dist[order[at - 1]] > d2) {
+            order[at] = order[at - 1];
+            --at;
+        }
+        order[at] = nc - 1;
+    }
+    for (int c = 0; c < nc; ++c) {
+        if (cx->iters >= cx->cfg->max_iter) break;
+        float qq[NJ] = { 0.0f };
+        for (int j = 0; j < 6; ++j) qq[j] = cand[order[c]][j];
+        write_trace(cx->trace, cx->trace_cap, &cx->trace_len, qq, 6); /* the closed form's jump: an iterate */
+        if (newton(cx, qq, ev) == WT_OK) {
+            for (int j = 0; j < 6; ++j) q[j] = qq[j];
+            return WT_OK;
+        }
+    }
+    return NEWTON_HANDOVER;
+}
+
 static wt_status dls_check(const wt_ik_dls_config *cfg)
 {
     if (!cfg || !finite_pos(cfg->tol_pos_m) || !finite_pos(cfg->tol_rot_rad) || !finite_pos(cfg->rot_weight_m) ||
@@ -949,6 +1004,18 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
             goto out;
         }
         if (cx.iters > it0 + 1) mu_rel = 1e-3f * cfg->lambda0;
+    } else if (r->task_dim == 6) {
+        /* a cold solve of a UR-family arm: the closed form first */
+        wt_ik_ur ur_local;
+        const wt_ik_ur *ur = NULL;
+        if (cx.kin == &cfg->kin) ur = cfg->ur.ok ? &cfg->ur : NULL;
+        else if (wt_ik_ur_recognise(r, &ur_local) == WT_OK) ur = &ur_local;
+        if (ur && closed_ur(&cx, ur, q, &ev) == WT_OK) {
+            best_st = WT_OK;
+            eval_copy(&best_ev, &ev);
+            for (int j = 0; j < n; ++j) best_q[j] = q[j];
+            goto out;
+        }
     }
     for (;;) {
         for (int j = 0; j < n; ++j) q[j] = clamp_f(q[j], cx.lo[j], cx.hi[j]); /* project into the limits */

@@ -74,10 +74,19 @@
  *                      outcome of a small per-cycle cap);
  *   res->q is the best point found (inside the limits), res->p_m its TCP
  *   position, res->err_pos_m / err_rot_rad its distance to the target.
+ *   UR-family arms (wt_ik_ur.h, recognised from the DH table; the ur5
+ *   preset), full-pose task, newton = 0 (a cold solve): before any LM
+ *   attempt, the closed form's answers, each joint moved by whole turns to
+ *   the value nearest the seed's inside the limits, nearest first, each
+ *   polished by the Newton steps of "Tracking" below (the answer is a trace
+ *   row; iterations count the Newton steps only, usually 0); the first that
+ *   converges is returned. None (unreachable, all outside the limits, a
+ *   shoulder singularity): LM from the seed as above.
  *   Measured on 1000 random reachable ur5 poses (tests/unit/test_ik.c):
  *   100 % from a seed within 0.1 rad (tracking config, ~5 iterations),
- *   >= 99.9 % from the mid-limit seed with the defaults (~20 iterations),
- *   88 % from the mid-limit seed without restarts.
+ *   100 % from the mid-limit seed with and without restarts (the closed
+ *   form; by LM alone: >= 99.9 % with restarts, ~20 iterations, 88 %
+ *   without).
  *
  * Tracking (newton = 1, wt_ik_tracking_config)
  *   A warm start from the path predictor is already within a few µm at
@@ -139,6 +148,7 @@
 #define WT_IK_H
 
 #include <stdint.h>
+#include "wt_ik_ur.h"
 #include "wt_ikx.h"
 #include "wt_kin.h"
 #include "wt_robot.h"
@@ -186,6 +196,10 @@ typedef struct {
         wt_ikx_rr_cfg rr;
         wt_ikx_pp_cfg pp;
     } ikx;                  /* its fitted model (newton: the closed-form Newton step, see "Tracking") */
+    wt_ik_ur ur;            /* the bound robot's UR-family closed form (wt_ik_ur.h; ur.ok 0: none): a cold
+                               solve (newton 0) of a full-pose task starts from its answer nearest the
+                               seed inside the limits, polished by Newton steps; LM from the seed if none
+                               converges */
 } wt_ik_dls_config;
 
 typedef struct {

@@ -63,8 +63,11 @@ jcheck "ur5 pose" "$tmp/u.json" 'j["status"] == "ok" and j["error"] <= 1e-5 and 
 jcheck "ur5 paper method (six T elements)" "$tmp/u6.json" 'j["status"] == "ok" and j["error"] <= 1e-4'
 "$WELDTRACK" ik --robot ur5 --target 0.4,0.1,0.3 --json > "$tmp/ut.json" 2>/dev/null
 jcheck "ur5 --target: position only" "$tmp/ut.json" 'j["status"] == "ok" and j["task"] == "x y z" and j["error"] <= 1e-5'
-expect_exit 1 "$WELDTRACK" ik --robot ur5 --pose 0.4,0.1,0.3,3.14159,0,0 --max-iter 1
-expect_err "max-iterations" "$WELDTRACK" ik --robot ur5 --pose 0.4,0.1,0.3,3.14159,0,0 --max-iter 1
+# (a position target: a full pose of the ur5 is answered by its closed form with 0 iterations)
+expect_exit 1 "$WELDTRACK" ik --robot ur5 --target 0.4,0.1,0.3 --max-iter 1
+expect_err "max-iterations" "$WELDTRACK" ik --robot ur5 --target 0.4,0.1,0.3 --max-iter 1
+"$WELDTRACK" ik --robot ur5 --pose 0.4,0.1,0.3,3.14159,0,0 --max-iter 1 --json > "$tmp/u1.json" 2>/dev/null
+jcheck "ur5 pose with --max-iter 1: the closed form" "$tmp/u1.json" 'j["status"] == "ok" and j["error"] <= 1e-5 and j["error_rot"] <= 1e-5'
 
 # ---- bad arguments: named, exit 2
 expect_exit 2 "$WELDTRACK" ik --robot rtt

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "wt_ik.h"
+#include "wt_ik_ur.h"
 #include "wt_kin.h"
 #include "wt_linalg.h"
 #include "wt_test.h"
@@ -518,9 +519,12 @@ static void test_dls_singular_and_maxiter(void **state)
     check_near("singular distance", res.err_pos_m, 0.1, 1e-6);
     assert_int_equal(wt_ik_paper_f32(&d.robot, &cfg.paper, T, q0, &res, NULL, 0), WT_E_SINGULAR);
 
-    /* ur5, one iteration from far away: max-iterations with the best point so far */
+    /* ur5, one iteration from far away: max-iterations with the best point so far
+     * (LM: wrist-2's twist off by 1e-3 rad, so that it is not a UR-family arm
+     * whose closed form would answer at once — tested below) */
     wt_robot_desc u;
     wt_test_preset("ur5", &u);
+    u.robot.j[4].alpha_rad += 1e-3f;
     const double qt[6] = { 1.0, -1.0, 1.5, -0.5, 1.2, 0.3 };
     target_from_q(&u.robot, qt, T);
     const float qs[6] = { 0 };
@@ -625,8 +629,11 @@ static void test_determinism_and_bad_input(void **state)
     assert_int_equal(wt_ik_paper_f32(&pr, &cfg.paper, T, q0, &a, NULL, 0), WT_E_ARG);
     /* …but DLS can (position x, y and the rotation about z) */
     assert_int_equal(wt_ik_dls_f32(&pr, &cfg.dls, T, q0, &a, NULL, 0), WT_OK);
-    /* trace shorter than the iterations: filled up to its capacity */
-    assert_int_equal(wt_ik_dls_f32(r, &cfg.dls, T, q0, &a, tr1, 2), WT_OK);
+    /* trace shorter than the iterations: filled up to its capacity (LM: the
+     * ur5 with wrist-2's twist off by 1e-3 rad, not a UR-family arm) */
+    wt_robot lm = *r;
+    lm.j[4].alpha_rad += 1e-3f;
+    assert_int_equal(wt_ik_dls_f32(&lm, &cfg.dls, T, q0, &a, tr1, 2), WT_OK);
     assert_true(a.trace_len == 2 && a.iterations >= 2);
 }
 
@@ -732,6 +739,66 @@ static void test_ur5_random_1000(void **state)
     assert_true(worst_r <= DLS_ACCEPT_ROT);
 }
 
+/* The UR family's closed form (wt_ik_ur.h): recognised for the ur5 preset
+ * only; for random configurations every answer it gives reproduces the pose
+ * (double FK of the float answer) and one of them is the configuration the
+ * pose came from (mod 2π). */
+static void test_ur_closed_form(void **state)
+{
+    (void)state;
+    const char *others[] = { "rtt", "rr_planar", "pp_gantry", "rp_helix" };
+    wt_ik_ur u;
+    for (unsigned i = 0; i < sizeof others / sizeof others[0]; ++i) {
+        wt_robot_desc d;
+        wt_test_preset(others[i], &d);
+        assert_int_equal(wt_ik_ur_init(&d.robot, &u), WT_E_ARG);
+        assert_int_equal(u.ok, 0);
+    }
+    wt_robot_desc d;
+    wt_test_preset("ur5", &d);
+    const wt_robot *r = &d.robot;
+    assert_int_equal(wt_ik_ur_init(r, &u), WT_OK);
+    wt_kin_model_f32 k;
+    assert_int_equal(wt_kin_model_init_f32(&k, r), WT_OK);
+    wt_rng g;
+    wt_rng_seed(&g, 20261221);
+    double worst_p = 0.0, worst_r = 0.0;
+    int found = 0, total = 0, coarse = 0;
+    const int N = 2000;
+    for (int n = 0; n < N; ++n) {
+        double q[6];
+        float Tt[16], qf[6], sol[8][6];
+        random_q(&g, r, q);
+        for (int i = 0; i < 6; ++i) qf[i] = (float)q[i];
+        target_from_q(r, q, Tt);
+        const int m = wt_ik_ur_solve_f32(&u, &k, Tt, qf, sol);
+        assert_true(m >= 0 && m <= 8);
+        total += m;
+        int hit = 0;
+        for (int i = 0; i < m; ++i) {
+            double ep, er;
+            fk_error64(r, sol[i], Tt, &ep, &er);
+            worst_p = fmax(worst_p, ep);
+            worst_r = fmax(worst_r, er);
+            if (ep > 1e-5 || er > 1e-5) ++coarse;
+            double dmax = 0.0;
+            for (int j = 0; j < 6; ++j) {
+                const double dq = remainder((double)sol[i][j] - q[j], 2.0 * M_PI);
+                dmax = fmax(dmax, fabs(dq));
+            }
+            if (dmax < 1e-3) hit = 1;
+        }
+        found += hit;
+    }
+    print_message("ur closed form, %d random configurations (seed 20261221): %.2f answers per pose, the original "
+                  "among them %d times; worst FK error of an answer %.3g m, %.3g rad (%d answers above 1e-5: "
+                  "near a singularity, where float cannot do better; the solver polishes them)\n",
+                  N, (double)total / N, found, worst_p, worst_r, coarse);
+    assert_true(found >= N - 2); /* a wrist/shoulder singularity may hide it */
+    assert_true(worst_p < 1e-3 && worst_r < 1e-2);
+    assert_true(coarse <= 3 * total / 100);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -749,6 +816,7 @@ int main(void)
         cmocka_unit_test(test_determinism_and_bad_input),
         cmocka_unit_test(test_paper_ur5_six_elements),
         cmocka_unit_test(test_ur5_random_1000),
+        cmocka_unit_test(test_ur_closed_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
