@@ -541,6 +541,9 @@ static WarmResult bench_ik_warm(const wt_robot_desc &d)
     wt_ik_config cold, track;
     wt_ik_default_config(&cold);
     wt_ik_tracking_config(&track, 4); // the controller's: tracking config, bound to the robot
+    /* the float criterion 20 % inside the 1e-5 m / 1e-5 rad of the double
+     * check below (the float FK is off by up to ~2e-6), as for the cold solves */
+    track.dls.tol_pos_m = track.dls.tol_rot_rad = 8e-6f;
     if (wt_ik_config_bind(&track, &r) != WT_OK) die("bind");
     wt_ik_result res;
     if (wt_ik_dls_f32(&r, &cold.dls, Tf[0].data(), g_hj.job.q_start, &res, nullptr, 0) != WT_OK) die("start solve");
