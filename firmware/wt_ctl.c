@@ -474,10 +474,12 @@ static void stage_report(wt_ctl *c, const cycle_ctx *cy)
     tm->err_rot_rad = c->st.err_rot_rad;
     tm->speed_m_s = c->st.speed_m_s;
     tm->speed_set_m_s = c->st.speed_set_m_s;
-    for (int j = 0; j < WT_MAX_JOINTS; ++j) {
-        tm->q[j] = j < n ? c->q[j] : 0.0f;
-        tm->qd[j] = j < n ? c->qd[j] : 0.0f;
-        tm->q_ik[j] = j < n ? c->q_ik[j] : 0.0f;
+    /* the joints beyond n stay 0 from init (wt_ctl_init zeroes c; nothing
+     * writes them): only the robot's n are copied */
+    for (int j = 0; j < n; ++j) {
+        tm->q[j] = c->q[j];
+        tm->qd[j] = c->qd[j];
+        tm->q_ik[j] = c->q_ik[j];
         tm->u_V[j] = c->out.u_V[j];
     }
     tm->sat_now = c->st.sat_now;

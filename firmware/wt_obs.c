@@ -1,4 +1,5 @@
 #include "wt_obs.h"
+#include "wt_linalg.h" /* wt_all_finite_f32 */
 
 #include <math.h>
 #include <stddef.h>
@@ -56,8 +57,8 @@ wt_status wt_obs_step_f32(const wt_obs_cfg *cfg, wt_obs_state *s, int n, const f
     if (!cfg || !s || !q_meas || n < 1 || n > WT_MAX_JOINTS || !(T_s > 0.0f) || !isfinite(T_s))
         return WT_E_ARG;
     if (!(cfg->bandwidth_hz > 0.0f) || !(cfg->bandwidth_hz * T_s < 0.5f)) return WT_E_ARG;
-    for (int i = 0; i < n; ++i)
-        if (!isfinite(q_meas[i]) || (qdd_ff && !isfinite(qdd_ff[i]))) return WT_E_NONFINITE;
+    /* (one compare per vector, wt_linalg.h: ~2 instructions a value on the M4F) */
+    if (!wt_all_finite_f32(q_meas, n) || (qdd_ff && !wt_all_finite_f32(qdd_ff, n))) return WT_E_NONFINITE;
     if (!s->init) {
         for (int i = 0; i < n; ++i) {
             s->q[i] = q_meas[i];
@@ -73,10 +74,11 @@ wt_status wt_obs_step_f32(const wt_obs_cfg *cfg, wt_obs_state *s, int n, const f
         s->T_cached = T_s;
     }
     wt_obs_predict_f32(n, s->q, s->qd, qdd_ff, T_s);
+    const float alpha = s->alpha, beta_T = s->beta / T_s; /* (loaded once: q_meas may alias s) */
     for (int i = 0; i < n; ++i) {
         const float res = q_meas[i] - s->q[i];
-        s->q[i] += s->alpha * res;
-        s->qd[i] += s->beta / T_s * res;
+        s->q[i] += alpha * res;
+        s->qd[i] += beta_T * res;
     }
     return WT_OK;
 }
