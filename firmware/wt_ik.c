@@ -76,6 +76,11 @@ wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
         cfg->dls.ikx_kind = 3;
     }
     (void)wt_ik_ur_init(r, &cfg->dls.ur); /* ur.ok says whether it is of that family */
+    for (int j = 0; j < WT_MAX_JOINTS; ++j) {
+        const float lo = j < r->n ? r->j[j].q_min : 0.0f, hi = j < r->n ? r->j[j].q_max : 0.0f;
+        cfg->dls.at_lo[j] = lo + 4.0f * FLT_EPSILON * (1.0f + fabsf(lo)); /* = at_lo() below */
+        cfg->dls.at_hi[j] = hi - 4.0f * FLT_EPSILON * (1.0f + fabsf(hi));
+    }
     cfg->dls.bound = r;
     return WT_OK;
 }
@@ -382,7 +387,7 @@ static void result_from_eval(const wt_robot *r, const float q[], const lm_eval *
     res->p_m[0] = ev->p[0];
     res->p_m[1] = ev->p[1];
     res->p_m[2] = ev->p[2];
-    res->in_limits = (uint8_t)wt_robot_within_limits(r, q);
+    /* (res->in_limits: the caller's, with the at-limit flags) */
 }
 
 /* H = JᵀJ, g = Jᵀe */
@@ -1052,10 +1057,22 @@ out:
     res->iterations = cx.iters;
     res->trace_len = cx.trace_len;
     res->err_task = sqrtf(best_ev.c);
-    res->at_limit = 0;
-    if (cfg->respect_limits)
-        for (int j = 0; j < n; ++j)
-            if (at_lo(best_q[j], cx.lo[j]) || at_hi(best_q[j], cx.hi[j])) res->at_limit |= (uint8_t)(1u << j);
+    /* in_limits (q_min <= q <= q_max) and the at-limit flags in one pass; a
+     * bound robot's thresholds were computed at bind */
+    unsigned at = 0u;
+    int in = 1;
+    const int pre = cfg->respect_limits && cx.kin == &cfg->kin;
+    for (int j = 0; j < n; ++j) {
+        const float v = best_q[j];
+        in &= v >= r->j[j].q_min && v <= r->j[j].q_max;
+        if (pre) {
+            if (v <= cfg->at_lo[j] || v >= cfg->at_hi[j]) at |= 1u << j;
+        } else if (cfg->respect_limits && (at_lo(v, cx.lo[j]) || at_hi(v, cx.hi[j]))) {
+            at |= 1u << j;
+        }
+    }
+    res->in_limits = (uint8_t)in;
+    res->at_limit = (uint8_t)at;
     return best_st;
 }
 
@@ -1098,19 +1115,15 @@ wt_status wt_ik_path_predict(const wt_ik_path *p, float dt_s, float q_pred[])
         return WT_OK;
     }
     const float ratio = dt_s / p->dt_last_s; /* (t_l − t_{l−1}) / (t_{l−1} − t_{l−2}) */
-    for (int i = 0; i < p->n; ++i) {
-        q_pred[i] = p->q1[i] + (p->q1[i] - p->q2[i]) * ratio;
-        if (!isfinite(q_pred[i])) return WT_E_RANGE;
-    }
-    return WT_OK;
+    for (int i = 0; i < p->n; ++i) q_pred[i] = p->q1[i] + (p->q1[i] - p->q2[i]) * ratio;
+    return wt_all_finite_f32(q_pred, p->n) ? WT_OK : WT_E_RANGE;
 }
 
 wt_status wt_ik_path_push(wt_ik_path *p, float dt_s, const float q[])
 {
     if (!p || !q || p->n < 1 || p->n > NJ || p->count < 1) return WT_E_ARG;
     if (!dt_ok(dt_s)) return isfinite(dt_s) ? WT_E_ARG : WT_E_NONFINITE;
-    for (int i = 0; i < p->n; ++i)
-        if (!isfinite(q[i])) return WT_E_NONFINITE;
+    if (!wt_all_finite_f32(q, p->n)) return WT_E_NONFINITE;
     for (int i = 0; i < p->n; ++i) {
         p->q2[i] = p->q1[i];
         p->q1[i] = q[i];

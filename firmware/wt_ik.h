@@ -196,6 +196,8 @@ typedef struct {
         wt_ikx_rr_cfg rr;
         wt_ikx_pp_cfg pp;
     } ikx;                  /* its fitted model (newton: the closed-form Newton step, see "Tracking") */
+    float at_lo[WT_MAX_JOINTS], at_hi[WT_MAX_JOINTS]; /* the bound robot's at-limit thresholds of a result
+                               (q_min + 4ε(1 + |q_min|), q_max − 4ε(1 + |q_max|)), computed once */
     wt_ik_ur ur;            /* the bound robot's UR-family closed form (wt_ik_ur.h; ur.ok 0: none): a cold
                                solve (newton 0) of a full-pose task starts from its answer nearest the
                                seed inside the limits, polished by Newton steps; LM from the seed if none

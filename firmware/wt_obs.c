@@ -6,19 +6,6 @@
 
 #define TWO_PI 6.28318530717958647692f
 
-wt_status wt_enc_to_q_f32(const wt_robot *r, int j, int32_t counts, float *q)
-{
-    if (!r || !q || j < 0 || j >= r->n) return WT_E_ARG;
-    const wt_motor *m = &r->j[j].motor;
-    if (!(fabsf(m->gear) > 0.0f) || !(m->encoder_cpr > 0.0f)) return WT_E_ARG;
-    /* (counts + ½) in double-free float: counts up to 2^24 are exact in
-     * float; beyond that float's spacing grows (128 counts near 2^31), which
-     * for the presets (at most ~3e6 counts over a joint's range) never
-     * happens. */
-    *q = ((float)counts + 0.5f) * (TWO_PI / (m->encoder_cpr * m->gear));
-    return WT_OK;
-}
-
 int32_t wt_q_to_enc(const wt_robot *r, int j, double q)
 {
     const wt_motor *m = &r->j[j].motor;

@@ -33,6 +33,7 @@
 #ifndef WT_OBS_H
 #define WT_OBS_H
 
+#include <math.h>
 #include <stdint.h>
 #include "wt_robot.h"
 
@@ -40,8 +41,20 @@
 extern "C" {
 #endif
 
-/* counts -> joint position for joint j of r (needs gear != 0, cpr > 0). */
-wt_status wt_enc_to_q_f32(const wt_robot *r, int j, int32_t counts, float *q);
+/* counts -> joint position for joint j of r (needs gear != 0, cpr > 0;
+ * else WT_E_ARG). Inline: it runs for every joint of every sample (~15
+ * instructions on the M4F, a call and its checks were twice that).
+ * (counts + ½) in double-free float: counts up to 2^24 are exact in float;
+ * beyond that float's spacing grows (128 counts near 2^31), which for the
+ * presets (at most ~3e6 counts over a joint's range) never happens. */
+static inline wt_status wt_enc_to_q_f32(const wt_robot *r, int j, int32_t counts, float *q)
+{
+    if (!r || !q || j < 0 || j >= r->n) return WT_E_ARG;
+    const wt_motor *m = &r->j[j].motor;
+    if (!(fabsf(m->gear) > 0.0f) || !(m->encoder_cpr > 0.0f)) return WT_E_ARG;
+    *q = ((float)counts + 0.5f) * (6.28318530717958647692f / (m->encoder_cpr * m->gear));
+    return WT_OK;
+}
 /* The inverse the simulator uses: floor(gear·q·cpr/2π), saturated to int32. */
 int32_t wt_q_to_enc(const wt_robot *r, int j, double q);
 

@@ -23,7 +23,7 @@ static void test_decode(void **state)
             for (int k = 0; k < 1000; ++k) {
                 const double q = wt_rng_uniform(&g, r->j[j].q_min, r->j[j].q_max);
                 const int32_t c = wt_q_to_enc(r, j, q);
-                float qd;
+                float qd = 0.0f; /* (the inline decoder writes it only on success) */
                 assert_int_equal(wt_enc_to_q_f32(r, j, c, &qd), WT_OK);
                 /* ½ count of quantisation plus float rounding of |q| */
                 const double tol = 0.5 * lsb + 2.0 * fabs(q) * 1.2e-7;
