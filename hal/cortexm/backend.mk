@@ -9,9 +9,16 @@
 #   make bench          instruction counts of the fixed-point kernels (M3, M4F)
 
 ARM_CC   := $(ARM_PREFIX)gcc
-ARM_AR   := $(ARM_PREFIX)ar
+ARM_AR   := $(ARM_PREFIX)gcc-ar
 ARM_SIZE := $(ARM_PREFIX)size
-M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffp-contract=fast -fno-tree-loop-distribute-patterns
+# The M4F images are link-time optimised: the controller is split over
+# several files (wt_ctl*.c) and calls small kernels in others; -flto inlines
+# across them (~6 % of the control cycle: rtt p99 6120 -> 5760 instructions,
+# make bench). -ffat-lto-objects keeps ordinary code in every object and in
+# libwtfw.a, so an application linking the library without LTO works as
+# before (gcc-ar: the archive's LTO symbol index).
+M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffp-contract=fast -fno-tree-loop-distribute-patterns \
+             -flto -ffat-lto-objects
 ARM_CFLAGS = $(FW_WARN) -O2 -g -ffunction-sections -fdata-sections -fno-math-errno \
              -fno-common -Ifirmware -Ihal -Ihal/cortexm
 

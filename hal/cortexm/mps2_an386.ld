@@ -9,7 +9,11 @@ MEMORY
     RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
 }
 
-_stack_size = 8K;
+/* The control cycle runs on this stack (main loop or timer interrupt). Its
+ * deepest path is a START (wt_ctl_step -> the start job -> a cold IK):
+ * ~9 KiB for the ur5 at -O2/-O3, measured by the M4F bench's high-water
+ * mark (make arm-ctl-check fails if the paint's last word is gone). */
+_stack_size = 16K;
 
 SECTIONS
 {

@@ -121,11 +121,22 @@ static int find(uint64_t a)
     return -1;
 }
 
+/* The function named s; without one, its only compiler clone "s.SUFFIX"
+ * (an -flto or -O3 build may keep only e.g. wt_ctl_step.part.0.isra.0, the
+ * body whose argument checks were inlined into the caller: one call per
+ * call of s). Several clones: ambiguous, never matches. */
 static int by_name(const char *s)
 {
     for (int i = 0; i < nfuncs; ++i)
         if (!strcmp(funcs[i].name, s)) return i;
-    return -2; /* unknown name: never matches */
+    const size_t n = strlen(s);
+    int found = -2;
+    for (int i = 0; i < nfuncs; ++i)
+        if (!strncmp(funcs[i].name, s, n) && funcs[i].name[n] == '.') {
+            if (found >= 0) return -2;
+            found = i;
+        }
+    return found; /* -2: unknown name, never matches */
 }
 
 static void exec_cb(unsigned int vcpu, void *ud)

@@ -310,8 +310,28 @@ static void run(const run_def *d)
 }
 
 static volatile float vsink;
+/* Stack high-water mark: the free stack (from _sstack, the linker script's
+ * bottom, to below the current frame) is painted at start; after the runs
+ * the first word from the bottom that changed is the deepest the stack went.
+ * The stack is _stack_size (mps2_an386.ld); an overflow runs into .bss. */
+extern uint32_t _sstack, _estack;
+#define STACK_PAINT 0xA5A5A5A5u
+static void stack_paint(void)
+{
+    volatile uint32_t *p = &_sstack;
+    const volatile uint32_t *top = (const volatile uint32_t *)__builtin_frame_address(0) - 64;
+    while (p < top) *p++ = STACK_PAINT;
+}
+static long stack_used(void)
+{
+    const volatile uint32_t *p = &_sstack;
+    while (p < &_estack && *p == STACK_PAINT) ++p;
+    return (long)((const char *)&_estack - (const char *)p);
+}
+
 int main(void)
 {
+    stack_paint();
     {
         hal_cm_init(&hc, &wt_robot_rtt, &ctl, 1e-3f);
         float x = 0.1f, acc = 0.0f;
@@ -348,6 +368,15 @@ int main(void)
     };
     for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; ++i)
         if (BENCH_RUNS & (1u << i)) run(&runs[i]);
+    {
+        const long used = stack_used(), size = (long)((const char *)&_estack - (const char *)&_sstack);
+        line("  stack: ", used, " bytes used (high-water mark)");
+        line(" of ", size, "\n");
+        if (used >= size) { /* the paint's last word is gone: it overflowed into .bss */
+            semihost_write0("bench-ctl FAIL: the stack overflowed\n");
+            ++fails;
+        }
+    }
     semihost_write0(fails ? "bench-ctl: FAILED\n" : "bench-ctl: ok\n");
     return fails ? 1 : 0;
 }
