@@ -22,6 +22,16 @@ M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffp-con
 ARM_CFLAGS = $(FW_WARN) -O2 -g -ffunction-sections -fdata-sections -fno-math-errno \
              -fno-common -Ifirmware -Ihal -Ihal/cortexm
 
+# The M4F objects depend on the flags they were compiled with (a flags file
+# rewritten only when they change): a build tree from before a flag change
+# (e.g. -flto) is rebuilt, not linked from stale objects.
+M4F_FLAGS_STAMP := $(BUILD)/arm/m4f/flags.txt
+$(M4F_FLAGS_STAMP): m4f-flags-check
+	@mkdir -p $(@D)
+	@echo '$(M4F_FLAGS) $(ARM_CFLAGS)' | cmp -s - $@ || echo '$(M4F_FLAGS) $(ARM_CFLAGS)' > $@
+.PHONY: m4f-flags-check
+m4f-flags-check:
+
 # The float core: every firmware source except the double-precision (_f64)
 # host-reference instances.
 FW_ARM_SRC := $(filter-out %_f64.c,$(FW_SRC))
@@ -36,13 +46,13 @@ M4F_O3_SRC := wt_linalg_f32 wt_kin_f32 wt_dyn_f32 wt_dyn_closed_f32 wt_law wt_ik
               wt_travel_f32 wt_weave_f32 wt_obs wt_ctl wt_ctl_trans wt_ctl_start wt_ctl_phase wt_ctl_force \
               wt_ctl_sup wt_p2 wt_ikx_f32
 $(patsubst %,$(BUILD)/arm/m4f/obj/%.o,$(M4F_O3_SRC)): M4F_OPT := -O3
-$(BUILD)/arm/m4f/obj/%.o: firmware/%.c
+$(BUILD)/arm/m4f/obj/%.o: firmware/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) $(M4F_OPT) -MMD -MP -c $< -o $@
-$(BUILD)/arm/m4f/hal/%.o: hal/cortexm/%.c
+$(BUILD)/arm/m4f/hal/%.o: hal/cortexm/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
-$(BUILD)/arm/m4f/gen/%.o: $(BUILD)/arm/gen/%.c
+$(BUILD)/arm/m4f/gen/%.o: $(BUILD)/arm/gen/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -c $< -o $@
 
@@ -89,7 +99,7 @@ $(BUILD)/arm/m3/hal/%.o: hal/cortexm/%.c
 $(BUILD)/arm/m3/hal/fixed/%.o: hal/cortexm/fixed/%.c
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
-$(BUILD)/arm/m4f/hal/fixed/%.o: hal/cortexm/fixed/%.c
+$(BUILD)/arm/m4f/hal/fixed/%.o: hal/cortexm/fixed/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
 $(BUILD)/arm/m3/gen/%.o: $(BUILD)/arm/gen/%.c
@@ -190,7 +200,7 @@ BENCH_STEPS += arm-bench-fixed
 # bench-ctl: wt_ctl_step in closed loop with the loopback plant (hal_cortexm.h),
 # instruction counts per cycle under -icount (make bench), and a pass/fail
 # check of the weld on target (make test: arm-ctl-check).
-$(BUILD)/arm/m4f/hal/ctl/%.o: hal/cortexm/ctl/%.c
+$(BUILD)/arm/m4f/hal/ctl/%.o: hal/cortexm/ctl/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -Ihal -MMD -MP -c $< -o $@
 $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf: $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m4f/hal/%.o,$(CM_BASE_SRC) hal/cortexm/hal_cortexm.c) \
