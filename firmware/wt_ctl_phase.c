@@ -19,14 +19,7 @@ wt_status wt_ctl_seam_pose(const wt_job *job, float s, wt_torch_target_f32 *tg, 
 
 void wt_ctl_cart_ref_from(const wt_torch_target_f32 *tg, wt_law_ref *ref)
 {
-    for (int k = 0; k < 3; ++k) {
-        ref->cart.p_m[k] = tg->T[4 * k + 3];
-        ref->cart.v_m_s[k] = tg->v[k];
-        ref->cart.a_m_s2[k] = tg->a[k];
-        ref->cart.w_rad_s[k] = tg->w[k];
-        ref->cart.wd_rad_s2[k] = tg->dw[k];
-        for (int l = 0; l < 3; ++l) ref->cart.R[3 * k + l] = tg->T[4 * k + l];
-    }
+    wt_cart_ref_set(&ref->cart, tg->T, tg->v, tg->a, tg->w, tg->dw);
 }
 
 /* The seam target at travel state (s, ṡ, s̈), weld time t_w. */
@@ -317,8 +310,16 @@ static wt_status track(wt_ctl *c, const wt_ctl_sp *sp, float e_joint[])
 
 void wt_ctl_run_motion(wt_ctl *c)
 {
+    /* the joint reference and the header zeroed (a joint phase may fill only
+     * ref.q); ref.cart is written whole by every Cartesian phase
+     * (wt_ctl_cart_ref_from) and read by nobody else: not zeroed (a memset of
+     * the whole setpoint was ~110 instructions of the M4F cycle) */
     wt_ctl_sp sp;
-    memset(&sp, 0, sizeof sp);
+    for (int j = 0; j < WT_MAX_JOINTS; ++j) sp.ref.q[j] = sp.ref.qd[j] = sp.ref.qdd[j] = 0.0f;
+    sp.law = WT_SP_JOINT;
+    sp.arc = 0;
+    sp.speed_set_m_s = 0.0f;
+    sp.own_status = WT_OK;
     c->st.ik_iter_last = 0;
     const wt_ctl_phase_fn fn = c->phase < WT_PH_COUNT ? (c->job.force_mode ? PHASES[c->phase].run_force
                                                                            : PHASES[c->phase].run)

@@ -4,16 +4,13 @@
 
 #include <stddef.h>
 
+#include "wt_kin.h"
+#include "wt_linalg.h"
 #include "wt_law.h"
 
 #define WT_LAW_MAGIC 0x57435431u /* "WCT1" */
 
-static int finite_n(const float *v, int n)
-{
-    for (int i = 0; i < n; ++i)
-        if (!isfinite(v[i])) return 0;
-    return 1;
-}
+static int finite_n(const float *v, int n) { return wt_all_finite_f32(v, n); }
 
 static int track_ok(const wt_track_cfg *c)
 {
@@ -50,7 +47,7 @@ wt_status wt_track_cart_f32(const wt_track_cfg *c, int n, int task_dim, const ui
     float e[6], ed[6], sigma, damp, qdd[WT_MAX_JOINTS];
     const wt_status st = ctrl_track_cart_f32(c->lambda1_per_s, c->lambda2_per_s, c->sigma_damp, c->damp_max,
                                              n, task_dim, task_rows, T, J, jdqd, qd, ref->p_m, ref->R, v6,
-                                             a6, qdd, e, ed, &sigma, &damp);
+                                             a6, NULL, NULL, qdd, e, ed, &sigma, &damp);
     if (st != WT_OK) return st;
     for (int i = 0; i < n; ++i) qdd_cmd[i] = qdd[i];
     if (info) {
@@ -84,6 +81,19 @@ wt_status wt_computed_torque_f32(const wt_dyn_model_f32 *m, const wt_dyn_ws_f32 
     return wt_dyn_inverse_f32(m, ws, qdd_cmd, WT_DYN_VELOCITY | WT_DYN_GRAVITY, tau);
 }
 
+void wt_cart_ref_set(wt_cart_ref *ref, const float T[16], const float v[3], const float a[3], const float w[3],
+                     const float dw[3])
+{
+    for (int k = 0; k < 3; ++k) {
+        ref->p_m[k] = T[4 * k + 3];
+        ref->v_m_s[k] = v[k];
+        ref->a_m_s2[k] = a[k];
+        ref->w_rad_s[k] = w[k];
+        ref->wd_rad_s2[k] = dw[k];
+        for (int l = 0; l < 3; ++l) ref->R[3 * k + l] = T[4 * k + l];
+    }
+}
+
 void wt_law_params_default(wt_law_params *p)
 {
     if (!p) return;
@@ -112,12 +122,17 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
     const unsigned flags = WT_DYN_ROTOR | (p->model_ee ? WT_DYN_EE : 0u);
     wt_status st = wt_dyn_model_init_f32(&c->model, r, flags);
     if (st != WT_OK) return st;
+    if (wt_dyn_closed_init_f32(&c->closed, r, flags) != WT_OK) c->closed.kind = 0; /* not one of them: the RNEA */
     for (int i = 0; i < r->n; ++i) {
         st = wt_drive_cfg_from_motor(&r->j[i].motor, p->qd_band, &c->drive[i]);
         if (st != WT_OK) return st;
         c->drive_nc[i] = c->drive[i];
         c->drive_nc[i].coulomb = 0.0f;
         c->band_ref[i] = p->band_ref_frac * r->j[i].qd_max;
+        c->inv_band_ref[i] = 1.0f / c->band_ref[i];
+        if (wt_drive_prep_init(&c->drive[i], &c->dprep[i]) != WT_OK ||
+            wt_drive_prep_init(&c->drive_nc[i], &c->dprep_nc[i]) != WT_OK)
+            return WT_E_ARG;
     }
     c->p = *p;
     c->n = r->n;
@@ -155,6 +170,16 @@ static wt_status fault(wt_law_state *s, wt_law_out *o, wt_status st)
     return st;
 }
 
+static int ref_finite(const wt_law_cfg *c, const wt_law_ref *ref)
+{
+    if (c->p.mode == WT_LAW_CARTESIAN) {
+        const wt_cart_ref *r = &ref->cart;
+        return finite_n(r->p_m, 3) && finite_n(r->R, 9) && finite_n(r->v_m_s, 3) && finite_n(r->w_rad_s, 3) &&
+               finite_n(r->a_m_s2, 3) && finite_n(r->wd_rad_s2, 3);
+    }
+    return finite_n(ref->q, c->n) && finite_n(ref->qd, c->n) && finite_n(ref->qdd, c->n);
+}
+
 wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[], const float qd[],
                            const wt_law_ref *ref, float dt_s, wt_law_out *o)
 {
@@ -162,16 +187,43 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     const int n = c->n;
     if (!s || !q || !qd || !ref || !o || !isfinite(dt_s) || !(dt_s > 0.0f)) return fault(s, o, WT_E_ARG);
     ++s->steps;
+    /* the configuration was validated by init; only the inputs are checked
+     * here (q, q̇ by prepare, the reference below) */
+    if (!ref_finite(c, ref)) return fault(s, o, WT_E_NONFINITE);
+    /* The state-dependent part: the RNEA's forward recursion (frames, ω,
+     * velocity products), or for the small robots the chain's frames (the
+     * closed forms need no recursion). */
+    const int closed = c->closed.kind != 0;
     wt_dyn_ws_f32 ws;
-    wt_status st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
+    float R[WT_MAX_JOINTS + 1][9], ow[WT_MAX_JOINTS + 1][3], T[16];
+    wt_status st;
+    if (closed) {
+        if (!finite_n(qd, n)) return fault(s, o, WT_E_NONFINITE);
+        st = wt_kin_frames_f32(&c->model.kin, q, R, ow, T); /* (checks q) */
+    } else {
+        st = wt_dyn_prepare_f32(&c->model, q, qd, &ws);
+    }
     if (st != WT_OK) return fault(s, o, st);
-    float T[16], J[6 * WT_MAX_JOINTS]; /* Cartesian mode: also used by the friction feed-forward */
+    float qr[WT_MAX_JOINTS]; /* coulomb_ref: the reference joint rate */
     if (c->p.mode == WT_LAW_CARTESIAN) {
-        float jdqd[6];
-        st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
-        if (st == WT_OK)
-            st = wt_track_cart_f32(&c->p.track, n, c->task_dim, c->task_rows, T, J, jdqd, qd, &ref->cart,
-                                   o->qdd_cmd, &o->info);
+        float J[6 * WT_MAX_JOINTS], jdqd[6], vt[6];
+        const wt_cart_ref *cr = &ref->cart;
+        if (closed) {
+            const float p[3] = { T[3], T[7], T[11] };
+            wt_kin_jacobian_from_frames_f32(&c->model.kin, (const float(*)[9])R, (const float(*)[3])ow, p, J);
+            wt_kin_jdot_qdot_from_frames_f32(&c->model.kin, (const float(*)[9])R, (const float(*)[3])ow, p, qd, jdqd);
+        } else {
+            st = wt_dyn_tcp_f32(&c->model, &ws, T, J, jdqd);
+            if (st != WT_OK) return fault(s, o, st);
+        }
+        const float v6[6] = { cr->v_m_s[0], cr->v_m_s[1], cr->v_m_s[2], cr->w_rad_s[0], cr->w_rad_s[1], cr->w_rad_s[2] };
+        const float a6[6] = { cr->a_m_s2[0], cr->a_m_s2[1], cr->a_m_s2[2],
+                              cr->wd_rad_s2[0], cr->wd_rad_s2[1], cr->wd_rad_s2[2] };
+        for (int k = 0; k < c->task_dim; ++k) vt[k] = v6[c->task_rows[k]];
+        const wt_track_cfg *tc = &c->p.track;
+        st = ctrl_track_cart_f32(tc->lambda1_per_s, tc->lambda2_per_s, tc->sigma_damp, tc->damp_max, n, c->task_dim,
+                                 c->task_rows, T, J, jdqd, qd, cr->p_m, cr->R, v6, a6, c->p.coulomb_ref ? vt : NULL, qr,
+                                 o->qdd_cmd, o->info.e, o->info.ed, &o->info.sigma_min, &o->info.damping);
         if (st != WT_OK) return fault(s, o, st);
         if (o->info.damping > 0.0f) ++s->damped_steps;
     } else {
@@ -181,44 +233,42 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
         for (int i = 0; i < n; ++i) {
             o->info.e[i] = ref->q[i] - q[i];
             o->info.ed[i] = ref->qd[i] - qd[i];
+            qr[i] = ref->qd[i];
         }
         o->info.sigma_min = o->info.damping = 0.0f;
     }
-    st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
-    if (st != WT_OK) return fault(s, o, st);
+    /* τ = M̂ q̈_cmd + ĉ + Ĝ: one RNEA pass, or the closed forms */
+    if (closed) {
+        float M[9], cv[3], G[3];
+        (void)wt_dyn_closed_eval_f32(&c->closed, q, qd, M, cv, G);
+        for (int i = 0; i < n; ++i) {
+            float t = cv[i] + G[i];
+            for (int j = 0; j < n; ++j) t += M[i * n + j] * o->qdd_cmd[j];
+            o->tau[i] = t;
+        }
+    } else {
+        st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
+        if (st != WT_OK) return fault(s, o, st);
+    }
     /* Back-EMF and friction at the joint rate predicted for the middle of the
      * period in which this voltage will act (wt_law.h, "delay"). */
     float qdp[WT_MAX_JOINTS];
     const float dly = c->p.delay_periods * dt_s, half = 0.5f * dt_s;
     for (int i = 0; i < n; ++i) qdp[i] = qd[i] + dly * s->qdd_prev[i] + half * o->qdd_cmd[i];
-    const wt_drive_cfg *drive = c->drive;
+    const wt_drive_prep *drive = c->dprep;
     float tau_v[WT_MAX_JOINTS];
     const float *tau_for_u = o->tau;
     if (c->p.coulomb_ref) {
         /* Coulomb feed-forward at the reference rate (wt_law.h) */
-        float qr[WT_MAX_JOINTS];
-        if (c->p.mode == WT_LAW_CARTESIAN) {
-            float Jt[6 * WT_MAX_JOINTS], vt[6];
-            const int m = c->task_dim;
-            for (int k = 0; k < m; ++k) {
-                const int row = c->task_rows[k];
-                vt[k] = row < 3 ? ref->cart.v_m_s[row] : ref->cart.w_rad_s[row - 3];
-                for (int i = 0; i < n; ++i) Jt[k * n + i] = J[row * n + i];
-            }
-            st = wt_dls_solve_f32(Jt, m, n, vt, o->info.damping, qr);
-            if (st != WT_OK) return fault(s, o, st);
-        } else {
-            for (int i = 0; i < n; ++i) qr[i] = ref->qd[i];
-        }
         for (int i = 0; i < n; ++i) {
-            float sg = qr[i] / c->band_ref[i];
+            float sg = qr[i] * c->inv_band_ref[i];
             sg = sg > 1.0f ? 1.0f : (sg < -1.0f ? -1.0f : sg);
             tau_v[i] = o->tau[i] + c->drive[i].coulomb * sg;
         }
-        drive = c->drive_nc;
+        drive = c->dprep_nc;
         tau_for_u = tau_v;
     }
-    st = wt_drive_voltage_f32(drive, n, tau_for_u, qdp, o->u_V, o->saturated);
+    st = wt_drive_voltage_prep_f32(drive, n, tau_for_u, qdp, o->u_V, o->saturated);
     for (int i = 0; i < n; ++i) s->qdd_prev[i] = o->qdd_cmd[i];
     if (st != WT_OK) return fault(s, o, st);
     for (int i = 0; i < n; ++i)

@@ -9,11 +9,28 @@
 #   make bench          instruction counts of the fixed-point kernels (M3, M4F)
 
 ARM_CC   := $(ARM_PREFIX)gcc
-ARM_AR   := $(ARM_PREFIX)ar
+ARM_AR   := $(ARM_PREFIX)gcc-ar
 ARM_SIZE := $(ARM_PREFIX)size
-M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+# The M4F images are link-time optimised: the controller is split over
+# several files (wt_ctl*.c) and calls small kernels in others; -flto inlines
+# across them (~6 % of the control cycle: rtt p99 6120 -> 5760 instructions,
+# make bench). -ffat-lto-objects keeps ordinary code in every object and in
+# libwtfw.a, so an application linking the library without LTO works as
+# before (gcc-ar: the archive's LTO symbol index).
+M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffp-contract=fast -fno-tree-loop-distribute-patterns \
+             -flto -ffat-lto-objects
 ARM_CFLAGS = $(FW_WARN) -O2 -g -ffunction-sections -fdata-sections -fno-math-errno \
              -fno-common -Ifirmware -Ihal -Ihal/cortexm
+
+# The M4F objects depend on the flags they were compiled with (a flags file
+# rewritten only when they change): a build tree from before a flag change
+# (e.g. -flto) is rebuilt, not linked from stale objects.
+M4F_FLAGS_STAMP := $(BUILD)/arm/m4f/flags.txt
+$(M4F_FLAGS_STAMP): m4f-flags-check
+	@mkdir -p $(@D)
+	@echo '$(M4F_FLAGS) $(ARM_CFLAGS)' | cmp -s - $@ || echo '$(M4F_FLAGS) $(ARM_CFLAGS)' > $@
+.PHONY: m4f-flags-check
+m4f-flags-check:
 
 # The float core: every firmware source except the double-precision (_f64)
 # host-reference instances.
@@ -22,13 +39,20 @@ FW_M4F_OBJS := $(patsubst firmware/%.c,$(BUILD)/arm/m4f/obj/%.o,$(FW_ARM_SRC))
 CM_SRC := $(sort $(wildcard hal/cortexm/*.c))
 CM_M4F_OBJS := $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m4f/hal/%.o,$(CM_SRC))
 
-$(BUILD)/arm/m4f/obj/%.o: firmware/%.c
+# The per-cycle numeric kernels are built with -O3 (complete unrolling of
+# their fixed-size loops, ~15 % fewer instructions per control cycle, make
+# bench), the rest -O2. FP contraction (VFMA) is on for the M4F.
+M4F_O3_SRC := wt_linalg_f32 wt_kin_f32 wt_dyn_f32 wt_dyn_closed_f32 wt_law wt_ik wt_drive wt_seam_f32 wt_torch_f32 \
+              wt_travel_f32 wt_weave_f32 wt_obs wt_ctl wt_ctl_trans wt_ctl_start wt_ctl_phase wt_ctl_force \
+              wt_ctl_sup wt_p2 wt_ikx_f32
+$(patsubst %,$(BUILD)/arm/m4f/obj/%.o,$(M4F_O3_SRC)): M4F_OPT := -O3
+$(BUILD)/arm/m4f/obj/%.o: firmware/%.c $(M4F_FLAGS_STAMP)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) $(M4F_OPT) -MMD -MP -c $< -o $@
+$(BUILD)/arm/m4f/hal/%.o: hal/cortexm/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
-$(BUILD)/arm/m4f/hal/%.o: hal/cortexm/%.c
-	@mkdir -p $(@D)
-	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
-$(BUILD)/arm/m4f/gen/%.o: $(BUILD)/arm/gen/%.c
+$(BUILD)/arm/m4f/gen/%.o: $(BUILD)/arm/gen/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -c $< -o $@
 
@@ -75,7 +99,7 @@ $(BUILD)/arm/m3/hal/%.o: hal/cortexm/%.c
 $(BUILD)/arm/m3/hal/fixed/%.o: hal/cortexm/fixed/%.c
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
-$(BUILD)/arm/m4f/hal/fixed/%.o: hal/cortexm/fixed/%.c
+$(BUILD)/arm/m4f/hal/fixed/%.o: hal/cortexm/fixed/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -MMD -MP -c $< -o $@
 $(BUILD)/arm/m3/gen/%.o: $(BUILD)/arm/gen/%.c
@@ -176,7 +200,7 @@ BENCH_STEPS += arm-bench-fixed
 # bench-ctl: wt_ctl_step in closed loop with the loopback plant (hal_cortexm.h),
 # instruction counts per cycle under -icount (make bench), and a pass/fail
 # check of the weld on target (make test: arm-ctl-check).
-$(BUILD)/arm/m4f/hal/ctl/%.o: hal/cortexm/ctl/%.c
+$(BUILD)/arm/m4f/hal/ctl/%.o: hal/cortexm/ctl/%.c $(M4F_FLAGS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -Ihal -MMD -MP -c $< -o $@
 $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf: $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m4f/hal/%.o,$(CM_BASE_SRC) hal/cortexm/hal_cortexm.c) \
@@ -186,11 +210,31 @@ $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf: $(patsubst hal/cortexm/%.c,$(BUILD)/ar
 	  $(filter %.o,$^) $(BUILD)/arm/m4f/libwtfw.a -lm -lc -lgcc
 .SECONDARY: $(BUILD)/arm/gen/robot_ur5.c
 
-.PHONY: arm-bench-ctl arm-ctl-check
-arm-bench-ctl arm-ctl-check: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
+# One run gives both the counts (bench-ctl.log) and, through the profiling
+# plugin (tests/bench/qemu_prof.c), the instructions and calls per function
+# and weld cycle of each run (bench-ctl.prof); the gates in
+# hal/cortexm/ctl/gates.txt hold both (tests/bench/check_gates.py).
+QEMU_PROF_SO := $(BUILD)/bench/qemu_prof.so
+$(QEMU_PROF_SO): tests/bench/qemu_prof.c
+	@mkdir -p $(@D)
+	$(CC) -std=c11 -O2 -Wall -Wextra -Werror -shared -fPIC -fvisibility=hidden -o $@ $<
+
+CTL_PROF_RUNS := prof_on_rtt:prof_on_ur5:prof_on_rtt_10khz:prof_on_ur5_10khz:prof_on_rtt_setpoint:prof_on_rtt_ik:prof_on_rtt_law:prof_on_ur5_setpoint:prof_on_ur5_ik:prof_on_ur5_law
+$(BUILD)/arm/m4f/bench-ctl.log: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf $(QEMU_PROF_SO)
 	@echo "== the control cycle on the Cortex-M4F (QEMU mps2-an386, -icount shift=0: instructions)"
-	timeout 300 $(QEMU_ARM) -icount shift=0 -kernel $< 2>&1 | tee $(BUILD)/arm/m4f/bench-ctl.log
-	grep -q '^bench-ctl: ok' $(BUILD)/arm/m4f/bench-ctl.log
+	$(ARM_PREFIX)nm -S -n $< > $(BUILD)/arm/m4f/bench-ctl.nm
+	timeout 300 $(QEMU_ARM) -icount shift=0 -kernel $< \
+	  -plugin $(QEMU_PROF_SO),syms=$(BUILD)/arm/m4f/bench-ctl.nm,on=$(CTL_PROF_RUNS),off=prof_off,per=wt_ctl_step,out=$(BUILD)/arm/m4f/bench-ctl.prof \
+	  > $@.tmp 2>&1; rc=$$?; cat $@.tmp; mv $@.tmp $@; [ $$rc -eq 0 ]
+
+.PHONY: arm-bench-ctl arm-ctl-check prof-m4f
+arm-bench-ctl arm-ctl-check: $(BUILD)/arm/m4f/bench-ctl.log
+	@grep -q '^bench-ctl: ok' $<
+	$(PYTHON) tests/bench/check_gates.py hal/cortexm/ctl/gates.txt $< $(BUILD)/arm/m4f/bench-ctl.prof
+
+# Where the instructions go: the top of each run's profile (per weld cycle).
+prof-m4f: $(BUILD)/arm/m4f/bench-ctl.log
+	@awk '/^qemu_prof section/{n=0} {if (n++ < 28) print}' $(BUILD)/arm/m4f/bench-ctl.prof
 
 ARM_IMAGES += $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 # (the firmware-arm rule above expanded ARM_IMAGES already: its recipe sizes
@@ -198,3 +242,35 @@ ARM_IMAGES += $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 firmware-arm: $(BUILD)/arm/m4f/weldtrack-bench-ctl.elf
 TEST_STEPS += arm-ctl-check
 BENCH_STEPS += arm-bench-ctl
+
+# ---------------------------------------------------------------- the float cycle on the Cortex-M3
+# The whole float controller compiled soft-float for a Cortex-M3 and run by
+# the same bench (300 weld cycles of rtt and ur5 at 1 kHz): the per-stage
+# table of what an M3 would spend without the fixed-point path (make bench:
+# arm-bench-ctl-m3, build/bench/results.json m3_instr.*.float_soft). Not a
+# product image: the M3 product runs the q31 kernels (above).
+FW_M3F_OBJS := $(patsubst firmware/%.c,$(BUILD)/arm/m3/fobj/%.o,$(FW_ARM_SRC))
+$(patsubst %,$(BUILD)/arm/m3/fobj/%.o,$(M4F_O3_SRC)): M3F_OPT := -O3
+$(BUILD)/arm/m3/fobj/%.o: firmware/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) $(M3F_OPT) -MMD -MP -c $< -o $@
+$(BUILD)/arm/m3/libwtfw-float.a: $(FW_M3F_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && $(ARM_AR) rcs $@ $^
+$(BUILD)/arm/m3/hal/ctl/bench_ctl.o: hal/cortexm/ctl/bench_ctl.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M3_FLAGS) $(ARM_CFLAGS) -Ihal -DBENCH_NREC=300 -DBENCH_RUNS=3u -MMD -MP -c $< -o $@
+$(BUILD)/arm/m3/weldtrack-bench-ctl.elf: $(patsubst hal/cortexm/%.c,$(BUILD)/arm/m3/hal/%.o,$(CM_BASE_SRC) hal/cortexm/hal_cortexm.c) \
+    $(BUILD)/arm/m3/hal/ctl/bench_ctl.o $(BUILD)/arm/m3/gen/robot_rtt.o $(BUILD)/arm/m3/gen/robot_ur5.o \
+    $(BUILD)/arm/m3/libwtfw-float.a hal/cortexm/mps2_an386.ld
+	$(ARM_CC) $(M3_FLAGS) -nostartfiles -Wl,--gc-sections -T hal/cortexm/mps2_an386.ld -o $@ \
+	  $(filter %.o,$^) $(BUILD)/arm/m3/libwtfw-float.a -lm -lc -lgcc
+
+.PHONY: arm-bench-ctl-m3
+arm-bench-ctl-m3: $(BUILD)/arm/m3/weldtrack-bench-ctl.elf
+	@echo "== the float control cycle on a Cortex-M3, soft float (QEMU mps2-an385, -icount shift=0)"
+	timeout 900 $(QEMU_ARM_M3) -icount shift=0 -kernel $< > $(BUILD)/arm/m3/bench-ctl.log 2>&1; rc=$$?; \
+	  cat $(BUILD)/arm/m3/bench-ctl.log; [ $$rc -eq 0 ] && grep -q '^bench-ctl: ok' $(BUILD)/arm/m3/bench-ctl.log
+
+BENCH_STEPS += arm-bench-ctl-m3
+-include $(shell find $(BUILD)/arm/m3/fobj -name '*.d' 2>/dev/null)

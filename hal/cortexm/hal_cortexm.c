@@ -18,6 +18,9 @@ void hal_cm_init(hal_cm_ctx *c, const wt_robot *r, const wt_ctl *ctl, float peri
     c->r = r;
     c->ctl = ctl;
     c->period_s = period_s;
+    /* once, here: a float -> uint64 conversion is a libgcc call that goes
+     * through soft-float double on the M4F, too costly for every cycle */
+    c->period_ns = (uint64_t)(period_s * 1e9f + 0.5f);
     for (int j = 0; j < r->n; ++j) {
         c->q[j] = r->j[j].q_home;
         c->counts[j] = wt_q_to_enc(r, j, (double)c->q[j]);
@@ -48,7 +51,7 @@ int hal_cm_push(hal_cm_ctx *c, hal_cmd_kind kind, const struct wt_job *job)
 static int now_ns(void *vctx, uint64_t *t)
 {
     const hal_cm_ctx *c = vctx;
-    *t = c->cycles * (uint64_t)(c->period_s * 1e9f + 0.5f);
+    *t = c->cycles * c->period_ns;
     return 0;
 }
 
@@ -66,15 +69,17 @@ static int perf_ns(void *vctx, uint64_t *t)
 static int read_sensors(void *vctx, hal_sensors *s)
 {
     hal_cm_ctx *c = vctx;
-    memset(s, 0, sizeof *s);
-    s->t_ns = c->cycles * (uint64_t)(c->period_s * 1e9f + 0.5f);
+    /* every field written (no memset of the whole sample: ~90 instructions
+     * of the cycle on the Cortex-M4F) */
+    s->t_ns = c->cycles * c->period_ns;
     s->seq = ++c->seq;
     s->n = c->r->n;
     s->flags = HAL_SENS_CURRENT;
-    for (int j = 0; j < c->r->n; ++j) {
-        s->enc_counts[j] = c->counts[j];
-        s->current_A[j] = c->i_A[j];
+    for (int j = 0; j < WT_MAX_JOINTS; ++j) {
+        s->enc_counts[j] = j < c->r->n ? c->counts[j] : 0;
+        s->current_A[j] = j < c->r->n ? c->i_A[j] : 0.0f;
     }
+    s->force_N[0] = s->force_N[1] = s->force_N[2] = 0.0f;
     return 0;
 }
 

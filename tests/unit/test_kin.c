@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -177,11 +178,163 @@ static void test_rotvec(void **state)
                 fail_msg("angle %g: rotation round trip off by %g", angles[a], wt_max_abs_diff(T, T2, 16));
             assert_true(wt_norm3_f64(r2) <= M_PI + 1e-12);
         }
+    /* f32 (the series for small angles, atan2 beyond) against f64 of the
+     * same float matrix: within the float rounding of the matrix entries */
+    const double small[] = { 1e-7, 1e-5, 1e-3, 0.02, 0.0999, 0.1001, 0.15, 0.3 };
+    for (size_t a = 0; a < sizeof small / sizeof small[0]; ++a)
+        for (int k = 0; k < 50; ++k) {
+            double ax[3] = { wt_rng_uniform(&g, -1, 1), wt_rng_uniform(&g, -1, 1), wt_rng_uniform(&g, -1, 1) };
+            const double nn = wt_norm3_f64(ax);
+            double r[3], p[3] = { 0, 0, 0 }, T[16], Td[16], rd[3];
+            for (int i = 0; i < 3; ++i) r[i] = ax[i] / nn * small[a];
+            wt_tf_from_pose_f64(p, r, T);
+            float Tf[16], rf[3];
+            for (int i = 0; i < 16; ++i) { Tf[i] = (float)T[i]; Td[i] = Tf[i]; }
+            wt_rotvec_from_tf_f32(Tf, rf);
+            wt_rotvec_from_tf_f64(Td, rd);
+            for (int i = 0; i < 3; ++i)
+                if (fabs(rf[i] - rd[i]) > 2e-7 * (1 + small[a]))
+                    fail_msg("angle %g: f32 rotation vector off f64 by %g", small[a], fabs(rf[i] - rd[i]));
+        }
+}
+
+/* wt_sincos_f32 against double sin/cos: <= 1.2e-7 absolute on [-8192, 8192]
+ * (a dense sweep near 0 and the quadrant boundaries, and random points),
+ * exact quadrant signs, and the library's answers beyond (incl. NaN). */
+static void test_sincos(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 31337);
+    double worst = 0, worst_x = 0;
+    for (int k = 0; k < 400000; ++k) {
+        float x;
+        if (k < 100000) x = (float)(-7.0 + 14.0 * k / 100000.0);                        /* dense near 0 */
+        else if (k < 120000) x = (float)((k - 110000) * (M_PI / 4)) + (float)wt_rng_uniform(&g, -1e-6, 1e-6);
+        else x = (float)wt_rng_uniform(&g, -8192, 8192);
+        float s, c;
+        wt_sincos_f32(x, &s, &c);
+        const double es = fabs((double)s - sin((double)x)), ec = fabs((double)c - cos((double)x));
+        if (es > worst) { worst = es; worst_x = x; }
+        if (ec > worst) { worst = ec; worst_x = x; }
+    }
+    if (worst > 1.2e-7) fail_msg("wt_sincos_f32: error %g at x = %.9g", worst, worst_x);
+    float s, c;
+    wt_sincos_f32(0.0f, &s, &c);
+    assert_true(s == 0.0f && c == 1.0f);
+    wt_sincos_f32(1e6f, &s, &c); /* beyond the reduction: libm */
+    assert_true(fabs(s - sin(1e6)) < 1e-6 && fabs(c - cos(1e6)) < 1e-6);
+    wt_sincos_f32(NAN, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+    /* wt_all_finite_f32: every non-finite class anywhere in the vector */
+    float v[16];
+    for (int i = 0; i < 16; ++i) v[i] = (i % 2 ? 1.0f : -1.0f) * (i % 3 ? FLT_MAX : 1e-45f);
+    assert_true(wt_all_finite_f32(v, 16));
+    assert_true(wt_all_finite_f32(v, 0));
+    const float bad[3] = { NAN, INFINITY, -INFINITY };
+    for (int b = 0; b < 3; ++b)
+        for (int i = 0; i < 16; ++i) {
+            const float keep = v[i];
+            v[i] = bad[b];
+            assert_false(wt_all_finite_f32(v, 16));
+            v[i] = keep;
+        }
+    /* wt_u64_to_f32: the compiler's (correctly rounded) conversion, at every
+     * magnitude, at the rounding ties and next to them, and random values */
+    uint64_t x = 0x9E3779B97F4A7C15ull;
+    for (int k = 0; k < 200000; ++k) {
+        x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+        const int sh = k % 64;
+        uint64_t u = x >> sh;
+        if (k % 5 == 1) u = (u | 1ull) << (sh / 2); /* near powers of two */
+        if (k % 5 == 2 && sh < 40) u = ((u >> 8) << 8) | 0x80u; /* a tie at 2^8 spacing */
+        const float want = (float)u, got = wt_u64_to_f32(u);
+        if (!(got == want)) fail_msg("wt_u64_to_f32(%llu) = %.9g, want %.9g", (unsigned long long)u, (double)got, (double)want);
+    }
+    const uint64_t edge[] = { 0u, 1u, 0xFFFFFFFFull, 0x100000000ull, 0x100000001ull, 0xFFFFFFFFFFFFFFFFull,
+                              0x8000000000000000ull, (1ull << 24) + 1u, ((1ull << 24) + 1u) << 20, 0x1000000800000000ull,
+                              0x1000000800000001ull, 0x1000001800000000ull };
+    for (unsigned k = 0; k < sizeof edge / sizeof edge[0]; ++k) assert_true(wt_u64_to_f32(edge[k]) == (float)edge[k]);
+    double sd, cd;
+    wt_sincos_f64(0.7, &sd, &cd);
+    assert_true(sd == sin(0.7) && cd == cos(0.7));
+}
+
+/* wt_lu_factor/subst and wt_chol_factor/subst against the residual, random
+ * systems that need pivoting (a zero leading entry), several right-hand
+ * sides per factorisation; wt_dls_solve against its normal equations. */
+static void test_factorisations(void **state)
+{
+    (void)state;
+    wt_rng g;
+    wt_rng_seed(&g, 4242);
+    for (int trial = 0; trial < 500; ++trial) {
+        const int n = 1 + trial % 6;
+        double A[36], S[36];
+        for (int i = 0; i < n * n; ++i) A[i] = wt_rng_uniform(&g, -1, 1);
+        A[0] = 0.0; /* forces a row swap at the first step */
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                double t = i == j ? 0.5 : 0.0;
+                for (int k = 0; k < n; ++k) t += A[k * n + i] * A[k * n + j];
+                S[i * n + j] = t; /* symmetric positive definite */
+            }
+        double M[36], L[36];
+        float Mf[36];
+        uint8_t piv[6];
+        for (int i = 0; i < n * n; ++i) { M[i] = A[i]; Mf[i] = (float)A[i]; }
+        if (wt_lu_factor_f64(M, n, piv, 0.0) != WT_OK) continue; /* a random singular draw */
+        assert_int_equal(wt_lu_factor_f32(Mf, n, piv, 0.0f), WT_OK);
+        assert_int_equal(wt_chol_factor_f64(S, n, L), WT_OK);
+        for (int rhs = 0; rhs < 3; ++rhs) {
+            double b[6], x[6], y[6];
+            float bf[6], xf[6];
+            for (int i = 0; i < n; ++i) { b[i] = wt_rng_uniform(&g, -1, 1); bf[i] = (float)b[i]; }
+            wt_lu_subst_f64(M, n, piv, b, x);
+            wt_lu_subst_f32(Mf, n, piv, bf, xf);
+            wt_chol_subst_f64(L, n, b, y);
+            double r = 0, rs = 0, xn = 0, rf = 0;
+            for (int i = 0; i < n; ++i) {
+                double t = -b[i], ts = -b[i], tf = -b[i];
+                for (int j = 0; j < n; ++j) {
+                    t += A[i * n + j] * x[j];
+                    ts += S[i * n + j] * y[j];
+                    tf += A[i * n + j] * xf[j];
+                }
+                r = fmax(r, fabs(t));
+                rs = fmax(rs, fabs(ts));
+                rf = fmax(rf, fabs(tf));
+                xn = fmax(xn, fabs(x[i]));
+            }
+            if (r > 1e-10 * (1 + xn) || rs > 1e-10 || rf > 1e-4 * (1 + xn))
+                fail_msg("n %d: residuals LU %g, Cholesky %g, LU f32 %g", n, r, rs, rf);
+        }
+    }
+    /* dls: (JᵀJ + λ²I) x = Jᵀ e for tall, square and wide J */
+    for (int trial = 0; trial < 200; ++trial) {
+        const int m = 1 + trial % 6, n = 1 + (trial / 6) % 6;
+        double J[36], e[6], x[6];
+        for (int i = 0; i < m * n; ++i) J[i] = wt_rng_uniform(&g, -1, 1);
+        for (int i = 0; i < m; ++i) e[i] = wt_rng_uniform(&g, -1, 1);
+        const double lam = 0.3;
+        assert_int_equal(wt_dls_solve_f64(J, m, n, e, lam, x), WT_OK);
+        for (int i = 0; i < n; ++i) {
+            double t = lam * lam * x[i];
+            for (int r = 0; r < m; ++r) {
+                double jx = 0;
+                for (int c = 0; c < n; ++c) jx += J[r * n + c] * x[c];
+                t += J[r * n + i] * (jx - e[r]);
+            }
+            if (fabs(t) > 1e-10) fail_msg("dls %dx%d: normal-equation residual %g", m, n, t);
+        }
+    }
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_factorisations),
+        cmocka_unit_test(test_sincos),
         cmocka_unit_test(test_fk_vs_reference),
         cmocka_unit_test(test_closed_forms),
         cmocka_unit_test(test_jacobian_fd),
