@@ -247,6 +247,8 @@ help:
 	@echo "make can-codec-test, can-busload-test, can-vcan-run-test, can-arm   CAN codec, bus load, the vcan runner, the M4F CAN build"
 	@echo "make arm-selftest, arm-selftest-fixed, arm-ctl-check   the Cortex-M images' self-tests under QEMU"
 	@echo "make arm-bench-ctl, arm-bench-fixed, bench-m4-law, bench-seam, bench-seam-m4f, sim-bench   single benchmarks"
+	@echo "make arm-bench-ctl-m3, bench-kdl, prof-m4f   the control cycle on the M3, weldtrack beside Orocos KDL, the M4F per-function profile"
+	@echo "make bench-results   every benchmark into $(BUILD)/bench/results.json"
 	@echo "make seam-m4f-check      the f32 seam path's correctness on the M4F (under QEMU)"
 	@echo "make install PREFIX=/usr/local [DESTDIR=]   the command, the firmware library + headers + pkg-config, completion"
 	@echo "make uninstall PREFIX=…  remove what install put there"

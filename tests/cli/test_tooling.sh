@@ -21,7 +21,7 @@ check "weldtrack robot --from<TAB> → --from-urdf" test "$(comp weldtrack robot
 check "weldtrack run --robot u<TAB> → ur5" test "$(PATH=$(dirname "$W"):$PATH comp weldtrack run --robot u)" = "ur5"
 # make help: every phony target (but the internal ones) is listed
 help=$(make -s -C "$ROOT" BUILD="$B" help 2>/dev/null)
-internal="all help deps-check lcmtypes fw-m3-intonly"
+internal="all help deps-check lcmtypes fw-m3-intonly m4f-flags-check"  # m4f-flags-check: a stamp's forced prerequisite
 missing=""
 for t in $(cat "$ROOT/Makefile" "$ROOT"/*/*.mk "$ROOT"/*/*/*.mk 2>/dev/null | sed -n 's/^\.PHONY:\(.*\)/\1/p' | tr ' ' '\n' | sort -u); do
   case " $internal " in *" $t "*) continue ;; esac
