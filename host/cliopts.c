@@ -99,8 +99,11 @@ int cli_convert(const char *value, cli_kind k, char *out, size_t outlen, char *w
 
 int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***nargv, char *why, size_t whylen)
 {
-    /* each argument yields at most two (--opt=value), plus the terminating NULL */
-    char **out = calloc((size_t)(2 * argc + 1), sizeof *out);
+    /* each argument yields at most two (--opt=value), plus the terminating NULL;
+     * converted values live behind the pointers in the same block (one free) */
+    const size_t nptr = (size_t)(2 * argc + 1), conv_max = 1024;
+    char **out = calloc(1, nptr * sizeof *out + (size_t)argc * conv_max);
+    char *arena = (char *)(out + nptr);
     unsigned char *seen = calloc((size_t)cli_n_opts + 1, 1);
     if (!out || !seen) {
         snprintf(why, whylen, "out of memory");
@@ -154,17 +157,15 @@ int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***na
             out[n++] = (char *)v;
             continue;
         }
-        char buf[1024], cwhy[300];
+        char buf[1024], cwhy[300]; /* sizeof buf == conv_max */
         if (cli_convert(v, o->kind, buf, sizeof buf, cwhy, sizeof cwhy)) {
             snprintf(why, whylen, "%s: %s", name, cwhy);
             goto usage;
         }
-        out[n] = strdup(buf);
-        if (!out[n]) {
-            snprintf(why, whylen, "out of memory");
-            goto usage;
-        }
-        ++n;
+        const size_t vlen = strlen(buf) + 1; /* <= conv_max: one argument's share of the arena */
+        memcpy(arena, buf, vlen);
+        out[n++] = arena;
+        arena += vlen;
     }
     out[n] = NULL;
     free(seen);

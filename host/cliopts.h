@@ -55,7 +55,8 @@ const cli_opt *cli_opt_find(const char *cmd, const char *name);
 /* Apply the conventions to argv of command cmd (argv[0] the command name).
  * 0 with nargc and nargv set, or WT_EXIT_USAGE with the error in why (not
  * printed: the caller reports it, as the command would — run --json as
- * its one JSON object). */
+ * its one JSON object). *nargv is one allocation (the converted values
+ * inside it): free(*nargv) releases everything. */
 int cli_normalize(const char *cmd, int argc, char **argv, int *nargc, char ***nargv, char *why, size_t whylen);
 
 /* The quantity (host/units.h) of element `element` of a value of kind k

@@ -276,12 +276,17 @@ static void test_json_utf8(void **state)
 
 static char why[512]; /* the last refusal's reason */
 
+static char **last_out; /* the previous norm()'s vector: freed by the next call */
+
 static int norm(const char *cmd, int argc, const char **argv, char ***out)
 {
     int n;
+    free(last_out);
+    last_out = NULL;
     why[0] = '\0';
     const int rc = cli_normalize(cmd, argc, (char **)argv, &n, out, why, sizeof why);
     if (rc) assert_true(why[0] != '\0'); /* a refusal says why */
+    if (!rc) last_out = *out;
     return rc ? -1 : n;
 }
 
