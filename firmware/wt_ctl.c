@@ -182,6 +182,8 @@ wt_status wt_ctl_check_job(const wt_ctl *c, const wt_job *job)
     if (!(finite(job->overlap_m) && job->overlap_m >= 0.0f)) return WT_E_ARG;
     if (job->overlap_m > 0.0f && !wt_seam_is_closed_f32(job->seam)) return WT_E_ARG;
     if (wt_torch_check_f32(&job->torch) != WT_OK) return WT_E_ARG;
+    if (wt_spin_check_f32(&job->spin) != WT_OK) return WT_E_ARG;
+    if (wt_spin_active_f32(&job->spin) && (c->robot->task_dim != 6 || job->force_mode)) return WT_E_ARG;
     if (job->has_q_start) {
         for (int j = 0; j < c->robot->n; ++j)
             if (!finite(job->q_start[j])) return WT_E_ARG;
@@ -461,6 +463,7 @@ static void stage_report(wt_ctl *c, const cycle_ctx *cy)
     if (!wt_ctl_moving(c)) {
         c->st.err_pos_m = 0.0f;
         c->st.err_rot_rad = 0.0f;
+        c->st.err_axis_rad = c->st.err_spin_rad = 0.0f;
     }
     wt_ctl_telemetry *tm = &c->tm;
     tm->cycle = c->st.cycles;
@@ -471,6 +474,8 @@ static void stage_report(wt_ctl *c, const cycle_ctx *cy)
     tm->s_m = c->s_m;
     tm->err_pos_m = c->st.err_pos_m;
     tm->err_rot_rad = c->st.err_rot_rad;
+    tm->err_axis_rad = c->st.err_axis_rad;
+    tm->err_spin_rad = c->st.err_spin_rad;
     tm->speed_m_s = c->st.speed_m_s;
     tm->speed_set_m_s = c->st.speed_set_m_s;
     for (int j = 0; j < WT_MAX_JOINTS; ++j) {

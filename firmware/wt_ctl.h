@@ -176,6 +176,7 @@
 #include "wt_p2.h"
 #include "wt_seam.h"
 #include "wt_torch.h"
+#include "wt_torch_spin.h"
 #include "wt_travel.h"
 #include "wt_weave.h"
 
@@ -256,6 +257,8 @@ typedef struct wt_job {
     float q_start[WT_MAX_JOINTS]; /* a joint solution at the seam's start (the host's reach check) */
     uint8_t has_q_start;          /* 1: START verifies q_start in a few warm iterations; 0: a cold
                                      solve (up to ~500 DLS iterations inside one cycle) */
+    wt_spin_profile_f32 spin;     /* the torch's spin ψ(s) about its axis (wt_torch_spin.h; the host's
+                                     spin planner); all zero: none (tool x along the travel) */
 } wt_job;
 
 typedef struct {
@@ -332,6 +335,9 @@ typedef struct wt_ctl_status {
     float err_rot_rad;            /* |log(R* Rᵀ)|, 6 axes */
     float err_pos_vec_m[3];       /* p − p*, world */
     float err_rot_vec_rad[3];
+    float err_axis_rad;           /* 6 axes: the torch-axis part of err_rot (angle between the desired
+                                     and the estimated tool z, wt_torch_axis_spin_err_f32) */
+    float err_spin_rad;           /* ... and the spin part (twist about the desired axis, signed) */
     float speed_m_s, speed_set_m_s;
     float s_m, length_m;
     uint8_t sat_mask;             /* joints saturated since the last published status */
@@ -367,6 +373,7 @@ typedef struct wt_ctl_telemetry {
     int ik_iter;
     float exec_us;
     float force_N, force_set_N;
+    float err_axis_rad, err_spin_rad; /* the status's (6 axes, Cartesian phases; else 0) */
 } wt_ctl_telemetry;
 
 /* A quintic rest-to-rest or state-to-rest move per joint. */

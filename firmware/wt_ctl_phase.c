@@ -14,7 +14,8 @@ wt_status wt_ctl_seam_pose(const wt_job *job, float s, wt_torch_target_f32 *tg, 
     wt_status st = wt_seam_eval_f32(job->seam, s, &pt);
     if (st != WT_OK) return st;
     if (pt_out) *pt_out = pt;
-    return wt_torch_target_at_f32(&pt, &job->torch, 0.0f, 0.0f, NULL, tg);
+    st = wt_torch_target_at_f32(&pt, &job->torch, 0.0f, 0.0f, NULL, tg);
+    return st != WT_OK ? st : wt_torch_spin_apply_f32(&job->spin, s, 0.0f, 0.0f, tg, NULL);
 }
 
 void wt_ctl_cart_ref_from(const wt_torch_target_f32 *tg, wt_law_ref *ref)
@@ -42,7 +43,8 @@ static wt_status seam_target(wt_ctl *c, float t_w, float s, float sd, float sdd,
         if (st != WT_OK) return st;
         w = &off;
     }
-    return wt_torch_target_at_f32(&pt, &c->job.torch, sd, sdd, w, tg);
+    st = wt_torch_target_at_f32(&pt, &c->job.torch, sd, sdd, w, tg);
+    return st != WT_OK ? st : wt_torch_spin_apply_f32(&c->job.spin, s, sd, sdd, tg, NULL); /* the planned spin */
 }
 
 /* The travel state (s, ṡ, s̈) at weld time t_w becomes the controller's,
@@ -293,6 +295,9 @@ static wt_status track(wt_ctl *c, const wt_ctl_sp *sp, float e_joint[])
         c->st.err_pos_m = sqrtf(ep);
         c->st.err_rot_rad = sqrtf(er);
         c->st.speed_m_s = sqrtf(v2);
+        c->st.err_axis_rad = c->st.err_spin_rad = 0.0f;
+        if (r->task_dim == 6) /* the torch axis (what matters for the weld) and the spin apart */
+            wt_torch_axis_spin_err_f32(ref->cart.R, c->st.err_rot_vec_rad, &c->st.err_axis_rad, &c->st.err_spin_rad);
         return WT_OK;
     }
     /* joint-space phases: the TCP from FK of the estimate */
@@ -311,6 +316,7 @@ static wt_status track(wt_ctl *c, const wt_ctl_sp *sp, float e_joint[])
         c->st.err_pos_m = sqrtf(ep);
     }
     c->st.err_rot_rad = 0.0f;
+    c->st.err_axis_rad = c->st.err_spin_rad = 0.0f;
     c->st.speed_m_s = 0.0f;
     return WT_OK;
 }

@@ -111,6 +111,10 @@ typedef struct wt_robot_desc {
     char joint_name[WT_MAX_JOINTS][WT_NAME_MAX];   /* optional, default "q1".."q6" */
     int joint_line[WT_MAX_JOINTS];                 /* line of each `joint`, for messages */
     wt_robot robot;
+    uint8_t tool_symmetric;                        /* `tool_symmetric 0|1`: the tool (a torch) looks the same
+                                                      about its z axis, so a job's spin about it is free
+                                                      (host/spinplan.h). Default 1 for a six-axis pose task
+                                                      with a torch (torch_mass > 0), else 0 */
 } wt_robot_desc;
 
 /* Check every invariant above (n range, finite numbers, limits ordered,

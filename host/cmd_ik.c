@@ -7,20 +7,28 @@
 #include "ik_cli.h"
 #include "ikfixed.h"
 #include "json.h"
+#include "spinplan.h"
 #include "wt_kin.h"
+#include "wt_torch_spin.h"
 #include "wt_linalg.h"
 
 static void help(FILE *f)
 {
     fprintf(f,
             "usage: weldtrack ik (--robot NAME | --robot-file F) (--target x,y,z | --pose x,y,z,rx,ry,rz)\n"
-            "                    [--q0 q1,...] [--method paper|dls] [--tol T] [--max-iter N] [--trace] [--fixed] [--json]\n\n"
+            "                    [--spin free|fixed|DEG] [--q0 q1,...] [--method paper|dls] [--tol T] [--max-iter N]\n"
+            "                    [--trace] [--fixed] [--json]\n\n"
             "Solve the inverse kinematics for one target and print the joint values.\n\n"
             "  --target x,y,z   a TCP position (m). The robot's position task rows are matched: x,y for\n"
             "                   rr_planar and pp_gantry (z ignored; \"x,y\" alone also works), x,y,z for\n"
             "                   rtt and rp_helix (which has 2 joints: least squares), x,y,z only for ur5.\n"
             "  --pose x,y,z,rx,ry,rz  position and rotation vector (rad, axis*angle) of the TCP, for a\n"
             "                   robot that tracks orientation (ur5).\n"
+            "  --spin free|fixed|DEG  with --pose, for an axisymmetric tool (a welding torch): the\n"
+            "                   rotation about the tool's z axis is free (the pose is 5-D: the TCP and\n"
+            "                   the tool axis). free: the spin in 5-degree steps with the largest joint-\n"
+            "                   limit margin and manipulability (host/spinplan.h); DEG: the pose turned\n"
+            "                   by DEG about its z; fixed (default): the pose as given.\n"
             "  --q0 q1,...      initial guess (rad | m); default: the robot's home configuration.\n"
             "  --method dls     (default) damped least squares / Levenberg-Marquardt: respects joint\n"
             "                   limits, tolerance 1e-5 m and 1e-5 rad, restarts from fixed seeds if stuck.\n"
@@ -104,7 +112,7 @@ int cmd_ik(int argc, char **argv)
     static const char *C = "ik";
     ikcli_args a;
     memset(&a, 0, sizeof a);
-    const char *target = NULL, *pose = NULL;
+    const char *target = NULL, *pose = NULL, *spin = NULL;
     int fixed = 0;
     for (int i = 1; i < argc; ++i) {
         const char *s = argv[i];
@@ -113,12 +121,16 @@ int cmd_ik(int argc, char **argv)
         const int c = ikcli_common_arg(C, &a, argc, argv, &i);
         if (c < 0) return WT_EXIT_USAGE;
         if (c > 0) continue;
-        if ((!strcmp(s, "--target") || !strcmp(s, "--pose")) && i + 1 >= argc) {
+        if ((!strcmp(s, "--target") || !strcmp(s, "--pose") || !strcmp(s, "--spin")) && i + 1 >= argc) {
             cli_err(C, "%s needs a value", s);
             return WT_EXIT_USAGE;
         }
         if (!strcmp(s, "--target")) target = argv[++i];
         else if (!strcmp(s, "--pose")) pose = argv[++i];
+        else if (!strcmp(s, "--spin")) {
+            if (spin) { cli_err(C, "--spin given twice"); return WT_EXIT_USAGE; }
+            spin = argv[++i];
+        }
         else { cli_err(C, "unknown argument '%s' (see --help)", s); return WT_EXIT_USAGE; }
     }
     wt_robot_desc d;
@@ -161,6 +173,36 @@ int cmd_ik(int argc, char **argv)
         const float p[3] = { (float)v[0], (float)v[1], (float)v[2] }, rv[3] = { (float)v[3], (float)v[4], (float)v[5] };
         wt_tf_from_pose_f32(p, rv, T);
     }
+    double spin_rad = 0.0;
+    int spin_free = 0;
+    if (spin) {
+        double deg;
+        if (!pose || r.task_dim != 6) {
+            cli_err(C, "--spin: only with --pose on a robot with a six-axis pose task (the spin turns the tool about its z)");
+            return WT_EXIT_USAGE;
+        }
+        if (!strcmp(spin, "free")) spin_free = 1;
+        else if (!strcmp(spin, "fixed")) spin_rad = 0.0;
+        else if (!cli_parse_num(spin, &deg) && fabs(deg) <= 720.0) spin_rad = deg * M_PI / 180.0;
+        else {
+            cli_err(C, "--spin %s: must be free, fixed or an angle in degrees within ±720", spin);
+            return WT_EXIT_USAGE;
+        }
+        float Ts[16];
+        if (spin_free) {
+            if (wt_spinplan_pose(&r, &cfg, T, q0, &spin_rad, Ts)) {
+                cli_err(C, "--spin free: no spin about the tool axis reaches this pose inside the joint limits");
+                return WT_EXIT_FAIL;
+            }
+        } else {
+            wt_torch_target_f32 tg;
+            memset(&tg, 0, sizeof tg);
+            memcpy(tg.T, T, sizeof tg.T);
+            wt_torch_turn_f32(&tg, (float)spin_rad, 0.0f, 0.0f);
+            memcpy(Ts, tg.T, sizeof Ts);
+        }
+        memcpy(T, Ts, sizeof Ts);
+    }
 
     const int cap = cfg.method == WT_IK_PAPER ? cfg.paper.max_iter : cfg.dls.max_iter;
     float (*trace)[WT_MAX_JOINTS] = calloc((size_t)cap, sizeof *trace);
@@ -188,6 +230,13 @@ int cmd_ik(int argc, char **argv)
         jw_key(&w, "error_rot"); jw_num(&w, (double)res.err_rot_rad);
         jw_key(&w, "tcp"); ikcli_json_floats(&w, res.p_m, 3);
         jw_key(&w, "in_limits"); jw_bool(&w, res.in_limits);
+        if (spin) {
+            double qd[WT_MAX_JOINTS];
+            for (int j = 0; j < n; ++j) qd[j] = res.q[j];
+            jw_key(&w, "spin_deg"); jw_num(&w, spin_rad * 180.0 / M_PI);
+            jw_key(&w, "limit_margin_rad"); jw_num(&w, wt_spinplan_margin(&r, qd));
+            jw_key(&w, "manipulability"); jw_num(&w, wt_spinplan_manip(&r, qd));
+        }
         jw_key(&w, "trace"); ikcli_json_trace(&w, trace, res.trace_len, n);
         jw_end(&w);
         jw_finish(&w);
@@ -219,6 +268,13 @@ int cmd_ik(int argc, char **argv)
                (double)res.p_m[2], (double)res.err_pos_m);
         if (ikcli_has_rot_rows(&r)) printf(", rotation error %.3g rad", (double)res.err_rot_rad);
         printf("\n");
+        if (spin) {
+            double qd[WT_MAX_JOINTS];
+            for (int j = 0; j < n; ++j) qd[j] = res.q[j];
+            printf("  spin    %.1f deg about the tool axis (%s), joint-limit margin %.4f rad, |det J| %.4g\n",
+                   spin_rad * 180.0 / M_PI, spin_free ? "chosen: spin free" : "given", wt_spinplan_margin(&r, qd),
+                   wt_spinplan_manip(&r, qd));
+        }
         if (!res.in_limits) printf("  note: q is outside the joint limits of %s (the paper's method ignores limits)\n", d.name);
     }
     free(trace);

@@ -12,8 +12,24 @@
 #include "wt_ik.h"
 #include "wt_jobmsg.h"
 
-/* "work=DEG travel=DEG" */
-static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
+/* spin=free|fixed|DEG (relative to the travel direction, |DEG| <= 720) */
+static int parse_spin(const char *v, int *mode, double *spin_rad, char *err, size_t errlen)
+{
+    double d;
+    if (!strcmp(v, "free")) *mode = WT_SPIN_FREE;
+    else if (!strcmp(v, "fixed")) *mode = WT_SPIN_FIXED;
+    else if (!cli_parse_num(v, &d) && fabs(d) <= 720.0) {
+        *mode = d == 0.0 ? WT_SPIN_FIXED : WT_SPIN_ANGLE;
+        *spin_rad = d * M_PI / 180.0;
+    } else {
+        snprintf(err, errlen, "--torch: spin=%s: must be free, fixed or an angle in degrees within ±720", v);
+        return -1;
+    }
+    return 0;
+}
+
+/* "work=DEG travel=DEG spin=free|fixed|DEG" */
+static int parse_torch(const char *s, wt_seamspec *sp, int *spin_mode, double *spin_rad, char *err, size_t errlen)
 {
     char buf[256];
     if (strlen(s) >= sizeof buf) { snprintf(err, errlen, "--torch: too long"); return -1; }
@@ -22,8 +38,12 @@ static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
     for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
         char *eq = strchr(t, '=');
         double v;
+        if (eq && !strncmp(t, "spin=", 5)) {
+            if (parse_spin(eq + 1, spin_mode, spin_rad, err, errlen)) return -1;
+            continue;
+        }
         if (!eq || cli_parse_num(eq + 1, &v)) {
-            snprintf(err, errlen, "--torch: '%s' is not key=DEG (keys: work, travel)", t);
+            snprintf(err, errlen, "--torch: '%s' is not key=DEG (keys: work, travel, spin)", t);
             return -1;
         }
         *eq = '\0';
@@ -38,7 +58,7 @@ static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
         } else if (!strcmp(t, "travel")) {
             sp->torch.travel_rad = rad;
         } else {
-            snprintf(err, errlen, "--torch: unknown key '%s' (keys: work, travel)", t);
+            snprintf(err, errlen, "--torch: unknown key '%s' (keys: work, travel, spin)", t);
             return -1;
         }
     }
@@ -178,10 +198,24 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
         wt_host_job_free(hj);
         return -1;
     }
-    if ((a->torch_spec && parse_torch(a->torch_spec, &hj->spec, err, errlen)) || job_fields(hj, a, err, errlen)) {
+    /* the spin: the robot file's default (tool_symmetric 1: free), or --torch spin= */
+    double spin_rad = 0.0;
+    hj->spin_mode = rd->tool_symmetric ? WT_SPIN_FREE : WT_SPIN_FIXED;
+    if ((a->torch_spec && parse_torch(a->torch_spec, &hj->spec, &hj->spin_mode, &spin_rad, err, errlen)) ||
+        job_fields(hj, a, err, errlen)) {
         wt_host_job_free(hj);
         return -1;
     }
+    if (hj->spin_mode != WT_SPIN_FIXED && (rd->robot.task_dim != 6 || a->force_mode)) {
+        if (a->torch_spec && strstr(a->torch_spec, "spin=")) {
+            snprintf(err, errlen, "--torch: spin=: only a six-axis robot with a pose task turns the torch about its axis "
+                                  "(%s tracks %d task rows%s)", rd->name, rd->robot.task_dim, a->force_mode ? ", force mode" : "");
+            wt_host_job_free(hj);
+            return -1;
+        }
+        hj->spin_mode = WT_SPIN_FIXED; /* the robot's default on a robot that has no spin to choose */
+    }
+    if (hj->spin_mode == WT_SPIN_ANGLE) hj->job.spin.spin_rad = (float)spin_rad;
     return place_trace_finish(hj, rd, err, errlen);
 }
 
@@ -320,7 +354,37 @@ int wt_host_job_from_msg(wt_host_job *hj, const wt_robot_desc *rd, const uint8_t
         hj->spec.has_placement = 1;
     }
     hj->job = m.job;
+    hj->spin_mode = m.job.spin.n ? WT_SPIN_FREE : wt_spin_active_f32(&m.job.spin) ? WT_SPIN_ANGLE : WT_SPIN_FIXED;
+    if (m.job.spin.n) { /* the sender's planned spin profile */
+        hj->spin_ctrl = malloc(m.job.spin.n * sizeof *hj->spin_ctrl);
+        if (!hj->spin_ctrl) {
+            snprintf(err, errlen, "out of memory");
+            wt_host_job_free(hj);
+            return -1;
+        }
+        wt_jobmsg_spin_ctrl(&m, hj->spin_ctrl);
+        hj->job.spin.ctrl_rad = hj->spin_ctrl;
+    }
     return place_trace_finish(hj, rd, err, errlen);
+}
+
+int wt_host_job_plan_spin(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err, size_t errlen)
+{
+    if (hj->spin_mode != WT_SPIN_FREE || hj->job.spin.n) return 0; /* fixed, an angle, or planned already */
+    wt_spinplan_free(&hj->plan);
+    const double L = hj->length_m + (wt_seam_is_closed_f32(&hj->seam) ? hj->job.overlap_m : 0.0);
+    if (wt_spinplan_run(r, &hj->seam, &hj->job.torch, L, hj->job.travel.v_m_s, q_seed, NULL, &hj->plan, err, errlen))
+        return -1;
+    free(hj->spin_ctrl);
+    hj->spin_ctrl = hj->plan.ctrl_rad;
+    hj->plan.ctrl_rad = NULL; /* the job owns it now */
+    hj->job.spin.spin_rad = 0.0f;
+    hj->job.spin.ctrl_rad = hj->spin_ctrl;
+    hj->job.spin.n = hj->plan.n;
+    hj->job.spin.ds_m = (float)hj->plan.ds_m;
+    memcpy(hj->job.q_start, hj->plan.q_start, sizeof hj->job.q_start); /* the planned arm branch */
+    hj->job.has_q_start = 1;
+    return 0;
 }
 
 int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
@@ -339,6 +403,8 @@ int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_s
     wt_ik_tracking_config(&deep, 500);
     float q[WT_MAX_JOINTS];
     for (int j = 0; j < r->n; ++j) q[j] = q_seed ? q_seed[j] : r->j[j].q_home;
+    if (hj->job.has_q_start && hj->job.spin.n) /* a planned spin: its arm branch (spin planner) */
+        for (int j = 0; j < r->n; ++j) q[j] = hj->job.q_start[j];
     wt_ik_path path;
     for (long k = 0; k < npts; ++k) {
         double s = k == npts - 1 ? L : k * 0.005;
@@ -346,7 +412,8 @@ int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_s
         wt_seam_point_f32 pt;
         wt_torch_target_f32 tg;
         if (wt_seam_eval_f32(&hj->seam, (float)s, &pt) != WT_OK ||
-            wt_torch_target_at_f32(&pt, &hj->job.torch, 0.0f, 0.0f, NULL, &tg) != WT_OK) {
+            wt_torch_target_at_f32(&pt, &hj->job.torch, 0.0f, 0.0f, NULL, &tg) != WT_OK ||
+            (r->task_dim == 6 && wt_torch_spin_apply_f32(&hj->job.spin, (float)s, 0.0f, 0.0f, &tg, NULL) != WT_OK)) {
             snprintf(err, errlen, "seam cannot be evaluated at s = %.4f m", s);
             return -1;
         }
@@ -386,5 +453,10 @@ void wt_host_job_free(wt_host_job *hj)
     hj->table = NULL;
     free(hj->spec_text);
     hj->spec_text = NULL;
+    free(hj->spin_ctrl);
+    hj->spin_ctrl = NULL;
+    hj->job.spin.ctrl_rad = NULL;
+    hj->job.spin.n = 0;
+    wt_spinplan_free(&hj->plan);
     wt_seamspec_free(&hj->spec); /* cad: a points seam's table */
 }

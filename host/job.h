@@ -17,6 +17,7 @@
 
 #include "robotfile.h"
 #include "seamspec.h"
+#include "spinplan.h"
 #include "wt_ctl.h"
 
 #ifdef __cplusplus
@@ -27,7 +28,8 @@ typedef struct {
     const char *seam_spec;   /* exactly one of seam_spec / seam_file */
     const char *seam_file;
     const char *weave_spec;  /* NULL: none */
-    const char *torch_spec;  /* "work=DEG travel=DEG" (either may be omitted); NULL: the seam's defaults */
+    const char *torch_spec;  /* "work=DEG travel=DEG spin=free|fixed|DEG" (any may be omitted); NULL: the
+                                seam's defaults, and the spin of the robot file (tool_symmetric) */
     double speed_m_s;        /* > 0 */
     double accel_m_s2;       /* ramps; 0: default 0.1 */
     double jerk_m_s3;        /* 0: default 1 */
@@ -46,7 +48,19 @@ typedef struct {
     wt_job job;
     double length_m;
     double duration_s;       /* the time law's total (0 in force mode: unknown) */
+    /* the torch's spin about its axis (issue 18, firmware/wt_torch_spin.h) */
+    int spin_mode;           /* WT_SPIN_FIXED, WT_SPIN_FREE (planned), WT_SPIN_ANGLE (job.spin.spin_rad) */
+    float *spin_ctrl;        /* the profile's control points (job.spin.ctrl_rad points here) */
+    wt_spinplan_result plan; /* spin=free: what the planner measured (plan.stages > 0 once planned) */
 } wt_host_job;
+
+enum { WT_SPIN_FIXED = 0, WT_SPIN_FREE = 1, WT_SPIN_ANGLE = 2 };
+
+/* spin=free: plan the spin along the seam (host/spinplan.h) from q_seed
+ * (NULL: home) and put the profile into hj->job.spin; other modes: nothing.
+ * -1 with the planner's reason. Call before wt_host_job_check_reach, which
+ * then checks the torch as the controller will turn it. */
+int wt_host_job_plan_spin(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err, size_t errlen);
 
 /* Parse, place and initialise. */
 int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_args *a, char *err, size_t errlen);

@@ -138,7 +138,7 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
     if (!text || !out) return fail(&c, "no input");
     set_defaults(out);
     wt_robot *r = &out->robot;
-    int have_name = 0, have_task = 0, nj = 0;
+    int have_name = 0, have_task = 0, nj = 0, tool_sym = -1;
     unsigned seen_j = 0; /* bit per joint key for the current joint */
     unsigned seen_r = 0; /* bit per robot key */
     enum { JK_DH = 1, JK_LIM = 2, JK_VEL = 4, JK_HOME = 8, JK_MASS = 16, JK_COM = 32,
@@ -182,7 +182,8 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
         }
         static const char *const rkeys[] = { "gravity", "base", "tool", "work_origin", "task",
                                              "torch_mass", "torch_com", "torch_inertia",
-                                             "payload_mass", "payload_com", "payload_inertia", NULL };
+                                             "payload_mass", "payload_com", "payload_inertia",
+                                             "tool_symmetric", NULL };
         int ri = -1;
         for (int i = 0; rkeys[i]; ++i)
             if (strcmp(k, rkeys[i]) == 0) ri = i;
@@ -215,6 +216,10 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
                     }
                 }
                 have_task = 1;
+            } else if (ri == 11) { /* spin: the tool is axisymmetric about its z (issue 18) */
+                if (ntok != 2 || (strcmp(tok[1], "0") != 0 && strcmp(tok[1], "1") != 0))
+                    return fail(&c, "'tool_symmetric' expects 0 or 1");
+                tool_sym = tok[1][0] == '1';
             } else {
                 wt_inertial *in = ri <= 7 ? &r->torch : &r->payload;
                 const int sub = (ri - 5) % 3;
@@ -388,6 +393,9 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
             for (int i = 0; i < 3; ++i) r->task_rows[i] = (uint8_t)i;
         }
     }
+    /* default: a six-axis pose task that carries a torch welds with the spin free */
+    /* (given as 1 on a robot without a pose task: accepted, no effect — there is no spin to choose) */
+    out->tool_symmetric = (uint8_t)(tool_sym >= 0 ? tool_sym : r->task_dim == 6 && r->n == 6 && r->torch.mass_kg > 0.0f);
     int bad = -1;
     const wt_status st = wt_robot_validate(r, &bad);
     if (st != WT_OK) {

@@ -83,6 +83,10 @@ typedef struct {
     double v_true[3];
     double force_true_N;     /* normal force (simulator) */
     double err_pos_m, err_rot_rad;
+    double err_axis_rad;     /* 6 axes: angle between the desired and the true torch axis (tool z) */
+    double limit_margin_rad; /* true joints: smallest revolute distance to a limit (+inf: none) */
+    double manip;            /* true joints: |det J| (6×6 pose task, m³; else NaN) */
+    double spin_rad;         /* the job's spin profile ψ at the setpoint's s (wt_run_summarise) */
     uint8_t weld;            /* in the weld phase, after the start ramp */
     uint8_t cruise;          /* at cruise speed */
 } wt_run_rec;
@@ -105,6 +109,10 @@ typedef struct {
     double deadline_misses;
     double force_err_rms_N, force_err_max_N;
     double weld_time_s, sim_time_s, wall_s, length_m;
+    /* issue 18: the spin range of the job's profile (deg; 0/0 spin=fixed), the torch-axis
+     * error against the truth, the true joints' limit margin and manipulability (weld) */
+    double spin_min_deg, spin_max_deg, axis_err_rms_rad, axis_err_max_rad;
+    double min_limit_margin_rad, min_manipulability;
     uint64_t cycles;         /* records (0 when nothing ran) */
     char faults[WT_RUN_MAX_FAULTS][128];
     int nfaults;
@@ -129,6 +137,8 @@ int wt_run_log_push(wt_run_log *L, const wt_run_rec *r);
 void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, double period_s,
                       wt_run_summary *s);
 void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_opts *o, FILE *f);
+/* The range of the job's spin profile ψ(s) over the travelled length (deg). */
+void wt_run_spin_range(const wt_host_job *hj, double *lo_deg, double *hi_deg);
 /* A record of a cycle from its telemetry and the true joint state:
  * truth (forward kinematics of q, q̇) and the errors against the setpoint. */
 void wt_run_rec_make(const wt_robot *r, const wt_ctl_telemetry *tm, const double q[], const double qd[],

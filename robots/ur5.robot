@@ -8,6 +8,10 @@ task pose
 tool 0 0 0.12  0 0 0
 work_origin 0.45 0.1 0.1  0 0 0
 torch_mass 2.0
+# the torch is axisymmetric, but the preset keeps the spin fixed (tool x
+# along the travel: the reference numbers of the tests); --torch "spin=free"
+# lets the spin planner choose it (issue 18)
+tool_symmetric 0
 torch_com 0 0 0.06
 torch_inertia 0.004 0.004 0.001 0 0 0
 payload_mass 0.3

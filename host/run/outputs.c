@@ -78,7 +78,7 @@ static int write_csv(const wt_run_log *L, const wt_robot *r, const char *path)
     for (int j = 0; j < n; ++j) fprintf(f, ",q%d", j);
     for (int j = 0; j < n; ++j) fprintf(f, ",qd%d", j);
     for (int j = 0; j < n; ++j) fprintf(f, ",u%d", j);
-    fprintf(f, ",sat\n");
+    fprintf(f, ",sat,spin_rad,err_axis_rad\n");
     double supply = 0;
     for (int j = 0; j < n; ++j)
         if (r->j[j].motor.supply_V > supply) supply = r->j[j].motor.supply_V;
@@ -96,7 +96,7 @@ static int write_csv(const wt_run_log *L, const wt_robot *r, const char *path)
         for (int j = 0; j < n; ++j) fprintf(f, ",%.7g", (double)t->q[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.6g", (double)t->qd[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.4f", (double)t->u_V[j]);
-        fprintf(f, ",%u\n", t->sat_now);
+        fprintf(f, ",%u,%.7g,%.4g\n", t->sat_now, rec->spin_rad, rec->err_axis_rad);
     }
     if (fclose(f) != 0) return -EIO;
     return 0;

@@ -142,6 +142,9 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     if (hj->job.force_mode && (r->n != 2 || r->j[0].type != WT_JOINT_PRISMATIC || r->j[1].type != WT_JOINT_PRISMATIC)) {
         snprintf(msg, sizeof msg, "--force: force mode needs a two-axis Cartesian robot (pp_gantry), not %s", d->name);
         rc = refuse(d, o, WT_EXIT_USAGE, msg, hj);
+    } else if (wt_host_job_plan_spin(hj, r, NULL, err, sizeof err)) { /* spin=free: before any transport */
+        snprintf(msg, sizeof msg, "refused before anything moved: %s cannot weld this seam: %s", d->name, err);
+        rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);
     } else if (!o->transport->reach_by_controller && wt_host_job_check_reach(hj, r, NULL, err, sizeof err)) {
         snprintf(msg, sizeof msg, "refused before anything moved: %s cannot weld this seam: %s", d->name, err);
         rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);

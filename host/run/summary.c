@@ -9,6 +9,7 @@
 
 #include "json.h"
 #include "run.h"
+#include "spinplan.h"
 #include "transport.h"
 #include "wt_kin.h"
 #include "wt_linalg.h"
@@ -20,7 +21,9 @@ void wt_run_summary_init(wt_run_summary *s)
                              &s->speed_err_rel, &s->sat_time_s, &s->ik_iter_mean, &s->ik_iter_max,
                              &s->cycle_us_p50, &s->cycle_us_p99, &s->cycle_us_max, &s->deadline_misses,
                              &s->force_err_rms_N, &s->force_err_max_N, &s->weld_time_s, &s->sim_time_s,
-                             &s->wall_s, &s->length_m };
+                             &s->wall_s, &s->length_m, &s->spin_min_deg, &s->spin_max_deg,
+                             &s->axis_err_rms_rad, &s->axis_err_max_rad, &s->min_limit_margin_rad,
+                             &s->min_manipulability };
     for (size_t i = 0; i < sizeof nan_fields / sizeof nan_fields[0]; ++i) *nan_fields[i] = NAN;
 }
 
@@ -64,6 +67,9 @@ static void rec_errors(const wt_robot *r, wt_run_rec *rec)
         double rv[3];
         wt_rotvec_from_tf_f64(E, rv);
         rec->err_rot_rad = wt_norm3_f64(rv);
+        /* the torch axis: E's z column against z (angle from atan2, good near 0) */
+        const double c = E[10], sn = sqrt(E[2] * E[2] + E[6] * E[6]);
+        rec->err_axis_rad = atan2(sn, c);
     }
 }
 
@@ -73,6 +79,8 @@ void wt_run_rec_make(const wt_robot *r, const wt_ctl_telemetry *tm, const double
     memset(rec, 0, sizeof *rec);
     rec->tm = *tm;
     rec->force_true_N = normal_force_N;
+    rec->limit_margin_rad = wt_spinplan_margin(r, q);
+    rec->manip = r->task_dim == 6 && r->n == 6 ? wt_spinplan_manip(r, q) : NAN;
     double J[36], T[16];
     if (wt_jacobian_f64(r, q, J, T) == WT_OK) {
         const int n = r->n;
@@ -103,7 +111,7 @@ static double pct(const double *v, size_t n, double p)
 
 /* Sums over the measured cycles. */
 typedef struct {
-    double se, emax, so, omax, sv, sf, fmax, sat, iters;
+    double se, emax, so, omax, sv, sf, fmax, sat, iters, sa, amax, margin, manip;
     size_t nw, nc, nf, ni;
     int imax;
     double t_weld0, t_weld1;
@@ -117,6 +125,10 @@ static void add_weld_cycle(sums_t *a, const wt_run_rec *rec, double v_set, int f
     if (rec->err_pos_m > a->emax) a->emax = rec->err_pos_m;
     a->so += rec->err_rot_rad * rec->err_rot_rad;
     if (rec->err_rot_rad > a->omax) a->omax = rec->err_rot_rad;
+    a->sa += rec->err_axis_rad * rec->err_axis_rad;
+    if (rec->err_axis_rad > a->amax) a->amax = rec->err_axis_rad;
+    if (rec->limit_margin_rad < a->margin) a->margin = rec->limit_margin_rad;
+    if (rec->manip < a->manip) a->manip = rec->manip;
     a->iters += tm->ik_iter;
     ++a->ni;
     if (tm->ik_iter > a->imax) a->imax = tm->ik_iter;
@@ -165,6 +177,7 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     sums_t a;
     memset(&a, 0, sizeof a);
     a.t_weld0 = a.t_weld1 = -1;
+    a.margin = a.manip = INFINITY;
     /* the start ramp ends when the setpoint first reaches cruise speed */
     int past_ramp = 0;
     for (size_t i = 0; i < L->n; ++i) {
@@ -178,6 +191,8 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
         if (welding && !force && tm->speed_set_m_s >= 0.999 * v_set) past_ramp = 1;
         if (welding && force && tm->t_s - a.t_weld0 > 0.5) past_ramp = 1; /* force settled: 10/|λ| */
         rec->weld = (uint8_t)(welding && past_ramp);
+        float psi = 0.0f;
+        rec->spin_rad = wt_spin_eval_f32(&hj->job.spin, tm->s_m, &psi, NULL, NULL) == WT_OK ? psi : NAN;
         rec->cruise = (uint8_t)(rec->weld && fabs(tm->speed_set_m_s - v_set) <= 1e-3 * v_set);
         if (tm->state == WT_CTL_TRACKING || tm->state == WT_CTL_STOPPING || tm->state == WT_CTL_QUICK_STOP)
             if (tm->sat_now) a.sat += 1;
@@ -200,8 +215,34 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     }
     s->length_m = hj->length_m;
     s->has_ori = r->task_dim == 6;
+    if (s->has_ori) {
+        s->axis_err_rms_rad = rms(a.sa, a.nw);
+        s->axis_err_max_rad = a.nw ? a.amax : NAN;
+        s->min_manipulability = a.nw && isfinite(a.manip) ? a.manip : NAN;
+        wt_run_spin_range(hj, &s->spin_min_deg, &s->spin_max_deg);
+    }
+    s->min_limit_margin_rad = a.nw && isfinite(a.margin) ? a.margin : NAN;
     s->force_mode = force;
     cycle_times(L, s);
+}
+
+void wt_run_spin_range(const wt_host_job *hj, double *lo_deg, double *hi_deg)
+{
+    /* the job's profile over the travelled length, at 1 mm */
+    const double L = hj->length_m + (wt_seam_is_closed_f32(&hj->seam) ? hj->job.overlap_m : 0.0);
+    const long n = (long)ceil(L / 0.001);
+    double lo = INFINITY, hi = -INFINITY;
+    for (long k = 0; k <= n; ++k) {
+        float psi = 0.0f;
+        if (wt_spin_eval_f32(&hj->job.spin, (float)(k < n ? k * 0.001 : L), &psi, NULL, NULL) != WT_OK) {
+            lo = hi = NAN;
+            break;
+        }
+        lo = fmin(lo, psi);
+        hi = fmax(hi, psi);
+    }
+    *lo_deg = lo * 180.0 / M_PI;
+    *hi_deg = hi * 180.0 / M_PI;
 }
 
 /* ------------------------------------------------------------------ printing */
@@ -230,6 +271,11 @@ static void json_summary(const wt_run_summary *s, const wt_robot_desc *d, const 
         { "ik_iter_mean", s->ik_iter_mean, 1 },   { "ik_iter_max", s->ik_iter_max, 1 },
         { "cycle_us_p50", s->cycle_us_p50, 1 },   { "cycle_us_p99", s->cycle_us_p99, 1 },
         { "cycle_us_max", s->cycle_us_max, 1 },   { "deadline_misses", s->deadline_misses, 1 },
+        /* issue 18: always present, null when not measured (no pose task, no weld) */
+        { "spin_min_deg", s->spin_min_deg, 1 },   { "spin_max_deg", s->spin_max_deg, 1 },
+        { "axis_err_rms_rad", s->axis_err_rms_rad, 1 }, { "axis_err_max_rad", s->axis_err_max_rad, 1 },
+        { "min_limit_margin_rad", s->min_limit_margin_rad, 1 },
+        { "min_manipulability", s->min_manipulability, 1 },
     };
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; ++i) {
         if (!nums[i].when) continue;
@@ -275,7 +321,13 @@ void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_
     if (s->has_ori) {
         fprintf(f, "  %-34s %s mrad\n", "orientation error RMS", val(a, sizeof a, s->ori_err_rms_rad, 1e3, 12, 4));
         fprintf(f, "  %-34s %s mrad\n", "orientation error max", val(a, sizeof a, s->ori_err_max_rad, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s mrad\n", "torch-axis error RMS", val(a, sizeof a, s->axis_err_rms_rad, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s mrad\n", "torch-axis error max", val(a, sizeof a, s->axis_err_max_rad, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s / %s deg\n", "spin min / max", val(a, sizeof a, s->spin_min_deg, 1, 8, 1),
+                val(b, sizeof b, s->spin_max_deg, 1, 0, 1));
+        fprintf(f, "  %-34s %s\n", "min manipulability |det J| (m^3)", val(a, sizeof a, s->min_manipulability, 1, 12, 6));
     }
+    fprintf(f, "  %-34s %s rad\n", "min joint-limit margin", val(a, sizeof a, s->min_limit_margin_rad, 1, 12, 4));
     fprintf(f, "  %-34s %s %%\n", "travel speed error (RMS, cruise)", val(a, sizeof a, s->speed_err_rel, 100, 12, 4));
     if (s->force_mode) {
         fprintf(f, "  %-34s %s N\n", "normal force error RMS", val(a, sizeof a, s->force_err_rms_N, 1, 12, 4));

@@ -287,6 +287,46 @@ void wt_jobmsg_points_span(const wt_jobmsg *m, uint32_t i, wt_spline_span_f32 *o
     get_f32s(m->points.wire + (size_t)WT_JOBMSG_SPAN_BYTES * i, (float *)(void *)out, WT_JOBMSG_SPAN_BYTES / 4);
 }
 
+/* SPIN: u32 n, f32 spin_rad, f32 ds_m, n f32 control points */
+static int spin_enc(const wt_jobmsg *m, uint8_t *p, size_t cap)
+{
+    const wt_spin_profile_f32 *sp = &m->job.spin;
+    if (wt_spin_check_f32(sp) != WT_OK) return -EINVAL;
+    const size_t n = (size_t)WT_JOBMSG_SPIN_HEAD + 4u * (size_t)sp->n;
+    if (n > cap) return -ENOSPC;
+    put32(p, sp->n);
+    put_f32s(p + 4, &sp->spin_rad, 1);
+    put_f32s(p + 8, &sp->ds_m, 1);
+    if (sp->n) put_f32s(p + WT_JOBMSG_SPIN_HEAD, sp->ctrl_rad, sp->n);
+    return (int)n;
+}
+
+static int spin_dec(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    wt_spin_profile_f32 *sp = &m->job.spin;
+    if (n < (size_t)WT_JOBMSG_SPIN_HEAD) return err(e, -EBADMSG, "a field cut short", s->name, "n", 0);
+    sp->n = get32(p);
+    if (sp->n > (uint32_t)WT_SPIN_MAX_CTRL || (sp->n > 0u && sp->n < 4u)) return err(e, -ERANGE, "value out of range", s->name, "n", sp->n);
+    if (n != (size_t)WT_JOBMSG_SPIN_HEAD + 4u * (size_t)sp->n)
+        return err(e, -EBADMSG, "length disagrees with n", s->name, NULL, (double)n);
+    if (!get_f32s(p + 4, &sp->spin_rad, 1) || !(fabsf(sp->spin_rad) <= 12.566371f))
+        return err(e, -ERANGE, "value out of range", s->name, "spin_rad", sp->spin_rad);
+    if (!get_f32s(p + 8, &sp->ds_m, 1) || (sp->n > 0u && !(sp->ds_m > 0.0f)))
+        return err(e, -ERANGE, "value out of range", s->name, "ds_m", sp->ds_m);
+    float v;
+    for (uint32_t i = 0; i < sp->n; ++i)
+        if (!get_f32s(p + (size_t)WT_JOBMSG_SPIN_HEAD + 4u * i, &v, 1)) return err(e, -ERANGE, "value out of range", s->name, "ctrl_rad", i);
+    sp->ctrl_rad = NULL;
+    m->spin_wire = p + WT_JOBMSG_SPIN_HEAD;
+    return 0;
+}
+
+void wt_jobmsg_spin_ctrl(const wt_jobmsg *m, float out[])
+{
+    if (m->job.spin.n) get_f32s(m->spin_wire, out, m->job.spin.n);
+}
+
+static int spin_present(const wt_jobmsg *m) { return wt_spin_active_f32(&m->job.spin); }
 static int place_present(const wt_jobmsg *m) { return m->has_place != 0; }
 static int points_present(const wt_jobmsg *m) { return m->has_points != 0; }
 static int force_present(const wt_jobmsg *m) { return m->job.force_mode != 0; }
@@ -302,6 +342,7 @@ static const section_t sections[] = {
     { WT_JOBSEC_FORCE, "FORCE", ROWS(force_rows), force_present, NULL, rows_dec },
     { WT_JOBSEC_Q_START, "Q_START", ROWS(qstart_rows), qstart_present, NULL, rows_dec },
     { WT_JOBSEC_POINTS, "POINTS", NULL, 0, points_present, points_enc, points_dec },
+    { WT_JOBSEC_SPIN, "SPIN", NULL, 0, spin_present, spin_enc, spin_dec },
 };
 #define NSEC (sizeof sections / sizeof sections[0])
 /* sent as REQUIRED: every section but the start solution (a controller
@@ -395,7 +436,7 @@ int wt_jobmsg_decode(const uint8_t *buf, size_t len, wt_jobmsg *m, wt_jobmsg_err
     if (buf[2] != WT_JOBMSG_VERSION) return err(e, -EBADMSG, "unknown version", NULL, NULL, buf[2]);
     if (get32(buf + 4) != len) return err(e, -EBADMSG, "length mismatch", NULL, NULL, (double)get32(buf + 4));
     if (wt_crc32(0, buf, len - 4) != get32(buf + len - 4)) return err(e, -EILSEQ, "CRC mismatch", NULL, NULL, 0);
-    memset(m, 0, sizeof *m);
+    memset(m, 0, sizeof *m); /* an absent SPIN: no spin */
     unsigned seen = 0;
     for (size_t at = 8; at < len - 4;) {
         if (at + 4 > len - 4) return err(e, -EBADMSG, "a section header cut short", NULL, NULL, (double)at);

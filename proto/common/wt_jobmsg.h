@@ -46,6 +46,11 @@
  *                   ang[6][2], s0_m, len_m (the span's own layout, in order);
  *                   every number finite (the seam's init checks the rest:
  *                   contiguity, lengths). Needs PLACE.
+ *   9   SPIN        the torch's spin profile (firmware/wt_torch_spin.h):       when the torch
+ *                   u32 n (0 or 4..WT_SPIN_MAX_CTRL), f32 spin_rad (|.| <= 4π), turns (spin=free
+ *                   f32 ds_m (> 0 when n > 0), then n f32 control points (rad), or spin=DEG)
+ *                   every number finite. Absent: no spin (tool x along the
+ *                   travel, spin=fixed).
  * A section with fields (3..7) is decoded by its row table in wt_jobmsg.c:
  * one row per field {type, offset in wt_job, min, max}; the decoder checks
  * every value (finite, within [min, max]) and refuses the job naming the
@@ -89,7 +94,9 @@ extern "C" {
 #define WT_JOBMSG_SEAM_MAX 65535   /* bytes of seam spec text (a seam file: at most 64 KiB) */
 #define WT_JOBMSG_SPAN_BYTES 128   /* one spline span on the wire: 32 f32 */
 #define WT_JOBMSG_POINTS_MAX_SPANS 500 /* a POINTS section within 64 KiB (a 0.63 m helix fits in 32) */
-#define WT_JOBMSG_MAX (2 * 65535 + 1024) /* the longest message: SEAM_SPEC, POINTS, the rest */
+#define WT_JOBMSG_SPIN_HEAD 12   /* SPIN: u32 n, f32 spin_rad, f32 ds_m */
+/* the longest message: SEAM_SPEC, POINTS, SPIN, the rest */
+#define WT_JOBMSG_MAX (2 * 65535 + WT_JOBMSG_SPIN_HEAD + 4 * WT_SPIN_MAX_CTRL + 1024)
 
 typedef enum {
     WT_JOBSEC_SEAM_SPEC = 1,
@@ -99,7 +106,8 @@ typedef enum {
     WT_JOBSEC_WEAVE = 5,
     WT_JOBSEC_FORCE = 6,
     WT_JOBSEC_Q_START = 7,
-    WT_JOBSEC_POINTS = 8
+    WT_JOBSEC_POINTS = 8,
+    WT_JOBSEC_SPIN = 9
 } wt_jobsec;
 
 #define WT_JOBSEC_REQUIRED 0x01u
@@ -125,7 +133,10 @@ typedef struct {
     uint8_t has_place;    /* ... when 1 (the PLACE section); 0: the receiver places the seam */
     uint8_t has_points;   /* 1: the seam is `points` (the text names it) */
     wt_jobmsg_points points;
-    wt_job job;           /* every field but .seam (decode sets it NULL) */
+    const uint8_t *spin_wire; /* decode: job.spin.n control points as sent (into the message);
+                                 job.spin.ctrl_rad is NULL: wt_jobmsg_spin_ctrl() copies them out */
+    wt_job job;           /* every field but .seam (decode sets it NULL) and job.spin.ctrl_rad;
+                             encode reads job.spin.ctrl_rad[0..n-1] */
 } wt_jobmsg;
 
 /* Why decode refused: the section and field (NULL when not about one). */
@@ -152,6 +163,10 @@ uint32_t wt_jobmsg_peek_length(const uint8_t *buf, size_t len);
 
 /* Span i (< m->points.nspans) of a decoded POINTS section. O(1). */
 void wt_jobmsg_points_span(const wt_jobmsg *m, uint32_t i, wt_spline_span_f32 *out);
+
+/* The spin profile's m->job.spin.n control points of a decoded SPIN section
+ * into out[] (the receiver's table; then point job.spin.ctrl_rad at it). O(n). */
+void wt_jobmsg_spin_ctrl(const wt_jobmsg *m, float out[]);
 
 /* CRC-32 (IEEE 802.3) of n bytes, chainable: crc = wt_crc32(crc, p, n),
  * starting from 0. */
