@@ -20,7 +20,7 @@ static void help(FILE *f)
             "                      [--rot rx,ry,rz] [--q0 q1,...] [--method paper|dls] [--tol T]\n"
             "                      [--max-iter N] [--trace] [--json]\n"
             "       weldtrack path (--robot NAME | --robot-file F) (--seam SPEC | --seam-file F) --steps N\n"
-            "                      [--torch \"work=DEG travel=DEG\"] [...the same options]\n\n"
+            "                      [--torch \"work=DEG travel=DEG spin=free|fixed|DEG\"] [...the same options]\n\n"
             "Solve the inverse kinematics at the N+1 points l = 0..N of the straight line A -> B\n"
             "(point l = A + l (B - A)/N, equal time intervals), the job of the paper's section 4.1.\n"
             "Point 0 is solved from --q0 (default: home), point 1 from q(t0), every later point from\n"
@@ -114,6 +114,14 @@ int cmd_path(int argc, char **argv)
             return WT_EXIT_USAGE;
         }
         have_seam = 1;
+        /* spin=free (or the robot file's tool_symmetric 1): the spin planner
+         * chooses the torch's spin along the seam; point 0 starts on its arm branch */
+        if (wt_host_job_plan_spin(&hj, &d.robot, q0, err, sizeof err)) {
+            cli_err(C, "%s", err);
+            wt_host_job_free(&hj);
+            return WT_EXIT_FAIL;
+        }
+        if (hj.job.spin.n) memcpy(q0, hj.job.q_start, sizeof q0);
     }
     long N;
     if (cli_parse_int(steps, 1, PATH_MAX_STEPS, &N)) {
@@ -156,7 +164,8 @@ int cmd_path(int argc, char **argv)
         wt_seam_point_f32 sp;
         wt_torch_target_f32 tt;
         if (wt_seam_eval_f32(&hj.seam, (float)sl, &sp) != WT_OK ||
-            wt_torch_target_at_f32(&sp, &hj.job.torch, 0.0f, 0.0f, NULL, &tt) != WT_OK) {
+            wt_torch_target_at_f32(&sp, &hj.job.torch, 0.0f, 0.0f, NULL, &tt) != WT_OK ||
+            wt_torch_spin_apply_f32(&hj.job.spin, (float)sl, 0.0f, 0.0f, &tt, NULL) != WT_OK) {
             cli_err(C, "the seam cannot be evaluated at s = %.6g m", sl);
             free(tg); free(pt); free(tr); wt_host_job_free(&hj);
             return WT_EXIT_FAIL;

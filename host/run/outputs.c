@@ -96,7 +96,7 @@ static int write_csv(const wt_run_log *L, const wt_robot *r, const char *path)
         for (int j = 0; j < n; ++j) fprintf(f, ",%.7g", (double)t->q[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.6g", (double)t->qd[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.4f", (double)t->u_V[j]);
-        fprintf(f, ",%u,%.7g,%.4g\n", t->sat_now, rec->spin_rad, rec->err_axis_rad);
+        fprintf(f, ",%u,%.9g,%.4g\n", t->sat_now, rec->spin_rad, rec->err_axis_rad);
     }
     if (fclose(f) != 0) return -EIO;
     return 0;
