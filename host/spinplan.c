@@ -167,11 +167,14 @@ static int step_ok(const wt_robot *r, const wt_spinplan_cfg *c, const float *q0,
     return 1;
 }
 
+/* The DP on one arm branch: stage 0's states chained from the branch's
+ * solution at δ = 0 (j0) outward, warm (no restarts: the same branch).
+ * 0, or -1 with *k_fail = the first check point no state reached. */
 static int dp(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, int M, int J, double ds, double v,
-              const float *q_seed, state_t *S, char *err, size_t errlen)
+              const float *q_seed, state_t *S, int *k_fail, char *err, size_t errlen)
 {
-    wt_ik_config cold, warm;
-    wt_ik_default_config(&cold);
+    wt_ik_config start, warm;
+    wt_ik_tracking_config(&start, 200);
     wt_ik_tracking_config(&warm, c->ik_iter);
     const int n = r->n;
     const double dt = ds / v;
@@ -181,7 +184,9 @@ static int dp(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, in
     for (int k = 0; k <= M; ++k) {
         state_t *cur = S + (size_t)k * J, *prev = k ? S + (size_t)(k - 1) * J : NULL;
         double mu_best = 0.0;
-        for (int j = 0; j < J; ++j) {
+        for (int jj = 0; jj < J; ++jj) {
+            /* stage 0 in the order j0, j0+1, j0−1, j0+2, ...: each from its solved neighbour */
+            const int j0 = J / 2, off = (jj + 1) / 2 * (jj % 2 ? 1 : -1), j = k ? jj : ((j0 + off) % J + J) % J;
             state_t *x = &cur[j];
             x->cost = INFINITY;
             x->from = -1;
@@ -190,10 +195,10 @@ static int dp(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, in
             turned(&sg[k], sg[k].psi_ref + delta, T);
             wt_ik_result res;
             if (k == 0) {
-                const float *seed = j > 0 && isfinite(cur[j - 1].cost) ? cur[j - 1].q : q0;
-                if (wt_ik_solve_f32(r, &cold, T, seed, &res, NULL, 0) != WT_OK &&
-                    wt_ik_solve_f32(r, &cold, T, q0, &res, NULL, 0) != WT_OK)
-                    continue;
+                const int nb = off > 0 ? (j - 1 + J) % J : (j + 1) % J;
+                const float *seed = jj > 0 && isfinite(cur[nb].cost) ? cur[nb].q : q0;
+                if (jj > 0 && !isfinite(cur[nb].cost)) continue; /* the chain broke: not this branch */
+                if (wt_ik_solve_f32(r, &start, T, seed, &res, NULL, 0) != WT_OK) continue;
                 x->cost = 0.0;
                 memcpy(x->q, res.q, sizeof x->q);
             } else {
@@ -250,6 +255,7 @@ static int dp(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, in
             cur[j].cost += c->w_manip * rel * rel;
         }
         if (!ok) {
+            *k_fail = k;
             snprintf(err, errlen,
                      k == 0 ? "spin planner: no spin reaches the seam's start (s = 0) inside the joint limits"
                             : "spin planner: no continuous spin within the joint limits and speeds reaches s = %.4f m",
@@ -327,6 +333,43 @@ static int measure(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_cf
     return 0;
 }
 
+#define MAX_BRANCHES 8
+#define NSEEDS 48
+
+/* The distinct IK solutions of the start pose (ψ = ψ_ref = 0) inside the
+ * limits: from q_seed (or home) first, then from fixed low-discrepancy seeds
+ * over the joint ranges (Halton, bases 2 3 5 7 11 13); distinct = some
+ * joint more than 0.3 rad apart. At most MAX_BRANCHES. */
+static int branches(const wt_robot *r, const stage_t *s0, const float *q_seed, float out[][WT_MAX_JOINTS])
+{
+    static const int base[6] = { 2, 3, 5, 7, 11, 13 };
+    wt_ik_config cold;
+    wt_ik_default_config(&cold);
+    cold.dls.restarts = 0;
+    float T[16];
+    turned(s0, 0.0, T);
+    int nb = 0;
+    for (int k = 0; k <= NSEEDS && nb < MAX_BRANCHES; ++k) {
+        float q0[WT_MAX_JOINTS] = { 0 };
+        for (int j = 0; j < r->n; ++j) {
+            if (k == 0) { q0[j] = q_seed ? q_seed[j] : r->j[j].q_home; continue; }
+            double f = 1.0, h = 0.0;
+            for (int i = k; i > 0; i /= base[j]) { f /= base[j]; h += f * (i % base[j]); }
+            q0[j] = (float)(r->j[j].q_min + h * (r->j[j].q_max - r->j[j].q_min));
+        }
+        wt_ik_result res;
+        if (wt_ik_solve_f32(r, &cold, T, q0, &res, NULL, 0) != WT_OK) continue;
+        int dup = 0;
+        for (int b = 0; b < nb && !dup; ++b) {
+            double d = 0;
+            for (int j = 0; j < r->n; ++j) d = fmax(d, fabs((double)res.q[j] - out[b][j]));
+            dup = d < 0.3;
+        }
+        if (!dup) memcpy(out[nb++], res.q, sizeof out[0]);
+    }
+    return nb;
+}
+
 int wt_spinplan_run(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_cfg_f32 *torch, double length_m,
                     double v_m_s, const float *q_seed, const wt_spinplan_cfg *cfg_in, wt_spinplan_result *res,
                     char *err, size_t errlen)
@@ -350,15 +393,45 @@ int wt_spinplan_run(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_c
     const int J = (int)floor(2 * M_PI / c.step_rad + 0.5);
     c.step_rad = 2 * M_PI / J;
     stage_t *sg = malloc((size_t)(M + 1) * sizeof *sg);
-    state_t *S = malloc((size_t)(M + 1) * (size_t)J * sizeof *S);
+    state_t *S = malloc((size_t)(M + 1) * (size_t)J * sizeof *S), *S2 = malloc((size_t)(M + 1) * (size_t)J * sizeof *S2);
     double *psi = malloc((size_t)(M + 1) * sizeof *psi);
     float *ctrl = malloc((size_t)(M + 3) * sizeof *ctrl);
     int rc = -1;
-    if (!sg || !S || !psi || !ctrl) {
+    if (!sg || !S || !S2 || !psi || !ctrl) {
         snprintf(err, errlen, "out of memory");
         goto out;
     }
-    if (stages_make(seam, torch, M, ds, sg, err, errlen) || dp(r, &c, sg, M, J, ds, v_m_s, q_seed, S, err, errlen)) goto out;
+    if (stages_make(seam, torch, M, ds, sg, err, errlen)) goto out;
+    /* every arm branch found at the start: the DP on each, the cheapest kept */
+    float br[MAX_BRANCHES][WT_MAX_JOINTS];
+    const int nbr = branches(r, &sg[0], q_seed, br);
+    if (nbr == 0) {
+        snprintf(err, errlen, "spin planner: the seam's start (s = 0) is not reachable inside the joint limits");
+        goto out;
+    }
+    int best_b = -1, far = -1;
+    double best_cost = INFINITY;
+    char e_far[512] = "";
+    for (int b = 0; b < nbr; ++b) {
+        int kf = 0;
+        char e2[512];
+        if (dp(r, &c, sg, M, J, ds, v_m_s, br[b], S2, &kf, e2, sizeof e2)) {
+            if (kf > far) { far = kf; snprintf(e_far, sizeof e_far, "%s", e2); }
+            continue;
+        }
+        double cb = INFINITY;
+        for (int i = 0; i < J; ++i) cb = fmin(cb, S2[(size_t)M * J + i].cost);
+        if (getenv("WT_SPINPLAN_DEBUG")) fprintf(stderr, "spinplan: branch %d: cost %.4g\n", b, cb);
+        if (cb < best_cost) {
+            best_cost = cb;
+            best_b = b;
+            state_t *t2 = S; S = S2; S2 = t2;
+        }
+    }
+    if (best_b < 0) {
+        snprintf(err, errlen, "%s (%d arm branch%s tried)", e_far, nbr, nbr == 1 ? "" : "es");
+        goto out;
+    }
     /* the best end state, then back along the predecessors; δ unwrapped
      * (the grid is a circle: a step from −180° to +172.5° is −7.5°) */
     int j = -1;
@@ -409,6 +482,7 @@ int wt_spinplan_run(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_c
 out:
     free(sg);
     free(S);
+    free(S2);
     free(psi);
     free(ctrl);
     return rc;

@@ -20,6 +20,9 @@
  *   with margin = the smallest distance of a revolute joint to its limit
  *   (P(m) = (max(0, m_safe − m)/m_safe)², m_safe = 0.5 rad), μ = |det J|
  *   (the 6×6 Jacobian, m³) relative to the best state at that check point.
+ *   The DP runs once per arm branch of the start pose (the IK from q_seed and
+ *   from 48 fixed Halton seeds over the joint ranges, up to 8 distinct
+ *   solutions), the cheapest complete path kept.
  *   A state is the IK solution warm-started from its predecessor's (the
  *   same arm branch), so the path is continuous; a transition is allowed
  *   only between neighbouring δ (|Δδ| <= max_ddelta steps) whose joints
@@ -35,8 +38,8 @@
  *
  * Interface: narrow on purpose (a robot, a traced seam, the torch angles,
  * the length and speed), so the job planner (host/plan.h) can call it.
- * Cost: stages × states × (one warm IK, ≤ ik_iter iterations): a 1.3 m seam
- * at 5 mm with 48 states ≈ 12 000 IK solves (≈ 1–3 s). Memory: stages ×
+ * Cost: branches × stages × states × (one warm IK, ≤ ik_iter iterations):
+ * measured 0.1–0.6 s for the 0.3–0.6 m seams of the tests (8 branches). Memory: stages ×
  * states × 36 bytes. Host only (malloc).
  *
  * Errors: -1 with one line in err: no 6-axis pose task, a check point

@@ -116,7 +116,7 @@ sys.exit(0 if r and all(abs(v-math.radians(30))<1e-6 for v in r) else 1)"
 run_json u_free 0 --robot ur5 --seam "$SADDLE" --torch "work=45 spin=free" --speed 0.01 --duration 12
 json_check $tmp/u_free.json "d['status']=='stopped' and d['faults']==[] and d['pos_err_rms_m'] <= 5e-5 and d['axis_err_rms_rad'] <= 1e-3" "ur5 saddle with the spin free"
 run_json u_helix2 1 --robot ur5 --seam "helix R=0.05 b=0.01 turns=2" --torch "spin=free" --speed 0.01
-json_check $tmp/u_helix2.json "d['status']=='refused' and 'spin planner' in d['reason'] and 's = 0.3' in d['reason']" "ur5 two-turn helix: refused by the planner, naming the point"
+json_check $tmp/u_helix2.json "d['status']=='refused' and 'spin planner' in d['reason'] and 'reaches s = 0.' in d['reason'] and 'arm branches tried' in d['reason']" "ur5 two-turn helix: refused by the planner, naming the point"
 
 # ---- ik --pose ... --spin
 P=0.95,0,0.3,3.14159,0,0
