@@ -39,7 +39,9 @@ static int check(wt_ctrl_jobs *s, int slot, const float *q_seed, int *reason, ch
         snprintf(text, n, "the controller refuses this job for %s (torch angles, weave or limits invalid)", s->robot->name);
         return -1;
     }
-    if (wt_host_job_check_reach(hj, r, q_seed, text, n)) {
+    /* a --job of this process with the spin free (tool_symmetric 1 or spin=free): plan it here
+     * (a job message carries its sender's profile: nothing to plan) */
+    if (wt_host_job_plan_spin(hj, r, q_seed, text, n) || wt_host_job_check_reach(hj, r, q_seed, text, n)) {
         *reason = WT_R_UNREACHABLE;
         return -1;
     }

@@ -140,6 +140,13 @@ check "path --seam circle: the spin free solves every point" "$WELDTRACK" path -
 expect_exit 1 "$WELDTRACK" path --robot-file "$KR" --seam "$CIRCLE" --torch "spin=fixed" --steps 20
 expect_err "joint-limit" "$WELDTRACK" path --robot-file "$KR" --seam "$CIRCLE" --torch "spin=fixed" --steps 20
 
+# ---- ctrl --job (a job of the controller process itself) plans the spin too:
+# the circle passes the preload with tool_symmetric 1 (fails only for want of a
+# bus here), and is refused before anything moves with tool_symmetric 0
+sed 's/^tool_symmetric 1/tool_symmetric 0/' "$KR" > $tmp/kr0.robot
+expect_err "--can-if wtnonexist0" "$WELDTRACK" ctrl --hal can --robot-file "$KR" --can-if wtnonexist0 --job "$CIRCLE"
+expect_err "refused before anything moved" "$WELDTRACK" ctrl --hal can --robot-file $tmp/kr0.robot --can-if wtnonexist0 --job "$CIRCLE"
+
 # ---- bad input
 expect_exit 2 "$WELDTRACK" run --robot-file "$KR" --seam "$CIRCLE" --torch "spin=sideways"
 expect_err "spin=sideways" "$WELDTRACK" run --robot-file "$KR" --seam "$CIRCLE" --torch "spin=sideways"

@@ -25,6 +25,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "job.h"
 #include "robotfile.h"
 #include "spinplan.h"
 #include "wt_jobmsg.h"
@@ -304,13 +305,58 @@ static void test_manipulability(void **state)
     assert_true(fabs(wt_spinplan_margin(&d.robot, qm) - (2 * M_PI - 6.0)) < 1e-6);
 }
 
+/* The planner end to end on the kr5arc circle (ASan covers its buffers):
+ * the profile unwinds the turn, the reach check passes with it, and the job
+ * sent as a message and prepared on the "controller's" side turns the torch
+ * the same at every 5 mm. */
+static void test_plan_and_message(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    char err[1024];
+    assert_int_equal(wt_robotfile_load(WT_SRC_DIR "/tests/data/spin/kr5arc.robot", &d, err, sizeof err), 0);
+    assert_int_equal(d.tool_symmetric, 1);
+    static wt_host_job hj, rx;
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = "arc R=0.05 sweep=360";
+    a.speed_m_s = 0.01;
+    assert_int_equal(wt_host_job_prepare(&hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(hj.spin_mode, WT_SPIN_FREE);
+    assert_int_equal(wt_host_job_plan_spin(&hj, &d.robot, NULL, err, sizeof err), 0);
+    assert_true(hj.job.spin.n >= 60 && hj.job.spin.ctrl_rad && hj.job.has_q_start);
+    const double range = hj.plan.spin_max_rad - hj.plan.spin_min_rad;
+    assert_true(range > 300 * M_PI / 180 && range < 420 * M_PI / 180);
+    assert_true(hj.plan.min_limit_margin_rad > 0.05 && hj.plan.max_speed_frac < 1.0);
+    assert_int_equal(wt_host_job_check_reach(&hj, &d.robot, NULL, err, sizeof err), 0);
+    static uint8_t msg[WT_JOBMSG_MAX];
+    const int n = wt_host_job_encode(&hj, msg, sizeof msg, err, sizeof err);
+    assert_true(n > 0);
+    assert_int_equal(wt_host_job_from_msg(&rx, &d, msg, (size_t)n, err, sizeof err), 0);
+    assert_int_equal(rx.job.spin.n, hj.job.spin.n);
+    for (double s = 0; s <= hj.length_m; s += 0.005) {
+        float p1, p2;
+        assert_int_equal(wt_spin_eval_f32(&hj.job.spin, (float)s, &p1, NULL, NULL), WT_OK);
+        assert_int_equal(wt_spin_eval_f32(&rx.job.spin, (float)s, &p2, NULL, NULL), WT_OK);
+        assert_true(p1 == p2);
+    }
+    /* spin=fixed: nothing planned, no section */
+    wt_host_job_free(&rx);
+    wt_host_job_free(&hj);
+    a.torch_spec = "spin=fixed";
+    assert_int_equal(wt_host_job_prepare(&hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(wt_host_job_plan_spin(&hj, &d.robot, NULL, err, sizeof err), 0);
+    assert_false(wt_spin_active_f32(&hj.job.spin));
+    wt_host_job_free(&hj);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_profile_analytic), cmocka_unit_test(test_profile_c2),
         cmocka_unit_test(test_profile_errors),   cmocka_unit_test(test_turn_rates),
         cmocka_unit_test(test_axis_spin_split),  cmocka_unit_test(test_jobmsg_spin),
-        cmocka_unit_test(test_manipulability),
+        cmocka_unit_test(test_manipulability),   cmocka_unit_test(test_plan_and_message),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
