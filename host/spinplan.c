@@ -242,11 +242,7 @@ static int dp(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, in
         if (getenv("WT_SPINPLAN_DEBUG")) {
             int nf = 0;
             for (int j = 0; j < J; ++j) nf += isfinite(cur[j].cost) != 0;
-            fprintf(stderr, "spinplan: s %.4f feasible %d/%d", k * ds, nf, J);
-            for (int j = 0; j < J; j += 12)
-                if (isfinite(cur[j].cost))
-                    fprintf(stderr, " | d%d q %.2f %.2f %.2f %.2f %.2f %.2f", j, cur[j].q[0], cur[j].q[1], cur[j].q[2], cur[j].q[3], cur[j].q[4], cur[j].q[5]);
-            fprintf(stderr, "\n");
+            fprintf(stderr, "spinplan: s %.4f feasible %d/%d\n", k * ds, nf, J);
         }
         for (int j = 0; j < J; ++j) {
             if (!isfinite(cur[j].cost)) continue;

@@ -42,6 +42,9 @@
  * measured 0.1–0.6 s for the 0.3–0.6 m seams of the tests (8 branches). Memory: stages ×
  * states × 36 bytes. Host only (malloc).
  *
+ * WT_SPINPLAN_DEBUG=1 in the environment: per branch and check point the
+ * number of reachable states, and the result, on stderr.
+ *
  * Errors: -1 with one line in err: no 6-axis pose task, a check point
  * where no spin is reachable ("no spin reaches the seam at s = ... m"), no
  * continuous path within the joint speeds ("... from s = A to s = B").
