@@ -396,6 +396,12 @@ def write_report(outdir, meta, s, written):
     if "ori_err_rms_rad" in s:
         rows.append(("Orientation error rms / max",
                      f"{fmt(s.get('ori_err_rms_rad'), 1e3, 3, 'mrad')} / {fmt(s.get('ori_err_max_rad'), 1e3, 3, 'mrad')}"))
+    if s.get("axis_err_rms_rad") is not None:  # issue 18: the torch axis and the spin about it
+        rows.append(("Torch-axis error rms / max",
+                     f"{fmt(s.get('axis_err_rms_rad'), 1e3, 3, 'mrad')} / {fmt(s.get('axis_err_max_rad'), 1e3, 3, 'mrad')}"))
+        rows.append(("Spin about the torch axis", f"{fmt(s.get('spin_min_deg'), 1, 4, '°')} … {fmt(s.get('spin_max_deg'), 1, 4, '°')}"))
+        rows.append(("Min joint-limit margin / manipulability",
+                     f"{fmt(s.get('min_limit_margin_rad'), 1, 3, 'rad')} / {fmt(s.get('min_manipulability'), 1, 3)}"))
     rows += [
         ("Travel speed error (cruise)", fmt(s.get("speed_err_rel"), 100, 3, "%")),
         ("Voltage saturation", fmt(s.get("sat_time_s"), 1, 3, "s")),
