@@ -25,6 +25,7 @@ typedef enum {
     K_WORD,  /* one of `words` → OPTION WORD */
     K_PLACE, /* x,y,z → appended to the seam spec as KEY=x,y,z */
     K_TORCH, /* degrees in (−85, 85) → --torch "KEY=DEG …" */
+    K_SPIN,  /* "free" | "fixed" | degrees within ±720 → --torch "… spin=V" (issue 18) */
     K_WEAVE, /* a weave key → --weave "SHAPE KEY=V …" (shape: the SHAPE word) */
 } ktype;
 
@@ -48,6 +49,7 @@ static const krow keys[] = {
     { "placement", "rot", "rot", K_PLACE, 0, 0, 0, NULL, "seam", "rotation vector rx, ry, rz in rad" },
     { "torch", "work", "work", K_TORCH, -85, 85, 1, NULL, "torch", "degrees" },
     { "torch", "travel", "travel", K_TORCH, -85, 85, 1, NULL, "torch", "degrees (> 0 push)" },
+    { "torch", "spin", "spin", K_SPIN, -720, 720, 0, "free|fixed", "torch", "\"free\", \"fixed\" or degrees about the torch axis" },
     { "weave", "spec", "--weave", K_STR, 0, 0, 0, NULL, "weave", "SHAPE key=value …" },
     { "weave", "shape", "shape", K_WEAVE, 0, 0, 0, "none|zigzag|sine|circle|trapezoid", "weave", "the weave shape" },
     { "weave", "amp", "amp", K_WEAVE, 0, 0.1, 1, NULL, "weave", "m" },
@@ -412,9 +414,10 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                     }
             }
         /* the command line replaces this key (or its group) */
-        if (k->type != K_PLACE && k->type != K_TORCH && k->type != K_WEAVE && cli_gives(argc, argv, k->option, k->group))
+        const int torch_key = k->type == K_TORCH || k->type == K_SPIN;
+        if (k->type != K_PLACE && !torch_key && k->type != K_WEAVE && cli_gives(argc, argv, k->option, k->group))
             continue;
-        if (k->group && (k->type == K_PLACE || k->type == K_TORCH || k->type == K_WEAVE) &&
+        if (k->group && (k->type == K_PLACE || torch_key || k->type == K_WEAVE) &&
             cli_gives(argc, argv, "", k->group))
             continue;
         char val[3200];
@@ -434,6 +437,25 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                 snprintf(w, sizeof w, "%s%s=%.20s", torch[0] ? " " : "", k->option, val);
                 strncat(torch, w, sizeof torch - strlen(torch) - 1);
             } else if (sv_push(&out, k->option) || sv_push(&out, val)) goto oom;
+            break;
+        case K_SPIN: /* a word or a number, into the --torch string */
+            if (e->type == WT_JF_NUM) {
+                if (!(e->num >= k->lo && e->num <= k->hi)) {
+                    jerr(err, errlen, path, e, "%g: must be in [%g, %g] %s", e->num, k->lo, k->hi, k->what);
+                    goto fail;
+                }
+                fmt_num(val, sizeof val, e->num);
+            } else if (e->type == WT_JF_STR && (!strcmp(e->str, "free") || !strcmp(e->str, "fixed"))) {
+                snprintf(val, sizeof val, "%s", e->str);
+            } else {
+                jerr(err, errlen, path, e, "expected %s", k->what);
+                goto fail;
+            }
+            {
+                char w[64];
+                snprintf(w, sizeof w, "%s%s=%.20s", torch[0] ? " " : "", k->option, val);
+                strncat(torch, w, sizeof torch - strlen(torch) - 1);
+            }
             break;
         case K_STR:
         case K_PATH:

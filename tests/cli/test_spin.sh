@@ -147,6 +147,23 @@ sed 's/^tool_symmetric 1/tool_symmetric 0/' "$KR" > $tmp/kr0.robot
 expect_err "--can-if wtnonexist0" "$WELDTRACK" ctrl --hal can --robot-file "$KR" --can-if wtnonexist0 --job "$CIRCLE"
 expect_err "refused before anything moved" "$WELDTRACK" ctrl --hal can --robot-file $tmp/kr0.robot --can-if wtnonexist0 --job "$CIRCLE"
 
+# ---- a job file's [torch] spin
+cat > $tmp/job.toml <<T
+[robot]
+file = "$KR"
+[seam]
+spec = "$CIRCLE"
+[torch]
+spin = "fixed"
+[travel]
+speed = 0.01
+T
+expect_exit 1 "$WELDTRACK" run --job $tmp/job.toml --quiet
+expect_err "joint-limit" "$WELDTRACK" run --job $tmp/job.toml --quiet
+sed -i 's/^spin = "fixed"/spin = "sideways"/' $tmp/job.toml
+expect_exit 2 "$WELDTRACK" run --job $tmp/job.toml --quiet
+expect_err "job.toml:6: [torch] spin" "$WELDTRACK" run --job $tmp/job.toml --quiet
+
 # ---- bad input
 expect_exit 2 "$WELDTRACK" run --robot-file "$KR" --seam "$CIRCLE" --torch "spin=sideways"
 expect_err "spin=sideways" "$WELDTRACK" run --robot-file "$KR" --seam "$CIRCLE" --torch "spin=sideways"

@@ -350,6 +350,48 @@ static void test_plan_and_message(void **state)
     wt_host_job_free(&hj);
 }
 
+/* START's check of a job's spin: a valid profile on a pose task passes; a
+ * spin on a position-only robot, or a bad profile, is refused. */
+static void test_ctl_check_job(void **state)
+{
+    (void)state;
+    static wt_ctl ctl;
+    static wt_host_job hj;
+    wt_robot_desc d;
+    char err[1024];
+    wt_ctl_cfg cfg;
+    wt_ctl_default_cfg(&cfg);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.speed_m_s = 0.01;
+    /* kr5arc, the circle, planned */
+    assert_int_equal(wt_robotfile_load(WT_SRC_DIR "/tests/data/spin/kr5arc.robot", &d, err, sizeof err), 0);
+    assert_int_equal(wt_ctl_init(&ctl, &d.robot, &cfg), WT_OK);
+    a.seam_spec = "arc R=0.05 sweep=360";
+    assert_int_equal(wt_host_job_prepare(&hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(wt_host_job_plan_spin(&hj, &d.robot, NULL, err, sizeof err), 0);
+    assert_int_equal(wt_ctl_check_job(&ctl, &hj.job), WT_OK);
+    float bad[8] = { 0, 0, 0, NAN, 0, 0, 0, 0 };
+    wt_job j = hj.job;
+    j.spin.ctrl_rad = bad;
+    j.spin.n = 8;
+    assert_int_equal(wt_ctl_check_job(&ctl, &j), WT_E_ARG);
+    j.spin.n = 2;
+    assert_int_equal(wt_ctl_check_job(&ctl, &j), WT_E_ARG);
+    wt_host_job_free(&hj);
+    /* the rtt tracks x y z only: no spin to turn */
+    assert_int_equal(wt_robot_preset("rtt", &d, err, sizeof err), 0);
+    assert_int_equal(wt_ctl_init(&ctl, &d.robot, &cfg), WT_OK);
+    a.seam_spec = "helix R=0.05 b=0.01 turns=1";
+    assert_int_equal(wt_host_job_prepare(&hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(hj.spin_mode, WT_SPIN_FIXED);
+    assert_int_equal(wt_ctl_check_job(&ctl, &hj.job), WT_OK);
+    j = hj.job;
+    j.spin.spin_rad = 0.3f;
+    assert_int_equal(wt_ctl_check_job(&ctl, &j), WT_E_ARG);
+    wt_host_job_free(&hj);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -357,6 +399,7 @@ int main(void)
         cmocka_unit_test(test_profile_errors),   cmocka_unit_test(test_turn_rates),
         cmocka_unit_test(test_axis_spin_split),  cmocka_unit_test(test_jobmsg_spin),
         cmocka_unit_test(test_manipulability),   cmocka_unit_test(test_plan_and_message),
+        cmocka_unit_test(test_ctl_check_job),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
