@@ -180,7 +180,6 @@ static int dp(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, in
     const double dt = ds / v;
     float q0[WT_MAX_JOINTS];
     for (int j = 0; j < n; ++j) q0[j] = q_seed ? q_seed[j] : r->j[j].q_home;
-    int ok_any = 0;
     for (int k = 0; k <= M; ++k) {
         state_t *cur = S + (size_t)k * J, *prev = k ? S + (size_t)(k - 1) * J : NULL;
         double mu_best = 0.0;
@@ -258,9 +257,8 @@ static int dp(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, in
                      k * ds);
             return -1;
         }
-        ok_any = 1;
     }
-    return ok_any ? 0 : -1;
+    return 0;
 }
 
 /* Binomial smoothing of x[0..m] (ends held), passes of [1 2 1]/4. */
@@ -366,6 +364,82 @@ static int branches(const wt_robot *r, const stage_t *s0, const float *q_seed, f
     return nb;
 }
 
+/* Every arm branch found at the start: the DP on each (into *S2), the
+ * cheapest complete one kept in *S. 0, or -1 with the error of the branch
+ * that got furthest. */
+static int search(const wt_robot *r, const wt_spinplan_cfg *c, const stage_t *sg, int M, int J, double ds, double v,
+                  const float *q_seed, state_t **S, state_t **S2, char *err, size_t errlen)
+{
+    float br[MAX_BRANCHES][WT_MAX_JOINTS];
+    const int nbr = branches(r, &sg[0], q_seed, br);
+    if (nbr == 0) {
+        snprintf(err, errlen, "spin planner: the seam's start (s = 0) is not reachable inside the joint limits");
+        return -1;
+    }
+    int best_b = -1, far = -1;
+    double best_cost = INFINITY;
+    char e_far[512] = "";
+    for (int b = 0; b < nbr; ++b) {
+        int kf = 0;
+        char e2[512];
+        if (dp(r, c, sg, M, J, ds, v, br[b], *S2, &kf, e2, sizeof e2)) {
+            if (kf > far) { far = kf; snprintf(e_far, sizeof e_far, "%s", e2); }
+            continue;
+        }
+        double cb = INFINITY;
+        for (int i = 0; i < J; ++i) cb = fmin(cb, (*S2)[(size_t)M * J + i].cost);
+        if (getenv("WT_SPINPLAN_DEBUG")) fprintf(stderr, "spinplan: branch %d: cost %.4g\n", b, cb);
+        if (cb < best_cost) {
+            best_cost = cb;
+            best_b = b;
+            state_t *t2 = *S; *S = *S2; *S2 = t2;
+        }
+    }
+    if (best_b < 0) {
+        snprintf(err, errlen, "%s (%d arm branch%s tried)", e_far, nbr, nbr == 1 ? "" : "es");
+        return -1;
+    }
+    return 0;
+}
+
+/* The best end state of S, back along the predecessors: the spins ψ_k =
+ * ψ_ref + δ_k (δ unwrapped — the grid is a circle: a step from −180° to
+ * +172.5° is −7.5° — and smoothed) and the joints at s = 0. */
+static void backtrack(const state_t *S, const stage_t *sg, const wt_spinplan_cfg *c, int M, int J, double ds,
+                      double *psi, float q_first[WT_MAX_JOINTS])
+{
+    int j = -1;
+    for (int i = 0; i < J; ++i) {
+        const state_t *x = &S[(size_t)M * J + i];
+        if (isfinite(x->cost) && (j < 0 || x->cost < S[(size_t)M * J + j].cost)) j = i;
+    }
+    double *delta = psi;
+    for (int k = M; k >= 0; --k) {
+        delta[k] = -M_PI + j * c->step_rad;
+        if (k < M) { /* unwrap against the later point */
+            while (delta[k] - delta[k + 1] > M_PI) delta[k] -= 2 * M_PI;
+            while (delta[k] - delta[k + 1] < -M_PI) delta[k] += 2 * M_PI;
+        }
+        if (k > 0) j = S[(size_t)k * J + j].from;
+    }
+    memcpy(q_first, S[j].q, sizeof(float) * WT_MAX_JOINTS);
+    int passes = (int)ceil(2.0 * (c->smooth_m / ds) * (c->smooth_m / ds) / 4.0); /* variance passes/2 = (L/ds)²/4 */
+    if (passes > 2000) passes = 2000;
+    smooth(delta, M, passes);
+    for (int k = 0; k <= M; ++k) psi[k] = sg[k].psi_ref + delta[k];
+}
+
+/* The B-spline's control points: sample k is the curve's value at knot k
+ * when c[k+1] = ψ_k and the ends are extended linearly (c[k] + 4c[k+1] +
+ * c[k+2] = 6ψ_k there; elsewhere the curve smooths the samples a little
+ * more, which a free spin welcomes). M + 3 points. */
+static void ctrl_points(const double *psi, int M, float *ctrl)
+{
+    for (int k = 0; k <= M; ++k) ctrl[k + 1] = (float)psi[k];
+    ctrl[0] = (float)(2 * psi[0] - psi[1]);
+    ctrl[M + 2] = (float)(2 * psi[M] - psi[M - 1]);
+}
+
 int wt_spinplan_run(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_cfg_f32 *torch, double length_m,
                     double v_m_s, const float *q_seed, const wt_spinplan_cfg *cfg_in, wt_spinplan_result *res,
                     char *err, size_t errlen)
@@ -398,67 +472,11 @@ int wt_spinplan_run(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_c
         goto out;
     }
     if (stages_make(seam, torch, M, ds, sg, err, errlen)) goto out;
-    /* every arm branch found at the start: the DP on each, the cheapest kept */
-    float br[MAX_BRANCHES][WT_MAX_JOINTS];
-    const int nbr = branches(r, &sg[0], q_seed, br);
-    if (nbr == 0) {
-        snprintf(err, errlen, "spin planner: the seam's start (s = 0) is not reachable inside the joint limits");
-        goto out;
-    }
-    int best_b = -1, far = -1;
-    double best_cost = INFINITY;
-    char e_far[512] = "";
-    for (int b = 0; b < nbr; ++b) {
-        int kf = 0;
-        char e2[512];
-        if (dp(r, &c, sg, M, J, ds, v_m_s, br[b], S2, &kf, e2, sizeof e2)) {
-            if (kf > far) { far = kf; snprintf(e_far, sizeof e_far, "%s", e2); }
-            continue;
-        }
-        double cb = INFINITY;
-        for (int i = 0; i < J; ++i) cb = fmin(cb, S2[(size_t)M * J + i].cost);
-        if (getenv("WT_SPINPLAN_DEBUG")) fprintf(stderr, "spinplan: branch %d: cost %.4g\n", b, cb);
-        if (cb < best_cost) {
-            best_cost = cb;
-            best_b = b;
-            state_t *t2 = S; S = S2; S2 = t2;
-        }
-    }
-    if (best_b < 0) {
-        snprintf(err, errlen, "%s (%d arm branch%s tried)", e_far, nbr, nbr == 1 ? "" : "es");
-        goto out;
-    }
-    /* the best end state, then back along the predecessors; δ unwrapped
-     * (the grid is a circle: a step from −180° to +172.5° is −7.5°) */
-    int j = -1;
-    for (int i = 0; i < J; ++i) {
-        const state_t *x = &S[(size_t)M * J + i];
-        if (isfinite(x->cost) && (j < 0 || x->cost < S[(size_t)M * J + j].cost)) j = i;
-    }
-    double *delta = psi;
-    for (int k = M; k >= 0; --k) {
-        delta[k] = -M_PI + j * c.step_rad;
-        if (k < M) { /* unwrap against the later point */
-            while (delta[k] - delta[k + 1] > M_PI) delta[k] -= 2 * M_PI;
-            while (delta[k] - delta[k + 1] < -M_PI) delta[k] += 2 * M_PI;
-        }
-        if (k > 0) j = S[(size_t)k * J + j].from;
-    }
-    const float *q_first = S[(size_t)0 * J + j].q;
+    if (search(r, &c, sg, M, J, ds, v_m_s, q_seed, &S, &S2, err, errlen)) goto out;
     float qf[WT_MAX_JOINTS];
-    memcpy(qf, q_first, sizeof qf);
-    memcpy(res->q_start, q_first, sizeof res->q_start);
-    int passes = (int)ceil(2.0 * (c.smooth_m / ds) * (c.smooth_m / ds) / 4.0); /* variance passes/2 = (L/ds)²/4 */
-    if (passes > 2000) passes = 2000;
-    smooth(delta, M, passes);
-    for (int k = 0; k <= M; ++k) psi[k] = sg[k].psi_ref + delta[k];
-    /* the control points: sample k is the curve's value at knot k when
-     * c[k+1] = ψ_k and the ends are extended linearly (c[k] + 4c[k+1] +
-     * c[k+2] = 6ψ_k there; elsewhere the curve smooths the samples a little
-     * more, which a free spin welcomes) */
-    for (int k = 0; k <= M; ++k) ctrl[k + 1] = (float)psi[k];
-    ctrl[0] = (float)(2 * psi[0] - psi[1]);
-    ctrl[M + 2] = (float)(2 * psi[M] - psi[M - 1]);
+    backtrack(S, sg, &c, M, J, ds, psi, qf);
+    memcpy(res->q_start, qf, sizeof res->q_start);
+    ctrl_points(psi, M, ctrl);
     res->ctrl_rad = ctrl;
     res->n = (unsigned)M + 3u;
     res->ds_m = ds;
