@@ -115,6 +115,8 @@ void wt_ctl_default_cfg(wt_ctl_cfg *cfg)
     cfg->enc_tol_rel = 0.005f;
     cfg->enc_window_s = 0.1f;
     cfg->enc_tol_delay = 0.0f;
+    cfg->enc_res_u_V = 0.0f;
+    cfg->enc_res_i_A = 0.0f;
 }
 
 static int finite(float x) { return isfinite(x); }
@@ -131,7 +133,8 @@ static int cfg_ok(const wt_ctl_cfg *c)
            c->limit_margin_m >= 0.0f && c->current_max_A > 0.0f && c->force_max_N > 0.0f && c->contact_N > 0.0f &&
            c->contact_lost_s > 0.0f && c->enc_tol_counts > 0.0f && c->enc_tol_rel >= 0.0f &&
            c->enc_tol_rel < 1.0f && c->enc_window_s > c->period_s && finite(c->enc_window_s) &&
-           c->enc_tol_delay >= 0.0f && c->enc_tol_delay <= 4.0f;
+           c->enc_tol_delay >= 0.0f && c->enc_tol_delay <= 4.0f && c->enc_res_u_V >= 0.0f &&
+           c->enc_res_u_V <= 1.0f && c->enc_res_i_A >= 0.0f && c->enc_res_i_A <= 1.0f;
 }
 
 wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
@@ -150,6 +153,7 @@ wt_status wt_ctl_init(wt_ctl *c, const wt_robot *r, const wt_ctl_cfg *cfg)
     p.mode = WT_LAW_JOINT;
     if (wt_law_cfg_init(&c->law_joint, r, &p) != WT_OK) return WT_E_ARG;
     wt_ik_tracking_config(&c->ik_track, cfg->ik_iter);
+    if (wt_ik_config_bind(&c->ik_track, r) != WT_OK) return WT_E_ARG; /* the chain precomputed once */
     wt_ik_default_config(&c->ik_start);
     wt_ik_tracking_config(&c->ik_verify, 50); /* START from the host's start solution */
     wt_law_state_init(&c->law_state);
@@ -211,7 +215,7 @@ wt_status wt_ctl_check_job(const wt_ctl *c, const wt_job *job)
  * ~100 instructions an operation on the M4F): float has 24 bits, which for
  * the differences taken here (since init or START, a watchdog age) is
  * 0.1 ms at 30 min. */
-static float ns_to_s(uint64_t dns) { return (float)dns * 1e-9f; }
+static float ns_to_s(uint64_t dns) { return wt_u64_to_f32(dns) * 1e-9f; }
 
 /* What one cycle remembers from its start to its end. */
 typedef struct {
@@ -478,10 +482,12 @@ static void stage_report(wt_ctl *c, const cycle_ctx *cy)
     tm->err_spin_rad = c->st.err_spin_rad;
     tm->speed_m_s = c->st.speed_m_s;
     tm->speed_set_m_s = c->st.speed_set_m_s;
-    for (int j = 0; j < WT_MAX_JOINTS; ++j) {
-        tm->q[j] = j < n ? c->q[j] : 0.0f;
-        tm->qd[j] = j < n ? c->qd[j] : 0.0f;
-        tm->q_ik[j] = j < n ? c->q_ik[j] : 0.0f;
+    /* the joints beyond n stay 0 from init (wt_ctl_init zeroes c; nothing
+     * writes them): only the robot's n are copied */
+    for (int j = 0; j < n; ++j) {
+        tm->q[j] = c->q[j];
+        tm->qd[j] = c->qd[j];
+        tm->q_ik[j] = c->q_ik[j];
         tm->u_V[j] = c->out.u_V[j];
     }
     tm->sat_now = c->st.sat_now;
@@ -503,7 +509,7 @@ static void stage_deadline(wt_ctl *c, const hal_t *hal, const cycle_ctx *cy)
         if (c->st.overruns_in_row >= c->cfg.deadline_n) wt_ctl_fault(c, WT_R_DEADLINE, -1, -1.0f, 1);
         return;
     }
-    const float us = (float)((double)(perf1 - cy->perf0) * 1e-3);
+    const float us = wt_u64_to_f32(perf1 - cy->perf0) * 1e-3f; /* no soft-float double or int64 conversion */
     c->st.exec_last_us = us;
     if (us > c->st.exec_max_us) c->st.exec_max_us = us;
     wt_p2_add(&c->p99, us);

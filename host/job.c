@@ -15,12 +15,12 @@
 /* spin=free|fixed|DEG (relative to the travel direction, |DEG| <= 720) */
 static int parse_spin(const char *v, int *mode, double *spin_rad, char *err, size_t errlen)
 {
-    double d;
+    double rad;
     if (!strcmp(v, "free")) *mode = WT_SPIN_FREE;
     else if (!strcmp(v, "fixed")) *mode = WT_SPIN_FIXED;
-    else if (!cli_parse_num(v, &d) && fabs(d) <= 720.0) {
-        *mode = d == 0.0 ? WT_SPIN_FIXED : WT_SPIN_ANGLE;
-        *spin_rad = d * M_PI / 180.0;
+    else if (wt_parse_quantity(v, WT_Q_ANGLE, M_PI / 180.0, &rad) == WT_NUM_OK && fabs(rad) <= 4 * M_PI) { /* 30, 30deg */
+        *mode = rad == 0.0 ? WT_SPIN_FIXED : WT_SPIN_ANGLE;
+        *spin_rad = rad;
     } else {
         snprintf(err, errlen, "--torch: spin=%s: must be free, fixed or an angle in degrees within ±720", v);
         return -1;
@@ -35,23 +35,34 @@ static int parse_torch(const char *s, wt_seamspec *sp, int *spin_mode, double *s
     if (strlen(s) >= sizeof buf) { snprintf(err, errlen, "--torch: too long"); return -1; }
     strcpy(buf, s);
     char *save = NULL;
+    int seen = 0; /* bit 0 work, bit 1 travel, bit 2 spin */
     for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
         char *eq = strchr(t, '=');
-        double v;
+        double rad;
         if (eq && !strncmp(t, "spin=", 5)) {
+            if (seen & 4) {
+                snprintf(err, errlen, "--torch: spin= given twice");
+                return -1;
+            }
+            seen |= 4;
             if (parse_spin(eq + 1, spin_mode, spin_rad, err, errlen)) return -1;
             continue;
         }
-        if (!eq || cli_parse_num(eq + 1, &v)) {
-            snprintf(err, errlen, "--torch: '%s' is not key=DEG (keys: work, travel, spin)", t);
+        if (!eq || wt_parse_quantity(eq + 1, WT_Q_ANGLE, M_PI / 180.0, &rad) != WT_NUM_OK) { /* degrees, or 0.5rad */
+            snprintf(err, errlen, "--torch: '%s' is not key=DEG (keys: work, travel, spin; e.g. work=45 or work=45deg)", t);
             return -1;
         }
         *eq = '\0';
-        if (!(fabs(v) < 85.0)) {
-            snprintf(err, errlen, "--torch: %s=%g: must be within ±85 degrees", t, v);
+        if (!(fabs(rad) < 85.0 * M_PI / 180.0)) {
+            snprintf(err, errlen, "--torch: %s=%s: must be within ±85 degrees", t, eq + 1);
             return -1;
         }
-        const double rad = v * M_PI / 180.0;
+        const int bit = !strcmp(t, "work") ? 1 : !strcmp(t, "travel") ? 2 : 0;
+        if (bit & seen) {
+            snprintf(err, errlen, "--torch: %s= given twice", t);
+            return -1;
+        }
+        seen |= bit;
         if (!strcmp(t, "work")) {
             sp->torch.work_rad = rad;
             sp->torch.bisect = 0;
@@ -61,6 +72,10 @@ static int parse_torch(const char *s, wt_seamspec *sp, int *spin_mode, double *s
             snprintf(err, errlen, "--torch: unknown key '%s' (keys: work, travel, spin)", t);
             return -1;
         }
+    }
+    if (!seen) {
+        snprintf(err, errlen, "--torch '%s': give work=DEG, travel=DEG and/or spin=free|fixed|DEG", s);
+        return -1;
     }
     sp->torch32.work_rad = (float)sp->torch.work_rad;
     sp->torch32.travel_rad = (float)sp->torch.travel_rad;

@@ -13,6 +13,13 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "cliopts.h"
+#include "seamspec.h"
+#include "textfile.h"
+#include "units.h"
+#include "wt_weave.h" /* the weave range table: the firmware's check */
+
+#define WT_JOBFILE_MAX (1u << 20) /* 1 MiB: a job file names its seam file, it does not hold one */
 
 /* ------------------------------------------------------------ the keys */
 
@@ -151,6 +158,64 @@ static void suggest(const char *word, const char *const *cand, int nc, char *out
     else out[0] = '\0';
 }
 
+/* The quantity of a key's value (host/units.h): a K_NUM key's is its run
+ * option's in the commands table (one meaning for a key and its option),
+ * a torch angle's an angle (bare: degrees), a weave key's what the weave
+ * spec gives it. */
+static wt_qty key_qty(const krow *k)
+{
+    if (k->type == K_TORCH) return WT_Q_ANGLE;
+    if (k->type == K_WEAVE) {
+        static const char *const len[] = { "amp", "width", "length", "height", "bias", "ramp" };
+        for (size_t i = 0; i < sizeof len / sizeof len[0]; ++i)
+            if (!strcmp(k->key, len[i])) return WT_Q_LENGTH;
+        return !strcmp(k->key, "freq") ? WT_Q_FREQUENCY : WT_Q_NONE;
+    }
+    const cli_opt *o = cli_opt_find("run", k->option);
+    return o ? cli_kind_qty(o->kind, 0) : WT_Q_NONE;
+}
+
+/* A key's number in SI (a torch angle in degrees): a number as such, or a
+ * string with a unit of the key's quantity ("10mm/s", "60cm/min", "45deg",
+ * "2mm"; a bare number in a string is in the key's own unit). 0; 1 if the
+ * value is no number at all; -1 with why for a wrong unit or number. */
+static int key_num(const krow *k, const wt_jf_entry *e, double *x, char *why, size_t whylen)
+{
+    if (e->type == WT_JF_NUM) {
+        *x = e->num;
+        return 0;
+    }
+    if (e->type != WT_JF_STR) return 1;
+    const wt_qty q = key_qty(k);
+    const double deg = 3.14159265358979323846 / 180;
+    double v;
+    const int rc = wt_parse_quantity(e->str, q, k->type == K_TORCH ? deg : 1.0, &v);
+    if (rc == WT_NUM_JUNK) return 1;
+    if (rc) {
+        wt_qty_why(rc, e->str, q, why, whylen);
+        return -1;
+    }
+    *x = k->type == K_TORCH ? v / deg : v;
+    return 0;
+}
+
+/* The row of the firmware's weave range table (firmware/wt_weave.h) a weave
+ * key is checked against, and the key's scale to the row's quantity (width
+ * = 2 amp; dwell = every dwell): a job the file accepts is one the
+ * firmware accepts. -1 for a key without a row. */
+static int weave_row(const char *key, double *scale)
+{
+    *scale = 1.0;
+    if (!strcmp(key, "width")) {
+        *scale = 2.0;
+        return WT_WEAVE_F_AMPLITUDE;
+    }
+    if (!strcmp(key, "dwell")) return WT_WEAVE_F_DWELL_LEFT;
+    for (int f = 0; f < WT_WEAVE_F_COUNT; ++f)
+        if (!strcmp(key, wt_weave_ranges[f].key)) return f;
+    return -1;
+}
+
 static int section_known(const char *s)
 {
     for (int i = 0; i < NKEYS; ++i)
@@ -197,10 +262,7 @@ static int ini_cb(void *user, const char *section, const char *name, const char 
         snprintf(e.str, sizeof e.str, "%s", v);
     } else {
         double x;
-        char *end;
-        errno = 0;
-        x = strtod(v, &end);
-        if (end != v && !*end && errno == 0 && isfinite(x)) {
+        if (wt_parse_number(v, &x) == WT_NUM_OK) { /* the one number parser (host/units.h): no hex, inf, nan */
             e.type = WT_JF_NUM;
             e.num = x;
         } else if (!strcasecmp(v, "true") || !strcasecmp(v, "yes") || !strcasecmp(v, "on")) {
@@ -214,10 +276,8 @@ static int ini_cb(void *user, const char *section, const char *name, const char 
             char *save = NULL;
             for (char *t = strtok_r(v, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
                 while (isspace((unsigned char)*t)) ++t;
-                errno = 0;
-                x = strtod(t, &end);
-                while (end && isspace((unsigned char)*end)) ++end;
-                if (end == t || *end || e.narr == 8 || !isfinite(x)) { e.narr = -1; break; }
+                for (size_t n = strlen(t); n && isspace((unsigned char)t[n - 1]);) t[--n] = '\0';
+                if (e.narr == 8 || wt_parse_number(t, &x) != WT_NUM_OK) { e.narr = -1; break; }
                 e.arr[e.narr++] = x;
             }
             if (e.narr < 0) { /* not a list of numbers: a string with commas (a seam spec) */
@@ -236,6 +296,7 @@ static int ini_cb(void *user, const char *section, const char *name, const char 
 
 int wt_jf_read_ini(const char *path, wt_jf_entries *out, char *err, size_t errlen)
 {
+    if (wt_check_user_file(path, WT_JOBFILE_MAX, err, errlen)) return -1; /* a FIFO cannot hang */
     ini_src src = { fopen(path, "r"), 0 };
     if (!src.f) { snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno)); return -1; }
     ini_ctx c = { out, &src, 0 };
@@ -325,9 +386,7 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
     int rc;
     if (pl > 4 && !strcasecmp(path + pl - 4, ".ini")) rc = wt_jf_read_ini(path, &E, err, errlen);
     else if (pl > 5 && !strcasecmp(path + pl - 5, ".toml")) {
-        FILE *f = fopen(path, "r");
-        if (!f) { snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno)); return -1; }
-        fclose(f);
+        if (wt_check_user_file(path, WT_JOBFILE_MAX, err, errlen)) return -1; /* a FIFO cannot hang */
         rc = wt_jf_read_toml(path, &E, err, errlen);
     } else {
         snprintf(err, errlen, "--job %s: a job file ends in .toml or .ini", path);
@@ -423,40 +482,47 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
         char val[3200];
         switch (k->type) {
         case K_NUM:
-        case K_TORCH:
-            if (e->type != WT_JF_NUM) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
-            if ((k->lo_open ? !(e->num > k->lo) : !(e->num >= k->lo)) || !(e->num <= k->hi) ||
-                (k->type == K_TORCH && !(e->num < k->hi))) {
-                jerr(err, errlen, path, e, "%g: must be in %c%g, %g%c %s", e->num, k->lo_open ? '(' : '[', k->lo, k->hi,
+        case K_TORCH: {
+            double x;
+            char why[256];
+            const int nr = key_num(k, e, &x, why, sizeof why);
+            if (nr > 0) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
+            if (nr < 0) { jerr(err, errlen, path, e, "%s", why); goto fail; }
+            if ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi) ||
+                (k->type == K_TORCH && !(x < k->hi))) {
+                jerr(err, errlen, path, e, "%g: must be in %c%g, %g%c %s", x, k->lo_open ? '(' : '[', k->lo, k->hi,
                      k->type == K_TORCH ? ')' : ']', k->what);
                 goto fail;
             }
-            fmt_num(val, sizeof val, e->num);
+            fmt_num(val, sizeof val, x);
             if (k->type == K_TORCH) {
                 char w[64];
                 snprintf(w, sizeof w, "%s%s=%.20s", torch[0] ? " " : "", k->option, val);
                 strncat(torch, w, sizeof torch - strlen(torch) - 1);
             } else if (sv_push(&out, k->option) || sv_push(&out, val)) goto oom;
             break;
-        case K_SPIN: /* a word or a number, into the --torch string */
-            if (e->type == WT_JF_NUM) {
-                if (!(e->num >= k->lo && e->num <= k->hi)) {
-                    jerr(err, errlen, path, e, "%g: must be in [%g, %g] %s", e->num, k->lo, k->hi, k->what);
+        }
+        case K_SPIN: { /* "free" | "fixed" | degrees (a number, or "30deg"), into the --torch string */
+            double x = 0;
+            const double deg = 3.14159265358979323846 / 180;
+            if (e->type == WT_JF_STR && (!strcmp(e->str, "free") || !strcmp(e->str, "fixed"))) {
+                snprintf(val, sizeof val, "%s", e->str);
+            } else if ((e->type == WT_JF_NUM && (x = e->num, 1)) ||
+                       (e->type == WT_JF_STR && wt_parse_quantity(e->str, WT_Q_ANGLE, deg, &x) == WT_NUM_OK && (x /= deg, 1))) {
+                if (!(x >= k->lo && x <= k->hi)) {
+                    jerr(err, errlen, path, e, "%g: must be in [%g, %g] %s", x, k->lo, k->hi, k->what);
                     goto fail;
                 }
-                fmt_num(val, sizeof val, e->num);
-            } else if (e->type == WT_JF_STR && (!strcmp(e->str, "free") || !strcmp(e->str, "fixed"))) {
-                snprintf(val, sizeof val, "%s", e->str);
+                fmt_num(val, sizeof val, x);
             } else {
                 jerr(err, errlen, path, e, "expected %s", k->what);
                 goto fail;
             }
-            {
-                char w[64];
-                snprintf(w, sizeof w, "%s%s=%.20s", torch[0] ? " " : "", k->option, val);
-                strncat(torch, w, sizeof torch - strlen(torch) - 1);
-            }
+            char w[64];
+            snprintf(w, sizeof w, "%s%s=%.20s", torch[0] ? " " : "", k->option, val);
+            strncat(torch, w, sizeof torch - strlen(torch) - 1);
             break;
+        }
         case K_STR:
         case K_PATH:
         case K_WORD:
@@ -502,13 +568,25 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                 if (!strstr(w, m)) { jerr(err, errlen, path, e, "'%s': must be one of %s", e->str, k->words); goto fail; }
                 snprintf(weave_shape, sizeof weave_shape, "%.31s", e->str);
             } else {
-                if (e->type != WT_JF_NUM) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
-                if ((k->lo_open ? !(e->num > k->lo) : !(e->num >= k->lo)) || !(e->num <= k->hi)) {
-                    jerr(err, errlen, path, e, "%g: must be in %c%g, %g] %s", e->num, k->lo_open ? '(' : '[', k->lo, k->hi, k->what);
+                double x;
+                char why[256];
+                const int nr = key_num(k, e, &x, why, sizeof why);
+                if (nr > 0) { jerr(err, errlen, path, e, "expected a number (%s)", k->what); goto fail; }
+                if (nr < 0) { jerr(err, errlen, path, e, "%s", why); goto fail; }
+                double sc;
+                const int f = weave_row(e->key, &sc);
+                if (f >= 0 && !wt_weave_in_range((wt_weave_field)f, x / sc)) {
+                    const wt_weave_range *g = &wt_weave_ranges[f];
+                    jerr(err, errlen, path, e, "%g: must be %swithin [%g, %g] %s", x, g->zero_ok && g->min > 0 ? "0 or " : "",
+                         sc * (double)g->min, sc * (double)g->max, k->what);
+                    goto fail;
+                }
+                if (f < 0 && ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi))) {
+                    jerr(err, errlen, path, e, "%g: must be in %c%g, %g] %s", x, k->lo_open ? '(' : '[', k->lo, k->hi, k->what);
                     goto fail;
                 }
                 char w[96];
-                snprintf(w, sizeof w, " %s=%.10g", e->key, e->num);
+                snprintf(w, sizeof w, " %s=%.10g", e->key, x);
                 strncat(weave, w, sizeof weave - strlen(weave) - 1);
             }
             break;
@@ -533,15 +611,14 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                 if (!text) goto oom;
                 sprintf(text, "%s %s", out.v[i + 1], place);
             } else {
-                FILE *f = fopen(out.v[i + 1], "r");
-                if (!f) { snprintf(err, errlen, "%s:%d: [seam] file: %s: cannot open: %s", path, seam_line, out.v[i + 1], strerror(errno)); goto fail; }
-                text = malloc(65536 + sizeof place);
-                if (!text) { fclose(f); goto oom; }
-                const size_t n = fread(text, 1, 65535, f);
-                fclose(f);
-                text[n] = '\0';
-                strcat(text, "\n");
-                strcat(text, place);
+                /* the one seam-file reader (regular files of at most 64 KiB: a FIFO cannot hang) */
+                char why[512];
+                char *file = wt_seamspec_read(out.v[i + 1], why, sizeof why);
+                if (!file) { snprintf(err, errlen, "%s:%d: [seam] file: %s", path, seam_line, why); goto fail; }
+                text = malloc(strlen(file) + sizeof place + 2);
+                if (!text) { free(file); goto oom; }
+                sprintf(text, "%s\n%s", file, place);
+                free(file);
                 free(out.v[i]);
                 out.v[i] = strdup("--seam");
                 if (!out.v[i]) { free(text); goto oom; }

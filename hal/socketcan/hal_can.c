@@ -684,6 +684,10 @@ int hal_can_open(const hal_can_cfg *o, hal_t *hal, void **state, char *err, size
         free_ctx(c);
         return rc;
     }
+    /* a Fault frame with code 0 at start: receivers learn its E2E sequence from it
+     * (the first frame of a type only teaches it, firmware/wt_e2e.h), so the
+     * first real fault report is usable */
+    queue_emcy(c, WT_CANFAULT_NONE, 0, -1, 0);
     hal->ops = &hal_can_ops;
     hal->ctx = c;
     *state = c;
@@ -716,7 +720,7 @@ static void write_stats(const hal_can_ctx *c, FILE *f)
                      rx->count[WT_E2E_WRONG_LENGTH];
         no_data += rx->count[WT_E2E_NO_DATA];
         lost += rx->lost;
-        ok += (uint64_t)rx->count[WT_E2E_OK] + rx->count[WT_E2E_INITIAL];
+        ok += (uint64_t)rx->count[WT_E2E_OK];
         if (rx->tripped) tripped |= 1u << i;
     }
     fprintf(f, "e2e_usable %llu\ne2e_frame_errors %llu\ne2e_no_data %llu\ne2e_lost %llu\ne2e_tripped_mask %u\n",
@@ -762,4 +766,13 @@ void hal_can_close(void *state)
         }
     }
     free_ctx(c);
+}
+
+int hal_can_resolution(int n_joints, float *u_V, float *i_A)
+{
+    wt_canbus b;
+    if (!u_V || !i_A || wt_canbus_for(n_joints, &b) < 0) return -EINVAL;
+    *u_V = b.volt_msg == WT_CAN_DB_VOLTAGE_CMD3 ? wt_cansig_voltage_cmd3_u0.factor : wt_cansig_voltage_cmd6_u0.factor;
+    *i_A = wt_cansig_joint_state0_current.factor;
+    return 0;
 }
