@@ -385,9 +385,17 @@ int wt_host_job_from_msg(wt_host_job *hj, const wt_robot_desc *rd, const uint8_t
 
 int wt_host_job_plan_spin(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err, size_t errlen)
 {
-    if (hj->spin_mode != WT_SPIN_FREE || hj->job.spin.n) return 0; /* fixed, an angle, or planned already */
+    if (hj->spin_mode == WT_SPIN_FIXED || hj->job.spin.n || hj->plan.stages) return 0; /* fixed, or planned already */
     wt_spinplan_free(&hj->plan);
     const double L = hj->length_m + (wt_seam_is_closed_f32(&hj->seam) ? hj->job.overlap_m : 0.0);
+    if (hj->spin_mode == WT_SPIN_ANGLE) { /* a given turn: the arm branch that can follow it */
+        if (wt_spinplan_given(r, &hj->seam, &hj->job.torch, &hj->job.spin, L, hj->job.travel.v_m_s, q_seed, &hj->plan,
+                              err, errlen))
+            return -1;
+        memcpy(hj->job.q_start, hj->plan.q_start, sizeof hj->job.q_start);
+        hj->job.has_q_start = 1;
+        return 0;
+    }
     if (wt_spinplan_run(r, &hj->seam, &hj->job.torch, L, hj->job.travel.v_m_s, q_seed, NULL, &hj->plan, err, errlen))
         return -1;
     free(hj->spin_ctrl);
@@ -418,7 +426,7 @@ int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_s
     wt_ik_tracking_config(&deep, 500);
     float q[WT_MAX_JOINTS];
     for (int j = 0; j < r->n; ++j) q[j] = q_seed ? q_seed[j] : r->j[j].q_home;
-    if (hj->job.has_q_start && hj->job.spin.n) /* a planned spin: its arm branch (spin planner) */
+    if (hj->job.has_q_start && wt_spin_active_f32(&hj->job.spin)) /* a turned torch: the planner's arm branch */
         for (int j = 0; j < r->n; ++j) q[j] = hj->job.q_start[j];
     wt_ik_path path;
     for (long k = 0; k < npts; ++k) {

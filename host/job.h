@@ -57,7 +57,9 @@ typedef struct {
 enum { WT_SPIN_FIXED = 0, WT_SPIN_FREE = 1, WT_SPIN_ANGLE = 2 };
 
 /* spin=free: plan the spin along the seam (host/spinplan.h) from q_seed
- * (NULL: home) and put the profile into hj->job.spin; other modes: nothing.
+ * (NULL: home) and put the profile into hj->job.spin; spin=DEG: choose the
+ * arm branch of the start pose that follows the turned torch (job.q_start);
+ * spin=fixed: nothing (today's behaviour).
  * -1 with the planner's reason. Call before wt_host_job_check_reach, which
  * then checks the torch as the controller will turn it. */
 int wt_host_job_plan_spin(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err, size_t errlen);

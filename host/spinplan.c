@@ -502,6 +502,55 @@ out:
     return rc;
 }
 
+int wt_spinplan_given(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_cfg_f32 *torch,
+                      const wt_spin_profile_f32 *sp, double length_m, double v_m_s, const float *q_seed,
+                      wt_spinplan_result *res, char *err, size_t errlen)
+{
+    memset(res, 0, sizeof *res);
+    if (!r || !seam || !torch || !sp || r->task_dim != 6 || r->n != 6 || !(length_m > 0) || !(v_m_s > 0)) {
+        snprintf(err, errlen, "spin planner: needs a six-axis robot with a pose task");
+        return -1;
+    }
+    wt_spinplan_cfg c;
+    wt_spinplan_default_cfg(&c);
+    int M = (int)ceil(length_m / c.ds_m - 1e-9);
+    if (M < 1) M = 1;
+    const double ds = length_m / M;
+    /* the start pose as the profile turns it */
+    wt_seam_point_f32 pt;
+    wt_torch_target_f32 tg;
+    if (wt_seam_eval_f32(seam, 0.0f, &pt) != WT_OK || wt_torch_target_at_f32(&pt, torch, 0.0f, 0.0f, NULL, &tg) != WT_OK ||
+        wt_torch_spin_apply_f32(sp, 0.0f, 0.0f, 0.0f, &tg, NULL) != WT_OK) {
+        snprintf(err, errlen, "spin planner: the seam cannot be evaluated at s = 0");
+        return -1;
+    }
+    stage_t s0;
+    memcpy(s0.T, tg.T, sizeof s0.T);
+    s0.psi_ref = 0.0;
+    float br[MAX_BRANCHES][WT_MAX_JOINTS];
+    const int nbr = branches(r, &s0, q_seed, br);
+    int best = -1;
+    wt_spinplan_result tr;
+    char e2[512];
+    snprintf(err, errlen, "spin planner: the seam's start (s = 0) is not reachable inside the joint limits");
+    for (int b = 0; b < nbr; ++b) {
+        memset(&tr, 0, sizeof tr);
+        if (measure(r, seam, torch, sp, M, ds, v_m_s, br[b], &tr, e2, sizeof e2)) {
+            snprintf(err, errlen, "%s (%d arm branch%s tried)", e2, nbr, nbr == 1 ? "" : "es");
+            continue;
+        }
+        if (best < 0 || tr.min_limit_margin_rad > res->min_limit_margin_rad) {
+            best = b;
+            *res = tr;
+            memcpy(res->q_start, br[b], sizeof res->q_start);
+        }
+    }
+    if (best < 0) return -1;
+    res->stages = M + 1;
+    res->states = 1;
+    return 0;
+}
+
 int wt_spinplan_pose(const wt_robot *r, const wt_ik_config *cfg, const float T[16], const float q0[], double *psi_rad,
                      float T_out[16])
 {

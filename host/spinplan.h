@@ -58,6 +58,7 @@
 #include "wt_robot.h"
 #include "wt_seam.h"
 #include "wt_torch.h"
+#include "wt_torch_spin.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -97,6 +98,15 @@ typedef struct {
 int wt_spinplan_run(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_cfg_f32 *torch, double length_m,
                     double v_m_s, const float *q_seed, const wt_spinplan_cfg *cfg, wt_spinplan_result *res,
                     char *err, size_t errlen);
+
+/* A given profile sp (spin=DEG: a constant turn): the arm branch of the
+ * start pose (as wt_spinplan_run finds them) from which the IK follows the
+ * whole seam with the largest smallest limit margin; res gets the measured
+ * numbers and q_start (no control points: ctrl_rad NULL). 0, or -1 with
+ * the reason of the last branch tried. */
+int wt_spinplan_given(const wt_robot *r, const wt_seam_f32 *seam, const wt_torch_cfg_f32 *torch,
+                      const wt_spin_profile_f32 *sp, double length_m, double v_m_s, const float *q_seed,
+                      wt_spinplan_result *res, char *err, size_t errlen);
 
 /* Joint-limit margin (rad, revolute joints; +inf with none) and |det J| of
  * the 6×6 Jacobian at q (0 for other task sizes). */
