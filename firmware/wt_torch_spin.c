@@ -94,19 +94,28 @@ wt_status wt_torch_spin_apply_f32(const wt_spin_profile_f32 *sp, float s_m, floa
     return wt_torch_turn_f32(tg, psi, d1 * sd, d2 * sd * sd + d1 * sdd);
 }
 
+/* The axis turned by e (angle θ = |e| about k = e/θ) makes with z the angle
+ * α: cos α = cos θ + (1 − cos θ)(k·z)², i.e. sin(α/2) = sin(θ/2)·|k × z|
+ * (Rodrigues), so α = 2 asin(x), x = (sin(θ/2)/θ)·|e × z|. Below θ = 0.1 rad
+ * (every cycle of a weld: the tracking abort is at 0.05 rad) both series are
+ * float-exact to the terms kept (relative error < 1e-8) and no libm function
+ * is called; above, sinf and asinf. */
 void wt_torch_axis_spin_err_f32(const float R[9], const float e[3], float *axis_rad, float *spin_rad)
 {
     const float z[3] = { R[2], R[5], R[8] };
-    const float th = sqrtf(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-    /* Rodrigues: z' = z cos θ + (k × z) sin θ + k (k·z)(1 − cos θ), k = e/θ */
-    float zr[3] = { z[0], z[1], z[2] };
-    if (th > 0.0f) {
-        const float k[3] = { e[0] / th, e[1] / th, e[2] / th };
-        const float kz = k[0] * z[0] + k[1] * z[1] + k[2] * z[2], ct = cosf(th), st = sinf(th);
-        const float kxz[3] = { k[1] * z[2] - k[2] * z[1], k[2] * z[0] - k[0] * z[2], k[0] * z[1] - k[1] * z[0] };
-        for (int i = 0; i < 3; ++i) zr[i] = z[i] * ct + kxz[i] * st + k[i] * kz * (1.0f - ct);
+    const float th2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    const float cx = e[1] * z[2] - e[2] * z[1], cy = e[2] * z[0] - e[0] * z[2], cz = e[0] * z[1] - e[1] * z[0];
+    const float m = sqrtf(cx * cx + cy * cy + cz * cz); /* |e × z| = θ |k × z| */
+    if (axis_rad) {
+        if (th2 < 0.01f) {
+            const float x = 0.5f * m * (1.0f - th2 * (1.0f / 24.0f) + th2 * th2 * (1.0f / 1920.0f)), x2 = x * x;
+            *axis_rad = 2.0f * x * (1.0f + x2 * (1.0f / 6.0f) + x2 * x2 * (3.0f / 40.0f));
+        } else {
+            const float th = sqrtf(th2);
+            float x = sinf(0.5f * th) / th * m;
+            if (x > 1.0f) x = 1.0f;
+            *axis_rad = 2.0f * asinf(x);
+        }
     }
-    const float cx = z[1] * zr[2] - z[2] * zr[1], cy = z[2] * zr[0] - z[0] * zr[2], cz = z[0] * zr[1] - z[1] * zr[0];
-    if (axis_rad) *axis_rad = atan2f(sqrtf(cx * cx + cy * cy + cz * cz), z[0] * zr[0] + z[1] * zr[1] + z[2] * zr[2]);
     if (spin_rad) *spin_rad = e[0] * z[0] + e[1] * z[1] + e[2] * z[2];
 }

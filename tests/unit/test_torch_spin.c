@@ -22,6 +22,7 @@
 #include <cmocka.h>
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -213,6 +214,34 @@ static void test_axis_spin_split(void **state)
     const float e3[3] = { -0.5f, 0, 0 }; /* large: exact, either sign */
     wt_torch_axis_spin_err_f32(R, e3, &ax, &sp);
     assert_true(fabsf(ax - 0.5f) < 1e-5f);
+    /* mixed tilt and twist, both branches (series below 0.1 rad, libm above), against
+     * the axis turned by Rodrigues' formula in double */
+    unsigned rng = 12345u;
+    double worst = 0.0;
+    for (int n = 0; n < 20000; ++n) {
+        double ed[3], mag = n % 2 ? 0.3 : 0.09;
+        float ef[3];
+        for (int i = 0; i < 3; ++i) {
+            rng = rng * 1103515245u + 12345u;
+            ed[i] = mag * (((rng >> 8) & 0xffff) / 32768.0 - 1.0) / 1.7320508;
+            ef[i] = (float)ed[i];
+            ed[i] = ef[i];
+        }
+        const double t = sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]);
+        const double k[3] = { ed[0] / t, ed[1] / t, ed[2] / t }, zd[3] = { z[0], z[1], z[2] };
+        const double kz = k[0] * zd[0] + k[1] * zd[1] + k[2] * zd[2];
+        const double kxz[3] = { k[1] * zd[2] - k[2] * zd[1], k[2] * zd[0] - k[0] * zd[2], k[0] * zd[1] - k[1] * zd[0] };
+        double zr[3], dot = 0.0, cr[3];
+        for (int i = 0; i < 3; ++i) zr[i] = zd[i] * cos(t) + kxz[i] * sin(t) + k[i] * kz * (1.0 - cos(t));
+        for (int i = 0; i < 3; ++i) dot += zd[i] * zr[i];
+        cr[0] = zd[1] * zr[2] - zd[2] * zr[1], cr[1] = zd[2] * zr[0] - zd[0] * zr[2], cr[2] = zd[0] * zr[1] - zd[1] * zr[0];
+        const double ref = atan2(sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]), dot);
+        wt_torch_axis_spin_err_f32(R, ef, &ax, &sp);
+        const double d = fabs(ax - ref) / (ref + 1e-6);
+        if (d > worst) worst = d;
+    }
+    printf("axis error vs Rodrigues in double, 20000 errors up to 0.3 rad: worst relative %.2e\n", worst);
+    assert_true(worst < 2e-5);
 }
 
 static void sample(wt_jobmsg *m, const float *ctrl, uint32_t n)
