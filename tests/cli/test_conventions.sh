@@ -159,7 +159,7 @@ printf 'robot big\njoint revolute\n dh 0 0 0 0\n limits -1 1\n mass 1e39\n' > "$
 check "run --json: a bad robot file's refusal names the file, line and key" python3 -c "
 import json,sys; d=json.load(open('$tmp/rf.json')); sys.exit(not (d['status']=='refused' and 'bigmass.robot:5' in d['reason'] and \"'mass'\" in d['reason']))"
 expect_exit 2 "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --torch ''
-expect_err "--torch '': give work=DEG and/or travel=DEG" "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --torch ''
+expect_err "--torch '': give work=DEG, travel=DEG and/or spin=free|fixed|DEG" "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --torch ''
 expect_err "--torch: work= given twice" "$W" run --robot rtt --seam 'helix R=0.05 b=0.01 turns=1' --torch 'work=10 work=20'
 expect_exit 2 "$W" path --robot ur5 --seam 'saddle R=0.1 r=0.05 angle=90' --steps 2 --torch ' '
 expect_exit 2 "$W" robot --robot rtt --q '1e308*pi,0,0'
