@@ -33,6 +33,8 @@ typedef struct {
     int nknown;
     char *err;
     size_t errlen;
+    wt_seamspec *out;        /* `workpiece` lines go to out->workpiece */
+    unsigned wp_seen;
 } P;
 
 static int perr(P *ps, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -348,6 +350,20 @@ static int tokenize(P *ps, const char *text, char *kind, size_t kindlen)
         }
         memcpy(tok, b, len);
         tok[len] = '\0';
+        if (!strcmp(tok, "workpiece") && ps->out) { /* the rest of the line: host/wpspec.h */
+            const char *e = s;
+            while (*e && *e != '\n' && *e != '#') ++e;
+            char wl[512];
+            if ((size_t)(e - s) >= sizeof wl) return perr(ps, line, "a workpiece line longer than %zu characters", sizeof wl - 1);
+            memcpy(wl, s, (size_t)(e - s));
+            wl[e - s] = '\0';
+            if (wt_wpspec_parse(wl, ps->where, ps->where ? line : 0, &ps->out->workpiece, &ps->wp_seen, ps->err,
+                                ps->errlen))
+                return -1;
+            ps->out->has_workpiece = 1;
+            s = e;
+            continue;
+        }
         if (!have_kind) {
             if (strchr(tok, '=')) {
                 ps->kind = "seam";
@@ -561,6 +577,25 @@ static int parse_passes(P *ps, wt_seam_def_f64 *d)
     return 0;
 }
 
+/* joint=, joint_angle=, gap=, thickness= (host/wpspec.h resolves defaults and ranges) */
+static int parse_joint(P *ps, wt_seam_kind kind, wt_joint_def *j)
+{
+    static const char *const words[] = { "fillet", "lap", "butt", "vgroove", "surfaces", NULL };
+    wt_joint_given g;
+    memset(&g, 0, sizeof g);
+    int k = 0;
+    if ((g.kind_set = g_word(ps, "joint", words, &k)) < 0 || (g.angle_set = g_ang(ps, "joint_angle", &g.angle_rad)) < 0 ||
+        (g.gap_set = g_num(ps, "gap", &g.gap_m, C_ANY)) < 0 ||
+        (g.thickness_set = g_num(ps, "thickness", &g.thickness_m, C_ANY)) < 0)
+        return -1;
+    g.kind = (wt_joint_kind)k;
+    const char *key = "joint";
+    char why[200];
+    if (wt_joint_resolve(kind, &g, j, &key, why, sizeof why))
+        return perr(ps, key_line(ps, key), "%s: %s", key, why);
+    return 0;
+}
+
 /* ------------------------------------------------------------ conversion */
 
 static void surf_to_f32(const wt_surface_f64 *a, wt_surface_f32 *b)
@@ -668,6 +703,7 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
     ps.err = err;
     ps.errlen = errlen;
     memset(out, 0, sizeof *out);
+    ps.out = out;
     if (!text) return perr(&ps, 0, "no spec");
     if (tokenize(&ps, text, out->kind, sizeof out->kind)) return -1;
     int ki = -1;
@@ -692,6 +728,7 @@ int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, cha
     default: rc = perr(&ps, 0, "unsupported kind");
     }
     if (rc) return -1;
+    if (parse_joint(&ps, d->kind, &out->joint)) return -1;
     /* common keys */
     if (d->kind >= WT_SEAM_CURVE && g_num(&ps, "step", &d->step_m, C_POS) < 0) return -1;
     double org[3] = { 0, 0, 0 }, rot[3] = { 0, 0, 0 };

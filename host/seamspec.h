@@ -12,6 +12,10 @@
  * (origin=, rot=, frame=) is meant to be placed at the robot's work_origin —
  * wt_seamspec_place_default() does that.
  *
+ * The joint geometry (joint=fillet|lap|butt|vgroove, joint_angle=, gap=,
+ * thickness=) and `workpiece key=value …` lines (the actual part: the rest of
+ * that line is a host/wpspec.h workpiece spec) are parsed by host/wpspec.c.
+ *
  * Errors: -1 with one line in err naming the offending key, e.g.
  * "helix: R=-1: must be > 0", "saddle: unknown key 'Q' (known: …)", or for
  * files "FILE:LINE: …". Angles are in degrees for keys without a unit
@@ -24,6 +28,7 @@
 #include "wt_seam.h"
 #include "wt_torch.h"
 #include "wt_weave.h"
+#include "wpspec.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -36,6 +41,9 @@ typedef struct {
     wt_torch_cfg_f32 torch32;
     int has_placement;           /* the spec contained origin=, rot= or frame=world */
     char kind[16];               /* the KIND word as written */
+    wt_joint_def joint;          /* joint=, joint_angle=, gap=, thickness= (host/wpspec.h) */
+    wt_wp_def workpiece;         /* `workpiece key=value …` lines (host/wpspec.h); nominal if none */
+    int has_workpiece;           /* the spec had a `workpiece` line */
 } wt_seamspec;
 
 /* Parse a spec. `where` prefixes messages (a file name, or NULL). */

@@ -9,6 +9,10 @@ SIM_CXXFLAGS  := $(CXX_WARN) $(shell pkg-config --cflags eigen3 ode 2>/dev/null 
 SIM_LIBS      := $(shell pkg-config --libs ode 2>/dev/null || echo -lode)
 SIM_OBJS_rel  := $(patsubst %.cpp,$(BUILD)/obj/rel/%.o,$(SIM_SRC))
 SIM_OBJS_asan := $(patsubst %.cpp,$(BUILD)/obj/asan/%.o,$(SIM_SRC))
+# the plant-side models written in C (the actual workpiece, the laser scanner)
+SIM_C_SRC     := $(sort $(wildcard sim/*.c))
+SIM_OBJS_rel  += $(patsubst %.c,$(BUILD)/obj/rel/%.o,$(SIM_C_SRC))
+SIM_OBJS_asan += $(patsubst %.c,$(BUILD)/obj/asan/%.o,$(SIM_C_SRC))
 
 # sim.h is included by host/cmd_sim.c and the tests.
 INC += -Isim
@@ -20,6 +24,14 @@ $(BUILD)/obj/rel/sim/%.o: sim/%.cpp | $(BUILD)/gen/presets.c
 $(BUILD)/obj/asan/sim/%.o: sim/%.cpp | $(BUILD)/gen/presets.c
 	@mkdir -p $(@D)
 	$(CXX) $(SIM_CXXFLAGS) -O1 -g $(SAN) $(INC) -MMD -MP -c $< -o $@
+
+$(BUILD)/obj/rel/sim/%.o: sim/%.c | $(BUILD)/gen/presets.c
+	@mkdir -p $(@D)
+	$(CC) $(HOST_WARN) $(OPT) $(INC) -MMD -MP -c $< -o $@
+
+$(BUILD)/obj/asan/sim/%.o: sim/%.c | $(BUILD)/gen/presets.c
+	@mkdir -p $(@D)
+	$(CC) $(HOST_WARN) -O1 -g $(SAN) $(INC) -MMD -MP -c $< -o $@
 
 HOST_EXTRA_OBJS      += $(SIM_OBJS_rel)
 HOST_EXTRA_OBJS_asan += $(SIM_OBJS_asan)
