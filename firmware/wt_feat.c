@@ -70,6 +70,7 @@ void wt_feat_cfg_default(wt_feat_cfg *c, wt_feat_joint j)
     c->min_step_m = 3e-4f;
     c->min_gap_m = j == WT_FEAT_VGROOVE ? 3e-4f : 2e-4f;
     c->min_points = 15;
+    c->curved_faces = j == WT_FEAT_CORNER ? 1u : 0u;
     c->hypotheses = 16;
 }
 
@@ -82,114 +83,164 @@ wt_status wt_feat_cfg_check(const wt_feat_cfg *c)
     if (!(c->min_step_m >= 0.0f && c->min_step_m <= 0.1f) || !(c->min_gap_m >= 0.0f && c->min_gap_m <= 0.1f))
         return WT_E_ARG;
     if (c->min_points < 3 || c->hypotheses < 1 || c->hypotheses > WT_FEAT_MAX_HYP) return WT_E_ARG;
+    if (c->curved_faces > 1u) return WT_E_ARG;
     return WT_OK;
 }
 
-/* ------------------------------------------------------------ lines */
+/* ------------------------------------------------------------ faces
+ * A face is a frame — a point c on it and the unit tangent u there, n =
+ * (−u_z, u_x) across — and its shape across the frame, w(t) = k·t²
+ * (t = (p − c)·u, w = (p − c)·n; k = 0 for a plate). A fit accumulates the
+ * points' (t, w) in the current frame and fits w = a + b·t (+ c·t² when
+ * curves are allowed and the curvature is significant) by least squares,
+ * then re-frames at the data's middle on the curve: a, b go to 0 again. In
+ * a frame that follows the data the slopes stay small, so the fit is total
+ * least squares to second order in the slope. */
 
-/* Moments of a point set about a reference point, and its extent along a
- * direction: one pass gives the TLS line and (to first order in the change
- * of direction) the extent along the new line. */
+#define TS 100.0f          /* t is accumulated in units of 1/TS m (conditioning) */
+
 typedef struct {
-    float rx, rz, ux, uz;          /* reference point, extent direction */
-    float sx, sz, sxx, sxz, szz;
-    float lo, hi;                  /* extent along (ux, uz) from (rx, rz) */
+    float S[5], W[3], ww;   /* Σ ts^i, Σ w·ts^i, Σ w² (ts = TS·t) */
+    float lo, hi;           /* extent of t */
     uint32_t m;
-} mom;
+} acc;
 
-static void mom_init(mom *M, const float r[2], const float u[2])
+static void acc_init(acc *A)
 {
-    M->rx = r[0]; M->rz = r[1]; M->ux = u[0]; M->uz = u[1];
-    M->sx = M->sz = M->sxx = M->sxz = M->szz = 0;
-    M->lo = INFINITY;
-    M->hi = -INFINITY;
-    M->m = 0;
+    for (int i = 0; i < 5; ++i) A->S[i] = 0;
+    A->W[0] = A->W[1] = A->W[2] = A->ww = 0;
+    A->lo = INFINITY;
+    A->hi = -INFINITY;
+    A->m = 0;
 }
 
-static void mom_add(mom *M, float x, float z)
+static void acc_add(acc *A, float t, float w)
 {
-    const float dx = x - M->rx, dz = z - M->rz, t = dx * M->ux + dz * M->uz;
-    M->sx += dx; M->sz += dz;
-    M->sxx += dx * dx; M->sxz += dx * dz; M->szz += dz * dz;
-    if (t < M->lo) M->lo = t;
-    if (t > M->hi) M->hi = t;
-    ++M->m;
+    const float ts = TS * t, t2 = ts * ts;
+    A->S[0] += 1.0f; A->S[1] += ts; A->S[2] += t2; A->S[3] += t2 * ts; A->S[4] += t2 * t2;
+    A->W[0] += w; A->W[1] += w * ts; A->W[2] += w * t2;
+    A->ww += w * w;
+    if (t < A->lo) A->lo = t;
+    if (t > A->hi) A->hi = t;
+    ++A->m;
 }
 
-/* The total-least-squares line of the moments; its extent from the pass's. */
-static uint32_t mom_fit(const mom *M, wt_feat_line *L)
+/* (t, w) of point i in face L's frame, and its distance across from the face's curve */
+static float face_res(const ctx *q, uint32_t i, const wt_feat_line *L, float *t)
 {
-    L->n = (uint16_t)M->m;
-    if (M->m < 2) return M->m;
-    const float im = 1.0f / (float)M->m, mx = M->sx * im, mz = M->sz * im;
-    const float cxx = M->sxx * im - mx * mx, cxz = M->sxz * im - mx * mz, czz = M->szz * im - mz * mz;
-    const float th = 0.5f * atan2f(2.0f * cxz, cxx - czz);
-    float ux = cosf(th), uz = sinf(th);
-    if (ux * M->ux + uz * M->uz < 0.0f) { ux = -ux; uz = -uz; } /* keep the orientation of the pass */
-    const float dd = cxx - czz, lmin = 0.5f * (cxx + czz - sqrtf(dd * dd + 4.0f * cxz * cxz));
-    L->c[0] = M->rx + mx;
-    L->c[1] = M->rz + mz;
-    L->u[0] = ux;
-    L->u[1] = uz;
-    L->rms_m = lmin > 0.0f ? sqrtf(lmin) : 0.0f;
-    const float sh = mx * M->ux + mz * M->uz; /* the extent, moved to the new centroid */
-    L->lo = M->lo - sh;
-    L->hi = M->hi - sh;
-    return M->m;
+    const float dx = q->x[i] - L->c[0], dz = q->z[i] - L->c[1];
+    const float tt = dx * L->u[0] + dz * L->u[1], w = -L->u[1] * dx + L->u[0] * dz;
+    *t = tt;
+    return w - L->k * tt * tt;
 }
 
-/* signed distance of point i from the line (c, u) */
-static float line_off(const ctx *q, uint32_t i, const wt_feat_line *L)
+/* Fit the accumulated points (in frame L) and re-frame L at their middle.
+ * curves: a parabola is allowed; it is kept when its sagitta over the data
+ * exceeds tol/5 and its curvature term is significant (> 4 σ). Returns the
+ * count. */
+static uint32_t acc_fit(const ctx *q, const acc *A, int curves, wt_feat_line *L)
 {
-    return -L->u[1] * (q->x[i] - L->c[0]) + L->u[0] * (q->z[i] - L->c[1]);
+    L->n = (uint16_t)A->m;
+    if (A->m < 3) return A->m;
+    const float *S = A->S, *W = A->W;
+    /* the line: [S0 S1; S1 S2] (a b) = (W0 W1) */
+    const float d2 = S[0] * S[2] - S[1] * S[1];
+    if (!(d2 > 0.0f)) return 0;
+    float a = (W[0] * S[2] - W[1] * S[1]) / d2, b = (S[0] * W[1] - S[1] * W[0]) / d2, c = 0.0f;
+    float rss = A->ww - a * W[0] - b * W[1];
+    if (curves && A->m >= 8) {
+        const float m00 = S[2] * S[4] - S[3] * S[3], m01 = S[1] * S[4] - S[2] * S[3], m02 = S[1] * S[3] - S[2] * S[2];
+        const float det = S[0] * m00 - S[1] * m01 + S[2] * m02;
+        if (fabsf(det) > 1e-9f * S[0] * S[2] * S[4]) {
+            const float a2 = (W[0] * m00 - W[1] * m01 + W[2] * m02) / det;
+            const float b2 = (S[0] * (W[1] * S[4] - S[3] * W[2]) - S[1] * (W[0] * S[4] - S[2] * W[2]) +
+                              S[2] * (W[0] * S[3] - S[2] * W[1])) / det;
+            const float c2 = (S[0] * (S[2] * W[2] - S[3] * W[1]) - S[1] * (S[1] * W[2] - S[3] * W[0]) +
+                              S[2] * (S[1] * W[1] - S[2] * W[0])) / det;
+            const float rss2 = A->ww - a2 * W[0] - b2 * W[1] - c2 * W[2];
+            const float sig = sqrtf((rss2 > 0.0f ? rss2 : 0.0f) / ((float)A->m - 3.0f) * (d2 / det));
+            const float h = 0.5f * TS * (A->hi - A->lo);
+            /* a curve: a sagitta that would move the corner (tol/40) and significant (> 4 σ) */
+            if (fabsf(c2) * h * h > q->c->tol_m / 40.0f && fabsf(c2) > 4.0f * sig) {
+                a = a2; b = b2; c = c2; rss = rss2;
+            }
+        }
+    }
+    /* re-frame at the middle of the data, on the curve, along its tangent there */
+    const float tm = 0.5f * (A->lo + A->hi), tms = TS * tm;
+    const float wm = a + b * tms + c * tms * tms + L->k * tm * tm;
+    const float s = (b + 2.0f * c * tms) * TS + 2.0f * L->k * tm; /* dw/dt at tm */
+    const float n0[2] = { -L->u[1], L->u[0] };
+    float u[2] = { L->u[0] + s * n0[0], L->u[1] + s * n0[1] };
+    unit2(u);
+    const float sec = sqrtf(1.0f + s * s);
+    L->c[0] += tm * L->u[0] + wm * n0[0];
+    L->c[1] += tm * L->u[1] + wm * n0[1];
+    L->u[0] = u[0];
+    L->u[1] = u[1];
+    L->k = (c * TS * TS + L->k) / (sec * sec * sec);
+    L->lo = (A->lo - tm) * sec;
+    L->hi = (A->hi - tm) * sec;
+    L->rms_m = sqrtf((rss > 0.0f ? rss : 0.0f) / (float)A->m);
+    return A->m;
 }
 
-/* One pass over idx[0..m): the points within tol of L become face k (the
- * others free), their line is fitted. With hist, also their histogram along
+/* The band a fitted face keeps its points in: 4 × its residual RMS (the
+ * noise, as measured), between tol/4 and tol — in-band outliers beyond
+ * 4 σ are left out of the fit. */
+static float band_of(const ctx *q, const wt_feat_line *L)
+{
+    return clampf(4.0f * L->rms_m, 0.25f * q->c->tol_m, q->c->tol_m);
+}
+
+/* One pass over idx[0..m): the points within `tol` of face L become face k
+ * (the others free), L is refitted. With hist, also their histogram along
  * L over [L->lo, L->hi] (256 bins, for trim). */
-static uint32_t relabel(const ctx *q, const uint16_t *idx, uint32_t m, uint8_t k, wt_feat_line *L, uint8_t *hist)
+static uint32_t relabel(const ctx *q, const uint16_t *idx, uint32_t m, uint8_t k, wt_feat_line *L, int curves,
+                        uint8_t *hist, float tol)
 {
     uint8_t *lab = q->w->lab;
-    const float tol = q->c->tol_m, span = L->hi - L->lo;
+    const float span = L->hi - L->lo;
     const float ib = span > 0.0f ? 256.0f / span : 0.0f;
     if (hist)
         for (uint32_t b = 0; b < 256u; ++b) hist[b] = 0;
-    mom M;
-    mom_init(&M, L->c, L->u);
-    for (uint32_t t = 0; t < m; ++t) {
-        const uint16_t i = idx[t];
-        if (fabsf(line_off(q, i, L)) < tol) {
+    acc A;
+    acc_init(&A);
+    for (uint32_t j = 0; j < m; ++j) {
+        const uint16_t i = idx[j];
+        float t;
+        const float r = face_res(q, i, L, &t);
+        if (fabsf(r) < tol) {
             lab[i] = k;
-            mom_add(&M, q->x[i], q->z[i]);
+            acc_add(&A, t, r);
             if (hist) {
-                const float tt = (q->x[i] - L->c[0]) * L->u[0] + (q->z[i] - L->c[1]) * L->u[1];
-                const int b = (int)clampf((tt - L->lo) * ib, 0.0f, 255.0f);
+                const int b = (int)clampf((t - L->lo) * ib, 0.0f, 255.0f);
                 if (hist[b] < 255u) ++hist[b];
             }
         } else {
             lab[i] = LAB_FREE;
         }
     }
-    return mom_fit(&M, L);
+    return acc_fit(q, &A, curves, L);
 }
 
-/* Keep the face's main run of points: of the stretches along the line
- * separated by more than `gap` without points (the histogram of relabel,
- * over the extent lo0..hi0 it was taken with), the one holding the most;
- * the points elsewhere (another plate in line with this one, outliers that
- * happen to lie in the band) are freed and the face refitted. */
-static uint32_t trim_face(const ctx *q, uint8_t k, wt_feat_line *L, const float c0[2], const float u0[2], float lo0,
-                          float hi0, float gap)
+/* Keep the face's main run of points: of the stretches along it separated
+ * by more than `gap` without points (the histogram of relabel, taken over
+ * t in [lo0, hi0] of the frame L0), the one holding the most; the points
+ * elsewhere (another plate in line with this one, outliers that happen to
+ * lie in the band) are freed and the face refitted. */
+static uint32_t trim_face(const ctx *q, uint8_t k, wt_feat_line *L, const wt_feat_line *L0, float gap, int curves)
 {
     const uint8_t *hist = q->w->hist;
-    const float span = hi0 - lo0;
+    const float span = L0->hi - L0->lo;
     if (!(span > gap)) return L->n;
     const float bw = span / 256.0f;
     const int g = (int)(gap / bw) + 1;
-    int best_lo = 0, best_hi = 255, lo = -1, last = -1;
+    int best_lo = 0, best_hi = 255, lo = -1, last = -1, first = -1;
     uint32_t best = 0, cnt = 0;
     for (int b = 0; b <= 256; ++b) {
         const int occ = b < 256 && hist[b] > 0;
+        if (occ && first < 0) first = b;
         if (occ && lo >= 0 && b - last > g) { /* a stretch ended at `last` */
             if (cnt > best) { best = cnt; best_lo = lo; best_hi = last; }
             lo = -1;
@@ -202,22 +253,20 @@ static uint32_t trim_face(const ctx *q, uint8_t k, wt_feat_line *L, const float 
         }
         if (b == 256 && lo >= 0 && cnt > best) { best = cnt; best_lo = lo; best_hi = last; }
     }
-    /* one stretch (from the first to the last occupied bin): nothing to trim */
-    int first = -1, lastocc = -1;
-    for (int b = 0; b < 256; ++b)
-        if (hist[b]) { if (first < 0) first = b; lastocc = b; }
-    if (best_lo == first && best_hi == lastocc) return L->n;
-    const float tlo = lo0 + (float)best_lo * bw, thi = lo0 + (float)(best_hi + 1) * bw;
+    if (best_lo == first && best_hi == last) return L->n; /* one stretch: nothing to trim */
+    const float tlo = L0->lo + (float)best_lo * bw, thi = L0->lo + (float)(best_hi + 1) * bw;
     uint8_t *lab = q->w->lab;
-    mom M;
-    mom_init(&M, L->c, L->u);
+    acc A;
+    acc_init(&A);
+    *L = *L0;
     for (uint32_t i = 0; i < q->n; ++i) {
         if (lab[i] != k) continue;
-        const float tt = (q->x[i] - c0[0]) * u0[0] + (q->z[i] - c0[1]) * u0[1];
-        if (tt < tlo || tt > thi) lab[i] = LAB_FREE;
-        else mom_add(&M, q->x[i], q->z[i]);
+        float t;
+        const float r = face_res(q, i, L0, &t);
+        if (t < tlo || t > thi) lab[i] = LAB_FREE;
+        else acc_add(&A, t, r);
     }
-    return mom_fit(&M, L);
+    return acc_fit(q, &A, curves, L);
 }
 
 /* trim_face for face k as it stands (its histogram first: one more pass) */
@@ -228,17 +277,20 @@ static uint32_t trim_label(const ctx *q, uint8_t k, wt_feat_line *L, float gap)
     for (uint32_t b = 0; b < 256u; ++b) hist[b] = 0;
     for (uint32_t i = 0; i < q->n; ++i) {
         if (q->w->lab[i] != k) continue;
-        const float t = (q->x[i] - L->c[0]) * L->u[0] + (q->z[i] - L->c[1]) * L->u[1];
+        float t;
+        face_res(q, i, L, &t);
         const int b = (int)clampf((t - L->lo) * ib, 0.0f, 255.0f);
         if (hist[b] < 255u) ++hist[b];
     }
-    const float c0[2] = { L->c[0], L->c[1] }, u0[2] = { L->u[0], L->u[1] };
-    return trim_face(q, k, L, c0, u0, L->lo, L->hi, gap);
+    const wt_feat_line L0 = *L;
+    return trim_face(q, k, L, &L0, gap, 0);
 }
 
-/* The next face: RANSAC over the free points, refined by TLS (two passes),
- * its main stretch kept (not for butts: their face spans the gap); its
- * points labelled k. Returns its points (0: no face of min_points). */
+/* The next face: RANSAC over the free points (on the detection subsample
+ * unless full), refined by least squares (two passes; parabolas when the
+ * joint allows curved faces), its main stretch kept (not for butts: their
+ * face spans the gap); its points labelled k. Returns its points (0: no
+ * face of min_points). */
 static uint32_t next_face(const ctx *q, uint8_t k, wt_feat_line *L, int full)
 {
     uint16_t *idx = q->w->idx;
@@ -280,81 +332,111 @@ static uint32_t next_face(const ctx *q, uint8_t k, wt_feat_line *L, int full)
         }
     }
     if (best * sstride < min_sub) return 0;
-    /* the hypothesis as a line, then two TLS passes (the second with the histogram for the trim) */
+    /* the hypothesis as a straight face, then two passes (the second with the histogram for the trim) */
+    const int curves = q->c->curved_faces;
     L->c[0] = ba[0];
     L->c[1] = ba[1];
     L->u[0] = bn[1];
     L->u[1] = -bn[0];
+    L->k = 0;
     L->lo = -1.0f;
     L->hi = 1.0f;
-    if (relabel(q, idx, m, k, L, NULL) < 2) return 0;
+    if (relabel(q, idx, m, k, L, curves, NULL, tol) < 3) return 0;
     const int trim = q->c->joint != WT_FEAT_BUTT;
-    const float c0[2] = { L->c[0], L->c[1] }, u0[2] = { L->u[0], L->u[1] }, lo0 = L->lo, hi0 = L->hi;
-    uint32_t n = relabel(q, idx, m, k, L, trim ? q->w->hist : NULL);
-    if (trim && n >= 2) n = trim_face(q, k, L, c0, u0, lo0, hi0, 1e-3f);
+    const wt_feat_line L0 = *L;
+    uint32_t n = relabel(q, idx, m, k, L, curves, trim ? q->w->hist : NULL, band_of(q, L));
+    if (trim && n >= 3) n = trim_face(q, k, L, &L0, 1e-3f, curves);
     return n >= min_sub ? n : 0;
 }
 
-/* Intersection of two lines; 0 if they are within min_angle of parallel. */
+/* The point where two faces meet: the intersection of their tangents,
+ * refined on the curves (Newton, 4 rounds). 0 if they are within
+ * min_angle of parallel there. */
 static int intersect(const wt_feat_line *A, const wt_feat_line *B, float min_sin, float p[2])
 {
-    const float s = cr2(A->u, B->u);
-    if (!(fabsf(s) >= min_sin)) return 0;
-    const float d[2] = { B->c[0] - A->c[0], B->c[1] - A->c[1] };
-    const float a = cr2(d, B->u) / s;
-    p[0] = A->c[0] + a * A->u[0];
-    p[1] = A->c[1] + a * A->u[1];
-    return 1;
+    float pa[2] = { A->c[0], A->c[1] }, ua[2] = { A->u[0], A->u[1] };
+    float pb[2] = { B->c[0], B->c[1] }, ub[2] = { B->u[0], B->u[1] };
+    const int rounds = (fabsf(A->k) > 0.0f || fabsf(B->k) > 0.0f) ? 4 : 0; /* curved: Newton on the curves */
+    for (int r = 0;; ++r) {
+        const float s = cr2(ua, ub);
+        if (!(fabsf(s) >= min_sin)) return 0;
+        const float d[2] = { pb[0] - pa[0], pb[1] - pa[1] };
+        const float a = cr2(d, ub) / s;
+        p[0] = pa[0] + a * ua[0];
+        p[1] = pa[1] + a * ua[1];
+        if (r >= rounds) return 1;
+        /* the tangents at the curves' points nearest p */
+        const wt_feat_line *F[2] = { A, B };
+        float *P[2] = { pa, pb }, *U[2] = { ua, ub };
+        for (int f = 0; f < 2; ++f) {
+            const wt_feat_line *L = F[f];
+            const float n0[2] = { -L->u[1], L->u[0] };
+            const float t = (p[0] - L->c[0]) * L->u[0] + (p[1] - L->c[1]) * L->u[1];
+            const float w = L->k * t * t, sl = 2.0f * L->k * t;
+            P[f][0] = L->c[0] + t * L->u[0] + w * n0[0];
+            P[f][1] = L->c[1] + t * L->u[1] + w * n0[1];
+            U[f][0] = L->u[0] + sl * n0[0];
+            U[f][1] = L->u[1] + sl * n0[1];
+            unit2(U[f]);
+        }
+    }
 }
 
-/* A face seen from the corner p: the unit direction into its data and the
- * data's extent along it (from the line's extent: no pass). */
+/* A face seen from the corner p: the unit tangent there into its data, and
+ * the data's extent from p along the face (from the frame: no pass). */
 typedef struct {
     float d[2];
     float t0, t1;
+    float tp;              /* p's t in the face's frame */
+    float sg;              /* +1: the data lie at t > tp */
 } ray;
 
 static void face_ray(const wt_feat_line *L, const float p[2], ray *r)
 {
-    const float to_c = (L->c[0] - p[0]) * L->u[0] + (L->c[1] - p[1]) * L->u[1];
-    const float sg = to_c >= 0.0f ? 1.0f : -1.0f;
-    r->d[0] = sg * L->u[0];
-    r->d[1] = sg * L->u[1];
-    r->t0 = sg > 0.0f ? to_c + L->lo : -(to_c + L->hi);
-    r->t1 = sg > 0.0f ? to_c + L->hi : -(to_c + L->lo);
+    const float tp = (p[0] - L->c[0]) * L->u[0] + (p[1] - L->c[1]) * L->u[1];
+    const float sg = tp <= 0.0f ? 1.0f : -1.0f; /* the frame's origin is the data's middle */
+    const float sl = 2.0f * L->k * tp, n0[2] = { -L->u[1], L->u[0] };
+    r->d[0] = sg * (L->u[0] + sl * n0[0]);
+    r->d[1] = sg * (L->u[1] + sl * n0[1]);
+    unit2(r->d);
+    r->tp = tp;
+    r->sg = sg;
+    r->t0 = sg > 0.0f ? L->lo - tp : tp - L->hi;
+    r->t1 = sg > 0.0f ? L->hi - tp : tp - L->lo;
 }
 
-/* Two faces a, b (labels ka, kb) refined as two segments from their
- * corner: each point labelled free, ka or kb goes to the nearer segment
- * within tol, both refitted; ROUNDS rounds, one pass each. 0 if the corner
- * is lost (parallel faces, a face below min_points). */
+/* Two faces a, b (labels ka, kb) refined as two pieces from their corner:
+ * each point labelled free, ka or kb goes to the nearer face whose band
+ * (tol) and stretch (from tol before the corner to 3 tol past its data) hold
+ * it; both refitted; ROUNDS rounds, one pass each. 0 if the corner is lost
+ * (parallel faces, a face below min_points). */
 static int refine_corner(const ctx *q, uint8_t ka, uint8_t kb, wt_feat_line *A, wt_feat_line *B, float p[2])
 {
     const float min_sin = sinf(q->c->min_angle_rad), tol = q->c->tol_m;
+    const int ca = q->c->curved_faces;
     uint8_t *lab = q->w->lab;
     for (int r = 0; r < ROUNDS; ++r) {
         if (!intersect(A, B, min_sin, p)) return 0;
+        const float ba = band_of(q, A), bb = band_of(q, B);
         ray ra, rb;
         face_ray(A, p, &ra);
         face_ray(B, p, &rb);
-        const float ea = ra.t1 + 3.0f * tol, eb = rb.t1 + 3.0f * tol; /* the data found on the subsample, and a little */
-        mom Ma, Mb;
-        mom_init(&Ma, A->c, A->u);
-        mom_init(&Mb, B->c, B->u);
+        const float ea = ra.t1 + 3.0f * tol, eb = rb.t1 + 3.0f * tol;
+        acc Ma, Mb;
+        acc_init(&Ma);
+        acc_init(&Mb);
         for (uint32_t i = 0; i < q->n; ++i) {
             const uint8_t l = lab[i];
             if (l != LAB_FREE && l != ka && l != kb) continue;
-            const float rx = q->x[i] - p[0], rz = q->z[i] - p[1];
-            /* within a face's band and along its segment (from tol before the corner to past its data) */
-            const float oa = fabsf(-A->u[1] * (q->x[i] - A->c[0]) + A->u[0] * (q->z[i] - A->c[1]));
-            const float ob = fabsf(-B->u[1] * (q->x[i] - B->c[0]) + B->u[0] * (q->z[i] - B->c[1]));
-            const float ta = rx * ra.d[0] + rz * ra.d[1], tb = rx * rb.d[0] + rz * rb.d[1];
-            const int ina = oa < tol && ta > -tol && ta < ea, inb = ob < tol && tb > -tol && tb < eb;
-            if (ina && (!inb || oa <= ob)) { lab[i] = ka; mom_add(&Ma, q->x[i], q->z[i]); }
-            else if (inb) { lab[i] = kb; mom_add(&Mb, q->x[i], q->z[i]); }
+            float ta, tb;
+            const float oa = face_res(q, i, A, &ta), ob = face_res(q, i, B, &tb);
+            const float sa = (ta - ra.tp) * ra.sg, sb = (tb - rb.tp) * rb.sg;
+            const int ina = fabsf(oa) < ba && sa > -tol && sa < ea, inb = fabsf(ob) < bb && sb > -tol && sb < eb;
+            if (ina && (!inb || fabsf(oa) <= fabsf(ob))) { lab[i] = ka; acc_add(&Ma, ta, oa); }
+            else if (inb) { lab[i] = kb; acc_add(&Mb, tb, ob); }
             else lab[i] = LAB_FREE;
         }
-        if (mom_fit(&Ma, A) < q->c->min_points || mom_fit(&Mb, B) < q->c->min_points) return 0;
+        if (acc_fit(q, &Ma, ca, A) < q->c->min_points || acc_fit(q, &Mb, ca, B) < q->c->min_points) return 0;
     }
     return intersect(A, B, min_sin, p);
 }
@@ -402,8 +484,22 @@ static int do_corner(const ctx *q, wt_feat_result *o)
 {
     wt_feat_line A, B;
     if (!next_face(q, 1, &A, 0)) return WT_FEAT_NO_FACE;
-    if (!next_face(q, 2, &B, 0)) return WT_FEAT_ONE_FACE;
+    const float min_sin = sinf(q->c->min_angle_rad);
     float p[2];
+    for (int attempt = 0;; ++attempt) {
+        if (!next_face(q, 2, &B, 0)) return WT_FEAT_ONE_FACE;
+        if (intersect(&A, &B, min_sin, p)) break;
+        if (attempt == 2) return WT_FEAT_ANGLE;
+        /* B continues A (a curved face found in two pieces): merge them and let A grow over both */
+        uint16_t *idx = q->w->idx;
+        uint8_t *lab = q->w->lab;
+        uint32_t m = 0;
+        for (uint32_t i = 0; i < q->n; i += q->stride)
+            if (lab[i] == LAB_FREE || lab[i] == 1u || lab[i] == 2u) idx[m++] = (uint16_t)i;
+        for (int r = 0; r < 2; ++r)
+            if (relabel(q, idx, m, 1, &A, q->c->curved_faces, NULL, r ? band_of(q, &A) : q->c->tol_m) < q->min_sub)
+                return WT_FEAT_NO_FACE;
+    }
     if (!refine_corner(q, 1, 2, &A, &B, p)) return WT_FEAT_ANGLE;
     return corner_result(q, &A, &B, p, o);
 }
@@ -502,18 +598,20 @@ static int do_lap(const ctx *q, wt_feat_result *o)
         lab[i] = l == pi + 1u ? 1u : l == pj + 1u ? 2u : LAB_FREE;
     }
     wt_feat_line A = F[pi], B = F[pj];
-    for (int r = 0; r < ROUNDS; ++r) { /* each point to the nearer line, one pass */
-        mom Ma, Mb;
-        mom_init(&Ma, A.c, A.u);
-        mom_init(&Mb, B.c, B.u);
+    for (int r = 0; r < ROUNDS; ++r) { /* each point to the nearer plate, one pass */
+        acc Ma, Mb;
+        acc_init(&Ma);
+        acc_init(&Mb);
         for (uint32_t i = 0; i < q->n; ++i) {
             if (lab[i] == LAB_INVALID) continue;
-            const float ra = fabsf(line_off(q, i, &A)), rb = fabsf(line_off(q, i, &B));
-            if (ra <= rb && ra < tol) { lab[i] = 1u; mom_add(&Ma, q->x[i], q->z[i]); }
-            else if (rb < ra && rb < tol) { lab[i] = 2u; mom_add(&Mb, q->x[i], q->z[i]); }
+            float ta, tb;
+            const float ra = face_res(q, i, &A, &ta), rb = face_res(q, i, &B, &tb);
+            if (fabsf(ra) <= fabsf(rb) && fabsf(ra) < tol) { lab[i] = 1u; acc_add(&Ma, ta, ra); }
+            else if (fabsf(rb) < fabsf(ra) && fabsf(rb) < tol) { lab[i] = 2u; acc_add(&Mb, tb, rb); }
             else lab[i] = LAB_FREE;
         }
-        if (mom_fit(&Ma, &A) < q->c->min_points || mom_fit(&Mb, &B) < q->c->min_points) return WT_FEAT_ONE_FACE;
+        if (acc_fit(q, &Ma, 0, &A) < q->c->min_points || acc_fit(q, &Mb, 0, &B) < q->c->min_points)
+            return WT_FEAT_ONE_FACE;
     }
     /* the whole lines' bands took in outliers in line with the plates: keep each plate's main stretch */
     if (trim_label(q, 1, &A, 1e-3f) < q->c->min_points || trim_label(q, 2, &B, 1e-3f) < q->c->min_points)
@@ -579,7 +677,7 @@ static int do_butt(const ctx *q, wt_feat_result *o)
         uint32_t m = 0;
         for (uint32_t i = 0; i < q->n; ++i)
             if (q->w->lab[i] != LAB_INVALID) idx[m++] = (uint16_t)i;
-        if (relabel(q, idx, m, 1, &A, NULL) < q->c->min_points) return WT_FEAT_NO_FACE;
+        if (relabel(q, idx, m, 1, &A, 0, NULL, band_of(q, &A)) < q->c->min_points) return WT_FEAT_NO_FACE;
     }
     const uint8_t *lab = q->w->lab;
     uint8_t *hist = q->w->hist;

@@ -40,8 +40,13 @@
  * total least squares on every candidate within tol. Corners and grooves
  * are then refined as TWO SEGMENTS: every point goes to the nearer of the
  * two faces' segments from the corner (within tol), each face is refitted,
- * two rounds. Outliers (spatter, reflections) fall outside tol and are
- * never fitted. Deterministic: the same profile gives the same result.
+ * one round. Faces are least-squares fits in a frame that follows them
+ * (re-framed at their middle after every fit); with cfg.curved_faces a
+ * face may be a parabola — a pipe cut by the laser plane is an ellipse arc,
+ * whose chord would miss the corner by its sagitta — kept only when its
+ * sagitta exceeds tol/5 and its curvature is significant (> 4 σ); corners
+ * of curved faces are found on the curves (Newton on their tangents).
+ * Outliers (spatter, reflections) fall outside tol and are never fitted. Deterministic: the same profile gives the same result.
  *
  * Quality = (points on the joint's faces / valid points) × (1 − rms/tol),
  * in [0, 1]; rms_m the faces' residual RMS.
@@ -93,9 +98,10 @@ typedef enum {
 } wt_feat_why;
 
 typedef struct {
-    float c[2];            /* the inliers' centroid (x, z), m */
-    float u[2];            /* unit direction */
-    float lo, hi;          /* the inliers' extent along u from c, m */
+    float c[2];            /* a point on the face at the middle of its points (x, z), m */
+    float u[2];            /* unit tangent there */
+    float k;               /* shape: the face is c + t·u + k·t²·n (n = (−u_z, u_x)), 1/m; 0: straight */
+    float lo, hi;          /* the points' extent along u from c, m */
     float rms_m;           /* residual RMS */
     uint16_t n;            /* inliers */
 } wt_feat_line;
@@ -109,6 +115,8 @@ typedef struct {
     float min_step_m;      /* lap: the step between the plates at least (3e-4) */
     float min_gap_m;       /* butt: a gap at least this wide (2e-4); vgroove: a root gap counts from this
                               width (3e-4: below it the root is the bevels' intersection) */
+    uint8_t curved_faces;  /* 1: a face may be curved (a pipe: a parabola when its curvature is
+                              significant); 0: faces are straight. Default 1 for CORNER, else 0 */
     uint16_t min_points;   /* per face, >= 3 (15) */
     uint16_t hypotheses;   /* RANSAC pairs per face, 1 … WT_FEAT_MAX_HYP (32) */
 } wt_feat_cfg;

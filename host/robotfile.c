@@ -182,7 +182,7 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
         }
         static const char *const rkeys[] = { "gravity", "base", "tool", "work_origin", "task",
                                              "torch_mass", "torch_com", "torch_inertia",
-                                             "payload_mass", "payload_com", "payload_inertia", NULL };
+                                             "payload_mass", "payload_com", "payload_inertia", "sensor_mount", NULL };
         int ri = -1;
         for (int i = 0; rkeys[i]; ++i)
             if (strcmp(k, rkeys[i]) == 0) ri = i;
@@ -215,6 +215,10 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
                     }
                 }
                 have_task = 1;
+            } else if (ri == 11) { /* TCP <- laser sensor (sim/wt_laser.h) */
+                if (nums(&c, tok, ntok, 6, "x y z in m, rx ry rz rotation vector in rad, TCP frame", v)) return -1;
+                wt_tf_from_pose_f64(v, v + 3, out->sensor_mount);
+                out->has_sensor_mount = 1;
             } else {
                 wt_inertial *in = ri <= 7 ? &r->torch : &r->payload;
                 const int sub = (ri - 5) % 3;

@@ -30,6 +30,8 @@ typedef struct {
     char joint_name[WT_MAX_JOINTS][WT_NAME_MAX];   /* optional, default "q1".."q6" */
     int joint_line[WT_MAX_JOINTS];                 /* line of each `joint`, for messages */
     wt_robot robot;
+    int has_sensor_mount;                          /* `sensor_mount` given */
+    double sensor_mount[16];                       /* TCP <- laser sensor (sim/wt_laser.h), rigid */
 } wt_robot_desc;
 
 /* Parse text (NUL-terminated). fname is used only in messages. */

@@ -1,13 +1,13 @@
 /* wpspec.c — the actual workpiece and the joint geometry as text (wpspec.h). */
 #include "wpspec.h"
 
-#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h" /* cli_parse_vec: the shared number parser (robotfile.h wt_parse_number) */
+#include "kvlist.h"
 
 #define DEG (M_PI / 180.0)
 
@@ -103,7 +103,7 @@ int wt_wp_def_is_nominal(const wt_wp_def *w)
 /* ------------------------------------------------------------ --workpiece */
 
 enum { K_OFFSET, K_ROT, K_BOW, K_BOW_LAT, K_WAVE, K_WAVE_V, K_GAP, K_COUNT };
-static const char *const wp_keys[K_COUNT] = { "offset", "rot", "bow", "bow_lat", "wave", "wave_v", "gap" };
+static const char *const wp_keys[K_COUNT + 1] = { "offset", "rot", "bow", "bow_lat", "wave", "wave_v", "gap", NULL };
 static const int wp_nvals[K_COUNT] = { 3, 3, 1, 1, 2, 2, 1 };
 
 typedef struct {
@@ -166,34 +166,25 @@ int wt_wpspec_parse(const char *text, const char *where, int line, wt_wp_def *w,
     const wctx c = { where, line, err, errlen };
     if (!text) return wfail(&c, "no spec");
     const char *s = text;
-    int ntok = 0;
-    for (;;) {
-        while (*s && isspace((unsigned char)*s)) ++s;
-        if (!*s) break;
-        const char *b = s;
-        while (*s && !isspace((unsigned char)*s)) ++s;
-        char tok[256];
-        const size_t len = (size_t)(s - b);
-        if (len >= sizeof tok) return wfail(&c, "a word longer than %zu characters", sizeof tok - 1);
-        memcpy(tok, b, len);
-        tok[len] = '\0';
+    int ntok = 0, r;
+    char tok[256], known[120];
+    wt_kv_names(wp_keys, known, sizeof known);
+    while ((r = wt_kv_word(&s, tok, sizeof tok)) != 0) {
+        if (r < 0) return wfail(&c, "a word longer than %zu characters", sizeof tok - 1);
         ++ntok;
-        char *eq = strchr(tok, '=');
-        if (!eq || eq == tok || !eq[1]) return wfail(&c, "'%s': expected key=value", tok);
-        *eq = '\0';
-        const char *val = eq + 1;
-        int k = -1;
-        for (int i = 0; i < K_COUNT; ++i)
-            if (!strcmp(tok, wp_keys[i])) k = i;
-        if (k < 0) return wfail(&c, "unknown key '%s' (known: offset rot bow bow_lat wave wave_v gap)", tok);
-        if (*seen & (1u << k)) return wfail(&c, "%s= given twice", tok);
+        char word[256], *key, *val;
+        memcpy(word, tok, sizeof word);
+        if (wt_kv_split(word, &key, &val)) return wfail(&c, "'%s': expected key=value", tok);
+        const int k = wt_kv_find(key, wp_keys);
+        if (k < 0) return wfail(&c, "unknown key '%s' (known: %s)", key, known);
+        if (*seen & (1u << k)) return wfail(&c, "%s= given twice", key);
         *seen |= 1u << k;
         double v[3];
         char why[160];
         if (cli_parse_vec(val, v, wp_nvals[k], wp_nvals[k], NULL, why, sizeof why))
-            return wfail(&c, "%s=%s: %s", tok, val, why);
-        if (apply(&c, k, tok, val, v, w)) return -1;
+            return wfail(&c, "%s=%s: %s", key, val, why);
+        if (apply(&c, k, key, val, v, w)) return -1;
     }
-    if (ntok == 0) return wfail(&c, "empty (expected key=value …: offset rot bow bow_lat wave wave_v gap)");
+    if (ntok == 0) return wfail(&c, "empty (expected key=value …: %s)", known);
     return 0;
 }

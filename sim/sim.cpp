@@ -307,6 +307,10 @@ struct wt_sim {
     struct timespec rt_next {};
 
     wt_sim_stats stats{};
+
+    // plant-side sensors sampled at every period's end (wt_sim_add_period_hook)
+    wt_sim_period_fn hook_fn[WT_SIM_MAX_HOOKS] = {};
+    void *hook_user[WT_SIM_MAX_HOOKS] = {};
 };
 
 namespace {
@@ -1063,6 +1067,8 @@ int step_once(wt_sim *s)
     if (s->steps % (uint64_t)s->spp == 0) {
         s->periods++;
         sample_frame(s, true);
+        for (int h = 0; h < WT_SIM_MAX_HOOKS; ++h)
+            if (s->hook_fn[h]) s->hook_fn[h](s->hook_user[h], s);
     }
     return 0;
 }
@@ -1581,3 +1587,27 @@ const char *wt_sim_strerror(int rc)
 }
 
 } // extern "C"
+
+int wt_sim_add_period_hook(wt_sim *s, wt_sim_period_fn fn, void *user)
+{
+    if (!s || !fn) return -EINVAL;
+    for (int h = 0; h < WT_SIM_MAX_HOOKS; ++h)
+        if (!s->hook_fn[h]) {
+            s->hook_fn[h] = fn;
+            s->hook_user[h] = user;
+            return 0;
+        }
+    return -ENOSPC;
+}
+
+int wt_sim_remove_period_hook(wt_sim *s, wt_sim_period_fn fn, void *user)
+{
+    if (!s || !fn) return -EINVAL;
+    for (int h = 0; h < WT_SIM_MAX_HOOKS; ++h)
+        if (s->hook_fn[h] == fn && s->hook_user[h] == user) {
+            s->hook_fn[h] = nullptr;
+            s->hook_user[h] = nullptr;
+            return 0;
+        }
+    return -ENOENT;
+}

@@ -352,6 +352,21 @@ int wt_sim_offset_workpiece(wt_sim *s, const double d_m[3]);
  * fresh frames. -EINVAL (bits beyond the joint count). */
 int wt_sim_set_encoder_dropout(wt_sim *s, uint32_t joint_mask, int frames_stop);
 
+/* ---------------------------------------------------------------- plant-side sensors */
+
+/* Sensors that look at the plant from outside the arm — the laser line
+ * scanner (sim/wt_laser.h), the welding power source — sample the truth at
+ * the end of every control period through a hook: fn(user, s) runs right
+ * after the period's sensor frame, whichever stepping call ended the
+ * period, in registration order. The hook may read the sim
+ * (wt_sim_truth_get, wt_sim_read) but must not step it. At most
+ * WT_SIM_MAX_HOOKS. -EINVAL (NULL), -ENOSPC (full); removing one that is
+ * not there is -ENOENT. */
+#define WT_SIM_MAX_HOOKS 4
+typedef void (*wt_sim_period_fn)(void *user, const wt_sim *s);
+int wt_sim_add_period_hook(wt_sim *s, wt_sim_period_fn fn, void *user);
+int wt_sim_remove_period_hook(wt_sim *s, wt_sim_period_fn fn, void *user);
+
 /* A short description of a return code ("invalid argument", ...). */
 const char *wt_sim_strerror(int rc);
 

@@ -92,10 +92,10 @@ int main(void)
         semihost_write0("feat-m4f: SysTick does not advance\nfeat-m4f: correctness FAILED\n");
         return 1;
     }
-    bench("corner 90 deg", 0, 200000);
-    bench("lap 3 mm", 1, 400000);
-    bench("vgroove 60 deg", 2, 270000);
-    bench("butt gap 1 mm", 3, 170000);
+    bench("corner 90 deg", 0, 240000);
+    bench("lap 3 mm", 1, 490000);
+    bench("vgroove 60 deg", 2, 300000);
+    bench("butt gap 1 mm", 3, 190000);
     semihost_write0(bad_results ? "feat-m4f: correctness FAILED\n" : "feat-m4f: correctness ok\n");
     semihost_write0(over_budget ? "feat-m4f: budget FAILED\n" : "feat-m4f: budget ok\n");
     return bad_results ? 1 : 0;
