@@ -51,11 +51,15 @@
  * Quality = (points on the joint's faces / valid points) × (1 − rms/tol),
  * in [0, 1]; rms_m the faces' residual RMS.
  *
- * Cost: O(n) per face plus hypotheses × 128 residuals; no loop longer than
- * a compile-time bound (WT_FEAT_MAX_POINTS, WT_FEAT_MAX_HYP, 4 faces, 3
- * rounds). Measured (make bench, docs/seam-tracking.md): 640 points, a
- * fillet: ≈ see the doc, instructions per profile on the Cortex-M4F. No
- * heap, no recursion; the caller provides the work area (≈ 6 kB).
+ * Cost: O(n) per pass — faces are found on a subsample of at most
+ * WT_FEAT_DETECT points (RANSAC hypotheses × WT_FEAT_SCORED residuals,
+ * two fit passes), refined on every point — and no loop longer than a
+ * compile-time bound (WT_FEAT_MAX_POINTS, WT_FEAT_MAX_HYP, 4 faces, 3
+ * attempts). Measured for 640 points, 30 µm noise, 5 % outliers
+ * (tests/feat, docs/seam-tracking.md): Cortex-M4F 180k instructions per
+ * corner profile (max 190k), butt 149k, V-groove 218k, lap 333k (max 392k);
+ * x86-64 159k. No heap, no recursion; the caller provides the work area
+ * (wt_feat_work, 6.4 kB).
  *
  * Errors: WT_E_ARG (NULL, n > WT_FEAT_MAX_POINTS, a configuration out of
  * range); otherwise WT_OK with out->found 1 (a joint) or 0 and out->why.

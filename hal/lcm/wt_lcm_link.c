@@ -82,7 +82,7 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
             return;
         }
     }
-    mb->msg = m;
+    memcpy(&mb->msg, &m, wt_lcm_msg_size((wt_lcm_kind)k)); /* the kind's struct only (a profile: 32 KiB) */
     mb->have = true;
     mb->fresh = true;
     mb->st.seq = seq;

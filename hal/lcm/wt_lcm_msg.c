@@ -9,6 +9,7 @@
 #include "lcmtypes/weldtrack_ctrl_cmd_t.h"
 #include "lcmtypes/weldtrack_ctrl_status_t.h"
 #include "lcmtypes/weldtrack_heartbeat_t.h"
+#include "lcmtypes/weldtrack_laser_profile_t.h"
 #include "lcmtypes/weldtrack_joint_state_t.h"
 #include "lcmtypes/weldtrack_motor_cmd_t.h"
 #include "lcmtypes/weldtrack_setpoint_t.h"
@@ -20,7 +21,8 @@
  * it (big-endian, fields in declaration order, fixed arrays inline, a string
  * as int32 length including the NUL, then the bytes and the NUL): a positive
  * entry is that many fixed bytes, a negative entry a string whose buffer
- * holds -entry bytes. wt_lcm_decode checks a message against its layout
+ * holds -entry bytes, LAY_ARRAYS_F64 two double arrays whose length is the
+ * int32 just before (0..WT_LCM_PROFILE_MAX). wt_lcm_decode checks a message against its layout
  * before lcm-gen's decoder sees it, because that decoder trusts the string
  * lengths it reads (a hostile length makes it malloc and copy blindly). The
  * tables must follow the .lcm files; the round-trip tests fail otherwise. */
@@ -32,22 +34,24 @@ static const int layout_ctrl_status[] = {
     8 + 3 * 8 + 8 + 8 + 4 + 24 + 1 + 24 + 8 + 8 + 1 + NJ + NJ + 1 + 8 + 8 + 8 + 8 + 6 * 8, 0};
 static const int layout_setpoint[] = {8 * 4 + 1 + 1 + 1 + 8 + 8 * 3 * 10 + 8 + 8 + 4 + 8 + 8 + 8 + 1 + 3 * 8 * NJ + NJ, 0};
 static const int layout_heartbeat[] = {8 + 8, -WT_LCM_SENDER_MAX, 4 + 4, 0};
+#define LAY_ARRAYS_F64 (-0x10000)
+static const int layout_laser_profile[] = {3 * 8 + 3 * 4, LAY_ARRAYS_F64, 0};
 
 static const int *const layouts[WT_LCM_KIND_COUNT] = {
     layout_joint_state, layout_motor_cmd, layout_ctrl_cmd,
-    layout_ctrl_status, layout_setpoint, layout_heartbeat,
+    layout_ctrl_status, layout_setpoint, layout_heartbeat, layout_laser_profile,
 };
 
 static const char *const channels[WT_LCM_KIND_COUNT] = {
     WT_LCM_CH_JOINT_STATE, WT_LCM_CH_MOTOR_CMD, WT_LCM_CH_CTRL_CMD,
-    WT_LCM_CH_CTRL_STATUS, WT_LCM_CH_SETPOINT, WT_LCM_CH_HEARTBEAT,
+    WT_LCM_CH_CTRL_STATUS, WT_LCM_CH_SETPOINT, WT_LCM_CH_HEARTBEAT, WT_LCM_CH_LASER_PROFILE,
 };
 static const char *const names[WT_LCM_KIND_COUNT] = {
-    "joint_state", "motor_cmd", "ctrl_cmd", "ctrl_status", "setpoint", "heartbeat",
+    "joint_state", "motor_cmd", "ctrl_cmd", "ctrl_status", "setpoint", "heartbeat", "laser_profile",
 };
 static const size_t sizes[WT_LCM_KIND_COUNT] = {
     sizeof(wt_lcm_joint_state), sizeof(wt_lcm_motor_cmd), sizeof(wt_lcm_ctrl_cmd),
-    sizeof(wt_lcm_ctrl_status), sizeof(wt_lcm_setpoint), sizeof(wt_lcm_heartbeat),
+    sizeof(wt_lcm_ctrl_status), sizeof(wt_lcm_setpoint), sizeof(wt_lcm_heartbeat), sizeof(wt_lcm_laser_profile),
 };
 
 static int kind_ok(wt_lcm_kind k) { return (int)k >= 0 && k < WT_LCM_KIND_COUNT; }
@@ -73,6 +77,7 @@ int64_t wt_lcm_fingerprint(wt_lcm_kind kind)
     case WT_LCM_CTRL_STATUS: return __weldtrack_ctrl_status_t_get_hash();
     case WT_LCM_SETPOINT: return __weldtrack_setpoint_t_get_hash();
     case WT_LCM_HEARTBEAT: return __weldtrack_heartbeat_t_get_hash();
+    case WT_LCM_LASER_PROFILE: return __weldtrack_laser_profile_t_get_hash();
     default: return 0;
     }
 }
@@ -90,6 +95,7 @@ HDR_OK(wt_lcm_ctrl_cmd);
 HDR_OK(wt_lcm_ctrl_status);
 HDR_OK(wt_lcm_setpoint);
 HDR_OK(wt_lcm_heartbeat);
+HDR_OK(wt_lcm_laser_profile);
 
 int64_t wt_lcm_msg_seq(wt_lcm_kind kind, const void *msg)
 {
@@ -174,6 +180,13 @@ int wt_lcm_validate(wt_lcm_kind kind, const void *msg)
     case WT_LCM_HEARTBEAT: {
         const wt_lcm_heartbeat *m = msg;
         return text_ok(m->sender, sizeof m->sender) ? 0 : -EINVAL;
+    }
+    case WT_LCM_LASER_PROFILE: {
+        const wt_lcm_laser_profile *m = msg;
+        if (m->n_points < 0 || m->n_points > WT_LCM_PROFILE_MAX || m->dropped < 0 ||
+            (int64_t)m->n_points + m->dropped != (int64_t)m->columns)
+            return -EINVAL;
+        return finite_n(m->x_m, m->n_points) && finite_n(m->z_m, m->n_points) ? 0 : -EINVAL;
     }
     default: return -EINVAL;
     }
@@ -330,6 +343,20 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.timeout_us = m->timeout_us;
         return enc_result(weldtrack_heartbeat_t_encode(buf, 0, maxlen, &w));
     }
+    case WT_LCM_LASER_PROFILE: {
+        const wt_lcm_laser_profile *m = msg;
+        weldtrack_laser_profile_t w;
+        memset(&w, 0, sizeof w);
+        w.utime = m->utime;
+        w.seq = m->seq;
+        w.acq_utime = m->acq_utime;
+        w.columns = m->columns;
+        w.dropped = m->dropped;
+        w.n_points = m->n_points;
+        w.x_m = (double *)(uintptr_t)m->x_m; /* read only, like the strings above */
+        w.z_m = (double *)(uintptr_t)m->z_m;
+        return enc_result(weldtrack_laser_profile_t_encode(buf, 0, maxlen, &w));
+    }
     default: return -EINVAL;
     }
 }
@@ -353,7 +380,13 @@ static int check_layout(wt_lcm_kind kind, const unsigned char *b, size_t len)
     if (len < 8 || be64(b) != wt_lcm_fingerprint(kind)) return -EBADMSG;
     size_t pos = 8;
     for (const int *e = layouts[kind]; *e != 0; ++e) {
-        if (*e > 0) {
+        if (*e == LAY_ARRAYS_F64) { /* n = the int32 just read, then n doubles twice */
+            if (pos < 12) return -EBADMSG;
+            const int32_t n = be32(b + pos - 4);
+            if (n < 0 || n > WT_LCM_PROFILE_MAX) return -EMSGSIZE;
+            if (len - pos < (size_t)n * 16u) return -EBADMSG;
+            pos += (size_t)n * 16u;
+        } else if (*e > 0) {
             if (len - pos < (size_t)*e) return -EBADMSG;
             pos += (size_t)*e;
         } else {
@@ -400,7 +433,7 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
     if (st != 0) return st;
     const int n = (int)len;
     wt_lcm_any out;
-    memset(&out, 0, sizeof out);
+    memset(&out, 0, sizes[kind]); /* the kind's struct only: a profile's is 32 KiB */
     int r = -1;
     switch (kind) {
     case WT_LCM_JOINT_STATE: {
@@ -547,6 +580,29 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
             m->timeout_us = w.timeout_us;
         }
         free(w.sender);
+        break;
+    }
+    case WT_LCM_LASER_PROFILE: {
+        weldtrack_laser_profile_t w;
+        memset(&w, 0, sizeof w);
+        r = weldtrack_laser_profile_t_decode(buf, 0, n, &w);
+        if (r >= 0 && w.n_points > 0 && (!w.x_m || !w.z_m)) r = -ENOMEM;
+        if (r >= 0) {
+            wt_lcm_laser_profile *m = &out.laser_profile;
+            m->utime = w.utime;
+            m->seq = w.seq;
+            m->acq_utime = w.acq_utime;
+            m->columns = w.columns;
+            m->dropped = w.dropped;
+            m->n_points = w.n_points;
+            const int np = w.n_points < 0 ? 0 : w.n_points > WT_LCM_PROFILE_MAX ? WT_LCM_PROFILE_MAX : w.n_points;
+            if (np) {
+                memcpy(m->x_m, w.x_m, (size_t)np * sizeof(double));
+                memcpy(m->z_m, w.z_m, (size_t)np * sizeof(double));
+            }
+        }
+        free(w.x_m);
+        free(w.z_m);
         break;
     }
     default: return -EINVAL;

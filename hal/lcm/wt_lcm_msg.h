@@ -25,9 +25,9 @@
  * (state, phase, cmd, reason_joint) within -128..127. A received message
  * that fails is rejected whole (-EINVAL), never half-applied.
  *
- * Cost: encode and decode are O(size of the message) (< 1 KiB, see
- * WT_LCM_MSG_MAX); decode of a type with text mallocs inside lcm-gen's
- * decoder and frees before returning. No global state; thread-safe.
+ * Cost: encode and decode are O(size of the message) (< 1 KiB, a laser
+ * profile up to 32 KiB: WT_LCM_MSG_MAX); decode of a type with text or a
+ * variable array mallocs inside lcm-gen's decoder and frees before returning. No global state; thread-safe.
  * Errors are negative errno values (the HAL convention).
  */
 #ifndef WT_LCM_MSG_H
@@ -50,8 +50,11 @@ extern "C" {
 #define WT_LCM_REASON_MAX 256   /* ctrl_status.reason_text */
 #define WT_LCM_SENDER_MAX 64    /* heartbeat.sender */
 
-/* Upper bound of any encoded weldtrack message (fingerprint included), bytes. */
-#define WT_LCM_MSG_MAX 2048
+#define WT_LCM_PROFILE_MAX 2048 /* laser_profile.n_points */
+
+/* Upper bound of any encoded weldtrack message (fingerprint included),
+ * bytes: a laser profile of WT_LCM_PROFILE_MAX points (32 KiB + 44). */
+#define WT_LCM_MSG_MAX (64 + 16 * WT_LCM_PROFILE_MAX)
 
 /* The channels: the one place their names are spelled. */
 #define WT_LCM_CH_JOINT_STATE "WELDTRACK_JOINT_STATE"
@@ -60,6 +63,7 @@ extern "C" {
 #define WT_LCM_CH_CTRL_STATUS "WELDTRACK_CTRL_STATUS"
 #define WT_LCM_CH_SETPOINT    "WELDTRACK_SETPOINT"
 #define WT_LCM_CH_HEARTBEAT   "WELDTRACK_HEARTBEAT"
+#define WT_LCM_CH_LASER_PROFILE "WELDTRACK_LASER_PROFILE"
 
 /* One kind per message type; each type travels on exactly one channel. */
 typedef enum {
@@ -69,6 +73,7 @@ typedef enum {
     WT_LCM_CTRL_STATUS,     /* weldtrack.ctrl_status_t on WELDTRACK_CTRL_STATUS */
     WT_LCM_SETPOINT,        /* weldtrack.setpoint_t    on WELDTRACK_SETPOINT */
     WT_LCM_HEARTBEAT,       /* weldtrack.heartbeat_t   on WELDTRACK_HEARTBEAT */
+    WT_LCM_LASER_PROFILE,   /* weldtrack.laser_profile_t on WELDTRACK_LASER_PROFILE */
     WT_LCM_KIND_COUNT
 } wt_lcm_kind;
 
@@ -214,6 +219,19 @@ typedef struct {
     int32_t timeout_us;                       /* µs */
 } wt_lcm_heartbeat;
 
+/* weldtrack.laser_profile_t — one laser line profile (sim/wt_laser.h),
+ * once per profile at its delivery. Valid: 0 <= n_points <= WT_LCM_PROFILE_MAX,
+ * dropped >= 0, n_points + dropped == columns, the first n_points
+ * coordinates finite (the rest go out and come in as 0). */
+typedef struct {
+    int64_t utime;                            /* delivery, µs */
+    int64_t seq;
+    int64_t acq_utime;                        /* exposure, µs */
+    int32_t columns, dropped, n_points;
+    double x_m[WT_LCM_PROFILE_MAX];           /* along the laser line, sensor frame, m */
+    double z_m[WT_LCM_PROFILE_MAX];           /* depth along the viewing axis, m */
+} wt_lcm_laser_profile;
+
 /* Storage for a message of any kind. */
 typedef union {
     wt_lcm_joint_state joint_state;
@@ -222,6 +240,7 @@ typedef union {
     wt_lcm_ctrl_status ctrl_status;
     wt_lcm_setpoint setpoint;
     wt_lcm_heartbeat heartbeat;
+    wt_lcm_laser_profile laser_profile;
 } wt_lcm_any;
 
 /* Channel of a kind ("WELDTRACK_…"), NULL for an invalid kind. O(1). */

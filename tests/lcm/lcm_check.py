@@ -35,6 +35,7 @@ CHANNEL_TYPE = {
     "WELDTRACK_CTRL_STATUS": weldtrack.ctrl_status_t,
     "WELDTRACK_SETPOINT": weldtrack.setpoint_t,
     "WELDTRACK_HEARTBEAT": weldtrack.heartbeat_t,
+    "WELDTRACK_LASER_PROFILE": weldtrack.laser_profile_t,
 }
 
 

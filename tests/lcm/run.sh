@@ -24,7 +24,7 @@ SPY_CP="$LCM_JAR:$BUILD/lcm/spycheck"
 JAVA="java -Djava.net.preferIPv4Stack=true -Xmx128m"
 URL='udpm://239.255.76.67:7667?ttl=0'
 N=20                      # messages of each kind
-NMSG=$((N * 6))
+NMSG=$((N * $(ls lcmtypes/*.lcm | wc -l)))   # one kind per type
 
 T=$(mktemp -d "${TMPDIR:-/tmp}/wt-lcm-test.XXXXXX")
 pids=""

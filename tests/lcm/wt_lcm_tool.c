@@ -149,6 +149,13 @@ static void json_msg(FILE *f, wt_lcm_kind k, const void *msg)
         KI("period_us", m->period_us); KI("timeout_us", m->timeout_us);
         break;
     }
+    case WT_LCM_LASER_PROFILE: {
+        const wt_lcm_laser_profile *m = msg;
+        KI("utime", m->utime); KI("seq", m->seq); KI("acq_utime", m->acq_utime); KI("columns", m->columns);
+        KI("dropped", m->dropped); KI("n_points", m->n_points);
+        KDV("x_m", m->x_m, m->n_points); KDV("z_m", m->z_m, m->n_points);
+        break;
+    }
     default: break;
     }
     /* drop the trailing comma: rewrite as a dummy-free close */
@@ -229,7 +236,7 @@ static int cmd_read_log(const char *path, const char *expect)
     if (st) return fail(path, st);
     FILE *ex = fopen(expect, "r");
     if (!ex) return fail(expect, -errno);
-    static char want[1 << 16], got[1 << 16];
+    static char want[1 << 20], got[1 << 20]; /* a laser profile of 2048 points is ~90 kB of JSON */
     wt_lcm_log_event ev;
     int n = 0;
     while ((st = wt_lcm_logr_next(r, &ev)) == 1) {

@@ -147,6 +147,20 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         m->timeout_us = rnd_i32(g);
         break;
     }
+    case WT_LCM_LASER_PROFILE: {
+        wt_lcm_laser_profile *m = msg;
+        m->utime = rnd_i64(g);
+        m->seq = 1 + rnd_i64(g) % 1000000;
+        m->acq_utime = rnd_i64(g);
+        /* mostly short profiles (the tests run many), sometimes a full 640-point one (10 kB; the
+         * largest, 2048, is in test_lcm_msg) */
+        m->n_points = (wt_rng_u64(g) % 8) ? (int32_t)(wt_rng_u64(g) % 64) : 640;
+        m->dropped = (int32_t)(wt_rng_u64(g) % 100);
+        m->columns = m->n_points + m->dropped;
+        rnd_dv(g, m->x_m, WT_LCM_PROFILE_MAX, m->n_points);
+        rnd_dv(g, m->z_m, WT_LCM_PROFILE_MAX, m->n_points);
+        break;
+    }
     default: break;
     }
 }

@@ -527,7 +527,7 @@ static void test_log_writer(void **state)
     assert_int_equal(wt_lcm_logr_next(r, &ev), 1);
     assert_int_equal(ev.kind, -1);
     assert_string_equal(ev.channel, "OTHER_CHANNEL");
-    assert_int_equal(ev.utime, 1050);
+    assert_int_equal(ev.utime, 1000 + 10 * (WT_LCM_KIND_COUNT - 1)); /* raised to the last one */
     assert_int_equal(ev.len, 3);
     assert_int_equal(wt_lcm_logr_next(r, &ev), 0);
     wt_lcm_logr_close(r);

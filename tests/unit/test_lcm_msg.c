@@ -52,6 +52,10 @@ static size_t expected_size(wt_lcm_kind k, const void *msg)
         const wt_lcm_heartbeat *m = msg;
         return 8 + 2 * 8 + (4 + strlen(m->sender) + 1) + 2 * 4;
     }
+    case WT_LCM_LASER_PROFILE: { /* utime seq acq_utime | columns dropped n_points | x_m[n] z_m[n] */
+        const wt_lcm_laser_profile *m = msg;
+        return 8 + 3 * 8 + 3 * 4 + 2 * 8 * (size_t)m->n_points;
+    }
     default: return 0;
     }
 }
@@ -107,6 +111,64 @@ static void test_tables(void **state)
     assert_string_equal(wt_lcm_channel(WT_LCM_CTRL_STATUS), "WELDTRACK_CTRL_STATUS");
     assert_string_equal(wt_lcm_channel(WT_LCM_SETPOINT), "WELDTRACK_SETPOINT");
     assert_string_equal(wt_lcm_channel(WT_LCM_HEARTBEAT), "WELDTRACK_HEARTBEAT");
+    assert_string_equal(wt_lcm_channel(WT_LCM_LASER_PROFILE), "WELDTRACK_LASER_PROFILE");
+}
+
+/* The laser profile's variable arrays: the count is checked before lcm-gen's
+ * decoder sees it (a forged count could make it allocate and read blindly),
+ * and the validity rules hold on both sides. */
+static void test_laser_profile(void **state)
+{
+    (void)state;
+    static wt_lcm_laser_profile m, out;
+    memset(&m, 0, sizeof m);
+    m.utime = 1000;
+    m.seq = 1;
+    m.acq_utime = 990;
+    m.n_points = 3;
+    m.dropped = 637;
+    m.columns = 640;
+    const double x[3] = { -0.01, 0.0, 0.0099 }, z[3] = { 0.08, 0.0805, 0.079 };
+    memcpy(m.x_m, x, sizeof x);
+    memcpy(m.z_m, z, sizeof z);
+    static unsigned char buf[WT_LCM_MSG_MAX];
+    const int n = wt_lcm_encode(WT_LCM_LASER_PROFILE, &m, buf, sizeof buf);
+    assert_int_equal(n, 8 + 36 + 48);
+    assert_int_equal(wt_lcm_decode(WT_LCM_LASER_PROFILE, buf, (size_t)n, &out), 0);
+    assert_memory_equal(&m, &out, sizeof m);
+    /* the count at offset 8 + 32: forged above the maximum, negative, or beyond the data */
+    static unsigned char b2[WT_LCM_MSG_MAX];
+    const int32_t forged[] = { WT_LCM_PROFILE_MAX + 1, -1, 4, 1000000 };
+    for (size_t i = 0; i < sizeof forged / sizeof forged[0]; ++i) {
+        memcpy(b2, buf, (size_t)n);
+        const uint32_t v = (uint32_t)forged[i];
+        b2[40] = (unsigned char)(v >> 24); b2[41] = (unsigned char)(v >> 16);
+        b2[42] = (unsigned char)(v >> 8); b2[43] = (unsigned char)v;
+        assert_int_not_equal(wt_lcm_decode(WT_LCM_LASER_PROFILE, b2, (size_t)n, &out), 0);
+    }
+    /* a count that fits the data but breaks columns = n_points + dropped */
+    memcpy(b2, buf, (size_t)n);
+    b2[43] = 2;
+    assert_int_not_equal(wt_lcm_decode(WT_LCM_LASER_PROFILE, b2, (size_t)(n - 16), &out), 0);
+    /* encoding refuses NaN points and inconsistent counts */
+    m.z_m[1] = NAN;
+    assert_int_equal(wt_lcm_encode(WT_LCM_LASER_PROFILE, &m, buf, sizeof buf), -EINVAL);
+    m.z_m[1] = 0.08;
+    m.columns = 641;
+    assert_int_equal(wt_lcm_encode(WT_LCM_LASER_PROFILE, &m, buf, sizeof buf), -EINVAL);
+    m.columns = 640;
+    m.n_points = WT_LCM_PROFILE_MAX + 1;
+    assert_int_equal(wt_lcm_encode(WT_LCM_LASER_PROFILE, &m, buf, sizeof buf), -EINVAL);
+    /* the largest profile fits WT_LCM_MSG_MAX */
+    m.n_points = WT_LCM_PROFILE_MAX;
+    m.dropped = 0;
+    m.columns = WT_LCM_PROFILE_MAX;
+    for (int i = 0; i < WT_LCM_PROFILE_MAX; ++i) { m.x_m[i] = 1e-5 * i; m.z_m[i] = 0.08; }
+    const int nb = wt_lcm_encode(WT_LCM_LASER_PROFILE, &m, buf, sizeof buf);
+    assert_int_equal(nb, 8 + 36 + 16 * WT_LCM_PROFILE_MAX);
+    assert_true(nb <= WT_LCM_MSG_MAX);
+    assert_int_equal(wt_lcm_decode(WT_LCM_LASER_PROFILE, buf, (size_t)nb, &out), 0);
+    assert_memory_equal(&m, &out, sizeof m);
 }
 
 /* Unused joint entries go out as 0 whatever the struct holds. */
@@ -335,6 +397,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_tables),
+        cmocka_unit_test(test_laser_profile),
         cmocka_unit_test(test_unused_entries_zero),
         cmocka_unit_test(test_encode_rejects_invalid),
         cmocka_unit_test(test_decode_rejects),
