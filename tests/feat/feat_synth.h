@@ -18,6 +18,8 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "wt_rng.h"
+
 #define FS_MAX_SEG 8
 
 typedef struct {
@@ -27,15 +29,9 @@ typedef struct {
     float normal[2];
 } fs_joint;
 
-typedef struct { uint64_t s; } fs_rng;
+typedef wt_sim_rng fs_rng; /* the plant models' splitmix64 (sim/wt_rng.h) */
 
-static inline uint64_t fs_next(fs_rng *g)
-{
-    uint64_t z = (g->s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
+static inline uint64_t fs_next(fs_rng *g) { return wt_sim_rng_u64(g); }
 static inline float fs_unif(fs_rng *g) { return (float)(fs_next(g) >> 40) * (1.0f / 16777216.0f); }
 static inline float fs_gauss(fs_rng *g)
 {

@@ -9,7 +9,7 @@ FEAT_M4F_OBJS := $(BUILD)/arm/m4f/feat/m4f_feat.o $(BUILD)/arm/m4f/hal/startup.o
 
 $(BUILD)/arm/m4f/feat/m4f_feat.o: tests/feat/m4f_feat.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -Itests/feat -MMD -MP -c $< -o $@
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_CFLAGS) -Itests/feat -Isim -MMD -MP -c $< -o $@
 
 $(FEAT_M4F_ELF): $(FEAT_M4F_OBJS) $(BUILD)/arm/m4f/libwtfw.a hal/cortexm/mps2_an386.ld
 	$(ARM_CC) $(M4F_FLAGS) -nostartfiles -Wl,--gc-sections -T hal/cortexm/mps2_an386.ld -o $@ \
