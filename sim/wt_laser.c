@@ -21,6 +21,8 @@ struct wt_laser {
     double s_last;         /* the nominal arc length seen last (the next scan's hint) */
     uint64_t seq;
     wt_laser_profile *q;   /* latency queue (ring) */
+    double *lam, *cinc, *sft; /* per column: hit distance, incidence, foot point (scan scratch) */
+    signed char *hit;         /* per column: 1 hit, 0 none, −1 cast error */
     int qcap, qhead, qn;
     wt_laser_stats st;
 };
@@ -67,8 +69,13 @@ int wt_laser_create(const wt_laser_cfg *cfg, const wt_wp *wp, wt_laser **out, ch
     L->s_last = NAN;
     L->qcap = (int)ceil(cfg->latency_s * cfg->rate_hz) + 4;
     L->q = malloc((size_t)L->qcap * sizeof *L->q);
-    if (!L->q) {
-        free(L);
+    const size_t np = (size_t)cfg->points;
+    L->lam = malloc(np * sizeof *L->lam);
+    L->cinc = malloc(np * sizeof *L->cinc);
+    L->sft = malloc(np * sizeof *L->sft);
+    L->hit = malloc(np);
+    if (!L->q || !L->lam || !L->cinc || !L->sft || !L->hit) {
+        wt_laser_destroy(L);
         return -ENOMEM;
     }
     *out = L;
@@ -79,6 +86,10 @@ void wt_laser_destroy(wt_laser *L)
 {
     if (!L) return;
     free(L->q);
+    free(L->lam);
+    free(L->cinc);
+    free(L->sft);
+    free(L->hit);
     free(L);
 }
 
@@ -103,18 +114,43 @@ int wt_laser_scan(wt_laser *L, const double T[16], double s_hint, wt_laser_profi
     out->n = 0;
     out->dropped = 0;
     memcpy(out->world_sensor, T, sizeof out->world_sensor);
-    double s = s_hint, s_mid = NAN;
-    for (int i = 0; i < c->points; ++i) {
-        const double xs = c->fov_m * ((i + 0.5) / c->points - 0.5);
+    /* The geometry, in two passes: every COARSE-th column (and the last) is cast from the sensor; a
+     * column between two that both hit within 2 mm of each other starts 1 mm before the nearer of
+     * their hits (nothing can stand in front of it that they both missed but a feature narrower
+     * than COARSE columns), else it is cast from the sensor too. Then noise etc. in column order. */
+    enum { COARSE = 8 };
+    const int N = c->points;
+    double s = s_hint;
+    for (int pass = 0; pass < 2; ++pass)
+        for (int i = 0; i < N; ++i) {
+            const int coarse = i % COARSE == 0 || i == N - 1;
+            if (coarse != (pass == 0)) continue;
+            const double xs = c->fov_m * ((i + 0.5) / N - 0.5);
+            const double dn = sqrt(xs * xs + c->standoff_m * c->standoff_m);
+            const double ds[3] = { xs / dn, 0, c->standoff_m / dn }; /* sensor frame */
+            const double dw[3] = { T[0] * ds[0] + T[2] * ds[2], T[4] * ds[0] + T[6] * ds[2], T[8] * ds[0] + T[10] * ds[2] };
+            double from = 0;
+            if (pass == 1) {
+                const int a = i - i % COARSE, b = a + COARSE < N - 1 ? a + COARSE : N - 1;
+                s = L->sft[a];
+                if (L->hit[a] == 1 && L->hit[b] == 1 && fabs(L->lam[a] - L->lam[b]) < 2e-3)
+                    from = fmax(0.0, fmin(L->lam[a], L->lam[b]) - 1e-3);
+            }
+            wt_wp_hit h = { 0 };
+            const int rc = wt_wp_raycast_from(L->wp, o, dw, from, zmax / ds[2], &s, &h);
+            L->hit[i] = (signed char)(rc < 0 ? -1 : rc);
+            L->lam[i] = h.dist_m;
+            L->cinc[i] = h.cos_incidence;
+            L->sft[i] = s;
+            L->st.ray_evals += (uint64_t)h.evals;
+        }
+    for (int i = 0; i < N; ++i) {
+        const double xs = c->fov_m * ((i + 0.5) / N - 0.5);
         const double dn = sqrt(xs * xs + c->standoff_m * c->standoff_m);
-        const double ds[3] = { xs / dn, 0, c->standoff_m / dn }; /* sensor frame */
-        const double dw[3] = { T[0] * ds[0] + T[2] * ds[2], T[4] * ds[0] + T[6] * ds[2], T[8] * ds[0] + T[10] * ds[2] };
-        wt_wp_hit h = { 0 };
-        const int rc = wt_wp_raycast(L->wp, o, dw, zmax / ds[2], &s, &h);
-        if (i == c->points / 2) s_mid = s;
-        if (rc < 0) ++L->st.ray_errors;
-        double lam = h.dist_m;
-        const int ok = rc == 1 && lam * ds[2] >= zmin && h.cos_incidence >= L->cos_max_inc &&
+        const double dx = xs / dn, dz = c->standoff_m / dn;
+        if (L->hit[i] < 0) ++L->st.ray_errors;
+        double lam = L->lam[i];
+        const int ok = L->hit[i] == 1 && lam * dz >= zmin && L->cinc[i] >= L->cos_max_inc &&
                        !(wt_sim_rng_unif(&L->rng) < c->dropout);
         if (!ok) {
             ++out->dropped;
@@ -126,10 +162,11 @@ int wt_laser_scan(wt_laser *L, const double T[16], double s_hint, wt_laser_profi
             lam = wt_sim_rng_unif(&L->rng) < 0.5 ? lam * (0.6 + 0.4 * wt_sim_rng_unif(&L->rng))
                                                  : lam + 0.003 * wt_sim_rng_unif(&L->rng);
         }
-        out->x_m[out->n] = (float)(lam * ds[0]);
-        out->z_m[out->n] = (float)(lam * ds[2]);
+        out->x_m[out->n] = (float)(lam * dx);
+        out->z_m[out->n] = (float)(lam * dz);
         ++out->n;
     }
+    const double s_mid = L->sft[N / 2];
     L->st.points += (uint64_t)out->n;
     L->st.dropped += (uint64_t)out->dropped;
     /* the truth: the actual seam's crossing of the laser plane (normal = sensor y) */

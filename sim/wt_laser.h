@@ -38,8 +38,11 @@
  * plane, in sensor coordinates, and the joint's bisector there — for tests
  * and the summary, never for the controller.
  *
- * Cost: one wt_wp_raycast per column (≈ 1–3 µs): 640 columns ≈ 1–2 ms per
- * profile on the host. Creation allocates the latency queue; update/take do
+ * Cost: every 8th column is cast from the sensor, the others from 1 mm before
+ * their neighbours' hits when those agree within 2 mm (an occluder narrower
+ * than 8 columns that both neighbours miss would be missed): 4.2 distance
+ * evaluations per column on a fillet (6.6 from the sensor), ≈ 1 ms per
+ * 640-point profile on the host. Creation allocates the latency queue; update/take do
  * not. Errors: negative errno (-EINVAL with err, -EDOM, -ENOMEM).
  */
 #ifndef WT_LASER_H
@@ -80,6 +83,7 @@ typedef struct {
     uint64_t points, dropped;         /* columns with and without a point */
     uint64_t outliers;                /* points replaced */
     uint64_t ray_errors;              /* columns the model could not cast (counted as dropped) */
+    uint64_t ray_evals;               /* the workpiece's distance evaluations (cost) */
     int silent;
 } wt_laser_stats;
 

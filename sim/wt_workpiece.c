@@ -478,22 +478,29 @@ int wt_wp_normal(const wt_wp *wp, const double x[3], double *s_hint, double n[3]
 int wt_wp_raycast(const wt_wp *wp, const double o[3], const double d_in[3], double max_m, double *s_hint,
                   wt_wp_hit *hit)
 {
+    return wt_wp_raycast_from(wp, o, d_in, 0, max_m, s_hint, hit);
+}
+
+int wt_wp_raycast_from(const wt_wp *wp, const double o[3], const double d_in[3], double from_m, double max_m,
+                       double *s_hint, wt_wp_hit *hit)
+{
     if (!wp || !o || !d_in || !hit) return -EINVAL;
-    if (!fin3(o) || !fin3(d_in) || !isfinite(max_m)) return -EDOM;
+    if (!fin3(o) || !fin3(d_in) || !isfinite(max_m) || !isfinite(from_m)) return -EDOM;
     double d[3] = { d_in[0], d_in[1], d_in[2] };
-    if (!(norm3(d) > 0) || !(max_m >= 0)) return -EINVAL;
+    if (!(norm3(d) > 0) || !(max_m >= 0) || !(from_m >= 0 && from_m <= max_m)) return -EINVAL;
     unit3(d);
     double s = s_hint ? *s_hint : NAN;
     memset(hit, 0, sizeof *hit);
-    double lam = 0, phi;
+    double lam = from_m, phi;
     int which = -1, evals = 1, rc;
-    if ((rc = dist_eval(wp, o, &s, &phi, &which))) return rc;
+    const double x0[3] = { o[0] + lam * d[0], o[1] + lam * d[1], o[2] + lam * d[2] };
+    if ((rc = dist_eval(wp, x0, &s, &phi, &which))) return rc;
     double lp = NAN, pp = NAN; /* previous sample (outside) */
     double la = NAN, pa = NAN, lb = NAN, pb = NAN; /* bracket: a outside, b inside */
     int bracket = phi <= 0;
-    if (bracket) { /* the origin is in the material */
-        hit->dist_m = 0;
-        memcpy(hit->point_m, o, sizeof hit->point_m);
+    if (bracket) { /* the start is in the material */
+        hit->dist_m = lam;
+        memcpy(hit->point_m, x0, sizeof hit->point_m);
         hit->cos_incidence = 1;
         hit->solid = which;
         hit->evals = evals;

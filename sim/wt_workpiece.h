@@ -122,6 +122,13 @@ typedef struct {
 int wt_wp_raycast(const wt_wp *wp, const double o[3], const double d[3], double max_m, double *s_hint,
                   wt_wp_hit *hit);
 
+/* The same from λ = from_m (0 <= from_m <= max_m) on: the caller vouches
+ * that the ray is free of material before it (the laser's columns between
+ * two neighbours that both hit further on). A start in the material is a hit
+ * at from_m. */
+int wt_wp_raycast_from(const wt_wp *wp, const double o[3], const double d[3], double from_m, double max_m,
+                       double *s_hint, wt_wp_hit *hit);
+
 /* A point of the actual seam (the root of the joint). */
 typedef struct {
     double s_m;            /* nominal arc length */

@@ -441,7 +441,10 @@ static void test_cost(void **state)
         clock_gettime(CLOCK_MONOTONIC, &b);
         best = fmin(best, ((double)(b.tv_sec - a.tv_sec) * 1e3 + (double)(b.tv_nsec - a.tv_nsec) / 1e6) / 10);
     }
-    print_message("laser: %.2f ms per 640-point profile (host, best of 5 × 10)\n", best);
+    wt_laser_stats st;
+    wt_laser_get_stats(L, &st);
+    print_message("laser: %.2f ms per 640-point profile (host, best of 5 × 10), %.2f distance evaluations per column\n",
+                  best, (double)st.ray_evals / (double)(st.points + st.dropped));
     assert_true(best < 100); /* a wide guard */
     wt_laser_destroy(L);
     wt_wp_destroy(act);
