@@ -105,6 +105,19 @@ static void test_fillet_nominal(void **state)
     double n[3];
     assert_int_equal(wt_wp_normal(wp, p, &s, n), 0);
     near(n[1], 1, 1e-6, "wall normal +us");
+    /* from a start before the hit: the same hit; from inside the material: a hit at the start */
+    {
+        const double o[3] = { 0.1, 0.01, 0.08 }, dn[3] = { 0, 0, -1 };
+        wt_wp_hit h1, h2;
+        double s1 = NAN, s2 = NAN;
+        assert_int_equal(wt_wp_raycast(wp, o, dn, 0.3, &s1, &h1), 1);
+        assert_int_equal(wt_wp_raycast_from(wp, o, dn, 0.079, 0.3, &s2, &h2), 1);
+        near(h2.dist_m, h1.dist_m, 1e-10, "raycast_from: the same hit");
+        assert_true(h2.evals < h1.evals);
+        assert_int_equal(wt_wp_raycast_from(wp, o, dn, 0.081, 0.3, &s2, &h2), 1);
+        near(h2.dist_m, 0.081, 0, "raycast_from inside: at the start");
+        assert_int_equal(wt_wp_raycast_from(wp, o, dn, 0.4, 0.3, &s2, &h2), -EINVAL);
+    }
     wt_wp_seam_pt sp;
     assert_int_equal(wt_wp_seam_at(wp, 0.1, &sp), 0);
     near(sp.p_m[0], 0.1, 1e-12, "seam x");
