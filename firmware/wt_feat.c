@@ -225,13 +225,13 @@ static uint32_t relabel(const ctx *q, const uint16_t *idx, uint32_t m, uint8_t k
 }
 
 /* Keep the face's main run of points: of the stretches along it separated
- * by more than `gap` without points (the histogram of relabel, taken over
- * t in [lo0, hi0] of the frame L0), the one holding the most; the points
+ * by more than `gap` without points (hist: their histogram taken over t in
+ * [lo0, hi0] of the frame L0), the one holding the most; the points
  * elsewhere (another plate in line with this one, outliers that happen to
  * lie in the band) are freed and the face refitted. */
-static uint32_t trim_face(const ctx *q, uint8_t k, wt_feat_line *L, const wt_feat_line *L0, float gap, int curves)
+static uint32_t trim_face(const ctx *q, uint8_t k, wt_feat_line *L, const wt_feat_line *L0, float gap, int curves,
+                          const uint8_t *hist)
 {
-    const uint8_t *hist = q->w->hist;
     const float span = L0->hi - L0->lo;
     if (!(span > gap)) return L->n;
     const float bw = span / 256.0f;
@@ -267,23 +267,6 @@ static uint32_t trim_face(const ctx *q, uint8_t k, wt_feat_line *L, const wt_fea
         else acc_add(&A, t, r);
     }
     return acc_fit(q, &A, curves, L);
-}
-
-/* trim_face for face k as it stands (its histogram first: one more pass) */
-static uint32_t trim_label(const ctx *q, uint8_t k, wt_feat_line *L, float gap)
-{
-    uint8_t *hist = q->w->hist;
-    const float span = L->hi - L->lo, ib = span > 0.0f ? 256.0f / span : 0.0f;
-    for (uint32_t b = 0; b < 256u; ++b) hist[b] = 0;
-    for (uint32_t i = 0; i < q->n; ++i) {
-        if (q->w->lab[i] != k) continue;
-        float t;
-        face_res(q, i, L, &t);
-        const int b = (int)clampf((t - L->lo) * ib, 0.0f, 255.0f);
-        if (hist[b] < 255u) ++hist[b];
-    }
-    const wt_feat_line L0 = *L;
-    return trim_face(q, k, L, &L0, gap, 0);
 }
 
 /* The next face: RANSAC over the free points (on the detection subsample
@@ -345,7 +328,7 @@ static uint32_t next_face(const ctx *q, uint8_t k, wt_feat_line *L, int full)
     const int trim = q->c->joint != WT_FEAT_BUTT;
     const wt_feat_line L0 = *L;
     uint32_t n = relabel(q, idx, m, k, L, curves, trim ? q->w->hist : NULL, band_of(q, L));
-    if (trim && n >= 3) n = trim_face(q, k, L, &L0, 1e-3f, curves);
+    if (trim && n >= 3) n = trim_face(q, k, L, &L0, 1e-3f, curves, q->w->hist);
     return n >= min_sub ? n : 0;
 }
 
@@ -591,30 +574,40 @@ static int do_lap(const ctx *q, wt_feat_result *o)
             if (c < pc0) { pc0 = c; pi = i; pj = j; }
         }
     const float tol = q->c->tol_m;
-    uint8_t *lab = q->w->lab;
-    for (uint32_t i = 0; i < q->n; ++i) { /* the plates become faces 1 and 2, the rest is free */
-        const uint8_t l = lab[i];
-        if (l == LAB_INVALID) continue;
-        lab[i] = l == pi + 1u ? 1u : l == pj + 1u ? 2u : LAB_FREE;
-    }
+    uint8_t *lab = q->w->lab, *ha = q->w->hist, *hb = q->w->hist2;
     wt_feat_line A = F[pi], B = F[pj];
-    for (int r = 0; r < ROUNDS; ++r) { /* each point to the nearer plate, one pass */
-        acc Ma, Mb;
-        acc_init(&Ma);
-        acc_init(&Mb);
-        for (uint32_t i = 0; i < q->n; ++i) {
-            if (lab[i] == LAB_INVALID) continue;
-            float ta, tb;
-            const float ra = face_res(q, i, &A, &ta), rb = face_res(q, i, &B, &tb);
-            if (fabsf(ra) <= fabsf(rb) && fabsf(ra) < tol) { lab[i] = 1u; acc_add(&Ma, ta, ra); }
-            else if (fabsf(rb) < fabsf(ra) && fabsf(rb) < tol) { lab[i] = 2u; acc_add(&Mb, tb, rb); }
-            else lab[i] = LAB_FREE;
+    /* every point to the nearer plate (this relabels the third face's points too), one pass, with
+     * both plates' histograms along them for the trim */
+    const wt_feat_line A0 = A, B0 = B;
+    const float sa = A.hi - A.lo, sb = B.hi - B.lo;
+    const float ia = sa > 0.0f ? 256.0f / sa : 0.0f, ib = sb > 0.0f ? 256.0f / sb : 0.0f;
+    for (uint32_t b = 0; b < 256u; ++b) ha[b] = hb[b] = 0;
+    acc Ma, Mb;
+    acc_init(&Ma);
+    acc_init(&Mb);
+    for (uint32_t i = 0; i < q->n; ++i) {
+        if (lab[i] == LAB_INVALID) continue;
+        float ta, tb;
+        const float ra = face_res(q, i, &A, &ta), rb = face_res(q, i, &B, &tb);
+        if (fabsf(ra) <= fabsf(rb) && fabsf(ra) < tol) {
+            lab[i] = 1u;
+            acc_add(&Ma, ta, ra);
+            const int k = (int)clampf((ta - A.lo) * ia, 0.0f, 255.0f);
+            if (ha[k] < 255u) ++ha[k];
+        } else if (fabsf(rb) < fabsf(ra) && fabsf(rb) < tol) {
+            lab[i] = 2u;
+            acc_add(&Mb, tb, rb);
+            const int k = (int)clampf((tb - B.lo) * ib, 0.0f, 255.0f);
+            if (hb[k] < 255u) ++hb[k];
+        } else {
+            lab[i] = LAB_FREE;
         }
-        if (acc_fit(q, &Ma, 0, &A) < q->c->min_points || acc_fit(q, &Mb, 0, &B) < q->c->min_points)
-            return WT_FEAT_ONE_FACE;
     }
-    /* the whole lines' bands took in outliers in line with the plates: keep each plate's main stretch */
-    if (trim_label(q, 1, &A, 1e-3f) < q->c->min_points || trim_label(q, 2, &B, 1e-3f) < q->c->min_points)
+    if (acc_fit(q, &Ma, 0, &A) < q->c->min_points || acc_fit(q, &Mb, 0, &B) < q->c->min_points)
+        return WT_FEAT_ONE_FACE;
+    /* the whole plates' bands took in outliers in line with them: keep each plate's main stretch */
+    if (trim_face(q, 1, &A, &A0, 1e-3f, 0, ha) < q->c->min_points ||
+        trim_face(q, 2, &B, &B0, 1e-3f, 0, hb) < q->c->min_points)
         return WT_FEAT_ONE_FACE;
     if (!(fabsf(cr2(A.u, B.u)) <= sinf(q->c->min_angle_rad))) return WT_FEAT_ANGLE;
     float na[2] = { -A.u[1], A.u[0] };

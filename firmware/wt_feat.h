@@ -57,9 +57,9 @@
  * compile-time bound (WT_FEAT_MAX_POINTS, WT_FEAT_MAX_HYP, 4 faces, 3
  * attempts). Measured for 640 points, 30 µm noise, 5 % outliers
  * (tests/feat, docs/seam-tracking.md): Cortex-M4F 180k instructions per
- * corner profile (max 190k), butt 149k, V-groove 218k, lap 333k (max 392k);
+ * corner profile (max 190k), butt 149k, V-groove 218k, lap 290k (max 316k);
  * x86-64 159k. No heap, no recursion; the caller provides the work area
- * (wt_feat_work, 6.4 kB).
+ * (wt_feat_work, 6.7 kB).
  *
  * Errors: WT_E_ARG (NULL, n > WT_FEAT_MAX_POINTS, a configuration out of
  * range); otherwise WT_OK with out->found 1 (a joint) or 0 and out->why.
@@ -143,7 +143,7 @@ typedef struct {
 typedef struct {
     uint16_t idx[WT_FEAT_MAX_POINTS];
     uint8_t lab[WT_FEAT_MAX_POINTS];
-    uint8_t hist[256];
+    uint8_t hist[256], hist2[256];
 } wt_feat_work;
 
 /* The defaults above for joint j. */

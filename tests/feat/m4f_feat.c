@@ -93,7 +93,7 @@ int main(void)
         return 1;
     }
     bench("corner 90 deg", 0, 240000);
-    bench("lap 3 mm", 1, 490000);
+    bench("lap 3 mm", 1, 400000);
     bench("vgroove 60 deg", 2, 300000);
     bench("butt gap 1 mm", 3, 190000);
     semihost_write0(bad_results ? "feat-m4f: correctness FAILED\n" : "feat-m4f: correctness ok\n");
