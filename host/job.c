@@ -1,13 +1,16 @@
 /* job.c — weld jobs prepared on the host (job.h). */
 #include "job.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "seam_points.h"
 #include "wt_ik.h"
+#include "wt_jobmsg.h"
 
 /* "work=DEG travel=DEG" */
 static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
@@ -45,6 +48,118 @@ static int parse_torch(const char *s, wt_seamspec *sp, char *err, size_t errlen)
     return 0;
 }
 
+/* The seam text the job came with: --seam SPEC, or the seam file's text. */
+static int set_text(wt_host_job *hj, const wt_job_args *a, char *err, size_t errlen)
+{
+    if (a->seam_spec) {
+        hj->spec_text = strdup(a->seam_spec);
+        if (!hj->spec_text) { snprintf(err, errlen, "out of memory"); return -1; }
+        return 0;
+    }
+    hj->spec_text = wt_seamspec_read(a->seam_file, err, errlen);
+    return hj->spec_text ? 0 : -1;
+}
+
+/* The seam traced into a table of its own. */
+static int trace(wt_host_job *hj, char *err, size_t errlen)
+{
+    char e2[600];
+    hj->cap = 1u << 16;
+    hj->table = malloc(hj->cap * sizeof *hj->table);
+    if (!hj->table) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (wt_seamspec_init_f32(&hj->spec, &hj->seam, hj->table, hj->cap, e2, sizeof e2)) {
+        snprintf(err, errlen, "seam: %s", e2);
+        return -1;
+    }
+    return 0;
+}
+
+/* The job's length, the 10 h bound, force mode's edge, the time law. */
+static int finish_job(wt_host_job *hj, char *err, size_t errlen)
+{
+    wt_job *j = &hj->job;
+    const double v = j->travel.v_m_s;
+    if (j->overlap_m > 0.0f && !wt_seam_is_closed_f32(&hj->seam)) {
+        snprintf(err, errlen, "--overlap %g: only a closed seam can be welded past its start", (double)j->overlap_m);
+        return -1;
+    }
+    hj->length_m = wt_seam_length_f32(&hj->seam);
+    /* a job is a weld, not a lifetime: 10 h at the programmed speed at most
+     * (this also bounds the reach check's sampling and the run's records) */
+    if (!(hj->length_m / v <= 36000.0)) {
+        snprintf(err, errlen, "seam: %.6g m at %g m/s would take %.3g h: more than 10 h (check turns=, length=)",
+                 hj->length_m, v, hj->length_m / v / 3600.0);
+        return -1;
+    }
+    if (j->force_mode) {
+        if (hj->spec.def.kind != WT_SEAM_CURVE) {
+            snprintf(err, errlen, "--force: force mode tracks a workpiece edge given as a planar curve "
+                                  "(--seam 'curve shape=...'), not a %s", hj->spec.kind);
+            return -1;
+        }
+        return 0;
+    }
+    wt_travel_f32 tr;
+    if (wt_travel_plan_seam_f32(&tr, &j->travel, &hj->seam, j->overlap_m) != WT_OK) {
+        snprintf(err, errlen, "cannot plan the travel along the seam (speed %g m/s)", v);
+        return -1;
+    }
+    hj->duration_s = tr.total_s;
+    return 0;
+}
+
+/* Both ways in (arguments, a message): placed at rd's work_origin unless
+ * placed already, traced, finished; freed on failure. */
+static int place_trace_finish(wt_host_job *hj, const wt_robot_desc *rd, char *err, size_t errlen)
+{
+    wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
+    if (trace(hj, err, errlen)) {
+        wt_host_job_free(hj);
+        return -1;
+    }
+    hj->job.seam = &hj->seam;
+    if (finish_job(hj, err, errlen)) {
+        wt_host_job_free(hj);
+        return -1;
+    }
+    return 0;
+}
+
+/* The firmware job's fields from the command line's arguments. */
+static int job_fields(wt_host_job *hj, const wt_job_args *a, char *err, size_t errlen)
+{
+    wt_job *j = &hj->job;
+    memset(j, 0, sizeof *j);
+    j->travel.v_m_s = (float)a->speed_m_s;
+    j->travel.a_m_s2 = (float)(a->accel_m_s2 > 0 ? a->accel_m_s2 : 0.1);
+    j->travel.j_m_s3 = (float)(a->jerk_m_s3 > 0 ? a->jerk_m_s3 : 1.0);
+    j->overlap_m = (float)(a->overlap_m > 0 ? a->overlap_m : 0.0);
+    j->torch = hj->spec.torch32;
+    j->weave.shape = WT_WEAVE_NONE;
+    if (a->weave_spec) {
+        char e2[600];
+        wt_weave_cfg_f64 w64;
+        if (wt_weavespec_parse(a->weave_spec, a->speed_m_s, &w64, &j->weave, e2, sizeof e2)) {
+            snprintf(err, errlen, "--weave: %s", e2);
+            return -1;
+        }
+    }
+    if (!a->force_mode) return 0;
+    if (!(a->force_N > 0.0) || !(a->force_N < 1000.0)) {
+        snprintf(err, errlen, "--force %g: must be in (0, 1000) N", a->force_N);
+        return -1;
+    }
+    j->force_mode = 1;
+    wt_contact_params_default(&j->contact);
+    j->contact.N_pr_N = (float)a->force_N;
+    j->contact.v_pr_m_s = (float)a->speed_m_s;
+    j->contact.N_max_N = (float)(4.0 * a->force_N + 20.0);
+    j->contact.coulomb_ref = 1; /* friction feed-forward from the reference rate */
+    j->standoff_m = 0.005f;
+    j->clearance_m = 0.03f;
+    return 0;
+}
+
 int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_args *a, char *err, size_t errlen)
 {
     memset(hj, 0, sizeof *hj);
@@ -56,90 +171,163 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
         snprintf(err, errlen, "--speed %g: must be in (0, 2] m/s", a->speed_m_s);
         return -1;
     }
+    if (set_text(hj, a, err, errlen)) return -1;
     char e2[600];
-    const int rc = a->seam_spec ? wt_seamspec_parse(a->seam_spec, NULL, &hj->spec, e2, sizeof e2)
-                                : wt_seamspec_load(a->seam_file, &hj->spec, e2, sizeof e2);
-    if (rc) {
+    if (wt_seamspec_parse(hj->spec_text, a->seam_file, &hj->spec, e2, sizeof e2)) {
         snprintf(err, errlen, "%s%s", a->seam_spec ? "--seam: " : "", e2);
-        return -1;
-    }
-    if (a->torch_spec && parse_torch(a->torch_spec, &hj->spec, err, errlen)) return -1;
-    wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
-    hj->cap = 1u << 16;
-    hj->table = malloc(hj->cap * sizeof *hj->table);
-    if (!hj->table) { snprintf(err, errlen, "out of memory"); return -1; }
-    if (wt_seamspec_init_f32(&hj->spec, &hj->seam, hj->table, hj->cap, e2, sizeof e2)) {
-        snprintf(err, errlen, "seam: %s", e2);
         wt_host_job_free(hj);
         return -1;
     }
-    wt_job *j = &hj->job;
-    memset(j, 0, sizeof *j);
-    j->seam = &hj->seam;
-    j->travel.v_m_s = (float)a->speed_m_s;
-    j->travel.a_m_s2 = (float)(a->accel_m_s2 > 0 ? a->accel_m_s2 : 0.1);
-    j->travel.j_m_s3 = (float)(a->jerk_m_s3 > 0 ? a->jerk_m_s3 : 1.0);
-    j->overlap_m = (float)(a->overlap_m > 0 ? a->overlap_m : 0.0);
-    if (j->overlap_m > 0.0f && !wt_seam_is_closed_f32(&hj->seam)) {
-        snprintf(err, errlen, "--overlap %g: only a closed seam can be welded past its start", a->overlap_m);
+    if ((a->torch_spec && parse_torch(a->torch_spec, &hj->spec, err, errlen)) || job_fields(hj, a, err, errlen)) {
         wt_host_job_free(hj);
         return -1;
     }
-    j->torch = hj->spec.torch32;
-    j->weave.shape = WT_WEAVE_NONE;
-    if (a->weave_spec) {
-        wt_weave_cfg_f64 w64;
-        if (wt_weavespec_parse(a->weave_spec, a->speed_m_s, &w64, &j->weave, e2, sizeof e2)) {
-            snprintf(err, errlen, "--weave: %s", e2);
-            wt_host_job_free(hj);
+    return place_trace_finish(hj, rd, err, errlen);
+}
+
+int wt_host_job_encode(const wt_host_job *hj, uint8_t *buf, size_t cap, char *err, size_t errlen)
+{
+    wt_jobmsg m;
+    memset(&m, 0, sizeof m);
+    m.seam_text = hj->spec_text;
+    m.seam_len = hj->spec_text ? strlen(hj->spec_text) : 0;
+    memcpy(m.place, hj->spec.def.place, sizeof m.place);
+    m.has_place = 1;
+    m.job = hj->job;
+    m.job.seam = NULL;
+    const wt_points_fit *f = hj->spec.points;
+    if (f) { /* sampled: the fitted table, not the file's name */
+        if (f->nspans > WT_JOBMSG_POINTS_MAX_SPANS) {
+            snprintf(err, errlen, "the points seam has %u spans: a job message carries at most %d (a larger fit_tol= "
+                                  "needs fewer)", f->nspans, WT_JOBMSG_POINTS_MAX_SPANS);
             return -1;
         }
+        wt_jobmsg_points *q = &m.points;
+        m.has_points = 1;
+        q->nspans = f->nspans;
+        q->nseg = f->nseg;
+        memcpy(q->seg_span0, f->seg_span0, sizeof q->seg_span0);
+        q->outward = (uint8_t)f->outward;
+        q->planar = (uint8_t)f->planar;
+        for (int i = 0; i < 3; ++i) {
+            q->normal[i] = (float)f->normal[i];
+            q->plane_n[i] = (float)f->plane_n[i];
+        }
+        q->spans = f->spans32;
     }
-    hj->length_m = wt_seam_length_f32(&hj->seam);
-    /* a job is a weld, not a lifetime: 10 h at the programmed speed at most
-     * (this also bounds the reach check's sampling and the run's records) */
-    if (!(hj->length_m / a->speed_m_s <= 36000.0)) {
-        snprintf(err, errlen, "seam: %.6g m at %g m/s would take %.3g h: more than 10 h (check turns=, length=)",
-                 hj->length_m, a->speed_m_s, hj->length_m / a->speed_m_s / 3600.0);
-        wt_host_job_free(hj);
+    const int n = wt_jobmsg_encode(&m, buf, cap);
+    if (n < 0)
+        snprintf(err, errlen, "the job does not fit a job message (%s)",
+                 n == -ENOSPC ? "too long" : m.seam_len > (size_t)WT_JOBMSG_SEAM_MAX ? "the seam text is over 64 KiB" : "invalid");
+    return n < 0 ? -1 : n;
+}
+
+/* A `points` seam as the message carries it: the fitted table (owned by the
+ * spec, as a parsed one's), the torch of the TORCH section. */
+static int spec_from_points(wt_seamspec *sp, const wt_jobmsg *m, char *err, size_t errlen)
+{
+    memset(sp, 0, sizeof *sp);
+    const wt_jobmsg_points *q = &m->points;
+    wt_points_fit *f = calloc(1, sizeof *f);
+    if (f) {
+        f->spans32 = malloc(q->nspans * sizeof *f->spans32);
+        f->spans64 = malloc(q->nspans * sizeof *f->spans64);
+    }
+    if (!f || !f->spans32 || !f->spans64) {
+        wt_points_free(f);
+        snprintf(err, errlen, "out of memory");
         return -1;
     }
-    if (a->force_mode) {
-        if (!(a->force_N > 0.0) || !(a->force_N < 1000.0)) {
-            snprintf(err, errlen, "--force %g: must be in (0, 1000) N", a->force_N);
-            wt_host_job_free(hj);
-            return -1;
-        }
-        if (hj->spec.def.kind != WT_SEAM_CURVE) {
-            snprintf(err, errlen, "--force: force mode tracks a workpiece edge given as a planar curve "
-                                  "(--seam 'curve shape=...'), not a %s", hj->spec.kind);
-            wt_host_job_free(hj);
-            return -1;
-        }
-        j->force_mode = 1;
-        wt_contact_params_default(&j->contact);
-        j->contact.N_pr_N = (float)a->force_N;
-        j->contact.v_pr_m_s = (float)a->speed_m_s;
-        j->contact.N_max_N = (float)(4.0 * a->force_N + 20.0);
-        j->contact.coulomb_ref = 1; /* friction feed-forward from the reference rate */
-        j->standoff_m = 0.005f;
-        j->clearance_m = 0.03f;
-    } else {
-        wt_travel_f32 tr;
-        if (wt_travel_plan_seam_f32(&tr, &j->travel, &hj->seam, j->overlap_m) != WT_OK) {
-            snprintf(err, errlen, "cannot plan the travel along the seam (speed %g m/s)", a->speed_m_s);
-            wt_host_job_free(hj);
-            return -1;
-        }
-        hj->duration_s = tr.total_s;
+    sp->points = f;
+    f->nspans = q->nspans;
+    f->nseg = q->nseg;
+    for (uint32_t k = 0; k < q->nseg; ++k) f->seg_span0[k] = q->seg_span0[k];
+    f->outward = q->outward;
+    f->planar = q->planar;
+    for (int i = 0; i < 3; ++i) {
+        f->normal[i] = q->normal[i];
+        f->plane_n[i] = q->plane_n[i];
     }
+    for (uint32_t i = 0; i < q->nspans; ++i) {
+        wt_spline_span_f32 *a = &f->spans32[i];
+        wt_spline_span_f64 *b = &f->spans64[i];
+        wt_jobmsg_points_span(m, i, a);
+        for (int k = 0; k < 6; ++k) {
+            for (int d = 0; d < 3; ++d) b->c[k][d] = a->c[k][d];
+            for (int d = 0; d < 2; ++d) {
+                b->ang[k][d] = a->ang[k][d];
+                f->has_angles |= a->ang[k][d] != 0.0f;
+            }
+        }
+        b->s0_m = a->s0_m;
+        b->len_m = a->len_m;
+    }
+    f->length_m = (double)f->spans32[q->nspans - 1].s0_m + (double)f->spans32[q->nspans - 1].len_m;
+    f->n_rows = f->n_used = -1; /* not known here: the sender fitted it */
+    snprintf(f->source, sizeof f->source, "the job message (%u spans)", q->nspans);
+    if (wt_seam_def_default_f64(&sp->def, WT_SEAM_POINTS) != WT_OK) {
+        snprintf(err, errlen, "points: no default definition");
+        return -1;
+    }
+    wt_points_def(f, &sp->def, &sp->def32);
+    sp->def32.step_m = 0;
+    sp->torch32 = m->job.torch;
+    sp->torch.work_rad = m->job.torch.work_rad;
+    sp->torch.travel_rad = m->job.torch.travel_rad;
+    sp->torch.bisect = m->job.torch.bisect;
+    snprintf(sp->kind, sizeof sp->kind, "points");
     return 0;
+}
+
+/* A refused job message's reason, one line. */
+static void msg_error(int rc, const wt_jobmsg_err *e, char *err, size_t errlen)
+{
+    const char *kind = rc == -EILSEQ ? " (corrupted)" : "";
+    if (e->field)
+        snprintf(err, errlen, "job message: %s %s = %g: %s", e->section, e->field, e->value, e->what);
+    else if (e->section)
+        snprintf(err, errlen, "job message: %s: %s", e->section, e->what);
+    else
+        snprintf(err, errlen, "job message: %s%s", e->what ? e->what : "invalid", kind);
+}
+
+int wt_host_job_from_msg(wt_host_job *hj, const wt_robot_desc *rd, const uint8_t *msg, size_t len, char *err,
+                         size_t errlen)
+{
+    memset(hj, 0, sizeof *hj);
+    wt_jobmsg m;
+    wt_jobmsg_err e;
+    memset(&e, 0, sizeof e);
+    const int rc = wt_jobmsg_decode(msg, len, &m, &e);
+    if (rc < 0) {
+        msg_error(rc, &e, err, errlen);
+        return -1;
+    }
+    hj->spec_text = strndup(m.seam_text, m.seam_len);
+    if (!hj->spec_text) { snprintf(err, errlen, "out of memory"); return -1; }
+    char e2[600];
+    if (m.has_points ? spec_from_points(&hj->spec, &m, e2, sizeof e2)
+                     : wt_seamspec_parse(hj->spec_text, NULL, &hj->spec, e2, sizeof e2)) {
+        snprintf(err, errlen, "--seam: %s", e2);
+        wt_host_job_free(hj);
+        return -1;
+    }
+    if (m.has_place) {
+        for (int i = 0; i < 16; ++i) { /* the sender's placement, whatever this robot's work_origin */
+            hj->spec.def.place[i] = m.place[i];
+            hj->spec.def32.place[i] = (float)m.place[i];
+        }
+        hj->spec.has_placement = 1;
+    }
+    hj->job = m.job;
+    return place_trace_finish(hj, rd, err, errlen);
 }
 
 int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
                             size_t errlen)
 {
     const double L = hj->length_m;
+    if (r->task_dim == 6 && wt_seam_check_stops(&hj->seam, &hj->job.torch, err, errlen)) return -1; /* cad: corners */
     /* bounded by the 10 h cap of wt_host_job_prepare: at 2 m/s, 14.4e6 points */
     const long npts = (long)ceil(L / 0.005) + 1;
     wt_ik_config cold, warm, deep;
@@ -196,4 +384,7 @@ void wt_host_job_free(wt_host_job *hj)
 {
     free(hj->table);
     hj->table = NULL;
+    free(hj->spec_text);
+    hj->spec_text = NULL;
+    wt_seamspec_free(&hj->spec); /* cad: a points seam's table */
 }

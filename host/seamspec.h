@@ -16,6 +16,10 @@
  * thickness=) and `workpiece key=value …` lines (the actual part: the rest of
  * that line is a host/wpspec.h workpiece spec) are parsed by host/wpspec.c.
  *
+ * `points file=F.csv|F.dxf [fit_tol=M] [corner=split|blend:R] …` reads and fits
+ * points (host/seam_points.h); a relative file= in a seam file is relative to
+ * that file's folder. The spec then owns the table: wt_seamspec_free().
+ *
  * Errors: -1 with one line in err naming the offending key, e.g.
  * "helix: R=-1: must be > 0", "saddle: unknown key 'Q' (known: …)", or for
  * files "FILE:LINE: …". Angles are in degrees for keys without a unit
@@ -44,13 +48,22 @@ typedef struct {
     wt_joint_def joint;          /* joint=, joint_angle=, gap=, thickness= (host/wpspec.h) */
     wt_wp_def workpiece;         /* `workpiece key=value …` lines (host/wpspec.h); nominal if none */
     int has_workpiece;           /* the spec had a `workpiece` line */
+    struct wt_points_fit *points; /* `points`: the fitted table (owned; host/seam_points.h), else NULL */
 } wt_seamspec;
+
+/* Release what a `points` spec holds (the fitted table); the seams built from
+ * it are unusable afterwards. Safe on any parsed or zeroed spec. */
+void wt_seamspec_free(wt_seamspec *sp);
 
 /* Parse a spec. `where` prefixes messages (a file name, or NULL). */
 int wt_seamspec_parse(const char *text, const char *where, wt_seamspec *out, char *err, size_t errlen);
 
 /* Read and parse a seam file ("FILE: cannot open: …" if unreadable). */
 int wt_seamspec_load(const char *path, wt_seamspec *out, char *err, size_t errlen);
+
+/* A seam file's text (NUL-terminated, at most 64 KiB - 1; free() it), or
+ * NULL with the reason in err: what wt_seamspec_load parses. */
+char *wt_seamspec_read(const char *path, char *err, size_t errlen);
 
 /* If the spec had no placement keys, place it at work_origin (world <- work,
  * e.g. wt_robot.work_origin); otherwise leave it. Updates both precisions. */

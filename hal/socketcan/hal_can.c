@@ -8,17 +8,19 @@
 #include <string.h>
 #include <time.h>
 
-#include "job.h"
-#include "runrec.h"
+#include "wt_clock.h"
+#include "wt_hist.h"
+#include "wt_jobmsg.h"
 #include "wt_can_db.h"
+#include "wt_canjob.h"
 #include "wt_canmsg.h"
 #include "wt_ctl.h"
 #include "wt_socketcan.h"
 
 #define HC_QUEUE 16
-#define HC_MAX_JOBS 16
 #define HC_EMCY_Q 8
 #define HC_HB_NS 10000000ull    /* Heartbeat cycle, 10 ms (the DBC) */
+#define HC_HB_WALL_NS 100000000ull /* ... and at least every 100 ms of wall time */
 #define HC_EMCY_GAP_NS 10000000ull /* Fault frames at least 10 ms apart (GenMsgDelayTime) */
 #define HC_SUP_BIT 0x80u        /* trip_reported: the SupCmd watchdog */
 
@@ -39,15 +41,18 @@ typedef struct {
     uint32_t overdue[WT_CANMSG_MAX_JOINTS];   /* NO_DATA counted since then */
     uint64_t ans[WT_CANMSG_MAX_JOINTS];       /* frames received (any result) */
     uint64_t need;                            /* voltage commands sent */
+    uint64_t sent_ns;                         /* lockstep: when the last one went out (CLOCK_MONOTONIC) */
+    uint64_t slow_ns;                         /* lockstep: the plant's slowest recent answer (decaying max) */
     uint32_t sample_seq;
     int have_sample;
     /* commands */
     hal_command q[HC_QUEUE];
     unsigned qh, ql;
     int have_seq;
-    uint8_t last_seq, ack, job_id;
-    wt_host_job *jobs;
-    int njobs;
+    uint8_t last_seq;         /* CommandSeq of the last new SupCmd received */
+    uint8_t polled_seq;       /* ... of the last one the controller has taken (queue drained) */
+    uint8_t ack, job_id;      /* Heartbeat.CommandAck: polled_seq as of the last status */
+    hal_job_source jobs;      /* START's JobId names a slot of it */
     wt_job start;             /* the START command's job (a copy with the commanded speed) */
     /* transmit */
     wt_e2e_tx tx_volt, tx_hb, tx_fault;
@@ -56,7 +61,7 @@ typedef struct {
     int have_st;
     wt_ctl_reason rep_reason; /* the (reason, state) last reported with a Fault frame */
     wt_ctl_state_id rep_state;
-    uint64_t last_hb_ns;
+    uint64_t last_hb_ns, last_hb_wall_ns;
     int have_hb, hb_due;
     /* Fault frames */
     wt_canmsg_fault emcy[HC_EMCY_Q];
@@ -73,16 +78,15 @@ typedef struct {
     double fault_t_s;         /* controller time when FAULT was first entered, -1 none */
     uint32_t fault_cycle;
     wt_hist late;             /* real time: wake-up lateness */
+    /* the job transfer (socket rx entry 1 + n) */
+    int job_rx;               /* its rx index */
+    int job_pending;          /* a complete job message waits for its verdict (in wait_period) */
+    uint32_t jobs_ready, jobs_refused;
+    wt_e2e_tx tx_ack;
+    wt_canjob_rx jobrx;       /* last: large (the message buffer) */
 } hal_can_ctx;
 
-static uint64_t mono_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-}
-
-static uint64_t ctl_now(const hal_can_ctx *c) { return c->lockstep ? c->t_ns : mono_ns(); }
+static uint64_t ctl_now(const hal_can_ctx *c) { return c->lockstep ? c->t_ns : wt_mono_ns(); }
 
 static void push_cmd(hal_can_ctx *c, hal_cmd_kind k, const struct wt_job *job)
 {
@@ -179,8 +183,7 @@ static void on_supcmd(hal_can_ctx *c, const wt_canmsg_supcmd *m)
     push_cmd(c, HAL_CMD_HEARTBEAT, NULL);
     if (c->have_seq && m->seq == c->last_seq) return; /* a repeat of the held command */
     c->have_seq = 1;
-    c->last_seq = m->seq;
-    c->ack = m->seq;
+    c->last_seq = m->seq; /* acknowledged once executed: op_poll, op_status */
     switch (m->command) {
     case WT_CANCMD_NONE: return;
     case WT_CANCMD_ENABLE: push_cmd(c, HAL_CMD_ENABLE, NULL); return;
@@ -193,14 +196,17 @@ static void on_supcmd(hal_can_ctx *c, const wt_canmsg_supcmd *m)
         return;
     case WT_CANCMD_START:
         c->job_id = m->job_id;
-        if (m->job_id >= c->njobs || !(m->speed_m_s >= 0.0f) || m->speed_m_s > 2.0f) {
+    {
+        const struct wt_job *job = c->jobs.get && m->job_id < c->jobs.slots ? c->jobs.get(c->jobs.user, m->job_id) : NULL;
+        if (!job || !(m->speed_m_s >= 0.0f) || m->speed_m_s > 2.0f) {
             if (c->verbose)
                 fprintf(stderr, "ctrl --hal can: START job %u at %g m/s: %s\n", m->job_id, (double)m->speed_m_s,
-                        m->job_id >= c->njobs ? "no such job (--job)" : "speed out of range");
+                        !job ? "no such job (--job, or a job transfer)" : "speed out of range");
             push_cmd(c, HAL_CMD_START, NULL); /* the controller refuses a START without a job */
             return;
         }
-        c->start = c->jobs[m->job_id].job;
+        c->start = *job;
+    }
         if (m->speed_m_s > 0.0f) {
             c->start.travel.v_m_s = m->speed_m_s;
             if (c->start.force_mode) c->start.contact.v_pr_m_s = m->speed_m_s;
@@ -214,6 +220,13 @@ static void on_supcmd(hal_can_ctx *c, const wt_canmsg_supcmd *m)
 /* Handle one received frame (rx index i, E2E result r). 1 if it was a joint frame. */
 static int on_frame(hal_can_ctx *c, int i, const wt_can_frame *f, wt_e2e_result r)
 {
+    if (i == c->job_rx) {
+        wt_canmsg_jobdata m;
+        if (wt_e2e_usable(r) && wt_canmsg_jobdata_decode(&c->bus, f, &m) == 0 &&
+            wt_canjob_rx_segment(&c->jobrx, &m, wt_mono_ns()))
+            c->job_pending = 1;
+        return 0;
+    }
     if (i == 0) {
         wt_canmsg_supcmd m;
         if (wt_e2e_usable(r) && wt_canmsg_supcmd_decode(f, &m) == 0) on_supcmd(c, &m);
@@ -229,7 +242,7 @@ static int on_frame(hal_can_ctx *c, int i, const wt_can_frame *f, wt_e2e_result 
         if (wt_canmsg_joint_decode(f, &jj, &m) == 0 && jj == j) {
             c->js[j] = m;
             c->fresh[j] = 1;
-            c->rx_mono[j] = mono_ns();
+            c->rx_mono[j] = wt_mono_ns();
             c->overdue[j] = 0;
         } else {
             ++c->range_errors;
@@ -290,6 +303,7 @@ static void send_heartbeat(hal_can_ctx *c, uint64_t now)
     if (wt_canmsg_heartbeat_encode(&c->bus, &h, &c->tx_hb, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0) ++c->hb_sent;
     else ++c->tx_errors;
     c->last_hb_ns = now;
+    c->last_hb_wall_ns = wt_mono_ns();
     c->have_hb = 1;
     c->hb_due = 0;
 }
@@ -297,9 +311,17 @@ static void send_heartbeat(hal_can_ctx *c, uint64_t now)
 static void tick(hal_can_ctx *c)
 {
     const uint64_t now = ctl_now(c);
-    if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS) send_heartbeat(c, now);
+    const uint64_t wall = wt_mono_ns();
+    /* every 10 ms of the control clock, and in lockstep at least every 100 ms
+     * of wall time (a slow plant must not make the controller look lost) */
+    if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS || wall - c->last_hb_wall_ns >= HC_HB_WALL_NS)
+        send_heartbeat(c, now);
+    wt_canmsg_joback ack;
+    if (wt_canjob_rx_ack(&c->jobrx, wall, &ack)) {
+        wt_can_frame f;
+        if (wt_canmsg_joback_encode(&c->bus, &ack, &c->tx_ack, &f) < 0 || wt_socketcan_send(&c->sock, &f) < 0) ++c->tx_errors;
+    }
     /* the Fault frames' minimum gap is a bus-load bound: wall time */
-    const uint64_t wall = mono_ns();
     if (c->el && (!c->have_emcy_t || wall - c->last_emcy_ns >= HC_EMCY_GAP_NS)) {
         wt_can_frame f;
         if (wt_canmsg_fault_encode(&c->bus, &c->emcy[c->eh], &c->tx_fault, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0)
@@ -319,6 +341,7 @@ static uint32_t detail_value(const wt_ctl_status *st)
     double v = st->reason_value, k = 1;
     switch (st->reason) {
     case WT_R_TRACKING_ERROR: case WT_R_NOT_SETTLED: case WT_R_UNREACHABLE: k = 1e6; break; /* µm */
+    case WT_R_FOLLOWING_ERROR: case WT_R_ENCODER: k = 1e6; break;                           /* µm | µrad */
     case WT_R_SENSOR_TIMEOUT: case WT_R_HEARTBEAT_TIMEOUT: k = 1e3; break;                /* ms */
     case WT_R_JOINT_LIMIT: case WT_R_VELOCITY_LIMIT: k = 1e3; break;                      /* mrad | mm (/s) */
     case WT_R_HAL: v = -v; break;                                                          /* errno */
@@ -343,7 +366,11 @@ static void report_reason(hal_can_ctx *c, const wt_ctl_status *st)
         for (int j = 0; j < c->n && joint < 0; ++j)
             if (!c->fresh[j]) joint = j; /* the first joint whose frame is missing */
         break;
-    case WT_R_SENSOR_NONFINITE: case WT_R_SENSOR_RANGE: code = WT_CANFAULT_ENCODER; reg = WT_CANERR_PROFILE; break;
+    case WT_R_SENSOR_NONFINITE: case WT_R_SENSOR_RANGE: case WT_R_ENCODER:
+        code = WT_CANFAULT_ENCODER;
+        reg = WT_CANERR_PROFILE;
+        break;
+    case WT_R_FOLLOWING_ERROR: code = WT_CANFAULT_FOLLOWING_ERROR; reg = WT_CANERR_PROFILE; break;
     case WT_R_HEARTBEAT_TIMEOUT: code = WT_CANFAULT_HEARTBEAT_LOST; reg = WT_CANERR_COMM; break;
     case WT_R_DEADLINE: case WT_R_LAW: code = WT_CANFAULT_SOFTWARE; reg = WT_CANERR_MANUFACTURER; break;
     case WT_R_HAL:
@@ -374,17 +401,14 @@ static int op_now(void *vc, uint64_t *t)
 static int op_perf(void *vc, uint64_t *t)
 {
     const hal_can_ctx *c = vc;
-    struct timespec ts;
-    if (clock_gettime(c->lockstep ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, &ts) != 0) return -errno;
-    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-    return 0;
+    return wt_clock_read(c->lockstep ? WT_CLOCK_THREAD_CPU : WT_CLOCK_MONO, t);
 }
 
 /* the supervisor heartbeat watchdog's clock */
 static int op_wall(void *vc, uint64_t *t)
 {
     (void)vc;
-    *t = mono_ns();
+    *t = wt_mono_ns();
     return 0;
 }
 
@@ -396,7 +420,7 @@ static int op_read(void *vc, hal_sensors *out)
     const int dr = c->lockstep ? 0 : drain(c, 0);
     ++c->cycles;
     if (!c->lockstep) {
-        const uint64_t now = mono_ns();
+        const uint64_t now = wt_mono_ns();
         for (int j = 0; j < c->n; ++j) {
             if (!c->rx_mono[j]) continue; /* never heard from: the sensor watchdog's business */
             const uint64_t due = c->rx_mono[j] + (uint64_t)(c->overdue[j] + 2) * c->period_ns;
@@ -451,6 +475,7 @@ static int op_write(void *vc, const hal_outputs *o)
         return rc;
     }
     ++c->need;
+    c->sent_ns = wt_mono_ns();
     tick(c);
     if (c->bus_reported & WT_CAN_FAULT_SEVERE) return -ENETDOWN;
     return 0;
@@ -459,7 +484,10 @@ static int op_write(void *vc, const hal_outputs *o)
 static int op_poll(void *vc, hal_command *out)
 {
     hal_can_ctx *c = vc;
-    if (c->ql == 0) return -EAGAIN; /* frames were received by read_sensors / wait_period */
+    if (c->ql == 0) { /* frames were received by read_sensors / wait_period */
+        c->polled_seq = c->last_seq; /* every command received so far is in the controller's hands */
+        return -EAGAIN;
+    }
     *out = c->q[c->qh];
     c->qh = (c->qh + 1) % HC_QUEUE;
     --c->ql;
@@ -475,6 +503,7 @@ static int op_status(void *vc, const struct wt_ctl_status *st)
     const wt_ctl_state_id prev = c->st.state;
     c->st = *st;
     c->have_st = 1;
+    c->ack = c->polled_seq; /* the state it reports is after those commands: the DBC's CommandAck */
     if (!had || prev != st->state) c->hb_due = 1;
     if (had && prev == WT_CTL_FAULT && st->state != WT_CTL_FAULT) {
         queue_emcy(c, WT_CANFAULT_NONE, 0, -1, 0); /* error reset */
@@ -498,18 +527,64 @@ static int op_status(void *vc, const struct wt_ctl_status *st)
     return 0;
 }
 
+/* Lockstep: how long to wait for the plant's answer. A plant slower than
+ * the fixed minimum (an emulated guest on a loaded host answers in up to
+ * ~0.6 s) must not look silent: a late answer after a timeout would
+ * otherwise be taken for the next command's, one period behind for good. */
+static uint64_t lockstep_timeout_ns(const hal_can_ctx *c)
+{
+    const uint64_t lo = (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
+    const uint64_t hi = (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MAX_MS * 1000000ull;
+    const uint64_t t = 8u * c->slow_ns;
+    return t < lo ? lo : t > hi ? hi : t;
+}
+
+/* A complete job message: its verdict, outside the control cycle (tracing
+ * and the reach check take long), and the JobAck that says it. */
+static void judge_job(hal_can_ctx *c)
+{
+    c->job_pending = 0;
+    wt_canjob_rx *r = &c->jobrx;
+    wt_jobmsg m;
+    const int rc = wt_jobmsg_decode(r->buf, r->total, &m, NULL);
+    uint8_t v = rc == -EILSEQ ? WT_CANJOB_CORRUPTED : rc < 0 ? WT_CANJOB_INVALID : WT_CANJOB_READY;
+    const wt_ctl_state_id st = c->st.state;
+    char text[256] = "";
+    if (v == WT_CANJOB_READY && !c->jobs.prepare) v = WT_CANJOB_NO_JOBS;
+    else if (v == WT_CANJOB_READY && c->have_st && st != WT_CTL_DISABLED && st != WT_CTL_READY && st != WT_CTL_FAULT)
+        v = WT_CANJOB_BUSY; /* moving: a job is not traced and reach-checked in a control loop's pauses */
+    if (v == WT_CANJOB_READY) {
+        const struct wt_job *job = NULL;
+        int reason = 0;
+        if (c->jobs.prepare(c->jobs.user, r->job_id, r->buf, r->total, &job, &reason, text, sizeof text) < 0)
+            v = reason == WT_R_UNREACHABLE ? WT_CANJOB_UNREACHABLE : WT_CANJOB_INVALID;
+    }
+    wt_canjob_rx_verdict(r, v);
+    if (v == WT_CANJOB_READY) ++c->jobs_ready;
+    else ++c->jobs_refused;
+    if (c->verbose)
+        fprintf(stderr, "ctrl --hal can: job %u: %zu bytes in %u segments: %s%s%s\n", r->job_id, r->total, r->expected,
+                wt_canjob_status_str(v), text[0] ? ": " : "", text);
+}
+
 static int op_wait(void *vc)
 {
     hal_can_ctx *c = vc;
+    if (c->job_pending && !c->jobrx.ack_due) judge_job(c); /* after its "all in" JobAck: no resend meanwhile */
     if (c->lockstep) {
         c->t_ns += c->period_ns;
-        const uint64_t deadline = mono_ns() + (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
+        const uint64_t deadline = c->sent_ns + lockstep_timeout_ns(c);
         int got = 0;
         for (;;) {
             int done = 1;
             for (int j = 0; j < c->n; ++j) done &= c->ans[j] >= c->need;
-            if (done) return 0;
-            const uint64_t now = mono_ns();
+            if (done) {
+                const uint64_t dt = wt_mono_ns() - c->sent_ns;
+                c->slow_ns -= c->slow_ns / 64u; /* forgets a slow spell within a few hundred exchanges */
+                if (dt > c->slow_ns) c->slow_ns = dt;
+                return 0;
+            }
+            const uint64_t now = wt_mono_ns();
             if (now >= deadline) break;
             const int ms = (int)((deadline - now + 999999ull) / 1000000ull);
             const int r = drain(c, ms);
@@ -525,7 +600,7 @@ static int op_wait(void *vc)
         }
         return -ETIMEDOUT;
     }
-    const uint64_t now = mono_ns();
+    const uint64_t now = wt_mono_ns();
     if (!c->next_ns) c->next_ns = now + c->period_ns;
     else c->next_ns += c->period_ns;
     if (now >= c->next_ns + c->period_ns) { /* a whole period already past: skip it */
@@ -535,7 +610,7 @@ static int op_wait(void *vc)
     }
     const struct timespec ts = { (time_t)(c->next_ns / 1000000000ull), (long)(c->next_ns % 1000000000ull) };
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {}
-    const uint64_t woke = mono_ns();
+    const uint64_t woke = wt_mono_ns();
     wt_hist_add(&c->late, woke > c->next_ns ? (double)(woke - c->next_ns) * 1e-3 : 0.0);
     return 0;
 }
@@ -558,12 +633,10 @@ static void free_ctx(hal_can_ctx *c)
 {
     if (!c) return;
     wt_socketcan_close(&c->sock);
-    for (int i = 0; i < c->njobs; ++i) wt_host_job_free(&c->jobs[i]);
-    free(c->jobs);
     free(c);
 }
 
-int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **state, char *err, size_t errlen)
+int hal_can_open(const hal_can_cfg *o, hal_t *hal, void **state, char *err, size_t errlen)
 {
     const wt_robot_desc *d = o->robot;
     const int n = d->robot.n;
@@ -573,10 +646,6 @@ int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **st
     }
     if (strlen(o->can_if) >= sizeof ((hal_can_ctx *)0)->ifname) {
         snprintf(err, errlen, "--can-if %s: name too long", o->can_if);
-        return -EINVAL;
-    }
-    if (o->njobs > HC_MAX_JOBS) {
-        snprintf(err, errlen, "at most %d --job entries", HC_MAX_JOBS);
         return -EINVAL;
     }
     hal_can_ctx *c = calloc(1, sizeof *c);
@@ -590,44 +659,20 @@ int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **st
     c->trip_cycle = -1;
     c->fault_t_s = -1;
     c->rep_reason = WT_R_NONE;
+    c->jobs = o->jobs;
     strcpy(c->ifname, o->can_if);
     if (wt_canbus_for(n, &c->bus) < 0) {
         snprintf(err, errlen, "robot %s has %d joints: the CAN protocol carries 1..%d", d->name, n, WT_CANMSG_MAX_JOINTS);
         free_ctx(c);
         return -EINVAL;
     }
-    /* the jobs, prepared and checked before anything is on the bus */
-    if (o->njobs > 0) {
-        c->jobs = calloc((size_t)o->njobs, sizeof *c->jobs);
-        if (!c->jobs) { free_ctx(c); return -ENOMEM; }
-    }
-    for (int i = 0; i < o->njobs; ++i) {
-        wt_job_args a;
-        memset(&a, 0, sizeof a);
-        a.seam_spec = o->jobs[i];
-        a.speed_m_s = o->speed_m_s;
-        char e2[1024];
-        if (wt_host_job_prepare(&c->jobs[i], d, &a, e2, sizeof e2)) {
-            snprintf(err, errlen, "--job %d '%s': %s", i, o->jobs[i], e2);
-            free_ctx(c);
-            return -EINVAL;
-        }
-        c->njobs = i + 1;
-        if (wt_ctl_check_job(ctl, &c->jobs[i].job) != WT_OK) {
-            snprintf(err, errlen, "--job %d '%s': the controller refuses this job for %s", i, o->jobs[i], d->name);
-            free_ctx(c);
-            return -EINVAL;
-        }
-        if (wt_host_job_check_reach(&c->jobs[i], &d->robot, NULL, e2, sizeof e2)) {
-            snprintf(err, errlen, "--job %d: refused before anything moved: %s cannot weld this seam: %s", i, d->name, e2);
-            free_ctx(c);
-            return -EINVAL;
-        }
-    }
-    wt_socketcan_rx_cfg rx[1 + WT_CANMSG_MAX_JOINTS];
+    wt_socketcan_rx_cfg rx[2 + WT_CANMSG_MAX_JOINTS];
     rx[0] = wt_canmsg_rx(WT_CAN_DB_SUP_CMD);
     for (int j = 0; j < n; ++j) rx[1 + j] = wt_canmsg_rx(WT_CAN_DB_JOINT_STATE0 + j);
-    const int rc = wt_socketcan_open(&c->sock, o->can_if, c->bus.fd, rx, 1 + n);
+    c->job_rx = 1 + n;
+    rx[c->job_rx] = wt_canmsg_rx(wt_canmsg_jobdata_msg(&c->bus));
+    wt_canjob_rx_init(&c->jobrx, (unsigned)wt_canmsg_jobdata_payload(&c->bus));
+    const int rc = wt_socketcan_open(&c->sock, o->can_if, c->bus.fd, rx, 2 + n);
     if (rc < 0) {
         if (rc == -ENODEV) snprintf(err, errlen, "--can-if %s: no such interface", o->can_if);
         else if (rc == -EAFNOSUPPORT)
@@ -643,8 +688,8 @@ int hal_can_open(const wt_ctrl_opts *o, const wt_ctl *ctl, hal_t *hal, void **st
     hal->ctx = c;
     *state = c;
     if (c->verbose)
-        fprintf(stderr, "ctrl --hal can: %s, %s, %d joints, %s, %d job(s)\n", o->can_if, c->bus.fd ? "CAN FD" : "classic CAN",
-                n, c->lockstep ? "lockstep" : "real time", c->njobs);
+        fprintf(stderr, "ctrl --hal can: %s, %s, %d joints, %s\n", o->can_if, c->bus.fd ? "CAN FD" : "classic CAN", n,
+                c->lockstep ? "lockstep" : "real time");
     return 0;
 }
 
@@ -686,6 +731,9 @@ static void write_stats(const hal_can_ctx *c, FILE *f)
             (unsigned long long)c->tx_errors, (unsigned long long)c->hb_sent, (unsigned long long)c->emcy_sent,
             (unsigned long long)c->emcy_dropped);
     fprintf(f, "fault_t_s %.6f\nfault_cycle %u\n", c->fault_t_s, c->fault_cycle);
+    fprintf(f, "job_segments %u\njob_gaps %u\njob_duplicates %u\njobs_ready %u\njobs_refused %u\njob_status %s\n",
+            c->jobrx.segments, c->jobrx.gaps, c->jobrx.duplicates, c->jobs_ready, c->jobs_refused,
+            wt_canjob_status_str(c->jobrx.status));
     if (c->have_st) {
         const wt_ctl_status *st = &c->st;
         fprintf(f, "state %s\nreason %d\noverruns %u\nsensor_missing %u\nsensor_bad %u\nhal_errors %u\ncmd_rejected %u\n",

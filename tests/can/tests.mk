@@ -10,7 +10,7 @@
 #                      one VM boot (or native, in a network namespace)
 
 CANT_DIR := $(BUILD)/tests/can
-CANT_LIBS := $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtfw.a
+CANT_LIBS := $(BUILD)/lib/libwthost.a $(BUILD)/lib/libwtproto.a $(BUILD)/lib/libwtfw.a
 CANT_SUPPORT := $(BUILD)/obj/rel/tests/support/wt_test.o
 
 $(BUILD)/obj/rel/tests/can/codec_probe.o $(BUILD)/obj/rel/tests/can/test_socketcan.o \
@@ -26,7 +26,7 @@ $(CANT_DIR)/codec_probe: $(BUILD)/obj/rel/tests/can/codec_probe.o $(BUILD)/obj/r
 	$(CC) $(OPT) -o $@ $^ -lcmocka -lm
 
 $(CANT_DIR)/test_socketcan: $(BUILD)/obj/rel/tests/can/test_socketcan.o $(BUILD)/obj/rel/tests/can/wt_can_probe_tab.o \
-                            $(SOCKETCAN_OBJS_rel) $(CAN_OBJS_rel) $(CANT_SUPPORT) $(CANT_LIBS)
+                            $(CAN_OBJS_rel) $(CANT_SUPPORT) $(CANT_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(OPT) -o $@ $^ -lcmocka -lm
 
