@@ -39,22 +39,12 @@
 #include <stdint.h>
 
 #include "robotfile.h"
+#include "wt_laser_cfg.h" /* wt_laser_cfg, the plain data (sim/) */
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define WT_LASER_MAX_POINTS 2048
-
-typedef struct {
-    double lookahead_m, standoff_m, rate_hz, latency_s, noise_m, outliers, dropout, fov_m, range_m;
-    double max_incidence_rad;
-    int points;
-    uint64_t seed;
-    int lookahead_given;     /* lookahead= was in the spec */
-    int has_mount;           /* mount[] set (wt_sensorspec_mount) */
-    double mount[16];        /* TCP <- sensor, rigid */
-} wt_laser_cfg;
 
 /* The defaults above (no mount yet). */
 void wt_laser_cfg_default(wt_laser_cfg *c);

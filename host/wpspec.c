@@ -13,11 +13,6 @@
 
 static const char *const joint_words[WT_JOINT_KIND_COUNT] = { "fillet", "lap", "butt", "vgroove", "surfaces" };
 
-const char *wt_joint_kind_str(wt_joint_kind k)
-{
-    return (int)k >= 0 && k < WT_JOINT_KIND_COUNT ? joint_words[k] : "unknown";
-}
-
 int wt_joint_kind_parse(const char *word, wt_joint_kind *k)
 {
     for (int i = 0; i < WT_JOINT_KIND_COUNT; ++i)

@@ -51,7 +51,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "sensorspec.h"
+#include "wt_laser_cfg.h"
 #include "sim.h"
 #include "wt_workpiece.h"
 

@@ -49,6 +49,12 @@ struct wt_wp {
     int distorted;         /* a bow, wave or gap change is set */
 };
 
+const char *wt_joint_kind_str(wt_joint_kind k)
+{
+    static const char *const words[WT_JOINT_KIND_COUNT] = { "fillet", "lap", "butt", "vgroove", "surfaces" };
+    return (int)k >= 0 && k < WT_JOINT_KIND_COUNT ? words[k] : "unknown";
+}
+
 /* ------------------------------------------------------------ small vectors */
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static void cross3(const double a[3], const double b[3], double o[3])

@@ -69,7 +69,7 @@
 
 #include <stddef.h>
 
-#include "wpspec.h"
+#include "wt_wpdef.h"
 #include "wt_seam.h"
 
 #ifdef __cplusplus

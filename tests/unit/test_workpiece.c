@@ -18,6 +18,7 @@
 
 #include "wt_linalg.h"
 #include "wt_test.h"
+#include "wpspec.h"
 #include "wt_workpiece.h"
 
 #define DEG (M_PI / 180.0)
