@@ -67,6 +67,9 @@ const char *wt_ctl_reason_str(wt_ctl_reason r)
     case WT_R_REJECTED: return "command not allowed in this state";
     case WT_R_FOLLOWING_ERROR: return "following error: a stop did not follow its reference";
     case WT_R_ENCODER: return "encoder implausible: its count disagrees with the motor's back-EMF";
+    case WT_R_SEAM_LOST: return "seam lost: no valid joint feature, or the correction beyond its limit";
+    case WT_R_SEAM_NOT_FOUND: return "seam not found: the search before the arc saw no joint at the start";
+    case WT_R_SEAM_SENSOR_TIMEOUT: return "seam sensor watchdog: no message from the seam sensor within the timeout";
     case WT_R_COUNT: break;
     }
     return "unknown";
@@ -74,7 +77,8 @@ const char *wt_ctl_reason_str(wt_ctl_reason r)
 
 int wt_ctl_reason_is_fault(wt_ctl_reason r)
 {
-    return (r >= WT_R_SENSOR_TIMEOUT && r <= WT_R_HAL) || r == WT_R_FOLLOWING_ERROR || r == WT_R_ENCODER;
+    return (r >= WT_R_SENSOR_TIMEOUT && r <= WT_R_HAL) || r == WT_R_FOLLOWING_ERROR || r == WT_R_ENCODER ||
+           r == WT_R_SEAM_SENSOR_TIMEOUT;
 }
 
 /* ------------------------------------------------------------------ config */
@@ -188,6 +192,7 @@ wt_status wt_ctl_check_job(const wt_ctl *c, const wt_job *job)
         if (!wt_robot_within_limits(c->robot, job->q_start)) return WT_E_ARG;
     }
     if (wt_weave_check_f32(&job->weave) != WT_OK) return WT_E_ARG;
+    if (job->seamtrack.enabled && (job->force_mode || wt_corr_cfg_check(&job->seamtrack) != WT_OK)) return WT_E_ARG;
     if (job->force_mode) {
         const wt_robot *r = c->robot;
         if (r->n != 2 || r->j[0].type != WT_JOINT_PRISMATIC || r->j[1].type != WT_JOINT_PRISMATIC) return WT_E_ARG;
@@ -538,6 +543,7 @@ wt_status wt_ctl_step(wt_ctl *c, const hal_t *hal)
     stage_clock(c, hal, &cy);
     stage_sense(c, hal);
     stage_sensor_watchdog(c);
+    wt_ctl_stage_seam(c, hal);
     stage_commands(c, hal, &cy);
     stage_limits(c);
     stage_motion(c);

@@ -176,6 +176,7 @@
 #include "wt_p2.h"
 #include "wt_seam.h"
 #include "wt_torch.h"
+#include "wt_corr.h"
 #include "wt_travel.h"
 #include "wt_weave.h"
 
@@ -236,6 +237,11 @@ typedef enum {
     WT_R_FOLLOWING_ERROR,    /* a stop does not follow its reference (joint, value: m | rad) */
     WT_R_ENCODER,            /* an encoder count disagrees with the motor's back-EMF (joint,
                                 value: the residual, rad | m) */
+    /* seam tracking (appended; docs/seam-tracking.md §4) */
+    WT_R_SEAM_LOST,          /* abort: no valid joint feature over lost_after_m of seam (value: m), or
+                                the correction beyond max_corr_m (value: m) */
+    WT_R_SEAM_NOT_FOUND,     /* abort: the seam search before the arc found no joint near the start */
+    WT_R_SEAM_SENSOR_TIMEOUT,/* fault: the seam sensor sent nothing for watchdog_s (value: s) */
     WT_R_COUNT
 } wt_ctl_reason;
 
@@ -256,6 +262,8 @@ typedef struct wt_job {
     float q_start[WT_MAX_JOINTS]; /* a joint solution at the seam's start (the host's reach check) */
     uint8_t has_q_start;          /* 1: START verifies q_start in a few warm iterations; 0: a cold
                                      solve (up to ~500 DLS iterations inside one cycle) */
+    wt_corr_cfg seamtrack;       /* seam tracking with a seam sensor (seamtrack.enabled; wt_ctl_seam.c):
+                                     the HAL's read_seam_feature must exist. Position-controlled jobs. */
 } wt_job;
 
 typedef struct {
@@ -345,6 +353,13 @@ typedef struct wt_ctl_status {
     /* counters */
     uint32_t sensor_missing, sensor_bad, hal_errors, cmd_rejected;
     uint8_t n;
+    /* seam tracking since START (job.seamtrack.enabled; wt_corr.h) */
+    uint32_t seam_msgs;           /* features the sensor sent (found or not) */
+    uint32_t seam_features;       /* ... matched and stored in the correction table */
+    uint32_t seam_rejected;       /* ... no joint, low quality, no match */
+    uint32_t seam_dropped;        /* ... older than the pose history */
+    float seam_corr_m;            /* |applied correction| now */
+    float seam_corr_max_m;        /* its largest */
 } wt_ctl_status;
 
 /* One cycle's record (what `weldtrack run --out` writes to its CSV and the
@@ -444,6 +459,13 @@ typedef struct {
     hal_sensors last;              /* last valid sample */
     hal_outputs out;
     wt_p2 p99;
+    /* seam tracking (wt_ctl_seam.c) */
+    wt_corr trk;
+    uint64_t seam_last_ns;         /* the last message from the seam sensor */
+    uint32_t seam_hist_every, seam_hist_count; /* the pose history's decimation */
+    float seam_s_m;                /* where the torch is along the seam (the search: < 0) */
+    float seek_len_m, seek_T_s, seek_t0_s; /* the seam search: back by len, then forward, T each */
+    uint8_t seek_leg;              /* 0 done, 1 back, 2 forward */
     wt_ctl_status st;
     wt_ctl_telemetry tm;
     uint32_t magic;

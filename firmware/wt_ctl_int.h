@@ -115,6 +115,22 @@ void wt_ctl_enc_check(wt_ctl *c, const hal_sensors *s, const float qm[]);
  * the limits: abort in TRACKING, escalate in the stops. */
 void wt_ctl_follow_check(wt_ctl *c, wt_ctl_sp_law law, const float e_joint[]);
 
+/* ---------------------------------------------------------------- seam tracking (wt_ctl_seam.c) */
+/* START: the correction path's state for the job (job.seamtrack). WT_E_ARG. */
+wt_status wt_ctl_seam_start(wt_ctl *c);
+/* The cycle's seam-sensor stage (after the sensors): the pose history,
+ * the sensor's features, its watchdog. Only while moving with a tracked job. */
+void wt_ctl_stage_seam(wt_ctl *c, const hal_t *hal);
+/* Correct a seam reference tg at the seam point pt (torch at ṡ = sd): the
+ * applied offset and its velocity; in the weld, a lost seam aborts.
+ * Returns 1 once the applied offset has reached the table's (or no
+ * tracking), 0 while the rate limit still moves it. */
+int wt_ctl_seam_correct(wt_ctl *c, const wt_seam_point_f32 *pt, float sd, wt_torch_target_f32 *tg);
+/* ARC_START: the seam search before the arc (back along the start tangent
+ * by the look-ahead, then forward: the sensor scans the start region).
+ * 1 while it runs (sp filled), 0 when done or not asked for. */
+int wt_ctl_seam_seek(wt_ctl *c, wt_ctl_sp *sp);
+
 /* ---------------------------------------------------------------- force mode (wt_ctl_force.c) */
 /* The edge's implicit curve at a world point (x, y): f, ∇f, and the Hessian
  * (xx, xy, yy), world axes. */

@@ -42,7 +42,9 @@ static wt_status seam_target(wt_ctl *c, float t_w, float s, float sd, float sdd,
         if (st != WT_OK) return st;
         w = &off;
     }
-    return wt_torch_target_at_f32(&pt, &c->job.torch, sd, sdd, w, tg);
+    st = wt_torch_target_at_f32(&pt, &c->job.torch, sd, sdd, w, tg);
+    if (st == WT_OK) (void)wt_ctl_seam_correct(c, &pt, sd, tg);
+    return st;
 }
 
 /* The travel state (s, ṡ, s̈) at weld time t_w becomes the controller's,
@@ -149,13 +151,16 @@ void wt_ctl_ph_approach(wt_ctl *c, wt_ctl_sp *sp)
  * then the dwell, then the weld. */
 void wt_ctl_ph_arc_start(wt_ctl *c, wt_ctl_sp *sp)
 {
-    wt_ctl_cart_ref_from(&c->start_tg, &sp->ref);
+    if (wt_ctl_seam_seek(c, sp)) return; /* seam tracking: the search first */
+    wt_torch_target_f32 tg = c->start_tg;
+    const int corrected = wt_ctl_seam_correct(c, &c->start_pt, 0.0f, &tg); /* the start pose found */
+    wt_ctl_cart_ref_from(&tg, &sp->ref);
     sp->law = WT_SP_CART;
     if (c->t_settled_s < 0.0f) {
         /* the errors are those of the previous cycle: it must have been
          * a Cartesian cycle of this phase (the first one ran the
          * approach's joint law, which reports no orientation error) */
-        const int ok = c->phase_cycles >= 2 && c->st.err_pos_m <= c->cfg.start_tol_m &&
+        const int ok = corrected && c->phase_cycles >= 2 && c->st.err_pos_m <= c->cfg.start_tol_m &&
                        (c->robot->task_dim != 6 || c->st.err_rot_rad <= c->cfg.start_tol_rad);
         if (ok) c->t_settled_s = c->t_s;
         else if (c->t_s - c->t_phase_s > c->cfg.settle_timeout_s)

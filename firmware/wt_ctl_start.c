@@ -74,6 +74,10 @@ static void start_job(wt_ctl *c, const wt_job *job)
         c->travel = tr;
     }
     c->job = *job;
+    if (wt_ctl_seam_start(c) != WT_OK) {
+        refuse(c, WT_R_BAD_JOB, 0.0f);
+        return;
+    }
     c->start_tg = tg; /* held during ARC_START, the line in to the edge in CONTACT */
     c->start_pt = pt;
     memcpy(c->q_ik, res.q, sizeof c->q_ik);

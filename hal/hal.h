@@ -21,6 +21,7 @@
 #ifndef WT_HAL_H
 #define WT_HAL_H
 
+#include <errno.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -77,6 +78,22 @@ typedef struct {
                                  the next poll_command call */
 } hal_command;
 
+/* One joint feature from a seam sensor (a laser line scanner that extracts
+ * the joint itself, as smart sensors do, or a back end that runs the
+ * extractor firmware/wt_feat.h on the sensor's profiles): the joint's root
+ * in the sensor frame's laser plane (x across the joint, z the depth along
+ * the viewing axis), firmware/wt_corr.h turns it into a correction. */
+typedef struct {
+    uint64_t acq_ns;                   /* exposure time, HAL control clock */
+    uint32_t seq;                      /* increments with every profile */
+    uint8_t found;                     /* 1: a joint (root, normal valid); 0: none (why) */
+    uint8_t why;                       /* wt_feat_why when not found */
+    float root_m[2];                   /* (x, z), sensor frame */
+    float normal[2];                   /* unit, into the joint's open side */
+    float quality;                     /* [0, 1] */
+    uint16_t points, columns;          /* valid points of the profile, its columns */
+} hal_seam_feature;
+
 struct wt_ctl_status;     /* firmware/wt_ctl.h */
 struct wt_ctl_telemetry;  /* firmware/wt_ctl.h */
 
@@ -108,12 +125,22 @@ typedef struct hal_ops {
      * heartbeat watchdog (in lockstep the control clock runs faster than
      * the supervisor's). NULL: the control clock is used. */
     int (*wall_ns)(void *ctx, uint64_t *t_ns);
+    /* Optional (may be NULL: no seam sensor): the oldest joint feature not
+     * yet handed out. 0 (out filled), -EAGAIN none new. Called every cycle
+     * while a job tracks the seam; hal_read_seam_feature() wraps it. */
+    int (*read_seam_feature)(void *ctx, hal_seam_feature *out);
 } hal_ops;
 
 typedef struct {
     const hal_ops *ops;
     void *ctx;
 } hal_t;
+
+/* The optional ops: -ENOTSUP where the back end has none. */
+static inline int hal_read_seam_feature(const hal_t *h, hal_seam_feature *out)
+{
+    return h->ops->read_seam_feature ? h->ops->read_seam_feature(h->ctx, out) : -ENOTSUP;
+}
 
 /* ---------------------------------------------------------------- jobs
  * How a network back end turns the job message a supervisor sent (the

@@ -22,7 +22,7 @@ static void help(FILE *f)
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
             "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL [--remote]]\n"
-            "                     [--json] [--quiet]\n"
+            "                     [--sensor \"laser key=value ...\"] [--workpiece \"key=value ...\"] [--json] [--quiet]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
@@ -66,7 +66,13 @@ static void help(FILE *f)
             "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
             "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
             "                     sensor frame stops), jump=J,COUNTS (joint J's count jumps by COUNTS),\n"
+            "                     sensor_dropout (the seam sensor falls silent),\n"
             "                     stop, quickstop (supervisor commands)\n"
+            "  --sensor SPEC      seam tracking with a laser line sensor on the torch (in process):\n"
+            "                     \"laser lookahead=M rate=HZ latency=S noise=M outliers=FRAC fov=M points=N\"\n"
+            "                     (docs/seam-tracking.md); the summary adds the error to the ACTUAL seam\n"
+            "  --workpiece SPEC   the actual part: \"offset=dx,dy,dz rot=rx,ry,rz bow=A bow_lat=A wave=A,LAMBDA\"\n"
+            "                     (m; rot in degrees), or the seam file's workpiece lines\n"
             "  --json             print the summary as one JSON object (on every outcome, refusals\n"
             "                     included; statistics that were not measured are null)\n"
             "  --quiet            no progress line\n\n"
@@ -137,7 +143,7 @@ static int cmd_run_args(int argc, char **argv)
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
                                                   "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
-                                                  "--can-inject", "--accel", "--jerk", "--overlap", NULL };
+                                                  "--can-inject", "--accel", "--jerk", "--overlap", "--sensor", "--workpiece", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -156,6 +162,8 @@ static int cmd_run_args(int argc, char **argv)
         else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
+        else if (!strcmp(a, "--sensor")) o.sensor_spec = v;
+        else if (!strcmp(a, "--workpiece")) o.workpiece_spec = v;
         else if (!strcmp(a, "--can-inject")) {
             if (o.n_can_inject == 6) return usage(NULL, &o, "--can-inject: at most 6");
             o.can_inject[o.n_can_inject++] = v;

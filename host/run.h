@@ -34,7 +34,7 @@ struct wt_transport; /* host/run/transport.h */
  * supervisor's commands (every transport); the others act in the simulator
  * (transports with an inject op: in process). */
 typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP,
-               WT_INJ_JUMP } wt_inject_kind;
+               WT_INJ_JUMP, WT_INJ_SENSOR_DROPOUT } wt_inject_kind;
 typedef struct {
     wt_inject_kind kind;
     double t_s;
@@ -71,6 +71,8 @@ typedef struct {
     const char *can_dir;     /* CAN: keep the run's files (record, truth, stats) in this directory */
     const char *can_inject[6]; /* CAN: the simulator's --inject specs (tests) */
     int n_can_inject;
+    const char *sensor_spec;    /* --sensor "laser …" (host/seamtrack.h), NULL: none */
+    const char *workpiece_spec; /* --workpiece "…": the actual part, NULL: the seam file's or nominal */
 } wt_run_opts;
 
 void wt_run_opts_default(wt_run_opts *o);
@@ -105,6 +107,9 @@ typedef struct {
     double deadline_misses;
     double force_err_rms_N, force_err_max_N;
     double weld_time_s, sim_time_s, wall_s, length_m;
+    /* seam tracking (host/seamtrack.h): against the ACTUAL seam; NaN unless a part or sensor was given */
+    double seam_err_rms_m, seam_err_max_m, seam_err_converge_s, correction_max_m;
+    double sensor_profiles, sensor_features, sensor_rejected, sensor_dropped;
     uint64_t cycles;         /* records (0 when nothing ran) */
     char faults[WT_RUN_MAX_FAULTS][128];
     int nfaults;

@@ -28,6 +28,9 @@ void wt_laser_cfg_default(wt_laser_cfg *c)
     c->range_m = 0.04;
     c->max_incidence_rad = 80 * DEG;
     c->seed = 1;
+    c->max_corr_m = 0.01;
+    c->lost_after_m = 0.01;
+    c->seek = 1;
 }
 
 static int sfail(char *err, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -42,13 +45,15 @@ static int sfail(char *err, size_t n, const char *fmt, ...)
     return -1;
 }
 
-enum { K_LOOK, K_STAND, K_RATE, K_LAT, K_NOISE, K_OUT, K_DROP, K_FOV, K_POINTS, K_RANGE, K_INC, K_SEED, K_N };
-static const char *const keys[K_N + 1] = { "lookahead", "standoff", "rate",  "latency",   "noise", "outliers", "dropout",
-                                           "fov",       "points",   "range", "incidence", "seed",  NULL };
+enum { K_LOOK, K_STAND, K_RATE, K_LAT, K_NOISE, K_OUT, K_DROP, K_FOV, K_POINTS, K_RANGE, K_INC, K_SEED, K_MAXC,
+       K_LOST, K_SEEK, K_N };
+static const char *const keys[K_N + 1] = { "lookahead", "standoff", "rate",     "latency",    "noise",
+                                           "outliers",  "dropout",  "fov",      "points",     "range",
+                                           "incidence", "seed",     "max_corr", "lost_after", "seek", NULL };
 static const struct { double lo, hi; const char *unit; } bounds[K_N] = {
     { 0.005, 0.1, "m" }, { 0.02, 0.3, "m" }, { 10, 1000, "Hz" }, { 0, 0.2, "s" }, { 0, 1e-3, "m" }, { 0, 0.5, "" },
     { 0, 0.9, "" },     { 0.002, 0.2, "m" }, { 16, WT_LASER_MAX_POINTS, "" }, { 0, 0.6, "m" }, { 0, 90, "degrees" },
-    { 0, 9007199254740992.0, "" },
+    { 0, 9007199254740992.0, "" }, { 1e-4, 0.05, "m" }, { 1e-3, 0.1, "m" }, { 0, 1, "" },
 };
 
 int wt_sensorspec_parse(const char *text, wt_laser_cfg *c, char *err, size_t errlen)
@@ -78,7 +83,7 @@ int wt_sensorspec_parse(const char *text, wt_laser_cfg *c, char *err, size_t err
         if (!((open_lo ? v > bounds[k].lo : v >= bounds[k].lo) && v <= bounds[k].hi))
             return sfail(err, errlen, "%s=%s: must be in %s%g, %g] %s", key, val, open_lo ? "(" : "[", bounds[k].lo,
                          bounds[k].hi, bounds[k].unit);
-        if ((k == K_POINTS || k == K_SEED) && v != floor(v))
+        if ((k == K_POINTS || k == K_SEED || k == K_SEEK) && v != floor(v))
             return sfail(err, errlen, "%s=%s: must be an integer", key, val);
         switch (k) {
         case K_LOOK: c->lookahead_m = v; c->lookahead_given = 1; break;
@@ -93,6 +98,9 @@ int wt_sensorspec_parse(const char *text, wt_laser_cfg *c, char *err, size_t err
         case K_RANGE: c->range_m = v; break;
         case K_INC: c->max_incidence_rad = v * DEG; break;
         case K_SEED: c->seed = (uint64_t)v; break;
+        case K_MAXC: c->max_corr_m = v; break;
+        case K_LOST: c->lost_after_m = v; break;
+        case K_SEEK: c->seek = (int)v; break;
         default: break;
         }
     }

@@ -21,6 +21,10 @@
  *     incidence=DEG 80        no point where the beam meets the surface more
  *                             obliquely than this from its normal, (0, 90]
  *     seed=N        1         the noise's random sequence
+ *   the controller's tracking settings (firmware/wt_corr.h), carried here:
+ *     max_corr=M    0.01      a larger correction: the seam is lost, [1e-4, 0.05]
+ *     lost_after=M  0.01      no valid joint feature over this much seam: lost, [1e-3, 0.1]
+ *     seek=0|1      1         search the seam's start region before the arc
  *
  * The mount (TCP <- sensor): the robot file's calibrated `sensor_mount` if
  * it has one, else sensor origin at (lookahead, 0, −standoff) in TCP

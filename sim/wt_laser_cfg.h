@@ -22,6 +22,11 @@ typedef struct {
     int lookahead_given;     /* lookahead= was in the spec */
     int has_mount;           /* mount[] set (wt_sensorspec_mount) */
     double mount[16];        /* TCP <- sensor, rigid */
+    /* the controller's tracking settings carried with the sensor's spec (firmware/wt_corr.h;
+       the scanner model ignores them) */
+    double max_corr_m;       /* max_corr=: the largest correction before the seam counts as lost */
+    double lost_after_m;     /* lost_after=: no valid feature over this much seam: lost */
+    int seek;                /* seek=0|1: search the seam's start before the arc */
 } wt_laser_cfg;
 
 #ifdef __cplusplus

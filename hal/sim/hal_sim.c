@@ -85,6 +85,49 @@ static int read_sensors(void *vctx, hal_sensors *out)
     return 0;
 }
 
+int hal_sim_attach_seam(hal_sim_ctx *ctx, hal_sim_seam *ss, wt_laser *laser, const wt_feat_cfg *cfg)
+{
+    if (!ctx || !ss || !laser || !cfg || wt_feat_cfg_check(cfg) != WT_OK) return -EINVAL;
+    ss->laser = laser;
+    ss->feat = *cfg;
+    ss->extract_errors = 0;
+    ctx->seam = ss;
+    return 0;
+}
+
+/* The oldest profile delivered by now, through the extractor. */
+static int read_seam_feature(void *vctx, hal_seam_feature *out)
+{
+    hal_sim_ctx *ctx = vctx;
+    hal_sim_seam *ss = ctx->seam;
+    if (!ss) return -ENOTSUP;
+    wt_sim_truth tr;
+    const int rc = wt_sim_truth_get(ctx->sim, &tr);
+    if (rc < 0) return rc;
+    if (wt_laser_take(ss->laser, tr.t_s, &ss->prof) != 1) return -EAGAIN;
+    const wt_laser_profile *p = &ss->prof;
+    wt_feat_result fr;
+    memset(out, 0, sizeof *out);
+    out->acq_ns = (uint64_t)llround(p->t_acq_s * 1e9);
+    out->seq = (uint32_t)p->seq;
+    out->points = (uint16_t)p->n;
+    out->columns = (uint16_t)p->columns;
+    if (wt_feat_extract(&ss->feat, p->x_m, p->z_m, (uint32_t)p->n, &ss->work, &fr) != WT_OK) {
+        ++ss->extract_errors;
+        out->found = 0;
+        out->why = WT_FEAT_TOO_FEW_POINTS;
+        return 0;
+    }
+    out->found = fr.found;
+    out->why = fr.why;
+    out->root_m[0] = fr.root_m[0];
+    out->root_m[1] = fr.root_m[1];
+    out->normal[0] = fr.normal[0];
+    out->normal[1] = fr.normal[1];
+    out->quality = fr.quality;
+    return 0;
+}
+
 static int write_outputs(void *vctx, const hal_outputs *o)
 {
     hal_sim_ctx *ctx = vctx;
@@ -138,4 +181,5 @@ const hal_ops hal_sim_ops = {
     .publish_status = publish_status,
     .publish_telemetry = publish_telemetry,
     .wait_period = wait_period,
+    .read_seam_feature = read_seam_feature,
 };

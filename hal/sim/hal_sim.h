@@ -29,6 +29,8 @@
 
 #include "hal.h"
 #include "sim.h"
+#include "wt_feat.h"
+#include "wt_laser.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -61,7 +63,21 @@ typedef struct {
     int fault_joint;
     uint32_t fault_cycles;           /* remaining cycles of the injected fault */
     uint64_t periods;                /* wait_period calls */
+    struct hal_sim_seam *seam;       /* the seam sensor, NULL: none (read_seam_feature -ENOTSUP) */
 } hal_sim_ctx;
+
+/* The seam sensor: the simulated laser scanner (sim/wt_laser.h, attached
+ * to the same sim) whose profiles the back end hands to the firmware's
+ * feature extractor (firmware/wt_feat.h) as a smart sensor does: the
+ * controller receives features (hal_seam_feature), the extractor's cost
+ * stays out of the control cycle. Caller-owned (≈ 25 KiB). */
+typedef struct hal_sim_seam {
+    wt_laser *laser;
+    wt_feat_cfg feat;
+    wt_feat_work work;
+    wt_laser_profile prof;
+    uint64_t extract_errors;         /* wt_feat_extract refused a profile (reported as not found) */
+} hal_sim_seam;
 
 extern const hal_ops hal_sim_ops;
 
@@ -69,6 +85,10 @@ extern const hal_ops hal_sim_ops;
 int hal_sim_init(hal_sim_ctx *ctx, wt_sim *sim);
 /* Queue a supervisor command. -ENOSPC when full. */
 int hal_sim_push(hal_sim_ctx *ctx, const hal_command *cmd);
+/* Give the back end a seam sensor (laser attached to ctx's sim, not owned;
+ * cfg: the joint to extract). -EINVAL. */
+int hal_sim_attach_seam(hal_sim_ctx *ctx, hal_sim_seam *ss, wt_laser *laser, const wt_feat_cfg *cfg);
+
 /* Inject a sensor fault for `cycles` reads. */
 void hal_sim_inject(hal_sim_ctx *ctx, hal_sim_fault f, int joint, uint32_t cycles);
 static inline hal_t hal_sim_hal(hal_sim_ctx *ctx)

@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "outputs.h"
 #include "run_report.h"
+#include "seamtrack.h"
 #include "sup.h"
 
 void wt_run_opts_default(wt_run_opts *o)
@@ -81,12 +82,14 @@ int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t
         o->kind = WT_INJ_JUMP;
         o->v[0] = jc[0] - 1;
         o->v[1] = jc[1];
+    } else if (!strcmp(kind, "sensor_dropout") && !val[0]) {
+        o->kind = WT_INJ_SENSOR_DROPOUT; /* the seam sensor falls silent (needs --sensor) */
     } else if (!strcmp(kind, "stop") && !val[0]) {
         o->kind = WT_INJ_STOP;
     } else if (!strcmp(kind, "quickstop") && !val[0]) {
         o->kind = WT_INJ_QUICK_STOP;
     } else {
-        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, jump=J,COUNTS, stop, quickstop)",
+        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, jump=J,COUNTS, sensor_dropout, stop, quickstop)",
                  s, kind);
         return -1;
     }
@@ -139,6 +142,22 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     }
     const wt_robot *r = &d->robot;
     int rc = -1;
+    wt_seamtrack_spec stk;
+    if (wt_seamtrack_setup(d, hj, o->sensor_spec, o->workpiece_spec, &stk, err, sizeof err)) {
+        rc = refuse(d, o, WT_EXIT_USAGE, err, hj);
+    } else if ((stk.has_part || stk.has_sensor) && !o->transport->seam_sensor) {
+        snprintf(msg, sizeof msg, "--sensor, --workpiece and a seam file's workpiece lines: only with --transport inproc "
+                                  "(the %s transport carries no seam sensor yet)", o->transport->name);
+        rc = refuse(d, o, WT_EXIT_USAGE, msg, hj);
+    }
+    for (int k = 0; rc < 0 && k < o->ninject; ++k)
+        if (o->inject[k].kind == WT_INJ_SENSOR_DROPOUT && !stk.has_sensor)
+            rc = refuse(d, o, WT_EXIT_USAGE, "--inject sensor_dropout@T needs --sensor", hj);
+    if (rc >= 0) {
+        wt_host_job_free(hj);
+        free(hj);
+        return rc;
+    }
     if (hj->job.force_mode && (r->n != 2 || r->j[0].type != WT_JOINT_PRISMATIC || r->j[1].type != WT_JOINT_PRISMATIC)) {
         snprintf(msg, sizeof msg, "--force: force mode needs a two-axis Cartesian robot (pp_gantry), not %s", d->name);
         rc = refuse(d, o, WT_EXIT_USAGE, msg, hj);

@@ -20,7 +20,9 @@ void wt_run_summary_init(wt_run_summary *s)
                              &s->speed_err_rel, &s->sat_time_s, &s->ik_iter_mean, &s->ik_iter_max,
                              &s->cycle_us_p50, &s->cycle_us_p99, &s->cycle_us_max, &s->deadline_misses,
                              &s->force_err_rms_N, &s->force_err_max_N, &s->weld_time_s, &s->sim_time_s,
-                             &s->wall_s, &s->length_m };
+                             &s->wall_s, &s->length_m, &s->seam_err_rms_m, &s->seam_err_max_m,
+                             &s->seam_err_converge_s, &s->correction_max_m, &s->sensor_profiles,
+                             &s->sensor_features, &s->sensor_rejected, &s->sensor_dropped };
     for (size_t i = 0; i < sizeof nan_fields / sizeof nan_fields[0]; ++i) *nan_fields[i] = NAN;
 }
 
@@ -230,6 +232,10 @@ static void json_summary(const wt_run_summary *s, const wt_robot_desc *d, const 
         { "ik_iter_mean", s->ik_iter_mean, 1 },   { "ik_iter_max", s->ik_iter_max, 1 },
         { "cycle_us_p50", s->cycle_us_p50, 1 },   { "cycle_us_p99", s->cycle_us_p99, 1 },
         { "cycle_us_max", s->cycle_us_max, 1 },   { "deadline_misses", s->deadline_misses, 1 },
+        { "seam_err_rms_m", s->seam_err_rms_m, 1 }, { "seam_err_max_m", s->seam_err_max_m, 1 },
+        { "seam_err_converge_s", s->seam_err_converge_s, 1 }, { "correction_max_m", s->correction_max_m, 1 },
+        { "sensor_profiles", s->sensor_profiles, 1 }, { "sensor_features", s->sensor_features, 1 },
+        { "sensor_rejected", s->sensor_rejected, 1 }, { "sensor_dropped", s->sensor_dropped, 1 },
     };
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; ++i) {
         if (!nums[i].when) continue;
@@ -262,7 +268,7 @@ void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_
         json_summary(s, d, o, f);
         return;
     }
-    char a[32], b[32], c[32];
+    char a[32], b[32], c[32], e4[32];
     const char *seam = o->job.seam_spec ? o->job.seam_spec : o->job.seam_file ? o->job.seam_file : "?";
     fprintf(f, "\nweldtrack run: %s on %s (%s, torch mass %s the model): %s%s%s\n", d ? d->name : "?", seam,
             transport_name(o), o->model_ee ? "in" : "NOT in", s->status ? s->status : "error",
@@ -280,6 +286,15 @@ void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_
     if (s->force_mode) {
         fprintf(f, "  %-34s %s N\n", "normal force error RMS", val(a, sizeof a, s->force_err_rms_N, 1, 12, 4));
         fprintf(f, "  %-34s %s N\n", "normal force error max", val(a, sizeof a, s->force_err_max_N, 1, 12, 4));
+    }
+    if (isfinite(s->seam_err_rms_m) || isfinite(s->sensor_profiles)) {
+        fprintf(f, "  %-34s %s mm\n", "error to the ACTUAL seam RMS", val(a, sizeof a, s->seam_err_rms_m, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s mm\n", "error to the ACTUAL seam max", val(a, sizeof a, s->seam_err_max_m, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s s\n", "... within 0.2 mm after", val(a, sizeof a, s->seam_err_converge_s, 1, 12, 3));
+        fprintf(f, "  %-34s %s mm\n", "seam correction max", val(a, sizeof a, s->correction_max_m, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s / %s / %s / %s\n", "sensor profiles/features/rej/drop",
+                val(a, sizeof a, s->sensor_profiles, 1, 6, 0), val(b, sizeof b, s->sensor_features, 1, 0, 0),
+                val(c, sizeof c, s->sensor_rejected, 1, 0, 0), val(e4, sizeof e4, s->sensor_dropped, 1, 0, 0));
     }
     fprintf(f, "  %-34s %s s\n", "voltage saturation time", val(a, sizeof a, s->sat_time_s, 1, 12, 3));
     fprintf(f, "  %-34s %s / %s\n", "IK iterations mean / max", val(a, sizeof a, s->ik_iter_mean, 1, 8, 2),

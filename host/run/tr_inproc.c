@@ -4,12 +4,15 @@
  * one control cycle: the plant advances one period with the last outputs,
  * the controller runs its cycle on the new sample, the cycle is recorded
  * with the simulator's true state of that sample. Deterministic. */
+#include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ctlcfg.h"
 #include "hal_sim.h"
 #include "job_sim.h"
+#include "seamtrack.h"
 #include "sim.h"
 #include "transport.h"
 #include "wt_reason.h"
@@ -22,6 +25,8 @@ typedef struct {
     hal_t hal;
     wt_ctl ctl;
     int stepped;           /* a cycle has run: the plant advances before the next */
+    wt_seamtrack_sim *stk; /* the actual part and the seam sensor (--workpiece, --sensor), or NULL */
+    hal_sim_seam seam;     /* the seam sensor's side of the HAL */
     uint32_t last_sent;    /* seq of the last command queued */
 } inproc_t;
 
@@ -53,6 +58,16 @@ static int ip_open(wt_sup *s, void **out)
     }
     hal_sim_init(&t->hs, t->sim);
     t->hal = hal_sim_hal(&t->hs);
+    wt_seamtrack_spec sp;
+    if (wt_seamtrack_setup(d, wt_sup_job(s), o->sensor_spec, o->workpiece_spec, &sp, err, sizeof err) ||
+        wt_seamtrack_sim_open(&sp, wt_sup_job(s), t->sim, &t->stk, err, sizeof err)) {
+        wt_sup_error(s, "seam tracking: %s", err);
+        return -1;
+    }
+    if (sp.has_sensor && hal_sim_attach_seam(&t->hs, &t->seam, wt_seamtrack_sim_laser(t->stk), &sp.feat) < 0) {
+        wt_sup_error(s, "seam tracking: the extractor refused its configuration");
+        return -1;
+    }
     const wt_ctlcfg_args a = { o->rate_hz, o->model_ee, 0, o->abort_err_m, o->start_tol_m, o->start_tol_rad, 0 };
     wt_ctl_cfg cfg;
     wt_ctlcfg_build(&a, &cfg);
@@ -84,6 +99,7 @@ static int ip_poll(void *vt, wt_sup_status *st)
     t->stepped = 1;
     wt_run_rec rec;
     wt_run_rec_make(t->r, wt_ctl_get_telemetry(&t->ctl), tr.q, tr.qd, ss.normal_force_N, &rec);
+    wt_seamtrack_sim_measure(t->stk, &rec);
     if (wt_sup_record(t->sup, &rec) < 0) return -1;
     const wt_ctl_status *cs = wt_ctl_get_status(&t->ctl);
     memset(st, 0, sizeof *st);
@@ -125,6 +141,9 @@ static int ip_inject(void *vt, const wt_inject *in)
         rc = wt_sim_set_encoder_dropout(t->sim, (1u << t->r->n) - 1u, 1);
     } else if (in->kind == WT_INJ_JUMP) {
         rc = wt_sim_set_encoder_jump(t->sim, (int)in->v[0], (int64_t)in->v[1]);
+    } else if (in->kind == WT_INJ_SENSOR_DROPOUT) {
+        if (wt_seamtrack_sim_laser(t->stk)) wt_laser_set_silent(wt_seamtrack_sim_laser(t->stk), 1);
+        else rc = -EINVAL;
     }
     if (rc < 0) {
         char msg[200];
@@ -137,7 +156,8 @@ static int ip_inject(void *vt, const wt_inject *in)
 
 static int ip_finish(void *vt)
 {
-    (void)vt; /* every cycle was recorded as it ran */
+    inproc_t *t = vt; /* every cycle was recorded as it ran */
+    wt_seamtrack_sim_summary(t->stk, wt_ctl_get_status(&t->ctl), wt_sup_summary(t->sup));
     return 0;
 }
 
@@ -145,6 +165,7 @@ static void ip_close(void *vt)
 {
     inproc_t *t = vt;
     if (!t) return;
+    wt_seamtrack_sim_close(t->stk); /* detaches the scanner from the sim first */
     if (t->sim) wt_sim_destroy(t->sim);
     free(t);
 }
@@ -152,6 +173,7 @@ static void ip_close(void *vt)
 const wt_transport wt_transport_inproc = {
     .name = "inproc",
     .summary = "controller and simulator in this process, lockstep (hal/sim)",
+    .seam_sensor = 1,
     .open = ip_open,
     .poll = ip_poll,
     .send = ip_send,

@@ -66,6 +66,7 @@ typedef struct wt_transport {
                                   its status; the supervisor does not check first */
     int log_live;              /* 1: the transport writes --log FILE itself, live */
     int out_lcmlog_live;       /* 1: ... and --out DIR/run.lcmlog */
+    int seam_sensor;           /* 1: it simulates the actual part and the seam sensor (--sensor, --workpiece) */
     int (*open)(wt_sup *s, void **tr);
     int (*poll)(void *tr, wt_sup_status *st);
     int (*send)(void *tr, wt_sup_cmd cmd, uint32_t seq);

@@ -10,7 +10,8 @@ void wt_reason_text(wt_ctl_reason reason, int joint, double value, char *buf, si
     if (reason == WT_R_NONE) return;
     if (joint >= 0)
         snprintf(buf, cap, "%s (joint %d, %.4g)", wt_ctl_reason_str(reason), joint + 1, value);
-    else if (reason == WT_R_TRACKING_ERROR || reason == WT_R_UNREACHABLE)
+    else if (reason == WT_R_TRACKING_ERROR || reason == WT_R_UNREACHABLE || reason == WT_R_SEAM_LOST ||
+             reason == WT_R_SEAM_SENSOR_TIMEOUT)
         snprintf(buf, cap, "%s (%.4g)", wt_ctl_reason_str(reason), value);
     else
         snprintf(buf, cap, "%s", wt_ctl_reason_str(reason));

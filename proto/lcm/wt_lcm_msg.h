@@ -122,7 +122,7 @@ enum {
     WT_LCM_PHASE_STOP = 6
 };
 /* ctrl_status.reason is a wt_ctl_reason (0 none .. 21, see ctrl_status_t.lcm). */
-#define WT_LCM_REASON_COUNT 22
+#define WT_LCM_REASON_COUNT 25
 
 /* weldtrack.joint_state_t — measured state, at the control rate. q, qd and
  * normal_force_N are the plant's true state (the supervisor's metrics); the
