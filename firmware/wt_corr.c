@@ -273,7 +273,13 @@ void wt_corr_offset(wt_corr *t, const wt_seam_point_f32 *pt, float sd, float dt,
     out->slope[0] = sl[0];
     out->slope[1] = sl[1];
     out->target_norm_m = sqrtf(e[0] * e[0] + e[1] * e[1]);
-    /* rate limit */
+    /* magnitude limit (the controller stops the weld beyond it), then the rate limit */
+    if (out->target_norm_m > t->cfg.max_corr_m) {
+        const float a = t->cfg.max_corr_m / out->target_norm_m;
+        e[0] *= a;
+        e[1] *= a;
+        sl[0] = sl[1] = 0.0f;
+    }
     const float dy = e[0] - t->e_app[0], dz = e[1] - t->e_app[1];
     const float step = sqrtf(dy * dy + dz * dz), lim = t->cfg.max_rate_m_s * dt;
     float vy = sl[0] * sd, vz = sl[1] * sd;

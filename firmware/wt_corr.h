@@ -29,7 +29,8 @@
  *     of the bins within ±window_m/2 of s (exact on ramps: a rotated part
  *     is tracked without lag), or the nearest data ahead within 2·lookahead
  *     (the start without a seam search), or, with no data at all, the
- *     last value held. Then rate-limited (|Δ| <= max_rate_m_s·dt) into the
+ *     last value held. Then clamped to max_corr_m and rate-limited
+ *     (|Δ| <= max_rate_m_s·dt) into the
  *     applied offset δ = e_y·us(s) + e_z·ns(s), with its velocity
  *     (dδ/ds·ṡ from the fit's slope, or the rate-limited step) for the
  *     setpoint's feed-forward.
@@ -145,11 +146,11 @@ wt_corr_verdict wt_corr_feature(wt_corr *t, const wt_corr_feat *f, float *s_f);
 wt_status wt_corr_seam_at(const wt_corr *t, float s_m, wt_seam_point_f32 *pt);
 
 typedef struct {
-    float target_m[2];      /* the table's (e_y, e_z) at s (before the rate limit) */
+    float target_m[2];      /* the table's (e_y, e_z) at s, clamped to max_corr_m (before the rate limit) */
     float slope[2];         /* its d/ds */
     float off_m[3];         /* the applied offset, world */
     float v_m_s[3];         /* its velocity, world */
-    float target_norm_m;    /* |target| */
+    float target_norm_m;    /* |the table's value| before the clamp (> max_corr_m: the seam is lost) */
     uint8_t have_data;      /* the target came from the table (else held) */
 } wt_corr_out;
 

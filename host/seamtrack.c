@@ -76,6 +76,8 @@ struct wt_seamtrack_sim {
     wt_laser *laser;
     wt_sim *sim;
     double s_hint;
+    double v_set;          /* the travel speed: the start ramp ends when the setpoint reaches it */
+    int past_ramp;
     /* the weld's errors to the actual seam */
     double sum2, max, t0, t_last_out, t_last;
     size_t n;
@@ -102,6 +104,7 @@ int wt_seamtrack_sim_open(const wt_seamtrack_spec *sp, const wt_host_job *hj, wt
         st->sim = sim;
     }
     st->s_hint = NAN;
+    st->v_set = hj->job.travel.v_m_s;
     st->t0 = -1;
     st->t_last_out = -1;
     *out = st;
@@ -125,10 +128,13 @@ void wt_seamtrack_sim_measure(wt_seamtrack_sim *st, const wt_run_rec *rec)
     st->s_hint = q.s_m;
     const double err = sqrt(e[1] * e[1] + e[2] * e[2]);
     if (st->t0 < 0) st->t0 = tm->t_s;
-    st->sum2 += err * err;
-    if (err > st->max) st->max = err;
     if (err > WT_SEAMTRACK_CONVERGED_M) st->t_last_out = tm->t_s;
     st->t_last = tm->t_s;
+    /* RMS and max after the start ramp, as pos_err_* (run.h) */
+    if (tm->speed_set_m_s >= 0.999 * st->v_set) st->past_ramp = 1;
+    if (!st->past_ramp) return;
+    st->sum2 += err * err;
+    if (err > st->max) st->max = err;
     ++st->n;
     st->measured = 1;
 }

@@ -11,12 +11,13 @@
  * spec's joint= keys. Without either the part is the nominal one.
  *
  * Measured (wt_seamtrack_sim_measure, every cycle of the weld phase, the
- * arc on — "after the start" — against the simulator's true TCP):
+ * arc on, against the simulator's true TCP):
  *   seam_err = |TCP − the actual seam's nearest point| (its us and ns
  *   components: the along-seam component is 0 at the nearest point);
- *   RMS and max over the weld; seam_err_converge_s = the time from the
- *   weld's start after which it stays within WT_SEAMTRACK_CONVERGED_M
- *   (null if the weld ends outside it).
+ *   RMS and max "after the start": from the end of the start ramp on, as
+ *   pos_err_* (run.h); seam_err_converge_s = the time from the weld's first
+ *   cycle after which it stays within WT_SEAMTRACK_CONVERGED_M (null if the
+ *   weld ends outside it; the start's own settling counts here).
  * The sensor's counts are the controller's (wt_ctl_status.seam_*).
  *
  * Host only. Errors: -1 with one line naming the option and the key.

@@ -111,7 +111,7 @@ static void test_status_codes(void **state)
                 if (r != WT_R_NONE) {
                     if (st.reason_joint >= 0)
                         snprintf(want, sizeof want, "%s (joint 2, 0.125)", wt_ctl_reason_str((wt_ctl_reason)r));
-                    else if (r == WT_R_TRACKING_ERROR || r == WT_R_UNREACHABLE)
+                    else if (r == WT_R_TRACKING_ERROR || r == WT_R_UNREACHABLE || r == WT_R_SEAM_LOST || r == WT_R_SEAM_SENSOR_TIMEOUT)
                         snprintf(want, sizeof want, "%s (0.125)", wt_ctl_reason_str((wt_ctl_reason)r));
                     else
                         snprintf(want, sizeof want, "%s", wt_ctl_reason_str((wt_ctl_reason)r));
