@@ -98,6 +98,26 @@ static const field_t force_rows[] = {
 static const field_t qstart_rows[] = {
     { T_U8, "has_q_start", J(has_q_start), 0, 1, 0 }, QROW(0), QROW(1), QROW(2), QROW(3), QROW(4), QROW(5),
 };
+/* seam tracking (firmware/wt_corr.h): the calibrated mount (rows 0..2 of
+ * the 4x4) and the settings; wide sanity bounds, wt_corr_cfg_check judges */
+#define MROW(k) { T_F32, "mount", J(seamtrack.mount[k]), -10.0, 10.0, (k) % 5 == 0 ? 1.0 : 0.0 }
+static const field_t seamtrack_rows[] = {
+    { T_U8, "enabled", J(seamtrack.enabled), 0, 1, 0 },
+    { T_U8, "seek", J(seamtrack.seek), 0, 1, 1 },
+    MROW(0), MROW(1), MROW(2), MROW(3), MROW(4), MROW(5), MROW(6), MROW(7), MROW(8), MROW(9), MROW(10), MROW(11),
+    { T_F32, "lookahead_m", J(seamtrack.lookahead_m), 1e-4, 0.2, 0.03 },
+    { T_F32, "latency_s", J(seamtrack.latency_s), 0.0, 0.2, 0.01 },
+    { T_F32, "rate_hz", J(seamtrack.rate_hz), 1.0, 2000.0, 200.0 },
+    { T_F32, "bin_m", J(seamtrack.bin_m), 1e-4, 1e-2, 1e-3 },
+    { T_F32, "window_m", J(seamtrack.window_m), 1e-4, 0.05, 6e-3 },
+    { T_F32, "max_corr_m", J(seamtrack.max_corr_m), 1e-6, 0.05, 0.01 },
+    { T_F32, "max_dev_m", J(seamtrack.max_dev_m), 1e-6, 0.1, 0.015 },
+    { T_F32, "max_rate_m_s", J(seamtrack.max_rate_m_s), 1e-6, 1.0, 0.02 },
+    { T_F32, "lost_after_m", J(seamtrack.lost_after_m), 1e-4, 1.0, 0.01 },
+    { T_F32, "watchdog_s", J(seamtrack.watchdog_s), 1e-3, 10.0, 0.035 },
+    { T_F32, "min_quality", J(seamtrack.min_quality), 0.0, 0.999, 0.2 },
+    { T_F32, "seek_speed_m_s", J(seamtrack.seek_speed_m_s), 1e-4, 1.0, 0.02 },
+};
 #define PROW(k) { T_F64, "place", offsetof(wt_jobmsg, place[k]), -1e4, 1e4, (k) % 5 == 0 ? 1.0 : 0.0 }
 static const field_t place_rows[] = { PROW(0), PROW(1), PROW(2), PROW(3), PROW(4),  PROW(5),
                                       PROW(6), PROW(7), PROW(8), PROW(9), PROW(10), PROW(11) };
@@ -287,10 +307,21 @@ void wt_jobmsg_points_span(const wt_jobmsg *m, uint32_t i, wt_spline_span_f32 *o
     get_f32s(m->points.wire + (size_t)WT_JOBMSG_SPAN_BYTES * i, (float *)(void *)out, WT_JOBMSG_SPAN_BYTES / 4);
 }
 
+/* SEAMTRACK: the rows, and the mount's last row (not sent) */
+static int seamtrack_dec(const section_t *s, const uint8_t *p, size_t n, wt_jobmsg *m, wt_jobmsg_err *e)
+{
+    const int rc = rows_dec(s, p, n, m, e);
+    float *M = m->job.seamtrack.mount;
+    M[12] = M[13] = M[14] = 0.0f;
+    M[15] = 1.0f;
+    return rc;
+}
+
 static int place_present(const wt_jobmsg *m) { return m->has_place != 0; }
 static int points_present(const wt_jobmsg *m) { return m->has_points != 0; }
 static int force_present(const wt_jobmsg *m) { return m->job.force_mode != 0; }
 static int qstart_present(const wt_jobmsg *m) { return m->job.has_q_start != 0; }
+static int seamtrack_present(const wt_jobmsg *m) { return m->job.seamtrack.enabled != 0; }
 
 #define ROWS(t) t, (uint8_t)(sizeof t / sizeof t[0])
 static const section_t sections[] = {
@@ -302,13 +333,15 @@ static const section_t sections[] = {
     { WT_JOBSEC_FORCE, "FORCE", ROWS(force_rows), force_present, NULL, rows_dec },
     { WT_JOBSEC_Q_START, "Q_START", ROWS(qstart_rows), qstart_present, NULL, rows_dec },
     { WT_JOBSEC_POINTS, "POINTS", NULL, 0, points_present, points_enc, points_dec },
+    { WT_JOBSEC_SEAMTRACK, "SEAMTRACK", ROWS(seamtrack_rows), seamtrack_present, NULL, seamtrack_dec },
 };
 #define NSEC (sizeof sections / sizeof sections[0])
 /* sent as REQUIRED: every section but the start solution (a controller
  * without it solves cold at START) */
 static uint8_t sec_flags(const section_t *s) { return (uint8_t)(s->id == WT_JOBSEC_Q_START ? 0u : WT_JOBSEC_REQUIRED); }
 /* absent on decode: PLACE (the receiver places the seam), FORCE (no force
- * mode), Q_START (no start solution), POINTS (the seam text says it all) */
+ * mode), Q_START (no start solution), POINTS (the seam text says it all),
+ * SEAMTRACK (no seam tracking) */
 static int sec_optional(const section_t *s) { return s->present != NULL; }
 
 const char *wt_jobsec_name(int id)

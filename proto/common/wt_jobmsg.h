@@ -46,6 +46,11 @@
  *                   ang[6][2], s0_m, len_m (the span's own layout, in order);
  *                   every number finite (the seam's init checks the rest:
  *                   contiguity, lengths). Needs PLACE.
+ *   9   SEAMTRACK   u8 enabled, seek; f32 mount[12] (TCP <- sensor, rows     when seam tracking
+ *                   0..2); f32 lookahead_m, latency_s, rate_hz, bin_m,
+ *                   window_m, max_corr_m, max_dev_m, max_rate_m_s,
+ *                   lost_after_m, watchdog_s, min_quality, seek_speed_m_s
+ *                   (firmware/wt_corr.h's wt_corr_cfg)
  * A section with fields (3..7) is decoded by its row table in wt_jobmsg.c:
  * one row per field {type, offset in wt_job, min, max}; the decoder checks
  * every value (finite, within [min, max]) and refuses the job naming the
@@ -99,7 +104,8 @@ typedef enum {
     WT_JOBSEC_WEAVE = 5,
     WT_JOBSEC_FORCE = 6,
     WT_JOBSEC_Q_START = 7,
-    WT_JOBSEC_POINTS = 8
+    WT_JOBSEC_POINTS = 8,
+    WT_JOBSEC_SEAMTRACK = 9
 } wt_jobsec;
 
 #define WT_JOBSEC_REQUIRED 0x01u

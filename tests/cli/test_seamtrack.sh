@@ -9,7 +9,8 @@
 #  - the same with a V-groove joint; with 30 ms latency and 5 % outliers;
 #  - a correction beyond its limit stops the weld ("seam lost", aborted);
 #  - a silent sensor trips its watchdog (fault);
-#  - the ur5 saddle at 45° on a displaced, distorted part: RMS <= 0.15 mm, max <= 0.4 mm;
+#  - the ur5 saddle at 45° and a helix on displaced, distorted parts: RMS <= 0.15 mm,
+#    max <= 0.4 mm (the saddle also blind, for the number beside it);
 #  - usage: bad keys, a transport without a seam sensor, sensor_dropout without a sensor.
 set -u
 . "$(dirname "$0")/lib.sh"
@@ -99,6 +100,16 @@ SADDLE="saddle R=0.1 r=0.05 angle=45 origin=0.45,0.1,0.1 rot=0,0,180 bisect=1"
 run_json saddle 0 --robot ur5 --seam "$SADDLE" --speed 0.02 --workpiece "offset=0.001,0.001,0 rot=0.5,0,0 bow=0.001" --sensor "laser lookahead=0.02"
 say saddle
 json_check saddle "d['status'] == 'completed' and d['seam_err_rms_m'] <= 1.5e-4 and d['seam_err_max_m'] <= 4e-4" "saddle 45: RMS <= 0.15 mm, max <= 0.4 mm"
+
+run_json saddle_blind 0 --robot ur5 --seam "$SADDLE" --speed 0.02 --workpiece "offset=0.001,0.001,0 rot=0.5,0,0 bow=0.001"
+say saddle_blind
+json_check saddle_blind "d['status'] == 'completed' and d['seam_err_rms_m'] > 0.5e-3" "the same saddle blind: the fit-up error (the number beside the tracked one)"
+
+# ---- a helix around a pipe, distorted (the ur5: a torch-fixed sensor needs the torch to turn with the
+#      joint around the pipe, which the 3-axis rtt cannot: its tool turns about the world z only)
+run_json helix 0 --robot ur5 --seam "helix R=0.05 b=0.01 turns=1" --torch "work=45" --speed 0.02 --workpiece "offset=0.001,0.001,0 bow=0.001 wave=0.0005,0.1" --sensor "laser"
+say helix
+json_check helix "d['status'] == 'completed' and d['seam_err_rms_m'] <= 1.5e-4 and d['seam_err_max_m'] <= 4e-4" "helix: RMS <= 0.15 mm, max <= 0.4 mm"
 
 # ---- usage
 run_json badsensor 2 --robot ur5 --seam "$LINE" --sensor "laser rat=200"

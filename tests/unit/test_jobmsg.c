@@ -64,6 +64,19 @@ static void sample(wt_jobmsg *m)
     j->clearance_m = 0.031f;
     j->has_q_start = 1;
     for (int k = 0; k < WT_MAX_JOINTS; ++k) j->q_start[k] = 0.1f * (float)k - 0.2f;
+    /* seam tracking: every setting away from its default */
+    wt_corr_cfg_default(&j->seamtrack, 0.025f, 0.03f, 250.0f);
+    const float M[16] = { 0, -1, 0, 0.025f, 1, 0, 0, 0.001f, 0, 0, 1, -0.09f, 0, 0, 0, 1 };
+    memcpy(j->seamtrack.mount, M, sizeof M);
+    j->seamtrack.seek = 0;
+    j->seamtrack.bin_m = 5e-4f;
+    j->seamtrack.window_m = 8e-3f;
+    j->seamtrack.max_corr_m = 4e-3f;
+    j->seamtrack.max_dev_m = 7e-3f;
+    j->seamtrack.max_rate_m_s = 0.03f;
+    j->seamtrack.lost_after_m = 0.015f;
+    j->seamtrack.min_quality = 0.3f;
+    j->seamtrack.seek_speed_m_s = 0.015f;
 }
 
 static int encode(const wt_jobmsg *m, uint8_t *buf)
@@ -123,6 +136,8 @@ static void test_round_trip(void **state)
     assert_true(a.standoff_m == b.standoff_m && a.clearance_m == b.clearance_m);
     assert_int_equal(b.has_q_start, 1);
     assert_memory_equal(a.q_start, b.q_start, sizeof a.q_start);
+    assert_memory_equal(&a.seamtrack, &b.seamtrack, sizeof a.seamtrack); /* SEAMTRACK, the mount's last row too */
+    assert_int_equal(wt_corr_cfg_check(&b.seamtrack), WT_OK);
 }
 
 static void test_optional_sections_absent(void **state)
@@ -133,8 +148,10 @@ static void test_optional_sections_absent(void **state)
     m.job.force_mode = 0;
     m.job.has_q_start = 0;
     m.has_place = 0;
+    m.job.seamtrack.enabled = 0;
     uint8_t buf[WT_JOBMSG_MAX];
     const int n = encode(&m, buf);
+    assert_int_equal(find(buf, n, WT_JOBSEC_SEAMTRACK), -1);
     assert_int_equal(find(buf, n, WT_JOBSEC_PLACE), -1);
     assert_int_equal(find(buf, n, WT_JOBSEC_FORCE), -1);
     assert_int_equal(find(buf, n, WT_JOBSEC_Q_START), -1);
@@ -144,6 +161,7 @@ static void test_optional_sections_absent(void **state)
     assert_int_equal(d.has_place, 0);
     assert_true(d.place[0] == 1.0 && d.place[5] == 1.0 && d.place[10] == 1.0 && d.place[3] == 0.0);
     assert_true(d.job.contact.N_pr_N == 40.0f && d.job.standoff_m == 0.005f); /* the rows' defaults */
+    assert_int_equal(d.job.seamtrack.enabled, 0);
 }
 
 static void test_every_bit_flip_refused(void **state)
@@ -215,6 +233,16 @@ static void test_ranges(void **state)
     fix_crc(c, n);
     assert_int_equal(wt_jobmsg_decode(c, (size_t)n, &d, &e), -ERANGE);
     assert_string_equal(e.field, "work_rad");
+    /* the seam sensor's look-ahead (after enabled, seek and the mount's 12) */
+    const int st = find(buf, n, WT_JOBSEC_SEAMTRACK);
+    assert_true(st > 0);
+    memcpy(c, buf, (size_t)n);
+    const float far = 0.5f;
+    memcpy(c + st + 4 + 2 + 12 * 4, &far, 4);
+    fix_crc(c, n);
+    assert_int_equal(wt_jobmsg_decode(c, (size_t)n, &d, &e), -ERANGE);
+    assert_string_equal(e.section, "SEAMTRACK");
+    assert_string_equal(e.field, "lookahead_m");
 }
 
 /* Append a section (id, flags, payload) before the CRC. */
