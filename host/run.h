@@ -87,6 +87,8 @@ typedef struct {
     double err_pos_m, err_rot_rad;
     uint8_t weld;            /* in the weld phase, after the start ramp */
     uint8_t cruise;          /* at cruise speed */
+    uint8_t has_seam_act;    /* seam_act is set (an actual part, in the weld: host/seamtrack.h) */
+    double seam_act[3];      /* the ACTUAL seam's point nearest the true TCP, world */
 } wt_run_rec;
 
 typedef struct {

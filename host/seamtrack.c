@@ -113,7 +113,7 @@ int wt_seamtrack_sim_open(const wt_seamtrack_spec *sp, const wt_host_job *hj, wt
 
 struct wt_laser *wt_seamtrack_sim_laser(wt_seamtrack_sim *st) { return st ? st->laser : NULL; }
 
-void wt_seamtrack_sim_measure(wt_seamtrack_sim *st, const wt_run_rec *rec)
+void wt_seamtrack_sim_measure(wt_seamtrack_sim *st, wt_run_rec *rec)
 {
     if (!st) return;
     const wt_ctl_telemetry *tm = &rec->tm;
@@ -126,6 +126,8 @@ void wt_seamtrack_sim_measure(wt_seamtrack_sim *st, const wt_run_rec *rec)
         return; /* too far from the seam for a foot point: not a number to average */
     }
     st->s_hint = q.s_m;
+    memcpy(rec->seam_act, q.p_m, sizeof rec->seam_act);
+    rec->has_seam_act = 1;
     const double err = sqrt(e[1] * e[1] + e[2] * e[2]);
     if (st->t0 < 0) st->t0 = tm->t_s;
     if (err > WT_SEAMTRACK_CONVERGED_M) st->t_last_out = tm->t_s;

@@ -64,8 +64,9 @@ int wt_seamtrack_sim_open(const wt_seamtrack_spec *sp, const wt_host_job *hj, wt
                           char *err, size_t errlen);
 /* The scanner (NULL without a sensor). */
 struct wt_laser *wt_seamtrack_sim_laser(wt_seamtrack_sim *st);
-/* One recorded cycle (its telemetry says whether it welds). */
-void wt_seamtrack_sim_measure(wt_seamtrack_sim *st, const wt_run_rec *rec);
+/* One recorded cycle (its telemetry says whether it welds): measured, and
+ * in the weld rec->seam_act (the actual seam's nearest point) set. */
+void wt_seamtrack_sim_measure(wt_seamtrack_sim *st, wt_run_rec *rec);
 /* Into the summary: the seam_err_* statistics, and from the controller's
  * last status the correction and the sensor's counts. */
 void wt_seamtrack_sim_summary(const wt_seamtrack_sim *st, const wt_ctl_status *cs, wt_run_summary *sum);

@@ -226,8 +226,15 @@ def main(argv):
         fig = plt.figure(figsize=(7.5, 7))
         ax = fig.add_subplot(111, projection="3d")
         draw_workpiece(ax, meta, seam_wp, np)
+        has_act = "xa" in rows[0]
+        if has_act and seam_world:  # seam tracking: the program's seam apart from the reference
+            sw = np.array(seam_world)
+            ax.plot(sw[:, 0], sw[:, 1], sw[:, 2], color="tab:blue", ls=":", lw=1, label="programmed seam")
         ax.plot(np.where(arc, xd, np.nan), np.where(arc, yd, np.nan), np.where(arc, zd, np.nan), "k--", lw=1,
-                label="seam (arc on)")
+                label="reference, corrected (arc on)" if has_act else "seam (arc on)")
+        if has_act:
+            xa, ya, za = col("xa"), col("ya"), col("za")
+            ax.plot(xa, ya, za, color="tab:green", lw=1.2, label="actual seam (the part)")
         wx = weld | arc
         ax.plot(np.where(wx, x, np.nan), np.where(wx, y, np.nan), np.where(wx, z, np.nan), color="0.5", lw=0.6)
         ax.plot(np.where(arc, x, np.nan), np.where(arc, y, np.nan), np.where(arc, z, np.nan), "r-", lw=1.5,
@@ -245,6 +252,9 @@ def main(argv):
                 ax.plot([p[0], p[0] - Lt * zt[0]], [p[1], p[1] - Lt * zt[1]], [p[2], p[2] - Lt * zt[2]], "b-", lw=0.8)
             ax.plot([], [], "b-", lw=0.8, label="torch axis (every 10 mm)")
         pts = list(zip(xd[wx], yd[wx], zd[wx])) + list(zip(x[wx], y[wx], z[wx])) + seam_world
+        if has_act:
+            fa = np.isfinite(xa)
+            pts += list(zip(xa[fa], ya[fa], za[fa]))
         if pts:
             set_equal(ax, pts)
         ax.set_xlabel("x [m]"); ax.set_ylabel("y [m]"); ax.set_zlabel("z [m]")

@@ -78,7 +78,9 @@ static int write_csv(const wt_run_log *L, const wt_robot *r, const char *path)
     for (int j = 0; j < n; ++j) fprintf(f, ",q%d", j);
     for (int j = 0; j < n; ++j) fprintf(f, ",qd%d", j);
     for (int j = 0; j < n; ++j) fprintf(f, ",u%d", j);
-    fprintf(f, ",sat\n");
+    int act = 0; /* the actual seam's columns, when a part was simulated (host/seamtrack.h) */
+    for (size_t i = 0; i < L->n && !act; ++i) act = L->v[i].has_seam_act;
+    fprintf(f, act ? ",sat,xa,ya,za\n" : ",sat\n");
     double supply = 0;
     for (int j = 0; j < n; ++j)
         if (r->j[j].motor.supply_V > supply) supply = r->j[j].motor.supply_V;
@@ -96,7 +98,12 @@ static int write_csv(const wt_run_log *L, const wt_robot *r, const char *path)
         for (int j = 0; j < n; ++j) fprintf(f, ",%.7g", (double)t->q[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.6g", (double)t->qd[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.4f", (double)t->u_V[j]);
-        fprintf(f, ",%u\n", t->sat_now);
+        fprintf(f, ",%u", t->sat_now);
+        if (act && rec->has_seam_act)
+            fprintf(f, ",%.7f,%.7f,%.7f", rec->seam_act[0], rec->seam_act[1], rec->seam_act[2]);
+        else if (act)
+            fprintf(f, ",nan,nan,nan");
+        fputc('\n', f);
     }
     if (fclose(f) != 0) return -EIO;
     return 0;

@@ -7,7 +7,9 @@
 #    the error equals the fit-up error (checked against an independent
 #    computation of the actual seam below); with it RMS <= 0.1 mm, max <= 0.3 mm;
 #  - the same with a V-groove joint; with 30 ms latency and 5 % outliers;
-#  - a correction beyond its limit stops the weld ("seam lost", aborted);
+#  - a correction beyond its limit stops the weld ("seam lost", aborted); no joint
+#    in view at the start refuses the weld ("seam not found"); --out's run.csv
+#    has the actual seam;
 #  - a silent sensor trips its watchdog (fault);
 #  - the ur5 saddle at 45° and a helix on displaced, distorted parts: RMS <= 0.15 mm,
 #    max <= 0.4 mm (the saddle also blind, for the number beside it);
@@ -85,10 +87,25 @@ say latency
 json_check latency "d['status'] == 'completed' and d['seam_err_rms_m'] <= 1e-4 and d['seam_err_max_m'] <= 3e-4" "30 ms, 5 % outliers: RMS <= 0.1 mm, max <= 0.3 mm"
 
 # ---- a correction beyond its limit: the seam is lost, the weld stops with its reason
-run_json lost 1 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "$PART" --sensor "laser max_corr=0.003"
+run_json lost 1 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "$PART" --sensor "laser max_corr=0.003" --out "$tmp/lost_out"
 say lost
 json_check lost "d['status'] == 'aborted' and 'seam lost' in d['reason']" "aborted: seam lost"
 json_check lost "d['correction_max_m'] <= 0.003 + 1e-6 and d['seam_err_max_m'] < 1.5e-3" "never corrected beyond the limit; tracked until then"
+# --out: run.csv carries the actual seam (xa, ya, za) beside the reference and the true TCP
+checks=$((checks+1))
+if ! python3 - "$tmp/lost_out/run.csv" <<'EOF'
+import csv, math, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["phase"] == "weld" and r["xa"] != "nan"]
+assert len(rows) > 1000, len(rows)
+d = max(math.dist([float(r[k]) for k in "xyz"], [float(r[k]) for k in ("xa", "ya", "za")]) for r in rows)
+off = max(abs(float(r["ya"]) - 0.102) for r in rows[-10:])  # the part is 2 mm + 1 deg off the program at y = 0.1
+assert d < 3e-4 and off > 1e-4, (d, off)
+EOF
+then echo "FAIL: lost: run.csv lacks the actual seam, or the torch was not on it"; fails=$((fails+1)); fi
+
+# ---- no joint in view at the start (the part 4 mm off, a 4 mm wide laser line): the weld is refused
+run_json notfound 1 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "offset=0,0.004,0" --sensor "laser fov=0.004"
+json_check notfound "d['status'] == 'aborted' and 'seam not found' in d['reason'] and d['weld_time_s'] == 0" "seam not found: no weld"
 
 # ---- the sensor falls silent: its watchdog
 run_json silent 1 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "$PART" --sensor "laser" --inject sensor_dropout@14 --duration 20
