@@ -10,6 +10,7 @@
 #include "lcmtypes/weldtrack_ctrl_status_t.h"
 #include "lcmtypes/weldtrack_heartbeat_t.h"
 #include "lcmtypes/weldtrack_laser_profile_t.h"
+#include "lcmtypes/weldtrack_seam_feature_t.h"
 #include "lcmtypes/weldtrack_joint_state_t.h"
 #include "lcmtypes/weldtrack_motor_cmd_t.h"
 #include "lcmtypes/weldtrack_setpoint_t.h"
@@ -39,22 +40,23 @@ static const int layout_setpoint[] = {8 * 4 + 1 + 1 + 1 + 8 + 8 * 3 * 10 + 8 + 8
 static const int layout_heartbeat[] = {8 + 8, -WT_LCM_SENDER_MAX, 4 + 4, 0};
 #define LAY_ARRAYS_F64 (-0x10000)
 static const int layout_laser_profile[] = {3 * 8 + 3 * 4, LAY_ARRAYS_F64, 0};
+static const int layout_seam_feature[] = {3 * 8 + 2 + 5 * 8 + 2 * 4, 0};
 
 static const int *const layouts[WT_LCM_KIND_COUNT] = {
     layout_joint_state, layout_motor_cmd, layout_ctrl_cmd,
-    layout_ctrl_status, layout_setpoint, layout_heartbeat, layout_laser_profile,
+    layout_ctrl_status, layout_setpoint, layout_heartbeat, layout_laser_profile, layout_seam_feature,
 };
 
 static const char *const channels[WT_LCM_KIND_COUNT] = {
     WT_LCM_CH_JOINT_STATE, WT_LCM_CH_MOTOR_CMD, WT_LCM_CH_CTRL_CMD,
-    WT_LCM_CH_CTRL_STATUS, WT_LCM_CH_SETPOINT, WT_LCM_CH_HEARTBEAT, WT_LCM_CH_LASER_PROFILE,
+    WT_LCM_CH_CTRL_STATUS, WT_LCM_CH_SETPOINT, WT_LCM_CH_HEARTBEAT, WT_LCM_CH_LASER_PROFILE, WT_LCM_CH_SEAM_FEATURE,
 };
 static const char *const names[WT_LCM_KIND_COUNT] = {
-    "joint_state", "motor_cmd", "ctrl_cmd", "ctrl_status", "setpoint", "heartbeat", "laser_profile",
+    "joint_state", "motor_cmd", "ctrl_cmd", "ctrl_status", "setpoint", "heartbeat", "laser_profile", "seam_feature",
 };
 static const size_t sizes[WT_LCM_KIND_COUNT] = {
     sizeof(wt_lcm_joint_state), sizeof(wt_lcm_motor_cmd), sizeof(wt_lcm_ctrl_cmd),
-    sizeof(wt_lcm_ctrl_status), sizeof(wt_lcm_setpoint), sizeof(wt_lcm_heartbeat), sizeof(wt_lcm_laser_profile),
+    sizeof(wt_lcm_ctrl_status), sizeof(wt_lcm_setpoint), sizeof(wt_lcm_heartbeat), sizeof(wt_lcm_laser_profile), sizeof(wt_lcm_seam_feature),
 };
 
 static int kind_ok(wt_lcm_kind k) { return (int)k >= 0 && k < WT_LCM_KIND_COUNT; }
@@ -81,6 +83,7 @@ int64_t wt_lcm_fingerprint(wt_lcm_kind kind)
     case WT_LCM_SETPOINT: return __weldtrack_setpoint_t_get_hash();
     case WT_LCM_HEARTBEAT: return __weldtrack_heartbeat_t_get_hash();
     case WT_LCM_LASER_PROFILE: return __weldtrack_laser_profile_t_get_hash();
+    case WT_LCM_SEAM_FEATURE: return __weldtrack_seam_feature_t_get_hash();
     default: return 0;
     }
 }
@@ -99,6 +102,7 @@ HDR_OK(wt_lcm_ctrl_status);
 HDR_OK(wt_lcm_setpoint);
 HDR_OK(wt_lcm_heartbeat);
 HDR_OK(wt_lcm_laser_profile);
+HDR_OK(wt_lcm_seam_feature);
 
 int64_t wt_lcm_msg_seq(wt_lcm_kind kind, const void *msg)
 {
@@ -186,6 +190,13 @@ int wt_lcm_validate(wt_lcm_kind kind, const void *msg)
             (int64_t)m->n_points + m->dropped != (int64_t)m->columns)
             return -EINVAL;
         return finite_n(m->x_m, m->n_points) && finite_n(m->z_m, m->n_points) ? 0 : -EINVAL;
+    }
+    case WT_LCM_SEAM_FEATURE: {
+        const wt_lcm_seam_feature *m = msg;
+        if (!(m->found == 0 || m->found == 1) || m->why < 0 || m->points < 0 || m->columns < 0) return -EINVAL;
+        const double v[] = {m->root_m[0], m->root_m[1], m->normal[0], m->normal[1], m->quality};
+        if (!finite_n(v, 5) || !(m->quality >= 0.0 && m->quality <= 1.0)) return -EINVAL;
+        return 0;
     }
     default: return -EINVAL;
     }
@@ -351,6 +362,22 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.x_m = (double *)(uintptr_t)m->x_m; /* read only, like the strings above */
         w.z_m = (double *)(uintptr_t)m->z_m;
         return enc_result(weldtrack_laser_profile_t_encode(buf, 0, maxlen, &w));
+    }
+    case WT_LCM_SEAM_FEATURE: {
+        const wt_lcm_seam_feature *m = msg;
+        weldtrack_seam_feature_t w;
+        memset(&w, 0, sizeof w);
+        w.utime = m->utime;
+        w.seq = m->seq;
+        w.acq_utime = m->acq_utime;
+        w.found = m->found;
+        w.why = m->why;
+        memcpy(w.root_m, m->root_m, sizeof w.root_m);
+        memcpy(w.normal, m->normal, sizeof w.normal);
+        w.quality = m->quality;
+        w.points = m->points;
+        w.columns = m->columns;
+        return enc_result(weldtrack_seam_feature_t_encode(buf, 0, maxlen, &w));
     }
     default: return -EINVAL;
     }
@@ -599,6 +626,25 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
         }
         free(w.x_m);
         free(w.z_m);
+        break;
+    }
+    case WT_LCM_SEAM_FEATURE: {
+        weldtrack_seam_feature_t w;
+        memset(&w, 0, sizeof w);
+        r = weldtrack_seam_feature_t_decode(buf, 0, n, &w);
+        if (r >= 0) {
+            wt_lcm_seam_feature *m = &out.seam_feature;
+            m->utime = w.utime;
+            m->seq = w.seq;
+            m->acq_utime = w.acq_utime;
+            m->found = w.found;
+            m->why = w.why;
+            memcpy(m->root_m, w.root_m, sizeof m->root_m);
+            memcpy(m->normal, w.normal, sizeof m->normal);
+            m->quality = w.quality;
+            m->points = w.points;
+            m->columns = w.columns;
+        }
         break;
     }
     default: return -EINVAL;

@@ -73,6 +73,7 @@ extern "C" {
 #define WT_LCM_CH_SETPOINT    "WELDTRACK_SETPOINT"
 #define WT_LCM_CH_HEARTBEAT   "WELDTRACK_HEARTBEAT"
 #define WT_LCM_CH_LASER_PROFILE "WELDTRACK_LASER_PROFILE"
+#define WT_LCM_CH_SEAM_FEATURE "WELDTRACK_SEAM_FEATURE"
 
 /* One kind per message type; each type travels on exactly one channel. */
 typedef enum {
@@ -83,6 +84,7 @@ typedef enum {
     WT_LCM_SETPOINT,        /* weldtrack.setpoint_t    on WELDTRACK_SETPOINT */
     WT_LCM_HEARTBEAT,       /* weldtrack.heartbeat_t   on WELDTRACK_HEARTBEAT */
     WT_LCM_LASER_PROFILE,   /* weldtrack.laser_profile_t on WELDTRACK_LASER_PROFILE */
+    WT_LCM_SEAM_FEATURE,    /* weldtrack.seam_feature_t on WELDTRACK_SEAM_FEATURE */
     WT_LCM_KIND_COUNT
 } wt_lcm_kind;
 
@@ -237,6 +239,20 @@ typedef struct {
     double z_m[WT_LCM_PROFILE_MAX];           /* depth along the viewing axis, m */
 } wt_lcm_laser_profile;
 
+/* weldtrack.seam_feature_t — one joint feature (hal.h's hal_seam_feature),
+ * once per profile at its delivery. Valid: found 0 or 1, why 0..127,
+ * points and columns >= 0, every double finite, quality in [0, 1]. */
+typedef struct {
+    int64_t utime;                            /* delivery, µs */
+    int64_t seq;
+    int64_t acq_utime;                        /* exposure, µs */
+    int8_t found, why;
+    double root_m[2];                         /* (x, z), sensor frame, m */
+    double normal[2];
+    double quality;
+    int32_t points, columns;
+} wt_lcm_seam_feature;
+
 /* Storage for a message of any kind. */
 typedef union {
     wt_lcm_joint_state joint_state;
@@ -246,6 +262,7 @@ typedef union {
     wt_lcm_setpoint setpoint;
     wt_lcm_heartbeat heartbeat;
     wt_lcm_laser_profile laser_profile;
+    wt_lcm_seam_feature seam_feature;
 } wt_lcm_any;
 
 /* Channel of a kind ("WELDTRACK_…"), NULL for an invalid kind. O(1). */

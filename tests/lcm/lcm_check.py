@@ -36,6 +36,7 @@ CHANNEL_TYPE = {
     "WELDTRACK_SETPOINT": weldtrack.setpoint_t,
     "WELDTRACK_HEARTBEAT": weldtrack.heartbeat_t,
     "WELDTRACK_LASER_PROFILE": weldtrack.laser_profile_t,
+    "WELDTRACK_SEAM_FEATURE": weldtrack.seam_feature_t,
 }
 
 

@@ -157,6 +157,13 @@ static void json_msg(FILE *f, wt_lcm_kind k, const void *msg)
         KDV("x_m", m->x_m, m->n_points); KDV("z_m", m->z_m, m->n_points);
         break;
     }
+    case WT_LCM_SEAM_FEATURE: {
+        const wt_lcm_seam_feature *m = msg;
+        KI("utime", m->utime); KI("seq", m->seq); KI("acq_utime", m->acq_utime); KI("found", m->found);
+        KI("why", m->why); KDV("root_m", m->root_m, 2); KDV("normal", m->normal, 2); KD("quality", m->quality);
+        KI("points", m->points); KI("columns", m->columns);
+        break;
+    }
     default: break;
     }
     /* drop the trailing comma: rewrite as a dummy-free close */

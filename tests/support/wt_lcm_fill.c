@@ -157,6 +157,22 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         rnd_dv(g, m->z_m, WT_LCM_PROFILE_MAX, m->n_points);
         break;
     }
+    case WT_LCM_SEAM_FEATURE: {
+        wt_lcm_seam_feature *m = msg;
+        m->utime = rnd_i64(g);
+        m->seq = 1 + rnd_i64(g) % 1000000;
+        m->acq_utime = rnd_i64(g);
+        m->found = (int8_t)rnd_b(g);
+        m->why = (int8_t)(wt_rng_u64(g) % 9);
+        m->root_m[0] = rnd_d(g);
+        m->root_m[1] = rnd_d(g);
+        m->normal[0] = rnd_d(g);
+        m->normal[1] = rnd_d(g);
+        m->quality = (double)(wt_rng_u64(g) % 1001) / 1000.0;
+        m->points = (int32_t)(wt_rng_u64(g) % 2049);
+        m->columns = m->points + (int32_t)(wt_rng_u64(g) % 100);
+        break;
+    }
     default: break;
     }
 }

@@ -55,6 +55,7 @@ static size_t expected_size(wt_lcm_kind k, const void *msg)
         const wt_lcm_laser_profile *m = msg;
         return 8 + 3 * 8 + 3 * 4 + 2 * 8 * (size_t)m->n_points;
     }
+    case WT_LCM_SEAM_FEATURE: return 8 + 3 * 8 + 2 * 1 + 5 * 8 + 2 * 4; /* times | found why | root normal quality | counts */
     default: return 0;
     }
 }
@@ -111,6 +112,7 @@ static void test_tables(void **state)
     assert_string_equal(wt_lcm_channel(WT_LCM_SETPOINT), "WELDTRACK_SETPOINT");
     assert_string_equal(wt_lcm_channel(WT_LCM_HEARTBEAT), "WELDTRACK_HEARTBEAT");
     assert_string_equal(wt_lcm_channel(WT_LCM_LASER_PROFILE), "WELDTRACK_LASER_PROFILE");
+    assert_string_equal(wt_lcm_channel(WT_LCM_SEAM_FEATURE), "WELDTRACK_SEAM_FEATURE");
 }
 
 /* The laser profile's variable arrays: the count is checked before lcm-gen's
