@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "job.h"
 #include "job_sim.h"
+#include "seamtrack.h"
 #include "sim.h"
 #include "sim_can.h"
 #include "sim_lcm.h"
@@ -28,6 +29,7 @@ typedef struct {
     int csv, no_gravity, per_link, torch_body;
     /* --io lcm (sim_lcm.h) */
     const char *lcm_url, *workpiece;
+    const char *track_seam, *track_sensor, *track_part; /* lcm: the seam sensor (host/seamtrack.h) */
     int realtime, verbose;
     double idle_s;
     /* --io can (sim_can.h); --lockstep/--realtime shared */
@@ -97,6 +99,9 @@ static void help(FILE *f)
                "  --lockstep       lcm, can: advance one period per motor command, answer each (default)\n"
                "  --realtime       lcm, can: run on the wall clock, send the joint state every period\n"
                "  --workpiece SPEC lcm, can: the force-mode edge, a 'curve ...' seam spec placed like the job's\n"
+               "  --track-seam SPEC --track-sensor \"laser ...\" [--track-part SPEC]\n"
+               "                   lcm: a seam sensor on the torch looking at the actual part of the job's seam\n"
+               "                   (placed like the job's); its joint features go out on WELDTRACK_SEAM_FEATURE\n"
                "  --idle-timeout S lcm, lockstep: exit after S s without a command (default 30)\n"
                "  --verbose        lcm: message counters on stderr at exit\n"
                "  --can-if IF      can: the interface (vcan0 classic for <= 3 joints, an FD one for more)\n"
@@ -271,8 +276,32 @@ static int run_lcm(sim_ctx *c)
     /* the arm waits on its brakes for the controller's first command
      * (unless --brakes says otherwise), as a powered-down arm does */
     if (!c->o->brakes && wt_sim_set_brakes(c->s, (1u << c->d->robot.n) - 1u)) return WT_EXIT_FAIL;
-    const wt_sim_lcm_opts lo = { c->o->lcm_url, c->o->realtime, c->o->idle_s, c->o->verbose };
-    return wt_sim_lcm_run(c->s, c->d, &lo);
+    wt_sim_lcm_opts lo = { c->o->lcm_url, c->o->realtime, c->o->idle_s, c->o->verbose, NULL, NULL };
+    if (!c->o->track_sensor) return wt_sim_lcm_run(c->s, c->d, &lo);
+    /* the seam sensor: the job's seam (placed as the run places it), the actual part, the scanner */
+    wt_host_job *hj = calloc(1, sizeof *hj);
+    if (!hj) return WT_EXIT_FAIL;
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = c->o->track_seam;
+    a.speed_m_s = 0.01;
+    char err[1024];
+    wt_seamtrack_spec sp;
+    wt_seamtrack_sim *st = NULL;
+    int ex = WT_EXIT_USAGE;
+    if (wt_host_job_prepare(hj, c->d, &a, err, sizeof err) ||
+        wt_seamtrack_setup(c->d, hj, c->o->track_sensor, c->o->track_part, &sp, err, sizeof err) ||
+        wt_seamtrack_sim_open(&sp, hj, c->s, &st, err, sizeof err)) {
+        cli_err("sim", "--track-sensor: %s", err);
+    } else {
+        lo.laser = wt_seamtrack_sim_laser(st);
+        lo.feat = &sp.feat;
+        ex = wt_sim_lcm_run(c->s, c->d, &lo);
+    }
+    wt_seamtrack_sim_close(st);
+    wt_host_job_free(hj);
+    free(hj);
+    return ex;
 }
 
 static int run_can(sim_ctx *c)
@@ -361,7 +390,8 @@ int cmd_sim(int argc, char **argv)
                            !strcmp(a, "--q0") || !strcmp(a, "--io") || !strcmp(a, "--brakes") ||
                            !strcmp(a, "--lcm-url") || !strcmp(a, "--workpiece") || !strcmp(a, "--idle-timeout") ||
                            !strcmp(a, "--can-if") || !strcmp(a, "--truth-out") || !strcmp(a, "--stats") ||
-                           !strcmp(a, "--inject");
+                           !strcmp(a, "--inject") || !strcmp(a, "--track-seam") || !strcmp(a, "--track-sensor") ||
+                           !strcmp(a, "--track-part");
         if (!valued) { cli_err("sim", "unknown argument '%s' (see --help)", a); return WT_EXIT_USAGE; }
         if (want_value(a, i, argc)) return WT_EXIT_USAGE;
         const char *v = argv[++i];
@@ -371,6 +401,9 @@ int cmd_sim(int argc, char **argv)
         else if (!strcmp(a, "--io")) o.io = v;
         else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--workpiece")) o.workpiece = v;
+        else if (!strcmp(a, "--track-seam")) o.track_seam = v;
+        else if (!strcmp(a, "--track-sensor")) o.track_sensor = v;
+        else if (!strcmp(a, "--track-part")) o.track_part = v;
         else if (!strcmp(a, "--brakes")) o.brakes = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--truth-out")) o.truth_out = v;
@@ -481,6 +514,10 @@ int cmd_sim(int argc, char **argv)
     }
     wt_host_job *wp = NULL;
     int ex = o.workpiece ? workpiece(c.s, &d, o.workpiece, &wp) : WT_EXIT_OK;
+    if ((o.track_seam || o.track_sensor || o.track_part) && (strcmp(mode->name, "lcm") || !o.track_seam || !o.track_sensor)) {
+        cli_err("sim", "--track-seam SPEC and --track-sensor SPEC (and --track-part): together, with --io lcm");
+        ex = WT_EXIT_USAGE;
+    }
     if (ex == WT_EXIT_OK) ex = mode->run(&c);
     wt_sim_destroy(c.s);
     if (wp) { /* after the sim: its curve callback read it */

@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "stopsig.h"
 #include "wt_clock.h"
+#include "wt_laser.h"
 #include "wt_lcm_link.h"
 
 /* The joint state after the last period: sensors + truth. */
@@ -60,7 +61,45 @@ typedef struct {
     wt_lcm_link *l;
     uint64_t steps, rt_overruns;
     const char *why;            /* why the loop ended: "signal", "idle", "failure" */
+    struct {                    /* the seam sensor's scratch (o->laser) */
+        wt_laser_profile prof;
+        wt_feat_work work;
+    } *seam;
+    uint64_t features;
 } simlcm;
+
+/* The seam sensor's features delivered by now, on the plant's clock (the
+ * joint states' utime). 0, or -1 (said). */
+static int publish_features(simlcm *c)
+{
+    if (!c->seam) return 0;
+    wt_sim_truth tr;
+    if (wt_sim_truth_get(c->s, &tr) < 0) return 0;
+    wt_feat_result fr;
+    while (wt_laser_take_feature(c->o->laser, tr.t_s, c->o->feat, &c->seam->work, &c->seam->prof, &fr) == 1) {
+        wt_lcm_seam_feature f;
+        memset(&f, 0, sizeof f);
+        f.utime = llround(tr.t_s * 1e6);
+        f.acq_utime = llround(c->seam->prof.t_acq_s * 1e6);
+        f.found = (int8_t)fr.found;
+        f.why = (int8_t)fr.why;
+        if (fr.found) {
+            f.root_m[0] = fr.root_m[0];
+            f.root_m[1] = fr.root_m[1];
+            f.normal[0] = fr.normal[0];
+            f.normal[1] = fr.normal[1];
+            f.quality = fr.quality < 0 ? 0 : fr.quality > 1 ? 1 : fr.quality;
+        }
+        f.points = c->seam->prof.n;
+        f.columns = c->seam->prof.columns;
+        if (wt_lcm_publish(c->l, WT_LCM_SEAM_FEATURE, &f, NULL) < 0) {
+            cli_err("sim", "--io lcm: publishing a seam feature failed");
+            return -1;
+        }
+        ++c->features;
+    }
+    return 0;
+}
 
 /* Advance one period and fill the joint state it ends with. 0, or -1 (said). */
 static int step(simlcm *c, wt_lcm_joint_state *js)
@@ -73,7 +112,7 @@ static int step(simlcm *c, wt_lcm_joint_state *js)
         return -1;
     }
     ++c->steps;
-    return 0;
+    return publish_features(c);
 }
 
 /* Lockstep: one period per motor command, answered at once. */
@@ -135,11 +174,16 @@ static int run_realtime(simlcm *c)
 int wt_sim_lcm_run(wt_sim *s, const wt_robot_desc *d, const wt_sim_lcm_opts *o)
 {
     int ex;
-    simlcm c = { s, d->robot.n, o, NULL, 0, 0, "signal" };
+    simlcm c = { s, d->robot.n, o, NULL, 0, 0, "signal", NULL, 0 };
+    if (o->laser && o->feat && !(c.seam = malloc(sizeof *c.seam))) {
+        cli_err("sim", "--io lcm: out of memory");
+        return WT_EXIT_FAIL;
+    }
     const int rc = wt_lcm_link_open(&c.l, o->url, WT_LCM_BIT(WT_LCM_MOTOR_CMD));
     if (rc < 0) {
         cli_err("sim", "--io lcm: cannot open LCM on %s: %s%s", o->url ? o->url : "the default URL", strerror(-rc),
                 rc == -ECONNREFUSED ? " (a bad URL, or no multicast route: see scripts/netns-run.sh)" : "");
+        free(c.seam);
         return WT_EXIT_FAIL;
     }
     wt_stopsig_install(NULL);
@@ -156,6 +200,8 @@ int wt_sim_lcm_run(wt_sim *s, const wt_robot_desc *d, const wt_sim_lcm_opts *o)
                 (unsigned long long)rs.lost, (unsigned long long)rs.out_of_order, (unsigned long long)rs.invalid,
                 (unsigned long long)ss.clipped_inputs, (unsigned long long)c.rt_overruns, ex ? "failure" : c.why);
     }
+    if (o->verbose && c.seam) fprintf(stderr, "weldtrack sim: lcm: %llu seam features published\n", (unsigned long long)c.features);
     wt_lcm_link_close(c.l);
+    free(c.seam);
     return ex;
 }

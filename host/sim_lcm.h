@@ -23,6 +23,7 @@
 
 #include "robotfile.h"
 #include "sim.h"
+#include "wt_feat.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -33,6 +34,10 @@ typedef struct {
     int realtime;           /* 0 lockstep, 1 real time */
     double idle_s;          /* lockstep: exit after this long without a command, > 0 */
     int verbose;            /* counters on stderr at exit */
+    struct wt_laser *laser; /* a seam sensor attached to the sim (sim/wt_laser.h), NULL: none; its
+                               features (through feat) go out on WELDTRACK_SEAM_FEATURE each period,
+                               before the period's joint state */
+    const wt_feat_cfg *feat;
 } wt_sim_lcm_opts;
 
 /* Run the sim s (built from d) until a signal, the idle timeout or a

@@ -261,3 +261,15 @@ int wt_laser_detach(wt_laser *L, wt_sim *s)
     if (!L || !s) return -EINVAL;
     return wt_sim_remove_period_hook(s, hook, L);
 }
+
+int wt_laser_take_feature(wt_laser *L, double t_s, const wt_feat_cfg *cfg, wt_feat_work *work, wt_laser_profile *prof,
+                          wt_feat_result *fr)
+{
+    if (wt_laser_take(L, t_s, prof) != 1) return 0;
+    if (wt_feat_extract(cfg, prof->x_m, prof->z_m, (uint32_t)prof->n, work, fr) != WT_OK) {
+        memset(fr, 0, sizeof *fr);
+        fr->found = 0;
+        fr->why = WT_FEAT_TOO_FEW_POINTS;
+    }
+    return 1;
+}

@@ -51,6 +51,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "wt_feat.h"
 #include "wt_laser_cfg.h"
 #include "sim.h"
 #include "wt_workpiece.h"
@@ -104,6 +105,13 @@ int wt_laser_update(wt_laser *L, double t_s, const double world_tcp[16]);
 
 /* The oldest profile available at time t: 1 (copied to out), 0 none. */
 int wt_laser_take(wt_laser *L, double t_s, wt_laser_profile *out);
+
+/* A smart sensor's output: the oldest profile available at t through the
+ * firmware's extractor (firmware/wt_feat.h; prof and work are the caller's
+ * scratch). 1 (fr filled: found, or not with its why; an extraction the
+ * extractor refuses is "too few points"), 0 none. */
+int wt_laser_take_feature(wt_laser *L, double t_s, const wt_feat_cfg *cfg, wt_feat_work *work, wt_laser_profile *prof,
+                          wt_feat_result *fr);
 
 /* Silence the sensor (1) or let it talk again (0): --inject sensor_dropout@T. */
 void wt_laser_set_silent(wt_laser *L, int silent);

@@ -21,6 +21,8 @@ struct hal_lcm {
     uint64_t period_ns;
     /* clocks */
     uint64_t t_ns;                   /* lockstep controller clock */
+    int64_t plant_offset_ns;         /* controller clock − the plant's (its joint states' utime), at the last sample */
+    uint8_t have_offset;
     int64_t t0_mono_us;              /* real time: open time */
     int64_t next_deadline_us;        /* real time: next period boundary (monotonic) */
     int answered;                    /* lockstep: the plant has answered at least once */
@@ -238,7 +240,36 @@ static int op_read_sensors(void *vctx, hal_sensors *out)
     }
     for (int k = 0; k < 3; ++k) out->force_N[k] = (float)js->tool_force_N[k];
     h->js_seq_read = js->seq;
+    h->plant_offset_ns = (int64_t)now - js->utime * 1000;
+    h->have_offset = 1;
     ++h->stats.samples;
+    return 0;
+}
+
+/* The newest joint feature (WELDTRACK_SEAM_FEATURE: a smart sensor, or the
+ * simulator's scanner), its exposure time mapped from the plant's clock to
+ * the controller's by the offset seen at the last joint state. The mailbox
+ * keeps the newest only: two features between two cycles lose the older
+ * (counted lost by the link's seq); at 50–500 Hz against a 1 kHz cycle
+ * there is one at most. */
+static int op_read_seam_feature(void *vctx, hal_seam_feature *out)
+{
+    hal_lcm *h = vctx;
+    wt_lcm_seam_feature f;
+    if (!h->have_offset || wt_lcm_take(h->link, WT_LCM_SEAM_FEATURE, &f, NULL) != 1) return -EAGAIN;
+    memset(out, 0, sizeof *out);
+    const int64_t acq = f.acq_utime * 1000 + h->plant_offset_ns;
+    out->acq_ns = acq > 0 ? (uint64_t)acq : 0u;
+    out->seq = (uint32_t)f.seq;
+    out->found = (uint8_t)f.found;
+    out->why = (uint8_t)f.why;
+    out->root_m[0] = (float)f.root_m[0];
+    out->root_m[1] = (float)f.root_m[1];
+    out->normal[0] = (float)f.normal[0];
+    out->normal[1] = (float)f.normal[1];
+    out->quality = (float)f.quality;
+    out->points = (uint16_t)(f.points > 65535 ? 65535 : f.points);
+    out->columns = (uint16_t)(f.columns > 65535 ? 65535 : f.columns);
     return 0;
 }
 
@@ -387,6 +418,7 @@ static const hal_ops hal_lcm_ops = {
     .publish_telemetry = op_publish_telemetry,
     .wait_period = op_wait_period,
     .wall_ns = op_wall_ns,
+    .read_seam_feature = op_read_seam_feature,
 };
 
 /* ------------------------------------------------------------------ lifetime */
@@ -408,7 +440,8 @@ int hal_lcm_open(hal_lcm **out, const hal_lcm_cfg *cfg, char *err, size_t errlen
     h->period_ns = (uint64_t)llround(cfg->period_s * 1e9);
     h->t0_mono_us = wt_mono_us();
     for (unsigned i = 0; i < HAL_LCM_CMD_QUEUE; ++i) h->q_slot[i] = -1;
-    const unsigned mask = WT_LCM_BIT(WT_LCM_JOINT_STATE) | WT_LCM_BIT(WT_LCM_CTRL_CMD) | WT_LCM_BIT(WT_LCM_HEARTBEAT);
+    const unsigned mask = WT_LCM_BIT(WT_LCM_JOINT_STATE) | WT_LCM_BIT(WT_LCM_CTRL_CMD) | WT_LCM_BIT(WT_LCM_HEARTBEAT) |
+                          WT_LCM_BIT(WT_LCM_SEAM_FEATURE);
     const int rc = wt_lcm_link_open(&h->link, cfg->url, mask);
     if (rc < 0) {
         snprintf(err, errlen, "cannot open LCM on %s: %s%s", cfg->url ? cfg->url : "the default URL", strerror(-rc),

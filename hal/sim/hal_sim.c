@@ -90,7 +90,6 @@ int hal_sim_attach_seam(hal_sim_ctx *ctx, hal_sim_seam *ss, wt_laser *laser, con
     if (!ctx || !ss || !laser || !cfg || wt_feat_cfg_check(cfg) != WT_OK) return -EINVAL;
     ss->laser = laser;
     ss->feat = *cfg;
-    ss->extract_errors = 0;
     ctx->seam = ss;
     return 0;
 }
@@ -104,20 +103,14 @@ static int read_seam_feature(void *vctx, hal_seam_feature *out)
     wt_sim_truth tr;
     const int rc = wt_sim_truth_get(ctx->sim, &tr);
     if (rc < 0) return rc;
-    if (wt_laser_take(ss->laser, tr.t_s, &ss->prof) != 1) return -EAGAIN;
-    const wt_laser_profile *p = &ss->prof;
     wt_feat_result fr;
+    if (wt_laser_take_feature(ss->laser, tr.t_s, &ss->feat, &ss->work, &ss->prof, &fr) != 1) return -EAGAIN;
+    const wt_laser_profile *p = &ss->prof;
     memset(out, 0, sizeof *out);
     out->acq_ns = (uint64_t)llround(p->t_acq_s * 1e9);
     out->seq = (uint32_t)p->seq;
     out->points = (uint16_t)p->n;
     out->columns = (uint16_t)p->columns;
-    if (wt_feat_extract(&ss->feat, p->x_m, p->z_m, (uint32_t)p->n, &ss->work, &fr) != WT_OK) {
-        ++ss->extract_errors;
-        out->found = 0;
-        out->why = WT_FEAT_TOO_FEW_POINTS;
-        return 0;
-    }
     out->found = fr.found;
     out->why = fr.why;
     out->root_m[0] = fr.root_m[0];

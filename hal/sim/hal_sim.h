@@ -76,7 +76,6 @@ typedef struct hal_sim_seam {
     wt_feat_cfg feat;
     wt_feat_work work;
     wt_laser_profile prof;
-    uint64_t extract_errors;         /* wt_feat_extract refused a profile (reported as not found) */
 } hal_sim_seam;
 
 extern const hal_ops hal_sim_ops;

@@ -146,8 +146,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     if (wt_seamtrack_setup(d, hj, o->sensor_spec, o->workpiece_spec, &stk, err, sizeof err)) {
         rc = refuse(d, o, WT_EXIT_USAGE, err, hj);
     } else if ((stk.has_part || stk.has_sensor) && !o->transport->seam_sensor) {
-        snprintf(msg, sizeof msg, "--sensor, --workpiece and a seam file's workpiece lines: only with --transport inproc "
-                                  "(the %s transport carries no seam sensor yet)", o->transport->name);
+        snprintf(msg, sizeof msg, "--sensor, --workpiece and a seam file's workpiece lines: not over --transport %s "
+                                  "(no seam sensor on it yet; inproc and lcm have one)", o->transport->name);
         rc = refuse(d, o, WT_EXIT_USAGE, msg, hj);
     }
     for (int k = 0; rc < 0 && k < o->ninject; ++k)

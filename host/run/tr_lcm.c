@@ -22,6 +22,7 @@
 
 #include "child.h"
 #include "netns.h"
+#include "seamtrack.h"
 #include "transport.h"
 #include "wt_clock.h"
 #include "wt_lcm_conv.h"
@@ -71,6 +72,7 @@ typedef struct {
     int have_last;
     int oom;
     double wall0;                            /* open, wall s */
+    wt_seamtrack_sim *stk;                   /* the actual part, to measure against (the sensor is the sim's) */
 } lcm_t;
 
 /* what the supervisor receives (and records, and logs) */
@@ -202,6 +204,16 @@ static void child_argv(lcm_t *t, const wt_run_opts *o, const char **sim_argv, co
         sim_argv[k++] = "--workpiece";
         sim_argv[k++] = wt_sup_job(t->sup)->spec_text;
     }
+    if (o->sensor_spec) { /* the seam sensor lives with the plant (host/seamtrack.h) */
+        sim_argv[k++] = "--track-seam";
+        sim_argv[k++] = wt_sup_job(t->sup)->spec_text;
+        sim_argv[k++] = "--track-sensor";
+        sim_argv[k++] = o->sensor_spec;
+        if (o->workpiece_spec) {
+            sim_argv[k++] = "--track-part";
+            sim_argv[k++] = o->workpiece_spec;
+        }
+    }
     sim_argv[k] = NULL;
     k = 0;
     const char *cv[] = { "weldtrack", "ctrl", "--hal", "lcm", robot_flag, o->robot_arg, "--lockstep", "--lcm-url", t->url,
@@ -224,6 +236,15 @@ static int lcm_open(wt_sup *s, void **out)
     t->wall0 = wt_mono_s();
     const wt_run_opts *o = wt_sup_opts(s);
     if (make_start(t) || open_link(t, o)) return -1;
+    { /* the actual part, for seam_err_* from the plant's truth */
+        wt_seamtrack_spec sp;
+        char err[1024];
+        if (wt_seamtrack_setup(wt_sup_robot(s), wt_sup_job(s), o->sensor_spec, o->workpiece_spec, &sp, err, sizeof err) ||
+            (sp.has_sensor = 0, wt_seamtrack_sim_open(&sp, wt_sup_job(s), NULL, &t->stk, err, sizeof err))) {
+            wt_sup_error(s, "seam tracking: %s", err);
+            return -1;
+        }
+    }
     if (o->lcm_remote) {
         wt_sup_say(s, "lcm %s: supervising a controller and a simulator elsewhere on the network", t->url);
         return 0;
@@ -368,6 +389,7 @@ static int records(lcm_t *t, size_t *before_plant, size_t *no_truth, size_t *n)
         }
         wt_run_rec rec;
         wt_run_rec_make(r, &p->tm, tr->q, tr->qd, tr->fN, &rec);
+        wt_seamtrack_sim_measure(t->stk, &rec);
         if (wt_sup_record(t->sup, &rec) < 0) return -1;
         ++*n;
     }
@@ -442,6 +464,7 @@ static int lcm_finish(void *vt)
     size_t before = 0, no_truth = 0, n = 0;
     const int rc = records(t, &before, &no_truth, &n);
     link_stats(t, n, before, no_truth);
+    wt_seamtrack_sim_summary(t->stk, NULL, wt_sup_summary(t->sup)); /* seam_err_*; the counts stay in the controller */
     wt_lcm_link_set_log(t->l, NULL);
     const int lrc = close_log(t);
     return rc < 0 || lrc < 0 ? -1 : 0;
@@ -454,6 +477,7 @@ static void lcm_close(void *vt)
     wt_child_teardown(t->ch, 2, TEARDOWN_S);
     wt_lcm_link_close(t->l);
     wt_lcm_log_close(t->log);
+    wt_seamtrack_sim_close(t->stk);
     free(t->sp);
     free(t->js);
     free(t);
@@ -467,6 +491,7 @@ const wt_transport wt_transport_lcm = {
     .reach_by_controller = 1,
     .log_live = 1,
     .out_lcmlog_live = 1,
+    .seam_sensor = 1,
     .open = lcm_open,
     .poll = lcm_poll,
     .send = lcm_send,

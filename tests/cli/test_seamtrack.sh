@@ -13,7 +13,8 @@
 #  - a silent sensor trips its watchdog (fault);
 #  - the ur5 saddle at 45° and a helix on displaced, distorted parts: RMS <= 0.15 mm,
 #    max <= 0.4 mm (the saddle also blind, for the number beside it);
-#  - usage: bad keys, a transport without a seam sensor, sensor_dropout without a sensor.
+#  - the line fillet over LCM (two processes, features on WELDTRACK_SEAM_FEATURE);
+#  - usage: bad keys, a transport without a seam sensor (CAN), sensor_dropout without a sensor.
 set -u
 . "$(dirname "$0")/lib.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -76,6 +77,13 @@ json_check fillet "abs(d['correction_max_m'] - $WANT_MAX) < 2e-4" "the correctio
 json_check fillet "d['sensor_profiles'] > 0.9 * 200 * d['weld_time_s'] and d['sensor_features'] >= 0.8 * d['sensor_profiles'] and d['sensor_dropped'] == 0" "the sensor's counts"
 json_check fillet "d['pos_err_rms_m'] < 3e-5" "pos_err_* are against the corrected reference"
 
+# ---- the same over LCM: the scanner with the simulator process (`weldtrack sim --io lcm --track-…`),
+#      its features on WELDTRACK_SEAM_FEATURE, the controller process (`weldtrack ctrl --hal lcm`) corrects
+run_json lcm 0 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "$PART" --sensor "laser" --transport lcm
+say lcm
+json_check lcm "d['status'] == 'completed' and d['transport'] == 'lcm' and d['seam_err_rms_m'] <= 1e-4 and d['seam_err_max_m'] <= 3e-4" "over LCM: RMS <= 0.1 mm, max <= 0.3 mm"
+json_check lcm "d['sensor_profiles'] is None and d['correction_max_m'] is None" "over LCM the controller's sensor counts are not in its status: null, not 0"
+
 # ---- a V-groove joint (vertical torch over the groove)
 run_json vgroove 0 --robot ur5 --seam "$LINE joint=vgroove" --speed 0.01 --workpiece "$PART" --sensor "laser"
 say vgroove
@@ -133,8 +141,8 @@ run_json badsensor 2 --robot ur5 --seam "$LINE" --sensor "laser rat=200"
 json_check badsensor "d['status'] == 'refused' and \"unknown key 'rat'\" in d['reason']" "a bad --sensor key is named"
 run_json badpart 2 --robot ur5 --seam "$LINE" --workpiece "bo=0.002"
 json_check badpart "d['status'] == 'refused' and 'bo' in d['reason']" "a bad --workpiece key is named"
-run_json lcm 2 --robot ur5 --seam "$LINE" --sensor "laser" --transport lcm
-json_check lcm "d['status'] == 'refused' and 'only with --transport inproc' in d['reason']" "no seam sensor over LCM yet: refused, not ignored"
+run_json can 2 --robot ur5 --seam "$LINE" --sensor "laser" --transport can
+json_check can "d['status'] == 'refused' and 'not over --transport can' in d['reason']" "no seam sensor over CAN yet: refused, not ignored"
 run_json nosensor 2 --robot ur5 --seam "$LINE" --inject sensor_dropout@1
 json_check nosensor "'needs --sensor' in d['reason']" "sensor_dropout needs a sensor"
 run_json force 2 --robot pp_gantry --seam "curve" --force 10 --sensor "laser"
