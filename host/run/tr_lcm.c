@@ -464,7 +464,15 @@ static int lcm_finish(void *vt)
     size_t before = 0, no_truth = 0, n = 0;
     const int rc = records(t, &before, &no_truth, &n);
     link_stats(t, n, before, no_truth);
-    wt_seamtrack_sim_summary(t->stk, NULL, wt_sup_summary(t->sup)); /* seam_err_*; the counts stay in the controller */
+    wt_seamtrack_sim_summary(t->stk, NULL, wt_sup_summary(t->sup)); /* seam_err_* from the plant's truth */
+    if (t->have_last && wt_sup_opts(t->sup)->sensor_spec) { /* the controller's counts, from its last status */
+        wt_run_summary *m = wt_sup_summary(t->sup);
+        m->correction_max_m = t->last.seam_corr_max_m;
+        m->sensor_profiles = (double)t->last.seam_msgs;
+        m->sensor_features = (double)t->last.seam_features;
+        m->sensor_rejected = (double)t->last.seam_rejected;
+        m->sensor_dropped = (double)t->last.seam_dropped; /* late; the sensor's own losses are the sim's */
+    }
     wt_lcm_link_set_log(t->l, NULL);
     const int lrc = close_log(t);
     return rc < 0 || lrc < 0 ? -1 : 0;

@@ -107,6 +107,11 @@ void wt_lcm_from_status(const wt_ctl_status *st, int has_orientation, int64_t ut
     o->sensor_missing = st->sensor_missing;
     o->sensor_bad = st->sensor_bad;
     o->cmd_rejected = st->cmd_rejected;
+    o->seam_msgs = st->seam_msgs;
+    o->seam_features = st->seam_features;
+    o->seam_rejected = st->seam_rejected;
+    o->seam_dropped = st->seam_dropped;
+    o->seam_corr_max_m = fin(st->seam_corr_max_m);
 }
 
 static void rotvec_of_R(const double R[9], double r[3])

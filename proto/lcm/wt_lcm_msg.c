@@ -35,7 +35,7 @@ static const int layout_motor_cmd[] = {8 + 8 + 1 + 8 * NJ + NJ + NJ + 1, 0};
 static const int layout_ctrl_cmd[] = {8 + 8 + 1, LAYOUT_BYTES(WT_LCM_JOB_MAX), 0};
 static const int layout_ctrl_status[] = {
     8 + 8 + 1 + 1 + 4 + 1 + 8, -WT_LCM_REASON_MAX,
-    8 + 3 * 8 + 8 + 8 + 4 + 24 + 1 + 24 + 8 + 8 + 1 + NJ + NJ + 1 + 8 + 8 + 8 + 8 + 6 * 8, 0};
+    8 + 3 * 8 + 8 + 8 + 4 + 24 + 1 + 24 + 8 + 8 + 1 + NJ + NJ + 1 + 8 + 8 + 8 + 8 + 6 * 8 + 4 * 8 + 8, 0};
 static const int layout_setpoint[] = {8 * 4 + 1 + 1 + 1 + 8 + 8 * 3 * 10 + 8 + 8 + 4 + 8 + 8 + 8 + 1 + 3 * 8 * NJ + NJ, 0};
 static const int layout_heartbeat[] = {8 + 8, -WT_LCM_SENDER_MAX, 4 + 4, 0};
 #define LAY_ARRAYS_F64 (-0x10000)
@@ -162,7 +162,7 @@ int wt_lcm_validate(wt_lcm_kind kind, const void *msg)
         if (!finite_n(m->track_err_pos_m, 3) || !finite_n(m->track_err_rot_rad, 3)) return -EINVAL;
         const double v[] = {m->reason_value,     m->cycle_last_us,        m->cycle_max_us, m->cycle_p99_us,
                             m->travel_speed_mps, m->travel_speed_set_mps, m->seam_s_m,     m->seam_length_m,
-                            m->force_N,          m->force_set_N};
+                            m->force_N,          m->force_set_N,          m->seam_corr_max_m};
         return finite_n(v, (int)(sizeof v / sizeof v[0])) ? 0 : -EINVAL;
     }
     case WT_LCM_SETPOINT: {
@@ -306,6 +306,11 @@ int wt_lcm_encode(wt_lcm_kind kind, const void *msg, void *buf, size_t cap)
         w.lockstep_timeouts = m->lockstep_timeouts;
         w.joint_state_lost = m->joint_state_lost;
         w.joint_state_stale = m->joint_state_stale;
+        w.seam_msgs = m->seam_msgs;
+        w.seam_features = m->seam_features;
+        w.seam_rejected = m->seam_rejected;
+        w.seam_dropped = m->seam_dropped;
+        w.seam_corr_max_m = m->seam_corr_max_m;
         return enc_result(weldtrack_ctrl_status_t_encode(buf, 0, maxlen, &w));
     }
     case WT_LCM_SETPOINT: {
@@ -554,6 +559,11 @@ int wt_lcm_decode(wt_lcm_kind kind, const void *buf, size_t len, void *msg)
             m->lockstep_timeouts = w.lockstep_timeouts;
             m->joint_state_lost = w.joint_state_lost;
             m->joint_state_stale = w.joint_state_stale;
+            m->seam_msgs = w.seam_msgs;
+            m->seam_features = w.seam_features;
+            m->seam_rejected = w.seam_rejected;
+            m->seam_dropped = w.seam_dropped;
+            m->seam_corr_max_m = w.seam_corr_max_m;
         }
         free(w.reason_text);
         break;

@@ -192,6 +192,8 @@ typedef struct {
     double force_N, force_set_N;              /* N */
     int64_t sensor_missing, sensor_bad, cmd_rejected;
     int64_t lockstep_timeouts, joint_state_lost, joint_state_stale;
+    int64_t seam_msgs, seam_features, seam_rejected, seam_dropped; /* seam tracking, since START */
+    double seam_corr_max_m;                   /* m */
 } wt_lcm_ctrl_status;
 
 /* weldtrack.setpoint_t — telemetry of one control cycle. */

@@ -74,7 +74,7 @@ json_check fillet "d['status'] == 'completed'" "tracked weld completed"
 json_check fillet "d['seam_err_rms_m'] <= 1e-4 and d['seam_err_max_m'] <= 3e-4" "with the sensor: RMS <= 0.1 mm, max <= 0.3 mm"
 json_check fillet "d['seam_err_converge_s'] is not None and d['seam_err_converge_s'] < 2.0" "within 0.2 mm soon after the start"
 json_check fillet "abs(d['correction_max_m'] - $WANT_MAX) < 2e-4" "the correction is the fit-up error"
-json_check fillet "d['sensor_profiles'] > 0.9 * 200 * d['weld_time_s'] and d['sensor_features'] >= 0.8 * d['sensor_profiles'] and d['sensor_dropped'] == 0" "the sensor's counts"
+json_check fillet "d['sensor_features'] > 0.9 * 200 * d['weld_time_s'] and d['sensor_profiles'] >= d['sensor_features'] + d['sensor_rejected'] + d['sensor_dropped'] and d['sensor_dropped'] == 0" "the sensor's counts (a feature for nearly every profile of the weld)"
 json_check fillet "d['pos_err_rms_m'] < 3e-5" "pos_err_* are against the corrected reference"
 
 # ---- the same over LCM: the scanner with the simulator process (`weldtrack sim --io lcm --track-…`),
@@ -82,7 +82,7 @@ json_check fillet "d['pos_err_rms_m'] < 3e-5" "pos_err_* are against the correct
 run_json lcm 0 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "$PART" --sensor "laser" --transport lcm
 say lcm
 json_check lcm "d['status'] == 'completed' and d['transport'] == 'lcm' and d['seam_err_rms_m'] <= 1e-4 and d['seam_err_max_m'] <= 3e-4" "over LCM: RMS <= 0.1 mm, max <= 0.3 mm"
-json_check lcm "d['sensor_profiles'] is None and d['correction_max_m'] is None" "over LCM the controller's sensor counts are not in its status: null, not 0"
+json_check lcm "d['sensor_features'] > 0.9 * 200 * d['weld_time_s'] and d['sensor_profiles'] >= d['sensor_features'] + d['sensor_rejected'] + d['sensor_dropped'] and abs(d['correction_max_m'] - $WANT_MAX) < 2e-4" "over LCM: the controller's counts and correction (its ctrl_status)"
 
 # ---- a V-groove joint (vertical torch over the groove)
 run_json vgroove 0 --robot ur5 --seam "$LINE joint=vgroove" --speed 0.01 --workpiece "$PART" --sensor "laser"

@@ -127,6 +127,8 @@ static void json_msg(FILE *f, wt_lcm_kind k, const void *msg)
         KI("sensor_missing", m->sensor_missing); KI("sensor_bad", m->sensor_bad);
         KI("cmd_rejected", m->cmd_rejected); KI("lockstep_timeouts", m->lockstep_timeouts);
         KI("joint_state_lost", m->joint_state_lost); KI("joint_state_stale", m->joint_state_stale);
+        KI("seam_msgs", m->seam_msgs); KI("seam_features", m->seam_features); KI("seam_rejected", m->seam_rejected);
+        KI("seam_dropped", m->seam_dropped); KD("seam_corr_max_m", m->seam_corr_max_m);
         break;
     }
     case WT_LCM_SETPOINT: {

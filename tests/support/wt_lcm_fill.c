@@ -105,6 +105,11 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         m->lockstep_timeouts = rnd_i64(g);
         m->joint_state_lost = rnd_i64(g);
         m->joint_state_stale = rnd_i64(g);
+        m->seam_msgs = rnd_i64(g);
+        m->seam_features = rnd_i64(g);
+        m->seam_rejected = rnd_i64(g);
+        m->seam_dropped = rnd_i64(g);
+        m->seam_corr_max_m = rnd_d(g);
         break;
     }
     case WT_LCM_SETPOINT: {

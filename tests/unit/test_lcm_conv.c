@@ -147,6 +147,11 @@ static void test_status_fields(void **state)
     st.sensor_missing = 11;
     st.sensor_bad = 2;
     st.cmd_rejected = 5;
+    st.seam_msgs = 640;
+    st.seam_features = 600;
+    st.seam_rejected = 30;
+    st.seam_dropped = 10;
+    st.seam_corr_max_m = 0.0025f;
     st.reason_joint = -1;
     wt_lcm_ctrl_status m;
     wt_lcm_from_status(&st, 1, 0, &m);
@@ -170,6 +175,8 @@ static void test_status_fields(void **state)
     assert_int_equal(m.sensor_missing, 11);
     assert_int_equal(m.sensor_bad, 2);
     assert_int_equal(m.cmd_rejected, 5);
+    assert_true(m.seam_msgs == 640 && m.seam_features == 600 && m.seam_rejected == 30 && m.seam_dropped == 10);
+    assert_true(m.seam_corr_max_m == (double)0.0025f);
     /* 3-axis arm: no orientation error on the wire */
     wt_lcm_from_status(&st, 0, 0, &m);
     assert_false(m.has_orientation);

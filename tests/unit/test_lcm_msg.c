@@ -42,7 +42,7 @@ static size_t expected_size(wt_lcm_kind k, const void *msg)
          * arc_on | s length force force_set | 6 counters */
         const wt_lcm_ctrl_status *m = msg;
         return 8 + 2 * 8 + 2 * 1 + 4 + 1 + 8 + (4 + strlen(m->reason_text) + 1) + 8 + 3 * 8 + 2 * 8 + 4 +
-               3 * 8 + 1 + 3 * 8 + 2 * 8 + 1 + 6 + 6 + 1 + 4 * 8 + 6 * 8;
+               3 * 8 + 1 + 3 * 8 + 2 * 8 + 1 + 6 + 6 + 1 + 4 * 8 + 6 * 8 + 4 * 8 + 8; /* + the seam counters */
     }
     /* utime seq cycle js_seq | state phase arc | s | 10 vectors | 2 speeds | ik |
      * exec force force_set | n_joints | q_est qd_est voltage [6] | saturated[6] */
