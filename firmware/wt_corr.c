@@ -54,7 +54,10 @@ wt_status wt_corr_cfg_check(const wt_corr_cfg *c)
         !in(c->lost_after_m, 1e-4f, 1.0f) || !in(c->watchdog_s, 1e-3f, 10.0f) || !in(c->min_quality, 0.0f, 0.999f) ||
         !in(c->seek_speed_m_s, 1e-4f, 1.0f))
         return WT_E_ARG;
-    /* the history must span the latency plus a profile interval */
+    /* the ring of bins must hold the look-ahead, the window and the stop's
+     * distance behind the torch; the fit reads at most 64 bins */
+    if (!((float)WT_CORR_BINS * c->bin_m >= 1.25f * (c->lookahead_m + c->window_m) + 0.01f)) return WT_E_ARG;
+    if (!(c->window_m <= 64.0f * c->bin_m)) return WT_E_ARG;
     return WT_OK;
 }
 

@@ -69,8 +69,9 @@ typedef struct {
     float lookahead_m;      /* where the sensor looks ahead of the TCP, (0, 0.2] */
     float latency_s;        /* the sensor's latency, [0, 0.2] (the history's span) */
     float rate_hz;          /* its profile rate, [1, 2000] (the watchdog's default) */
-    float bin_m;            /* the table's resolution along s, [1e-4, 1e-2] (1 mm) */
-    float window_m;         /* the local fit's width, [bin_m, 0.05] (6 mm) */
+    float bin_m;            /* the table's resolution along s, [1e-4, 1e-2] (1 mm); the ring of
+                               WT_CORR_BINS bins must span 1.25 (look-ahead + window) + 10 mm */
+    float window_m;         /* the local fit's width, [bin_m, min(0.05, 64 bin_m)] (6 mm) */
     float max_corr_m;       /* |correction| above this: the seam is lost, (0, 0.05] (10 mm) */
     float max_dev_m;        /* a feature farther from the nominal seam is rejected, >= max_corr_m (15 mm) */
     float max_rate_m_s;     /* the applied correction changes at most this fast, > 0 (0.02) */

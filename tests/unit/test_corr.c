@@ -219,6 +219,14 @@ static void test_cfg_check(void **state)
     b.lookahead_m = NAN;
     assert_int_equal(wt_corr_cfg_check(&b), WT_E_ARG);
     b = k;
+    b.bin_m = 1e-4f; /* a ring of 25.6 mm: shorter than the look-ahead */
+    assert_int_equal(wt_corr_cfg_check(&b), WT_E_ARG);
+    b = k;
+    b.window_m = 0.05f; /* 50 bins: fine */
+    assert_int_equal(wt_corr_cfg_check(&b), WT_OK);
+    b.bin_m = 5e-4f; /* 100 bins in the fit */
+    assert_int_equal(wt_corr_cfg_check(&b), WT_E_ARG);
+    b = k;
     b.max_dev_m = 0.5f * b.max_corr_m;
     assert_int_equal(wt_corr_cfg_check(&b), WT_E_ARG);
     b = k;
