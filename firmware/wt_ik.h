@@ -74,10 +74,36 @@
  *                      outcome of a small per-cycle cap);
  *   res->q is the best point found (inside the limits), res->p_m its TCP
  *   position, res->err_pos_m / err_rot_rad its distance to the target.
+ *   UR-family arms (wt_ik_ur.h, recognised from the DH table; the ur5
+ *   preset), full-pose task, newton = 0 (a cold solve): before any LM
+ *   attempt, the closed form's answers, each joint moved by whole turns to
+ *   the value nearest the seed's inside the limits, nearest first, each
+ *   polished by the Newton steps of "Tracking" below (the answer is a trace
+ *   row; iterations count the Newton steps only, usually 0); the first that
+ *   converges is returned. None (unreachable, all outside the limits, a
+ *   shoulder singularity): LM from the seed as above.
  *   Measured on 1000 random reachable ur5 poses (tests/unit/test_ik.c):
  *   100 % from a seed within 0.1 rad (tracking config, ~5 iterations),
- *   >= 99.9 % from the mid-limit seed with the defaults (~20 iterations),
- *   88 % from the mid-limit seed without restarts.
+ *   100 % from the mid-limit seed with and without restarts (the closed
+ *   form; by LM alone: >= 99.9 % with restarts, ~20 iterations, 88 %
+ *   without).
+ *
+ * Tracking (newton = 1, wt_ik_tracking_config)
+ *   A warm start from the path predictor is already within a few µm at
+ *   1 kHz. The solve then first evaluates the FK at the seed only (WT_OK with
+ *   0 iterations, no Jacobian, when it is within tolerance), then takes plain
+ *   Newton steps: the task Jacobian from the same frames, one square solve
+ *   (LU; least squares or minimum norm when the task has fewer or more rows
+ *   than joints, e.g. a 5-row pose with a free spin), no damping. For a robot
+ *   bound with wt_ik_config_bind that is one of wt_ikx.h's closed-form
+ *   classes (rtt, rr, pp) the Newton step is that class's closed-form one
+ *   instead (a few multiplies and one sin/cos pair per iteration). The first
+ *   step that meets a singular Jacobian, would move a joint more than 0.1
+ *   of max_step, would leave the limits, or lowers |e|² by less than 4× hands
+ *   over to the Levenberg–Marquardt solver below (from the best point; the
+ *   steps tried count). Measured on the Cortex-M4F (make bench, the
+ *   controller's cycle): ur5 ≈ 2 600 instructions for a converged seed,
+ *   ≈ 6 000 with one step; rtt ≈ 700 / 900.
  *
  * 3. Along a path (§4.1, corrected eq. 19)
  *   q⁽⁰⁾(t_l) = q(t_{l−1}) + (q(t_{l−1}) − q(t_{l−2}))·(t_l − t_{l−1})/(t_{l−1} − t_{l−2}).
@@ -122,6 +148,9 @@
 #define WT_IK_H
 
 #include <stdint.h>
+#include "wt_ik_ur.h"
+#include "wt_ikx.h"
+#include "wt_kin.h"
 #include "wt_robot.h"
 
 #ifdef __cplusplus
@@ -154,6 +183,25 @@ typedef struct {
     int max_iter;        /* 1..WT_IK_MAX_ITER, shared by all attempts */
     int restarts;        /* further attempts from fixed seeds after a stall, >= 0 (0 in a control loop) */
     int respect_limits;  /* 1: stay inside [q_min, q_max] (always, in production); 0: ignore */
+    int newton;          /* 1: plain Newton steps first (a warm start; see "Tracking" above), 0: LM only */
+    int wrap_turns;      /* 1: a revolute joint whose range spans a full turn is never held at a limit:
+                            a step past it lands a turn away inside (the same pose) — for a cold solve,
+                            where any solution inside the limits will do; 0: continuity (paths, tracking:
+                            the arm cannot jump a turn) */
+    const wt_robot *bound;  /* wt_ik_config_bind: the robot kin was built for (NULL: none) */
+    wt_kin_model_f32 kin;   /* its precomputed chain; used only when solving for that robot */
+    uint8_t ikx_kind;       /* the bound robot's closed-form class (wt_ikx.h): 0 none, 1 rtt, 2 rr, 3 pp */
+    union {
+        wt_ikx_rtt_cfg rtt;
+        wt_ikx_rr_cfg rr;
+        wt_ikx_pp_cfg pp;
+    } ikx;                  /* its fitted model (newton: the closed-form Newton step, see "Tracking") */
+    float at_lo[WT_MAX_JOINTS], at_hi[WT_MAX_JOINTS]; /* the bound robot's at-limit thresholds of a result
+                               (q_min + 4ε(1 + |q_min|), q_max − 4ε(1 + |q_max|)), computed once */
+    wt_ik_ur ur;            /* the bound robot's UR-family closed form (wt_ik_ur.h; ur.ok 0: none): a cold
+                               solve (newton 0) of a full-pose task starts from its answer nearest the
+                               seed inside the limits, polished by Newton steps; LM from the seed if none
+                               converges */
 } wt_ik_dls_config;
 
 typedef struct {
@@ -179,13 +227,20 @@ typedef struct {
  * 1e-5 rad (5× the float FK error of a 1 m arm, ~2e-6, and 10–50× finer than
  * a weld needs; docs/kinematics.md), rot_weight 0.2 m/rad, lambda0 1e-2,
  * max_step 1 rad / 0.1 m, probe 0.1 rad / 0.01 m, max_iter 500, restarts 16,
- * respect_limits 1 — a cold solve from anywhere (CLI, path start). */
+ * respect_limits 1, newton 0, wrap_turns 1 — a cold solve from anywhere (CLI,
+ * path start). */
 void wt_ik_default_config(wt_ik_config *cfg);
 
 /* The defaults for a warm-started solve once per control cycle: restarts 0
- * (a restart could jump to another branch of the arm), max_iter clamped to
- * 1..WT_IK_MAX_ITER. */
+ * (a restart could jump to another branch of the arm), newton 1, wrap_turns
+ * 0, max_iter clamped to 1..WT_IK_MAX_ITER. */
 void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter);
+
+/* Precompute the robot's chain (wt_kin_model_init) into cfg once, so that a
+ * solve for that robot (the same pointer) skips it: n sin/cos pairs and the
+ * model's fill per call. A solve for any other robot ignores the binding.
+ * WT_E_ARG for NULL or an invalid n. */
+wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r);
 
 /* The paper's successive-approximation method (section 1 above). */
 wt_status wt_ik_paper_f32(const wt_robot *r, const wt_ik_paper_config *cfg, const float T_target[16],

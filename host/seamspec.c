@@ -11,6 +11,7 @@
 
 #include "robotfile.h" /* wt_parse_number */
 #include "seam_points.h"
+#include "textfile.h"
 #include "wt_linalg.h"
 
 #define DEG (M_PI / 180.0)
@@ -92,7 +93,22 @@ static int g_num(P *ps, const char *k, double *v, int cons)
     return 1;
 }
 
-static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_got)
+/* A quantity of kind q (bare numbers times bare): 1 present, 0 absent, -1 error */
+static int g_qty(P *ps, const char *k, wt_qty q, double bare, double *v, int cons)
+{
+    pair_t *p = find(ps, k);
+    if (!p) return 0;
+    const int r = wt_parse_quantity(p->val, q, bare, v);
+    if (r == WT_NUM_RANGE) return perr(ps, p->line, "%s=%s: not a finite number (out of range)", p->key, p->val);
+    if (r == WT_NUM_UNIT)
+        return perr(ps, p->line, "%s=%s: not in a unit of %s (%s)", p->key, p->val, wt_qty_name(q), wt_qty_units(q));
+    if (r) return perr(ps, p->line, "%s=%s: not a number", p->key, p->val);
+    if (check_cons(ps, p, *v, cons)) return -1;
+    return 1;
+}
+
+/* A comma list of quantities of kind q (WT_Q_NONE: plain numbers; bare numbers SI). */
+static int g_vecq(P *ps, const char *k, wt_qty qk, double *v, int n_min, int n_max, int *n_got)
 {
     pair_t *q = find(ps, k);
     if (!q) return 0;
@@ -105,8 +121,11 @@ static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_g
     for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
         if (cnt >= n_max)
             return perr(ps, q->line, "%s=%s: has more than %d values", q->key, q->val, n_max);
-        const int r = wt_parse_number(t, &v[cnt]);
-        if (r == -2) return perr(ps, q->line, "%s=%s: '%s' is not a finite number", q->key, q->val, t);
+        const int r = wt_parse_quantity(t, qk, 1.0, &v[cnt]);
+        if (r == WT_NUM_RANGE) return perr(ps, q->line, "%s=%s: '%s' is not a finite number", q->key, q->val, t);
+        if (r == WT_NUM_UNIT)
+            return perr(ps, q->line, "%s=%s: '%s' is not in a unit of %s (%s)", q->key, q->val, t, wt_qty_name(qk),
+                        wt_qty_units(qk));
         if (r) return perr(ps, q->line, "%s=%s: '%s' is not a number", q->key, q->val, t);
         ++cnt;
     }
@@ -119,6 +138,19 @@ static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_g
     if (n_got) *n_got = cnt;
     return 1;
 }
+
+static int g_vec(P *ps, const char *k, double *v, int n_min, int n_max, int *n_got)
+{
+    return g_vecq(ps, k, WT_Q_NONE, v, n_min, n_max, n_got);
+}
+
+/* lengths (m, or with a unit: R=50mm) and points of them */
+static int g_len(P *ps, const char *k, double *v, int cons) { return g_qty(ps, k, WT_Q_LENGTH, 1.0, v, cons); }
+static int g_pt(P *ps, const char *k, double *v, int n_min, int n_max, int *n_got)
+{
+    return g_vecq(ps, k, WT_Q_LENGTH, v, n_min, n_max, n_got);
+}
+static int g_pt3(P *ps, const char *k, double v[3]) { return g_pt(ps, k, v, 3, 3, NULL); }
 
 static int g_vec3(P *ps, const char *k, double v[3]) { return g_vec(ps, k, v, 3, 3, NULL); }
 
@@ -152,7 +184,7 @@ static int g_ang(P *ps, const char *k, double *v)
     }
     if (!kr_s) kr_s = "?_rad";
     double d = 0, r = 0;
-    const int a = g_num(ps, k, &d, C_ANY);
+    const int a = g_qty(ps, k, WT_Q_ANGLE, DEG, &d, C_ANY); /* degrees, or a unit: angle=1.2rad */
     if (a < 0) return -1;
     const int b = g_num(ps, kr_s, &r, C_ANY);
     if (b < 0) return -1;
@@ -160,7 +192,7 @@ static int g_ang(P *ps, const char *k, double *v)
         pair_t *q = find(ps, kr_s);
         return perr(ps, q->line, "%s and %s given: use one", k, kr_s);
     }
-    if (a) *v = d * DEG;
+    if (a) *v = d;
     if (b) *v = r;
     return a || b;
 }
@@ -219,7 +251,7 @@ static int missing(P *ps, const char *k, const char *why)
     return perr(ps, ps->kind_line, "missing key %s= (%s)", k, why);
 }
 
-/* Aliased vector keys (e.g. p / c / apex): at most one. */
+/* Aliased point keys (e.g. p / c / apex; lengths): at most one. */
 static int g_vec_alias(P *ps, const char *const *names, double *v, int n_min, int n_max)
 {
     int got = 0;
@@ -227,7 +259,7 @@ static int g_vec_alias(P *ps, const char *const *names, double *v, int n_min, in
     for (int i = 0; names[i]; ++i) {
         double t[3];
         int cnt = 0;
-        const int r = g_vec(ps, names[i], t, n_min, n_max, &cnt);
+        const int r = g_pt(ps, names[i], t, n_min, n_max, &cnt);
         if (r < 0) return -1;
         if (r) {
             if (got) return perr(ps, key_line(ps, names[i]), "%s= and %s= given: use one", first, names[i]);
@@ -300,7 +332,7 @@ static int parse_surface(P *ps, const char *sel, const char *prefix, wt_surface_
         }
     }
     if (kind == WT_SURF_SPHERE || kind == WT_SURF_CYLINDER) {
-        if ((rr = g_num(ps, K[6], &sf->radius_m, C_POS)) < 0) return -1;
+        if ((rr = g_len(ps, K[6], &sf->radius_m, C_POS)) < 0) return -1;
         if (!rr) return missing(ps, K[6], kind == WT_SURF_SPHERE ? "sphere radius, m" : "cylinder radius, m");
     }
     if (kind == WT_SURF_CONE) {
@@ -310,9 +342,9 @@ static int parse_surface(P *ps, const char *sel, const char *prefix, wt_surface_
             return perr(ps, key_line(ps, K[7]), "%s: the half angle must be in (0, 90) degrees", K[7]);
     }
     if (kind == WT_SURF_ELLIPSE || kind == WT_SURF_SUPERELLIPSE) {
-        if ((rr = g_num(ps, K[8], &sf->semi_m[0], C_POS)) < 0) return -1;
+        if ((rr = g_len(ps, K[8], &sf->semi_m[0], C_POS)) < 0) return -1;
         if (!rr) return missing(ps, K[8], "semi-axis along x, m");
-        if ((rr = g_num(ps, K[9], &sf->semi_m[1], C_POS)) < 0) return -1;
+        if ((rr = g_len(ps, K[9], &sf->semi_m[1], C_POS)) < 0) return -1;
         if (!rr) return missing(ps, K[9], "semi-axis along y, m");
         if (g_ang(ps, K[11], &sf->rot_rad) < 0) return -1;
         sf->exponent = 4;
@@ -419,7 +451,7 @@ static int parse_line(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_line_def_f64 *l = &d->u.line;
     int ra, rb;
-    if ((ra = g_vec3(ps, "A", l->A_m)) < 0 || (rb = g_vec3(ps, "B", l->B_m)) < 0) return -1;
+    if ((ra = g_pt3(ps, "A", l->A_m)) < 0 || (rb = g_pt3(ps, "B", l->B_m)) < 0) return -1;
     if (g_dir3(ps, "normal", l->normal) < 0) return -1;
     double ab[3] = { l->B_m[0] - l->A_m[0], l->B_m[1] - l->A_m[1], l->B_m[2] - l->A_m[2] };
     if (!(wt_norm3_f64(ab) > 1e-9)) return perr(ps, key_line(ps, "B"), "B: equals A (a zero-length line)");
@@ -434,8 +466,8 @@ static int parse_arc(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_arc_def_f64 *a = &d->u.arc;
     int r1, r2, r3;
-    if ((r1 = g_vec3(ps, "P1", a->P1_m)) < 0 || (r2 = g_vec3(ps, "P2", a->P2_m)) < 0 ||
-        (r3 = g_vec3(ps, "P3", a->P3_m)) < 0)
+    if ((r1 = g_pt3(ps, "P1", a->P1_m)) < 0 || (r2 = g_pt3(ps, "P2", a->P2_m)) < 0 ||
+        (r3 = g_pt3(ps, "P3", a->P3_m)) < 0)
         return -1;
     if (r1 || r2 || r3) {
         if (!(r1 && r2 && r3)) return missing(ps, !r1 ? "P1" : !r2 ? "P2" : "P3", "an arc through three points");
@@ -453,9 +485,9 @@ static int parse_arc(P *ps, wt_seam_def_f64 *d)
         return 0;
     }
     int r;
-    if (g_vec3(ps, "C", a->centre_m) < 0 || g_dir3(ps, "normal", a->normal) < 0 || g_dir3(ps, "ref", a->ref) < 0)
+    if (g_pt3(ps, "C", a->centre_m) < 0 || g_dir3(ps, "normal", a->normal) < 0 || g_dir3(ps, "ref", a->ref) < 0)
         return -1;
-    if ((r = g_num(ps, "R", &a->radius_m, C_POS)) < 0) return -1;
+    if ((r = g_len(ps, "R", &a->radius_m, C_POS)) < 0) return -1;
     if (g_ang(ps, "start", &a->start_rad) < 0) return -1;
     if ((r = g_ang(ps, "sweep", &a->sweep_rad)) < 0) return -1;
     if (r && (a->sweep_rad == 0 || fabs(a->sweep_rad) > 4 * M_PI + 1e-9))
@@ -471,13 +503,13 @@ static int parse_helix(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_helix_def_f64 *h = &d->u.helix;
     int rt, rl;
-    if (g_num(ps, "R", &h->radius_m, C_POS) < 0 || g_num(ps, "b", &h->pitch_m, C_ANY) < 0) return -1;
+    if (g_len(ps, "R", &h->radius_m, C_POS) < 0 || g_len(ps, "b", &h->pitch_m, C_ANY) < 0) return -1;
     if (g_ang(ps, "start", &h->start_rad) < 0) return -1;
-    if ((rt = g_num(ps, "turns", &h->turns, C_POS)) < 0 || (rl = g_num(ps, "length", &h->length_m, C_POS)) < 0)
+    if ((rt = g_num(ps, "turns", &h->turns, C_POS)) < 0 || (rl = g_len(ps, "length", &h->length_m, C_POS)) < 0)
         return -1;
     if (rt && rl) return perr(ps, key_line(ps, "length"), "turns= and length= given: use one");
     if (rl) h->turns = 0;
-    if (g_vec3(ps, "l", h->l_m) < 0) return -1;
+    if (g_pt3(ps, "l", h->l_m) < 0) return -1;
     static const char *const hw[] = { "left", "right", NULL };
     int hand = 0;
     if (g_word(ps, "hand", hw, &hand) < 0) return -1;
@@ -496,17 +528,17 @@ static int parse_curve(P *ps, wt_seam_def_f64 *d)
     sf->kind = sh == 2 ? WT_SURF_SUPERELLIPSE : WT_SURF_ELLIPSE;
     sf->exponent = 4;
     double cc[3] = { 0, 0, 0 };
-    if (g_vec(ps, "c", cc, 2, 2, NULL) < 0) return -1;
+    if (g_pt(ps, "c", cc, 2, 2, NULL) < 0) return -1;
     sf->p_m[0] = cc[0];
     sf->p_m[1] = cc[1];
     if (sh == 0) {
         double R = 0.05;
-        if (g_num(ps, "R", &R, C_POS) < 0) return -1;
+        if (g_len(ps, "R", &R, C_POS) < 0) return -1;
         sf->semi_m[0] = sf->semi_m[1] = R;
     } else {
-        if ((r = g_num(ps, "a", &sf->semi_m[0], C_POS)) < 0) return -1;
+        if ((r = g_len(ps, "a", &sf->semi_m[0], C_POS)) < 0) return -1;
         if (!r) return missing(ps, "a", "semi-axis along x, m");
-        if ((r = g_num(ps, "b", &sf->semi_m[1], C_POS)) < 0) return -1;
+        if ((r = g_len(ps, "b", &sf->semi_m[1], C_POS)) < 0) return -1;
         if (!r) return missing(ps, "b", "semi-axis along y, m");
         if (g_ang(ps, "phi", &sf->rot_rad) < 0) return -1;
         if (sh == 2) {
@@ -519,13 +551,13 @@ static int parse_curve(P *ps, wt_seam_def_f64 *d)
     c->start_m[0] = sf->p_m[0] + sf->semi_m[0] * cos(sf->rot_rad);
     c->start_m[1] = sf->p_m[1] + sf->semi_m[0] * sin(sf->rot_rad);
     double st[2];
-    if ((r = g_vec(ps, "start", st, 2, 2, NULL)) < 0) return -1;
+    if ((r = g_pt(ps, "start", st, 2, 2, NULL)) < 0) return -1;
     if (r) { c->start_m[0] = st[0]; c->start_m[1] = st[1]; }
     static const char *const dirs[] = { "ccw", "cw", NULL };
     int dw = 0;
     if (g_word(ps, "dir", dirs, &dw) < 0) return -1;
     c->dir = dw ? -1 : 1;
-    if (g_num(ps, "length", &c->length_m, C_POS) < 0) return -1;
+    if (g_len(ps, "length", &c->length_m, C_POS) < 0) return -1;
     return 0;
 }
 
@@ -535,21 +567,21 @@ static int parse_isect(P *ps, wt_seam_def_f64 *d)
     int r1, r2, rs;
     if ((r1 = parse_surface(ps, "s1", "s1", &x->s1)) < 0) return -1;
     if ((r2 = parse_surface(ps, "s2", "s2", &x->s2)) < 0) return -1;
-    if ((rs = g_vec3(ps, "start", x->start_m)) < 0) return -1;
+    if ((rs = g_pt3(ps, "start", x->start_m)) < 0) return -1;
     if ((r1 || r2) && !rs) return missing(ps, "start", "a point near the intersection curve, projected onto it");
     int rev = 0;
     if (g_bool(ps, "reverse", &rev) < 0) return -1;
     x->dir = rev ? -1 : 1;
-    if (g_num(ps, "length", &x->length_m, C_POS) < 0) return -1;
+    if (g_len(ps, "length", &x->length_m, C_POS) < 0) return -1;
     return 0;
 }
 
 static int parse_saddle(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_saddle_def_f64 *s = &d->u.saddle;
-    if (g_num(ps, "R", &s->R_main_m, C_POS) < 0 || g_num(ps, "r", &s->r_branch_m, C_POS) < 0) return -1;
+    if (g_len(ps, "R", &s->R_main_m, C_POS) < 0 || g_len(ps, "r", &s->r_branch_m, C_POS) < 0) return -1;
     if (g_ang(ps, "angle", &s->angle_rad) < 0) return -1;
-    if (g_num(ps, "offset", &s->offset_m, C_ANY) < 0) return -1;
+    if (g_len(ps, "offset", &s->offset_m, C_ANY) < 0) return -1;
     int rev = 0;
     if (g_bool(ps, "reverse", &rev) < 0) return -1;
     s->dir = rev ? -1 : 1;
@@ -567,10 +599,10 @@ static int parse_passes(P *ps, wt_seam_def_f64 *d)
 {
     wt_seam_passes_def_f64 *q = &d->u.passes;
     if (parse_surface(ps, "surf", "s", &q->surf) < 0) return -1;
-    if (g_dir3(ps, "normal", q->normal) < 0 || g_num(ps, "first", &q->first_m, C_ANY) < 0 ||
-        g_num(ps, "spacing", &q->spacing_m, C_NONZERO) < 0 || g_int(ps, "count", 1, WT_SEAM_MAX_PASSES, &q->count) < 0 ||
-        g_dir3(ps, "along", q->travel) < 0 || g_num(ps, "from", &q->from_m, C_ANY) < 0 ||
-        g_num(ps, "to", &q->to_m, C_ANY) < 0 || g_vec3(ps, "seed", q->seed_m) < 0)
+    if (g_dir3(ps, "normal", q->normal) < 0 || g_len(ps, "first", &q->first_m, C_ANY) < 0 ||
+        g_len(ps, "spacing", &q->spacing_m, C_NONZERO) < 0 || g_int(ps, "count", 1, WT_SEAM_MAX_PASSES, &q->count) < 0 ||
+        g_dir3(ps, "along", q->travel) < 0 || g_len(ps, "from", &q->from_m, C_ANY) < 0 ||
+        g_len(ps, "to", &q->to_m, C_ANY) < 0 || g_pt3(ps, "seed", q->seed_m) < 0)
         return -1;
     if (q->from_m == q->to_m) return perr(ps, key_line(ps, "to"), "to=: must differ from from=");
     const double c = fabs(wt_dot3_f64(q->normal, q->travel)) / (wt_norm3_f64(q->normal) * wt_norm3_f64(q->travel));
@@ -795,10 +827,10 @@ static int parse_spec(const char *text, const char *where, wt_seamspec *out, cha
     if (rc) return -1;
     if (parse_joint(&ps, d->kind, &out->joint)) return -1;
     /* common keys */
-    if (d->kind >= WT_SEAM_CURVE && d->kind != WT_SEAM_POINTS && g_num(&ps, "step", &d->step_m, C_POS) < 0) return -1;
+    if (d->kind >= WT_SEAM_CURVE && d->kind != WT_SEAM_POINTS && g_len(&ps, "step", &d->step_m, C_POS) < 0) return -1;
     double org[3] = { 0, 0, 0 }, rot[3] = { 0, 0, 0 };
     int ro, rr, rf;
-    if ((ro = g_vec3(&ps, "origin", org)) < 0 || (rr = g_vec3(&ps, "rot", rot)) < 0) return -1;
+    if ((ro = g_pt3(&ps, "origin", org)) < 0 || (rr = g_vecq(&ps, "rot", WT_Q_ANGLE, rot, 3, 3, NULL)) < 0) return -1;
     static const char *const frames[] = { "world", "work", NULL };
     int fr = 0;
     if ((rf = g_word(&ps, "frame", frames, &fr)) < 0) return -1;
@@ -835,22 +867,9 @@ static int parse_spec(const char *text, const char *where, wt_seamspec *out, cha
 
 char *wt_seamspec_read(const char *path, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    char *buf = malloc(1 << 16);
-    if (!buf) { fclose(f); snprintf(err, errlen, "%s: out of memory", path); return NULL; }
-    const size_t n = fread(buf, 1, (1 << 16) - 1, f);
-    const int toolong = !feof(f);
-    fclose(f);
-    buf[n] = '\0';
-    if (toolong) snprintf(err, errlen, "%s: larger than 64 KiB", path);
-    else if (memchr(buf, '\0', n)) snprintf(err, errlen, "%s: not a text file (NUL byte)", path);
-    else return buf;
-    free(buf);
-    return NULL;
+    char *buf;
+    if (wt_read_text_file(path, 1u << 16, &buf, NULL, err, errlen)) return NULL; /* 64 KiB */
+    return buf;
 }
 
 int wt_seamspec_load(const char *path, wt_seamspec *out, char *err, size_t errlen)
@@ -919,6 +938,21 @@ int wt_seamspec_init_f32(const wt_seamspec *sp, wt_seam_f32 *sm, wt_seam_node_f3
 
 /* ------------------------------------------------------------ weave */
 
+/* A weave key through the range table (firmware/wt_weave.h): its value
+ * (bare numbers SI; units of kind q), checked against row f. */
+static int w_key(P *ps, const char *key, wt_weave_field f, wt_qty q, double *v)
+{
+    const int r = g_qty(ps, key, q, 1.0, v, C_ANY);
+    if (r <= 0) return r;
+    if (!wt_weave_in_range(f, *v)) {
+        const wt_weave_range *g = &wt_weave_ranges[f];
+        pair_t *p = find(ps, key);
+        return perr(ps, p->line, "%s=%s: must be %swithin [%g, %g] %s", p->key, p->val, g->zero_ok && g->min > 0 ? "0 or " : "",
+                    (double)g->min, (double)g->max, q == WT_Q_LENGTH ? "m" : q == WT_Q_FREQUENCY ? "Hz" : q == WT_Q_TIME ? "s" : "");
+    }
+    return 1;
+}
+
 int wt_weavespec_parse(const char *text, double speed, wt_weave_cfg_f64 *w, wt_weave_cfg_f32 *w32, char *err,
                        size_t errlen)
 {
@@ -940,41 +974,66 @@ int wt_weavespec_parse(const char *text, double speed, wt_weave_cfg_f64 *w, wt_w
     w->shape = (wt_weave_shape)si;
     double amp = 0.0025, width = 0;
     int ra, rw, rf, rl;
-    if ((ra = g_num(&ps, "amp", &amp, C_POS)) < 0 || (rw = g_num(&ps, "width", &width, C_POS)) < 0) return -1;
-    if (ra && rw) return perr(&ps, key_line(&ps, "width"), "amp= and width= given: use one (width = 2·amp)");
-    if (rw) amp = width / 2;
-    w->amplitude_m = amp;
-    if ((rf = g_num(&ps, "freq", &w->freq_hz, C_POS)) < 0 || (rl = g_num(&ps, "length", &w->length_m, C_POS)) < 0)
+    if ((ra = w_key(&ps, "amp", WT_WEAVE_F_AMPLITUDE, WT_Q_LENGTH, &amp)) < 0 ||
+        (rw = g_qty(&ps, "width", WT_Q_LENGTH, 1.0, &width, C_POS)) < 0)
         return -1;
+    if (ra && rw) return perr(&ps, key_line(&ps, "width"), "amp= and width= given: use one (width = 2·amp)");
+    if (rw) {
+        amp = width / 2;
+        if (!wt_weave_in_range(WT_WEAVE_F_AMPLITUDE, amp)) {
+            const wt_weave_range *g = &wt_weave_ranges[WT_WEAVE_F_AMPLITUDE];
+            return perr(&ps, key_line(&ps, "width"), "width=%s: must be within [%g, %g] m (twice the amplitude)",
+                        find(&ps, "width")->val, 2 * (double)g->min, 2 * (double)g->max);
+        }
+    }
+    w->amplitude_m = amp;
+    if ((rf = w_key(&ps, "freq", WT_WEAVE_F_FREQ, WT_Q_FREQUENCY, &w->freq_hz)) < 0 ||
+        (rl = w_key(&ps, "length", WT_WEAVE_F_LENGTH, WT_Q_LENGTH, &w->length_m)) < 0)
+        return -1;
+    if (rf && !(w->freq_hz > 0)) return perr(&ps, key_line(&ps, "freq"), "freq=%s: must be > 0", find(&ps, "freq")->val);
+    if (rl && !(w->length_m > 0))
+        return perr(&ps, key_line(&ps, "length"), "length=%s: must be > 0", find(&ps, "length")->val);
     if (rf && rl) return perr(&ps, key_line(&ps, "length"), "freq= and length= given: use one");
     if (!rf && !rl) w->freq_hz = 2.0;
-    if (g_num(&ps, "height", &w->height_m, C_ANY) < 0 || g_num(&ps, "bias", &w->bias_m, C_ANY) < 0) return -1;
+    if (w_key(&ps, "height", WT_WEAVE_F_HEIGHT, WT_Q_LENGTH, &w->height_m) < 0 ||
+        w_key(&ps, "bias", WT_WEAVE_F_BIAS, WT_Q_LENGTH, &w->bias_m) < 0)
+        return -1;
+    /* dwells: seconds of a time-based weave, metres of a distance-based one */
+    const wt_qty dq = w->freq_hz > 0 ? WT_Q_TIME : WT_Q_LENGTH;
     double dw = 0;
     int rd;
-    if ((rd = g_num(&ps, "dwell", &dw, C_NONNEG)) < 0) return -1;
+    if ((rd = w_key(&ps, "dwell", WT_WEAVE_F_DWELL_LEFT, dq, &dw)) < 0) return -1;
     w->dwell_left = w->dwell_centre = w->dwell_right = dw;
     int r1, r2, r3;
-    if ((r1 = g_num(&ps, "dwell_left", &w->dwell_left, C_NONNEG)) < 0 ||
-        (r2 = g_num(&ps, "dwell_centre", &w->dwell_centre, C_NONNEG)) < 0 ||
-        (r3 = g_num(&ps, "dwell_right", &w->dwell_right, C_NONNEG)) < 0)
+    if ((r1 = w_key(&ps, "dwell_left", WT_WEAVE_F_DWELL_LEFT, dq, &w->dwell_left)) < 0 ||
+        (r2 = w_key(&ps, "dwell_centre", WT_WEAVE_F_DWELL_CENTRE, dq, &w->dwell_centre)) < 0 ||
+        (r3 = w_key(&ps, "dwell_right", WT_WEAVE_F_DWELL_RIGHT, dq, &w->dwell_right)) < 0)
         return -1;
     if (rd && (r1 || r2 || r3)) return perr(&ps, key_line(&ps, "dwell"), "dwell= sets all three: drop dwell_left/centre/right");
-    if (g_num(&ps, "round", &w->round, C_POS) < 0) return -1;
-    if (w->round > 0.5) return perr(&ps, key_line(&ps, "round"), "round: must be in (0, 0.5]");
     int rr;
-    if ((rr = g_num(&ps, "ramp", &w->ramp_m, C_NONNEG)) < 0) return -1;
-    if (!rr) w->ramp_m = w->freq_hz > 0 ? (speed > 0 ? speed / w->freq_hz : 0) : w->length_m;
+    if ((rr = w_key(&ps, "round", WT_WEAVE_F_ROUND, WT_Q_NONE, &w->round)) < 0) return -1;
+    if (rr && !(w->round > 0)) return perr(&ps, key_line(&ps, "round"), "round=%s: must be within [0.01, 0.5]", find(&ps, "round")->val);
+    if ((rr = w_key(&ps, "ramp", WT_WEAVE_F_RAMP, WT_Q_LENGTH, &w->ramp_m)) < 0) return -1;
+    if (!rr) { /* the default: one weave period of travel, within the table */
+        w->ramp_m = w->freq_hz > 0 ? (speed > 0 ? speed / w->freq_hz : 0) : w->length_m;
+        const wt_weave_range *g = &wt_weave_ranges[WT_WEAVE_F_RAMP];
+        if (w->ramp_m > 0 && w->ramp_m < (double)g->min) w->ramp_m = (double)g->min;
+        if (w->ramp_m > (double)g->max) w->ramp_m = (double)g->max;
+    }
     if (unused(&ps)) return -1;
-    const wt_status st = wt_weave_check_f64(w);
+    wt_status st = wt_weave_check_f64(w);
     if (st != WT_OK)
         return perr(&ps, 0, "the dwells leave no time to move (dwell_left + dwell_right + 2·dwell_centre must be "
                             "shorter than the period)");
-    if (w32) {
-        w32->shape = w->shape;
-        w32->amplitude_m = (float)w->amplitude_m; w32->freq_hz = (float)w->freq_hz; w32->length_m = (float)w->length_m;
-        w32->height_m = (float)w->height_m; w32->bias_m = (float)w->bias_m;
-        w32->dwell_left = (float)w->dwell_left; w32->dwell_centre = (float)w->dwell_centre;
-        w32->dwell_right = (float)w->dwell_right; w32->round = (float)w->round; w32->ramp_m = (float)w->ramp_m;
-    }
+    wt_weave_cfg_f32 f;
+    f.shape = w->shape;
+    f.amplitude_m = (float)w->amplitude_m; f.freq_hz = (float)w->freq_hz; f.length_m = (float)w->length_m;
+    f.height_m = (float)w->height_m; f.bias_m = (float)w->bias_m;
+    f.dwell_left = (float)w->dwell_left; f.dwell_centre = (float)w->dwell_centre;
+    f.dwell_right = (float)w->dwell_right; f.round = (float)w->round; f.ramp_m = (float)w->ramp_m;
+    /* what the firmware will check: accepted here only if accepted there */
+    if ((st = wt_weave_check_f32(&f)) != WT_OK)
+        return perr(&ps, 0, "the weave in single precision fails the firmware's check (%s)", wt_status_str(st));
+    if (w32) *w32 = f;
     return 0;
 }

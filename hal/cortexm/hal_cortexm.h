@@ -36,6 +36,7 @@ typedef struct {
     const wt_robot *r;
     const wt_ctl *ctl;          /* loopback: the commanded acceleration is read from here */
     float period_s;
+    uint64_t period_ns;         /* the period in ns (computed once: no float -> uint64 per cycle) */
     uint64_t cycles;            /* control clock: cycles × period */
     float q[WT_MAX_JOINTS], qd[WT_MAX_JOINTS];
     float i_A[WT_MAX_JOINTS];   /* armature currents (the circuit driven by the applied voltages) */
