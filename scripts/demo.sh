@@ -24,7 +24,7 @@ echo "== 2. ur5 welds a pipe saddle: R 0.1 m, r 0.05 m, 90°, torch at a 45° wo
 echo "\$ weldtrack run --robot ur5 --seam \"saddle R=0.1 r=0.05 angle=90\" --torch \"work=45\" --speed 0.01 --out $OUT/ur5-saddle"
 "$W" run --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --speed 0.01 --out "$OUT/ur5-saddle"
 echo
-SADDLE45="saddle R=0.1 r=0.05 angle=45 origin=0.45,0.1,0.1 rot=0,0,180 bisect=1"
+SADDLE45="saddle R=0.1 r=0.05 angle=45 origin=0.45,0.1,0.1 rot=0,0,90 bisect=1"
 PART="offset=0.001,0.001,0 rot=0.5,0,0 bow=0.001"
 echo "== 3. ur5 welds a 45° saddle on a displaced, turned and bowed part: blind, then with the laser sensor"
 echo "\$ weldtrack run --robot ur5 --seam \"$SADDLE45\" --speed 0.01 --workpiece \"$PART\" --out $OUT/ur5-saddle45-blind"

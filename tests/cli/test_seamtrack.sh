@@ -121,7 +121,7 @@ say silent
 json_check silent "d['status'] == 'fault' and 'seam sensor watchdog' in d['reason'] and d['weld_time_s'] > 1" "fault during the weld: the seam sensor's watchdog"
 
 # ---- the ur5 saddle at 45 degrees, displaced and distorted
-SADDLE="saddle R=0.1 r=0.05 angle=45 origin=0.45,0.1,0.1 rot=0,0,180 bisect=1"
+SADDLE="saddle R=0.1 r=0.05 angle=45 origin=0.45,0.1,0.1 rot=0,0,90 bisect=1"
 run_json saddle 0 --robot ur5 --seam "$SADDLE" --speed 0.02 --workpiece "offset=0.001,0.001,0 rot=0.5,0,0 bow=0.001" --sensor "laser lookahead=0.02"
 say saddle
 json_check saddle "d['status'] == 'completed' and d['seam_err_rms_m'] <= 1.5e-4 and d['seam_err_max_m'] <= 4e-4" "saddle 45: RMS <= 0.15 mm, max <= 0.4 mm"
