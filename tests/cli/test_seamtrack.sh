@@ -94,6 +94,12 @@ run_json latency 0 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.01 --w
 say latency
 json_check latency "d['status'] == 'completed' and d['seam_err_rms_m'] <= 1e-4 and d['seam_err_max_m'] <= 3e-4" "30 ms, 5 % outliers: RMS <= 0.1 mm, max <= 0.3 mm"
 
+# ---- no seam search (seek=0): the start pose is taken from what the sensor sees a look-ahead on (constant
+#      extrapolation), 0.5 mm off for a 1 deg turn over 30 mm: seam_err_converge_s measures the catching up
+run_json noseek 0 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "$PART" --sensor "laser seek=0"
+say noseek
+json_check noseek "d['status'] == 'completed' and d['seam_err_converge_s'] is not None and 0.3 < d['seam_err_converge_s'] < 5" "without the seam search the start is off and the error converges (0.2 mm) within 5 s"
+
 # ---- a correction beyond its limit: the seam is lost, the weld stops with its reason
 run_json lost 1 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.02 --workpiece "$PART" --sensor "laser max_corr=0.003" --out "$tmp/lost_out"
 say lost
