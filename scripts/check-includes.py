@@ -70,7 +70,7 @@ def generated_layer(name):
         return "lcm-gen"
     if base in ("wt_can.h", "wt_can_db.h", "wt_can_probe_tab.h"):
         return "can-gen"
-    if base == "presets.c":
+    if base in ("presets.c", "version.h"):  # version.h: git describe for weldtrack --version (host/main.c)
         return "host"
     return None
 
