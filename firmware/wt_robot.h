@@ -113,6 +113,10 @@ typedef struct wt_robot_desc {
     wt_robot robot;
     int has_sensor_mount;                          /* `sensor_mount` given */
     double sensor_mount[16];                       /* TCP <- seam sensor (laser), a wt_tf (wt_linalg.h) */
+    uint8_t tool_symmetric;                        /* `tool_symmetric 0|1`: the tool (a torch) looks the same
+                                                      about its z axis, so a job's spin about it is free
+                                                      (host/spinplan.h). Default 1 for a six-axis pose task
+                                                      with a torch (torch_mass > 0), else 0 */
 } wt_robot_desc;
 
 /* Check every invariant above (n range, finite numbers, limits ordered,

@@ -80,7 +80,7 @@ static int write_csv(const wt_run_log *L, const wt_robot *r, const char *path)
     for (int j = 0; j < n; ++j) fprintf(f, ",u%d", j);
     int act = 0; /* the actual seam's columns, when a part was simulated (host/seamtrack.h) */
     for (size_t i = 0; i < L->n && !act; ++i) act = L->v[i].has_seam_act;
-    fprintf(f, act ? ",sat,xa,ya,za\n" : ",sat\n");
+    fprintf(f, act ? ",sat,spin_rad,err_axis_rad,xa,ya,za\n" : ",sat,spin_rad,err_axis_rad\n");
     double supply = 0;
     for (int j = 0; j < n; ++j)
         if (r->j[j].motor.supply_V > supply) supply = r->j[j].motor.supply_V;
@@ -98,7 +98,7 @@ static int write_csv(const wt_run_log *L, const wt_robot *r, const char *path)
         for (int j = 0; j < n; ++j) fprintf(f, ",%.7g", (double)t->q[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.6g", (double)t->qd[j]);
         for (int j = 0; j < n; ++j) fprintf(f, ",%.4f", (double)t->u_V[j]);
-        fprintf(f, ",%u", t->sat_now);
+        fprintf(f, ",%u,%.9g,%.4g", t->sat_now, rec->spin_rad, rec->err_axis_rad);
         if (act && rec->has_seam_act)
             fprintf(f, ",%.7f,%.7f,%.7f", rec->seam_act[0], rec->seam_act[1], rec->seam_act[2]);
         else if (act)
