@@ -52,6 +52,9 @@ int wt_seamtrack_setup(const wt_robot_desc *d, wt_host_job *hj, const char *sens
     sp->has_part = workpiece || hj->spec.has_workpiece || sensor;
     if (!sensor) return 0;
     if (hj->job.force_mode) return fail(err, errlen, "--sensor: seam tracking is for position-controlled welds, not --force");
+    if (hj->spin_mode != WT_SPIN_FIXED) /* the sensor is fixed to the torch: a turned torch looks off the seam */
+        return fail(err, errlen, "--sensor: the laser is fixed to the torch, so the torch's spin about its axis would turn "
+                                 "its line off the seam: give --torch spin=fixed (or a robot file with tool_symmetric 0)");
     if (wt_sensorspec_parse(sensor, &sp->laser, why, sizeof why)) return fail(err, errlen, "--sensor: %s", why);
     if (wt_sensorspec_mount(&sp->laser, d, why, sizeof why)) return fail(err, errlen, "--sensor: %s", why);
     sp->has_sensor = 1;

@@ -151,6 +151,8 @@ run_json can 2 --robot ur5 --seam "$LINE" --sensor "laser" --transport can
 json_check can "d['status'] == 'refused' and 'not over --transport can' in d['reason']" "no seam sensor over CAN yet: refused, not ignored"
 run_json nosensor 2 --robot ur5 --seam "$LINE" --inject sensor_dropout@1
 json_check nosensor "'needs --sensor' in d['reason']" "sensor_dropout needs a sensor"
+run_json spin 2 --robot ur5 --seam "$LINE" --torch "work=45 spin=free" --sensor "laser"
+json_check spin "d['status'] == 'refused' and 'spin=fixed' in d['reason']" "a sensor fixed to the torch and a free spin: refused, naming the way out"
 run_json force 2 --robot pp_gantry --seam "curve" --force 10 --sensor "laser"
 json_check force "d['status'] == 'refused'" "no seam sensor in force mode"
 
