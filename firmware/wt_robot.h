@@ -111,6 +111,8 @@ typedef struct wt_robot_desc {
     char joint_name[WT_MAX_JOINTS][WT_NAME_MAX];   /* optional, default "q1".."q6" */
     int joint_line[WT_MAX_JOINTS];                 /* line of each `joint`, for messages */
     wt_robot robot;
+    int has_sensor_mount;                          /* `sensor_mount` given */
+    double sensor_mount[16];                       /* TCP <- seam sensor (laser), a wt_tf (wt_linalg.h) */
     uint8_t tool_symmetric;                        /* `tool_symmetric 0|1`: the tool (a torch) looks the same
                                                       about its z axis, so a job's spin about it is free
                                                       (host/spinplan.h). Default 1 for a six-axis pose task

@@ -168,7 +168,7 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
         }
         static const char *const rkeys[] = { "gravity", "base", "tool", "work_origin", "task",
                                              "torch_mass", "torch_com", "torch_inertia",
-                                             "payload_mass", "payload_com", "payload_inertia",
+                                             "payload_mass", "payload_com", "payload_inertia", "sensor_mount",
                                              "tool_symmetric", NULL };
         int ri = -1;
         for (int i = 0; rkeys[i]; ++i)
@@ -202,7 +202,11 @@ int wt_robotfile_parse(const char *text, const char *fname, wt_robot_desc *out, 
                     }
                 }
                 have_task = 1;
-            } else if (ri == 11) { /* spin: the tool is axisymmetric about its z (issue 18) */
+            } else if (ri == 11) { /* TCP <- laser sensor (sim/wt_laser.h) */
+                if (nums(&c, tok, ntok, 6, "x y z in m, rx ry rz rotation vector in rad, TCP frame", v)) return -1;
+                wt_tf_from_pose_f64(v, v + 3, out->sensor_mount);
+                out->has_sensor_mount = 1;
+            } else if (ri == 12) { /* spin: the tool is axisymmetric about its z (issue 18) */
                 if (ntok != 2 || (strcmp(tok[1], "0") != 0 && strcmp(tok[1], "1") != 0))
                     return fail(&c, "'tool_symmetric' expects 0 or 1");
                 tool_sym = tok[1][0] == '1';

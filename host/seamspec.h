@@ -12,6 +12,10 @@
  * (origin=, rot=, frame=) is meant to be placed at the robot's work_origin —
  * wt_seamspec_place_default() does that.
  *
+ * The joint geometry (joint=fillet|lap|butt|vgroove, joint_angle=, gap=,
+ * thickness=) and `workpiece key=value …` lines (the actual part: the rest of
+ * that line is a host/wpspec.h workpiece spec) are parsed by host/wpspec.c.
+ *
  * `points file=F.csv|F.dxf [fit_tol=M] [corner=split|blend:R] …` reads and fits
  * points (host/seam_points.h); a relative file= in a seam file is relative to
  * that file's folder. The spec then owns the table: wt_seamspec_free().
@@ -28,6 +32,7 @@
 #include "wt_seam.h"
 #include "wt_torch.h"
 #include "wt_weave.h"
+#include "wpspec.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -40,6 +45,9 @@ typedef struct {
     wt_torch_cfg_f32 torch32;
     int has_placement;           /* the spec contained origin=, rot= or frame=world */
     char kind[16];               /* the KIND word as written */
+    wt_joint_def joint;          /* joint=, joint_angle=, gap=, thickness= (host/wpspec.h) */
+    wt_wp_def workpiece;         /* `workpiece key=value …` lines (host/wpspec.h); nominal if none */
+    int has_workpiece;           /* the spec had a `workpiece` line */
     struct wt_points_fit *points; /* `points`: the fitted table (owned; host/seam_points.h), else NULL */
 } wt_seamspec;
 

@@ -63,7 +63,10 @@ SAME(WELDTRACK_CTRL_STATUS_T_REASON_UNREACHABLE, WT_R_UNREACHABLE);
 SAME(WELDTRACK_CTRL_STATUS_T_REASON_REJECTED, WT_R_REJECTED);
 SAME(WELDTRACK_CTRL_STATUS_T_REASON_FOLLOWING_ERROR, WT_R_FOLLOWING_ERROR);
 SAME(WELDTRACK_CTRL_STATUS_T_REASON_ENCODER, WT_R_ENCODER);
-SAME(WELDTRACK_CTRL_STATUS_T_REASON_ENCODER + 1, WT_R_COUNT);
+SAME(WELDTRACK_CTRL_STATUS_T_REASON_SEAM_LOST, WT_R_SEAM_LOST);
+SAME(WELDTRACK_CTRL_STATUS_T_REASON_SEAM_NOT_FOUND, WT_R_SEAM_NOT_FOUND);
+SAME(WELDTRACK_CTRL_STATUS_T_REASON_SEAM_SENSOR_TIMEOUT, WT_R_SEAM_SENSOR_TIMEOUT);
+SAME(WELDTRACK_CTRL_STATUS_T_REASON_SEAM_SENSOR_TIMEOUT + 1, WT_R_COUNT);
 #undef SAME
 
 static double fin(double x) { return isfinite(x) ? x : 0.0; }
@@ -104,6 +107,11 @@ void wt_lcm_from_status(const wt_ctl_status *st, int has_orientation, int64_t ut
     o->sensor_missing = st->sensor_missing;
     o->sensor_bad = st->sensor_bad;
     o->cmd_rejected = st->cmd_rejected;
+    o->seam_msgs = st->seam_msgs;
+    o->seam_features = st->seam_features;
+    o->seam_rejected = st->seam_rejected;
+    o->seam_dropped = st->seam_dropped;
+    o->seam_corr_max_m = fin(st->seam_corr_max_m);
 }
 
 static void rotvec_of_R(const double R[9], double r[3])

@@ -28,9 +28,10 @@
  * (-EINVAL), never half-applied.
  *
  * Cost: encode and decode are O(size of the message) (< 1 KiB but for
- * ctrl_cmd, which carries a job of up to WT_LCM_JOB_MAX bytes); decode of a
- * type with text or bytes mallocs inside lcm-gen's decoder and frees before
- * returning. No global state; thread-safe.
+ * ctrl_cmd, which carries a job of up to WT_LCM_JOB_MAX bytes, and a laser
+ * profile, up to 32 KiB); decode of a type with text, bytes or a variable
+ * array mallocs inside lcm-gen's decoder and frees before returning. No
+ * global state; thread-safe.
  * Errors are negative errno values (the HAL convention).
  */
 #ifndef WT_LCM_MSG_H
@@ -52,11 +53,17 @@ extern "C" {
 #define WT_LCM_REASON_MAX 256   /* ctrl_status.reason_text */
 #define WT_LCM_SENDER_MAX 64    /* heartbeat.sender */
 
+#define WT_LCM_PROFILE_MAX 2048 /* laser_profile.n_points */
+
 /* ctrl_cmd.job: a job message (proto/common/wt_jobmsg.h), bytes. */
 #define WT_LCM_JOB_MAX WT_JOBMSG_MAX
 
-/* Upper bound of any encoded weldtrack message (fingerprint included), bytes. */
-#define WT_LCM_MSG_MAX (WT_LCM_JOB_MAX + 1024)
+/* Upper bound of any encoded weldtrack message (fingerprint included), bytes:
+ * the larger of a ctrl_cmd with the largest job and a laser profile of
+ * WT_LCM_PROFILE_MAX points (32 KiB + 44). */
+#define WT_LCM_MSG_MAX_PROFILE (64 + 16 * WT_LCM_PROFILE_MAX)
+#define WT_LCM_MSG_MAX_JOB (WT_LCM_JOB_MAX + 1024)
+#define WT_LCM_MSG_MAX (WT_LCM_MSG_MAX_JOB > WT_LCM_MSG_MAX_PROFILE ? WT_LCM_MSG_MAX_JOB : WT_LCM_MSG_MAX_PROFILE)
 
 /* The channels: the one place their names are spelled. */
 #define WT_LCM_CH_JOINT_STATE "WELDTRACK_JOINT_STATE"
@@ -65,6 +72,8 @@ extern "C" {
 #define WT_LCM_CH_CTRL_STATUS "WELDTRACK_CTRL_STATUS"
 #define WT_LCM_CH_SETPOINT    "WELDTRACK_SETPOINT"
 #define WT_LCM_CH_HEARTBEAT   "WELDTRACK_HEARTBEAT"
+#define WT_LCM_CH_LASER_PROFILE "WELDTRACK_LASER_PROFILE"
+#define WT_LCM_CH_SEAM_FEATURE "WELDTRACK_SEAM_FEATURE"
 
 /* One kind per message type; each type travels on exactly one channel. */
 typedef enum {
@@ -74,6 +83,8 @@ typedef enum {
     WT_LCM_CTRL_STATUS,     /* weldtrack.ctrl_status_t on WELDTRACK_CTRL_STATUS */
     WT_LCM_SETPOINT,        /* weldtrack.setpoint_t    on WELDTRACK_SETPOINT */
     WT_LCM_HEARTBEAT,       /* weldtrack.heartbeat_t   on WELDTRACK_HEARTBEAT */
+    WT_LCM_LASER_PROFILE,   /* weldtrack.laser_profile_t on WELDTRACK_LASER_PROFILE */
+    WT_LCM_SEAM_FEATURE,    /* weldtrack.seam_feature_t on WELDTRACK_SEAM_FEATURE */
     WT_LCM_KIND_COUNT
 } wt_lcm_kind;
 
@@ -113,7 +124,7 @@ enum {
     WT_LCM_PHASE_STOP = 6
 };
 /* ctrl_status.reason is a wt_ctl_reason (0 none .. 21, see ctrl_status_t.lcm). */
-#define WT_LCM_REASON_COUNT 22
+#define WT_LCM_REASON_COUNT 25
 
 /* weldtrack.joint_state_t — measured state, at the control rate. q, qd and
  * normal_force_N are the plant's true state (the supervisor's metrics); the
@@ -181,6 +192,8 @@ typedef struct {
     double force_N, force_set_N;              /* N */
     int64_t sensor_missing, sensor_bad, cmd_rejected;
     int64_t lockstep_timeouts, joint_state_lost, joint_state_stale;
+    int64_t seam_msgs, seam_features, seam_rejected, seam_dropped; /* seam tracking, since START */
+    double seam_corr_max_m;                   /* m */
 } wt_lcm_ctrl_status;
 
 /* weldtrack.setpoint_t — telemetry of one control cycle. */
@@ -215,6 +228,33 @@ typedef struct {
     int32_t timeout_us;                       /* µs */
 } wt_lcm_heartbeat;
 
+/* weldtrack.laser_profile_t — one laser line profile (sim/wt_laser.h),
+ * once per profile at its delivery. Valid: 0 <= n_points <= WT_LCM_PROFILE_MAX,
+ * dropped >= 0, n_points + dropped == columns, the first n_points
+ * coordinates finite (the rest go out and come in as 0). */
+typedef struct {
+    int64_t utime;                            /* delivery, µs */
+    int64_t seq;
+    int64_t acq_utime;                        /* exposure, µs */
+    int32_t columns, dropped, n_points;
+    double x_m[WT_LCM_PROFILE_MAX];           /* along the laser line, sensor frame, m */
+    double z_m[WT_LCM_PROFILE_MAX];           /* depth along the viewing axis, m */
+} wt_lcm_laser_profile;
+
+/* weldtrack.seam_feature_t — one joint feature (hal.h's hal_seam_feature),
+ * once per profile at its delivery. Valid: found 0 or 1, why 0..127,
+ * points and columns >= 0, every double finite, quality in [0, 1]. */
+typedef struct {
+    int64_t utime;                            /* delivery, µs */
+    int64_t seq;
+    int64_t acq_utime;                        /* exposure, µs */
+    int8_t found, why;
+    double root_m[2];                         /* (x, z), sensor frame, m */
+    double normal[2];
+    double quality;
+    int32_t points, columns;
+} wt_lcm_seam_feature;
+
 /* Storage for a message of any kind. */
 typedef union {
     wt_lcm_joint_state joint_state;
@@ -223,6 +263,8 @@ typedef union {
     wt_lcm_ctrl_status ctrl_status;
     wt_lcm_setpoint setpoint;
     wt_lcm_heartbeat heartbeat;
+    wt_lcm_laser_profile laser_profile;
+    wt_lcm_seam_feature seam_feature;
 } wt_lcm_any;
 
 /* Channel of a kind ("WELDTRACK_…"), NULL for an invalid kind. O(1). */

@@ -35,6 +35,8 @@ CHANNEL_TYPE = {
     "WELDTRACK_CTRL_STATUS": weldtrack.ctrl_status_t,
     "WELDTRACK_SETPOINT": weldtrack.setpoint_t,
     "WELDTRACK_HEARTBEAT": weldtrack.heartbeat_t,
+    "WELDTRACK_LASER_PROFILE": weldtrack.laser_profile_t,
+    "WELDTRACK_SEAM_FEATURE": weldtrack.seam_feature_t,
 }
 
 

@@ -127,6 +127,8 @@ static void json_msg(FILE *f, wt_lcm_kind k, const void *msg)
         KI("sensor_missing", m->sensor_missing); KI("sensor_bad", m->sensor_bad);
         KI("cmd_rejected", m->cmd_rejected); KI("lockstep_timeouts", m->lockstep_timeouts);
         KI("joint_state_lost", m->joint_state_lost); KI("joint_state_stale", m->joint_state_stale);
+        KI("seam_msgs", m->seam_msgs); KI("seam_features", m->seam_features); KI("seam_rejected", m->seam_rejected);
+        KI("seam_dropped", m->seam_dropped); KD("seam_corr_max_m", m->seam_corr_max_m);
         break;
     }
     case WT_LCM_SETPOINT: {
@@ -148,6 +150,20 @@ static void json_msg(FILE *f, wt_lcm_kind k, const void *msg)
         const wt_lcm_heartbeat *m = msg;
         KI("utime", m->utime); KI("seq", m->seq); KS("sender", m->sender);
         KI("period_us", m->period_us); KI("timeout_us", m->timeout_us);
+        break;
+    }
+    case WT_LCM_LASER_PROFILE: {
+        const wt_lcm_laser_profile *m = msg;
+        KI("utime", m->utime); KI("seq", m->seq); KI("acq_utime", m->acq_utime); KI("columns", m->columns);
+        KI("dropped", m->dropped); KI("n_points", m->n_points);
+        KDV("x_m", m->x_m, m->n_points); KDV("z_m", m->z_m, m->n_points);
+        break;
+    }
+    case WT_LCM_SEAM_FEATURE: {
+        const wt_lcm_seam_feature *m = msg;
+        KI("utime", m->utime); KI("seq", m->seq); KI("acq_utime", m->acq_utime); KI("found", m->found);
+        KI("why", m->why); KDV("root_m", m->root_m, 2); KDV("normal", m->normal, 2); KD("quality", m->quality);
+        KI("points", m->points); KI("columns", m->columns);
         break;
     }
     default: break;
@@ -230,7 +246,7 @@ static int cmd_read_log(const char *path, const char *expect)
     if (st) return fail(path, st);
     FILE *ex = fopen(expect, "r");
     if (!ex) return fail(expect, -errno);
-    static char want[1 << 16], got[1 << 16];
+    static char want[1 << 20], got[1 << 20]; /* a laser profile of 2048 points is ~90 kB of JSON */
     wt_lcm_log_event ev;
     int n = 0;
     while ((st = wt_lcm_logr_next(r, &ev)) == 1) {

@@ -105,6 +105,11 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         m->lockstep_timeouts = rnd_i64(g);
         m->joint_state_lost = rnd_i64(g);
         m->joint_state_stale = rnd_i64(g);
+        m->seam_msgs = rnd_i64(g);
+        m->seam_features = rnd_i64(g);
+        m->seam_rejected = rnd_i64(g);
+        m->seam_dropped = rnd_i64(g);
+        m->seam_corr_max_m = rnd_d(g);
         break;
     }
     case WT_LCM_SETPOINT: {
@@ -141,6 +146,36 @@ void wt_lcm_fill_random(wt_rng *g, wt_lcm_kind kind, void *msg)
         rnd_text(g, m->sender, sizeof m->sender);
         m->period_us = rnd_i32(g);
         m->timeout_us = rnd_i32(g);
+        break;
+    }
+    case WT_LCM_LASER_PROFILE: {
+        wt_lcm_laser_profile *m = msg;
+        m->utime = rnd_i64(g);
+        m->seq = 1 + rnd_i64(g) % 1000000;
+        m->acq_utime = rnd_i64(g);
+        /* mostly short profiles (the tests run many), sometimes a full 640-point one (10 kB; the
+         * largest, 2048, is in test_lcm_msg) */
+        m->n_points = (wt_rng_u64(g) % 8) ? (int32_t)(wt_rng_u64(g) % 64) : 640;
+        m->dropped = (int32_t)(wt_rng_u64(g) % 100);
+        m->columns = m->n_points + m->dropped;
+        rnd_dv(g, m->x_m, WT_LCM_PROFILE_MAX, m->n_points);
+        rnd_dv(g, m->z_m, WT_LCM_PROFILE_MAX, m->n_points);
+        break;
+    }
+    case WT_LCM_SEAM_FEATURE: {
+        wt_lcm_seam_feature *m = msg;
+        m->utime = rnd_i64(g);
+        m->seq = 1 + rnd_i64(g) % 1000000;
+        m->acq_utime = rnd_i64(g);
+        m->found = (int8_t)rnd_b(g);
+        m->why = (int8_t)(wt_rng_u64(g) % 9);
+        m->root_m[0] = rnd_d(g);
+        m->root_m[1] = rnd_d(g);
+        m->normal[0] = rnd_d(g);
+        m->normal[1] = rnd_d(g);
+        m->quality = (double)(wt_rng_u64(g) % 1001) / 1000.0;
+        m->points = (int32_t)(wt_rng_u64(g) % 2049);
+        m->columns = m->points + (int32_t)(wt_rng_u64(g) % 100);
         break;
     }
     default: break;
