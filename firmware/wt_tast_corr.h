@@ -1,0 +1,56 @@
+/*
+ * wt_tast_corr.h — ARC-ADAPTER (temporary, issue 13 §2): the minimal
+ * correction path TAST's measurements go through until laser's shared
+ * correction path (firmware/wt_corr.h, branch `laser`) is in int. The lead
+ * switches it over: every wt_tast_meas (absolute seam offset e_m in
+ * (us, ns) at arc length s_m, quality) becomes one measurement stored in
+ * wt_corr's table at s_m (wt_corr needs an entry point taking an offset at
+ * an arc length directly — the part of wt_corr_feature after the matching),
+ * and the controller reads wt_corr_offset as for the laser. Nothing else
+ * here is meant to survive the switch.
+ *
+ * What it does: per weave cycle, the target follows the measurement with a
+ * first-order filter (target += gain·q·(e − target), the sample weighted
+ * by its quality), clamped to |target| <= max_corr_m (the seam is lost if
+ * the measurement needs more: `lost` is set, the target held); per control
+ * cycle the applied correction moves toward the target at most
+ * max_rate_m_s·dt (its velocity for the setpoint's feed-forward).
+ * Pure, O(1), no heap.
+ */
+#ifndef WT_TAST_CORR_H
+#define WT_TAST_CORR_H
+
+#include <stdint.h>
+
+#include "wt_status.h"
+#include "wt_tast.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    float gain;            /* per cycle, (0, 1] (0.6) */
+    float min_quality;     /* measurements below are ignored, [0, 1) (0.2) */
+    float max_corr_m;      /* (0, 0.05] (0.01) */
+    float max_rate_m_s;    /* > 0 (0.005) */
+} wt_tast_corr_cfg;
+
+typedef struct {
+    wt_tast_corr_cfg cfg;
+    float target_m[2], applied_m[2], v_m_s[2]; /* (us, ns) */
+    uint8_t lost;
+    uint32_t n_used, n_ignored;
+} wt_tast_corr;
+
+void wt_tast_corr_cfg_default(wt_tast_corr_cfg *c);
+wt_status wt_tast_corr_start(wt_tast_corr *k, const wt_tast_corr_cfg *c);
+/* One cycle's measurement (ignored if not valid or below min_quality). */
+void wt_tast_corr_measure(wt_tast_corr *k, const wt_tast_meas *m);
+/* Advance the rate limiter by dt_s: applied_m / v_m_s updated. */
+void wt_tast_corr_step(wt_tast_corr *k, float dt_s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,423 @@
+/* Through-arc seam tracking (firmware/wt_tast.h, the ARC-ADAPTER
+ * wt_tast_corr.h) on synthetic currents and in closed loop with the power
+ * source (sim/wt_arc.h) and an analytic joint written here.
+ *
+ * The joint, in the seam's cross-section (us, ns): laser's fillet — the
+ * floor plate below ns = E_z, the wall plate at us < E_y (the wall on the
+ * −us side), E = the actual seam's offset from the programmed one; or a
+ * symmetric V-groove (faces at ±β, material below both). The CTWD is the
+ * first hit of the torch axis d from the contact tip (TCP − c0·d) on the
+ * union of the plates' half-spaces: min over the two planes (a ray from
+ * outside enters the union where it enters the first half-space).
+ *
+ * Shown:
+ *  - static current, exact weave (wt_weave), no noise: e recovered to 1e-6 m
+ *    (fillet with a leaning torch and V-groove), with learned and with set
+ *    references (the set ones computed here in double);
+ *  - the source's first-order lag (15 ms) compensated by delay_s: within 3 %;
+ *  - ripple σ 15 A: the per-cycle scatter matches the reported standard
+ *    error (quality), an arc outage invalidates its cycle only;
+ *  - closed loop (the issue's case): the fillet's actual seam drifting 3 mm
+ *    laterally and 2 mm in height over 300 mm at 10 mm/s, weave 3 mm wide
+ *    (and 3 mm amplitude) at 2 Hz, the torch following its reference with a
+ *    20 ms lag: lateral and CTWD error RMS <= 0.5 mm after the first 3 weave
+ *    cycles; without TAST the error is the drift (3 mm / 2 mm at the end).
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "wt_arc.h"
+#include "wt_tast.h"
+#include "wt_tast_corr.h"
+#include "wt_weave.h"
+
+#define DT 1e-3
+#define C0 0.015
+#define PI 3.14159265358979323846
+
+typedef struct {
+    int vgroove;        /* 0 fillet (floor +us side, wall −us), 1 symmetric V */
+    double beta;        /* V: the faces' slope angle from us */
+    double d[2];        /* torch axis (toward the work), unit */
+} joint_t;
+
+static joint_t fillet(double work_deg)
+{
+    joint_t j = {0, 0, {-sin(work_deg * PI / 180), -cos(work_deg * PI / 180)}};
+    return j;
+}
+
+/* plane (point q, outward normal n): λ where o + λd enters n·(x − q) < 0 */
+static double hit(const double o[2], const double d[2], const double q[2], const double n[2])
+{
+    double nd = n[0] * d[0] + n[1] * d[1];
+    if (nd >= 0) return INFINITY;
+    return (n[0] * (q[0] - o[0]) + n[1] * (q[1] - o[1])) / nd;
+}
+
+static void faces(const joint_t *j, double nl[2], double nr[2])
+{
+    if (!j->vgroove) { /* left (+us) sees the floor, right the wall */
+        nl[0] = 0, nl[1] = 1;
+        nr[0] = 1, nr[1] = 0;
+    } else {            /* the +us face rises to +us: its normal points to −us */
+        nl[0] = -sin(j->beta), nl[1] = cos(j->beta);
+        nr[0] = sin(j->beta), nr[1] = cos(j->beta);
+    }
+}
+
+/* CTWD of the torch tip at p (us, ns) over the joint with its root at E */
+static double ctwd(const joint_t *j, const double p[2], const double E[2])
+{
+    double o[2] = {p[0] - C0 * j->d[0], p[1] - C0 * j->d[1]}, nl[2], nr[2];
+    faces(j, nl, nr);
+    double a = hit(o, j->d, E, nl), b = hit(o, j->d, E, nr);
+    return a < b ? a : b;
+}
+
+static void sens(const joint_t *j, float al[2], float ar[2])
+{
+    double nl[2], nr[2];
+    faces(j, nl, nr);
+    float fl[2] = {(float)nl[0], (float)nl[1]}, fr[2] = {(float)nr[0], (float)nr[1]};
+    float d[2] = {(float)j->d[0], (float)j->d[1]};
+    assert_int_equal(wt_tast_sens_face(fl, d, al), WT_OK);
+    assert_int_equal(wt_tast_sens_face(fr, d, ar), WT_OK);
+}
+
+static wt_weave_cfg_f32 weave(float amp, float freq)
+{
+    wt_weave_cfg_f32 w;
+    memset(&w, 0, sizeof w);
+    w.shape = WT_WEAVE_SINE;
+    w.amplitude_m = amp;
+    w.freq_hz = freq;
+    return w;
+}
+
+static const double I0 = 1860.0 * 8.0 / 60.0, S = -7000.0;
+
+/* ---------------------------------------------------------------- sensitivities */
+
+static void test_sens_face(void **st)
+{
+    (void)st;
+    /* a = ∂CTWD/∂E by central differences on the ray cast */
+    joint_t js[2] = {fillet(45), fillet(30)};
+    for (int k = 0; k < 2; k++) {
+        float al[2], ar[2];
+        sens(&js[k], al, ar);
+        double pl[2] = {0.0015, 0}, pr[2] = {-0.0015, 0}, h = 1e-5;
+        for (int c = 0; c < 2; c++) {
+            double Ep[2] = {0, 0}, Em[2] = {0, 0};
+            Ep[c] = h, Em[c] = -h;
+            double fl = (ctwd(&js[k], pl, Ep) - ctwd(&js[k], pl, Em)) / (2 * h);
+            double fr = (ctwd(&js[k], pr, Ep) - ctwd(&js[k], pr, Em)) / (2 * h);
+            assert_true(fabs(fl - al[c]) < 1e-5);
+            assert_true(fabs(fr - ar[c]) < 1e-5);
+        }
+    }
+    float a[2], n[2] = {0, 1}, dg[2] = {1, -0.05f};
+    assert_int_equal(wt_tast_sens_face(n, dg, a), WT_E_ARG); /* grazing */
+    float up[2] = {0, 1};
+    assert_int_equal(wt_tast_sens_face(n, up, a), WT_E_ARG); /* facing away */
+}
+
+/* ---------------------------------------------------------------- open loop */
+
+typedef struct {
+    double tau;        /* 0: static current */
+    double ripple;
+    int outage_cycle;  /* current 0 for 30 ms in this cycle (0: none) */
+    double E_after[2]; /* the seam's offset from t = 1 s (2 learning cycles before) */
+} synth_t;
+
+/* Runs 20 s; returns the number of valid cycles; err_max/err_rms of e vs E
+ * (valid cycles), mean quality and mean reported se via quality. */
+static int run_synth(const joint_t *j, const synth_t *sy, wt_tast_cfg *tc, double *err_max, double *err_rms,
+                     double *q_mean, int *invalid)
+{
+    wt_tast t;
+    assert_int_equal(wt_tast_start(&t, tc), WT_OK);
+    wt_weave_cfg_f32 w = weave(tc->amp_m, 2.0f);
+    uint64_t seed = 12345;
+    double I = I0, emax = 0, e2 = 0, qs = 0;
+    int nv = 0, ninv = 0;
+    wt_arc_cfg ac;
+    wt_arc_cfg_default(&ac, 8.0 / 60.0, 22.0, C0);
+    ac.ripple_A = sy->ripple;
+    ac.tau_s = sy->tau > 0 ? sy->tau : 0.015;
+    ac.ignite_s = 0;
+    ac.seed = seed;
+    wt_arc arc;
+    assert_int_equal(wt_arc_init(&arc, &ac, NULL, 0), 0);
+    wt_arc_cmd on = {WT_ARC_WELD, 0, 0};
+    for (int k = 0; k < 20000; k++) {
+        double tt = k * DT;
+        wt_weave_offset_f32 off;
+        assert_int_equal(wt_weave_eval_f32(&w, (float)tt, 0, 0, 0, 0, &off), WT_OK);
+        double E[2] = {0, 0};
+        if (tt >= 1.0) E[0] = sy->E_after[0], E[1] = sy->E_after[1];
+        double p[2] = {off.c[1], 0};
+        double c = ctwd(j, p, E);
+        if (sy->tau > 0 || sy->ripple > 0) {
+            wt_arc_meas m;
+            wt_arc_step(&arc, DT, c, &on, &m);
+            I = m.current_A;
+        } else {
+            I = I0 + S * (c - C0);
+        }
+        int cyc = (int)(tt * 2.0) + 1;
+        if (cyc == sy->outage_cycle && fmod(tt * 2.0, 1.0) > 0.3 && fmod(tt * 2.0, 1.0) < 0.36) I = 0;
+        wt_tast_in in = {(float)I, off.c[1], off.phase, (float)(0.01 * tt), {0, 0}};
+        wt_tast_meas m;
+        if (wt_tast_sample(&t, &in, &m)) {
+            if (!m.valid) {
+                if (!m.learning) ninv++;
+                continue;
+            }
+            double ex = m.e_m[0] - E[0], ez = m.e_m[1] - E[1], e = sqrt(ex * ex + ez * ez);
+            if (tt < 1.6) continue; /* the cycle that straddles the step */
+            emax = fmax(emax, e);
+            e2 += e * e;
+            qs += m.quality;
+            nv++;
+        }
+    }
+    *err_max = emax;
+    *err_rms = nv ? sqrt(e2 / nv) : NAN;
+    *q_mean = nv ? qs / nv : 0;
+    if (invalid) *invalid = ninv;
+    return nv;
+}
+
+static void cfg_for(const joint_t *j, wt_tast_cfg *tc, float amp, float delay)
+{
+    float al[2], ar[2];
+    sens(j, al, ar);
+    wt_tast_cfg_default(tc, (float)S, amp, (float)DT, al, ar);
+    tc->delay_s = delay;
+}
+
+static void test_static_exact(void **st)
+{
+    (void)st;
+    joint_t js[3] = {fillet(45), fillet(30), {1, 30 * PI / 180, {0, -1}}};
+    for (int k = 0; k < 3; k++) {
+        wt_tast_cfg tc;
+        cfg_for(&js[k], &tc, 0.0015f, 0.0f);
+        synth_t sy = {0, 0, 0, {0.0004, -0.0003}};
+        double emax, erms, q;
+        int nv = run_synth(&js[k], &sy, &tc, &emax, &erms, &q, NULL);
+        printf("  joint %d: %d cycles, |e - E| max %.3g m\n", k, nv, emax);
+        assert_true(nv >= 36);
+        assert_true(emax < 1e-6);
+    }
+}
+
+static void test_set_reference(void **st)
+{
+    (void)st;
+    /* the references computed here in double: the mean static current over
+     * the window samples of one weave cycle at E = 0 */
+    joint_t j = fillet(45);
+    const double A = 0.0015, win = 0.6;
+    double sl = 0, sr = 0;
+    int nl = 0, nr = 0;
+    for (int k = 0; k < 500; k++) {
+        double y = A * sin(2 * PI * 2.0 * k * DT), E[2] = {0, 0}, p[2] = {y, 0};
+        double I = I0 + S * (ctwd(&j, p, E) - C0);
+        if (y / A >= win) sl += I, nl++;
+        if (y / A <= -win) sr += I, nr++;
+    }
+    wt_tast_cfg tc;
+    cfg_for(&j, &tc, (float)A, 0.0f);
+    tc.learn_cycles = 0;
+    tc.ref_left_A = (float)(sl / nl);
+    tc.ref_right_A = (float)(sr / nr);
+    assert_true(fabs(tc.ref_left_A - I0) < 1e-3); /* the floor: CTWD c0 all across */
+    synth_t sy = {0, 0, 0, {-0.0005, 0.0002}};
+    double emax, erms, q;
+    int nv = run_synth(&j, &sy, &tc, &emax, &erms, &q, NULL);
+    assert_true(nv >= 36);
+    assert_true(emax < 2e-6);
+    /* a set reference 7 A off: a 1 mm CTWD bias on the floor's side, seen as
+     * the floor 1 mm / a_L = 0.707 mm lower */
+    tc.ref_left_A += 7.0f;
+    run_synth(&j, &sy, &tc, &emax, &erms, &q, NULL);
+    assert_true(fabs(emax - 0.001 / sqrt(2.0)) < 2e-6);
+}
+
+static void test_lag_compensated(void **st)
+{
+    (void)st;
+    joint_t j = fillet(45);
+    wt_tast_cfg tc;
+    double emax0, emax, erms, q;
+    synth_t sy = {0.015, 0, 0, {0.0005, 0.0005}};
+    cfg_for(&j, &tc, 0.0015f, 0.0f);
+    run_synth(&j, &sy, &tc, &emax0, &erms, &q, NULL);
+    cfg_for(&j, &tc, 0.0015f, 0.015f);
+    run_synth(&j, &sy, &tc, &emax, &erms, &q, NULL);
+    printf("  tau 15 ms: |e - E| max %.3g m without the delay, %.3g m with (|E| 0.71 mm)\n", emax0, emax);
+    assert_true(emax < 0.03 * 0.000707);
+}
+
+static void test_noise_and_outage(void **st)
+{
+    (void)st;
+    joint_t j = fillet(45);
+    wt_tast_cfg tc;
+    cfg_for(&j, &tc, 0.0015f, 0.015f);
+    synth_t sy = {0.015, 15.0, 0, {0.0005, 0.0005}};
+    double emax, erms, q;
+    int inval;
+    int nv = run_synth(&j, &sy, &tc, &emax, &erms, &q, &inval);
+    /* the quality's standard error: se = (1 − q)·max_se */
+    double se = (1 - q) * tc.max_se_m;
+    printf("  ripple 15 A: %d cycles, |e - E| RMS %.3g m max %.3g m, reported se %.3g m (q %.2f)\n", nv, erms,
+           emax, se, q);
+    assert_int_equal(inval, 0);
+    assert_true(nv >= 36);
+    assert_true(erms < 0.25e-3);
+    assert_true(erms < 2.0 * se && erms > 0.3 * se); /* the quality means what it says */
+    sy.outage_cycle = 10;
+    int nv2 = run_synth(&j, &sy, &tc, &emax, &erms, &q, &inval);
+    assert_int_equal(inval, 1);
+    assert_int_equal(nv2, nv - 1);
+}
+
+static void test_cfg_check(void **st)
+{
+    (void)st;
+    joint_t j = fillet(45);
+    wt_tast_cfg tc, b;
+    cfg_for(&j, &tc, 0.0015f, 0.015f);
+    assert_int_equal(wt_tast_cfg_check(&tc), WT_OK);
+    b = tc, b.slope_A_m = 7000.0f;
+    assert_int_equal(wt_tast_cfg_check(&b), WT_E_ARG);
+    b = tc, b.delay_s = 0.2f; /* beyond the history */
+    assert_int_equal(wt_tast_cfg_check(&b), WT_E_ARG);
+    b = tc, b.a_right[0] = b.a_left[0], b.a_right[1] = b.a_left[1]; /* one face seen twice */
+    assert_int_equal(wt_tast_cfg_check(&b), WT_E_ARG);
+    b = tc, b.amp_m = NAN;
+    assert_int_equal(wt_tast_cfg_check(&b), WT_E_NONFINITE);
+    b = tc, b.learn_cycles = 0; /* set references missing */
+    assert_int_equal(wt_tast_cfg_check(&b), WT_E_ARG);
+    wt_tast_corr_cfg kc;
+    wt_tast_corr k;
+    wt_tast_corr_cfg_default(&kc);
+    kc.gain = 1.5f;
+    assert_int_equal(wt_tast_corr_start(&k, &kc), WT_E_ARG);
+}
+
+/* ---------------------------------------------------------------- closed loop */
+
+typedef struct {
+    double lat_rms, lat_max, ctwd_rms, ctwd_max, h_max, lat_end;
+    int cycles;
+} loop_res;
+
+static void run_loop(int tast_on, double amp, loop_res *r)
+{
+    joint_t j = fillet(45);
+    const double L = 0.3, v = 0.01, f = 2.0, tau_robot = 0.02, T = L / v;
+    wt_weave_cfg_f32 w = weave((float)amp, (float)f);
+    w.ramp_m = (float)(v / f); /* one period of travel (the host's default) */
+    wt_tast_cfg tc;
+    cfg_for(&j, &tc, (float)amp, 0.035f); /* the source's 15 ms + the robot's 20 ms */
+    wt_tast t;
+    assert_int_equal(wt_tast_start(&t, &tc), WT_OK);
+    wt_tast_corr_cfg kc;
+    wt_tast_corr_cfg_default(&kc);
+    wt_tast_corr k;
+    assert_int_equal(wt_tast_corr_start(&k, &kc), WT_OK);
+    wt_arc_cfg ac;
+    wt_arc_cfg_default(&ac, 8.0 / 60.0, 22.0, C0);
+    ac.ignite_s = 0;
+    wt_arc arc;
+    assert_int_equal(wt_arc_init(&arc, &ac, NULL, 0), 0);
+    wt_arc_cmd on = {WT_ARC_WELD, 0, 0};
+    /* the torch point (us, ns) relative to the programmed seam = its weave
+     * centre xc + its weave xw, each the reference through the robot's lag
+     * (linear: the lag of the sum is the sum of the lags) */
+    double xc[2] = {0, 0}, xw[2] = {0, 0}, x[2];
+    double s_lat = 0, s_ct = 0;
+    int n = 0;
+    memset(r, 0, sizeof *r);
+    const double t_from = 3.0 / f; /* after the first 3 weave cycles */
+    for (int kk = 0; kk * DT < T; kk++) {
+        double tt = kk * DT, s = v * tt;
+        double E[2] = {0.003 * s / L, 0.002 * s / L};
+        wt_weave_offset_f32 off;
+        assert_int_equal(wt_weave_eval_f32(&w, (float)tt, (float)s, (float)v, 0, (float)L, &off), WT_OK);
+        double a = 1.0 - exp(-DT / tau_robot);
+        for (int c = 0; c < 2; c++) {
+            xc[c] += (k.applied_m[c] - xc[c]) * a;
+            xw[c] += (off.c[1 + c] - xw[c]) * a;
+            x[c] = xc[c] + xw[c];
+        }
+        wt_arc_meas m;
+        wt_arc_step(&arc, DT, ctwd(&j, x, E), &on, &m);
+        assert_true(m.burning);
+        if (tast_on) {
+            wt_tast_in in = {(float)m.current_A, off.c[1], off.phase, (float)s, {k.applied_m[0], k.applied_m[1]}};
+            wt_tast_meas me;
+            if (wt_tast_sample(&t, &in, &me)) {
+                wt_tast_corr_measure(&k, &me);
+                r->cycles++;
+            }
+            wt_tast_corr_step(&k, (float)DT);
+        }
+        /* the errors to the actual seam, of the torch's weave centre */
+        double lat = xc[0] - E[0], h = xc[1] - E[1], ct = ctwd(&j, xc, E) - C0;
+        if (tt >= t_from) {
+            s_lat += lat * lat;
+            s_ct += ct * ct;
+            n++;
+            r->lat_max = fmax(r->lat_max, fabs(lat));
+            r->ctwd_max = fmax(r->ctwd_max, fabs(ct));
+            r->h_max = fmax(r->h_max, fabs(h));
+        }
+        r->lat_end = lat;
+    }
+    r->lat_rms = sqrt(s_lat / n);
+    r->ctwd_rms = sqrt(s_ct / n);
+}
+
+static void test_closed_loop_drift(void **st)
+{
+    (void)st;
+    const double amps[2] = {0.0015, 0.003}; /* "weave 3 mm": as width and as amplitude */
+    for (int i = 0; i < 2; i++) {
+        loop_res on, off;
+        run_loop(1, amps[i], &on);
+        run_loop(0, amps[i], &off);
+        printf("  A %.1f mm: TAST lat RMS %.3f max %.3f mm, CTWD RMS %.3f max %.3f mm (%d cycles); "
+               "without: lat max %.3f, height max %.3f, CTWD max %.3f mm\n",
+               amps[i] * 1e3, on.lat_rms * 1e3, on.lat_max * 1e3, on.ctwd_rms * 1e3, on.ctwd_max * 1e3, on.cycles,
+               off.lat_max * 1e3, off.h_max * 1e3, off.ctwd_max * 1e3);
+        assert_true(on.lat_rms <= 0.5e-3);
+        assert_true(on.ctwd_rms <= 0.5e-3);
+        /* without TAST the error is the drift: 3 mm lateral, 2 mm height at the end */
+        assert_true(fabs(fabs(off.lat_end) - 0.003) < 0.02e-3);
+        assert_true(fabs(off.h_max - 0.002) < 0.02e-3);
+        assert_true(off.lat_rms > 3.0 * on.lat_rms);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sens_face),        cmocka_unit_test(test_static_exact),
+        cmocka_unit_test(test_set_reference),    cmocka_unit_test(test_lag_compensated),
+        cmocka_unit_test(test_noise_and_outage), cmocka_unit_test(test_cfg_check),
+        cmocka_unit_test(test_closed_loop_drift),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
