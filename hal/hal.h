@@ -21,6 +21,7 @@
 #ifndef WT_HAL_H
 #define WT_HAL_H
 
+#include <errno.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -56,6 +57,34 @@ typedef struct {
     uint8_t brake;                     /* bit i: holding brake of joint i engaged */
     uint8_t arc_on;                    /* welding arc (power source) on */
 } hal_outputs;
+
+/* The welding process (issue 13): the power source's setpoints and what
+ * it measures, through the OPTIONAL ops write_process / read_process (a
+ * back end without a controllable power source has neither: the
+ * firmware then has only hal_outputs.arc_on, which it keeps consistent,
+ * arc_on = (mode == HAL_PROC_WELD)). */
+typedef enum {
+    HAL_PROC_OFF = 0,    /* no arc, no search voltage */
+    HAL_PROC_WELD,       /* strike / keep the arc at wfs and voltage */
+    HAL_PROC_SEARCH      /* touch sensing: the wire at the search voltage, no arc */
+} hal_proc_mode;
+
+typedef struct {
+    uint32_t seq;                      /* the cycle count that produced it */
+    uint8_t mode;                      /* hal_proc_mode */
+    float wfs_m_s;                     /* wire feed speed, >= 0 (run-in, weld, crater fill) */
+    float voltage_V;                   /* WELD: the CV set voltage; SEARCH: the search voltage
+                                          (0: the source's own) */
+} hal_process_cmd;
+
+typedef struct {
+    uint64_t t_ns;                     /* sample time, HAL control clock */
+    uint32_t seq;                      /* increments with every new sample */
+    float current_A;                   /* welding current, >= 0 */
+    float voltage_V;                   /* arc (or search) voltage at the torch */
+    uint8_t touch;                     /* SEARCH: the wire touches the work */
+    uint8_t arc;                       /* the source reports an arc burning */
+} hal_process_meas;
 
 typedef enum {
     HAL_CMD_NONE = 0,
@@ -108,6 +137,13 @@ typedef struct hal_ops {
      * heartbeat watchdog (in lockstep the control clock runs faster than
      * the supervisor's). NULL: the control clock is used. */
     int (*wall_ns)(void *ctx, uint64_t *t_ns);
+    /* Optional (may be NULL: no controllable power source): the welding
+     * process setpoints for the next period (hal_write_process wraps it),
+     * and the latest process measurement, -EAGAIN if none new since the
+     * last call (hal_read_process). Sampled at the control rate: through-arc
+     * tracking (firmware/wt_tast.h) needs every period's current. */
+    int (*write_process)(void *ctx, const hal_process_cmd *cmd);
+    int (*read_process)(void *ctx, hal_process_meas *out);
 } hal_ops;
 
 typedef struct {
@@ -138,6 +174,16 @@ typedef struct {
     void *user;
     int slots;               /* slots the source keeps, >= 1 */
 } hal_job_source;
+
+/* The welding process's optional ops: -ENOTSUP where the back end has none. */
+static inline int hal_write_process(const hal_t *h, const hal_process_cmd *cmd)
+{
+    return h->ops->write_process ? h->ops->write_process(h->ctx, cmd) : -ENOTSUP;
+}
+static inline int hal_read_process(const hal_t *h, hal_process_meas *out)
+{
+    return h->ops->read_process ? h->ops->read_process(h->ctx, out) : -ENOTSUP;
+}
 
 #ifdef __cplusplus
 }

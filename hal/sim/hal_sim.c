@@ -98,6 +98,69 @@ static int write_outputs(void *vctx, const hal_outputs *o)
     return 0;
 }
 
+int hal_sim_attach_process(hal_sim_ctx *ctx, hal_sim_proc *p, wt_arc *arc, hal_sim_raycast_fn raycast, void *user)
+{
+    if (!ctx || !p || !arc || !raycast) return -EINVAL;
+    memset(p, 0, sizeof *p);
+    p->arc = arc;
+    p->raycast = raycast;
+    p->user = user;
+    p->seq_read = UINT32_MAX;
+    p->ctwd_m = INFINITY;
+    p->meas.seq = UINT32_MAX;
+    ctx->proc = p;
+    return 0;
+}
+
+static int write_process(void *vctx, const hal_process_cmd *cmd)
+{
+    hal_sim_ctx *ctx = vctx;
+    if (!ctx->proc) return -ENOTSUP;
+    if (!cmd || cmd->mode > HAL_PROC_SEARCH || !(cmd->wfs_m_s >= 0.0f) || !(cmd->voltage_V >= 0.0f)) return -EINVAL;
+    ctx->proc->cmd = *cmd;
+    return 0;
+}
+
+static int read_process(void *vctx, hal_process_meas *out)
+{
+    hal_sim_ctx *ctx = vctx;
+    hal_sim_proc *p = ctx->proc;
+    if (!p) return -ENOTSUP;
+    if (p->meas.seq == p->seq_read) return -EAGAIN;
+    *out = p->meas;
+    p->seq_read = p->meas.seq;
+    return 0;
+}
+
+/* After a period: the true torch's CTWD into the power source, one period. */
+static int process_period(hal_sim_ctx *ctx)
+{
+    hal_sim_proc *p = ctx->proc;
+    wt_sim_truth tr;
+    int rc = wt_sim_truth_get(ctx->sim, &tr);
+    if (rc < 0) return rc;
+    const double c0 = p->arc->cfg.ctwd_m;
+    const double z[3] = { tr.tcp[2], tr.tcp[6], tr.tcp[10] };
+    const double o[3] = { tr.tcp[3] - c0 * z[0], tr.tcp[7] - c0 * z[1], tr.tcp[11] - c0 * z[2] };
+    double dist = INFINITY;
+    rc = p->raycast(p->user, o, z, 0.2, &dist);
+    if (rc < 0) return -EIO;
+    p->ctwd_m = rc > 0 ? dist : INFINITY;
+    const hal_process_cmd *c = &p->cmd;
+    wt_arc_cmd ac = { c->mode == HAL_PROC_WELD ? WT_ARC_WELD : c->mode == HAL_PROC_SEARCH ? WT_ARC_SEARCH : WT_ARC_OFF,
+                      c->wfs_m_s, c->voltage_V };
+    wt_arc_meas m;
+    wt_arc_step(p->arc, wt_sim_get_config(ctx->sim)->period_s, p->ctwd_m, &ac, &m);
+    p->meas.t_ns = (uint64_t)llround(tr.t_s * 1e9);
+    p->meas.seq = p->meas.seq + 1u == UINT32_MAX ? 0u : p->meas.seq + 1u;
+    p->meas.current_A = (float)m.current_A;
+    p->meas.voltage_V = (float)m.voltage_V;
+    p->meas.touch = m.touch;
+    p->meas.arc = m.burning;
+    p->current_true_A = m.current_true_A;
+    return 0;
+}
+
 static int poll_command(void *vctx, hal_command *out)
 {
     hal_sim_ctx *ctx = vctx;
@@ -126,7 +189,10 @@ static int wait_period(void *vctx)
 {
     hal_sim_ctx *ctx = vctx;
     ++ctx->periods;
-    return wt_sim_step_period(ctx->sim);
+    const int rc = wt_sim_step_period(ctx->sim);
+    if (rc < 0 || !ctx->proc) return rc;
+    const int rp = process_period(ctx);
+    return rp < 0 ? rp : rc;
 }
 
 const hal_ops hal_sim_ops = {
@@ -138,4 +204,6 @@ const hal_ops hal_sim_ops = {
     .publish_status = publish_status,
     .publish_telemetry = publish_telemetry,
     .wait_period = wait_period,
+    .write_process = write_process,
+    .read_process = read_process,
 };

@@ -29,6 +29,7 @@
 
 #include "hal.h"
 #include "sim.h"
+#include "wt_arc.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -61,7 +62,26 @@ typedef struct {
     int fault_joint;
     uint32_t fault_cycles;           /* remaining cycles of the injected fault */
     uint64_t periods;                /* wait_period calls */
+    struct hal_sim_proc *proc;       /* the welding process, NULL: none (write/read_process -ENOTSUP) */
 } hal_sim_ctx;
+
+/* The welding process (issue 13): the power-source model (sim/wt_arc.h)
+ * fed, after every simulated period, the CTWD of the simulator's TRUE
+ * torch: the first hit of the torch axis (TCP z) from the contact tip
+ * (TCP − ctwd_m·z, the TCP being the wire tip at the set CTWD) on the
+ * actual workpiece, through `raycast` (the host's part: laser's
+ * wt_wp_raycast, a plane in tests). Caller-owned. */
+typedef int (*hal_sim_raycast_fn)(void *user, const double o[3], const double d[3], double max_m, double *dist_m);
+typedef struct hal_sim_proc {
+    wt_arc *arc;                     /* initialised, not owned */
+    hal_sim_raycast_fn raycast;      /* 1 hit (dist_m), 0 none, < 0 error */
+    void *user;
+    hal_process_cmd cmd;             /* the last setpoints written */
+    hal_process_meas meas;           /* the latest measurement */
+    uint32_t seq_read;               /* the last one handed out */
+    double ctwd_m;                   /* its true CTWD (INFINITY: no surface) */
+    double current_true_A;           /* its current without ripple */
+} hal_sim_proc;
 
 extern const hal_ops hal_sim_ops;
 
@@ -69,6 +89,9 @@ extern const hal_ops hal_sim_ops;
 int hal_sim_init(hal_sim_ctx *ctx, wt_sim *sim);
 /* Queue a supervisor command. -ENOSPC when full. */
 int hal_sim_push(hal_sim_ctx *ctx, const hal_command *cmd);
+/* Give the back end a welding process (arc initialised, raycast the
+ * actual part). -EINVAL. */
+int hal_sim_attach_process(hal_sim_ctx *ctx, hal_sim_proc *p, wt_arc *arc, hal_sim_raycast_fn raycast, void *user);
 /* Inject a sensor fault for `cycles` reads. */
 void hal_sim_inject(hal_sim_ctx *ctx, hal_sim_fault f, int joint, uint32_t cycles);
 static inline hal_t hal_sim_hal(hal_sim_ctx *ctx)

@@ -73,7 +73,9 @@ static int r_wall(void *ctx, uint64_t *t)
     const round_ctx *r = ctx;
     return r->inner.ops->wall_ns ? r->inner.ops->wall_ns(r->inner.ctx, t) : r->inner.ops->now_ns(r->inner.ctx, t);
 }
-static const hal_ops round_ops = { r_now, r_perf, r_read, r_write, r_poll, r_status, r_telem, r_wait, r_wall };
+static const hal_ops round_ops = { .now_ns = r_now,           .perf_ns = r_perf,          .read_sensors = r_read,
+                                   .write_outputs = r_write,  .poll_command = r_poll,     .publish_status = r_status,
+                                   .publish_telemetry = r_telem, .wait_period = r_wait,   .wall_ns = r_wall };
 
 typedef struct {
     wt_ctl_reason reason;
