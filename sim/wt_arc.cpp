@@ -96,7 +96,7 @@ int wt_arc_init(wt_arc *a, const wt_arc_cfg *c, char *why, size_t whylen)
 
 double wt_arc_static_A(const wt_arc_cfg *c, double wfs_m_s, double ctwd_m)
 {
-    double wfs = wfs_m_s > 0.0 ? wfs_m_s : c->wfs_m_s;
+    double wfs = wfs_m_s >= 0.0 ? wfs_m_s : c->wfs_m_s;
     double i = c->k_wfs_A_s_m * wfs + c->slope_A_m * (ctwd_m - c->ctwd_m);
     return i > c->i_min_A ? i : c->i_min_A;
 }
@@ -105,7 +105,7 @@ void wt_arc_step(wt_arc *a, double dt_s, double ctwd_m, const wt_arc_cmd *cmd, w
 {
     const wt_arc_cfg *c = &a->cfg;
     wt_arc_mode mode = cmd ? cmd->mode : WT_ARC_OFF;
-    double wfs = (cmd && cmd->wfs_m_s > 0.0) ? cmd->wfs_m_s : c->wfs_m_s;
+    double wfs = (cmd && cmd->wfs_m_s >= 0.0) ? cmd->wfs_m_s : c->wfs_m_s;
     double vset = (cmd && cmd->voltage_V > 0.0) ? cmd->voltage_V : c->voltage_V;
     bool surface = std::isfinite(ctwd_m);
     double noise = rng_normal(&a->rng);

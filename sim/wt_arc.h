@@ -76,7 +76,8 @@ typedef enum { WT_ARC_OFF = 0, WT_ARC_WELD, WT_ARC_SEARCH } wt_arc_mode;
 /* The power source's inputs each step (the HAL's process setpoints). */
 typedef struct {
     wt_arc_mode mode;
-    double wfs_m_s;        /* commanded wire feed (run-in, crater fill change it); <= 0: cfg's */
+    double wfs_m_s;        /* commanded wire feed (run-in, crater fill change it; 0: the wire
+                              stopped, burnback); < 0: cfg's */
     double voltage_V;      /* commanded voltage; <= 0: cfg's */
 } wt_arc_cmd;
 
@@ -105,7 +106,7 @@ void wt_arc_cfg_default(wt_arc_cfg *c, double wfs_m_s, double voltage_V, double 
 int wt_arc_check(const wt_arc_cfg *c, char *why, size_t whylen);
 int wt_arc_init(wt_arc *a, const wt_arc_cfg *c, char *why, size_t whylen);
 
-/* The static characteristic I_s(c) at wire speed wfs (<= 0: cfg's), A. */
+/* The static characteristic I_s(c) at wire speed wfs (< 0: cfg's), A. */
 double wt_arc_static_A(const wt_arc_cfg *c, double wfs_m_s, double ctwd_m);
 
 /* Advance dt_s (> 0) with the CTWD c (m; NaN or Inf: no surface below the

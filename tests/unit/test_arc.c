@@ -24,7 +24,7 @@ static void cfg_quiet(wt_arc_cfg *c)
 /* Burn at CTWD c for t seconds; returns the last true current. */
 static double burn(wt_arc *a, double c, double t, wt_arc_meas *m)
 {
-    wt_arc_cmd cmd = {WT_ARC_WELD, 0.0, 0.0};
+    wt_arc_cmd cmd = {WT_ARC_WELD, -1.0, 0.0};
     int n = (int)lround(t / DT);
     for (int i = 0; i < n; i++) wt_arc_step(a, DT, c, &cmd, m);
     return m->current_true_A;
@@ -57,6 +57,11 @@ static void test_static_slope(void **st)
     for (int i = 0; i < 500; i++) wt_arc_step(&a, DT, 0.015, &cmd, &m);
     assert_true(fabs(m.current_true_A - 93.0) < 1e-6);
     assert_true(fabs(m.voltage_V - (18.0 - 0.01 * (93.0 - 93.0))) < 1e-9);
+    /* the wire stopped (burnback): down to the floor i_min_A */
+    wt_arc_cmd bb = {WT_ARC_WELD, 0.0, 18.0};
+    for (int i = 0; i < 500; i++) wt_arc_step(&a, DT, 0.015, &bb, &m);
+    assert_true(m.burning);
+    assert_true(fabs(m.current_true_A - c.i_min_A) < 1e-6);
 }
 
 static void test_step_response(void **st)
@@ -69,9 +74,9 @@ static void test_step_response(void **st)
     wt_arc_meas m;
     assert_int_equal(wt_arc_init(&a, &c, NULL, 0), 0);
     double ia = burn(&a, 0.015, 0.5, &m);
-    double ib = wt_arc_static_A(&c, 0.0, 0.018); /* 3 mm more stick-out: 21 A less */
+    double ib = wt_arc_static_A(&c, -1.0, 0.018); /* 3 mm more stick-out: 21 A less */
     assert_true(fabs(ib - (ia - 21.0)) < 1e-9);
-    wt_arc_cmd cmd = {WT_ARC_WELD, 0.0, 0.0};
+    wt_arc_cmd cmd = {WT_ARC_WELD, -1.0, 0.0};
     double worst = 0.0, t63 = -1.0;
     for (int k = 1; k <= 100; k++) {
         wt_arc_step(&a, DT, 0.018, &cmd, &m);
@@ -99,7 +104,7 @@ static void test_ripple(void **st)
     wt_arc_meas m;
     assert_int_equal(wt_arc_init(&a, &c, NULL, 0), 0);
     burn(&a, 0.015, 0.5, &m);
-    wt_arc_cmd cmd = {WT_ARC_WELD, 0.0, 0.0};
+    wt_arc_cmd cmd = {WT_ARC_WELD, -1.0, 0.0};
     double s = 0, s2 = 0;
     const int N = 40000;
     for (int i = 0; i < N; i++) {
@@ -133,7 +138,7 @@ static void test_strike_and_loss(void **st)
     c.ignite_s = 0.02;
     wt_arc a;
     wt_arc_meas m;
-    wt_arc_cmd on = {WT_ARC_WELD, 0.0, 0.0}, off = {WT_ARC_OFF, 0.0, 0.0};
+    wt_arc_cmd on = {WT_ARC_WELD, -1.0, 0.0}, off = {WT_ARC_OFF, -1.0, 0.0};
     assert_int_equal(wt_arc_init(&a, &c, NULL, 0), 0);
     /* too far from the work: never ignites */
     burn(&a, 0.05, 0.2, &m);
@@ -181,7 +186,7 @@ static void test_touch(void **st)
     c.stickout_m = 0.012;
     wt_arc a;
     wt_arc_meas m;
-    wt_arc_cmd se = {WT_ARC_SEARCH, 0.0, 0.0};
+    wt_arc_cmd se = {WT_ARC_SEARCH, -1.0, 0.0};
     assert_int_equal(wt_arc_init(&a, &c, NULL, 0), 0);
     wt_arc_step(&a, DT, 0.0125, &se, &m);
     assert_false(m.touch);

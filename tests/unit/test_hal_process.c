@@ -91,7 +91,7 @@ static void test_weld_current(void **st)
         assert_int_equal(hal_sim_attach_process(&r.hs, &r.proc, &r.arc, ray_plane, &r.pl), 0);
         hal_process_meas m;
         assert_int_equal(hal_read_process(&r.hal, &m), -EAGAIN); /* nothing measured yet */
-        hal_process_cmd c = { 1, HAL_PROC_WELD, 0.0f, 0.0f };    /* the job's wfs and voltage */
+        hal_process_cmd c = { 1, HAL_PROC_WELD, 8.0f / 60.0f, 0.0f }; /* 8 m/min, the job's voltage */
         hal_process_cmd bad = c;
         bad.wfs_m_s = NAN;
         assert_int_equal(hal_write_process(&r.hal, &bad), -EINVAL);
@@ -111,9 +111,9 @@ static void test_weld_current(void **st)
          * sags by micrometres at most) */
         assert_true(fabs(r.proc.ctwd_m - (0.015 + deltas[k])) < 1e-5);
         assert_true(m.arc);
-        double is = wt_arc_static_A(&r.arc.cfg, 0.0, r.proc.ctwd_m);
+        double is = wt_arc_static_A(&r.arc.cfg, 8.0f / 60.0f, r.proc.ctwd_m);
         assert_true(fabs(m.current_A - is) < 1e-3); /* 300 ms = 20 τ: settled */
-        assert_true(fabs(is - (248.0 - 7000.0 * deltas[k])) < 0.1);
+        assert_true(fabs(is - (248.0 - 7000.0 * deltas[k])) < 1e-3);
         /* arc off: no current in the next period */
         c.mode = HAL_PROC_OFF;
         assert_int_equal(hal_write_process(&r.hal, &c), 0);

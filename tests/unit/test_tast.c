@@ -156,7 +156,7 @@ static int run_synth(const joint_t *j, const synth_t *sy, wt_tast_cfg *tc, doubl
     ac.seed = seed;
     wt_arc arc;
     assert_int_equal(wt_arc_init(&arc, &ac, NULL, 0), 0);
-    wt_arc_cmd on = {WT_ARC_WELD, 0, 0};
+    wt_arc_cmd on = {WT_ARC_WELD, -1, 0};
     for (int k = 0; k < 20000; k++) {
         double tt = k * DT;
         wt_weave_offset_f32 off;
@@ -342,7 +342,7 @@ static void run_loop(int tast_on, double amp, loop_res *r)
     ac.ignite_s = 0;
     wt_arc arc;
     assert_int_equal(wt_arc_init(&arc, &ac, NULL, 0), 0);
-    wt_arc_cmd on = {WT_ARC_WELD, 0, 0};
+    wt_arc_cmd on = {WT_ARC_WELD, -1, 0};
     /* the torch point (us, ns) relative to the programmed seam = its weave
      * centre xc + its weave xw, each the reference through the robot's lag
      * (linear: the lag of the sum is the sum of the lags) */

@@ -76,7 +76,7 @@ static void run(const wt_touch_cfg *c, const double delta[3], res_t *r)
     wt_arc_cfg_default(&ac, 8.0 / 60.0, 22.0, 0.015);
     wt_arc arc;
     assert_int_equal(wt_arc_init(&arc, &ac, NULL, 0), 0);
-    wt_arc_cmd se = {WT_ARC_SEARCH, 0, 0};
+    wt_arc_cmd se = {WT_ARC_SEARCH, -1, 0};
     double x[3] = {c->start_m[0][0], c->start_m[0][1], c->start_m[0][2]};
     wt_touch_out o;
     memset(r, 0, sizeof *r);
