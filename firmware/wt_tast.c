@@ -90,7 +90,7 @@ wt_status wt_tast_start(wt_tast *t, const wt_tast_cfg *cfg)
     t->minv[1] = -cfg->a_left[1] / det;
     t->minv[2] = -cfg->a_right[0] / det;
     t->minv[3] = cfg->a_left[0] / det;
-    t->delay_n = (uint32_t)lroundf(cfg->delay_s / cfg->dt_s);
+    t->delay_n = (uint32_t)(cfg->delay_s / cfg->dt_s + 0.5f);
     t->hist_n = 0;
     t->hist_head = 0;
     t->last_phase = -1.0f;
