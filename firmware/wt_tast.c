@@ -100,6 +100,9 @@ wt_status wt_tast_start(wt_tast *t, const wt_tast_cfg *cfg)
     t->ref_acc[0] = t->ref_acc[1] = 0.0f;
     t->ref[0] = cfg->ref_left_A;
     t->ref[1] = cfg->ref_right_A;
+    t->s_first = 0.0f;
+    t->s_learn_acc = 0.0f;
+    t->s_ref = 0.0f;
     t->n_cycles = t->n_valid = t->n_invalid = 0;
     return WT_OK;
 }
@@ -135,6 +138,7 @@ static void finish_cycle(wt_tast *t, wt_tast_meas *out)
     out->i_mean_A = t->cyc_n ? t->cyc_sum / (float)t->cyc_n : 0.0f;
     float ns = nl + nr;
     out->s_m = ns > 0.0f ? (L->s + R->s) / ns : 0.0f;
+    out->s_ref_m = t->s_ref;
     t->n_cycles++;
     int ok = !t->bad_sample && L->n >= c->min_samples && R->n >= c->min_samples;
     if (!ok) {
@@ -144,10 +148,12 @@ static void finish_cycle(wt_tast *t, wt_tast_meas *out)
     if (t->learned < c->learn_cycles) {
         t->ref_acc[0] += out->i_left_A;
         t->ref_acc[1] += out->i_right_A;
+        t->s_learn_acc += out->s_m;
         t->learned++;
         if (t->learned == c->learn_cycles) {
             t->ref[0] = t->ref_acc[0] / (float)c->learn_cycles;
             t->ref[1] = t->ref_acc[1] / (float)c->learn_cycles;
+            t->s_ref = t->s_learn_acc / (float)c->learn_cycles - t->s_first;
         }
         out->learning = 1;
         return;
@@ -200,6 +206,7 @@ int wt_tast_sample(wt_tast *t, const wt_tast_in *in, wt_tast_meas *out)
     }
     if (t->last_phase < 0.0f) {
         t->started = h->phase < 0.02f; /* started at the cycle's beginning */
+        t->s_first = h->s;
     } else if (h->phase < t->last_phase - 0.5f) { /* the phase wrapped: a cycle ended */
         if (t->started) {
             finish_cycle(t, out);

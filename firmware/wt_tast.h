@@ -28,7 +28,11 @@
  *
  * References I_ref,L/R: learned as the side means over the first
  * learn_cycles valid cycles (the torch starts on the seam: after touch
- * sensing or by construction), or set (learn_cycles = 0).
+ * sensing or by construction), or set (learn_cycles = 0). A seam that
+ * already drifts while they are learned puts its offset at the learning
+ * cycles into the references: s_ref_m (the learning samples' mean arc
+ * length from the first sample's) lets the correction path add back
+ * slope·s_ref_m once it knows the drift's slope (wt_tast_corr.h).
  *
  * Synchronisation: the current lags the weave by the power source's time
  * constant and the filters; each current sample is paired with the weave
@@ -105,6 +109,7 @@ typedef struct {
     float e_rel_m[2];       /* ... relative to the torch's weave centre in this cycle */
     float quality;          /* [0, 1] */
     float s_m;              /* the arc length it applies at: the mean of the side samples' */
+    float s_ref_m;          /* the learning cycles' mean arc length from the start (0: set references) */
     float i_left_A, i_right_A, i_mean_A; /* the side means and the whole cycle's mean */
     uint16_t n_left, n_right;
 } wt_tast_meas;
@@ -133,6 +138,7 @@ typedef struct {
     uint8_t learned;        /* cycles learned so far */
     float ref_acc[2];
     float ref[2];           /* I_ref,L, I_ref,R */
+    float s_first, s_learn_acc, s_ref; /* the first sample's s, Σ of the learning cycles' s_m, s_ref_m */
     /* counters */
     uint32_t n_cycles, n_valid, n_invalid;
 } wt_tast;

@@ -316,6 +316,60 @@ static void test_cfg_check(void **st)
     assert_int_equal(wt_tast_corr_start(&k, &kc), WT_E_ARG);
 }
 
+/* The correction path on synthetic measurements: the α-β tracker follows a
+ * ramp without lag (a first-order filter, beta = 0, lags it by
+ * (1 − g)/g cycles), adds back the drift the learned references absorbed
+ * (slope · s_ref), clamps to max_corr (lost), and rate-limits the applied
+ * correction. */
+static void test_corr_path(void **st)
+{
+    (void)st;
+    for (int b = 0; b < 2; b++) {
+        wt_tast_corr_cfg kc;
+        wt_tast_corr_cfg_default(&kc);
+        if (b) kc.beta = 0.0f;
+        wt_tast_corr k;
+        assert_int_equal(wt_tast_corr_start(&k, &kc), WT_OK);
+        const float slope = 0.01f, s_ref = 0.01f, ds = 0.005f; /* 10 mm/m, a cycle every 5 mm */
+        float s = 0.0f;
+        for (int c = 0; c < 60; c++) {
+            s += ds;
+            /* what TAST reports: the seam's offset minus what the references absorbed */
+            wt_tast_meas m = {1, 0, {slope * (s - s_ref), -0.5f * slope * (s - s_ref)}, {0, 0}, 1.0f, s, s_ref, 0, 0, 0, 0, 0};
+            wt_tast_corr_measure(&k, &m);
+            for (int i = 0; i < 100; i++) wt_tast_corr_step(&k, 0.001f, s + (float)i * ds / 100.0f);
+        }
+        float want = slope * (s + 0.99f * ds), err = fabsf(k.target_m[0] - want);
+        printf("  ramp 10 mm/m, beta %.2f: target error %.2g m\n", kc.beta, err);
+        if (!b)
+            assert_true(err < 2e-6);
+        else /* the first-order filter's lag: slope·ds·(1 − g)/g + the missed s_ref, ~0.2 mm */
+            assert_true(err > 0.1e-3);
+        assert_int_equal(k.lost, 0);
+        assert_int_equal(k.n_used, 60);
+    }
+    /* beyond max_corr: clamped and lost; the applied moves at max_rate */
+    wt_tast_corr_cfg kc;
+    wt_tast_corr_cfg_default(&kc);
+    wt_tast_corr k;
+    assert_int_equal(wt_tast_corr_start(&k, &kc), WT_OK);
+    for (int c = 0; c < 40; c++) {
+        wt_tast_meas m = {1, 0, {0.03f, 0.0f}, {0, 0}, 1.0f, 0.005f * (float)c, 0, 0, 0, 0, 0, 0};
+        wt_tast_corr_measure(&k, &m);
+        float before = k.applied_m[0];
+        wt_tast_corr_step(&k, 0.001f, 0.005f * (float)c);
+        assert_true(k.applied_m[0] - before <= kc.max_rate_m_s * 0.001f * 1.0001f);
+    }
+    assert_int_equal(k.lost, 1);
+    assert_true(fabsf(k.target_m[0] - kc.max_corr_m) < 1e-7f);
+    /* invalid and low-quality measurements are ignored */
+    wt_tast_meas bad = {0, 0, {0.001f, 0}, {0, 0}, 1.0f, 0.3f, 0, 0, 0, 0, 0, 0};
+    wt_tast_corr_measure(&k, &bad);
+    bad.valid = 1, bad.quality = 0.1f;
+    wt_tast_corr_measure(&k, &bad);
+    assert_int_equal(k.n_ignored, 2);
+}
+
 /* ---------------------------------------------------------------- closed loop */
 
 typedef struct {
@@ -323,11 +377,13 @@ typedef struct {
     int cycles;
 } loop_res;
 
-static void run_loop(int tast_on, double amp, loop_res *r)
+static void run_loop(int tast_on, double amp, wt_weave_shape shape, float dwell_side, uint64_t seed, loop_res *r)
 {
     joint_t j = fillet(45);
     const double L = 0.3, v = 0.01, f = 2.0, tau_robot = 0.02, T = L / v;
     wt_weave_cfg_f32 w = weave((float)amp, (float)f);
+    w.shape = shape;
+    w.dwell_left = w.dwell_right = dwell_side;
     w.ramp_m = (float)(v / f); /* one period of travel (the host's default) */
     wt_tast_cfg tc;
     cfg_for(&j, &tc, (float)amp, 0.035f); /* the source's 15 ms + the robot's 20 ms */
@@ -340,6 +396,7 @@ static void run_loop(int tast_on, double amp, loop_res *r)
     wt_arc_cfg ac;
     wt_arc_cfg_default(&ac, 8.0 / 60.0, 22.0, C0);
     ac.ignite_s = 0;
+    ac.seed = seed;
     wt_arc arc;
     assert_int_equal(wt_arc_init(&arc, &ac, NULL, 0), 0);
     wt_arc_cmd on = {WT_ARC_WELD, -1, 0};
@@ -372,7 +429,7 @@ static void run_loop(int tast_on, double amp, loop_res *r)
                 wt_tast_corr_measure(&k, &me);
                 r->cycles++;
             }
-            wt_tast_corr_step(&k, (float)DT);
+            wt_tast_corr_step(&k, (float)DT, (float)s);
         }
         /* the errors to the actual seam, of the torch's weave centre */
         double lat = xc[0] - E[0], h = xc[1] - E[1], ct = ctwd(&j, xc, E) - C0;
@@ -394,21 +451,75 @@ static void test_closed_loop_drift(void **st)
 {
     (void)st;
     const double amps[2] = {0.0015, 0.003}; /* "weave 3 mm": as width and as amplitude */
+    double worst[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 2; i++)
+        for (uint64_t seed = 1; seed <= 4; seed++) {
+            loop_res on, off;
+            run_loop(1, amps[i], WT_WEAVE_SINE, 0.0f, seed, &on);
+            run_loop(0, amps[i], WT_WEAVE_SINE, 0.0f, seed, &off);
+            if (seed == 1)
+                printf("  A %.1f mm: TAST lat RMS %.3f max %.3f mm, CTWD RMS %.3f max %.3f mm (%d cycles); "
+                       "without: lat max %.3f, height max %.3f, CTWD max %.3f mm\n",
+                       amps[i] * 1e3, on.lat_rms * 1e3, on.lat_max * 1e3, on.ctwd_rms * 1e3, on.ctwd_max * 1e3,
+                       on.cycles, off.lat_max * 1e3, off.h_max * 1e3, off.ctwd_max * 1e3);
+            /* the issue's bound (RMS after the first 3 weave cycles); the
+             * maxima are printed (the worst CTWD maximum exceeds 0.5 mm:
+             * the references learned over 2 cycles carry the ripple's noise) */
+            assert_true(on.lat_rms <= 0.5e-3);
+            assert_true(on.ctwd_rms <= 0.5e-3);
+            worst[0] = fmax(worst[0], on.lat_rms), worst[1] = fmax(worst[1], on.lat_max);
+            worst[2] = fmax(worst[2], on.ctwd_rms), worst[3] = fmax(worst[3], on.ctwd_max);
+            /* without TAST the error is the drift: 3 mm lateral, 2 mm height at the end */
+            assert_true(fabs(fabs(off.lat_end) - 0.003) < 0.02e-3);
+            assert_true(fabs(off.h_max - 0.002) < 0.02e-3);
+            assert_true(off.lat_rms > 3.0 * on.lat_rms);
+        }
+    printf("  worst of 8 runs (2 widths x 4 ripple seeds): lat RMS %.3f max %.3f, CTWD RMS %.3f max %.3f mm\n",
+           worst[0] * 1e3, worst[1] * 1e3, worst[2] * 1e3, worst[3] * 1e3);
+}
+
+/* The weave module's other patterns: zigzag with side dwells (the usual
+ * TAST weave: the windows fill with dwell samples), trapezoid. */
+static void test_closed_loop_shapes(void **st)
+{
+    (void)st;
+    const wt_weave_shape sh[2] = {WT_WEAVE_ZIGZAG, WT_WEAVE_TRAPEZOID};
     for (int i = 0; i < 2; i++) {
-        loop_res on, off;
-        run_loop(1, amps[i], &on);
-        run_loop(0, amps[i], &off);
-        printf("  A %.1f mm: TAST lat RMS %.3f max %.3f mm, CTWD RMS %.3f max %.3f mm (%d cycles); "
-               "without: lat max %.3f, height max %.3f, CTWD max %.3f mm\n",
-               amps[i] * 1e3, on.lat_rms * 1e3, on.lat_max * 1e3, on.ctwd_rms * 1e3, on.ctwd_max * 1e3, on.cycles,
-               off.lat_max * 1e3, off.h_max * 1e3, off.ctwd_max * 1e3);
+        loop_res on;
+        run_loop(1, 0.0015, sh[i], i == 0 ? 0.05f : 0.0f, 1, &on);
+        printf("  %s: lat RMS %.3f max %.3f mm, CTWD RMS %.3f max %.3f mm\n", wt_weave_shape_str(sh[i]),
+               on.lat_rms * 1e3, on.lat_max * 1e3, on.ctwd_rms * 1e3, on.ctwd_max * 1e3);
         assert_true(on.lat_rms <= 0.5e-3);
         assert_true(on.ctwd_rms <= 0.5e-3);
-        /* without TAST the error is the drift: 3 mm lateral, 2 mm height at the end */
-        assert_true(fabs(fabs(off.lat_end) - 0.003) < 0.02e-3);
-        assert_true(fabs(off.h_max - 0.002) < 0.02e-3);
-        assert_true(off.lat_rms > 3.0 * on.lat_rms);
     }
+}
+
+/* A weave too narrow for the windows' threshold never fills them: every
+ * cycle invalid, no correction at all (not a wrong one). */
+static void test_no_windows(void **st)
+{
+    (void)st;
+    joint_t j = fillet(45);
+    wt_tast_cfg tc;
+    cfg_for(&j, &tc, 0.003f, 0.015f); /* configured for 3 mm, woven at 1.5 mm: |y|/A <= 0.5 < 0.6 */
+    wt_tast t;
+    assert_int_equal(wt_tast_start(&t, &tc), WT_OK);
+    wt_weave_cfg_f32 w = weave(0.0015f, 2.0f);
+    int cycles = 0;
+    for (int k = 0; k < 5000; k++) {
+        wt_weave_offset_f32 off;
+        assert_int_equal(wt_weave_eval_f32(&w, (float)(k * DT), 0, 0, 0, 0, &off), WT_OK);
+        wt_tast_in in = {248.0f, off.c[1], off.phase, 0.0f, {0, 0}};
+        wt_tast_meas m;
+        if (wt_tast_sample(&t, &in, &m)) {
+            cycles++;
+            assert_false(m.valid);
+            assert_false(m.learning);
+            assert_int_equal(m.n_left, 0);
+        }
+    }
+    assert_true(cycles >= 9);
+    assert_int_equal(t.n_valid, 0);
 }
 
 int main(void)
@@ -417,7 +528,9 @@ int main(void)
         cmocka_unit_test(test_sens_face),        cmocka_unit_test(test_static_exact),
         cmocka_unit_test(test_set_reference),    cmocka_unit_test(test_lag_compensated),
         cmocka_unit_test(test_noise_and_outage), cmocka_unit_test(test_cfg_check),
-        cmocka_unit_test(test_closed_loop_drift),
+        cmocka_unit_test(test_corr_path),
+        cmocka_unit_test(test_closed_loop_drift), cmocka_unit_test(test_closed_loop_shapes),
+        cmocka_unit_test(test_no_windows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
