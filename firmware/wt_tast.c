@@ -59,6 +59,30 @@ wt_status wt_tast_sens_face(const float n[2], const float d[2], float a[2])
     return WT_OK;
 }
 
+static wt_status sens_pair(const float nl[2], const float nr[2], float work_rad, float a_l[2], float a_r[2])
+{
+    const float d[2] = {-sinf(work_rad), -cosf(work_rad)};
+    wt_status st = wt_tast_sens_face(nl, d, a_l);
+    return st != WT_OK ? st : wt_tast_sens_face(nr, d, a_r);
+}
+
+wt_status wt_tast_sens_fillet(float angle_rad, float work_rad, float a_left[2], float a_right[2])
+{
+    if (!isfinite(angle_rad) || !isfinite(work_rad)) return WT_E_NONFINITE;
+    if (angle_rad < 0.5235987f || angle_rad > 2.6179938f || !a_left || !a_right) return WT_E_ARG;
+    const float nf[2] = {0.0f, 1.0f}, nw[2] = {sinf(angle_rad), -cosf(angle_rad)};
+    return sens_pair(nf, nw, work_rad, a_left, a_right);
+}
+
+wt_status wt_tast_sens_vgroove(float angle_rad, float work_rad, float a_left[2], float a_right[2])
+{
+    if (!isfinite(angle_rad) || !isfinite(work_rad)) return WT_E_NONFINITE;
+    if (angle_rad < 0.3490658f || angle_rad > 2.7925268f || !a_left || !a_right) return WT_E_ARG;
+    const float b = 0.5f * (3.14159265f - angle_rad); /* each face's slope from us */
+    const float nl[2] = {-sinf(b), cosf(b)}, nr[2] = {sinf(b), cosf(b)};
+    return sens_pair(nl, nr, work_rad, a_left, a_right);
+}
+
 static void win_clear(wt_tast_win *w)
 {
     w->n = 0;

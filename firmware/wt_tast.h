@@ -92,6 +92,20 @@ wt_status wt_tast_cfg_check(const wt_tast_cfg *c);
  * the torch: n·d < 0). WT_E_ARG if it does not (|n̂·d̂| < 0.1: grazing). */
 wt_status wt_tast_sens_face(const float n[2], const float d[2], float a[2]);
 
+/* The sensitivities of the two standard joints, the torch on the seam's
+ * side σ = +1 (wt_torch.h: the torch body tilted by the work angle w from
+ * ns toward +us, so the axis d = (−sin w, −cos w) in (us, ns)):
+ *   fillet   the floor (normal ns) on the +us side, the wall through the
+ *            root at the included angle θ from the floor on the −us side
+ *            (outward normal (sin θ, −cos θ)): laser's fillet (sim/wt_wpdef.h);
+ *            left window = floor, right = wall. θ in [30°, 150°].
+ *   vgroove  two faces rising from the root at (π − θ)/2 each side (θ the
+ *            V's included angle), left window = the +us face. θ in [20°, 160°].
+ * WT_E_ARG (angle out of range, a face seen at grazing incidence from this
+ * torch: |n̂·d̂| < 0.1), WT_E_NONFINITE. */
+wt_status wt_tast_sens_fillet(float angle_rad, float work_rad, float a_left[2], float a_right[2]);
+wt_status wt_tast_sens_vgroove(float angle_rad, float work_rad, float a_left[2], float a_right[2]);
+
 /* One control sample. */
 typedef struct {
     float current_A;        /* measured welding current */

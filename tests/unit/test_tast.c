@@ -42,7 +42,7 @@
 
 typedef struct {
     int vgroove;        /* 0 fillet (floor +us side, wall −us), 1 symmetric V */
-    double beta;        /* V: the faces' slope angle from us */
+    double beta;        /* V: the faces' slope angle from us; fillet: the included angle (0: 90°) */
     double d[2];        /* torch axis (toward the work), unit */
 } joint_t;
 
@@ -63,8 +63,9 @@ static double hit(const double o[2], const double d[2], const double q[2], const
 static void faces(const joint_t *j, double nl[2], double nr[2])
 {
     if (!j->vgroove) { /* left (+us) sees the floor, right the wall */
+        double th = j->beta > 0 ? j->beta : PI / 2;
         nl[0] = 0, nl[1] = 1;
-        nr[0] = 1, nr[1] = 0;
+        nr[0] = sin(th), nr[1] = -cos(th);
     } else {            /* the +us face rises to +us: its normal points to −us */
         nl[0] = -sin(j->beta), nl[1] = cos(j->beta);
         nr[0] = sin(j->beta), nr[1] = cos(j->beta);
@@ -126,6 +127,41 @@ static void test_sens_face(void **st)
     assert_int_equal(wt_tast_sens_face(n, dg, a), WT_E_ARG); /* grazing */
     float up[2] = {0, 1};
     assert_int_equal(wt_tast_sens_face(n, up, a), WT_E_ARG); /* facing away */
+}
+
+/* The standard joints' sensitivities (wt_tast_sens_fillet / _vgroove)
+ * against central differences of the ray cast on that joint: fillets of
+ * 60°, 90°, 120° with the torch bisecting (work = 90° − θ/2) and off it,
+ * V-grooves of 60° and 90° with a vertical and a tilted torch. */
+static void test_sens_joints(void **st)
+{
+    (void)st;
+    const double th[3] = {60, 90, 120}, dw[2] = {0, 10};
+    for (int v = 0; v < 2; v++)
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 2; k++) {
+                if (v && i == 2) continue;
+                double ang = (v ? (i == 0 ? 60 : 90) : th[i]) * PI / 180;
+                double w = v ? dw[k] * PI / 180 : (PI / 2 - ang / 2) + dw[k] * PI / 180;
+                joint_t j = {v, v ? (PI - ang) / 2 : ang, {-sin(w), -cos(w)}};
+                float al[2], ar[2];
+                wt_status r = v ? wt_tast_sens_vgroove((float)ang, (float)w, al, ar)
+                                : wt_tast_sens_fillet((float)ang, (float)w, al, ar);
+                assert_int_equal(r, WT_OK);
+                double pl[2] = {0.0015, 0}, pr[2] = {-0.0015, 0}, h = 1e-6;
+                for (int c = 0; c < 2; c++) {
+                    double Ep[2] = {0, 0}, Em[2] = {0, 0};
+                    Ep[c] = h, Em[c] = -h;
+                    double fl = (ctwd(&j, pl, Ep) - ctwd(&j, pl, Em)) / (2 * h);
+                    double fr = (ctwd(&j, pr, Ep) - ctwd(&j, pr, Em)) / (2 * h);
+                    assert_true(fabs(fl - al[c]) < 1e-4 * (1 + fabs(fl)));
+                    assert_true(fabs(fr - ar[c]) < 1e-4 * (1 + fabs(fr)));
+                }
+            }
+    float a[2], b[2];
+    assert_int_equal(wt_tast_sens_fillet(0.2f, 0.0f, a, b), WT_E_ARG);
+    assert_int_equal(wt_tast_sens_fillet(NAN, 0.0f, a, b), WT_E_NONFINITE);
+    assert_int_equal(wt_tast_sens_fillet(1.5707963f, 1.5f, a, b), WT_E_ARG); /* torch along the floor */
 }
 
 /* ---------------------------------------------------------------- open loop */
@@ -525,7 +561,8 @@ static void test_no_windows(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sens_face),        cmocka_unit_test(test_static_exact),
+        cmocka_unit_test(test_sens_face),        cmocka_unit_test(test_sens_joints),
+        cmocka_unit_test(test_static_exact),
         cmocka_unit_test(test_set_reference),    cmocka_unit_test(test_lag_compensated),
         cmocka_unit_test(test_noise_and_outage), cmocka_unit_test(test_cfg_check),
         cmocka_unit_test(test_corr_path),
