@@ -32,6 +32,7 @@
 #include <string.h>
 
 #include "wt_arc.h"
+#include "wt_process.h"
 #include "wt_tast.h"
 #include "wt_tast_corr.h"
 #include "wt_weave.h"
@@ -514,6 +515,126 @@ static void test_closed_loop_drift(void **st)
            worst[0] * 1e3, worst[1] * 1e3, worst[2] * 1e3, worst[3] * 1e3);
 }
 
+/* The whole process through wt_process (the controller's glue): strike at
+ * the start (the torch held), the weld with TAST on the drifting fillet
+ * (travel only once ignited), crater fill and burnback at the end; and the
+ * part ending under the torch (arc lost): a fault, the travel stopped. */
+typedef struct {
+    double lat_rms, ctwd_rms, current_rms, current_rms_ref, dur[WT_ARC_STEP_COUNT];
+    double s_end, t_fault_after;
+    int fault, done;
+} proc_res;
+
+static void run_process(double s_lose, proc_res *r)
+{
+    joint_t j = fillet(45);
+    const double L = 0.3, v = 0.01, f = 2.0, tau_robot = 0.02;
+    wt_weave_cfg_f32 w = weave(0.0015f, (float)f);
+    w.ramp_m = (float)(v / f);
+    wt_job_process jp;
+    wt_job_process_default(&jp, 8.0f / 60.0f, 22.0f);
+    jp.tast = 1;
+    cfg_for(&j, &jp.tast_cfg, 0.0015f, 0.035f);
+    wt_proc p;
+    assert_int_equal(wt_proc_start(&p, &jp), WT_OK);
+    wt_arc_cfg ac;
+    wt_arc_cfg_default(&ac, 8.0 / 60.0, 22.0, C0);
+    wt_arc arc;
+    assert_int_equal(wt_arc_init(&arc, &ac, NULL, 0), 0);
+    memset(r, 0, sizeof *r);
+    double xc[2] = {0, 0}, xw[2] = {0, 0}, x[2] = {0, 0}, s = 0, t_w = -1, s_lat = 0, s_ct = 0, si2 = 0, t_lost = -1;
+    int n = 0, ni = 0, ended = 0;
+    hal_process_meas hm = {0, 0, 0, 0, 0, 0};
+    const hal_process_meas *mp = NULL;
+    assert_int_equal(wt_proc_strike(&p), WT_OK);
+    for (int kk = 0; kk < 60000; kk++) {
+        double tt = kk * DT;
+        wt_weave_offset_f32 off;
+        memset(&off, 0, sizeof off);
+        if (t_w >= 0) assert_int_equal(wt_weave_eval_f32(&w, (float)t_w, (float)s, (float)v, 0, (float)L, &off), WT_OK);
+        wt_proc_out o;
+        wt_proc_step(&p, (float)DT, mp, t_w >= 0 ? &off : NULL, (float)s, 0, &o);
+        if (o.step == WT_ARC_DONE || o.step == WT_ARC_FAULT) {
+            r->done = o.step == WT_ARC_DONE;
+            r->fault = o.fault;
+            if (o.fault && t_lost >= 0) r->t_fault_after = tt - t_lost;
+            break;
+        }
+        if (o.travel && !ended) { /* the weld travels */
+            if (t_w < 0) t_w = 0;
+            else t_w += DT;
+            s = v * t_w;
+            if (s >= L) {
+                assert_int_equal(wt_proc_end(&p), WT_OK);
+                ended = 1;
+            }
+        }
+        double E[2] = {0.003 * s / L, 0.002 * s / L};
+        double a = 1.0 - exp(-DT / tau_robot);
+        for (int c = 0; c < 2; c++) {
+            xc[c] += (o.corr_m[c] - xc[c]) * a;
+            xw[c] += ((t_w >= 0 && !ended ? off.c[1 + c] : 0.0f) - xw[c]) * a;
+            x[c] = xc[c] + xw[c];
+        }
+        double c_now = s >= s_lose ? NAN : ctwd(&j, x, E);
+        if (s >= s_lose && t_lost < 0) t_lost = tt;
+        wt_arc_cmd cmd = {o.cmd.mode == HAL_PROC_WELD ? WT_ARC_WELD : WT_ARC_OFF, o.cmd.wfs_m_s, o.cmd.voltage_V};
+        wt_arc_meas m;
+        wt_arc_step(&arc, DT, c_now, &cmd, &m);
+        hm.t_ns = (uint64_t)((tt + DT) * 1e9);
+        hm.seq++;
+        hm.current_A = (float)m.current_A;
+        hm.voltage_V = (float)m.voltage_V;
+        hm.arc = m.burning;
+        mp = &hm;
+        if (o.step == WT_ARC_WELDING && o.travel) { /* the reference RMS: what the process saw while welding */
+            si2 += (double)hm.current_A * hm.current_A;
+            ni++;
+        }
+        if (t_w >= 3.0 / f && !ended && o.travel) {
+            double lat = xc[0] - E[0], ct = ctwd(&j, xc, E) - C0;
+            if (isfinite(ct)) {
+                s_lat += lat * lat;
+                s_ct += ct * ct;
+                n++;
+            }
+        }
+    }
+    for (int i = 0; i < WT_ARC_STEP_COUNT; i++) r->dur[i] = p.seq.dur_s[i];
+    r->lat_rms = n ? sqrt(s_lat / n) : NAN;
+    r->ctwd_rms = n ? sqrt(s_ct / n) : NAN;
+    r->current_rms = wt_proc_current_rms(&p);
+    r->current_rms_ref = ni ? sqrt(si2 / ni) : 0;
+    r->s_end = s;
+}
+
+static void test_process_sequence(void **st)
+{
+    (void)st;
+    proc_res r;
+    run_process(1e9, &r);
+    printf("  strike %.3f s, weld %.2f s, crater %.3f s, burnback %.3f s; lat RMS %.3f mm, CTWD RMS %.3f mm, "
+           "current RMS %.1f A\n",
+           r.dur[WT_ARC_STRIKE], r.dur[WT_ARC_WELDING], r.dur[WT_ARC_CRATER], r.dur[WT_ARC_BURNBACK], r.lat_rms * 1e3,
+           r.ctwd_rms * 1e3, r.current_rms);
+    assert_true(r.done);
+    assert_false(r.fault);
+    assert_true(fabs(r.dur[WT_ARC_STRIKE] - 0.031) < 2.5e-3);
+    assert_true(fabs(r.dur[WT_ARC_WELDING] - 30.0) < 0.01);
+    assert_true(fabs(r.dur[WT_ARC_CRATER] - 0.3) < 1.5e-3 && fabs(r.dur[WT_ARC_BURNBACK] - 0.05) < 1.5e-3);
+    assert_true(r.lat_rms <= 0.5e-3 && r.ctwd_rms <= 0.5e-3);
+    assert_true(fabs(r.current_rms - r.current_rms_ref) < 1e-3 * r.current_rms_ref);
+    assert_true(r.current_rms > 240.0 && r.current_rms < 270.0);
+    /* the part ends under the torch at s = 0.1 m: the arc is lost, a fault, no travel after it */
+    run_process(0.1, &r);
+    printf("  part ending at 0.1 m: fault %.1f ms after, the torch stopped at s = %.4f m\n", r.t_fault_after * 1e3,
+           r.s_end);
+    assert_true(r.fault);
+    assert_false(r.done);
+    assert_true(r.t_fault_after <= 0.05 + 2.5e-3);
+    assert_true(r.s_end < 0.1 + 0.01 * 0.06);
+}
+
 /* The weave module's other patterns: zigzag with side dwells (the usual
  * TAST weave: the windows fill with dwell samples), trapezoid. */
 static void test_closed_loop_shapes(void **st)
@@ -567,7 +688,7 @@ int main(void)
         cmocka_unit_test(test_noise_and_outage), cmocka_unit_test(test_cfg_check),
         cmocka_unit_test(test_corr_path),
         cmocka_unit_test(test_closed_loop_drift), cmocka_unit_test(test_closed_loop_shapes),
-        cmocka_unit_test(test_no_windows),
+        cmocka_unit_test(test_no_windows),       cmocka_unit_test(test_process_sequence),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
