@@ -82,6 +82,7 @@ typedef struct {
     /* the job, sent over the bus before START (wt_canjob.h) */
     wt_canjob_tx job;
     wt_e2e_tx tx_job;
+    int job_taught;             /* the controller's JobData receiver has seen a frame (E2E) */
     size_t job_len;
     uint16_t job_acked;         /* progress seen, for the stall timeout */
     double job_progress_wall;
@@ -443,6 +444,13 @@ static void job_transfer(can_t *t)
             t->drop_seg = -1; /* lost once: the transfer must resume */
             wt_sup_say(t->sup, "can: --can-inject: segment %u of the job not sent", seg.segment);
         } else if (wt_canmsg_jobdata_encode(&t->bus, &seg, &t->tx_job, &f) == 0) {
+            /* the receiver's first JobData frame only teaches it the E2E sequence
+             * (firmware/wt_e2e.h: INITIAL is not used): segment 0 goes out twice
+             * the first time, so the first pass is not lost to a go-back */
+            if (!t->job_taught) {
+                wt_socketcan_send(&t->sock, &f);
+                t->job_taught = wt_canmsg_jobdata_encode(&t->bus, &seg, &t->tx_job, &f) == 0;
+            }
             wt_socketcan_send(&t->sock, &f);
         }
     }
