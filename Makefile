@@ -249,6 +249,7 @@ help:
 	@echo "make arm-bench-ctl, arm-bench-fixed, bench-m4-law, bench-seam, bench-seam-m4f, sim-bench   single benchmarks"
 	@echo "make arm-bench-ctl-m3, bench-kdl, prof-m4f   the control cycle on the M3, weldtrack beside Orocos KDL, the M4F per-function profile"
 	@echo "make bench-results   every benchmark into $(BUILD)/bench/results.json"
+	@echo "make feat-m4f-check, bench-feat-m4f   the laser joint-feature extractor on the M4F: correct, its instruction counts"
 	@echo "make seam-m4f-check      the f32 seam path's correctness on the M4F (under QEMU)"
 	@echo "make install PREFIX=/usr/local [DESTDIR=]   the command, the firmware library + headers + pkg-config, completion"
 	@echo "make uninstall PREFIX=…  remove what install put there"

@@ -15,7 +15,7 @@ comp() { # comp WORDS… → the completions of the last word
 check "every command of commands.def completes" bash -c "for c in \$(sed -n 's/^WT_CMD(\\([a-z_]*\\),.*/\\1/p' '$ROOT/host/commands.def'); do
   [ \"\$(bash -c '. \"\$1\"; COMP_WORDS=(weldtrack \"\$2\"); COMP_CWORD=1; _weldtrack; printf \"%s \" \"\${COMPREPLY[@]}\"' _ '$C' \"\$c\")\" = \"\$c \" ] || exit 1; done"
 check "weldtrack ru<TAB> → run" test "$(comp weldtrack ru)" = "run"
-check "weldtrack run --se<TAB> → --seam --seam-file" test "$(comp weldtrack run --se | tr '\n' ' ')" = "--seam --seam-file "
+check "weldtrack run --se<TAB> → --seam --seam-file --sensor" test "$(comp weldtrack run --se | tr '\n' ' ')" = "--seam --seam-file --sensor "
 check "weldtrack run --jo<TAB> → --job" test "$(comp weldtrack run --jo)" = "--job"
 check "weldtrack robot --from<TAB> → --from-urdf" test "$(comp weldtrack robot --from)" = "--from-urdf"
 check "weldtrack run --robot u<TAB> → ur5" test "$(PATH=$(dirname "$W"):$PATH comp weldtrack run --robot u)" = "ur5"
