@@ -41,6 +41,10 @@ fuzz_obj = $(patsubst $(BUILD)/gen/%.c,$(FUZZ_DIR)/obj/gen/%.o,$(patsubst %.c,$(
 $(FUZZ_DIR)/obj/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_FWFLAGS) $(INC) -MMD -MP -c $< -o $@
+# lcm-gen's decoder copies an empty array to lcm_malloc(0) = NULL (memcpy of 0
+# bytes): not ours to fix, so UBSan's nonnull-attribute check is off for the
+# generated types only (as in lcmtypes/lcmtypes.mk's ASan build)
+$(call fuzz_obj,$(LCM_GEN_C)): FUZZ_CFLAGS += -fno-sanitize=nonnull-attribute
 $(FUZZ_DIR)/obj/gen/%.o: $(BUILD)/gen/%.c | $(LCM_GEN_STAMP)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(INC) -isystem $(LCM_INC) -c $< -o $@
