@@ -26,7 +26,8 @@ static void help(FILE *f)
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL] [--json] [--quiet]\n"
+            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--plant SPEC]\n"
+            "                     [--lcm-url URL] [--json] [--quiet]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
@@ -64,6 +65,9 @@ static void help(FILE *f)
             "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
             "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
             "                     sensor frame stops), stop, quickstop (supervisor commands)\n"
+            "  --plant SPEC       the simulated arm differs from the controller's model (in process):\n"
+            "                     \"mass=F inertia=F friction=F coulomb=F viscous=F stiction=R kt=F\n"
+            "                     payload=KG noise=COUNTS\" (factors; per-link lists F1,...,Fn; docs/run.md)\n"
             "  --json             print the summary as one JSON object\n"
             "  --quiet            no progress line\n\n"
             "robots: %s\n"
@@ -87,7 +91,7 @@ int cmd_run(int argc, char **argv)
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
                                                   "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
-                                                  "--can-inject", NULL };
+                                                  "--can-inject", "--plant", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -112,6 +116,10 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
+        else if (!strcmp(a, "--plant")) {
+            char err[320];
+            if (wt_plant_parse(v, &o.plant, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
+        }
         else if (!strcmp(a, "--can-inject")) {
             if (o.n_can_inject == 6) { cli_err("run", "--can-inject: at most 6"); return WT_EXIT_USAGE; }
             o.can_inject[o.n_can_inject++] = v;
@@ -186,6 +194,16 @@ int cmd_run(int argc, char **argv)
             cli_err("run", "%s", err);
             return WT_EXIT_USAGE;
         }
+    }
+    static wt_robot_desc plant_d; /* the simulated arm with --plant's model errors */
+    if (o.plant.any) {
+        char err[320];
+        if (o.transport != WT_RUN_INPROC) {
+            cli_err("run", "--plant: only with --transport inproc (the simulator is in this process)");
+            return WT_EXIT_USAGE;
+        }
+        if (wt_plant_apply_robot(&o.plant, &d, &plant_d, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
+        o.plant_desc = &plant_d;
     }
     if (o.ninject && o.transport != WT_RUN_INPROC) {
         cli_err("run", "--inject: only with --transport inproc (the simulator is in this process)");

@@ -904,7 +904,11 @@ int step_once(wt_sim *s)
         // Dry friction at the joint: Coulomb plus an engaged holding brake
         // (two stiction elements on one joint coordinate are one with the
         // summed bound).
-        tc[k] = (c.friction_on ? (double)m.coulomb : 0.0) + ((s->brake_mask >> k & 1u) ? s->brake_hold[k] : 0.0);
+        // A joint that stuck in the last step must first break away: its
+        // bound is the static friction stiction_ratio·τc (wt_sim_config).
+        const double tcoul = c.friction_on ? (double)m.coulomb : 0.0;
+        const double tbrake = (s->brake_mask >> k & 1u) ? s->brake_hold[k] : 0.0;
+        tc[k] = (s->slipping[k] ? tcoul : c.stiction_ratio * tcoul) + tbrake;
         // A joint that slipped in the last step and is still moving slides on
         // with friction −τc·sign(q̇): exactly what the saturated row gives, as
         // long as the step does not reverse it (checked after the step).
@@ -1083,7 +1087,8 @@ int check_config(const wt_sim_config &c, long *spp, char *err, size_t len)
         return -EINVAL;
     };
     const double v[] = {c.dt_s, c.period_s, c.encoder_noise_counts, c.erp, c.cfm, c.stop_erp, c.stop_cfm,
-                        c.coulomb_cfm, c.contact_k_N_per_m, c.contact_c_N_s_per_m, c.contact_mu, c.tip_radius_m};
+                        c.coulomb_cfm, c.contact_k_N_per_m, c.contact_c_N_s_per_m, c.contact_mu, c.tip_radius_m,
+                        c.stiction_ratio};
     if (!finite_all(v, (int)(sizeof v / sizeof v[0]))) return bad("a parameter is not a finite number");
     if (!(c.dt_s > 0 && c.dt_s <= 0.01)) return bad("dt_s must be in (0, 0.01] s");
     if (!(c.period_s >= c.dt_s && c.period_s <= 1.0)) return bad("period_s must be in [dt_s, 1] s");
@@ -1096,6 +1101,7 @@ int check_config(const wt_sim_config &c, long *spp, char *err, size_t len)
     if (!(c.contact_k_N_per_m > 0)) return bad("contact_k_N_per_m must be > 0");
     if (c.contact_c_N_s_per_m < 0 || c.contact_mu < 0 || c.tip_radius_m < 0 || c.encoder_noise_counts < 0)
         return bad("contact_c, contact_mu, tip_radius_m and encoder_noise_counts must be >= 0");
+    if (!(c.stiction_ratio >= 1 && c.stiction_ratio <= 10)) return bad("stiction_ratio must be in [1, 10]");
     for (int j = 0; j < WT_MAX_JOINTS; ++j)
         if (!std::isfinite(c.brake_hold[j]) || c.brake_hold[j] < 0)
             return bad("brake_hold must be finite and >= 0 (0: automatic)");
@@ -1199,6 +1205,7 @@ void wt_sim_config_default(wt_sim_config *c)
     c->tip_radius_m = 1e-3;
     c->brakes_engaged_at_start = 1;
     for (int k = 0; k < WT_MAX_JOINTS; ++k) c->brake_hold[k] = 0; // automatic
+    c->stiction_ratio = 1;
 }
 
 int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out, char *err, size_t errlen)

@@ -55,7 +55,8 @@
  *  - Friction at the joint: τ_f = −kv·q̇ − τc·sign(q̇), with true stiction:
  *    kv in the implicit row (trapezoidal in q̇, or implicit Euler if kv·h
  *    exceeds the rotor inertia), Coulomb is a velocity-zero row with force
- *    bounded by ±τc, solved exactly by ODE's LCP (dWorldStep), so a joint
+ *    bounded by ±τc (±stiction_ratio·τc while the joint sticks: breakaway
+ *    above the Coulomb level), solved exactly by ODE's LCP (dWorldStep), so a joint
  *    whose net load is below τc stays at rest (no creep beyond
  *    cfg.coulomb_cfm·τc; a stick anchor stops geometric drift). A sliding
  *    joint gets −τc·sign(q̇) as a force instead of the row, and the step is
@@ -166,6 +167,9 @@ typedef struct {
                                     joint (wt_sim_set_brakes; it is 0, i.e. no brake, only for a joint
                                     without a motor that carries no mass). wt_sim_get_config shows the
                                     values used. */
+    double stiction_ratio;       /* static / Coulomb friction, [1, 10], default 1: a joint that stuck in
+                                    the last physics step breaks away only above stiction_ratio·τc; once
+                                    it slips it is resisted by τc (plant model errors, host/plant.h) */
 } wt_sim_config;
 
 /* The defaults above. */
