@@ -118,7 +118,7 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
         else if (!strcmp(a, "--plant")) {
             char err[320];
-            if (wt_plant_parse(v, &o.plant, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
+            if (wt_plantspec_parse(v, &o.plant, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
         }
         else if (!strcmp(a, "--can-inject")) {
             if (o.n_can_inject == 6) { cli_err("run", "--can-inject: at most 6"); return WT_EXIT_USAGE; }
@@ -202,7 +202,7 @@ int cmd_run(int argc, char **argv)
             cli_err("run", "--plant: only with --transport inproc (the simulator is in this process)");
             return WT_EXIT_USAGE;
         }
-        if (wt_plant_apply_robot(&o.plant, &d, &plant_d, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
+        if (wt_plantspec_apply_robot(&o.plant, &d, &plant_d, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
         o.plant_desc = &plant_d;
     }
     if (o.ninject && o.transport != WT_RUN_INPROC) {

@@ -32,7 +32,7 @@ void wt_run_opts_default(wt_run_opts *o)
     o->rate_hz = 1000.0;
     o->model_ee = 1;
     o->transport = WT_RUN_INPROC;
-    wt_plant_default(&o->plant);
+    wt_plantspec_default(&o->plant);
 }
 
 static double wall_now(void)
@@ -475,7 +475,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
     wt_sim_config_default(&sc);
     sc.period_s = 1.0 / o->rate_hz;
     sc.dt_s = sc.period_s >= 1e-3 ? 1e-4 : sc.period_s / 2;
-    wt_plant_apply_sim(&o->plant, &sc); /* --plant: stiction, encoder noise */
+    wt_plantspec_apply_sim(&o->plant, &sc); /* --plant: stiction, encoder noise */
     char err[512];
     wt_sim *sim;
     if (wt_sim_create(o->plant_desc ? o->plant_desc : d, &sc, &sim, err, sizeof err) < 0) {

@@ -15,7 +15,7 @@
 #include <stdio.h>
 
 #include "job.h"
-#include "plant.h"
+#include "plantspec.h"
 #include "robotfile.h"
 #include "wt_ctl.h"
 
@@ -61,7 +61,7 @@ typedef struct {
     const char *can_dir;     /* CAN: keep the run's files (record, truth, stats) in this directory */
     const char *can_inject[6]; /* CAN: the simulator's --inject specs (tests) */
     int n_can_inject;
-    wt_plant plant;          /* --plant: the simulated arm's model errors (plant.h) */
+    wt_plantspec plant;          /* --plant: the simulated arm's model errors (plantspec.h) */
     const wt_robot_desc *plant_desc; /* the perturbed robot the simulator is built from, NULL: the model */
 } wt_run_opts;
 

@@ -1,5 +1,5 @@
 /*
- * plant.h — the plant's model errors: a simulated arm that differs from the
+ * plantspec.h — the plant's model errors: a simulated arm that differs from the
  * controller's model (issue 11 §2; docs/run.md, "Model errors").
  *
  * The controller is built from the robot file as written; the simulator gets
@@ -28,8 +28,8 @@
  * Factors F are in [0.1, 10]. Unknown keys, repeated keys, junk, NaN and
  * out-of-range values are errors naming the word.
  */
-#ifndef WT_HOST_PLANT_H
-#define WT_HOST_PLANT_H
+#ifndef WT_HOST_PLANTSPEC_H
+#define WT_HOST_PLANTSPEC_H
 
 #include <stddef.h>
 
@@ -49,22 +49,22 @@ typedef struct {
     int n_per_joint;          /* the longest per-joint list given (checked against the robot) */
     int any;                  /* something differs from the model */
     char spec[256];           /* the spec as given (for the summary) */
-} wt_plant;
+} wt_plantspec;
 
 /* The identity plant (every factor 1, no payload change, no noise). */
-void wt_plant_default(wt_plant *p);
+void wt_plantspec_default(wt_plantspec *p);
 
 /* Parse a spec (see the top). -1 with one line in err. */
-int wt_plant_parse(const char *spec, wt_plant *p, char *err, size_t errlen);
+int wt_plantspec_parse(const char *spec, wt_plantspec *p, char *err, size_t errlen);
 
 /* out = in with the plant's changes (out may be in). -1 with a message if a
  * per-joint list does not match the robot's joint count or the result is
  * not a valid robot. */
-int wt_plant_apply_robot(const wt_plant *p, const wt_robot_desc *in, wt_robot_desc *out, char *err,
+int wt_plantspec_apply_robot(const wt_plantspec *p, const wt_robot_desc *in, wt_robot_desc *out, char *err,
                          size_t errlen);
 
 /* The simulator settings of the plant: stiction_ratio, encoder noise. */
-void wt_plant_apply_sim(const wt_plant *p, wt_sim_config *c);
+void wt_plantspec_apply_sim(const wt_plantspec *p, wt_sim_config *c);
 
 #ifdef __cplusplus
 }

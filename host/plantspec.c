@@ -1,12 +1,12 @@
-/* plant.c — the plant's model errors (plant.h). */
-#include "plant.h"
+/* plantspec.c — the plant's model errors (plantspec.h). */
+#include "plantspec.h"
 
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 
-void wt_plant_default(wt_plant *p)
+void wt_plantspec_default(wt_plantspec *p)
 {
     memset(p, 0, sizeof *p);
     for (int j = 0; j < WT_MAX_JOINTS; ++j)
@@ -24,7 +24,7 @@ typedef struct {
     const char *unit;
 } plant_key;
 
-static int set_key(const plant_key *k, const char *val, wt_plant *p, char *why, size_t whylen)
+static int set_key(const plant_key *k, const char *val, wt_plantspec *p, char *why, size_t whylen)
 {
     double v[WT_MAX_JOINTS];
     int n = 1;
@@ -48,9 +48,9 @@ static int set_key(const plant_key *k, const char *val, wt_plant *p, char *why, 
     return 0;
 }
 
-int wt_plant_parse(const char *spec, wt_plant *p, char *err, size_t errlen)
+int wt_plantspec_parse(const char *spec, wt_plantspec *p, char *err, size_t errlen)
 {
-    wt_plant_default(p);
+    wt_plantspec_default(p);
     if (!spec || strlen(spec) >= sizeof p->spec) {
         snprintf(err, errlen, "--plant: %s", spec ? "the spec is too long" : "missing");
         return -1;
@@ -113,7 +113,7 @@ int wt_plant_parse(const char *spec, wt_plant *p, char *err, size_t errlen)
     return 0;
 }
 
-int wt_plant_apply_robot(const wt_plant *p, const wt_robot_desc *in, wt_robot_desc *out, char *err, size_t errlen)
+int wt_plantspec_apply_robot(const wt_plantspec *p, const wt_robot_desc *in, wt_robot_desc *out, char *err, size_t errlen)
 {
     const int n = in->robot.n;
     if (p->n_per_joint > n) {
@@ -145,7 +145,7 @@ int wt_plant_apply_robot(const wt_plant *p, const wt_robot_desc *in, wt_robot_de
     return 0;
 }
 
-void wt_plant_apply_sim(const wt_plant *p, wt_sim_config *c)
+void wt_plantspec_apply_sim(const wt_plantspec *p, wt_sim_config *c)
 {
     c->stiction_ratio = p->stiction;
     c->encoder_noise_counts = p->noise_counts;
