@@ -539,6 +539,7 @@ static void start_job(wt_ctl *c, const wt_job *job)
     c->sdd_m_s2 = 0.0f;
     c->st.length_m = job->force_mode ? wt_seam_length_f32(job->seam) : tr.length_m;
     c->state = WT_CTL_TRACKING;
+    wt_law_dob_reset(&c->law_state); /* the disturbance observer learns from this motion on */
     set_reason(c, WT_R_NONE, -1, 0.0f);
     set_phase(c, WT_PH_APPROACH);
 }

@@ -97,6 +97,10 @@ void wt_law_params_default(wt_law_params *p)
     p->delay_periods = 1.0f;
     p->coulomb_ref = 0u;
     p->band_ref_frac = 1e-3f;
+    p->dob_per_s = 80.0f;
+    p->dob_max_per_s = 100.0f;
+    p->fric_learn = 0.5f;
+    p->fric_window_s = 0.2f;
 }
 
 wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params *p)
@@ -107,6 +111,10 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
     if (!track_ok(&p->track) || !(p->qd_band >= 0.0f) || !isfinite(p->qd_band)) return WT_E_ARG;
     if (!(p->delay_periods >= 0.0f) || !(p->delay_periods <= 10.0f)) return WT_E_ARG;
     if (p->coulomb_ref && !(p->band_ref_frac > 0.0f && p->band_ref_frac < 1.0f)) return WT_E_ARG;
+    if (!(p->dob_per_s >= 0.0f) || !isfinite(p->dob_per_s)) return WT_E_ARG;
+    if (p->dob_per_s > 0.0f && (!(p->dob_max_per_s > 0.0f) || !isfinite(p->dob_max_per_s))) return WT_E_ARG;
+    if (!(p->fric_learn >= 0.0f && p->fric_learn <= 1.0f)) return WT_E_ARG;
+    if (p->fric_learn > 0.0f && !(p->fric_window_s > 0.0f && p->fric_window_s <= 10.0f)) return WT_E_ARG;
     if (wt_robot_validate(r, NULL) != WT_OK) return WT_E_ARG;
     if (!rows_ok(r->n, r->task_dim, r->task_rows)) return WT_E_ARG;
     const unsigned flags = WT_DYN_ROTOR | (p->model_ee ? WT_DYN_EE : 0u);
@@ -118,6 +126,7 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
         c->drive_nc[i] = c->drive[i];
         c->drive_nc[i].coulomb = 0.0f;
         c->band_ref[i] = p->band_ref_frac * r->j[i].qd_max;
+        c->dob_max[i] = p->dob_max_per_s * r->j[i].qd_max;
     }
     c->p = *p;
     c->n = r->n;
@@ -136,7 +145,42 @@ void wt_law_state_init(wt_law_state *s)
         s->sat_time_s[i] = 0.0f;
         s->qdd_prev[i] = 0.0f;
     }
+    wt_law_dob_reset(s);
+    s->dob_T = 0.0f;
     s->last = WT_OK;
+}
+
+void wt_law_dob_reset(wt_law_state *s)
+{
+    if (!s) return;
+    for (int i = 0; i < WT_MAX_JOINTS; ++i) {
+        s->dob_qd[i] = s->dob_d[i] = s->qff_prev[i] = 0.0f;
+        s->sat_prev[i] = 0u;
+        s->fric_f[i] = s->fric_d0[i] = s->fric_t[i] = 0.0f;
+        s->fric_dir[i] = 0;
+        s->fric_pending[i] = 0u;
+    }
+    s->dob_live = 0u;
+}
+
+/* The disturbance estimate for this step (wt_law.h): δ̂ from the measured
+ * rate and the acceleration the last torque was computed for. */
+static void dob_step(const wt_law_cfg *c, wt_law_state *s, const float qd[], float dt_s)
+{
+    const int n = c->n;
+    if (!s->dob_live) {
+        for (int i = 0; i < n; ++i) {
+            s->dob_qd[i] = qd[i];
+            s->dob_d[i] = 0.0f;
+        }
+        s->dob_live = 1u;
+        return;
+    }
+    if (!(fabsf(dt_s - s->dob_T) <= 1e-7f * dt_s)) {
+        s->dob_g = 1.0f - expf(-c->p.dob_per_s * dt_s);
+        s->dob_T = dt_s;
+    }
+    ctrl_dob_f32(n, s->dob_g, dt_s, qd, s->qff_prev, s->sat_prev, c->dob_max, s->dob_qd, s->dob_d);
 }
 
 /* On any failure: no voltage the law did not compute (every slot, so a
@@ -153,6 +197,81 @@ static wt_status fault(wt_law_state *s, wt_law_out *o, wt_status st)
         s->last = st;
     }
     return st;
+}
+
+/* σ_j = sat(q̇*_j / band_j) from the reference joint rates: q̇* itself in
+ * joint mode, q̇* = J_task⁺ ẋ* (one more damped solve, m×m) in Cartesian
+ * mode (wt_law.h, "Friction feed-forward"). */
+static wt_status ref_direction(const wt_law_cfg *c, const wt_law_ref *ref, const float J[], float damping,
+                               float sg[])
+{
+    const int n = c->n;
+    float qr[WT_MAX_JOINTS];
+    if (c->p.mode == WT_LAW_CARTESIAN) {
+        float Jt[6 * WT_MAX_JOINTS], vt[6];
+        const int m = c->task_dim;
+        for (int k = 0; k < m; ++k) {
+            const int row = c->task_rows[k];
+            vt[k] = row < 3 ? ref->cart.v_m_s[row] : ref->cart.w_rad_s[row - 3];
+            for (int i = 0; i < n; ++i) Jt[k * n + i] = J[row * n + i];
+        }
+        const wt_status st = wt_dls_solve_f32(Jt, m, n, vt, damping, qr);
+        if (st != WT_OK) return st;
+    } else {
+        for (int i = 0; i < n; ++i) qr[i] = ref->qd[i];
+    }
+    for (int i = 0; i < n; ++i) {
+        const float x = qr[i] / c->band_ref[i];
+        sg[i] = x > 1.0f ? 1.0f : (x < -1.0f ? -1.0f : x);
+    }
+    return WT_OK;
+}
+
+/* Reversal learning (wt_law.h, "Friction at reversals"): at each reversal of
+ * σ_j the observer's estimate is recorded; fric_window_s later its change is
+ * the residual Coulomb mismatch (twice, with the new sign), a fraction
+ * fric_learn of which moves from δ̂_j into f̂_j, D̂_j unchanged. */
+static void fric_learn_step(const wt_law_cfg *c, wt_law_state *s, const float sg[], float dt_s)
+{
+    for (int i = 0; i < c->n; ++i) {
+        const int8_t dir = sg[i] >= 1.0f ? 1 : (sg[i] <= -1.0f ? -1 : 0);
+        if (dir != 0 && dir != s->fric_dir[i]) {
+            /* a reversal (or the first direction): start a window */
+            s->fric_pending[i] = s->fric_dir[i] != 0;
+            s->fric_dir[i] = dir;
+            s->fric_d0[i] = s->dob_d[i];
+            s->fric_t[i] = 0.0f;
+            continue;
+        }
+        if (!s->fric_pending[i]) continue;
+        s->fric_t[i] += dt_s;
+        if (s->fric_t[i] < c->p.fric_window_s) continue;
+        s->fric_pending[i] = 0u;
+        if (dir == 0) continue; /* back inside the band: no clean measurement */
+        const float jump = s->dob_d[i] - s->fric_d0[i]; /* = −2 (f − f̂) σ */
+        float df = -c->p.fric_learn * 0.5f * jump * (float)dir;
+        float f = s->fric_f[i] + df;
+        if (f > c->dob_max[i]) f = c->dob_max[i];
+        if (f < -c->dob_max[i]) f = -c->dob_max[i];
+        df = f - s->fric_f[i];
+        s->fric_f[i] = f;
+        s->dob_d[i] += df * (float)dir; /* D̂ = δ̂ − f̂σ is unchanged */
+    }
+}
+
+/* The disturbance for this step: D̂_j = δ̂_j − f̂_j σ_j (0 with the observer
+ * off); sg NULL: no friction direction (coulomb_ref = 0), D̂ = δ̂. */
+static void disturbance_step(const wt_law_cfg *c, wt_law_state *s, const float qd[], const float sg[], float dt_s,
+                             float D[])
+{
+    const int n = c->n;
+    if (!(c->p.dob_per_s > 0.0f)) {
+        for (int i = 0; i < n; ++i) D[i] = 0.0f;
+        return;
+    }
+    dob_step(c, s, qd, dt_s);
+    if (sg && c->p.fric_learn > 0.0f) fric_learn_step(c, s, sg, dt_s);
+    for (int i = 0; i < n; ++i) D[i] = s->dob_d[i] - (sg ? s->fric_f[i] * sg[i] : 0.0f);
 }
 
 wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[], const float qd[],
@@ -184,7 +303,18 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
         }
         o->info.sigma_min = o->info.damping = 0.0f;
     }
-    st = wt_computed_torque_f32(&c->model, &ws, o->qdd_cmd, o->tau);
+    /* Friction direction: the Coulomb feed-forward's sign from the reference rate */
+    float sg[WT_MAX_JOINTS];
+    if (c->p.coulomb_ref) {
+        st = ref_direction(c, ref, J, o->info.damping, sg);
+        if (st != WT_OK) return fault(s, o, st);
+    }
+    /* Disturbance rejection: the torque is computed for q̈_cmd − D̂, so that
+     * the arm, pushed by the disturbance, accelerates at q̈_cmd. */
+    float qff[WT_MAX_JOINTS];
+    disturbance_step(c, s, qd, c->p.coulomb_ref ? sg : NULL, dt_s, o->dob_qdd);
+    for (int i = 0; i < n; ++i) qff[i] = o->qdd_cmd[i] - o->dob_qdd[i];
+    st = wt_computed_torque_f32(&c->model, &ws, qff, o->tau);
     if (st != WT_OK) return fault(s, o, st);
     /* Back-EMF and friction at the joint rate predicted for the middle of the
      * period in which this voltage will act (wt_law.h, "delay"). */
@@ -196,30 +326,16 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     const float *tau_for_u = o->tau;
     if (c->p.coulomb_ref) {
         /* Coulomb feed-forward at the reference rate (wt_law.h) */
-        float qr[WT_MAX_JOINTS];
-        if (c->p.mode == WT_LAW_CARTESIAN) {
-            float Jt[6 * WT_MAX_JOINTS], vt[6];
-            const int m = c->task_dim;
-            for (int k = 0; k < m; ++k) {
-                const int row = c->task_rows[k];
-                vt[k] = row < 3 ? ref->cart.v_m_s[row] : ref->cart.w_rad_s[row - 3];
-                for (int i = 0; i < n; ++i) Jt[k * n + i] = J[row * n + i];
-            }
-            st = wt_dls_solve_f32(Jt, m, n, vt, o->info.damping, qr);
-            if (st != WT_OK) return fault(s, o, st);
-        } else {
-            for (int i = 0; i < n; ++i) qr[i] = ref->qd[i];
-        }
-        for (int i = 0; i < n; ++i) {
-            float sg = qr[i] / c->band_ref[i];
-            sg = sg > 1.0f ? 1.0f : (sg < -1.0f ? -1.0f : sg);
-            tau_v[i] = o->tau[i] + c->drive[i].coulomb * sg;
-        }
+        for (int i = 0; i < n; ++i) tau_v[i] = o->tau[i] + c->drive[i].coulomb * sg[i];
         drive = c->drive_nc;
         tau_for_u = tau_v;
     }
     st = wt_drive_voltage_f32(drive, n, tau_for_u, qdp, o->u_V, o->saturated);
-    for (int i = 0; i < n; ++i) s->qdd_prev[i] = o->qdd_cmd[i];
+    for (int i = 0; i < n; ++i) {
+        s->qdd_prev[i] = o->qdd_cmd[i];
+        s->qff_prev[i] = o->qdd_cmd[i] - s->dob_d[i]; /* the observer's view: without the learned friction */
+        s->sat_prev[i] = o->saturated[i];
+    }
     if (st != WT_OK) return fault(s, o, st);
     for (int i = 0; i < n; ++i)
         if (o->saturated[i]) {

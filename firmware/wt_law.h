@@ -144,6 +144,12 @@ typedef struct {
     uint8_t coulomb_ref; /* 1: the Coulomb compensation follows the REFERENCE joint rate
                             (see "Friction feed-forward" below); 0: the predicted measured rate */
     float band_ref_frac; /* coulomb_ref: ramp half-width as a fraction of each joint's vel_max, > 0 */
+    float dob_per_s;     /* disturbance observer: ω_d of its double pole, 1/s, >= 0 (0: off;
+                            see "Disturbance rejection" below), < 0.5/dt at run time */
+    float dob_max_per_s; /* bound of |δ̂_j| (and |f̂_j|) as a multiple of joint j's vel_max, 1/s, > 0 */
+    float fric_learn;    /* reversal learning gain κ in [0, 1] (0: off); needs coulomb_ref and the
+                            observer ("Friction at reversals" below) */
+    float fric_window_s; /* its measurement window after a reversal, (0, 10] s */
 } wt_law_params;
 
 /* Friction feed-forward (coulomb_ref = 1). Near a velocity reversal, or on
@@ -169,6 +175,7 @@ typedef struct {
     wt_drive_cfg drive[WT_MAX_JOINTS];
     wt_drive_cfg drive_nc[WT_MAX_JOINTS];   /* the same without Coulomb (coulomb_ref) */
     float band_ref[WT_MAX_JOINTS];          /* coulomb_ref ramp per joint, rad/s | m/s */
+    float dob_max[WT_MAX_JOINTS];           /* bound of |δ̂| per joint, rad/s² | m/s² */
     uint32_t magic;                         /* set by init */
 } wt_law_cfg;
 
@@ -179,6 +186,19 @@ typedef struct {
     uint32_t sat_steps[WT_MAX_JOINTS];      /* steps with joint j's voltage clamped */
     float sat_time_s[WT_MAX_JOINTS];        /* time joint j spent saturated */
     float qdd_prev[WT_MAX_JOINTS];          /* last q̈_cmd (delay compensation) */
+    /* disturbance observer (dob_per_s > 0) */
+    float dob_qd[WT_MAX_JOINTS];            /* the joint rate of the last step */
+    float dob_d[WT_MAX_JOINTS];             /* δ̂: the disturbance as a joint acceleration */
+    float qff_prev[WT_MAX_JOINTS];          /* last acceleration the torque was computed for */
+    uint8_t sat_prev[WT_MAX_JOINTS];        /* last step's saturation flags (anti-windup) */
+    uint8_t dob_live;                       /* 0: the next step (re)starts the observer */
+    /* reversal learning (fric_learn > 0) */
+    float fric_f[WT_MAX_JOINTS];            /* f̂: learned Coulomb mismatch, as a joint acceleration */
+    float fric_d0[WT_MAX_JOINTS];           /* δ̂ at the last reversal */
+    float fric_t[WT_MAX_JOINTS];            /* time since it */
+    int8_t fric_dir[WT_MAX_JOINTS];         /* the last direction σ = ±1 reached (0: none yet) */
+    uint8_t fric_pending[WT_MAX_JOINTS];    /* a window is open */
+    float dob_T, dob_g;                     /* the filter gain for the last period seen */
     wt_status last;
 } wt_law_state;
 
@@ -193,6 +213,7 @@ typedef struct {
     float tau[WT_MAX_JOINTS];               /* N·m | N */
     float u_V[WT_MAX_JOINTS];
     uint8_t saturated[WT_MAX_JOINTS];
+    float dob_qdd[WT_MAX_JOINTS];           /* D̂ = δ̂ − f̂σ used this step (0 with the observer off) */
     wt_track_info info;                     /* Cartesian mode; joint mode: e = q* − q */
 } wt_law_out;
 
@@ -200,8 +221,13 @@ typedef struct {
  * (gear != 0), gains positive and finite. WT_E_ARG otherwise. */
 wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params *p);
 
-/* Zero the counters. */
+/* Zero the counters (and restart the disturbance observer). */
 void wt_law_state_init(wt_law_state *s);
+
+/* Restart the disturbance observer: δ̂ = 0, its rate estimate taken from the
+ * next step's q̇. Call it when a motion begins (brakes released), since the
+ * observer learns nothing while the law is not stepped. */
+void wt_law_dob_reset(wt_law_state *s);
 
 /* One control period: state (q, q̇) measured now, reference for now, dt the
  * period (s, > 0). Laws 1–3 with one wt_dyn_prepare and one RNEA pass. */

@@ -104,3 +104,25 @@ static void WT_SFX(ctrl_track_joint)(real l1, real l2, int n, const real q[], co
     const real kd = l1 + l2, kp = l1 * l2;
     for (int i = 0; i < n; ++i) qdd[i] = qdd_ref[i] + kd * (qd_ref[i] - qd[i]) + kp * (q_ref[i] - q[i]);
 }
+
+/* Disturbance observer (wt_law.h, "Disturbance rejection"), per joint: the
+ * acceleration the model did not explain over the last period, low-passed,
+ *     r = (q̇ − q̇_prev)/dt − a,   d ← d + g (r − d),   g = 1 − e^(−ω dt)
+ * (a: the acceleration the last torque was computed for), i.e. the
+ * nominal-model DOB d = ω/(s + ω) · (s q̇ − a). A joint whose voltage
+ * saturated in the last step keeps d (conditional integration: the drive did
+ * not deliver what was asked, so the shortfall is no disturbance). |d| is
+ * clamped to dmax. qd_prev becomes qd. O(n). */
+static inline void WT_SFX(ctrl_dob)(int n, real g, real dt, const real qd[], const real a[], const uint8_t frozen[],
+                                    const real dmax[], real qd_prev[], real d[])
+{
+    for (int i = 0; i < n; ++i) {
+        const real r = (qd[i] - qd_prev[i]) / dt - a[i];
+        qd_prev[i] = qd[i];
+        if (frozen[i]) continue;
+        real di = d[i] + g * (r - d[i]);
+        if (di > dmax[i]) di = dmax[i];
+        if (di < -dmax[i]) di = -dmax[i];
+        d[i] = di;
+    }
+}

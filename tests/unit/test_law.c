@@ -224,6 +224,9 @@ static double fit_rate(const run_t *run, const wt_robot *r, int a, int b)
 
 static run_t g_run; /* large; one at a time */
 static float g_delay = 1.0f; /* the controller's delay_periods (the plant's delay is 1) */
+/* the disturbance observer's ω_d (wt_law_params_default's unless a test
+ * isolates one of the paper's mechanisms with the observer off: 0) */
+static float g_dob = -1.0f;
 
 static void make_cfg(const wt_robot *r, double l1, double l2, int model_ee, wt_law_mode mode, wt_law_cfg *c)
 {
@@ -235,6 +238,7 @@ static void make_cfg(const wt_robot *r, double l1, double l2, int model_ee, wt_l
     p.mode = mode;
     p.qd_band = 1e-3f; /* close to the plant's pure sign(q̇) */
     p.delay_periods = g_delay;
+    if (g_dob >= 0.0f) p.dob_per_s = g_dob;
     assert_int_equal(wt_law_cfg_init(c, r, &p), WT_OK);
 }
 
@@ -325,10 +329,14 @@ static void test_cartesian_decay_ur5(void **state)
     const double ro[3] = { 0.02, -0.015, 0.015 };
     line_case("ur5", qs, v, d, ro, 10, 40, TOL_DEV, TOL_RATE, 1);
     /* the same without the back-EMF delay compensation: the wrists' delayed
-     * back-EMF acts as extra inertia and the response leaves the prediction */
+     * back-EMF acts as extra inertia and the response leaves the prediction
+     * (the paper's law alone: the disturbance observer would absorb much of
+     * the missing compensation) */
     g_delay = 0.0f;
+    g_dob = 0.0f;
     line_case("ur5", qs, v, d, ro, 10, 40, 0, 0, 1);
     g_delay = 1.0f;
+    g_dob = -1.0f;
     assert_true(g_last_dev > TOL_DEV && fabs(g_last_rate - 10) > 0.1 * 10); /* measured 5 % and 15 % */
 }
 
@@ -474,6 +482,7 @@ static void test_ee_mass_matters(void **state)
     h.phid = 2 * M_PI * 0.010 / sqrt(4 * M_PI * M_PI * h.Rh * h.Rh + h.b * h.b);
     ident(h.R);
     const double g3[3] = { -0.05, 0.4, 0.6 };
+    g_dob = 0.0f; /* the paper's computed torque alone (the observer absorbs the missing torch) */
     ee_case("rtt", &h, g3, &ri, &ro, &pi_, &po);
     /* tolerances: with the torch modelled, the error is set by friction and
      * delay (micrometres); without it the uncompensated 3.3 kg·g on the
@@ -493,6 +502,7 @@ static void test_ee_mass_matters(void **state)
     ee_case("ur5", &s, g6, &ri, &ro, &pi_, &po);
     assert_true(ro > 5 * ri);
     print_message("ur5 saddle: leaving the torch out multiplies the RMS error by %.0f\n", ro / ri);
+    g_dob = -1.0f;
 }
 
 /* Saturation: a reference 0.5 m away demands far more than the supply; every
