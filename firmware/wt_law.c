@@ -101,6 +101,8 @@ void wt_law_params_default(wt_law_params *p)
     p->dob_max_per_s = 100.0f;
     p->fric_learn = 0.5f;
     p->fric_window_s = 0.2f;
+    p->fric_max_ratio = 3.0f;
+    p->fric_min_rate_frac = 0.002f;
 }
 
 wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params *p)
@@ -114,7 +116,10 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
     if (!(p->dob_per_s >= 0.0f) || !isfinite(p->dob_per_s)) return WT_E_ARG;
     if (p->dob_per_s > 0.0f && (!(p->dob_max_per_s > 0.0f) || !isfinite(p->dob_max_per_s))) return WT_E_ARG;
     if (!(p->fric_learn >= 0.0f && p->fric_learn <= 1.0f)) return WT_E_ARG;
-    if (p->fric_learn > 0.0f && !(p->fric_window_s > 0.0f && p->fric_window_s <= 10.0f)) return WT_E_ARG;
+    if (p->fric_learn > 0.0f && (!(p->fric_window_s > 0.0f && p->fric_window_s <= 10.0f) ||
+                                 !(p->fric_max_ratio >= 0.0f && p->fric_max_ratio <= 100.0f) ||
+                                 !(p->fric_min_rate_frac >= 0.0f && p->fric_min_rate_frac < 1.0f)))
+        return WT_E_ARG;
     if (wt_robot_validate(r, NULL) != WT_OK) return WT_E_ARG;
     if (!rows_ok(r->n, r->task_dim, r->task_rows)) return WT_E_ARG;
     const unsigned flags = WT_DYN_ROTOR | (p->model_ee ? WT_DYN_EE : 0u);
@@ -127,6 +132,8 @@ wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params 
         c->drive_nc[i].coulomb = 0.0f;
         c->band_ref[i] = p->band_ref_frac * r->j[i].qd_max;
         c->dob_max[i] = p->dob_max_per_s * r->j[i].qd_max;
+        c->fric_max[i] = p->fric_max_ratio * r->j[i].motor.coulomb;
+        c->fric_min_rate[i] = p->fric_min_rate_frac * r->j[i].qd_max;
     }
     c->p = *p;
     c->n = r->n;
@@ -156,9 +163,9 @@ void wt_law_dob_reset(wt_law_state *s)
     for (int i = 0; i < WT_MAX_JOINTS; ++i) {
         s->dob_qd[i] = s->dob_d[i] = s->qff_prev[i] = 0.0f;
         s->sat_prev[i] = 0u;
-        s->fric_f[i] = s->fric_d0[i] = s->fric_t[i] = 0.0f;
+        s->fric_f[i] = s->fric_t[i] = s->fric_tau0[i] = 0.0f;
         s->fric_dir[i] = 0;
-        s->fric_pending[i] = 0u;
+        s->fric_pending[i] = s->fric_band[i] = 0u;
     }
     s->dob_live = 0u;
 }
@@ -227,42 +234,84 @@ static wt_status ref_direction(const wt_law_cfg *c, const wt_law_ref *ref, const
     return WT_OK;
 }
 
-/* Reversal learning (wt_law.h, "Friction at reversals"): at each reversal of
- * σ_j the observer's estimate is recorded; fric_window_s later its change is
- * the residual Coulomb mismatch (twice, with the new sign), a fraction
- * fric_learn of which moves from δ̂_j into f̂_j, D̂_j unchanged. */
-static void fric_learn_step(const wt_law_cfg *c, wt_law_state *s, const float sg[], float dt_s)
+/* (M̂ δ̂)_j: the observer's estimate as a torque on joint j (one RNEA pass,
+ * inertial terms only, on the step's workspace). */
+static float dob_torque(const wt_law_cfg *c, const wt_dyn_ws_f32 *ws, const wt_law_state *s, int j, int *ok)
 {
-    for (int i = 0; i < c->n; ++i) {
+    float tau[WT_MAX_JOINTS];
+    if (wt_dyn_inverse_f32(&c->model, ws, s->dob_d, 0u, tau) != WT_OK) {
+        *ok = 0;
+        return 0.0f;
+    }
+    return tau[j];
+}
+
+/* Reversal learning (wt_law.h, "Friction at reversals"), in joint torques:
+ * as σ_j enters its band before a reversal, the observer's estimate as a
+ * torque on joint j, (M̂ δ̂)_j, is recorded; fric_window_s after σ_j has
+ * reached the other side, its change is
+ * 2 (f̂_j − Δτc_j) σ_j: the residual Coulomb mismatch of joint j alone
+ * (friction is diagonal in joint torques, not in accelerations). A fraction
+ * fric_learn of it moves from the observer into f̂_j: δ̂ += M̂⁻¹ e_j Δf̂ σ_j,
+ * so the torque commanded is unchanged at that instant. The mass matrix is
+ * built (n RNEA passes and a Cholesky solve) only at such a moment. */
+static void fric_learn_step(const wt_law_cfg *c, wt_law_state *s, const wt_dyn_ws_f32 *ws, const float qd[],
+                            const float sg[], float dt_s)
+{
+    const int n = c->n;
+    for (int i = 0; i < n; ++i) {
         const int8_t dir = sg[i] >= 1.0f ? 1 : (sg[i] <= -1.0f ? -1 : 0);
+        int ok = 1;
+        if (dir == 0 && s->fric_dir[i] != 0 && !s->fric_band[i] && c->fric_max[i] > 0.0f) {
+            /* entering the band: the estimate before the friction turns over
+             * (the stick at the reversal itself would show in it) */
+            s->fric_tau0[i] = dob_torque(c, ws, s, i, &ok);
+            s->fric_band[i] = (uint8_t)ok;
+            s->fric_pending[i] = 0u;
+        }
+        if (dir != 0 && dir == s->fric_dir[i]) s->fric_band[i] = 0u; /* back out the same side */
         if (dir != 0 && dir != s->fric_dir[i]) {
             /* a reversal (or the first direction): start a window */
-            s->fric_pending[i] = s->fric_dir[i] != 0;
+            const int learn = s->fric_dir[i] != 0 && c->fric_max[i] > 0.0f;
+            if (learn && !s->fric_band[i]) s->fric_tau0[i] = dob_torque(c, ws, s, i, &ok); /* the band in one step */
             s->fric_dir[i] = dir;
-            s->fric_d0[i] = s->dob_d[i];
             s->fric_t[i] = 0.0f;
+            s->fric_band[i] = 0u;
+            s->fric_pending[i] = (uint8_t)(learn && ok);
             continue;
         }
         if (!s->fric_pending[i]) continue;
         s->fric_t[i] += dt_s;
         if (s->fric_t[i] < c->p.fric_window_s) continue;
         s->fric_pending[i] = 0u;
-        if (dir == 0) continue; /* back inside the band: no clean measurement */
-        const float jump = s->dob_d[i] - s->fric_d0[i]; /* = −2 (f − f̂) σ */
-        float df = -c->p.fric_learn * 0.5f * jump * (float)dir;
-        float f = s->fric_f[i] + df;
-        if (f > c->dob_max[i]) f = c->dob_max[i];
-        if (f < -c->dob_max[i]) f = -c->dob_max[i];
-        df = f - s->fric_f[i];
+        /* no clean measurement: back inside the band, or not sliding (a
+         * creeping joint may still stick: its torque is no friction level) */
+        if (dir == 0 || !(qd[i] * (float)dir >= c->fric_min_rate[i])) continue;
+        const float jump = dob_torque(c, ws, s, i, &ok) - s->fric_tau0[i]; /* 2 (f̂ − Δτc) σ */
+        if (!ok) continue;
+        float f = s->fric_f[i] - c->p.fric_learn * 0.5f * jump * (float)dir;
+        if (f > c->fric_max[i]) f = c->fric_max[i];
+        if (f < -c->fric_max[i]) f = -c->fric_max[i];
+        float M[WT_MAX_JOINTS * WT_MAX_JOINTS], e[WT_MAX_JOINTS], col[WT_MAX_JOINTS], x[WT_MAX_JOINTS];
+        for (int k = 0; k < n; ++k) e[k] = 0.0f;
+        for (int k = 0; k < n && ok; ++k) {
+            e[k] = 1.0f;
+            if (wt_dyn_inverse_f32(&c->model, ws, e, 0u, col) != WT_OK) ok = 0;
+            e[k] = 0.0f;
+            for (int r = 0; r < n; ++r) M[r * n + k] = col[r];
+        }
+        e[i] = (f - s->fric_f[i]) * (float)dir;
+        if (!ok || wt_chol_solve_f32(M, n, e, x) != WT_OK) continue; /* keep f̂ as it was */
         s->fric_f[i] = f;
-        s->dob_d[i] += df * (float)dir; /* D̂ = δ̂ − f̂σ is unchanged */
+        for (int k = 0; k < n; ++k) s->dob_d[k] += x[k];
     }
 }
 
-/* The disturbance for this step: D̂_j = δ̂_j − f̂_j σ_j (0 with the observer
- * off); sg NULL: no friction direction (coulomb_ref = 0), D̂ = δ̂. */
-static void disturbance_step(const wt_law_cfg *c, wt_law_state *s, const float qd[], const float sg[], float dt_s,
-                             float D[])
+/* The disturbance for this step, as a joint acceleration: δ̂ (0 with the
+ * observer off); with a friction direction (sg, coulomb_ref) the reversal
+ * learning runs too. */
+static void disturbance_step(const wt_law_cfg *c, wt_law_state *s, const wt_dyn_ws_f32 *ws, const float qd[],
+                             const float sg[], float dt_s, float D[])
 {
     const int n = c->n;
     if (!(c->p.dob_per_s > 0.0f)) {
@@ -270,8 +319,8 @@ static void disturbance_step(const wt_law_cfg *c, wt_law_state *s, const float q
         return;
     }
     dob_step(c, s, qd, dt_s);
-    if (sg && c->p.fric_learn > 0.0f) fric_learn_step(c, s, sg, dt_s);
-    for (int i = 0; i < n; ++i) D[i] = s->dob_d[i] - (sg ? s->fric_f[i] * sg[i] : 0.0f);
+    if (sg && c->p.fric_learn > 0.0f) fric_learn_step(c, s, ws, qd, sg, dt_s);
+    for (int i = 0; i < n; ++i) D[i] = s->dob_d[i];
 }
 
 wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[], const float qd[],
@@ -312,7 +361,7 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     /* Disturbance rejection: the torque is computed for q̈_cmd − D̂, so that
      * the arm, pushed by the disturbance, accelerates at q̈_cmd. */
     float qff[WT_MAX_JOINTS];
-    disturbance_step(c, s, qd, c->p.coulomb_ref ? sg : NULL, dt_s, o->dob_qdd);
+    disturbance_step(c, s, &ws, qd, c->p.coulomb_ref ? sg : NULL, dt_s, o->dob_qdd);
     for (int i = 0; i < n; ++i) qff[i] = o->qdd_cmd[i] - o->dob_qdd[i];
     st = wt_computed_torque_f32(&c->model, &ws, qff, o->tau);
     if (st != WT_OK) return fault(s, o, st);
@@ -326,14 +375,14 @@ wt_status wt_law_step_f32(const wt_law_cfg *c, wt_law_state *s, const float q[],
     const float *tau_for_u = o->tau;
     if (c->p.coulomb_ref) {
         /* Coulomb feed-forward at the reference rate (wt_law.h) */
-        for (int i = 0; i < n; ++i) tau_v[i] = o->tau[i] + c->drive[i].coulomb * sg[i];
+        for (int i = 0; i < n; ++i) tau_v[i] = o->tau[i] + (c->drive[i].coulomb + s->fric_f[i]) * sg[i];
         drive = c->drive_nc;
         tau_for_u = tau_v;
     }
     st = wt_drive_voltage_f32(drive, n, tau_for_u, qdp, o->u_V, o->saturated);
     for (int i = 0; i < n; ++i) {
         s->qdd_prev[i] = o->qdd_cmd[i];
-        s->qff_prev[i] = o->qdd_cmd[i] - s->dob_d[i]; /* the observer's view: without the learned friction */
+        s->qff_prev[i] = qff[i];
         s->sat_prev[i] = o->saturated[i];
     }
     if (st != WT_OK) return fault(s, o, st);

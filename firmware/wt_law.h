@@ -146,10 +146,14 @@ typedef struct {
     float band_ref_frac; /* coulomb_ref: ramp half-width as a fraction of each joint's vel_max, > 0 */
     float dob_per_s;     /* disturbance observer: ω_d of its double pole, 1/s, >= 0 (0: off;
                             see "Disturbance rejection" below), < 0.5/dt at run time */
-    float dob_max_per_s; /* bound of |δ̂_j| (and |f̂_j|) as a multiple of joint j's vel_max, 1/s, > 0 */
+    float dob_max_per_s; /* bound of |δ̂_j| as a multiple of joint j's vel_max, 1/s, > 0 */
     float fric_learn;    /* reversal learning gain κ in [0, 1] (0: off); needs coulomb_ref and the
                             observer ("Friction at reversals" below) */
     float fric_window_s; /* its measurement window after a reversal, (0, 10] s */
+    float fric_max_ratio; /* bound of the learned |f̂_j| as a multiple of the model's Coulomb τc_j,
+                            [0, 100] (a joint without modelled Coulomb friction learns none) */
+    float fric_min_rate_frac; /* a window counts only if the joint then slides at >= this fraction of
+                            its vel_max, [0, 1) (a creeping joint may still stick) */
 } wt_law_params;
 
 /* Friction feed-forward (coulomb_ref = 1). Near a velocity reversal, or on
@@ -176,6 +180,8 @@ typedef struct {
     wt_drive_cfg drive_nc[WT_MAX_JOINTS];   /* the same without Coulomb (coulomb_ref) */
     float band_ref[WT_MAX_JOINTS];          /* coulomb_ref ramp per joint, rad/s | m/s */
     float dob_max[WT_MAX_JOINTS];           /* bound of |δ̂| per joint, rad/s² | m/s² */
+    float fric_max[WT_MAX_JOINTS];          /* bound of |f̂| per joint, N·m | N */
+    float fric_min_rate[WT_MAX_JOINTS];     /* sliding rate a learning window needs, rad/s | m/s */
     uint32_t magic;                         /* set by init */
 } wt_law_cfg;
 
@@ -193,11 +199,12 @@ typedef struct {
     uint8_t sat_prev[WT_MAX_JOINTS];        /* last step's saturation flags (anti-windup) */
     uint8_t dob_live;                       /* 0: the next step (re)starts the observer */
     /* reversal learning (fric_learn > 0) */
-    float fric_f[WT_MAX_JOINTS];            /* f̂: learned Coulomb mismatch, as a joint acceleration */
-    float fric_d0[WT_MAX_JOINTS];           /* δ̂ at the last reversal */
+    float fric_f[WT_MAX_JOINTS];            /* f̂: learned Coulomb mismatch, N·m | N (added to τc) */
+    float fric_tau0[WT_MAX_JOINTS];         /* (M̂ δ̂)_j as σ_j entered its band, N·m | N */
     float fric_t[WT_MAX_JOINTS];            /* time since it */
     int8_t fric_dir[WT_MAX_JOINTS];         /* the last direction σ = ±1 reached (0: none yet) */
     uint8_t fric_pending[WT_MAX_JOINTS];    /* a window is open */
+    uint8_t fric_band[WT_MAX_JOINTS];       /* σ_j is inside its band, fric_tau0 taken on entry */
     float dob_T, dob_g;                     /* the filter gain for the last period seen */
     wt_status last;
 } wt_law_state;
@@ -213,7 +220,7 @@ typedef struct {
     float tau[WT_MAX_JOINTS];               /* N·m | N */
     float u_V[WT_MAX_JOINTS];
     uint8_t saturated[WT_MAX_JOINTS];
-    float dob_qdd[WT_MAX_JOINTS];           /* D̂ = δ̂ − f̂σ used this step (0 with the observer off) */
+    float dob_qdd[WT_MAX_JOINTS];           /* δ̂ used this step (0 with the observer off), rad/s² | m/s² */
     wt_track_info info;                     /* Cartesian mode; joint mode: e = q* − q */
 } wt_law_out;
 

@@ -26,7 +26,7 @@ static void help(FILE *f)
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--plant SPEC]\n"
+            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--plant SPEC] [--dob RATE|off]\n"
             "                     [--lcm-url URL] [--json] [--quiet]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
@@ -65,6 +65,8 @@ static void help(FILE *f)
             "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
             "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
             "                     sensor frame stops), stop, quickstop (supervisor commands)\n"
+            "  --dob RATE|off     the control law's disturbance observer, ω_d in 1/s (default 80;\n"
+            "                     off: the paper's computed torque alone; docs/dynamics.md §4.1)\n"
             "  --plant SPEC       the simulated arm differs from the controller's model (in process):\n"
             "                     \"mass=F inertia=F friction=F coulomb=F viscous=F stiction=R kt=F\n"
             "                     payload=KG noise=COUNTS\" (factors; per-link lists F1,...,Fn; docs/run.md)\n"
@@ -91,7 +93,7 @@ int cmd_run(int argc, char **argv)
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
                                                   "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
-                                                  "--can-inject", "--plant", NULL };
+                                                  "--can-inject", "--plant", "--dob", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -116,6 +118,13 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
+        else if (!strcmp(a, "--dob")) {
+            if (!strcmp(v, "off")) o.dob_per_s = 0;
+            else if (cli_parse_num(v, &x) || !(x >= 0 && x <= 500)) {
+                cli_err("run", "--dob '%s': expected off or a rate in [0, 500] 1/s", v);
+                return WT_EXIT_USAGE;
+            } else o.dob_per_s = x;
+        }
         else if (!strcmp(a, "--plant")) {
             char err[320];
             if (wt_plantspec_parse(v, &o.plant, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
@@ -204,6 +213,10 @@ int cmd_run(int argc, char **argv)
         }
         if (wt_plantspec_apply_robot(&o.plant, &d, &plant_d, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
         o.plant_desc = &plant_d;
+    }
+    if (o.dob_per_s >= 0 && o.transport != WT_RUN_INPROC) {
+        cli_err("run", "--dob: only with --transport inproc for now (the controller process keeps its default)");
+        return WT_EXIT_USAGE;
     }
     if (o.ninject && o.transport != WT_RUN_INPROC) {
         cli_err("run", "--inject: only with --transport inproc (the simulator is in this process)");

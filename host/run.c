@@ -31,6 +31,7 @@ void wt_run_opts_default(wt_run_opts *o)
     o->job.speed_m_s = 0.01;
     o->rate_hz = 1000.0;
     o->model_ee = 1;
+    o->dob_per_s = -1.0;
     o->transport = WT_RUN_INPROC;
     wt_plantspec_default(&o->plant);
 }
@@ -499,6 +500,7 @@ static int run_inproc(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job 
     if (o->abort_err_m > 0) cfg.err_abort_m = (float)o->abort_err_m;
     if (o->start_tol_m > 0) cfg.start_tol_m = (float)o->start_tol_m;
     if (o->start_tol_rad > 0) cfg.start_tol_rad = (float)o->start_tol_rad;
+    if (o->dob_per_s >= 0) cfg.law.dob_per_s = (float)o->dob_per_s;
     if (o->rate_hz > 2000) cfg.obs_bw_hz = 60.0f;
     if (wt_ctl_init(&ctl, r, &cfg) != WT_OK) {
         cli_err("run", "controller: invalid configuration for robot %s", d->name);

@@ -50,6 +50,7 @@ typedef struct {
     double abort_err_m;      /* 0: the controller's default */
     double start_tol_m;      /* 0: the controller's default */
     double start_tol_rad;    /* 0: the controller's default */
+    double dob_per_s;        /* --dob: the law's disturbance observer ω_d, 1/s (0: off); < 0: the default */
     const char *out_dir;
     const char *log_path;
     const char *robot_arg;   /* for messages */

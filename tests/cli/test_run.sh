@@ -64,7 +64,9 @@ json_check $tmp/fast.json "d['status']=='stopped' and d['faults']==[] and d['pos
 json_check $tmp/fast.json "d['cycle_us_p99'] < 50 and d['deadline_misses'] <= 0.001 * d['cycles']" "10 kHz: cycle p99 within half the 0.1 ms period, overruns isolated"
 
 # the paper's point: without the torch mass in the model the error is larger
-run_json helix_off --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1
+# (the paper's computed torque alone, --dob off: the robust law's disturbance
+# observer absorbs a missing torch; tests/cli/test_robust.sh)
+run_json helix_off --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1 --dob off
 json_check $tmp/helix_off.json "d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "torch mass left out: error at least 10x larger"
 # ur5 without the torch: with the default 1 mrad start tolerance the torch never
 # settles on the start pose (the weld is aborted before the arc); with
@@ -75,9 +77,9 @@ run_fault() { # NAME ARGS...  (the run is expected to exit 1)
   local rc=$?; checks=$((checks+1))
   [ $rc -eq 1 ] || { echo "FAIL: $name: exit $rc, expected 1: $(cat "$tmp/$name.err")"; fails=$((fails+1)); }
 }
-run_fault saddle_off_tol --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1
+run_fault saddle_off_tol --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1 --dob off
 json_check $tmp/saddle_off_tol.json "d['status']=='aborted' and d['weld_time_s']==0 and any('did not settle' in f for f in d['faults'])" "ur5 without the torch: not settled at the start pose, no arc"
-run_json saddle_off --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1 --start-tol-rad 0.1
+run_json saddle_off --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1 --start-tol-rad 0.1 --dob off
 json_check $tmp/saddle_off.json "d['status']=='stopped' and d['weld_time_s'] > 2 and d['ori_err_rms_rad'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/saddle.json'))['ori_err_rms_rad'])")" "ur5 without the torch, --start-tol-rad 0.1: welds, orientation error at least 10x larger"
 
 # disturbances from the simulator (fault tests of the whole loop)
@@ -85,8 +87,8 @@ run_fault frozen --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 
 json_check $tmp/frozen.json "d['status']=='fault' and any('sensor watchdog' in f for f in d['faults'])" "sensor frames stop: watchdog fault"
 run_fault stuck --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 12 --inject dropout=2@8
 json_check $tmp/stuck.json "d['status']=='aborted' and any('tracking error' in f for f in d['faults'])" "one encoder frozen: the weld is aborted on tracking error"
-run_json payload --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject payload=3@10
-json_check $tmp/payload.json "d['status']=='stopped' and d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "an unmodelled 3 kg payload raises the error"
+run_json payload --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject payload=3@10 --dob off
+json_check $tmp/payload.json "d['status']=='stopped' and d['pos_err_rms_m'] > 10*$(python3 -c "import json; print(json.load(open('$tmp/helix.json'))['pos_err_rms_m'])")" "an unmodelled 3 kg payload raises the error (the paper's law)"
 run_json qs --robot rtt --seam "helix R=0.05 b=0.01 turns=2" --duration 15 --inject quickstop@8
 json_check $tmp/qs.json "d['status']=='stopped' and 'quick stop commanded' in d['faults']" "quick stop from the supervisor"
 run_json offset --robot pp_gantry --seam "curve shape=ellipse a=0.1 b=0.07" --force 40 --inject offset=0.002,0.001,0@20

@@ -27,7 +27,7 @@ static void test_presets_parse(void **state)
         assert_int_equal(wt_robotfile_load(path, &f, err, sizeof err), 0);
         assert_memory_equal(&f.robot, &d.robot, sizeof d.robot);
     }
-    assert_int_equal(count, 5);
+    assert_int_equal(count, 6); /* rtt rr_planar pp_gantry rp_helix ur5 ir16 */
 }
 
 static void test_preset_shapes(void **state)
