@@ -24,9 +24,38 @@
  *    controller's model (wt_dyn_inverse). `model_ee = 0` builds that model
  *    without the torch and payload (the paper's point is that they matter).
  * 3. Voltage (eq. 21/27 corrected, wt_drive.h): u = R_a/(k k_M)(τ + τ_f(q̇_p)) +
- *    k k_ω q̇_p, saturated at ± supply, flagged per joint. None of these laws
- *    integrates, so saturation cannot wind anything up; the state counts
+ *    k k_ω q̇_p, saturated at ± supply, flagged per joint; the state counts
  *    saturated steps and time per joint.
+ *
+ * Disturbance rejection (docs/dynamics.md §4.1). A real arm is not its model
+ * (masses, payload, friction, k_M). With dob_per_s = ω_d > 0 the torque of
+ * law 2 is computed for q̈_cmd − δ̂ instead of q̈_cmd, where δ̂ estimates the
+ * joint acceleration the model does not explain:
+ *     r = (q̇ − q̇_prev)/dt − a_prev,   δ̂ ← δ̂ + (1 − e^(−ω_d dt)) (r − δ̂)
+ * (a_prev: the acceleration the last torque was computed for), i.e. the
+ * nominal-model disturbance observer δ̂ = ω_d/(s + ω_d) δ. The plant
+ * q̈ = a + δ then accelerates at q̈_cmd − (δ̂ − δ), so per task row
+ *     ë + (λ1+λ2) ė + λ1λ2 e = −s/(s + ω_d) · δ_task
+ * — closed-loop poles −λ1, −λ2, −ω_d; a constant disturbance leaves no
+ * steady error (without the observer it leaves δ/(λ1λ2)). On a perfect model
+ * δ = 0, so δ̂ stays 0 and the error is C1 e^(−λ1 t) + C2 e^(−λ2 t) as
+ * before: the observer's input is the model's residual, not the tracking
+ * error (an integral of e would add a third mode to every transient).
+ * Anti-windup: a joint whose voltage saturated in the last step keeps its δ̂
+ * (conditional integration), and |δ̂_j| <= dob_max_per_s·vel_max_j. Default
+ * ω_d = 80/s: the loop (delay d <= 1, L/R ~ 1.5 ms, the 60 Hz velocity
+ * observer) stays stable for a true/modelled inertia ratio 0.4..9
+ * (scripts/dob_stability.py).
+ * Friction at reversals (fric_learn > 0, with coulomb_ref): the Coulomb
+ * term is τc_j + f̂_j at sign σ_j of the reference rate; f̂_j, the plant's
+ * Coulomb friction beyond the model's, is learned from the jump of the
+ * observer's torque (M̂ δ̂)_j across each reversal of σ_j (measured from
+ * σ_j's entry into its band to fric_window_s after it left on the other
+ * side, the joint sliding at >= fric_min_rate_frac·vel_max), a fraction
+ * fric_learn per reversal, moved out of δ̂ so the torque does not jump
+ * (δ̂ += M̂⁻¹ e_j Δf̂ σ_j). Then the next reversal flips the whole friction at
+ * once instead of waiting 1/ω_d for the observer. σ is the smooth reference
+ * rate, so nothing switches on measurement noise: no chatter.
  *
  * Delay. The voltage computed from the state sampled at t acts from
  * t + d·dt to t + (d+1)·dt (d = delay_periods, 1 for a sample–compute–write
@@ -66,7 +95,14 @@
  * period. The bench fails above 10 000 / 42 000.
  * Stack: ≈ 2.0 KiB deepest (the step's 1.1 KiB frame — a wt_dyn_ws_f32 and
  * the 6×6 Jacobian — plus the law, σ_min and the eigen-solver; -fstack-usage
- * on the M4F). sizeof(wt_law_cfg) = 740 B, sizeof(wt_law_state) = 88 B.
+ * on the M4F). sizeof(wt_law_cfg) = 1 060 B, sizeof(wt_law_state) = 268 B (the
+ * disturbance observer and the reversal learning: 180 B).
+ *
+ * The observer costs O(n) per step (≈ 5 flops a joint, one expf when the
+ * period changes). Reversal learning costs one inertial RNEA pass (≈ 70 n
+ * multiplies) when σ_j enters its band and, a window after the reversal,
+ * n passes and an n×n Cholesky solve (≈ 2 600 multiplies for n = 6): only
+ * in the cycles where a joint reverses, never more than once per joint.
  *
  * Errors (the step never returns a voltage it did not compute: on any error
  * every u is 0 V and flagged saturated, and the fault is counted):
@@ -169,7 +205,9 @@ typedef struct {
  *
  * λ1 = 15/s, λ2 = 25/s, σ_damp = 0.02, damp_max = 0.05, model_ee = 1,
  * qd_band = 0.01, delay_periods = 1, Cartesian, coulomb_ref = 0,
- * band_ref_frac = 1e-3. */
+ * band_ref_frac = 1e-3; dob_per_s = 80, dob_max_per_s = 100, fric_learn =
+ * 0.5, fric_window_s = 0.2, fric_max_ratio = 3, fric_min_rate_frac = 0.002
+ * (the observer on: dob_per_s = 0 gives the paper's law alone). */
 void wt_law_params_default(wt_law_params *p);
 
 typedef struct {

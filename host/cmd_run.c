@@ -205,14 +205,14 @@ int cmd_run(int argc, char **argv)
         }
     }
     static wt_robot_desc plant_d; /* the simulated arm with --plant's model errors */
-    if (o.plant.any) {
+    if (o.plant.spec[0]) {
         char err[320];
         if (o.transport != WT_RUN_INPROC) {
             cli_err("run", "--plant: only with --transport inproc (the simulator is in this process)");
             return WT_EXIT_USAGE;
         }
         if (wt_plantspec_apply_robot(&o.plant, &d, &plant_d, err, sizeof err)) { cli_err("run", "%s", err); return WT_EXIT_USAGE; }
-        o.plant_desc = &plant_d;
+        if (o.plant.any) o.plant_desc = &plant_d;
     }
     if (o.dob_per_s >= 0 && o.transport != WT_RUN_INPROC) {
         cli_err("run", "--dob: only with --transport inproc for now (the controller process keeps its default)");

@@ -9,7 +9,7 @@
  * leaves *out unspecified; success returns 0 with a robot that passed
  * wt_robot_validate().
  *
- * The presets (rtt, rr_planar, pp_gantry, rp_helix, ur5) are the files in
+ * The presets (rtt, rr_planar, pp_gantry, rp_helix, ur5, ir16) are the files in
  * robots/, embedded in the binary at build time, so `--robot NAME` and
  * `--robot-file robots/NAME.robot` are the same robot by construction.
  */
