@@ -231,6 +231,59 @@ static void test_antiwindup_and_bound(void **state)
     assert_float_equal(pl.q[1], q0[1] + 0.3, 1e-5);
 }
 
+/* ---------------------------------------------------------------- rr_planar through the controller's sensors */
+
+/* rr_planar's law (the file's model) on a plant with twice its Coulomb
+ * friction, measured as the controller measures: encoder counts, the α-β
+ * observer fed forward with the commanded acceleration (wt_obs.h, 60 Hz). */
+typedef struct {
+    wt_robot_desc desc, truth;
+    wt_law_cfg cfg;
+    wt_law_state st;
+    wt_plant pl;
+    wt_obs_cfg ocfg;
+    wt_obs_state obs;
+    float qdd_ff[2];
+    double u[2];
+    int steps;
+} rr_loop;
+
+static rr_loop g_rr; /* large; one at a time */
+
+static void rr_start(rr_loop *L, const double q0[2], const double qd0[2])
+{
+    wt_test_preset("rr_planar", &L->desc);
+    L->truth = L->desc;
+    for (int i = 0; i < L->truth.robot.n; ++i) L->truth.robot.j[i].motor.coulomb *= 2.0f;
+    plant_start(&L->pl, &L->truth.robot, q0, qd0, L->u);
+    wt_law_state_init(&L->st);
+    L->ocfg.bandwidth_hz = 60.0f;
+    wt_obs_reset(&L->obs);
+    L->qdd_ff[0] = L->qdd_ff[1] = 0.0f;
+    L->steps = 0;
+}
+
+/* One period; returns the law's output. */
+static wt_law_out rr_step(rr_loop *L, const wt_law_ref *ref)
+{
+    const wt_robot *r = &L->desc.robot;
+    float qm[2];
+    for (int i = 0; i < 2; ++i)
+        assert_int_equal(wt_enc_to_q_f32(r, i, wt_q_to_enc(r, i, L->pl.q[i]), &qm[i]), WT_OK);
+    assert_int_equal(wt_obs_step_f32(&L->ocfg, &L->obs, 2, qm, L->steps ? L->qdd_ff : NULL, (float)DT), WT_OK);
+    if (L->steps == 0)
+        for (int i = 0; i < 2; ++i) L->obs.qd[i] = (float)L->pl.qd[i];
+    wt_law_out o;
+    assert_int_equal(wt_law_step_f32(&L->cfg, &L->st, L->obs.q, L->obs.qd, ref, (float)DT, &o), WT_OK);
+    assert_int_equal(wt_plant_run(&L->pl, L->u, DT, SUB), 0);
+    for (int i = 0; i < 2; ++i) {
+        L->u[i] = o.u_V[i];
+        L->qdd_ff[i] = o.qdd_cmd[i];
+    }
+    ++L->steps;
+    return o;
+}
+
 /* ---------------------------------------------------------------- reversal learning */
 
 typedef struct {
@@ -244,75 +297,45 @@ typedef struct {
  * 1 at (k + ½)/(2 f_1). The plant has twice the model's Coulomb friction. */
 static void reversal_run(float learn, rev_t *out, double *mis_tau)
 {
-    wt_robot_desc desc, truth;
-    wt_test_preset("rr_planar", &desc);
-    truth = desc;
-    for (int i = 0; i < truth.robot.n; ++i) truth.robot.j[i].motor.coulomb *= 2.0f;
-    const wt_robot *r = &desc.robot;
-    const int n = r->n;
+    rr_loop *L = &g_rr;
     const double q0[2] = { 0.4, 1.2 }, A[2] = { 0.15, 0.1 }, f[2] = { 0.5, 0.35 };
-    wt_law_cfg cfg;
-    law_cfg(r, WT_LAW_JOINT, 80.0f, learn, &cfg);
-    wt_plant pl;
-    double u[2], qs[2], qds[2];
-    for (int i = 0; i < n; ++i) {
-        qs[i] = q0[i];
-        qds[i] = A[i] * 2 * M_PI * f[i];
-    }
-    plant_start(&pl, &truth.robot, qs, qds, u);
-    wt_law_state st;
-    wt_law_state_init(&st);
-    /* the controller's measurement chain: encoder counts, the α-β observer
-     * fed forward with the commanded acceleration (wt_obs.h, 60 Hz) */
-    wt_obs_cfg ocfg = { 60.0f };
-    wt_obs_state obs;
-    wt_obs_reset(&obs);
-    float qdd_ff[2] = { 0, 0 };
+    const double qd0[2] = { A[0] * 2 * M_PI * f[0], A[1] * 2 * M_PI * f[1] };
+    rr_start(L, q0, qd0);
+    const wt_robot *r = &L->desc.robot;
+    law_cfg(r, WT_LAW_JOINT, 80.0f, learn, &L->cfg);
     memset(out, 0, sizeof *out);
-    const int steps = 9000;
-    double win_pk = 0, win_u0 = 0, win_tv = 0, u_last = u[0];
+    double win_pk = 0, win_u0 = 0, win_tv = 0, u_last = L->u[0];
     int in_win = 0;
-    for (int s = 0; s < steps; ++s) {
+    for (int s = 0; s < 9000; ++s) {
         const double t = s * DT;
         wt_law_ref ref;
         memset(&ref, 0, sizeof ref);
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; i < 2; ++i) {
             const double w = 2 * M_PI * f[i];
             ref.q[i] = (float)(q0[i] + A[i] * sin(w * t));
             ref.qd[i] = (float)(A[i] * w * cos(w * t));
             ref.qdd[i] = (float)(-A[i] * w * w * sin(w * t));
         }
         /* joint 1's reversal windows: ±0.15 s around (k + ½)/(2 f1) */
-        const double tr = (floor(t * 2 * f[0] - 0.5 + 0.5) + 0.5) / (2 * f[0]);
+        const double tr = (floor(t * 2 * f[0]) + 0.5) / (2 * f[0]);
         const int w_now = fabs(t - tr) < 0.15 && tr > 0.1;
-        if (w_now && !in_win) { win_pk = 0; win_u0 = u[0]; win_tv = 0; }
+        const double u0 = L->u[0];
+        if (w_now && !in_win) { win_pk = 0; win_u0 = u0; win_tv = 0; }
         if (!w_now && in_win && out->npeak < 16) {
             out->peak[out->npeak++] = win_pk;
             const wt_motor *m = &r->j[0].motor;
             const double uc = m->R_ohm / (m->gear * m->kM_Nm_per_A) * m->coulomb;
-            out->tv_ratio = fmax(out->tv_ratio, win_tv / (fabs(u[0] - win_u0) + 2 * uc));
+            out->tv_ratio = fmax(out->tv_ratio, win_tv / (fabs(u0 - win_u0) + 2 * uc));
         }
         in_win = w_now;
         if (in_win) {
-            win_pk = fmax(win_pk, fabs((double)ref.q[0] - pl.q[0]));
-            win_tv += fabs(u[0] - u_last);
+            win_pk = fmax(win_pk, fabs((double)ref.q[0] - L->pl.q[0]));
+            win_tv += fabs(u0 - u_last);
         }
-        u_last = u[0];
-        float qm[2];
-        for (int i = 0; i < n; ++i)
-            assert_int_equal(wt_enc_to_q_f32(r, i, wt_q_to_enc(r, i, pl.q[i]), &qm[i]), WT_OK);
-        assert_int_equal(wt_obs_step_f32(&ocfg, &obs, n, qm, s ? qdd_ff : NULL, (float)DT), WT_OK);
-        if (s == 0)
-            for (int i = 0; i < n; ++i) obs.qd[i] = (float)qds[i];
-        wt_law_out o;
-        assert_int_equal(wt_law_step_f32(&cfg, &st, obs.q, obs.qd, &ref, (float)DT, &o), WT_OK);
-        assert_int_equal(wt_plant_run(&pl, u, DT, SUB), 0);
-        for (int i = 0; i < n; ++i) {
-            u[i] = o.u_V[i];
-            qdd_ff[i] = o.qdd_cmd[i];
-        }
+        u_last = u0;
+        (void)rr_step(L, &ref);
     }
-    for (int i = 0; i < n; ++i) out->f[i] = st.fric_f[i];
+    for (int i = 0; i < 2; ++i) out->f[i] = L->st.fric_f[i];
     *mis_tau = (double)r->j[0].motor.coulomb; /* Δτc: the plant's 2 τc − the model's τc */
 }
 
@@ -353,14 +376,10 @@ static void test_reversal_learning(void **state)
  * the observer's noise around zero, and stays stuck short. */
 static double hold_tv(int sign_ff, double *err_max)
 {
-    wt_robot_desc desc, truth;
-    wt_test_preset("rr_planar", &desc);
-    truth = desc;
-    for (int i = 0; i < truth.robot.n; ++i) truth.robot.j[i].motor.coulomb *= 2.0f;
-    const wt_robot *r = &desc.robot;
-    const int n = r->n;
+    rr_loop *L = &g_rr;
     const double q0[2] = { 0.4, 1.2 }, z[2] = { 0, 0 };
-    wt_law_cfg cfg;
+    rr_start(L, q0, z);
+    const wt_robot *r = &L->desc.robot;
     if (sign_ff) {
         wt_law_params p;
         wt_law_params_default(&p);
@@ -368,19 +387,10 @@ static double hold_tv(int sign_ff, double *err_max)
         p.coulomb_ref = 0;
         p.qd_band = 0.0f;
         p.dob_per_s = 0.0f;
-        assert_int_equal(wt_law_cfg_init(&cfg, r, &p), WT_OK);
+        assert_int_equal(wt_law_cfg_init(&L->cfg, r, &p), WT_OK);
     } else {
-        law_cfg(r, WT_LAW_JOINT, 80.0f, 0.5f, &cfg);
+        law_cfg(r, WT_LAW_JOINT, 80.0f, 0.5f, &L->cfg);
     }
-    wt_plant pl;
-    double u[2];
-    plant_start(&pl, &truth.robot, q0, z, u);
-    wt_law_state st;
-    wt_law_state_init(&st);
-    wt_obs_cfg ocfg = { 60.0f };
-    wt_obs_state obs;
-    wt_obs_reset(&obs);
-    float qdd_ff[2] = { 0, 0 };
     wt_law_ref ref;
     memset(&ref, 0, sizeof ref);
     /* 0.5 mrad off in joint 1: the law must move it in against friction */
@@ -389,22 +399,12 @@ static double hold_tv(int sign_ff, double *err_max)
     double tv = 0, u_last = 0;
     *err_max = 0;
     for (int s = 0; s < 2000; ++s) {
-        float qm[2];
-        for (int i = 0; i < n; ++i)
-            assert_int_equal(wt_enc_to_q_f32(r, i, wt_q_to_enc(r, i, pl.q[i]), &qm[i]), WT_OK);
-        assert_int_equal(wt_obs_step_f32(&ocfg, &obs, n, qm, s ? qdd_ff : NULL, (float)DT), WT_OK);
-        wt_law_out o;
-        assert_int_equal(wt_law_step_f32(&cfg, &st, obs.q, obs.qd, &ref, (float)DT, &o), WT_OK);
-        assert_int_equal(wt_plant_run(&pl, u, DT, SUB), 0);
-        for (int i = 0; i < n; ++i) {
-            u[i] = o.u_V[i];
-            qdd_ff[i] = o.qdd_cmd[i];
-        }
+        (void)rr_step(L, &ref);
         if (s >= 1000) { /* the second second: settled */
-            tv += fabs(u[0] - u_last);
-            *err_max = fmax(*err_max, fabs((double)ref.q[0] - pl.q[0]));
+            tv += fabs(L->u[0] - u_last);
+            *err_max = fmax(*err_max, fabs((double)ref.q[0] - L->pl.q[0]));
         }
-        u_last = u[0];
+        u_last = L->u[0];
     }
     const wt_motor *m = &r->j[0].motor;
     return tv / (m->R_ohm / (m->gear * m->kM_Nm_per_A) * m->coulomb); /* per second, in Coulomb voltages */
