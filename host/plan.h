@@ -1,0 +1,94 @@
+/*
+ * plan.h — the job planner: everything about a weld checked before anything
+ * moves (issue 11 §1; docs/run.md, "The planner").
+ *
+ * Along the whole seam (every step_m and both ends), with the torch angles,
+ * from the start configuration (the robot's home, or --q0 / --config):
+ *
+ *  - reach: the torch pose (6 axes) or the position (2–3 axes) solved by the
+ *    IK along the seam with the path predictor (no branch jumps); and in
+ *    EVERY task dimension: a coordinate the robot does not track (z on a
+ *    planar robot) must lie where the robot's task space holds it, within
+ *    plane_tol_m, else the point and the dimension are named;
+ *  - joint positions inside the limits (the joint named by its robot-file
+ *    name);
+ *  - joint velocities q̇ = q'(s)·v (q' = J_task⁺ · d(pose)/ds, exact) plus the
+ *    weave's, against vel_frac·vel_max;
+ *  - motor voltages at the planned speed: u = R/(k k_M)(τ + τ_f) + k k_ω q̇ with
+ *    τ = M q̈ + c + G of the controller's model (the torch included),
+ *    q̈ = q''·v² + q'·a_ramp (q'' by central differences of q'), plus the
+ *    weave's acceleration and back-EMF, against volt_frac·supply;
+ *  - manipulability: σ_min of the task Jacobian (the quantity the control
+ *    law damps below its σ_damp), its minimum over the seam and where.
+ *
+ * Where the programmed speed v is infeasible the result names the first
+ * point (s), the joint and the highest feasible speed for the whole seam
+ * (velocities are linear in v, voltages quadratic: solved exactly per
+ * point); with speed_auto the infeasible stretches are slowed instead
+ * (windows, see wt_plan_result) and the time law is time-scaled there.
+ * Below manip_min the job is refused (or, with singular_warn, reported).
+ *
+ * Cost: one warm IK, one Jacobian, one σ_min and one RNEA pass (double) per
+ * sample: ~10^4 samples a second. Host only. Errors: -1 with the reason in
+ * res->reason (and the structured fields set where they apply).
+ */
+#ifndef WT_HOST_PLAN_H
+#define WT_HOST_PLAN_H
+
+#include <stddef.h>
+
+#include "job.h"
+#include "robotfile.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WT_PLAN_MAX_WIN 16
+
+typedef struct {
+    double step_m;            /* sampling along the seam, > 0 (default 0.005, at most length/100) */
+    double plane_tol_m;       /* untracked coordinates: allowed deviation (default 5e-4 m) */
+    double vel_frac;          /* joint speed budget, fraction of vel_max (default 0.9) */
+    double volt_frac;         /* voltage budget, fraction of the supply (default 0.8) */
+    double manip_min;         /* refuse below this σ_min(J_task) (default 0.02: the law's σ_damp) */
+    int singular_warn;        /* 1: below manip_min report and go on */
+    int speed_auto;           /* 1: slow the infeasible stretches instead of refusing */
+    const float *q_start;     /* seed of the start configuration (NULL: home) */
+} wt_plan_opts;
+
+void wt_plan_opts_default(wt_plan_opts *o);
+
+/* A stretch the time law must slow down (speed_auto). */
+typedef struct {
+    double s0_m, s1_m;        /* where the speed must be at most v_m_s */
+    double v_m_s;
+} wt_plan_window;
+
+typedef struct {
+    int ok;                   /* 1: feasible (possibly with windows) */
+    char reason[400];         /* why not (or the singularity warning), units included */
+    const char *kind;         /* "reach", "dimension", "joint-limit", "velocity", "voltage",
+                                 "singular", "seam", or NULL */
+    int joint;                /* 0-based joint concerned, -1 none */
+    double s_m;               /* arc length of the first offending point, NAN if none */
+    double max_feasible_speed_m_s; /* the highest speed the whole seam allows (NAN: not a speed problem) */
+    double min_manip;         /* min σ_min(J_task) over the seam (NAN: not computed) */
+    double min_manip_s_m;     /* where */
+    double qd_peak_frac;      /* max |q̇_j| / vel_max_j at the programmed speed (before windows) */
+    double u_peak_frac;       /* max |u_j| / supply_j */
+    int samples;
+    int nwin;                 /* speed_auto: the slowed stretches */
+    wt_plan_window win[WT_PLAN_MAX_WIN];
+    double v_min_m_s;         /* the lowest speed they need (NAN: none) */
+} wt_plan_result;
+
+/* Check hj's seam for robot d. On success hj->job.q_start holds the start
+ * configuration (has_q_start = 1). Returns 0 (feasible), -1 (refused: res
+ * says why). */
+int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o, wt_plan_result *res);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

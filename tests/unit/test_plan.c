@@ -1,0 +1,277 @@
+/* The job planner (host/plan.h): refusals naming the point, the dimension or
+ * the joint and the highest feasible speed; the manipulability; windows for
+ * --speed-limit auto. Numbers checked against independent computations. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "job.h"
+#include "plan.h"
+#include "wt_ik.h"
+#include "wt_test.h"
+
+static wt_host_job g_hj;
+
+static int plan(const char *robot, const char *seam, const char *torch, double v, const wt_plan_opts *o, wt_plan_result *res)
+{
+    wt_robot_desc d;
+    wt_test_preset(robot, &d);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = seam;
+    a.torch_spec = torch;
+    a.speed_m_s = v;
+    char err[600];
+    if (wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err)) fail_msg("prepare: %s", err);
+    wt_plan_opts def;
+    wt_plan_opts_default(&def);
+    const int rc = wt_plan_check(&g_hj, &d, o ? o : &def, res);
+    print_message("%s %s at %g m/s: rc %d kind %s joint %d s %.4f vmax %.5g manip %.4g @ %.4f qd %.2f u %.2f: %s\n", robot, seam, v, rc,
+                  res->kind ? res->kind : "-", res->joint, res->s_m, res->max_feasible_speed_m_s, res->min_manip,
+                  res->min_manip_s_m, res->qd_peak_frac, res->u_peak_frac, res->reason);
+    wt_host_job_free(&g_hj);
+    return rc;
+}
+
+/* Reach in every task dimension: a planar robot refuses a 3-D seam at the
+ * first point out of its plane by more than the tolerance, naming z; a seam
+ * in its plane (within the tolerance) is accepted. */
+static void test_dimension(void **state)
+{
+    (void)state;
+    wt_plan_result res;
+    assert_int_equal(plan("rr_planar", "helix R=0.05 b=0.01 turns=2", NULL, 0.01, NULL, &res), -1);
+    assert_string_equal(res.kind, "dimension");
+    assert_non_null(strstr(res.reason, "off in z"));
+    /* independently: the helix's first sample whose z leaves the arm's plane
+     * (rr_planar's TCP is at z = 0 for every q) by more than 0.5 mm */
+    wt_robot_desc d;
+    wt_test_preset("rr_planar", &d);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = "helix R=0.05 b=0.01 turns=2";
+    a.speed_m_s = 0.01;
+    char err[600];
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    double T[16];
+    const double qh[2] = { d.robot.j[0].q_home, d.robot.j[1].q_home };
+    wt_ref_fk(&d.robot, qh, T);
+    double first = NAN;
+    for (int k = 0; k < 200 && isnan(first); ++k) {
+        wt_seam_point_f32 pt;
+        assert_int_equal(wt_seam_eval_f32(&g_hj.seam, (float)(k * 0.005), &pt), WT_OK);
+        if (fabs((double)pt.p_m[2] - T[11]) > 5e-4) first = k * 0.005;
+    }
+    wt_host_job_free(&g_hj);
+    assert_float_equal(res.s_m, first, 1e-9);
+    /* in the plane: a line, and a line rising 0.4 mm (inside 0.5 mm); 0.6 mm is not */
+    assert_int_equal(plan("rr_planar", "line A=0,0,0 B=0.1,0.05,0", NULL, 0.01, NULL, &res), 0);
+    assert_int_equal(plan("rr_planar", "line A=0,0,0 B=0.1,0.05,0.0004", NULL, 0.01, NULL, &res), 0);
+    assert_int_equal(plan("rr_planar", "line A=0,0,0 B=0.1,0.05,0.0006", NULL, 0.01, NULL, &res), -1);
+    assert_string_equal(res.kind, "dimension");
+    assert_true(res.s_m > 0.08); /* only the far end leaves the tolerance */
+    /* the gantry (its plane is the base's x-y, turned onto world x-z... whatever
+     * the file says): the saddle is 3-D */
+    assert_int_equal(plan("pp_gantry", "saddle R=0.1 r=0.05 angle=90", NULL, 0.01, NULL, &res), -1);
+    assert_string_equal(res.kind, "dimension");
+    assert_true(isnan(res.max_feasible_speed_m_s));
+}
+
+/* q' along a seam by finite differences of independent IK solutions (the
+ * planner uses the Jacobian); the speed at which max_j |q'_j| v reaches 90 %
+ * of vel_max_j. */
+static double vel_speed_fd(const char *robot, const char *seam, const char *torch, int *joint)
+{
+    wt_robot_desc d;
+    wt_test_preset(robot, &d);
+    const wt_robot *r = &d.robot;
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = seam;
+    a.torch_spec = torch;
+    a.speed_m_s = 0.01;
+    char err[600];
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    wt_ik_config warm, cold;
+    wt_ik_tracking_config(&warm, 200);
+    wt_ik_default_config(&cold);
+    const double h = 0.002, L = g_hj.length_m; /* IK to 1e-5: q' to 0.5 % of its peak */
+    float q[WT_MAX_JOINTS], qprev[WT_MAX_JOINTS];
+    for (int j = 0; j < r->n; ++j) q[j] = r->j[j].q_home;
+    double vmin = INFINITY;
+    for (int k = 0; k * h <= L; ++k) {
+        wt_seam_point_f32 pt;
+        wt_torch_target_f32 tg;
+        assert_int_equal(wt_seam_eval_f32(&g_hj.seam, (float)(k * h), &pt), WT_OK);
+        assert_int_equal(wt_torch_target_at_f32(&pt, &g_hj.job.torch, 0.0f, 0.0f, NULL, &tg), WT_OK);
+        wt_ik_result ir;
+        assert_int_equal(wt_ik_solve_f32(r, k ? &warm : &cold, tg.T, q, &ir, NULL, 0), WT_OK);
+        memcpy(qprev, q, sizeof q);
+        memcpy(q, ir.q, sizeof q);
+        if (k == 0) continue;
+        for (int j = 0; j < r->n; ++j) {
+            const double qs = fabs((double)q[j] - qprev[j]) / h;
+            if (qs > 0 && 0.9 * r->j[j].qd_max / qs < vmin) {
+                vmin = 0.9 * r->j[j].qd_max / qs;
+                *joint = j;
+            }
+        }
+    }
+    wt_host_job_free(&g_hj);
+    return vmin;
+}
+
+/* A speed beyond the joint limits: refused at the first point, naming the
+ * joint and the highest feasible speed — which holds when planned again. */
+static void test_speed_limit(void **state)
+{
+    (void)state;
+    wt_plan_result res;
+    const char *seam = "saddle R=0.1 r=0.05 angle=90";
+    assert_int_equal(plan("ur5", seam, "work=45", 0.05, NULL, &res), -1);
+    assert_string_equal(res.kind, "velocity");
+    assert_non_null(strstr(res.reason, "wrist_3"));
+    assert_non_null(strstr(res.reason, "highest feasible speed"));
+    assert_int_equal(res.joint, 5);
+    int jfd = -1;
+    const double vfd = vel_speed_fd("ur5", seam, "work=45", &jfd);
+    print_message("ur5 saddle: the planner's highest feasible speed %.5f m/s (joint %d), by finite differences of "
+                  "independent IK solutions %.5f m/s (joint %d)\n", res.max_feasible_speed_m_s, res.joint, vfd, jfd);
+    assert_int_equal(jfd, 5);
+    assert_float_equal(res.max_feasible_speed_m_s, vfd, 0.02 * vfd);
+    const double vmax = res.max_feasible_speed_m_s;
+    assert_int_equal(plan("ur5", seam, "work=45", 0.99 * vmax, NULL, &res), 0);
+    assert_true(res.qd_peak_frac <= 0.9 && res.qd_peak_frac > 0.85);
+    assert_int_equal(plan("ur5", seam, "work=45", 1.02 * vmax, NULL, &res), -1);
+    /* the same seam at 0.5 m/s: the same feasible speed, the first point s = 0 */
+    assert_int_equal(plan("ur5", seam, "work=45", 0.5, NULL, &res), -1);
+    assert_float_equal(res.max_feasible_speed_m_s, vmax, 1e-3 * vmax);
+    assert_float_equal(res.s_m, 0.0, 1e-12);
+}
+
+/* The voltage budget: the same UR5 on a 12 V supply cannot go as fast (back-EMF
+ * and the torque its dynamics needs); on 2 V it cannot even hold itself. */
+static void test_voltage_limit(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("ur5", &d);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = "saddle R=0.1 r=0.05 angle=90";
+    a.torch_spec = "work=45";
+    a.speed_m_s = 0.03;
+    char err[600];
+    wt_plan_opts o;
+    wt_plan_opts_default(&o);
+    wt_plan_result res;
+    for (int j = 0; j < 6; ++j) d.robot.j[j].motor.supply_V = 12.0f;
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), -1);
+    wt_host_job_free(&g_hj);
+    print_message("ur5 on 12 V at 30 mm/s: %s\n", res.reason);
+    assert_string_equal(res.kind, "voltage");
+    assert_true(res.max_feasible_speed_m_s > 0.0 && res.max_feasible_speed_m_s < 0.03);
+    a.speed_m_s = 0.98 * res.max_feasible_speed_m_s;
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), 0);
+    wt_host_job_free(&g_hj);
+    assert_true(res.u_peak_frac <= 0.8);
+    for (int j = 0; j < 6; ++j) d.robot.j[j].motor.supply_V = 2.0f;
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), -1);
+    wt_host_job_free(&g_hj);
+    assert_string_equal(res.kind, "voltage");
+    assert_float_equal(res.max_feasible_speed_m_s, 0.0, 0);
+}
+
+/* Near the UR5's wrist singularity (an arc whose torch axis lines up with
+ * wrist 1's): refused with the minimum manipulability; with singular_warn
+ * planned and reported. */
+static void test_singular(void **state)
+{
+    (void)state;
+    wt_plan_result res;
+    assert_int_equal(plan("ur5", "arc R=0.05 normal=0,1,0", "work=-60", 0.008, NULL, &res), -1);
+    assert_string_equal(res.kind, "singular");
+    assert_true(res.min_manip > 0.0 && res.min_manip < 0.02);
+    assert_true(res.min_manip_s_m > 0.1 && res.min_manip_s_m < 0.16);
+    wt_plan_opts o;
+    wt_plan_opts_default(&o);
+    o.singular_warn = 1;
+    assert_int_equal(plan("ur5", "arc R=0.05 normal=0,1,0", "work=-60", 0.008, &o, &res), 0);
+    assert_non_null(strstr(res.reason, "warning"));
+    /* the same arc with the torch upright is far from it */
+    assert_int_equal(plan("ur5", "arc R=0.05 normal=0,1,0", NULL, 0.008, NULL, &res), 0);
+    assert_true(res.min_manip > 0.1);
+}
+
+/* --speed-limit auto: the infeasible stretches become windows with the speed
+ * each allows; every window's speed is feasible there. */
+static void test_auto_windows(void **state)
+{
+    (void)state;
+    wt_plan_opts o;
+    wt_plan_opts_default(&o);
+    o.speed_auto = 1;
+    wt_plan_result res;
+    assert_int_equal(plan("ur5", "saddle R=0.1 r=0.05 angle=90", "work=45", 0.05, &o, &res), 0);
+    assert_true(res.nwin >= 1 && res.nwin <= WT_PLAN_MAX_WIN);
+    double vmin = INFINITY;
+    for (int w = 0; w < res.nwin; ++w) {
+        print_message("window %d: s %.4f..%.4f m at %.5f m/s\n", w, res.win[w].s0_m, res.win[w].s1_m, res.win[w].v_m_s);
+        assert_true(res.win[w].s1_m > res.win[w].s0_m && res.win[w].v_m_s < 0.05);
+        vmin = fmin(vmin, res.win[w].v_m_s);
+    }
+    assert_float_equal(res.v_min_m_s, vmin, 0);
+    assert_float_equal(res.v_min_m_s, res.max_feasible_speed_m_s, 1e-9);
+    assert_int_equal(res.joint, 5);
+}
+
+/* Weaving is part of the check: a sine weave of 2 mm at 8 Hz on the rtt helix
+ * is fine, 20 mm at 25 Hz would need more than the drives can. */
+static void test_weave(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("rtt", &d);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = "helix R=0.05 b=0.01 turns=1";
+    a.speed_m_s = 0.01;
+    char err[600];
+    wt_plan_opts o;
+    wt_plan_opts_default(&o);
+    wt_plan_result res;
+    a.weave_spec = "sine amp=0.002 freq=8";
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), 0);
+    wt_host_job_free(&g_hj);
+    const double u_small = res.u_peak_frac;
+    a.weave_spec = "sine amp=0.02 freq=25";
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    const int rc = wt_plan_check(&g_hj, &d, &o, &res);
+    wt_host_job_free(&g_hj);
+    print_message("rtt helix, sine 2 mm 8 Hz: peak voltage %.0f %% of the supply; 20 mm 25 Hz: %s\n", 100 * u_small,
+                  res.reason);
+    assert_int_equal(rc, -1);
+    assert_true(!strcmp(res.kind, "velocity") || !strcmp(res.kind, "voltage"));
+    assert_true(res.joint >= 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dimension),
+        cmocka_unit_test(test_speed_limit),
+        cmocka_unit_test(test_voltage_limit),
+        cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_auto_windows),
+        cmocka_unit_test(test_weave),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
