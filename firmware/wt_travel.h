@@ -24,8 +24,21 @@
  * jerk j (s̈ < 0 and ṡ < s̈²/2j — never produced by these plans) is brought to
  * rest with the smallest sufficient jerk s̈²/(2ṡ), reported in j_used.
  *
+ * Time-scaling (wt_travel_set_scale): where the planner (host/plan.h, run
+ * --speed-limit auto) finds the programmed speed infeasible, the plan's own
+ * clock τ runs slower than real time t: s(t) = S(τ(t)), τ̇ = r(t) with r
+ * falling from 1 to r_w and back in each window along
+ * b(x) = (1 − cos πx)/2 over the window's ramp time T. Then
+ *     ṡ = S'r,  s̈ = S''r² + S'ṙ,  s⃛ = S'''r³ + 3S''rṙ + S'r̈,
+ * |ṙ| <= (1 − r_w)π/(2T), |r̈| <= (1 − r_w)π²/(2T²): with
+ * T >= max(π v(1 − r_w)/(2a), π sqrt(v(1 − r_w)/(2j))) the scaling adds at
+ * most a and j to a cruise at v (the planner chooses T so). τ(t) has a
+ * closed form (the integral of b), so evaluation stays O(1) per window. A
+ * window starting before the start ramp ends, or at the stop ramp, only
+ * slows it further. The controlled stop plans from the state it is in.
+ *
  * Costs: every function is O(1) except wt_travel_plan (O(segments)) and
- * wt_travel_eval (O(log segments) + ≤ 7 phases). Cycle-safe (no loops beyond
+ * wt_travel_eval (O(log segments) + ≤ 7 phases + O(windows)). Cycle-safe (no loops beyond
  * those bounds). No heap. Errors: WT_E_ARG (NULL, limits <= 0, length <= 0,
  * non-increasing bounds, too many segments), WT_E_NONFINITE (NaN/Inf).
  * Outputs are written only on WT_OK. Times in s from the plan's start;
@@ -42,6 +55,7 @@ extern "C" {
 #endif
 
 #define WT_TRAVEL_MAX_SEG WT_SEAM_MAX_SEG
+#define WT_TRAVEL_MAX_WIN 16
 
 #define WT_SD_R float
 #define WT_SD_N(n) n##_f32

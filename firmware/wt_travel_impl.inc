@@ -13,12 +13,19 @@ typedef WT_REAL real;
 #define TSTATE WT_SFX(wt_travel_state)
 #define TRAVEL WT_SFX(wt_travel)
 #define TSTOP WT_SFX(wt_stop)
+#define TSCALE WT_SFX(wt_travel_scale)
+#define TWIN WT_SFX(wt_travel_window)
 
 #if WT_REAL_INSTANCE == 32
 #define WT_CBRT cbrtf
+#define WT_TCOS cosf
+#define WT_TSIN sinf
 #else
 #define WT_CBRT cbrt
+#define WT_TCOS cos
+#define WT_TSIN sin
 #endif
+#define WT_TPI WT_C(3.14159265358979323846)
 
 static wt_status lim_check(const LIM *l)
 {
@@ -138,6 +145,67 @@ wt_status WT_SFX(wt_travel_plan)(TRAVEL *tr, const LIM *lim, const real *b, uint
     tr->nseg = n;
     tr->length_m = b[n] - b[0];
     tr->total_s = t;
+    tr->plan_total_s = t;
+    tr->scale.n = 0u;
+    return WT_OK;
+}
+
+void WT_SFX(wt_travel_scale_at)(const TSCALE *sc, real t, real *tau, real r[3])
+{
+    real lost = ZERO;
+    r[0] = ONE;
+    r[1] = r[2] = ZERO;
+    const uint32_t n = sc ? sc->n : 0u;
+    for (uint32_t k = 0; k < n; ++k) {
+        const TWIN *w = &sc->w[k];
+        if (t <= w->t0_s) break;
+        const real d = ONE - w->rate, T = w->ramp_s, x = t - w->t0_s;
+        if (x >= 2 * T + w->hold_s) { /* past it */
+            lost += d * (T + w->hold_s);
+            continue;
+        }
+        if (x < T) { /* falling: r = 1 − d·b(u) */
+            const real u = x / T, c = WT_TCOS(WT_TPI * u), sn = WT_TSIN(WT_TPI * u);
+            lost += d * T * (u / 2 - sn / (2 * WT_TPI));
+            r[0] = ONE - d * (ONE - c) / 2;
+            r[1] = -d * WT_TPI * sn / (2 * T);
+            r[2] = -d * WT_TPI * WT_TPI * c / (2 * T * T);
+        } else if (x < T + w->hold_s) { /* held */
+            lost += d * (T / 2 + (x - T));
+            r[0] = w->rate;
+        } else { /* rising: r = rate + d·b(u) */
+            const real u = (x - T - w->hold_s) / T, c = WT_TCOS(WT_TPI * u), sn = WT_TSIN(WT_TPI * u);
+            lost += d * (T / 2 + w->hold_s) + d * T * (u / 2 + sn / (2 * WT_TPI));
+            r[0] = w->rate + d * (ONE - c) / 2;
+            r[1] = d * WT_TPI * sn / (2 * T);
+            r[2] = d * WT_TPI * WT_TPI * c / (2 * T * T);
+        }
+        break; /* windows do not overlap */
+    }
+    *tau = t - lost;
+}
+
+wt_status WT_SFX(wt_travel_set_scale)(TRAVEL *tr, const TSCALE *sc)
+{
+    if (!tr || tr->nseg < 1) return WT_E_ARG;
+    const uint32_t n = sc ? sc->n : 0u;
+    if (n > WT_TRAVEL_MAX_WIN) return WT_E_ARG;
+    real end_prev = ZERO, lost = ZERO;
+    for (uint32_t k = 0; k < n; ++k) {
+        const TWIN *w = &sc->w[k];
+        if (!WT_ISFINITE(w->t0_s) || !WT_ISFINITE(w->ramp_s) || !WT_ISFINITE(w->hold_s) || !WT_ISFINITE(w->rate))
+            return WT_E_NONFINITE;
+        if (!(w->t0_s >= end_prev) || !(w->ramp_s > ZERO) || !(w->hold_s >= ZERO) || !(w->rate > ZERO) ||
+            !(w->rate <= ONE))
+            return WT_E_ARG;
+        /* it must begin while the plan still runs (its plan time then) */
+        if (!(w->t0_s - lost < tr->plan_total_s)) return WT_E_ARG;
+        end_prev = w->t0_s + 2 * w->ramp_s + w->hold_s;
+        lost += (ONE - w->rate) * (w->ramp_s + w->hold_s);
+    }
+    if (n) tr->scale = *sc;
+    tr->scale.n = n;
+    tr->total_s = tr->plan_total_s + lost;
     return WT_OK;
 }
 
@@ -165,16 +233,26 @@ wt_status WT_SFX(wt_travel_eval)(const TRAVEL *tr, real t, TSTATE *o)
 {
     if (!tr || !o || tr->nseg < 1) return WT_E_ARG;
     if (!WT_ISFINITE(t)) return WT_E_NONFINITE;
+    real tau = t, r[3] = { ONE, ZERO, ZERO };
+    if (tr->scale.n) WT_SFX(wt_travel_scale_at)(&tr->scale, t, &tau, r);
     uint32_t lo = 0, hi = tr->nseg;
     while (hi - lo > 1) {
         const uint32_t mid = (lo + hi) / 2;
-        if (tr->seg[mid].t0_s <= t) lo = mid;
+        if (tr->seg[mid].t0_s <= tau) lo = mid;
         else hi = mid;
     }
-    wt_status st = WT_SFX(wt_scurve_eval)(&tr->seg[lo], t, o);
+    wt_status st = WT_SFX(wt_scurve_eval)(&tr->seg[lo], tau, o);
     if (st != WT_OK) return st;
     o->segment = lo;
     o->done = (uint8_t)(o->done && lo == tr->nseg - 1);
+    if (tr->scale.n) {
+        /* s(t) = S(τ(t)): the chain rule through the rate */
+        const real S1 = o->sd_m_s, S2 = o->sdd_m_s2, S3 = o->jerk_m_s3;
+        o->sd_m_s = S1 * r[0];
+        o->sdd_m_s2 = S2 * r[0] * r[0] + S1 * r[1];
+        o->jerk_m_s3 = S3 * r[0] * r[0] * r[0] + 3 * S2 * r[0] * r[1] + S1 * r[2];
+        o->t_s = t;
+    }
     return WT_OK;
 }
 

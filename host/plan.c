@@ -237,6 +237,74 @@ static int add_window(wt_plan_result *res, double s0, double s1, double v)
     return 0;
 }
 
+
+/* The plan time τ at which the unscaled plan reaches s (bisection). */
+static double plan_time_at(const wt_travel_f32 *tr, double s)
+{
+    double lo = 0.0, hi = tr->plan_total_s;
+    for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        wt_travel_state_f32 st;
+        if (wt_travel_eval_f32(tr, (float)mid, &st) != WT_OK) break;
+        if ((double)st.s_m < s) lo = mid;
+        else hi = mid;
+    }
+    return hi;
+}
+
+/* The planner's stretches (in s) as time-scaling windows (in real time): in
+ * each the rate falls to r = v_w/v (2 % below, for the tracking's own
+ * corrections) before the stretch starts, holds across it and rises after
+ * it, over T = max(π v(1−r)/(2a), π sqrt(v(1−r)/(2j)), 50 ms) — so the
+ * scaling adds at most the ramps' own a and j (wt_travel.h). Stretches whose
+ * windows would overlap are merged (the lower speed). */
+static int make_scale(const wt_host_job *hj, wt_plan_result *res)
+{
+    wt_travel_f32 tr;
+    if (wt_travel_plan_seam_f32(&tr, &hj->job.travel, &hj->seam, hj->job.overlap_m) != WT_OK) return -1;
+    const double v = hj->job.travel.v_m_s, a = hj->job.travel.a_m_s2, j = hj->job.travel.j_m_s3;
+    wt_plan_window win[WT_PLAN_MAX_WIN];
+    int nw = res->nwin;
+    memcpy(win, res->win, sizeof win);
+    double fall0[WT_PLAN_MAX_WIN], T[WT_PLAN_MAX_WIN], hold[WT_PLAN_MAX_WIN], rate[WT_PLAN_MAX_WIN];
+    for (int merged = 1; merged;) {
+        merged = 0;
+        for (int k = 0; k < nw; ++k) {
+            rate[k] = fmin(1.0, 0.98 * win[k].v_m_s / v);
+            const double d = 1.0 - rate[k];
+            T[k] = fmax(fmax(M_PI * v * d / (2 * a), M_PI * sqrt(v * d / (2 * j))), 0.05);
+            const double ta = plan_time_at(&tr, win[k].s0_m), tb = plan_time_at(&tr, win[k].s1_m);
+            fall0[k] = fmax(0.0, ta - T[k] * (1 + rate[k]) / 2); /* plan time the fall begins */
+            hold[k] = (tb - ta) / rate[k];
+            /* the rise covers T (1 + r)/2 of plan time after tb */
+            if (k > 0 && fall0[k] < plan_time_at(&tr, win[k - 1].s1_m) + T[k - 1] * (1 + rate[k - 1]) / 2) {
+                win[k - 1].s1_m = win[k].s1_m;
+                win[k - 1].v_m_s = fmin(win[k - 1].v_m_s, win[k].v_m_s);
+                memmove(&win[k], &win[k + 1], (size_t)(nw - k - 1) * sizeof win[0]);
+                --nw;
+                merged = 1;
+                break;
+            }
+        }
+    }
+    memset(&res->scale, 0, sizeof res->scale);
+    double lost = 0.0;
+    res->scaled_s = 0.0;
+    for (int k = 0; k < nw; ++k) {
+        wt_travel_window_f32 *w = &res->scale.w[k];
+        w->t0_s = (float)(fall0[k] + lost);
+        w->ramp_s = (float)T[k];
+        w->hold_s = (float)hold[k];
+        w->rate = (float)rate[k];
+        lost += (1.0 - rate[k]) * (T[k] + hold[k]);
+        res->scaled_s += 2 * T[k] + hold[k];
+    }
+    res->scale.n = (uint32_t)nw;
+    res->nwin = nw;
+    memcpy(res->win, win, sizeof win);
+    return wt_travel_set_scale_f32(&tr, &res->scale) == WT_OK ? 0 : -1;
+}
+
 int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o, wt_plan_result *res)
 {
     res_init(res);
@@ -392,6 +460,8 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
                           vel ? unit_v(r, j) : "V", 100 * (vel ? o->vel_frac : o->volt_frac), vel ? "vel_max" : "supply",
                           vmax_all, 1e3 * vmax_all, vmax_all > 0.0 ? " (or --speed-limit auto)" : "");
         }
+        if (make_scale(hj, res) != 0)
+            return refuse(res, first_bad_kind, j, first_bad_s, "the time law cannot be slowed at s = %.4f m", first_bad_s);
         res->v_min_m_s = INFINITY;
         for (int w = 0; w < res->nwin; ++w) res->v_min_m_s = fmin(res->v_min_m_s, res->win[w].v_m_s);
         res->joint = j;

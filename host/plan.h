@@ -39,6 +39,7 @@
 
 #include "job.h"
 #include "robotfile.h"
+#include "wt_travel.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -81,6 +82,9 @@ typedef struct {
     int nwin;                 /* speed_auto: the slowed stretches */
     wt_plan_window win[WT_PLAN_MAX_WIN];
     double v_min_m_s;         /* the lowest speed they need (NAN: none) */
+    wt_travel_scale_f32 scale; /* the time law's scaling for the windows (firmware wt_travel.h): it
+                                 goes into the job (wt_job.scale) */
+    double scaled_s;          /* planned time below the programmed speed (ramps included) */
 } wt_plan_result;
 
 /* Check hj's seam for robot d. On success hj->job.q_start holds the start
