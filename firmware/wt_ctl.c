@@ -451,7 +451,8 @@ static void start_job(wt_ctl *c, const wt_job *job)
         return;
     }
     wt_travel_f32 tr;
-    if (!job->force_mode && wt_travel_plan_seam_f32(&tr, &job->travel, job->seam, job->overlap_m) != WT_OK) {
+    if (!job->force_mode && (wt_travel_plan_seam_f32(&tr, &job->travel, job->seam, job->overlap_m) != WT_OK ||
+                             wt_travel_set_scale_f32(&tr, &job->scale) != WT_OK)) {
         set_reason(c, WT_R_BAD_JOB, -1, 0.0f);
         ++c->st.cmd_rejected;
         return;

@@ -161,6 +161,8 @@ typedef struct wt_job {
     float q_start[WT_MAX_JOINTS]; /* a joint solution at the seam's start (the host's reach check) */
     uint8_t has_q_start;          /* 1: START verifies q_start in a few warm iterations; 0: a cold
                                      solve (up to ~500 DLS iterations inside one cycle) */
+    wt_travel_scale_f32 scale;    /* speed scaling: where the planner slowed the time law (host/plan.h,
+                                     wt_travel.h); n = 0: none */
 } wt_job;
 
 typedef struct {

@@ -471,3 +471,102 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
     hj->job.has_q_start = 1;
     return 0;
 }
+
+/* ---------------------------------------------------------------- configurations */
+
+int wt_plan_config_parse(const char *spec, wt_plan_config *c, char *err, size_t errlen)
+{
+    c->elbow = c->wrist = 0;
+    char buf[128];
+    if (!spec || !spec[0] || strlen(spec) >= sizeof buf) {
+        snprintf(err, errlen, "--config: expected elbow=up|down,wrist=noflip|flip");
+        return -1;
+    }
+    snprintf(buf, sizeof buf, "%s", spec);
+    for (char *save = NULL, *w = strtok_r(buf, ", ", &save); w; w = strtok_r(NULL, ", ", &save)) {
+        char *eq = strchr(w, '=');
+        const char *val = eq ? eq + 1 : "";
+        if (eq) *eq = '\0';
+        int *dst = !strcmp(w, "elbow") ? &c->elbow : !strcmp(w, "wrist") ? &c->wrist : NULL;
+        int v = 0;
+        if (dst == &c->elbow) v = !strcmp(val, "up") ? 1 : !strcmp(val, "down") ? -1 : 0;
+        if (dst == &c->wrist) v = !strcmp(val, "noflip") ? 1 : !strcmp(val, "flip") ? -1 : 0;
+        if (!dst || !v) {
+            snprintf(err, errlen, "--config: '%s%s%s': expected elbow=up|down or wrist=noflip|flip", w, eq ? "=" : "", val);
+            return -1;
+        }
+        if (*dst) {
+            snprintf(err, errlen, "--config: %s given twice", w);
+            return -1;
+        }
+        *dst = v;
+    }
+    return 0;
+}
+
+void wt_plan_config_of(const wt_robot *r, const float q[], wt_plan_config *c)
+{
+    c->elbow = c->wrist = 0;
+    if (r->n != 6) return;
+    float F[WT_MAX_JOINTS + 2][16];
+    if (wt_fk_frames_f32(r, q, F) != WT_OK) return;
+    /* shoulder: frame 1's origin (on joint 2's axis), elbow: frame 2's (on
+     * joint 3's), wrist centre: frame 4's (on joint 5's) */
+    const float *sh = F[1], *el = F[2], *wc = F[4];
+    const double ax = wc[3] - sh[3], ay = wc[7] - sh[7], az = wc[11] - sh[11];
+    const double ex = el[3] - sh[3], ey = el[7] - sh[7], ez = el[11] - sh[11];
+    const double L2 = ax * ax + ay * ay + az * az;
+    const double u = L2 > 0 ? (ex * ax + ey * ay + ez * az) / L2 : 0.0;
+    c->elbow = ez - u * az >= 0.0 ? 1 : -1;
+    const double h5 = r->j[4].q_home;
+    c->wrist = (q[4] >= 0.0f) == (h5 >= 0.0) ? 1 : -1;
+}
+
+int wt_plan_config_seed(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_config *c, float q[], char *err,
+                        size_t errlen)
+{
+    const wt_robot *r = &d->robot;
+    if (r->n != 6) {
+        snprintf(err, errlen, "--config: %s has %d axes; named configurations are for six", d->name, r->n);
+        return -1;
+    }
+    wt_seam_point_f32 pt;
+    wt_torch_target_f32 tg;
+    if (wt_seam_eval_f32(&hj->seam, 0.0f, &pt) != WT_OK || wt_torch_target_at_f32(&pt, &hj->job.torch, 0.0f, 0.0f, NULL, &tg) != WT_OK) {
+        snprintf(err, errlen, "--config: the seam's start cannot be evaluated");
+        return -1;
+    }
+    wt_ik_config ik;
+    wt_ik_default_config(&ik);
+    ik.dls.restarts = 0; /* each seed gives its own branch */
+    double best = INFINITY;
+    /* seeds: home with joints 1, 2, 3 and 5 spread over their ranges */
+    for (int i = 0; i < 81; ++i) {
+        float seed[WT_MAX_JOINTS];
+        for (int j = 0; j < 6; ++j) seed[j] = r->j[j].q_home;
+        const int idx[4] = { 0, 1, 2, 4 };
+        int code = i;
+        for (int k = 0; k < 4; ++k) {
+            const int jj = idx[k], step = code % 3;
+            code /= 3;
+            const double lo = fmax(r->j[jj].q_min, -M_PI), hi = fmin(r->j[jj].q_max, M_PI);
+            seed[jj] = (float)(lo + (hi - lo) * (0.2 + 0.3 * step));
+        }
+        wt_ik_result res;
+        if (wt_ik_solve_f32(r, &ik, tg.T, seed, &res, NULL, 0) != WT_OK) continue;
+        wt_plan_config got;
+        wt_plan_config_of(r, res.q, &got);
+        if ((c->elbow && got.elbow != c->elbow) || (c->wrist && got.wrist != c->wrist)) continue;
+        double dist = 0;
+        for (int j = 0; j < 6; ++j) dist += fabs((double)res.q[j] - r->j[j].q_home);
+        if (dist < best) {
+            best = dist;
+            memcpy(q, res.q, sizeof(float) * 6);
+        }
+    }
+    if (best < INFINITY) return 0;
+    snprintf(err, errlen, "--config: no joint solution at the seam's start (%.4f, %.4f, %.4f) m has elbow=%s%s%s", (double)tg.T[3],
+             (double)tg.T[7], (double)tg.T[11], c->elbow > 0 ? "up" : c->elbow < 0 ? "down" : "any",
+             c->wrist ? ", wrist=" : "", c->wrist > 0 ? "noflip" : c->wrist < 0 ? "flip" : "");
+    return -1;
+}

@@ -87,6 +87,27 @@ typedef struct {
     double scaled_s;          /* planned time below the programmed speed (ramps included) */
 } wt_plan_result;
 
+/* A named arm configuration for six axes (--config): elbow=up|down (the
+ * elbow above or below the line from the shoulder to the wrist centre, in
+ * world z), wrist=noflip|flip (joint 5 with the sign it has at the robot
+ * file's home, or the other), either may be omitted. Parsed by
+ * wt_plan_config_parse (-1 with a message naming the word). */
+typedef struct {
+    int elbow;                /* +1 up, -1 down, 0 any */
+    int wrist;                /* +1 noflip, -1 flip, 0 any */
+} wt_plan_config;
+
+int wt_plan_config_parse(const char *spec, wt_plan_config *c, char *err, size_t errlen);
+
+/* Which configuration q is in (the same definitions). */
+void wt_plan_config_of(const wt_robot *r, const float q[], wt_plan_config *c);
+
+/* A joint solution at the seam's start pose in configuration c, the one
+ * nearest home among the IK solutions from a spread of seeds; -1 with a
+ * message if the robot has no six axes or no solution there is in it. */
+int wt_plan_config_seed(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_config *c, float q[], char *err,
+                        size_t errlen);
+
 /* Check hj's seam for robot d. On success hj->job.q_start holds the start
  * configuration (has_q_start = 1). Returns 0 (feasible), -1 (refused: res
  * says why). */

@@ -263,6 +263,57 @@ static void test_weave(void **state)
     assert_true(res.joint >= 0);
 }
 
+/* Named configurations: every combination the UR5 has at the saddle's start
+ * is found, and is what it says; the planner then welds from it. */
+static void test_config(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("ur5", &d);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = "line A=0,0,0 B=0.05,0,0";
+    a.speed_m_s = 0.01;
+    char err[600];
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    wt_plan_config c, got;
+    int found = 0;
+    for (int e = -1; e <= 1; e += 2)
+        for (int w = -1; w <= 1; w += 2) {
+            c.elbow = e;
+            c.wrist = w;
+            float q[WT_MAX_JOINTS];
+            if (wt_plan_config_seed(&g_hj, &d, &c, q, err, sizeof err) != 0) {
+                print_message("elbow %d wrist %d: %s\n", e, w, err);
+                continue;
+            }
+            ++found;
+            wt_plan_config_of(&d.robot, q, &got);
+            assert_int_equal(got.elbow, e);
+            assert_int_equal(got.wrist, w);
+            /* the planner keeps the branch along the seam */
+            wt_plan_opts o;
+            wt_plan_opts_default(&o);
+            o.q_start = q;
+            wt_plan_result res;
+            assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), 0);
+            wt_plan_config_of(&d.robot, g_hj.job.q_start, &got);
+            assert_int_equal(got.elbow, e);
+            assert_int_equal(got.wrist, w);
+            print_message("ur5 line start, elbow %s wrist %s: q = (%.3f %.3f %.3f %.3f %.3f %.3f)\n", e > 0 ? "up" : "down",
+                          w > 0 ? "noflip" : "flip", (double)q[0], (double)q[1], (double)q[2], (double)q[3], (double)q[4],
+                          (double)q[5]);
+        }
+    wt_host_job_free(&g_hj);
+    assert_int_equal(found, 4);
+    assert_int_equal(wt_plan_config_parse("elbow=up,wrist=flip", &c, err, sizeof err), 0);
+    assert_true(c.elbow == 1 && c.wrist == -1);
+    assert_int_equal(wt_plan_config_parse("elbow=sideways", &c, err, sizeof err), -1);
+    assert_non_null(strstr(err, "elbow=sideways"));
+    assert_int_equal(wt_plan_config_parse("wrist=flip,wrist=noflip", &c, err, sizeof err), -1);
+    assert_int_equal(wt_plan_config_parse("knee=up", &c, err, sizeof err), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -272,6 +323,7 @@ int main(void)
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_auto_windows),
         cmocka_unit_test(test_weave),
+        cmocka_unit_test(test_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
