@@ -9,7 +9,8 @@
 #include <time.h>
 
 #include "job.h"
-#include "runrec.h"
+#include "wt_clock.h"
+#include "wt_hist.h"
 #include "wt_can_db.h"
 #include "wt_canmsg.h"
 #include "wt_ctl.h"
@@ -19,6 +20,7 @@
 #define HC_MAX_JOBS 16
 #define HC_EMCY_Q 8
 #define HC_HB_NS 10000000ull    /* Heartbeat cycle, 10 ms (the DBC) */
+#define HC_HB_WALL_NS 100000000ull /* ... and at least every 100 ms of wall time */
 #define HC_EMCY_GAP_NS 10000000ull /* Fault frames at least 10 ms apart (GenMsgDelayTime) */
 #define HC_SUP_BIT 0x80u        /* trip_reported: the SupCmd watchdog */
 
@@ -39,13 +41,17 @@ typedef struct {
     uint32_t overdue[WT_CANMSG_MAX_JOINTS];   /* NO_DATA counted since then */
     uint64_t ans[WT_CANMSG_MAX_JOINTS];       /* frames received (any result) */
     uint64_t need;                            /* voltage commands sent */
+    uint64_t sent_ns;                         /* lockstep: when the last one went out (CLOCK_MONOTONIC) */
+    uint64_t slow_ns;                         /* lockstep: the plant's slowest recent answer (decaying max) */
     uint32_t sample_seq;
     int have_sample;
     /* commands */
     hal_command q[HC_QUEUE];
     unsigned qh, ql;
     int have_seq;
-    uint8_t last_seq, ack, job_id;
+    uint8_t last_seq;         /* CommandSeq of the last new SupCmd received */
+    uint8_t polled_seq;       /* ... of the last one the controller has taken (queue drained) */
+    uint8_t ack, job_id;      /* Heartbeat.CommandAck: polled_seq as of the last status */
     wt_host_job *jobs;
     int njobs;
     wt_job start;             /* the START command's job (a copy with the commanded speed) */
@@ -56,7 +62,7 @@ typedef struct {
     int have_st;
     wt_ctl_reason rep_reason; /* the (reason, state) last reported with a Fault frame */
     wt_ctl_state_id rep_state;
-    uint64_t last_hb_ns;
+    uint64_t last_hb_ns, last_hb_wall_ns;
     int have_hb, hb_due;
     /* Fault frames */
     wt_canmsg_fault emcy[HC_EMCY_Q];
@@ -75,14 +81,7 @@ typedef struct {
     wt_hist late;             /* real time: wake-up lateness */
 } hal_can_ctx;
 
-static uint64_t mono_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-}
-
-static uint64_t ctl_now(const hal_can_ctx *c) { return c->lockstep ? c->t_ns : mono_ns(); }
+static uint64_t ctl_now(const hal_can_ctx *c) { return c->lockstep ? c->t_ns : wt_mono_ns(); }
 
 static void push_cmd(hal_can_ctx *c, hal_cmd_kind k, const struct wt_job *job)
 {
@@ -179,8 +178,7 @@ static void on_supcmd(hal_can_ctx *c, const wt_canmsg_supcmd *m)
     push_cmd(c, HAL_CMD_HEARTBEAT, NULL);
     if (c->have_seq && m->seq == c->last_seq) return; /* a repeat of the held command */
     c->have_seq = 1;
-    c->last_seq = m->seq;
-    c->ack = m->seq;
+    c->last_seq = m->seq; /* acknowledged once executed: op_poll, op_status */
     switch (m->command) {
     case WT_CANCMD_NONE: return;
     case WT_CANCMD_ENABLE: push_cmd(c, HAL_CMD_ENABLE, NULL); return;
@@ -229,7 +227,7 @@ static int on_frame(hal_can_ctx *c, int i, const wt_can_frame *f, wt_e2e_result 
         if (wt_canmsg_joint_decode(f, &jj, &m) == 0 && jj == j) {
             c->js[j] = m;
             c->fresh[j] = 1;
-            c->rx_mono[j] = mono_ns();
+            c->rx_mono[j] = wt_mono_ns();
             c->overdue[j] = 0;
         } else {
             ++c->range_errors;
@@ -290,6 +288,7 @@ static void send_heartbeat(hal_can_ctx *c, uint64_t now)
     if (wt_canmsg_heartbeat_encode(&c->bus, &h, &c->tx_hb, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0) ++c->hb_sent;
     else ++c->tx_errors;
     c->last_hb_ns = now;
+    c->last_hb_wall_ns = wt_mono_ns();
     c->have_hb = 1;
     c->hb_due = 0;
 }
@@ -297,9 +296,12 @@ static void send_heartbeat(hal_can_ctx *c, uint64_t now)
 static void tick(hal_can_ctx *c)
 {
     const uint64_t now = ctl_now(c);
-    if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS) send_heartbeat(c, now);
+    const uint64_t wall = wt_mono_ns();
+    /* every 10 ms of the control clock, and in lockstep at least every 100 ms
+     * of wall time (a slow plant must not make the controller look lost) */
+    if (c->hb_due || !c->have_hb || now - c->last_hb_ns >= HC_HB_NS || wall - c->last_hb_wall_ns >= HC_HB_WALL_NS)
+        send_heartbeat(c, now);
     /* the Fault frames' minimum gap is a bus-load bound: wall time */
-    const uint64_t wall = mono_ns();
     if (c->el && (!c->have_emcy_t || wall - c->last_emcy_ns >= HC_EMCY_GAP_NS)) {
         wt_can_frame f;
         if (wt_canmsg_fault_encode(&c->bus, &c->emcy[c->eh], &c->tx_fault, &f) >= 0 && wt_socketcan_send(&c->sock, &f) == 0)
@@ -374,17 +376,14 @@ static int op_now(void *vc, uint64_t *t)
 static int op_perf(void *vc, uint64_t *t)
 {
     const hal_can_ctx *c = vc;
-    struct timespec ts;
-    if (clock_gettime(c->lockstep ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, &ts) != 0) return -errno;
-    *t = (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
-    return 0;
+    return wt_clock_read(c->lockstep ? WT_CLOCK_THREAD_CPU : WT_CLOCK_MONO, t);
 }
 
 /* the supervisor heartbeat watchdog's clock */
 static int op_wall(void *vc, uint64_t *t)
 {
     (void)vc;
-    *t = mono_ns();
+    *t = wt_mono_ns();
     return 0;
 }
 
@@ -396,7 +395,7 @@ static int op_read(void *vc, hal_sensors *out)
     const int dr = c->lockstep ? 0 : drain(c, 0);
     ++c->cycles;
     if (!c->lockstep) {
-        const uint64_t now = mono_ns();
+        const uint64_t now = wt_mono_ns();
         for (int j = 0; j < c->n; ++j) {
             if (!c->rx_mono[j]) continue; /* never heard from: the sensor watchdog's business */
             const uint64_t due = c->rx_mono[j] + (uint64_t)(c->overdue[j] + 2) * c->period_ns;
@@ -451,6 +450,7 @@ static int op_write(void *vc, const hal_outputs *o)
         return rc;
     }
     ++c->need;
+    c->sent_ns = wt_mono_ns();
     tick(c);
     if (c->bus_reported & WT_CAN_FAULT_SEVERE) return -ENETDOWN;
     return 0;
@@ -459,7 +459,10 @@ static int op_write(void *vc, const hal_outputs *o)
 static int op_poll(void *vc, hal_command *out)
 {
     hal_can_ctx *c = vc;
-    if (c->ql == 0) return -EAGAIN; /* frames were received by read_sensors / wait_period */
+    if (c->ql == 0) { /* frames were received by read_sensors / wait_period */
+        c->polled_seq = c->last_seq; /* every command received so far is in the controller's hands */
+        return -EAGAIN;
+    }
     *out = c->q[c->qh];
     c->qh = (c->qh + 1) % HC_QUEUE;
     --c->ql;
@@ -475,6 +478,7 @@ static int op_status(void *vc, const struct wt_ctl_status *st)
     const wt_ctl_state_id prev = c->st.state;
     c->st = *st;
     c->have_st = 1;
+    c->ack = c->polled_seq; /* the state it reports is after those commands: the DBC's CommandAck */
     if (!had || prev != st->state) c->hb_due = 1;
     if (had && prev == WT_CTL_FAULT && st->state != WT_CTL_FAULT) {
         queue_emcy(c, WT_CANFAULT_NONE, 0, -1, 0); /* error reset */
@@ -498,18 +502,35 @@ static int op_status(void *vc, const struct wt_ctl_status *st)
     return 0;
 }
 
+/* Lockstep: how long to wait for the plant's answer. A plant slower than
+ * the fixed minimum (an emulated guest on a loaded host answers in up to
+ * ~0.6 s) must not look silent: a late answer after a timeout would
+ * otherwise be taken for the next command's, one period behind for good. */
+static uint64_t lockstep_timeout_ns(const hal_can_ctx *c)
+{
+    const uint64_t lo = (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
+    const uint64_t hi = (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MAX_MS * 1000000ull;
+    const uint64_t t = 8u * c->slow_ns;
+    return t < lo ? lo : t > hi ? hi : t;
+}
+
 static int op_wait(void *vc)
 {
     hal_can_ctx *c = vc;
     if (c->lockstep) {
         c->t_ns += c->period_ns;
-        const uint64_t deadline = mono_ns() + (uint64_t)HAL_CAN_LOCKSTEP_TIMEOUT_MS * 1000000ull;
+        const uint64_t deadline = c->sent_ns + lockstep_timeout_ns(c);
         int got = 0;
         for (;;) {
             int done = 1;
             for (int j = 0; j < c->n; ++j) done &= c->ans[j] >= c->need;
-            if (done) return 0;
-            const uint64_t now = mono_ns();
+            if (done) {
+                const uint64_t dt = wt_mono_ns() - c->sent_ns;
+                c->slow_ns -= c->slow_ns / 64u; /* forgets a slow spell within a few hundred exchanges */
+                if (dt > c->slow_ns) c->slow_ns = dt;
+                return 0;
+            }
+            const uint64_t now = wt_mono_ns();
             if (now >= deadline) break;
             const int ms = (int)((deadline - now + 999999ull) / 1000000ull);
             const int r = drain(c, ms);
@@ -525,7 +546,7 @@ static int op_wait(void *vc)
         }
         return -ETIMEDOUT;
     }
-    const uint64_t now = mono_ns();
+    const uint64_t now = wt_mono_ns();
     if (!c->next_ns) c->next_ns = now + c->period_ns;
     else c->next_ns += c->period_ns;
     if (now >= c->next_ns + c->period_ns) { /* a whole period already past: skip it */
@@ -535,7 +556,7 @@ static int op_wait(void *vc)
     }
     const struct timespec ts = { (time_t)(c->next_ns / 1000000000ull), (long)(c->next_ns % 1000000000ull) };
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {}
-    const uint64_t woke = mono_ns();
+    const uint64_t woke = wt_mono_ns();
     wt_hist_add(&c->late, woke > c->next_ns ? (double)(woke - c->next_ns) * 1e-3 : 0.0);
     return 0;
 }
