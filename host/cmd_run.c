@@ -17,6 +17,8 @@ static void help(FILE *f)
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
             "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL] [--json] [--quiet]\n"
+            "                     [--plant SPEC] [--dob RATE|off] [--speed-limit auto|off] [--singular refuse|warn]\n"
+            "                     [--q0 Q | --config SPEC]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
@@ -48,9 +50,18 @@ static void help(FILE *f)
             "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
             "  --start-tol-rad R  ... and within R in orientation (6 axes), rad (default 0.001)\n"
             "  --inject KIND@T    a disturbance at simulated time T s (repeatable, in process):\n"
-            "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
-            "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
-            "                     sensor frame stops), stop, quickstop (supervisor commands)\n"
+            "                     payload=KG (the carried mass changes), offset=dx,dy,dz (m) and\n"
+            "                     rot=rx,ry,rz (degrees, about the seam's origin): the workpiece moves (every\n"
+            "                     seam; the summary's seam_err_* measure against the moved seam),\n"
+            "                     dropout=J|all (joint J's encoder freezes, or every sensor frame stops),\n"
+            "                     stop, quickstop (supervisor commands)\n"
+            "  --speed-limit M    off (default): a speed the arm cannot do along the seam is refused, naming\n"
+            "                     the first point, the joint and the highest feasible speed; auto: the time\n"
+            "                     law slows down there instead (the summary: speed_scaled_s, speed_min_m_s)\n"
+            "  --singular M       refuse (default) or warn: a seam nearer a singularity than the law's\n"
+            "                     damping threshold (manipulability, σ_min of the task Jacobian, < 0.02)\n"
+            "  --q0 q1,...,qn     start from the joint solution nearest this configuration (rad | m)\n"
+            "  --config SPEC      six axes: start in elbow=up|down,wrist=noflip|flip (docs/run.md)\n"
             "  --dob RATE|off     the control law's disturbance observer, ω_d in 1/s (default 80;\n"
             "                     off: the paper's computed torque alone; docs/dynamics.md §4.1)\n"
             "  --plant SPEC       the simulated arm differs from the controller's model (in process):\n"
@@ -107,7 +118,8 @@ int cmd_run(int argc, char **argv)
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
                                                   "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
-                                                  "--can-inject", "--plant", "--dob", NULL };
+                                                  "--can-inject", "--plant", "--dob", "--speed-limit", "--singular",
+                                                  "--q0", "--config", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -126,6 +138,18 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--lcm-url")) o.lcm_url = v;
         else if (!strcmp(a, "--can-if")) o.can_if = v;
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
+        else if (!strcmp(a, "--speed-limit")) {
+            if (!strcmp(v, "auto")) o.speed_auto = 1;
+            else if (!strcmp(v, "off")) o.speed_auto = 0;
+            else return usage(NULL, &o, "--speed-limit '%s': expected auto (slow where the arm cannot) or off (refuse)", v);
+        }
+        else if (!strcmp(a, "--singular")) {
+            if (!strcmp(v, "warn")) o.singular_warn = 1;
+            else if (!strcmp(v, "refuse")) o.singular_warn = 0;
+            else return usage(NULL, &o, "--singular '%s': expected refuse or warn", v);
+        }
+        else if (!strcmp(a, "--q0")) o.q0_spec = v;
+        else if (!strcmp(a, "--config")) o.config_spec = v;
         else if (!strcmp(a, "--dob")) {
             if (!strcmp(v, "off")) o.dob_per_s = 0;
             else if (cli_parse_num(v, &x) || !(x >= 0 && x <= 500))
@@ -216,6 +240,9 @@ int cmd_run(int argc, char **argv)
         if (wt_plantspec_apply_robot(&o.plant, &d, &plant_d, err, sizeof err)) return usage(&d, &o, "%s", err);
         if (o.plant.any) o.plant_desc = &plant_d;
     }
+    if (o.q0_spec && o.config_spec) return usage(&d, &o, "give one of --q0 and --config");
+    if ((o.q0_spec || o.config_spec) && !o.transport->inject)
+        return usage(&d, &o, "--q0 / --config: only with --transport inproc for now (the controller process solves its own start)");
     if (o.dob_per_s >= 0 && !o.transport->inject)
         return usage(&d, &o, "--dob: only with --transport inproc for now (the controller process keeps its default)");
     return wt_run(&d, &o);

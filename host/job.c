@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plan.h"
 #include "wt_ik.h"
 
 /* "work=DEG travel=DEG" */
@@ -139,57 +140,20 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
 int wt_host_job_check_reach(wt_host_job *hj, const wt_robot *r, const float *q_seed, char *err,
                             size_t errlen)
 {
-    const double L = hj->length_m;
-    /* bounded by the 10 h cap of wt_host_job_prepare: at 2 m/s, 14.4e6 points */
-    const long npts = (long)ceil(L / 0.005) + 1;
-    wt_ik_config cold, warm, deep;
-    wt_ik_default_config(&cold);
-    wt_ik_tracking_config(&warm, 50);
-    /* along the seam the arm cannot jump to another branch of its IK: a
-     * point the warm solve misses gets more iterations from the prediction,
-     * never the cold solver's restarts from other seeds */
-    wt_ik_tracking_config(&deep, 500);
-    float q[WT_MAX_JOINTS];
-    for (int j = 0; j < r->n; ++j) q[j] = q_seed ? q_seed[j] : r->j[j].q_home;
-    wt_ik_path path;
-    for (long k = 0; k < npts; ++k) {
-        double s = k == npts - 1 ? L : k * 0.005;
-        if (s > L) s = L;
-        wt_seam_point_f32 pt;
-        wt_torch_target_f32 tg;
-        if (wt_seam_eval_f32(&hj->seam, (float)s, &pt) != WT_OK ||
-            wt_torch_target_at_f32(&pt, &hj->job.torch, 0.0f, 0.0f, NULL, &tg) != WT_OK) {
-            snprintf(err, errlen, "seam cannot be evaluated at s = %.4f m", s);
-            return -1;
-        }
-        wt_ik_result res;
-        wt_status st;
-        float qpred[WT_MAX_JOINTS];
-        if (k == 0) {
-            st = wt_ik_solve_f32(r, &cold, tg.T, q, &res, NULL, 0);
-            if (st == WT_OK) {
-                wt_ik_path_start(&path, r->n, res.q);
-                memcpy(hj->job.q_start, res.q, sizeof hj->job.q_start);
-            }
-        } else {
-            st = wt_ik_path_step(&path, r, &warm, 1.0f, tg.T, qpred, &res, NULL, 0);
-            if (st != WT_OK) {
-                /* more iterations from the predictor before giving up: the
-                 * path may only need a larger correction */
-                st = wt_ik_solve_f32(r, &deep, tg.T, qpred, &res, NULL, 0);
-                if (st == WT_OK) wt_ik_path_push(&path, 1.0f, res.q);
-            }
-        }
-        if (st != WT_OK) {
-            snprintf(err, errlen,
-                     "unreachable: seam point s = %.4f m of %.4f m at (%.4f, %.4f, %.4f) m: %s, best distance %.3g m%s",
-                     s, L, (double)tg.T[3], (double)tg.T[7], (double)tg.T[11], wt_status_str(st), (double)res.err_pos_m,
-                     r->task_dim == 6 ? " (torch pose)" : "");
-            return -1;
-        }
-    }
-    hj->job.has_q_start = 1;
-    return 0;
+    /* the planner's reach part (host/plan.h): one path solver for every check */
+    static wt_robot_desc d; /* large; the controller processes check one job at a time */
+    memset(&d, 0, sizeof d);
+    d.robot = *r;
+    snprintf(d.name, sizeof d.name, "robot");
+    for (int j = 0; j < r->n; ++j) snprintf(d.joint_name[j], sizeof d.joint_name[j], "q%d", j + 1);
+    wt_plan_opts o;
+    wt_plan_opts_default(&o);
+    o.reach_only = 1;
+    o.q_start = q_seed;
+    wt_plan_result res;
+    if (wt_plan_check(hj, &d, &o, &res) == 0) return 0;
+    snprintf(err, errlen, "%s", res.reason);
+    return -1;
 }
 
 void wt_host_job_free(wt_host_job *hj)

@@ -4,7 +4,7 @@
 #include <string.h>
 
 /* The edge: the seam's planar curve f(x, y) in the workpiece frame, placed. */
-static int edge_fn(double x, double y, void *user, double *f, double grad[2])
+int wt_host_job_edge(double x, double y, void *user, double *f, double grad[2])
 {
     const wt_host_job *hj = user;
     const wt_seam_f32 *sm = &hj->seam;
@@ -35,7 +35,7 @@ int wt_host_job_sim_edge(wt_sim *sim, const wt_host_job *hj)
     memset(&w, 0, sizeof w);
     w.kind = WT_SIM_WP_CURVE;
     for (int i = 0; i < 16; ++i) w.pose[i] = i % 5 == 0 ? 1.0 : 0.0;
-    w.curve = edge_fn;
+    w.curve = wt_host_job_edge;
     w.user = (void *)hj;
     return wt_sim_set_workpiece(sim, &w);
 }

@@ -15,4 +15,8 @@
  * 0, or the simulator's negative error. */
 int wt_host_job_sim_edge(wt_sim *sim, const wt_host_job *hj);
 
+/* The edge function itself (a wt_sim_curve_fn, user = the job): f and ∇f
+ * at world (x, y). 0, or -1 outside its domain. */
+int wt_host_job_edge(double x, double y, void *user, double *f, double grad[2]);
+
 #endif

@@ -366,10 +366,11 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
             if (st != WT_OK && (ir.at_limit || st == WT_E_RANGE)) {
                 const int j = limit_joint(r, &ir);
                 return refuse(res, "joint-limit", j, s,
-                              "seam point s = %.4f m of %.4f m at (%.4f, %.4f, %.4f) m: joint %s would pass its limit "
-                              "[%.4g, %.4g] %s (best distance %.3g m)",
-                              s, L, S->p[0], S->p[1], S->p[2], jname(d, j), (double)r->j[j].q_min,
-                              (double)r->j[j].q_max, r->j[j].type == WT_JOINT_REVOLUTE ? "rad" : "m", (double)ir.err_pos_m);
+                              "unreachable: seam point s = %.4f m of %.4f m at (%.4f, %.4f, %.4f) m: %s, joint %s at its "
+                              "limit [%.4g, %.4g] %s, best distance %.3g m%s",
+                              s, L, S->p[0], S->p[1], S->p[2], wt_status_str(st), jname(d, j), (double)r->j[j].q_min,
+                              (double)r->j[j].q_max, r->j[j].type == WT_JOINT_REVOLUTE ? "rad" : "m", (double)ir.err_pos_m,
+                              r->task_dim == 6 ? " (torch pose)" : "");
             }
             if (st != WT_OK)
                 return refuse(res, "reach", -1, s,
@@ -391,7 +392,7 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
                 res->min_manip_s_m = s;
             }
         }
-        if (k == 0) continue;
+        if (k == 0 || o->reach_only) continue;
         /* judge sample k − 1: q'' from its neighbours (one-sided at the ends) */
         const long c = k - 1;
         const plan_sample *S = &ring[c % 3];
@@ -438,7 +439,7 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
     (void)u_at_first;
     if (!(res->min_manip < INFINITY)) res->min_manip = NAN;
     /* the singularity first: near it the joint rates are only its symptom */
-    if (res->min_manip < o->manip_min) {
+    if (!o->reach_only && res->min_manip < o->manip_min) {
         char msg[sizeof res->reason - 16];
         snprintf(msg, sizeof msg,
                  "the seam passes near a singularity: manipulability (σ_min of the task Jacobian) %.4g at s = %.4f m, "
@@ -467,6 +468,20 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
         res->joint = j;
         res->s_m = first_bad_s;
         res->kind = first_bad_kind;
+        /* where and by how much, for the summary */
+        char msg[sizeof res->reason];
+        int len = snprintf(msg, sizeof msg, "slowed in %d stretch%s (%s of joint %s first at s = %.4f m):", res->nwin,
+                           res->nwin == 1 ? "" : "es", vel ? "the velocity limit" : "the supply voltage", jname(d, j),
+                           first_bad_s);
+        for (int w = 0; w < res->nwin && len > 0 && len < (int)sizeof msg - 64; ++w)
+            len += snprintf(msg + len, sizeof msg - (size_t)len, "%s s = %.4f..%.4f m to %.2f mm/s", w ? ";" : "",
+                            res->win[w].s0_m, res->win[w].s1_m, 1e3 * 0.98 * res->win[w].v_m_s);
+        if (res->reason[0]) {
+            const size_t l0 = strlen(res->reason);
+            snprintf(res->reason + l0, sizeof res->reason - l0, "; %s", msg);
+        } else {
+            snprintf(res->reason, sizeof res->reason, "%s", msg);
+        }
     }
     hj->job.has_q_start = 1;
     return 0;

@@ -56,6 +56,7 @@ typedef struct {
     int singular_warn;        /* 1: below manip_min report and go on */
     int speed_auto;           /* 1: slow the infeasible stretches instead of refusing */
     const float *q_start;     /* seed of the start configuration (NULL: home) */
+    int reach_only;           /* 1: reach and joint limits only (no rates, voltages, singularity) */
 } wt_plan_opts;
 
 void wt_plan_opts_default(wt_plan_opts *o);

@@ -34,16 +34,19 @@ struct wt_transport; /* host/run/transport.h */
 /* A disturbance injected at a simulated time. stop and quickstop are the
  * supervisor's commands (every transport); the others act in the simulator
  * (transports with an inject op: in process). */
-typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP } wt_inject_kind;
+typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP,
+               WT_INJ_ROT } wt_inject_kind;
 typedef struct {
     wt_inject_kind kind;
     double t_s;
-    double v[3];             /* payload kg; offset m; dropout joint mask */
+    double v[3];             /* payload kg; offset m (world); rot: rotation vector, rad (world axes,
+                                about the seam's placement origin); dropout joint mask */
 } wt_inject;
 #define WT_RUN_MAX_INJECT 8
 
-/* Parse "KIND[=VALUE]@T": payload=KG, offset=dx,dy,dz, dropout=J (1-based
- * joint, or all: the frames stop), stop, quickstop. -1 with a message. */
+/* Parse "KIND[=VALUE]@T": payload=KG, offset=dx,dy,dz (m), rot=rx,ry,rz
+ * (degrees, a rotation vector), dropout=J (1-based joint, or all: the frames
+ * stop), stop, quickstop. -1 with a message. */
 int wt_inject_parse(const char *s, wt_inject *out, int n_joints, char *err, size_t errlen);
 
 typedef struct {
@@ -69,6 +72,10 @@ typedef struct {
     const char *can_dir;     /* CAN: keep the run's files (record, truth, stats) in this directory */
     const char *can_inject[6]; /* CAN: the simulator's --inject specs (tests) */
     int n_can_inject;
+    int speed_auto;          /* --speed-limit auto: slow the infeasible stretches (host/plan.h) */
+    int singular_warn;       /* --singular warn: a near-singular seam is reported, not refused */
+    const char *q0_spec;     /* --q0 q1,...: the start configuration's seed */
+    const char *config_spec; /* --config elbow=...,wrist=...: a named start configuration (6 axes) */
     wt_plantspec plant;          /* --plant: the simulated arm's model errors (plantspec.h) */
     const wt_robot_desc *plant_desc; /* the perturbed robot the simulator is built from, NULL: the model */
 } wt_run_opts;
@@ -97,7 +104,7 @@ typedef struct {
 typedef struct {
     const char *status;      /* "completed", "stopped", "aborted", "fault", "refused", "timeout",
                                 "interrupted", "error" */
-    char reason[256];
+    char reason[640];
     /* NaN: not measured */
     double pos_err_rms_m, pos_err_max_m, ori_err_rms_rad, ori_err_max_rad;
     double speed_err_rel, sat_time_s, ik_iter_mean, ik_iter_max;
@@ -106,9 +113,17 @@ typedef struct {
     double force_err_rms_N, force_err_max_N;
     double weld_time_s, sim_time_s, wall_s, length_m;
     uint64_t cycles;         /* records (0 when nothing ran) */
-    char faults[WT_RUN_MAX_FAULTS][128];
+    char faults[WT_RUN_MAX_FAULTS][384];
     int nfaults;
     int has_ori, force_mode;
+    /* the planner (host/plan.h) and the actual seam; NaN / "" where they do not apply */
+    char joint[WT_NAME_MAX];     /* the joint a refusal names (robot-file name) */
+    double s_m;                  /* the arc length it names */
+    double max_feasible_speed_m_s; /* the highest speed the seam allows (a speed refusal or slowing) */
+    double min_manipulability;   /* min σ_min(J_task) along the seam (planned) */
+    double speed_scaled_s;       /* time the travel ran below the programmed speed between the ramps */
+    double speed_min_m_s;        /* the lowest travel speed between the ramps */
+    double seam_err_rms_m, seam_err_max_m; /* the true TCP against the actual seam (the workpiece moved) */
 } wt_run_summary;
 
 /* Every statistic NaN ("not measured"), no status, no faults. */
@@ -123,6 +138,16 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o);
  * NULL (no robot yet). Without --json nothing: the reason is on stderr. */
 void wt_run_print_refusal(const wt_robot_desc *d, const wt_run_opts *o, const char *status, const char *reason,
                           double length_m);
+
+/* The seam errors: the true TCP against the controller's reference point
+ * carried along with the workpiece (offset= / rot= injections at their
+ * times; equal to the position error when nothing moved), over the
+ * measured cycles (after wt_run_summarise). */
+void wt_run_seam_errors(const wt_host_job *hj, const wt_inject inj[], int ninj, const wt_run_log *L, wt_run_summary *s);
+/* The workpiece's rigid motion (world <- world) after the offset= / rot=
+ * injections at times <= t: an offset translates it, a rotation turns it
+ * about its own (moved) placement origin, in time order. */
+void wt_run_wp_motion(const wt_host_job *hj, const wt_inject inj[], int ninj, double t, double M[16]);
 
 /* Pieces the transports share. */
 int wt_run_log_push(wt_run_log *L, const wt_run_rec *r);

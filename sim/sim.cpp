@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "wt_kin.h"
+#include "wt_linalg.h"
 
 #ifndef dDOUBLE
 #error "the simulator needs ODE built in double precision (dDOUBLE)"
@@ -1560,6 +1561,17 @@ int wt_sim_offset_workpiece(wt_sim *s, const double d_m[3])
     s->wp.pose[3] += d_m[0];
     s->wp.pose[7] += d_m[1];
     s->wp.pose[11] += d_m[2];
+    return 0;
+}
+
+int wt_sim_move_workpiece(wt_sim *s, const double M[16])
+{
+    if (!s || !M) return -EINVAL;
+    if (!finite_all(M, 16)) return -EDOM;
+    if (!rigid(M) || !s->has_wp) return -EINVAL;
+    double P[16];
+    wt_tf_mul_f64(M, s->wp.pose, P);
+    std::copy(P, P + 16, s->wp.pose);
     return 0;
 }
 

@@ -350,6 +350,10 @@ int wt_sim_set_payload(wt_sim *s, const wt_inertial *payload);
 /* Move the workpiece by d_m (world), e.g. a part clamped off its nominal place. */
 int wt_sim_offset_workpiece(wt_sim *s, const double d_m[3]);
 
+/* Move it by the rigid motion M (world <- world, row-major): pose = M·pose.
+ * -EINVAL (no workpiece, M not rigid), -EDOM. */
+int wt_sim_move_workpiece(wt_sim *s, const double M[16]);
+
 /* Encoder dropout: the counts of joints in joint_mask (bit i = joint i+1)
  * freeze at their current value; with frames_stop != 0 the whole sensor
  * frame stops (seq and every value freeze, `stale` = 1). mask 0 restores

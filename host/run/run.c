@@ -8,7 +8,9 @@
 
 #include "cli.h"
 #include "outputs.h"
+#include "plan.h"
 #include "sup.h"
+#include "wt_linalg.h"
 
 void wt_run_opts_default(wt_run_opts *o)
 {
@@ -69,6 +71,17 @@ int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t
             snprintf(err, errlen, "--inject offset=dx,dy,dz: %s", why);
             return -1;
         }
+    } else if (!strcmp(kind, "rot")) {
+        o->kind = WT_INJ_ROT;
+        if (cli_parse_vec(val, o->v, 3, 3, NULL, why, sizeof why)) {
+            snprintf(err, errlen, "--inject rot=rx,ry,rz (degrees): %s", why);
+            return -1;
+        }
+        if (!(wt_norm3_f64(o->v) <= 90.0)) {
+            snprintf(err, errlen, "--inject rot=%s: at most 90 degrees", val);
+            return -1;
+        }
+        for (int k = 0; k < 3; ++k) o->v[k] *= M_PI / 180.0;
     } else if (!strcmp(kind, "dropout")) {
         return parse_dropout(s, val, o, n_joints, err, errlen);
     } else if (!strcmp(kind, "stop") && !val[0]) {
@@ -76,7 +89,7 @@ int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t
     } else if (!strcmp(kind, "quickstop") && !val[0]) {
         o->kind = WT_INJ_QUICK_STOP;
     } else {
-        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, dropout=J|all, stop, quickstop)",
+        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, rot=rx,ry,rz, dropout=J|all, stop, quickstop)",
                  s, kind);
         return -1;
     }
@@ -111,6 +124,68 @@ static int check_controller(const wt_robot_desc *d, const wt_run_opts *o, char *
     return ok ? 0 : -1;
 }
 
+/* The planner's findings into a summary (every transport's). */
+static void plan_into(const wt_robot_desc *d, const wt_plan_result *pr, wt_run_summary *s)
+{
+    s->joint[0] = '\0';
+    if (pr->joint >= 0 && pr->joint < d->robot.n) snprintf(s->joint, sizeof s->joint, "%s", d->joint_name[pr->joint]);
+    s->s_m = pr->s_m;
+    s->max_feasible_speed_m_s = pr->max_feasible_speed_m_s;
+    s->min_manipulability = pr->min_manip;
+}
+
+/* The planner's options from the command line; the start configuration
+ * from --q0 or --config. -1 with a usage message. */
+static int plan_opts(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *hj, wt_plan_opts *po, float q0[],
+                     char *err, size_t errlen)
+{
+    wt_plan_opts_default(po);
+    po->speed_auto = o->speed_auto;
+    po->singular_warn = o->singular_warn;
+    const int n = d->robot.n;
+    if (o->q0_spec) {
+        double v[WT_MAX_JOINTS];
+        char why[200];
+        if (cli_parse_vec(o->q0_spec, v, n, n, NULL, why, sizeof why)) {
+            snprintf(err, errlen, "--q0 '%s': %s (%d joint values, rad | m)", o->q0_spec, why, n);
+            return -1;
+        }
+        for (int j = 0; j < n; ++j) {
+            const wt_joint *jt = &d->robot.j[j];
+            if (!(v[j] >= jt->q_min && v[j] <= jt->q_max)) {
+                snprintf(err, errlen, "--q0: joint %s = %g is outside its limits [%g, %g] %s", d->joint_name[j], v[j],
+                         (double)jt->q_min, (double)jt->q_max, jt->type == WT_JOINT_REVOLUTE ? "rad" : "m");
+                return -1;
+            }
+            q0[j] = (float)v[j];
+        }
+        po->q_start = q0;
+    } else if (o->config_spec) {
+        wt_plan_config c;
+        if (wt_plan_config_parse(o->config_spec, &c, err, errlen)) return -1;
+        if (wt_plan_config_seed(hj, d, &c, q0, err, errlen)) return 1; /* not a usage error: the seam's start */
+        po->q_start = q0;
+    }
+    return 0;
+}
+
+/* Never "completed" for a weld that was off the actual seam: beyond the
+ * abort threshold (--abort-error, the controller's 2 mm by default) the
+ * status says so. */
+static void off_seam(const wt_run_opts *o, wt_run_summary *s)
+{
+    if (strcmp(s->status, "completed") != 0 && strcmp(s->status, "stopped") != 0) return;
+    wt_ctl_cfg def;
+    wt_ctl_default_cfg(&def);
+    const double tol = o->abort_err_m > 0 ? o->abort_err_m : (double)def.err_abort_m;
+    if (!(s->seam_err_max_m > tol)) return;
+    s->status = "off-seam";
+    snprintf(s->reason, sizeof s->reason,
+             "the torch was up to %.2f mm (RMS %.2f mm) off the actual seam, beyond %.2f mm (--abort-error): the "
+             "workpiece moved and nothing told the controller",
+             1e3 * s->seam_err_max_m, 1e3 * s->seam_err_rms_m, 1e3 * tol);
+}
+
 static int exit_code(const wt_run_summary *s)
 {
     return strcmp(s->status, "completed") == 0 || strcmp(s->status, "stopped") == 0 ? WT_EXIT_OK : WT_EXIT_FAIL;
@@ -129,12 +204,43 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     }
     const wt_robot *r = &d->robot;
     int rc = -1;
+    wt_plan_result pr;
+    memset(&pr, 0, sizeof pr);
     if (hj->job.force_mode && (r->n != 2 || r->j[0].type != WT_JOINT_PRISMATIC || r->j[1].type != WT_JOINT_PRISMATIC)) {
         snprintf(msg, sizeof msg, "--force: force mode needs a two-axis Cartesian robot (pp_gantry), not %s", d->name);
         rc = refuse(d, o, WT_EXIT_USAGE, msg, hj);
-    } else if (!o->transport->reach_by_controller && wt_host_job_check_reach(hj, r, NULL, err, sizeof err)) {
-        snprintf(msg, sizeof msg, "refused before anything moved: %s cannot weld this seam: %s", d->name, err);
-        rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);
+    } else {
+        /* the planner: everything checked before anything moves (host/plan.h) */
+        wt_plan_opts po;
+        float q0[WT_MAX_JOINTS];
+        const int prc = plan_opts(d, o, hj, &po, q0, err, sizeof err);
+        if (prc < 0) rc = refuse(d, o, WT_EXIT_USAGE, err, hj);
+        else if (prc > 0) {
+            snprintf(msg, sizeof msg, "refused before anything moved: %s", err);
+            rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);
+        } else if (wt_plan_check(hj, d, &po, &pr) != 0) {
+            snprintf(msg, sizeof msg, "refused before anything moved: %s cannot weld this seam: %s", d->name, pr.reason);
+            cli_err("run", "%s", msg);
+            if (o->json) {
+                wt_run_summary rs;
+                wt_run_summary_init(&rs);
+                rs.status = "refused";
+                snprintf(rs.reason, sizeof rs.reason, "%.*s", (int)sizeof rs.reason - 1, msg);
+                rs.length_m = hj->length_m;
+                rs.has_ori = r->task_dim == 6;
+                rs.force_mode = hj->job.force_mode;
+                plan_into(d, &pr, &rs);
+                wt_run_print(&rs, d, o, stdout);
+            }
+            rc = WT_EXIT_FAIL;
+        } else if (pr.nwin && strcmp(o->transport->name, "inproc") != 0) {
+            snprintf(msg, sizeof msg, "--speed-limit auto: %s would have to slow down (%d stretches) and the %s transport "
+                                      "cannot carry the slowed time law yet: use --transport inproc, or --speed %.4g",
+                     d->name, pr.nwin, o->transport->name, pr.max_feasible_speed_m_s);
+            rc = refuse(d, o, WT_EXIT_USAGE, msg, hj);
+        } else {
+            hj->job.scale = pr.scale;
+        }
     }
     if (rc >= 0) {
         wt_host_job_free(hj);
@@ -150,6 +256,10 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     wt_sup_init(s, d, o, hj);
     wt_sup_run(s);
     wt_run_summarise(r, hj, &s->log, 1.0 / o->rate_hz, &s->sum);
+    wt_run_seam_errors(hj, o->inject, o->ninject, &s->log, &s->sum);
+    plan_into(d, &pr, &s->sum);
+    if (pr.ok && pr.reason[0] && !s->sum.reason[0]) snprintf(s->sum.reason, sizeof s->sum.reason, "%s", pr.reason);
+    off_seam(o, &s->sum);
     wt_run_print(&s->sum, d, o, stdout);
     const int out_bad = wt_run_write_outputs(&s->log, d, o);
     rc = out_bad ? WT_EXIT_FAIL : exit_code(&s->sum);

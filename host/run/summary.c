@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "job_sim.h"
 #include "json.h"
 #include "run.h"
 #include "transport.h"
@@ -20,7 +21,9 @@ void wt_run_summary_init(wt_run_summary *s)
                              &s->speed_err_rel, &s->sat_time_s, &s->ik_iter_mean, &s->ik_iter_max,
                              &s->cycle_us_p50, &s->cycle_us_p99, &s->cycle_us_max, &s->deadline_misses,
                              &s->force_err_rms_N, &s->force_err_max_N, &s->weld_time_s, &s->sim_time_s,
-                             &s->wall_s, &s->length_m };
+                             &s->wall_s, &s->length_m, &s->s_m, &s->max_feasible_speed_m_s,
+                             &s->min_manipulability, &s->speed_scaled_s, &s->speed_min_m_s, &s->seam_err_rms_m,
+                             &s->seam_err_max_m };
     for (size_t i = 0; i < sizeof nan_fields / sizeof nan_fields[0]; ++i) *nan_fields[i] = NAN;
 }
 
@@ -37,16 +40,15 @@ int wt_run_log_push(wt_run_log *L, const wt_run_rec *r)
     return 0;
 }
 
-/* Errors of one record against its setpoint (the true TCP). */
+/* Errors of one record against its setpoint (the true TCP), in every
+ * position dimension, tracked or not: a planar robot's reference carries
+ * the seam's z, so a torch out of its seam's plane shows here. */
 static void rec_errors(const wt_robot *r, wt_run_rec *rec)
 {
     double e2 = 0;
-    for (int k = 0; k < r->task_dim; ++k) {
-        const int row = r->task_rows[k];
-        if (row < 3) {
-            const double e = rec->p_true[row] - rec->tm.p_des_m[row];
-            e2 += e * e;
-        }
+    for (int k = 0; k < 3; ++k) {
+        const double e = rec->p_true[k] - rec->tm.p_des_m[k];
+        e2 += e * e;
     }
     rec->err_pos_m = sqrt(e2);
     rec->err_rot_rad = 0;
@@ -157,6 +159,33 @@ static void cycle_times(const wt_run_log *L, wt_run_summary *s)
     free(cyc);
 }
 
+/* The travel speed between the ramps: from the first to the last weld
+ * cycle at the programmed speed, the time below it (time-scaling: run
+ * --speed-limit auto) and the lowest speed. Not measured (NaN) when the
+ * weld never reached its speed (or in force mode, which has no time law). */
+static void speed_stats(const wt_host_job *hj, const wt_run_log *L, double period_s, wt_run_summary *s)
+{
+    const double v = hj->job.travel.v_m_s;
+    if (hj->job.force_mode) return;
+    size_t first = L->n, last = 0;
+    for (size_t i = 0; i < L->n; ++i) {
+        const wt_ctl_telemetry *tm = &L->v[i].tm;
+        if (tm->phase == WT_PH_WELD && tm->state == WT_CTL_TRACKING && tm->speed_set_m_s >= 0.999 * v) {
+            if (first == L->n) first = i;
+            last = i;
+        }
+    }
+    if (first == L->n) return;
+    double below = 0, vmin = INFINITY;
+    for (size_t i = first; i <= last; ++i) {
+        const double sp = L->v[i].tm.speed_set_m_s;
+        if (sp < 0.999 * v) below += period_s;
+        if (sp < vmin) vmin = sp;
+    }
+    s->speed_scaled_s = below;
+    s->speed_min_m_s = vmin;
+}
+
 void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, double period_s,
                       wt_run_summary *s)
 {
@@ -192,6 +221,7 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     s->ik_iter_max = a.ni ? a.imax : NAN;
     s->force_err_rms_N = rms(a.sf, a.nf);
     s->force_err_max_N = a.nf ? a.fmax : NAN;
+    speed_stats(hj, L, period_s, s);
     s->cycles = L->n;
     if (L->n) {
         s->sat_time_s = a.sat * period_s;
@@ -202,6 +232,78 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     s->has_ori = r->task_dim == 6;
     s->force_mode = force;
     cycle_times(L, s);
+}
+
+/* The workpiece's rigid motion M (world <- world) after the offset= and rot=
+ * injections up to time t: an offset translates it, a rotation turns it
+ * about its own (moved) placement origin. */
+void wt_run_wp_motion(const wt_host_job *hj, const wt_inject inj[], int ninj, double t, double M[16])
+{
+    wt_tf_identity_f64(M);
+    int done[WT_RUN_MAX_INJECT] = { 0 };
+    for (int step = 0; step < ninj; ++step) {
+        /* the earliest not yet applied, in time order */
+        int b = -1;
+        for (int k = 0; k < ninj; ++k)
+            if (!done[k] && (inj[k].kind == WT_INJ_OFFSET || inj[k].kind == WT_INJ_ROT) && inj[k].t_s <= t &&
+                (b < 0 || inj[k].t_s < inj[b].t_s))
+                b = k;
+        if (b < 0) break;
+        done[b] = 1;
+        double D[16], z[3] = { 0, 0, 0 };
+        if (inj[b].kind == WT_INJ_OFFSET) {
+            wt_tf_from_pose_f64(inj[b].v, z, D);
+        } else {
+            /* about o = M·c, c the seam's placement origin: D = T(o) R T(−o) */
+            double o[3];
+            for (int a = 0; a < 3; ++a)
+                o[a] = M[4 * a] * hj->seam.pw[0] + M[4 * a + 1] * hj->seam.pw[1] + M[4 * a + 2] * hj->seam.pw[2] + M[4 * a + 3];
+            wt_tf_from_pose_f64(z, inj[b].v, D);
+            for (int a = 0; a < 3; ++a) D[4 * a + 3] = o[a] - (D[4 * a] * o[0] + D[4 * a + 1] * o[1] + D[4 * a + 2] * o[2]);
+        }
+        double N[16];
+        wt_tf_mul_f64(D, M, N);
+        memcpy(M, N, sizeof N);
+    }
+}
+
+void wt_run_seam_errors(const wt_host_job *hj, const wt_inject inj[], int ninj, const wt_run_log *L, wt_run_summary *s)
+{
+    double se = 0, emax = 0;
+    size_t n = 0;
+    double M[16];
+    double t_last = -1;
+    for (size_t i = 0; i < L->n; ++i) {
+        const wt_run_rec *rec = &L->v[i];
+        if (!rec->weld) continue;
+        if (rec->tm.t_s != t_last) wt_run_wp_motion(hj, inj, ninj, rec->tm.t_s, M);
+        t_last = rec->tm.t_s;
+        double e2 = 0;
+        if (hj->job.force_mode) {
+            /* along a contact edge the reference is the edge itself: the
+             * distance of the TCP from the moved edge, |f|/|∇f| at M⁻¹ p
+             * (the tool-tip radius included, as in pos_err) */
+            double Mi[16], pl[3], f, g[2];
+            wt_tf_inv_f64(M, Mi);
+            for (int a = 0; a < 3; ++a)
+                pl[a] = Mi[4 * a] * rec->p_true[0] + Mi[4 * a + 1] * rec->p_true[1] + Mi[4 * a + 2] * rec->p_true[2] + Mi[4 * a + 3];
+            if (wt_host_job_edge(pl[0], pl[1], (void *)hj, &f, g) != 0 || !(hypot(g[0], g[1]) > 0)) continue;
+            e2 = f * f / (g[0] * g[0] + g[1] * g[1]);
+        } else {
+            /* the controller's reference point carried along with the part */
+            for (int a = 0; a < 3; ++a) {
+                const double pa = M[4 * a] * rec->tm.p_des_m[0] + M[4 * a + 1] * rec->tm.p_des_m[1] +
+                                  M[4 * a + 2] * rec->tm.p_des_m[2] + M[4 * a + 3];
+                const double e = rec->p_true[a] - pa;
+                e2 += e * e;
+            }
+        }
+        se += e2;
+        if (e2 > emax * emax) emax = sqrt(e2);
+        ++n;
+    }
+    s->seam_err_rms_m = rms(se, n);
+    s->seam_err_max_m = n ? emax : NAN;
 }
 
 /* ------------------------------------------------------------------ printing */
@@ -230,12 +332,19 @@ static void json_summary(const wt_run_summary *s, const wt_robot_desc *d, const 
         { "ik_iter_mean", s->ik_iter_mean, 1 },   { "ik_iter_max", s->ik_iter_max, 1 },
         { "cycle_us_p50", s->cycle_us_p50, 1 },   { "cycle_us_p99", s->cycle_us_p99, 1 },
         { "cycle_us_max", s->cycle_us_max, 1 },   { "deadline_misses", s->deadline_misses, 1 },
+        { "seam_err_rms_m", s->seam_err_rms_m, 1 }, { "seam_err_max_m", s->seam_err_max_m, 1 },
+        { "s_m", s->s_m, 1 },                     { "max_feasible_speed_m_s", s->max_feasible_speed_m_s, 1 },
+        { "min_manipulability", s->min_manipulability, 1 },
+        { "speed_scaled_s", s->speed_scaled_s, 1 }, { "speed_min_m_s", s->speed_min_m_s, 1 },
     };
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; ++i) {
         if (!nums[i].when) continue;
         jw_key(&w, nums[i].k);
         jw_num(&w, nums[i].v); /* NaN: null */
     }
+    jw_key(&w, "joint");
+    if (s->joint[0]) jw_str(&w, s->joint);
+    else jw_null(&w);
     jw_key(&w, "faults"); jw_arr(&w);
     for (int i = 0; i < s->nfaults; ++i) jw_str(&w, s->faults[i]);
     jw_end(&w);
@@ -276,7 +385,12 @@ void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_
         fprintf(f, "  %-34s %s mrad\n", "orientation error RMS", val(a, sizeof a, s->ori_err_rms_rad, 1e3, 12, 4));
         fprintf(f, "  %-34s %s mrad\n", "orientation error max", val(a, sizeof a, s->ori_err_max_rad, 1e3, 12, 4));
     }
+    fprintf(f, "  %-34s %s mm\n", "seam error RMS (actual seam)", val(a, sizeof a, s->seam_err_rms_m, 1e3, 12, 4));
+    fprintf(f, "  %-34s %s mm\n", "seam error max (actual seam)", val(a, sizeof a, s->seam_err_max_m, 1e3, 12, 4));
     fprintf(f, "  %-34s %s %%\n", "travel speed error (RMS, cruise)", val(a, sizeof a, s->speed_err_rel, 100, 12, 4));
+    fprintf(f, "  %-34s %s s\n", "time below the programmed speed", val(a, sizeof a, s->speed_scaled_s, 1, 12, 3));
+    fprintf(f, "  %-34s %s mm/s\n", "lowest travel speed", val(a, sizeof a, s->speed_min_m_s, 1e3, 12, 3));
+    fprintf(f, "  %-34s %s\n", "min manipulability (planned)", val(a, sizeof a, s->min_manipulability, 1, 12, 4));
     if (s->force_mode) {
         fprintf(f, "  %-34s %s N\n", "normal force error RMS", val(a, sizeof a, s->force_err_rms_N, 1, 12, 4));
         fprintf(f, "  %-34s %s N\n", "normal force error max", val(a, sizeof a, s->force_err_max_N, 1, 12, 4));

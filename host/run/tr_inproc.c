@@ -12,6 +12,7 @@
 #include "job_sim.h"
 #include "sim.h"
 #include "transport.h"
+#include "wt_linalg.h"
 #include "wt_reason.h"
 
 typedef struct {
@@ -94,7 +95,12 @@ static int ip_poll(void *vt, wt_sup_status *st)
     st->state = cs->state;
     st->phase = cs->phase;
     st->reason = cs->reason;
-    wt_reason_text(cs->reason, cs->reason_joint, (double)cs->reason_value, st->reason_text, sizeof st->reason_text);
+    {
+        const wt_robot_desc *d = wt_sup_robot(t->sup);
+        const int j = cs->reason_joint;
+        wt_reason_text_units(cs, &t->ctl.cfg, t->r, j >= 0 && j < t->r->n ? d->joint_name[j] : NULL, st->reason_text,
+                             sizeof st->reason_text);
+    }
     st->t_s = cs->t_s;
     st->s_m = cs->s_m;
     st->length_m = cs->length_m;
@@ -121,8 +127,20 @@ static int ip_inject(void *vt, const wt_inject *in)
         wt_inertial pl = t->r->payload;
         pl.mass_kg = (float)in->v[0];
         rc = wt_sim_set_payload(t->sim, &pl);
-    } else if (in->kind == WT_INJ_OFFSET) {
-        rc = wt_sim_offset_workpiece(t->sim, in->v);
+    } else if (in->kind == WT_INJ_OFFSET || in->kind == WT_INJ_ROT) {
+        /* the workpiece moves. In force mode the simulator's contact edge moves
+         * with it; the other seams have no part in the simulator: the summary
+         * carries the seam along (wt_run_seam_errors) */
+        const wt_host_job *hj = wt_sup_job(t->sup);
+        if (hj->job.force_mode) {
+            const wt_run_opts *o = wt_sup_opts(t->sup);
+            double M0[16], M1[16], Mi[16], D[16];
+            wt_run_wp_motion(hj, o->inject, o->ninject, in->t_s - 1e-9, M0);
+            wt_run_wp_motion(hj, o->inject, o->ninject, in->t_s, M1);
+            wt_tf_inv_f64(M0, Mi);
+            wt_tf_mul_f64(M1, Mi, D);
+            rc = wt_sim_move_workpiece(t->sim, D);
+        }
     } else if (in->kind == WT_INJ_DROPOUT) {
         rc = wt_sim_set_encoder_dropout(t->sim, (uint32_t)in->v[0], 0);
     } else if (in->kind == WT_INJ_FREEZE) {

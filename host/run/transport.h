@@ -49,7 +49,7 @@ typedef struct {
     wt_ctl_state_id state;
     wt_ctl_phase phase;
     wt_ctl_reason reason;      /* the controller's last reason (kept until the next) */
-    char reason_text[256];     /* its text (wt_reason.h), or the transport's refusal text */
+    char reason_text[384];     /* its text (wt_reason.h), or the transport's refusal text */
     double t_s;                /* controller time, s (the clock the time limit and --duration use) */
     double s_m, length_m;      /* progress along the seam */
     uint64_t overruns;         /* cycles that missed their deadline, so far */

@@ -69,12 +69,12 @@ one_json logdir 2 --robot rtt --seam "$H" --log "$tmp" --quiet
 json_check "$tmp/logdir.json" "'not a regular file' in d['reason']" "--log naming a directory: refused"
 
 # ---- an aborted run: what was not measured is null, what was is a number
-one_json notsettled 1 --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1 --quiet
+one_json notsettled 1 --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off --abort-error 0.1 --start-tol 0.1 --dob off --quiet
 json_check "$tmp/notsettled.json" "d['status']=='aborted' and d['weld_time_s']==0 and d['pos_err_rms_m'] is None and d['ori_err_max_rad'] is None and d['speed_err_rel'] is None and d['ik_iter_mean'] is None" "aborted before the weld: weld time 0 (observed), the weld's errors null"
 json_check "$tmp/notsettled.json" "d['cycle_us_p99'] > 0 and d['sim_time_s'] > 0 and d['cycles'] > 0 and d['deadline_misses'] is not None" "aborted before the weld: cycle times, time and counts measured"
 # the table shows the dash where JSON has null
 "$W" run --robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --duration 10 --model-ee-mass off \
-  --abort-error 0.1 --start-tol 0.1 --quiet > "$tmp/notsettled.txt" 2>/dev/null
+  --abort-error 0.1 --start-tol 0.1 --dob off --quiet > "$tmp/notsettled.txt" 2>/dev/null
 check "table: the unmeasured position error is a dash" grep -q "position error RMS .*—" "$tmp/notsettled.txt"
 
 # ---- a completed run: every statistic is a number

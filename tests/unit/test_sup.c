@@ -264,14 +264,14 @@ static void test_fault_dedup(void **state)
     sup.sum = s;
     wt_sup_note_fault(&sup, s.faults[0]);
     assert_int_equal(sup.sum.nfaults, 1);
-    char t[300];
+    char t[sizeof sup.sum.faults[0] + 64];
     for (int i = 0; i < 20; ++i) {
         snprintf(t, sizeof t, "fault %d", i);
         wt_sup_note_fault(&sup, t);
     }
     assert_int_equal(sup.sum.nfaults, WT_RUN_MAX_FAULTS);
-    memset(t, 'x', 250);
-    t[250] = '\0';
+    memset(t, 'x', sizeof t - 1); /* longer than a fault's slot */
+    t[sizeof t - 1] = '\0';
     sup.sum.nfaults = 0;
     wt_sup_note_fault(&sup, t); /* long: cut with "..." */
     assert_int_equal(strlen(sup.sum.faults[0]), sizeof sup.sum.faults[0] - 1);
