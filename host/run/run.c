@@ -218,7 +218,10 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
         else if (prc > 0) {
             snprintf(msg, sizeof msg, "refused before anything moved: %s", err);
             rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);
-        } else if (wt_plan_check(hj, d, &po, &pr) != 0) {
+        } else if (wt_plan_check(hj, d, &po, &pr) != 0 &&
+                   !(o->transport->reach_by_controller && (!strcmp(pr.kind, "reach") || !strcmp(pr.kind, "joint-limit")))) {
+            /* (a transport whose controller checks the reach itself refuses an
+             * unreachable seam over its own status: the rest is the host's) */
             snprintf(msg, sizeof msg, "refused before anything moved: %s cannot weld this seam: %s", d->name, pr.reason);
             cli_err("run", "%s", msg);
             if (o->json) {

@@ -12,6 +12,7 @@
 #include "job.h"
 #include "plan.h"
 #include "wt_ik.h"
+#include "wt_reason.h"
 #include "wt_test.h"
 
 static wt_host_job g_hj;
@@ -314,6 +315,52 @@ static void test_config(void **state)
     assert_int_equal(wt_plan_config_parse("knee=up", &c, err, sizeof err), -1);
 }
 
+/* Reasons with units (wt_reason.h, wt_reason_text_units): the numbers of
+ * the status with their units, the joint by name, the tolerance. */
+static void test_reason_units(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("ur5", &d);
+    wt_ctl_cfg cfg;
+    wt_ctl_default_cfg(&cfg);
+    wt_ctl_status st;
+    memset(&st, 0, sizeof st);
+    char buf[400];
+    st.reason = WT_R_VELOCITY_LIMIT;
+    st.reason_joint = 3;
+    st.reason_value = -3.775f;
+    wt_reason_text_units(&st, &cfg, &d.robot, d.joint_name[3], buf, sizeof buf);
+    assert_non_null(strstr(buf, "joint wrist_1 at 3.775 rad/s, limit 3.14 rad/s"));
+    st.reason = WT_R_TRACKING_ERROR;
+    st.reason_joint = -1;
+    st.reason_value = 0.002134f;
+    st.err_pos_m = 0.002134f;
+    st.err_rot_rad = 0.001f;
+    wt_reason_text_units(&st, &cfg, &d.robot, NULL, buf, sizeof buf);
+    assert_non_null(strstr(buf, "position 2.134 mm > 2.000 mm"));
+    st.err_rot_rad = 0.06f;
+    st.err_pos_m = 0.0001f;
+    wt_reason_text_units(&st, &cfg, &d.robot, NULL, buf, sizeof buf);
+    assert_non_null(strstr(buf, "orientation 60.00 mrad > 50.00 mrad"));
+    st.reason = WT_R_NOT_SETTLED;
+    st.err_pos_m = 0.00037f;
+    st.err_rot_rad = 0.0047f;
+    st.reason_value = 0.00037f;
+    wt_reason_text_units(&st, &cfg, &d.robot, NULL, buf, sizeof buf);
+    assert_non_null(strstr(buf, "0.370 mm / 4.70 mrad off"));
+    assert_non_null(strstr(buf, "tolerance 0.250 mm / 1.00 mrad: --start-tol, --start-tol-rad"));
+    assert_non_null(strstr(buf, "friction"));
+    st.reason = WT_R_JOINT_LIMIT;
+    st.reason_joint = 1;
+    st.reason_value = 6.4f;
+    wt_reason_text_units(&st, &cfg, &d.robot, d.joint_name[1], buf, sizeof buf);
+    assert_non_null(strstr(buf, "joint shoulder_lift at 6.4 rad, limits [-6.283, 6.283] rad"));
+    st.reason = WT_R_NONE;
+    wt_reason_text_units(&st, &cfg, &d.robot, NULL, buf, sizeof buf);
+    assert_string_equal(buf, "");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -324,6 +371,7 @@ int main(void)
         cmocka_unit_test(test_auto_windows),
         cmocka_unit_test(test_weave),
         cmocka_unit_test(test_config),
+        cmocka_unit_test(test_reason_units),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
