@@ -64,6 +64,7 @@ int wt_host_job_prepare(wt_host_job *hj, const wt_robot_desc *rd, const wt_job_a
         snprintf(err, errlen, "%s%s", a->seam_spec ? "--seam: " : "", e2);
         return -1;
     }
+    hj->torch_seam = hj->spec.torch32;
     if (a->torch_spec && parse_torch(a->torch_spec, &hj->spec, err, errlen)) return -1;
     wt_seamspec_place_default(&hj->spec, rd->robot.work_origin);
     hj->cap = 1u << 16;

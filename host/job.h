@@ -41,6 +41,7 @@ typedef struct {
     wt_seam_node_f32 *table;
     unsigned cap;
     wt_job job;
+    wt_torch_cfg_f32 torch_seam; /* the seam's own torch angles (job.torch before --torch) */
     double length_m;
     double duration_s;       /* the time law's total (0 in force mode: unknown) */
 } wt_host_job;

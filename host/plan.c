@@ -19,6 +19,7 @@ void wt_plan_opts_default(wt_plan_opts *o)
     o->vel_frac = 0.9;
     o->volt_frac = 0.8;
     o->manip_min = 0.02;
+    o->orient_tol_rad = 5.0 * M_PI / 180.0;
 }
 
 static void res_init(wt_plan_result *res)
@@ -315,6 +316,8 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
     if (L / 100.0 < h) h = L / 100.0;
     if (h < 1e-4) h = 1e-4;
     const long npts = (long)ceil(L / h) + 1; /* bounded by the 10 h cap of wt_host_job_prepare */
+    const wt_torch_cfg_f32 *t0 = &hj->torch_seam, *t1 = &hj->job.torch;
+    const int torch_turned = t0->work_rad != t1->work_rad || t0->travel_rad != t1->travel_rad || t0->bisect != t1->bisect;
     wt_dyn_model_f64 dm;
     if (wt_dyn_model_init_f64(&dm, r, WT_DYN_TRUE) != WT_OK)
         return refuse(res, "reach", -1, NAN, "the robot's dynamic model cannot be built");
@@ -385,6 +388,21 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
                               "seam point s = %.4f m at (%.4f, %.4f, %.4f) m is %.4f m off in %c, a dimension %s does "
                               "not track (task rows: %d): the seam must lie in its reach within %.4g m",
                               s, S->p[0], S->p[1], S->p[2], dev, "xyz"[ax], d->name, r->task_dim, o->plane_tol_m);
+            if (r->task_dim < 6 && torch_turned) {
+                /* the torch is carried as mounted: the axis asked for against the seam's own */
+                wt_torch_target_f32 tg0;
+                if (wt_torch_target_at_f32(&pt, &hj->torch_seam, 1.0f, 0.0f, NULL, &tg0) != WT_OK)
+                    return refuse(res, "seam", -1, s, "the seam cannot be evaluated at s = %.4f m", s);
+                const double c = (double)tg0.T[2] * tg.T[2] + (double)tg0.T[6] * tg.T[6] + (double)tg0.T[10] * tg.T[10];
+                const double ang = acos(c > 1 ? 1 : c < -1 ? -1 : c);
+                if (ang > o->orient_tol_rad)
+                    return refuse(res, "orientation", -1, s,
+                                  "seam point s = %.4f m at (%.4f, %.4f, %.4f) m: the torch angles asked for turn the torch "
+                                  "axis %.1f deg from the seam's own, but %s does not track orientation (task rows: %d): it "
+                                  "carries the torch as mounted (tolerance %.1f deg); leave --torch out",
+                                  s, S->p[0], S->p[1], S->p[2], ang * 180 / M_PI, d->name, r->task_dim,
+                                  o->orient_tol_rad * 180 / M_PI);
+            }
             if (sample_rates(r, &tg, &pt, S) != 0)
                 return refuse(res, "reach", -1, s, "the Jacobian cannot be evaluated at s = %.4f m", s);
             if (S->sigma < res->min_manip) {

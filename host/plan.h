@@ -9,7 +9,11 @@
  *    IK along the seam with the path predictor (no branch jumps); and in
  *    EVERY task dimension: a coordinate the robot does not track (z on a
  *    planar robot) must lie where the robot's task space holds it, within
- *    plane_tol_m, else the point and the dimension are named;
+ *    plane_tol_m, else the point and the dimension are named; on a robot that
+ *    does not track orientation (task_dim < 6) the torch is carried as mounted,
+ *    so torch angles other than the seam's own (hj->torch_seam: --torch, a job
+ *    file) must turn the torch axis by at most orient_tol_rad, else refused
+ *    (reason "orientation");
  *  - joint positions inside the limits (the joint named by its robot-file
  *    name);
  *  - joint velocities q̇ = q'(s)·v (q' = J_task⁺ · d(pose)/ds, exact) plus the
@@ -57,6 +61,7 @@ typedef struct {
     int speed_auto;           /* 1: slow the infeasible stretches instead of refusing */
     const float *q_start;     /* seed of the start configuration (NULL: home) */
     int reach_only;           /* 1: reach and joint limits only (no rates, voltages, singularity) */
+    double orient_tol_rad;    /* torch angles a position-only robot cannot hold: default 5° */
 } wt_plan_opts;
 
 void wt_plan_opts_default(wt_plan_opts *o);
@@ -70,7 +75,7 @@ typedef struct {
 typedef struct {
     int ok;                   /* 1: feasible (possibly with windows) */
     char reason[400];         /* why not (or the singularity warning), units included */
-    const char *kind;         /* "reach", "dimension", "joint-limit", "velocity", "voltage",
+    const char *kind;         /* "reach", "dimension", "orientation", "joint-limit", "velocity", "voltage",
                                  "singular", "seam", or NULL */
     int joint;                /* 0-based joint concerned, -1 none */
     double s_m;               /* arc length of the first offending point, NAN if none */

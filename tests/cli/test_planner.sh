@@ -29,6 +29,9 @@ run_rc 1 planar3d --robot rr_planar --seam "helix R=0.05 b=0.01 turns=2"
 json_check $tmp/planar3d.json "d['status']=='refused' and 'off in z' in d['reason'] and 'does not track' in d['reason'] and abs(d['s_m']-0.005)<1e-9 and $NOTHING" "rr_planar, a 3-D helix: refused at s = 5 mm, z named"
 run_rc 1 gantry3d --robot pp_gantry --seam "saddle R=0.1 r=0.05 angle=90"
 json_check $tmp/gantry3d.json "d['status']=='refused' and 'does not track' in d['reason']" "pp_gantry, a saddle: refused"
+# torch angles on a position-only robot: it carries the torch as mounted
+run_rc 1 rtt_torch --robot rtt --seam "helix R=0.05 b=0.01 turns=1" --torch "work=30"
+json_check $tmp/rtt_torch.json "d['status']=='refused' and 'does not track orientation' in d['reason'] and '30.0 deg' in d['reason'] and d['s_m']==0 and $NOTHING" "rtt, a 30-degree work angle: refused, orientation named"
 # ... in its plane within 0.5 mm it welds, and the error shows the z it cannot follow
 run_rc 0 planar_tilt --robot rr_planar --seam "line A=0,0,0 B=0.1,0.05,0.0004"
 json_check $tmp/planar_tilt.json "d['status']=='completed' and 3.9e-4 < d['pos_err_max_m'] < 4.2e-4" "rr_planar, a line rising 0.4 mm: welds, the error (every dimension) says 0.4 mm"

@@ -82,6 +82,31 @@ static void test_dimension(void **state)
     assert_true(isnan(res.max_feasible_speed_m_s));
 }
 
+/* Orientation on a position-only robot: rtt carries the torch as mounted, so
+ * torch angles other than the seam's own are refused when they turn the torch
+ * axis by more than 5 degrees (a work angle of W turns it by exactly W);
+ * the seam's own angles, written out, and a 3-degree tilt are accepted. */
+static void test_orientation(void **state)
+{
+    (void)state;
+    wt_plan_result res;
+    const char *line = "line A=0,0,0 B=0.05,0,0";
+    assert_int_equal(plan("rtt", line, NULL, 0.01, NULL, &res), 0);
+    assert_int_equal(plan("rtt", line, "work=0 travel=0", 0.01, NULL, &res), 0);
+    assert_int_equal(plan("rtt", line, "travel=3", 0.01, NULL, &res), 0);
+    assert_int_equal(plan("rtt", line, "work=10", 0.01, NULL, &res), -1);
+    assert_string_equal(res.kind, "orientation");
+    assert_float_equal(res.s_m, 0.0, 1e-12);
+    assert_non_null(strstr(res.reason, "10.0 deg"));
+    assert_non_null(strstr(res.reason, "does not track orientation"));
+    assert_int_equal(plan("rtt", line, "work=-6", 0.01, NULL, &res), -1);
+    assert_non_null(strstr(res.reason, "6.0 deg"));
+    /* a saddle's own 45-degree work angle is the mounting, not a request */
+    assert_int_equal(plan("rtt", "saddle R=0.1 r=0.05 angle=90", "work=45", 0.01, NULL, &res), 0);
+    /* a six-axis arm holds them */
+    assert_int_equal(plan("ur5", line, "work=10", 0.01, NULL, &res), 0);
+}
+
 /* q' along a seam by finite differences of independent IK solutions (the
  * planner uses the Jacobian); the speed at which max_j |q'_j| v reaches 90 %
  * of vel_max_j. */
@@ -365,6 +390,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dimension),
+        cmocka_unit_test(test_orientation),
         cmocka_unit_test(test_speed_limit),
         cmocka_unit_test(test_voltage_limit),
         cmocka_unit_test(test_singular),
