@@ -5,26 +5,35 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cad_cli.h"
 #include "cli.h"
+#include "jobfile.h"
 #include "run.h"
 #include "run/transport.h"
+
+static int cmd_run_args(int argc, char **argv);
 
 static void help(FILE *f)
 {
     fprintf(f,
             "usage: weldtrack run (--robot NAME | --robot-file F) (--seam SPEC | --seam-file F)\n"
+            "                     [--job F.toml|F.ini] [--accel A] [--jerk J] [--overlap M]\n"
             "                     [--weave SPEC] [--torch \"work=DEG travel=DEG\"] [--speed V]\n"
             "                     [--transport inproc|lcm|can] [--duration T] [--out DIR] [--log FILE]\n"
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
-            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL] [--json] [--quiet]\n"
-            "                     [--plant SPEC] [--dob RATE|off] [--speed-limit auto|off] [--singular refuse|warn]\n"
-            "                     [--q0 Q | --config SPEC]\n"
+            "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL [--remote]]\n"
+            "                     [--json] [--quiet] [--plant SPEC] [--dob RATE|off] [--speed-limit auto|off]\n"
+            "                     [--singular refuse|warn] [--q0 Q | --config SPEC]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
             "  --seam SPEC        KIND key=value ... (weldtrack seam --help); without placement keys\n"
             "                     the seam is placed at the robot file's work_origin\n"
             "  --speed V          travel speed, m/s (default 0.01)\n"
+            "  --accel A, --jerk J  the ramps' bounds, m/s² (default 0.1) and m/s³ (default 1)\n"
+            "  --overlap M        weld a closed seam past its start by M m\n"
+            "  --job F            the job from a file (TOML or INI: robot, seam, placement, torch, weave,\n"
+            "                     travel, run); options given here override it (docs/run.md, \"Job files\")\n"
             "  --torch ...        work and travel angles in degrees (default: the seam kind's)\n"
             "  --weave SPEC       weaving across the seam (zigzag|sine|circle|trapezoid ...)\n"
             "  --transport T      how the controller and the simulator are joined (below); lcm runs\n"
@@ -32,21 +41,26 @@ static void help(FILE *f)
             "                     exists (vcan: scripts/vcan-run.sh; docs/can.md)\n"
             "  --lcm-url URL      lcm: use this URL on this machine's network instead of a private\n"
             "                     network namespace (to watch the run with `make spy LCM_URL=...`)\n"
+            "  --remote           lcm: the controller and the simulator already run on that network\n"
+            "                     (other machines: docs/lcm.md, \"Across machines\"): start nothing, supervise\n"
             "  --can-if IF        can: the interface (default $WT_CAN_IF or vcan0; FD robots $WT_CANFD_IF or vcan1)\n"
             "  --realtime         can: both processes paced by the wall clock (default: lockstep)\n"
             "  --can-dir DIR      can: keep the controller's record, the simulator's truth, both\n"
             "                     processes' statistics and the supervisor's bus.txt in DIR\n"
             "  --can-inject SPEC  can: a bus fault the simulator injects (weldtrack sim --help: --inject)\n"
             "  --duration T       stop the weld after T s of simulated time (default: the whole seam)\n"
-            "  --out DIR          write DIR/run.csv (every cycle), DIR/run.lcmlog and PNG plots\n"
+            "  --out DIR          write DIR/run.csv (every cycle), run.json, run.lcmlog, PNG plots and\n"
+            "                     report.html (docs/run.md, \"Plots and report\")\n"
             "  --log FILE         write an LCM log (lcm-logplayer replays it); over LCM: every\n"
-            "                     message on the bus, as lcm-logger records it\n"
+            "                     message on the bus, as lcm-logger records it; over CAN: every\n"
+            "                     frame on the bus, as `candump -L` writes it (canplayer replays it)\n"
             "  --model-ee-mass X  off: leave the torch mass out of the controller's model (the\n"
             "                     simulator keeps it), to measure the paper's point (default on)\n"
             "  --force N          force mode (two-axis Cartesian robot, e.g. pp_gantry): press the\n"
             "                     tool on the edge given by a 'curve ...' seam with N newtons\n"
             "  --rate HZ          control rate (default 1000)\n"
-            "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
+            "  --abort-error M    tracking error that aborts the weld, m (default 0.002; in joint-space\n"
+            "                     motions the following-error limit at the TCP)\n"
             "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
             "  --start-tol-rad R  ... and within R in orientation (6 axes), rad (default 0.001)\n"
             "  --inject KIND@T    a disturbance at simulated time T s (repeatable, in process):\n"
@@ -54,7 +68,8 @@ static void help(FILE *f)
             "                     rot=rx,ry,rz (degrees, about the seam's origin): the workpiece moves (every\n"
             "                     seam; the summary's seam_err_* measure against the moved seam),\n"
             "                     dropout=J|all (joint J's encoder freezes, or every sensor frame stops),\n"
-            "                     stop, quickstop (supervisor commands)\n"
+            "                     jump=J,COUNTS (joint J's count jumps by COUNTS), stop, quickstop\n"
+            "                     (supervisor commands)\n"
             "  --speed-limit M    off (default): a speed the arm cannot do along the seam is refused, naming\n"
             "                     the first point, the joint and the highest feasible speed; auto: the time\n"
             "                     law slows down there instead (the summary: speed_scaled_s, speed_min_m_s)\n"
@@ -103,6 +118,24 @@ static int wants_json(int argc, char **argv)
 
 int cmd_run(int argc, char **argv)
 {
+    if (!cad_has_opt(argc, argv, "--job")) return cmd_run_args(argc, argv);
+    /* cad: host/jobfile.c merges the file with the command line (the command line wins) */
+    int n;
+    char **v;
+    char err[1200];
+    if (wt_jobfile_argv(argc, argv, &n, &v, err, sizeof err)) {
+        wt_run_opts o;
+        wt_run_opts_default(&o);
+        o.json = wants_json(argc, argv);
+        return usage(NULL, &o, "%s", err); /* a bad job file is a refusal too: the JSON object with --json */
+    }
+    const int rc = cmd_run_args(n, v);
+    wt_jobfile_argv_free(n, v);
+    return rc;
+}
+
+static int cmd_run_args(int argc, char **argv)
+{
     wt_run_opts o;
     wt_run_opts_default(&o);
     o.json = wants_json(argc, argv);
@@ -114,12 +147,13 @@ int cmd_run(int argc, char **argv)
         if (!strcmp(a, "--json")) { o.json = 1; continue; }
         if (!strcmp(a, "--quiet")) { o.quiet = 1; continue; }
         if (!strcmp(a, "--realtime")) { o.realtime = 1; continue; }
+        if (!strcmp(a, "--remote")) { o.lcm_remote = 1; continue; }
         static const char *const with_value[] = { "--robot", "--robot-file", "--seam", "--seam-file", "--weave",
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
                                                   "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
-                                                  "--can-inject", "--plant", "--dob", "--speed-limit", "--singular",
-                                                  "--q0", "--config", NULL };
+                                                  "--can-inject", "--accel", "--jerk", "--overlap", "--plant", "--dob",
+                                                  "--speed-limit", "--singular", "--q0", "--config", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -201,6 +235,13 @@ int cmd_run(int argc, char **argv)
             } else if (!strcmp(a, "--start-tol-rad")) {
                 if (!(x > 0 && x <= 1)) return usage(NULL, &o, "--start-tol-rad %g: must be in (0, 1] rad", x);
                 o.start_tol_rad = x;
+            } else if (!strcmp(a, "--accel") || !strcmp(a, "--jerk") || !strcmp(a, "--overlap")) { /* cad: the ramps */
+                const int ov = a[2] == 'o';
+                if (!(ov ? (x >= 0 && x <= 1) : (x > 0 && x <= (a[2] == 'a' ? 100 : 10000))))
+                    return usage(NULL, &o, "%s %g: must be in %s", a, x, ov ? "[0, 1] m" : a[2] == 'a' ? "(0, 100] m/s²" : "(0, 10000] m/s³");
+                if (a[2] == 'a') o.job.accel_m_s2 = x;
+                else if (a[2] == 'j') o.job.jerk_m_s3 = x;
+                else o.job.overlap_m = x;
             } else if (!strcmp(a, "--rate")) {
                 if (!(x >= 100 && x <= 10000)) return usage(NULL, &o, "--rate %g: must be in [100, 10000] Hz", x);
                 o.rate_hz = x;
@@ -211,14 +252,8 @@ int cmd_run(int argc, char **argv)
     const int can = !strcmp(o.transport->name, "can");
     if (!can && (o.can_if || o.can_dir || o.n_can_inject || o.realtime))
         return usage(NULL, &o, "--can-if, --can-dir, --can-inject and --realtime need --transport can");
-    if (can) {
-        /* the controller process preloads the job from a seam spec (--job SPEC) */
-        const char *bad = o.job.seam_file ? "--seam-file" : o.job.weave_spec ? "--weave" : o.job.torch_spec ? "--torch"
-                        : o.job.force_mode ? "--force" : o.log_path ? "--log" : o.out_dir ? "--out" : NULL;
-        if (bad)
-            return usage(NULL, &o, "--transport can: %s is not supported (the controller preloads the job as --job SPEC: "
-                                   "a --seam with the robot's defaults; see docs/can.md)", bad);
-    }
+    if (o.lcm_remote && (strcmp(o.transport->name, "lcm") || !o.lcm_url))
+        return usage(NULL, &o, "--remote needs --transport lcm and --lcm-url URL (the network the controller is on)");
     wt_robot_desc d;
     if (cli_load_robot("run", name, file, &d)) {
         wt_run_print_refusal(NULL, &o, "refused", "the robot could not be loaded (see stderr)", NAN);

@@ -6,8 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cad_cli.h"
 #include "cli.h"
 #include "json.h"
+#include "seam_points.h"
 #include "seamspec.h"
 #include "wt_travel.h"
 #include "wt_weave.h"
@@ -46,13 +48,14 @@ static void help(FILE *f)
 {
     fprintf(f,
             "usage: weldtrack seam (--seam SPEC | --seam-file F) --speed V --dt DT [--duration T]\n"
-            "                      [--weave SPEC] [--accel A] [--jerk J] [--overlap M] [--f32] [--csv | --json]\n\n"
+            "                      [--weave SPEC] [--accel A] [--jerk J] [--overlap M] [--f32] [--csv | --json]\n"
+            "       weldtrack seam --from-dxf F.dxf [--entity NAME] [--step M] > seam.csv\n\n"
             "Sample a welding seam along its time law (constant travel speed V with jerk-limited\n"
             "S-curve ramps): position, trihedral, curvature, torsion, programmed velocity and\n"
             "acceleration, and the trihedral's angular velocity.\n\n"
             "  --seam SPEC       KIND key=value ..., e.g. 'helix R=0.05 b=0.01 turns=2',\n"
             "                    'saddle R=0.1 r=0.05 angle=90', 'line A=0.3,0,0.2 B=0.4,0.1,0.2'\n"
-            "                    kinds: line arc helix curve intersect saddle passes (docs/seams.md)\n"
+            "                    kinds: line arc helix curve intersect saddle passes points (docs/seams.md)\n"
             "  --seam-file F     the same keys in a file (# comments, any layout)\n"
             "  --speed V         travel speed along the seam, m/s (> 0)\n"
             "  --dt DT           sample period, s (> 0); rows at k·DT and a last one at T\n"
@@ -82,6 +85,7 @@ static int need_num(const char *opt, const char *val, double *v, int positive)
 
 int cmd_seam(int argc, char **argv)
 {
+    if (cad_has_opt(argc, argv, "--from-dxf")) return cmd_seam_from_dxf(argc, argv); /* cad: host/cad_cli.c */
     seam_opts o;
     memset(&o, 0, sizeof o);
     o.accel = 0.1;

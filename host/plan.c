@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "seam_points.h"
 #include "wt_dyn.h"
 #include "wt_ik.h"
 #include "wt_kin.h"
@@ -160,6 +161,36 @@ static void sample_load(const wt_robot *r, const wt_dyn_model_f64 *dm, const pla
 /* The highest speed <= v at which the sample stays within both budgets: the
  * load grows with v (velocities linearly, voltages up to quadratically), so
  * scan, then bisect the first crossing. 0 if even v -> 0 does not fit. */
+double wt_plan_ramp_speed(double a, double j, double d)
+{
+    if (!(d > 0.0)) return 0.0;
+    if (!(a > 0.0) || !(j > 0.0)) return INFINITY;
+    const double s1 = a * a * a / (6.0 * j * j), v1 = a * a / (2.0 * j);
+    if (d <= s1) {
+        const double t = cbrt(6.0 * d / j);
+        return 0.5 * j * t * t;
+    }
+    return sqrt(v1 * v1 + 2.0 * a * (d - s1));
+}
+
+/* The speed the time law can have at s: the cruise speed v, less in the
+ * ramps from and to rest at the seam's segment bounds (the travel stops at
+ * each, wt_travel_plan_seam; the last bound moves with an overlap). */
+static double speed_at(const wt_host_job *hj, double v, double s)
+{
+    const wt_seam_f32 *sm = &hj->seam;
+    const uint32_t nseg = wt_seam_segments_f32(sm);
+    const double a = hj->job.travel.a_m_s2, j = hj->job.travel.j_m_s3, ov = hj->job.overlap_m;
+    for (uint32_t k = 0; k < nseg; ++k) {
+        float s0, len;
+        int link;
+        if (wt_seam_segment_f32(sm, k, &s0, &len, &link) != WT_OK) return v;
+        const double e = (double)s0 + len + (k + 1 == nseg ? ov : 0.0);
+        if (s <= e || k + 1 == nseg) return fmin(v, fmin(wt_plan_ramp_speed(a, j, s - s0), wt_plan_ramp_speed(a, j, e - s)));
+    }
+    return v;
+}
+
 static double sample_vmax(const wt_robot *r, const wt_dyn_model_f64 *dm, const plan_sample *S, const double qdd_s[], double v,
                           double a_ramp, const double wv[3], const double wa[3], const wt_plan_opts *o)
 {
@@ -318,6 +349,9 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
     const long npts = (long)ceil(L / h) + 1; /* bounded by the 10 h cap of wt_host_job_prepare */
     const wt_torch_cfg_f32 *t0 = &hj->torch_seam, *t1 = &hj->job.torch;
     const int torch_turned = t0->work_rad != t1->work_rad || t0->travel_rad != t1->travel_rad || t0->bisect != t1->bisect;
+    char cerr[sizeof res->reason];
+    if (r->task_dim == 6 && wt_seam_check_stops(&hj->seam, &hj->job.torch, cerr, sizeof cerr)) /* cad: corners */
+        return refuse(res, "corner", -1, NAN, "%s", cerr);
     wt_dyn_model_f64 dm;
     if (wt_dyn_model_init_f64(&dm, r, WT_DYN_TRUE) != WT_OK)
         return refuse(res, "reach", -1, NAN, "the robot's dynamic model cannot be built");
@@ -336,7 +370,7 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
     double vmax_all = INFINITY, first_bad_s = NAN;
     int first_bad_joint = -1, bad_open = 0;
     const char *first_bad_kind = NULL;
-    double win_s0 = 0, win_v = INFINITY, u_at_first = 0, need_at_first = 0, lim_at_first = 0;
+    double win_s0 = 0, win_v = INFINITY, u_at_first = 0, need_at_first = 0, lim_at_first = 0, v_at_first = v;
     for (long k = 0; k <= npts; ++k) {
         /* solve sample k (if any), then judge sample k − 1 with its neighbours */
         if (k < npts) {
@@ -419,8 +453,11 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
         double qdd_s[WT_MAX_JOINTS];
         const double ds = Sn->s - Sp->s;
         for (int j = 0; j < n; ++j) qdd_s[j] = ds > 0 ? (Sn->qd[j] - Sp->qd[j]) / ds : 0.0;
+        /* the speed the time law can have here: the cruise speed, or less in
+         * the ramps from and to rest */
+        const double v_s = speed_at(hj, v, S->s);
         plan_load Ld;
-        sample_load(r, &dm, S, qdd_s, v, a_ramp, wv, wa, &Ld);
+        sample_load(r, &dm, S, qdd_s, v_s, a_ramp, wv, wa, &Ld);
         int bad = -1;
         double worst = 0;
         const char *why = NULL;
@@ -432,12 +469,13 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
             if (fu > 1.0 && fu > worst) { worst = fu; bad = j; why = "voltage"; }
         }
         if (bad >= 0) {
-            const double vf = sample_vmax(r, &dm, S, qdd_s, v, a_ramp, wv, wa, o);
+            const double vf = sample_vmax(r, &dm, S, qdd_s, v_s, a_ramp, wv, wa, o); /* < v_s <= v */
             vmax_all = fmin(vmax_all, vf);
             if (isnan(first_bad_s)) {
                 first_bad_s = S->s;
                 first_bad_joint = bad;
                 first_bad_kind = why;
+                v_at_first = v_s;
                 need_at_first = !strcmp(why, "velocity") ? Ld.vel_frac[bad] * r->j[bad].qd_max : Ld.volt_frac[bad] * r->j[bad].motor.supply_V;
                 lim_at_first = !strcmp(why, "velocity") ? o->vel_frac * r->j[bad].qd_max : o->volt_frac * r->j[bad].motor.supply_V;
                 u_at_first = vf;
@@ -473,9 +511,9 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
         if (!o->speed_auto || !(vmax_all > 0.0)) {
             res->nwin = 0;
             return refuse(res, first_bad_kind, j, first_bad_s,
-                          "at %.4g m/s joint %s would need %.4g %s at s = %.4f m (budget %.4g %s = %.0f %% of its %s); the "
+                          "at %.4g m/s%s joint %s would need %.4g %s at s = %.4f m (budget %.4g %s = %.0f %% of its %s); the "
                           "highest feasible speed for this seam is %.4g m/s (%.2f mm/s)%s",
-                          v, jname(d, j), need_at_first, vel ? unit_v(r, j) : "V", first_bad_s, lim_at_first,
+                          v, v_at_first < v ? " (less there: a ramp)" : "", jname(d, j), need_at_first, vel ? unit_v(r, j) : "V", first_bad_s, lim_at_first,
                           vel ? unit_v(r, j) : "V", 100 * (vel ? o->vel_frac : o->volt_frac), vel ? "vel_max" : "supply",
                           vmax_all, 1e3 * vmax_all, vmax_all > 0.0 ? " (or --speed-limit auto)" : "");
         }

@@ -5,6 +5,8 @@
  * Along the whole seam (every step_m and both ends), with the torch angles,
  * from the start configuration (the robot's home, or --q0 / --config):
  *
+ *  - corners (6 axes, a seam in pieces: seam_points.h): the torch must not
+ *    turn at a piece boundary (kind "corner");
  *  - reach: the torch pose (6 axes) or the position (2–3 axes) solved by the
  *    IK along the seam with the path predictor (no branch jumps); and in
  *    EVERY task dimension: a coordinate the robot does not track (z on a
@@ -16,8 +18,12 @@
  *    (reason "orientation");
  *  - joint positions inside the limits (the joint named by its robot-file
  *    name);
- *  - joint velocities q̇ = q'(s)·v (q' = J_task⁺ · d(pose)/ds, exact) plus the
- *    weave's, against vel_frac·vel_max;
+ *  - joint velocities q̇ = q'(s)·v(s) (q' = J_task⁺ · d(pose)/ds, exact) plus
+ *    the weave's, against vel_frac·vel_max; v(s) is the cruise speed v, or
+ *    less within the ramps from and to rest at the seam's segment bounds
+ *    (wt_plan_ramp_speed: an upper bound of the S-curve's speed there), so a
+ *    seam whose frame turns fast right at its start (a fitted points seam)
+ *    is judged at the speed the arm really has there;
  *  - motor voltages at the planned speed: u = R/(k k_M)(τ + τ_f) + k k_ω q̇ with
  *    τ = M q̈ + c + G of the controller's model (the torch included),
  *    q̈ = q''·v² + q'·a_ramp (q'' by central differences of q'), plus the
@@ -75,7 +81,7 @@ typedef struct {
 typedef struct {
     int ok;                   /* 1: feasible (possibly with windows) */
     char reason[400];         /* why not (or the singularity warning), units included */
-    const char *kind;         /* "reach", "dimension", "orientation", "joint-limit", "velocity", "voltage",
+    const char *kind;         /* "reach", "corner", "dimension", "orientation", "joint-limit", "velocity", "voltage",
                                  "singular", "seam", or NULL */
     int joint;                /* 0-based joint concerned, -1 none */
     double s_m;               /* arc length of the first offending point, NAN if none */
@@ -118,6 +124,12 @@ int wt_plan_config_seed(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_c
  * configuration (has_q_start = 1). Returns 0 (feasible), -1 (refused: res
  * says why). */
 int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o, wt_plan_result *res);
+
+/* The highest speed an S-curve from rest (wt_travel.h: jerk j, then
+ * acceleration a, m/s³ and m/s²) can reach within distance d_m: exact while
+ * it accelerates, an upper bound once it levels off at any cruise speed.
+ * 0 for d_m <= 0; INFINITY for bounds <= 0. */
+double wt_plan_ramp_speed(double a_m_s2, double j_m_s3, double d_m);
 
 #ifdef __cplusplus
 }

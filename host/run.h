@@ -35,18 +35,20 @@ struct wt_transport; /* host/run/transport.h */
  * supervisor's commands (every transport); the others act in the simulator
  * (transports with an inject op: in process). */
 typedef enum { WT_INJ_PAYLOAD = 0, WT_INJ_OFFSET, WT_INJ_DROPOUT, WT_INJ_FREEZE, WT_INJ_STOP, WT_INJ_QUICK_STOP,
-               WT_INJ_ROT } wt_inject_kind;
+               WT_INJ_ROT, WT_INJ_JUMP } wt_inject_kind;
 typedef struct {
     wt_inject_kind kind;
     double t_s;
     double v[3];             /* payload kg; offset m (world); rot: rotation vector, rad (world axes,
-                                about the seam's placement origin); dropout joint mask */
+                                about the seam's placement origin); dropout joint mask; jump joint
+                                (0-based), counts */
 } wt_inject;
 #define WT_RUN_MAX_INJECT 8
 
 /* Parse "KIND[=VALUE]@T": payload=KG, offset=dx,dy,dz (m), rot=rx,ry,rz
  * (degrees, a rotation vector), dropout=J (1-based joint, or all: the frames
- * stop), stop, quickstop. -1 with a message. */
+ * stop), jump=J,COUNTS (joint J's counts jump by COUNTS and stay offset),
+ * stop, quickstop. -1 with a message. */
 int wt_inject_parse(const char *s, wt_inject *out, int n_joints, char *err, size_t errlen);
 
 typedef struct {
@@ -66,6 +68,8 @@ typedef struct {
     const char *robot_arg;   /* for messages */
     int robot_is_file;       /* robot_arg is a --robot-file path (else a preset name) */
     const char *lcm_url;     /* NULL: default */
+    int lcm_remote;          /* LCM: the controller and the simulator run elsewhere (other machines):
+                                supervise them over lcm_url, start nothing */
     const char *can_if;      /* CAN transport */
     int json, quiet;
     int realtime;            /* two-process transports: pace by the wall clock (default lockstep) */

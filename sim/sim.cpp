@@ -297,6 +297,7 @@ struct wt_sim {
     // sensors
     wt_sim_sensors frame{};
     int64_t frozen[WT_MAX_JOINTS] = {};
+    int64_t enc_jump[WT_MAX_JOINTS] = {};   // wt_sim_set_encoder_jump
     uint32_t dropout_mask = 0;
     int frames_stop = 0;
     Rng rng;
@@ -785,7 +786,7 @@ void sample_frame(wt_sim *s, bool new_seq)
         const double noise = (s->cfg.encoder_noise_counts > 0 && j.motor.encoder_cpr > 0)
                                  ? s->cfg.encoder_noise_counts * s->rng.normal()
                                  : 0.0;
-        const int64_t c = encoder_counts(j, s->q[k], noise);
+        const int64_t c = encoder_counts(j, s->q[k], noise) + s->enc_jump[k];
         f.counts[k] = (s->dropout_mask >> k & 1u) ? s->frozen[k] : c;
         f.current_A[k] = s->i_A[k];
     }
@@ -1261,19 +1262,6 @@ int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out
     return 0;
 }
 
-int wt_sim_create_from_file(const char *path, const wt_sim_config *cfg, wt_sim **out, char *err, size_t errlen)
-{
-    if (out) *out = nullptr;
-    if (!path || !out) return -EINVAL;
-    wt_robot_desc d;
-    char e[512];
-    if (wt_robotfile_load(path, &d, e, sizeof e)) {
-        set_err(err, errlen, "%s", e);
-        return -EINVAL;
-    }
-    return wt_sim_create(&d, cfg, out, err, errlen);
-}
-
 void wt_sim_destroy(wt_sim *s)
 {
     if (!s) return;
@@ -1583,6 +1571,14 @@ int wt_sim_set_encoder_dropout(wt_sim *s, uint32_t joint_mask, int frames_stop)
         if ((joint_mask >> k & 1u) && !(s->dropout_mask >> k & 1u)) s->frozen[k] = s->frame.counts[k];
     s->dropout_mask = joint_mask;
     s->frames_stop = (joint_mask && frames_stop) ? 1 : 0;
+    return 0;
+}
+
+int wt_sim_set_encoder_jump(wt_sim *s, int joint, int64_t counts)
+{
+    if (!s || joint < 0 || joint >= s->n) return -EINVAL;
+    if (counts > (INT64_C(1) << 40) || counts < -(INT64_C(1) << 40)) return -ERANGE;
+    s->enc_jump[joint] = counts;
     return 0;
 }
 

@@ -90,7 +90,8 @@
  *  - Motor currents (A), and the tool contact force.
  *  - Disturbance: encoder dropout (counts of the masked joints freeze at their
  *    last value, flagged; optionally the whole frame stops: seq freezes and
- *    `stale` is set).
+ *    `stale` is set); an encoder jump (a constant offset added to a joint's
+ *    counts, wt_sim_set_encoder_jump).
  *
  * Errors: functions return 0 or a negative errno: -EINVAL (NULL, wrong joint
  * count, bad config), -EDOM (NaN/Inf where a number is required), -ERANGE
@@ -116,8 +117,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "robotfile.h"
-#include "wt_robot.h"
+#include "wt_robot.h" /* wt_robot_desc */
 
 #ifdef __cplusplus
 extern "C" {
@@ -184,9 +184,8 @@ void wt_sim_config_default(wt_sim_config *c);
 int wt_sim_create(const wt_robot_desc *d, const wt_sim_config *cfg, wt_sim **out, char *err,
                   size_t errlen);
 
-/* The same from a robot file path (host/robotfile.h reads it). */
-int wt_sim_create_from_file(const char *path, const wt_sim_config *cfg, wt_sim **out, char *err,
-                            size_t errlen);
+/* (A robot file is read by the host, host/robotfile.h: the simulator
+ * depends on the firmware's robot model only.) */
 
 /* Free everything. NULL is allowed. */
 void wt_sim_destroy(wt_sim *s);
@@ -359,6 +358,12 @@ int wt_sim_move_workpiece(wt_sim *s, const double M[16]);
  * frame stops (seq and every value freeze, `stale` = 1). mask 0 restores
  * fresh frames. -EINVAL (bits beyond the joint count). */
 int wt_sim_set_encoder_dropout(wt_sim *s, uint32_t joint_mask, int frames_stop);
+
+/* Encoder jump: from the next frame on, the counts of joint (0-based) are
+ * offset by `counts` (lost or spurious counts, a slipped code disc); 0
+ * restores true counts. Held until changed. -EINVAL (joint), -ERANGE
+ * (|counts| > 2^40). */
+int wt_sim_set_encoder_jump(wt_sim *s, int joint, int64_t counts);
 
 /* A short description of a return code ("invalid argument", ...). */
 const char *wt_sim_strerror(int rc);

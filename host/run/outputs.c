@@ -2,6 +2,7 @@
  * run.lcmlog, the plots) and --log FILE; and the check, before anything
  * moves, that both can be written (outputs.h). */
 #include "outputs.h"
+#include "paths.h"
 
 #include <errno.h>
 #include <libgen.h>
@@ -143,7 +144,7 @@ static int plots(const char *out_dir)
     const pid_t pid = fork();
     if (pid == 0) {
         char script[4096], csv[4096];
-        snprintf(script, sizeof script, "%s/scripts/plot_run.py", WT_SRC_DIR);
+        wt_data_path("scripts/plot_run.py", script, sizeof script); /* cad: installed or the source tree */
         snprintf(csv, sizeof csv, "%s/run.csv", out_dir);
         execl(py, py, script, csv, out_dir, (char *)NULL);
         _exit(127);

@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "outputs.h"
 #include "plan.h"
+#include "run_report.h"
 #include "sup.h"
 #include "wt_linalg.h"
 
@@ -84,12 +85,23 @@ int wt_inject_parse(const char *s, wt_inject *o, int n_joints, char *err, size_t
         for (int k = 0; k < 3; ++k) o->v[k] *= M_PI / 180.0;
     } else if (!strcmp(kind, "dropout")) {
         return parse_dropout(s, val, o, n_joints, err, errlen);
+    } else if (!strcmp(kind, "jump")) {
+        double jc[2];
+        if (cli_parse_vec(val, jc, 2, 2, NULL, why, sizeof why) || !(jc[0] == floor(jc[0]) && jc[0] >= 1 && jc[0] <= n_joints) ||
+            !(jc[1] == floor(jc[1]) && fabs(jc[1]) >= 1 && fabs(jc[1]) <= 1e9)) {
+            snprintf(err, errlen, "--inject jump=J,COUNTS: '%s': J a joint 1..%d, COUNTS a whole number of counts, 1 <= |COUNTS| <= 1e9",
+                     val, n_joints);
+            return -1;
+        }
+        o->kind = WT_INJ_JUMP;
+        o->v[0] = jc[0] - 1;
+        o->v[1] = jc[1];
     } else if (!strcmp(kind, "stop") && !val[0]) {
         o->kind = WT_INJ_STOP;
     } else if (!strcmp(kind, "quickstop") && !val[0]) {
         o->kind = WT_INJ_QUICK_STOP;
     } else {
-        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, rot=rx,ry,rz, dropout=J|all, stop, quickstop)",
+        snprintf(err, errlen, "--inject '%s': unknown kind '%s' (payload=KG, offset=dx,dy,dz, rot=rx,ry,rz, dropout=J|all, jump=J,COUNTS, stop, quickstop)",
                  s, kind);
         return -1;
     }
@@ -219,7 +231,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
             snprintf(msg, sizeof msg, "refused before anything moved: %s", err);
             rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);
         } else if (wt_plan_check(hj, d, &po, &pr) != 0 &&
-                   !(o->transport->reach_by_controller && (!strcmp(pr.kind, "reach") || !strcmp(pr.kind, "joint-limit")))) {
+                   !(o->transport->reach_by_controller && (!strcmp(pr.kind, "reach") || !strcmp(pr.kind, "joint-limit") ||
+                                                          !strcmp(pr.kind, "corner")))) {
             /* (a transport whose controller checks the reach itself refuses an
              * unreachable seam over its own status: the rest is the host's) */
             snprintf(msg, sizeof msg, "refused before anything moved: %s cannot weld this seam: %s", d->name, pr.reason);
@@ -264,7 +277,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
     if (pr.ok && pr.reason[0] && !s->sum.reason[0]) snprintf(s->sum.reason, sizeof s->sum.reason, "%s", pr.reason);
     off_seam(o, &s->sum);
     wt_run_print(&s->sum, d, o, stdout);
-    const int out_bad = wt_run_write_outputs(&s->log, d, o);
+    int out_bad = wt_run_write_sidecar(&s->sum, d, o, hj); /* cad: run.json for the plots and report */
+    out_bad |= wt_run_write_outputs(&s->log, d, o);
     rc = out_bad ? WT_EXIT_FAIL : exit_code(&s->sum);
     wt_sup_free(s);
     free(s);

@@ -38,6 +38,15 @@ void wt_reason_text_units(const wt_ctl_status *st, const wt_ctl_cfg *cfg, const 
     switch (reason) {
     case WT_R_NONE: buf[0] = '\0'; return;
     case WT_R_TRACKING_ERROR:
+    case WT_R_FOLLOWING_ERROR:
+        if (r && j >= 0 && j < r->n) { /* joint space (the approach, the stops): wt_ctl.h "Supervision" */
+            snprintf(buf, cap, "%s (joint %s %.3f %s off its reference: beyond %s%.3f mm at the TCP over the joint's "
+                               "longest reach, --abort-error)",
+                     text, jn, 1e3 * fabs(v), rev ? "mrad" : "mm", reason == WT_R_FOLLOWING_ERROR ? "twice " : "",
+                     1e3 * cfg->err_abort_m);
+            return;
+        }
+        if (reason == WT_R_FOLLOWING_ERROR) break;
         if (r && r->task_dim == 6 && st->err_rot_rad >= cfg->err_abort_rad)
             snprintf(buf, cap, "%s (orientation %.2f mrad > %.2f mrad; position %.3f mm)", text, 1e3 * st->err_rot_rad,
                      1e3 * cfg->err_abort_rad, 1e3 * st->err_pos_m);

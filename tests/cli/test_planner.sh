@@ -40,7 +40,7 @@ json_check $tmp/planar_tilt.json "d['status']=='completed' and 3.9e-4 < d['pos_e
 run_rc 1 fast "${SADDLE[@]}" --speed 0.05
 json_check $tmp/fast.json "d['status']=='refused' and d['joint']=='wrist_3' and 0.036 < d['max_feasible_speed_m_s'] < 0.038 and 0.05 < d['s_m'] < 0.1 and 'highest feasible speed' in d['reason'] and $NOTHING" "ur5 saddle at 50 mm/s: wrist_3 named, 37 mm/s feasible"
 run_rc 1 faster "${SADDLE[@]}" --speed 0.5
-json_check $tmp/faster.json "d['status']=='refused' and d['s_m']==0 and abs(d['max_feasible_speed_m_s'] - $(python3 -c "import json; print(json.load(open('$tmp/fast.json'))['max_feasible_speed_m_s'])")) < 1e-4" "ur5 saddle at 0.5 m/s: from the first point, the same feasible speed"
+json_check $tmp/faster.json "d['status']=='refused' and 0 < d['s_m'] <= $(python3 -c "import json; print(json.load(open('$tmp/fast.json'))['s_m'])") and 'a ramp' in d['reason'] and abs(d['max_feasible_speed_m_s'] - $(python3 -c "import json; print(json.load(open('$tmp/fast.json'))['max_feasible_speed_m_s'])")) < 1e-4" "ur5 saddle at 0.5 m/s: already in the start ramp (at rest at s = 0), the same feasible speed"
 # ... and the feasible speed holds: welded without a velocity fault
 run_rc 0 feasible "${SADDLE[@]}" --speed 0.036
 json_check $tmp/feasible.json "d['status']=='completed' and d['faults']==[] and d['pos_err_max_m'] < 2e-4" "ur5 saddle at 36 mm/s: welded"

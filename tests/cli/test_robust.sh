@@ -43,10 +43,22 @@ declare -A PLANT=(
   [encoder]="noise=0.5"
   [all]="mass=1.3 inertia=1.3 payload=3 friction=2 stiction=1.5 kt=0.9 noise=0.5"
 )
+# Every error at once, and the torch left out of the model (below), sag at the
+# brake release and lag in the fast approach move before the observer has
+# caught up: measured on the TCP up to 0.9 mm (rtt, all), 1.98 mm (ur5, all),
+# 2.3 mm (rtt, no torch: its approach runs phi1 at 0.5 rad/s). The approach is
+# supervised in joint space against err_abort_m / lever_j with lever_j the
+# joint's LONGEST possible reach (firmware/wt_ctl_sup.c: rtt's phi1 2 m where
+# the arm works at 0.67 m, so 1.0 mrad), which the default 2 mm trips; these
+# runs allow 5 mm (10 mm without the torch) there. The weld's bounds asserted
+# are the same.
+declare -A ABORT=([all]="--abort-error 0.005")
 for c in mass_up mass_down payload friction kt encoder all; do
-  run_rc 0 "helix_$c" "${HELIX[@]}" --plant "${PLANT[$c]}"
+  # shellcheck disable=SC2086
+  run_rc 0 "helix_$c" "${HELIX[@]}" --plant "${PLANT[$c]}" ${ABORT[$c]:-}
   json_check "$tmp/helix_$c.json" "$BOUNDS" "rtt helix, plant $c (${PLANT[$c]})"
-  run_rc 0 "saddle_$c" "${SADDLE[@]}" --plant "${PLANT[$c]}"
+  # shellcheck disable=SC2086
+  run_rc 0 "saddle_$c" "${SADDLE[@]}" --plant "${PLANT[$c]}" ${ABORT[$c]:-}
   json_check "$tmp/saddle_$c.json" "$BOUNDS and d['ori_err_max_rad'] < 2e-3" "ur5 saddle, plant $c (${PLANT[$c]})"
 done
 # the table for the log (RMS / max in mm)
@@ -61,11 +73,11 @@ EOF
 
 # before: the paper's law alone cannot even start with a model error
 run_rc 1 helix_payload_paper "${HELIX[@]}" --plant "payload=3" --dob off
-json_check "$tmp/helix_payload_paper.json" "d['status']=='aborted' and d['weld_time_s']==0 and any('did not settle' in f for f in d['faults'])" "the paper's law, 3 kg payload: not settled, no arc"
+json_check "$tmp/helix_payload_paper.json" "d['status']=='aborted' and d['weld_time_s']==0 and any('did not settle' in f or 'phi1' in f for f in d['faults'])" "the paper's law, 3 kg payload: not settled (or lagging in the approach), no arc"
 run_rc 1 saddle_friction_paper "${SADDLE[@]}" --plant "friction=2 stiction=1.5" --dob off
 json_check "$tmp/saddle_friction_paper.json" "d['status']=='aborted' and any('did not settle' in f for f in d['faults'])" "the paper's law, friction x2: not settled"
 # the robust law without the torch in its model: the observer carries its weight
-run_rc 0 helix_no_torch "${HELIX[@]}" --model-ee-mass off --duration 15
+run_rc 0 helix_no_torch "${HELIX[@]}" --model-ee-mass off --duration 15 --abort-error 0.01
 json_check "$tmp/helix_no_torch.json" "d['status']=='stopped' and d['faults']==[] and d['pos_err_rms_m'] <= 5e-5" "robust law, torch left out of the model: still within 0.05 mm"
 
 # an industrial arm with realistic friction: a line, an arc and a saddle

@@ -14,6 +14,7 @@
 #include "wt_ik.h"
 #include "wt_reason.h"
 #include "wt_test.h"
+#include "wt_travel.h"
 
 static wt_host_job g_hj;
 
@@ -173,10 +174,40 @@ static void test_speed_limit(void **state)
     assert_int_equal(plan("ur5", seam, "work=45", 0.99 * vmax, NULL, &res), 0);
     assert_true(res.qd_peak_frac <= 0.9 && res.qd_peak_frac > 0.85);
     assert_int_equal(plan("ur5", seam, "work=45", 1.02 * vmax, NULL, &res), -1);
-    /* the same seam at 0.5 m/s: the same feasible speed, the first point s = 0 */
+    const double s_first = res.s_m;
+    /* the same seam at 0.5 m/s: the same feasible speed; the first point is
+     * where the start ramp (0.1 m/s², never reaching 0.5 m/s on 0.32 m) is
+     * too fast, no later than at 0.05 m/s, never at rest at s = 0 */
     assert_int_equal(plan("ur5", seam, "work=45", 0.5, NULL, &res), -1);
     assert_float_equal(res.max_feasible_speed_m_s, vmax, 1e-3 * vmax);
-    assert_float_equal(res.s_m, 0.0, 1e-12);
+    assert_true(res.s_m > 0.0 && res.s_m <= s_first + 1e-9);
+    assert_true(wt_plan_ramp_speed(0.1, 1.0, res.s_m) > vmax);
+    assert_non_null(strstr(res.reason, "a ramp"));
+}
+
+/* The ramp bound against the firmware's own S-curve (wt_scurve, double):
+ * equal while the curve accelerates at its bounds, never below it. */
+static void test_ramp_speed(void **state)
+{
+    (void)state;
+    const double a = 0.1, j = 1.0;
+    for (int c = 0; c < 3; ++c) {
+        const double v = c == 0 ? 0.5 : c == 1 ? 0.05 : 0.01, L = c == 0 ? 2.0 : 0.3;
+        const wt_travel_limits_f64 lim = { v, a, j };
+        wt_scurve_f64 sc;
+        assert_int_equal(wt_scurve_plan_f64(&sc, &lim, 0.0, L, 0.0), WT_OK);
+        double worst_eq = 0.0;
+        for (int i = 0; i <= 4000; ++i) {
+            wt_travel_state_f64 st;
+            assert_int_equal(wt_scurve_eval_f64(&sc, sc.dur_s * i / 4000.0, &st), WT_OK);
+            const double b = fmin(wt_plan_ramp_speed(a, j, st.s_m), wt_plan_ramp_speed(a, j, L - st.s_m));
+            assert_true(st.sd_m_s <= b * (1 + 1e-9) + 1e-12);
+            /* accelerating at the bounds: up to the jerk-down before the cruise */
+            if (c == 0 && st.t_s < sc.tj_s + sc.ta_s) worst_eq = fmax(worst_eq, fabs(st.sd_m_s - b));
+        }
+        if (c == 0) assert_true(worst_eq < 1e-9);
+    }
+    assert_float_equal(wt_plan_ramp_speed(a, j, 0.0), 0.0, 0.0);
 }
 
 /* The voltage budget: the same UR5 on a 12 V supply cannot go as fast (back-EMF
@@ -392,6 +423,7 @@ int main(void)
         cmocka_unit_test(test_dimension),
         cmocka_unit_test(test_orientation),
         cmocka_unit_test(test_speed_limit),
+        cmocka_unit_test(test_ramp_speed),
         cmocka_unit_test(test_voltage_limit),
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_auto_windows),
