@@ -63,7 +63,12 @@ static int prepare(void *user, int slot, const uint8_t *msg, size_t len, const s
     if (wt_host_job_from_msg(&s->job[slot], s->robot, msg, len, text, n)) return -1;
     s->used[slot] = 1;
     const wt_ctl *c = s->ctl;
-    if (check(s, slot, c->have_sensor ? c->q : NULL, reason, text, n)) {
+    /* the sender's start solution (its planner's, e.g. run --config) seeds the
+     * check, which keeps its branch; else where the arm is */
+    const wt_job *sent = &s->job[slot].job;
+    float seed[WT_MAX_JOINTS];
+    memcpy(seed, sent->q_start, sizeof seed);
+    if (check(s, slot, sent->has_q_start ? seed : c->have_sensor ? c->q : NULL, reason, text, n)) {
         release(s, slot);
         return -1;
     }

@@ -249,13 +249,8 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
                 wt_run_print(&rs, d, o, stdout);
             }
             rc = WT_EXIT_FAIL;
-        } else if (pr.nwin && strcmp(o->transport->name, "inproc") != 0) {
-            snprintf(msg, sizeof msg, "--speed-limit auto: %s would have to slow down (%d stretches) and the %s transport "
-                                      "cannot carry the slowed time law yet: use --transport inproc, or --speed %.4g",
-                     d->name, pr.nwin, o->transport->name, pr.max_feasible_speed_m_s);
-            rc = refuse(d, o, WT_EXIT_USAGE, msg, hj);
         } else {
-            hj->job.scale = pr.scale;
+            hj->job.scale = pr.scale; /* every transport: the job message's SCALE section */
         }
     }
     if (rc >= 0) {

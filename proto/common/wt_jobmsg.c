@@ -38,7 +38,8 @@ uint32_t wt_crc32(uint32_t crc, const uint8_t *p, size_t n)
 
 /* ------------------------------------------------------------------ fields */
 
-typedef enum { T_F32 = 0, T_F64, T_U8, T_I8, T_INT_U8 } ftype; /* T_INT_U8: a C int/enum sent as a u8 */
+typedef enum { T_F32 = 0, T_F64, T_U8, T_I8, T_INT_U8, T_U32_U8 } ftype; /* T_INT_U8: a C int/enum sent as a u8;
+                                                                         T_U32_U8: a uint32_t sent as a u8 */
 
 typedef struct {
     ftype type;
@@ -101,6 +102,15 @@ static const field_t qstart_rows[] = {
 #define PROW(k) { T_F64, "place", offsetof(wt_jobmsg, place[k]), -1e4, 1e4, (k) % 5 == 0 ? 1.0 : 0.0 }
 static const field_t place_rows[] = { PROW(0), PROW(1), PROW(2), PROW(3), PROW(4),  PROW(5),
                                       PROW(6), PROW(7), PROW(8), PROW(9), PROW(10), PROW(11) };
+#define SROW(k)                                                                                                       \
+    { T_F32, "t0_s", J(scale.w[k].t0_s), 0.0, 1e6, 0.0 }, { T_F32, "ramp_s", J(scale.w[k].ramp_s), 0.0, 1e4, 0.0 },   \
+        { T_F32, "hold_s", J(scale.w[k].hold_s), 0.0, 1e6, 0.0 }, { T_F32, "rate", J(scale.w[k].rate), 0.0, 1.0, 1.0 }
+static const field_t scale_rows[] = {
+    { T_U32_U8, "n", J(scale.n), 0, WT_TRAVEL_MAX_WIN, 0 },
+    SROW(0), SROW(1), SROW(2),  SROW(3),  SROW(4),  SROW(5),  SROW(6),  SROW(7),
+    SROW(8), SROW(9), SROW(10), SROW(11), SROW(12), SROW(13), SROW(14), SROW(15),
+};
+_Static_assert(WT_TRAVEL_MAX_WIN == 16, "SCALE carries 16 windows: add rows");
 #undef J
 
 _Static_assert(WT_MAX_JOINTS == 6, "Q_START carries 6 joints: add rows");
@@ -113,6 +123,7 @@ static void put_field(const field_t *f, const wt_jobmsg *m, uint8_t *p)
     case T_F64: { uint64_t u; memcpy(&u, src, 8); put32(p, (uint32_t)u); put32(p + 4, (uint32_t)(u >> 32)); break; }
     case T_U8: case T_I8: p[0] = src[0]; break;
     case T_INT_U8: { int v; memcpy(&v, src, sizeof v); p[0] = (uint8_t)v; break; }
+    case T_U32_U8: { uint32_t v; memcpy(&v, src, sizeof v); p[0] = (uint8_t)v; break; }
     }
 }
 
@@ -136,6 +147,7 @@ static void set_field(const field_t *f, wt_jobmsg *m, double v)
     case T_U8: dst[0] = (uint8_t)v; break;
     case T_I8: { const int8_t x = (int8_t)v; memcpy(dst, &x, 1); break; }
     case T_INT_U8: { const int x = (int)v; memcpy(dst, &x, sizeof x); break; }
+    case T_U32_U8: { const uint32_t x = (uint32_t)v; memcpy(dst, &x, sizeof x); break; }
     }
 }
 
@@ -291,6 +303,7 @@ static int place_present(const wt_jobmsg *m) { return m->has_place != 0; }
 static int points_present(const wt_jobmsg *m) { return m->has_points != 0; }
 static int force_present(const wt_jobmsg *m) { return m->job.force_mode != 0; }
 static int qstart_present(const wt_jobmsg *m) { return m->job.has_q_start != 0; }
+static int scale_present(const wt_jobmsg *m) { return m->job.scale.n != 0; }
 
 #define ROWS(t) t, (uint8_t)(sizeof t / sizeof t[0])
 static const section_t sections[] = {
@@ -302,13 +315,15 @@ static const section_t sections[] = {
     { WT_JOBSEC_FORCE, "FORCE", ROWS(force_rows), force_present, NULL, rows_dec },
     { WT_JOBSEC_Q_START, "Q_START", ROWS(qstart_rows), qstart_present, NULL, rows_dec },
     { WT_JOBSEC_POINTS, "POINTS", NULL, 0, points_present, points_enc, points_dec },
+    { WT_JOBSEC_SCALE, "SCALE", ROWS(scale_rows), scale_present, NULL, rows_dec },
 };
 #define NSEC (sizeof sections / sizeof sections[0])
 /* sent as REQUIRED: every section but the start solution (a controller
  * without it solves cold at START) */
 static uint8_t sec_flags(const section_t *s) { return (uint8_t)(s->id == WT_JOBSEC_Q_START ? 0u : WT_JOBSEC_REQUIRED); }
 /* absent on decode: PLACE (the receiver places the seam), FORCE (no force
- * mode), Q_START (no start solution), POINTS (the seam text says it all) */
+ * mode), Q_START (no start solution), POINTS (the seam text says it all),
+ * SCALE (the time law as planned) */
 static int sec_optional(const section_t *s) { return s->present != NULL; }
 
 const char *wt_jobsec_name(int id)

@@ -46,7 +46,11 @@
  *                   ang[6][2], s0_m, len_m (the span's own layout, in order);
  *                   every number finite (the seam's init checks the rest:
  *                   contiguity, lengths). Needs PLACE.
- * A section with fields (3..7) is decoded by its row table in wt_jobmsg.c:
+ *   9   SCALE       the time law's slowed stretches (wt_travel.h,              when n > 0
+ *                   host/plan.h): u8 n (0..WT_TRAVEL_MAX_WIN); then for each
+ *                   of the WT_TRAVEL_MAX_WIN windows f32 t0_s, ramp_s, hold_s,
+ *                   rate (the firmware checks the n used at START)
+ * A section with fields (3..7, 9) is decoded by its row table in wt_jobmsg.c:
  * one row per field {type, offset in wt_job, min, max}; the decoder checks
  * every value (finite, within [min, max]) and refuses the job naming the
  * section and the field.
@@ -99,7 +103,8 @@ typedef enum {
     WT_JOBSEC_WEAVE = 5,
     WT_JOBSEC_FORCE = 6,
     WT_JOBSEC_Q_START = 7,
-    WT_JOBSEC_POINTS = 8
+    WT_JOBSEC_POINTS = 8,
+    WT_JOBSEC_SCALE = 9
 } wt_jobsec;
 
 #define WT_JOBSEC_REQUIRED 0x01u

@@ -20,6 +20,8 @@
 #    REJECTED, the heartbeat watchdog, CLEAR_FAULT; real-time mode
 #  - the simulator's idle timeout and SIGTERM; the controller's SIGTERM
 #  - force mode over LCM (the --workpiece edge), --seam-file, --out
+#  - the planner's --speed-limit auto (the job's SCALE section) and --config
+#    (Q_START) over LCM, the slowing the same as in process
 #  - after every case: no weldtrack process left over (the processes of this
 #    script carry an environment marker, so other runs on the machine do not
 #    count)
@@ -229,6 +231,30 @@ print("   length in process %.9f m, over LCM %.9f m; RMS %.4f / %.4f mm" % (a["l
 sys.exit(0 if abs(a["length_m"] - b["length_m"]) < 1e-9 else 1)
 PYEOF
 no_leftovers "points"
+
+echo "== the planner over LCM: the slowed time law (SCALE) and the start configuration (Q_START) travel with the job"
+SAD=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --speed 0.05 --speed-limit auto)
+"$W" run "${SAD[@]}" --json --quiet > "$T/auto_in.json" 2> "$T/auto_in.err"
+"$W" run "${SAD[@]}" --transport lcm --json --quiet > "$T/auto.json" 2> "$T/auto.err"; rc=$?
+[ $rc -eq 0 ] && ok "--speed-limit auto over LCM: exit 0" || bad "--speed-limit auto over LCM: exit $rc: $(cat "$T/auto.err")"
+json_check "$T/auto.json" "d['status']=='completed' and d['faults']==[] and 0.5 < d['speed_scaled_s'] < 3 and 0.035 < d['speed_min_m_s'] < 0.0372 and d['pos_err_max_m'] < 3e-4" \
+  "ur5 saddle at 50 mm/s over LCM: slowed to ~36 mm/s, no velocity fault"
+"$PY" - "$T/auto_in.json" "$T/auto.json" <<'PYEOF' && ok "--speed-limit auto: the same slowing as in process" || bad "--speed-limit auto: another time law over LCM"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("   slowed %.3f s to %.2f mm/s in process, %.3f s to %.2f mm/s over LCM" % (a["speed_scaled_s"], 1e3 * a["speed_min_m_s"], b["speed_scaled_s"], 1e3 * b["speed_min_m_s"]))
+sys.exit(0 if abs(a["speed_scaled_s"] - b["speed_scaled_s"]) < 0.02 and abs(a["speed_min_m_s"] - b["speed_min_m_s"]) < 2e-4 else 1)
+PYEOF
+"$W" run --robot ur5 --seam "line A=0,0,0 B=0.03,0,0" --config elbow=down,wrist=flip --transport lcm --json --quiet \
+  --out "$T/config" > "$T/config.json" 2> "$T/config.err"; rc=$?
+[ $rc -eq 0 ] && ok "--config over LCM: exit 0" || bad "--config over LCM: exit $rc: $(cat "$T/config.err")"
+json_check "$T/config.json" "d['status']=='completed' and d['faults']==[] and d['pos_err_max_m'] < 1e-4" "ur5 from elbow=down,wrist=flip over LCM: welded"
+# wrist=flip: joint 5 welds with the sign opposite to the robot file's home (-90 deg)
+"$PY" -c 'import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["phase"] == "weld"]
+sys.exit(0 if rows and all(float(r["q4"]) > 0.5 for r in rows) else 1)' "$T/config/run.csv" \
+  && ok "--config over LCM: the controller welded in the flipped wrist (q5 > 0 throughout)" || bad "--config over LCM: not the flipped wrist"
+no_leftovers "planner"
 
 echo "$((checks - fails)) passed, $fails failed"
 [ $fails -eq 0 ]

@@ -64,6 +64,9 @@ static void sample(wt_jobmsg *m)
     j->clearance_m = 0.031f;
     j->has_q_start = 1;
     for (int k = 0; k < WT_MAX_JOINTS; ++k) j->q_start[k] = 0.1f * (float)k - 0.2f;
+    j->scale.n = 2; /* two slowed stretches (host/plan.h) */
+    j->scale.w[0] = (wt_travel_window_f32){ 1.25f, 0.08f, 0.5f, 0.73f };
+    j->scale.w[1] = (wt_travel_window_f32){ 4.0f, 0.05f, 0.0f, 0.9f };
 }
 
 static int encode(const wt_jobmsg *m, uint8_t *buf)
@@ -123,6 +126,8 @@ static void test_round_trip(void **state)
     assert_true(a.standoff_m == b.standoff_m && a.clearance_m == b.clearance_m);
     assert_int_equal(b.has_q_start, 1);
     assert_memory_equal(a.q_start, b.q_start, sizeof a.q_start);
+    assert_int_equal(b.scale.n, 2);
+    assert_memory_equal(&a.scale, &b.scale, sizeof a.scale);
 }
 
 static void test_optional_sections_absent(void **state)
@@ -132,9 +137,11 @@ static void test_optional_sections_absent(void **state)
     sample(&m);
     m.job.force_mode = 0;
     m.job.has_q_start = 0;
+    m.job.scale.n = 0;
     m.has_place = 0;
     uint8_t buf[WT_JOBMSG_MAX];
     const int n = encode(&m, buf);
+    assert_int_equal(find(buf, n, WT_JOBSEC_SCALE), -1);
     assert_int_equal(find(buf, n, WT_JOBSEC_PLACE), -1);
     assert_int_equal(find(buf, n, WT_JOBSEC_FORCE), -1);
     assert_int_equal(find(buf, n, WT_JOBSEC_Q_START), -1);
@@ -215,6 +222,21 @@ static void test_ranges(void **state)
     fix_crc(c, n);
     assert_int_equal(wt_jobmsg_decode(c, (size_t)n, &d, &e), -ERANGE);
     assert_string_equal(e.field, "work_rad");
+    /* the speed scaling: more windows than the firmware holds, a rate above 1 */
+    const int sc = find(buf, n, WT_JOBSEC_SCALE);
+    assert_true(sc > 0);
+    memcpy(c, buf, (size_t)n);
+    c[sc + 4] = WT_TRAVEL_MAX_WIN + 1;
+    fix_crc(c, n);
+    assert_int_equal(wt_jobmsg_decode(c, (size_t)n, &d, &e), -ERANGE);
+    assert_string_equal(e.section, "SCALE");
+    assert_string_equal(e.field, "n");
+    memcpy(c, buf, (size_t)n);
+    const float fast = 1.5f;
+    memcpy(c + sc + 4 + 1 + 12, &fast, 4); /* window 0's rate: after n, t0_s, ramp_s, hold_s */
+    fix_crc(c, n);
+    assert_int_equal(wt_jobmsg_decode(c, (size_t)n, &d, &e), -ERANGE);
+    assert_string_equal(e.field, "rate");
 }
 
 /* Append a section (id, flags, payload) before the CRC. */
