@@ -25,6 +25,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "ctlcfg.h"
 #include "stopsig.h"
 #include "wt_clock.h"
 #include "wt_reason.h"
@@ -41,6 +42,25 @@ const wt_robot_desc *wt_sup_robot(const wt_sup *s) { return s->d; }
 const wt_run_opts *wt_sup_opts(const wt_sup *s) { return s->o; }
 wt_host_job *wt_sup_job(const wt_sup *s) { return s->hj; }
 wt_run_summary *wt_sup_summary(wt_sup *s) { return &s->sum; }
+
+void wt_sup_reason_text(const wt_sup *s, wt_ctl_reason reason, int joint, double value, double err_pos_m,
+                        double err_rot_rad, char *buf, size_t n)
+{
+    const wt_run_opts *o = s->o;
+    const wt_robot_desc *d = s->d;
+    /* the options the controller process is started with (its tolerances) */
+    const wt_ctlcfg_args a = { o->rate_hz, o->model_ee, 0, o->abort_err_m, o->start_tol_m, o->start_tol_rad, 0, 0 };
+    wt_ctl_cfg cfg;
+    wt_ctlcfg_build(&a, &cfg);
+    wt_ctl_status st;
+    memset(&st, 0, sizeof st);
+    st.reason = reason;
+    st.reason_joint = (int8_t)(joint >= 0 && joint < d->robot.n ? joint : -1);
+    st.reason_value = (float)value;
+    st.err_pos_m = (float)err_pos_m;
+    st.err_rot_rad = (float)err_rot_rad;
+    wt_reason_text_units(&st, &cfg, &d->robot, st.reason_joint >= 0 ? d->joint_name[st.reason_joint] : NULL, buf, n);
+}
 
 void wt_sup_note_fault(wt_sup *s, const char *text)
 {

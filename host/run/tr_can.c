@@ -104,7 +104,7 @@ static int link_fault(const wt_canmsg_fault *m)
 }
 
 /* A Fault frame in the in-process run's words. */
-static void fault_text(const wt_canmsg_fault *m, char *buf, size_t len)
+static void fault_text(const wt_sup *sup, const wt_canmsg_fault *m, char *buf, size_t len)
 {
     char cb[8];
     if (m->code == WT_CANFAULT_PROTOCOL) {
@@ -129,7 +129,8 @@ static void fault_text(const wt_canmsg_fault *m, char *buf, size_t len)
     case WT_R_HAL: v = -raw; break;
     default: break;
     }
-    wt_reason_text(reason, m->joint < 15 ? m->joint : -1, v, buf, len);
+    /* with units (the frame carries the reason's value; the tracking error is the value) */
+    wt_sup_reason_text(sup, reason, m->joint < 15 ? m->joint : -1, v, v, NAN, buf, len);
 }
 
 /* 1 if the frame changed the controller's reason. */
@@ -138,7 +139,7 @@ static int on_fault(can_t *t, const wt_can_frame *f)
     wt_canmsg_fault m;
     if (wt_canmsg_fault_decode(f, &m) != 0 || m.code == WT_CANFAULT_NONE) return 0;
     char txt[200];
-    fault_text(&m, txt, sizeof txt);
+    fault_text(t->sup, &m, txt, sizeof txt);
     if (link_fault(&m)) {
         wt_sup_note_fault(t->sup, txt);
         return 0;

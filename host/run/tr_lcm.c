@@ -14,6 +14,7 @@
  *    every message on the bus as this process receives or sends it
  *    (lcm-logger's format and semantics). */
 #include <errno.h>
+#include <math.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +25,7 @@
 #include "netns.h"
 #include "transport.h"
 #include "wt_clock.h"
+#include "wt_reason.h"
 #include "wt_lcm_conv.h"
 #include "wt_lcm_link.h"
 #include "wt_lcm_log.h"
@@ -248,7 +250,17 @@ static void to_status(lcm_t *t, const wt_lcm_ctrl_status *m, wt_sup_status *st)
     st->state = m->state >= 0 && m->state < WT_CTL_STATE_COUNT ? (wt_ctl_state_id)m->state : WT_CTL_FAULT;
     st->phase = m->phase >= 0 && m->phase < WT_PH_COUNT ? (wt_ctl_phase)m->phase : WT_PH_IDLE;
     st->reason = m->reason >= 0 && m->reason < WT_R_COUNT ? (wt_ctl_reason)m->reason : WT_R_NONE;
-    snprintf(st->reason_text, sizeof st->reason_text, "%s", m->reason_text);
+    char bare[sizeof st->reason_text];
+    wt_reason_text(st->reason, m->reason_joint, m->reason_value, bare, sizeof bare);
+    if (st->reason != WT_R_NONE && !strcmp(bare, m->reason_text)) {
+        /* the controller's bare text (not a verdict of its own): with units */
+        const double *ep = m->track_err_pos_m, *er = m->track_err_rot_rad;
+        wt_sup_reason_text(t->sup, st->reason, m->reason_joint, m->reason_value, sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]),
+                           m->has_orientation ? sqrt(er[0] * er[0] + er[1] * er[1] + er[2] * er[2]) : NAN, st->reason_text,
+                           sizeof st->reason_text);
+    } else {
+        snprintf(st->reason_text, sizeof st->reason_text, "%s", m->reason_text);
+    }
     st->t_s = 1e-6 * (double)m->utime;
     st->s_m = m->seam_s_m;
     st->length_m = m->seam_length_m;

@@ -95,6 +95,13 @@ uint32_t wt_seqmap_ours(const wt_seqmap *m, int64_t theirs, uint32_t keep);
 const wt_robot_desc *wt_sup_robot(const wt_sup *s);
 const wt_run_opts *wt_sup_opts(const wt_sup *s);
 wt_host_job *wt_sup_job(const wt_sup *s);
+/* A controller's reason as text with its units, tolerances and what to change
+ * (proto/common/wt_reason.h wt_reason_text_units), for a controller in another
+ * process configured from this run's options: joint 0-based (-1 none), value
+ * as the status carries it, the tracking errors of that status (m, rad; NAN
+ * where the transport does not carry them). */
+void wt_sup_reason_text(const wt_sup *s, wt_ctl_reason reason, int joint, double value, double err_pos_m,
+                        double err_rot_rad, char *buf, size_t n);
 /* A fault text for the summary (de-duplicated, at most WT_RUN_MAX_FAULTS). */
 void wt_sup_note_fault(wt_sup *s, const char *text);
 /* The supervisor itself failed (socket, files, memory): the run ends "error". */

@@ -67,7 +67,7 @@ void wt_reason_text_units(const wt_ctl_status *st, const wt_ctl_cfg *cfg, const 
         }
         break;
     case WT_R_NOT_SETTLED:
-        if (r && r->task_dim == 6)
+        if (r && r->task_dim == 6 && isfinite(st->err_rot_rad))
             snprintf(buf, cap,
                      "%s (still %.3f mm / %.2f mrad off after %.1f s; tolerance %.3f mm / %.2f mrad: --start-tol, "
                      "--start-tol-rad; a load, masses or friction the law cannot overcome: the robot file's "

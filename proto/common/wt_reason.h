@@ -34,7 +34,8 @@ void wt_reason_text(wt_ctl_reason reason, int joint, double value, char *buf, si
  *     "joint faster than its velocity limit (joint wrist_1 at 3.775 rad/s, limit 3.14 rad/s)"
  *     "the torch did not settle at the seam's start pose (still 0.37 mm / 4.7 mrad off after
  *      3 s; tolerance 0.25 mm / 1 mrad: --start-tol, --start-tol-rad; ...)"
- * joint_name may be NULL ("joint J"). */
+ * joint_name may be NULL ("joint J"); st->err_rot_rad NAN: not known (the
+ * position alone is reported). */
 void wt_reason_text_units(const wt_ctl_status *st, const wt_ctl_cfg *cfg, const wt_robot *r, const char *joint_name,
                           char *buf, size_t cap);
 

@@ -21,7 +21,8 @@
 #  - the simulator's idle timeout and SIGTERM; the controller's SIGTERM
 #  - force mode over LCM (the --workpiece edge), --seam-file, --out
 #  - the planner's --speed-limit auto (the job's SCALE section) and --config
-#    (Q_START) over LCM, the slowing the same as in process
+#    (Q_START) over LCM, the slowing the same as in process; reasons with
+#    units over LCM
 #  - after every case: no weldtrack process left over (the processes of this
 #    script carry an environment marker, so other runs on the machine do not
 #    count)
@@ -255,6 +256,13 @@ rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["phase"] == "weld"]
 sys.exit(0 if rows and all(float(r["q4"]) > 0.5 for r in rows) else 1)' "$T/config/run.csv" \
   && ok "--config over LCM: the controller welded in the flipped wrist (q5 > 0 throughout)" || bad "--config over LCM: not the flipped wrist"
 no_leftovers "planner"
+
+echo "== reasons with units over LCM, as in process (the supervisor knows the controller's options)"
+TIGHT=(--robot rtt --seam "helix R=0.05 b=0.01 turns=2" --abort-error 0.00002 --duration 2)
+"$W" run "${TIGHT[@]}" --transport lcm --json --quiet > "$T/tight.json" 2> "$T/tight.err"
+json_check "$T/tight.json" "d['status'] in ('aborted', 'fault') and 'mrad off its reference' in d['reason'] and '0.020 mm' in d['reason'] and '--abort-error' in d['reason']" \
+  "a following error over LCM names the joint, mrad, the 0.020 mm limit and the option"
+no_leftovers "reasons"
 
 echo "$((checks - fails)) passed, $fails failed"
 [ $fails -eq 0 ]
