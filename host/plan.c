@@ -508,6 +508,20 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
         res->max_feasible_speed_m_s = vmax_all;
         const int j = first_bad_joint;
         const int vel = !strcmp(first_bad_kind, "velocity");
+        const wt_weave_cfg_f32 *wv_cfg = &hj->job.weave;
+        if (!(vmax_all > 0.0) && wv_cfg->shape != WT_WEAVE_NONE) {
+            /* infeasible at any travel speed: the weave itself */
+            const double f_hz = wv_cfg->freq_hz > 0.0f ? (double)wv_cfg->freq_hz : v / (double)wv_cfg->length_m;
+            res->nwin = 0;
+            res->max_feasible_speed_m_s = NAN;
+            return refuse(res, "weave", j, first_bad_s,
+                          "the weave (%s, amplitude %.4g m, %.3g Hz) alone would need %.4g %s on joint %s at s = %.4f m "
+                          "(budget %.4g %s = %.0f %% of its %s) at any travel speed: reduce amp= or freq= (amp= is in "
+                          "metres: 2 mm is amp=0.002)",
+                          wt_weave_shape_str(wv_cfg->shape), (double)wv_cfg->amplitude_m, f_hz, need_at_first,
+                          vel ? unit_v(r, j) : "V", jname(d, j), first_bad_s, lim_at_first, vel ? unit_v(r, j) : "V",
+                          100 * (vel ? o->vel_frac : o->volt_frac), vel ? "vel_max" : "supply");
+        }
         if (!o->speed_auto || !(vmax_all > 0.0)) {
             res->nwin = 0;
             return refuse(res, first_bad_kind, j, first_bad_s,

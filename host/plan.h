@@ -82,6 +82,7 @@ typedef struct {
     int ok;                   /* 1: feasible (possibly with windows) */
     char reason[400];         /* why not (or the singularity warning), units included */
     const char *kind;         /* "reach", "corner", "dimension", "orientation", "joint-limit", "velocity", "voltage",
+                                 "weave" (infeasible at any travel speed),
                                  "singular", "seam", or NULL */
     int joint;                /* 0-based joint concerned, -1 none */
     double s_m;               /* arc length of the first offending point, NAN if none */

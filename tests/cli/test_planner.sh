@@ -51,6 +51,9 @@ json_check $tmp/auto.json "d['status']=='completed' and d['faults']==[] and 0.5 
 run_rc 0 noscale --robot rtt --seam "helix R=0.05 b=0.01 turns=1" --speed-limit auto --duration 8
 json_check $tmp/noscale.json "d['speed_scaled_s']==0 and abs(d['speed_min_m_s']-0.01) < 2e-5 and d['max_feasible_speed_m_s'] is None" "a feasible seam is not slowed"
 expect_exit 2 "$WELDTRACK" run "${SADDLE[@]}" --speed-limit sometimes
+# a weave given in metres where mm were meant: refused before anything moves, the weave named
+run_rc 1 weave_m "${SADDLE[@]}" --weave "zigzag amp=2 freq=1"
+json_check $tmp/weave_m.json "d['status']=='refused' and 'the weave (zigzag, amplitude 2 m, 1 Hz)' in d['reason'] and 'amp=0.002' in d['reason'] and d['joint'] is not None and d['max_feasible_speed_m_s'] is None and $NOTHING" "weave amp=2 (m): refused, the weave named"
 
 # 4. a singular seam: refused with its manipulability; --singular warn welds and says so
 SING=(--robot ur5 --seam "arc R=0.05 normal=0,1,0" --torch "work=-60" --speed 0.008)

@@ -316,7 +316,10 @@ static void test_weave(void **state)
     print_message("rtt helix, sine 2 mm 8 Hz: peak voltage %.0f %% of the supply; 20 mm 25 Hz: %s\n", 100 * u_small,
                   res.reason);
     assert_int_equal(rc, -1);
-    assert_true(!strcmp(res.kind, "velocity") || !strcmp(res.kind, "voltage"));
+    /* 2π·25 Hz·20 mm = 3.1 m/s sideways: no travel speed helps, the weave is named */
+    assert_string_equal(res.kind, "weave");
+    assert_non_null(strstr(res.reason, "amplitude 0.02 m, 25 Hz"));
+    assert_true(isnan(res.max_feasible_speed_m_s));
     assert_true(res.joint >= 0);
 }
 
