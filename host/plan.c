@@ -381,7 +381,8 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
             wt_seam_point_f32 pt;
             wt_torch_target_f32 tg;
             if (wt_seam_eval_f32(&hj->seam, (float)s, &pt) != WT_OK ||
-                wt_torch_target_at_f32(&pt, &hj->job.torch, 1.0f, 0.0f, NULL, &tg) != WT_OK)
+                (o->target ? o->target(o->target_user, hj, s, &pt, &tg) != 0
+                           : wt_torch_target_at_f32(&pt, &hj->job.torch, 1.0f, 0.0f, NULL, &tg) != WT_OK))
                 return refuse(res, "seam", -1, s, "the seam cannot be evaluated at s = %.4f m", s);
             for (int a = 0; a < 3; ++a) S->p[a] = tg.T[4 * a + 3];
             wt_ik_result ir;

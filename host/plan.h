@@ -41,6 +41,25 @@
  * Cost: one warm IK, one Jacobian, one σ_min and one RNEA pass (double) per
  * sample: ~10^4 samples a second. Host only. Errors: -1 with the reason in
  * res->reason (and the structured fields set where they apply).
+ *
+ * Using it from another planner (a spin planner, issue 18):
+ *  - wt_plan_check reads hj->seam, hj->length_m, hj->job (travel, torch,
+ *    weave, overlap_m), hj->torch_seam; it writes hj->job.q_start /
+ *    has_q_start (the start solution it found) and nothing else of hj. The
+ *    caller puts res->scale into hj->job.scale if it wants the slowing.
+ *  - opts.target replaces the torch pose checked at every sample (the job's
+ *    torch by default): a candidate spin profile is verified with the same
+ *    reach, limits, speeds, voltages and manipulability — and the highest
+ *    feasible speed and the windows come for it. opts.q_start seeds the start
+ *    solution; opts.step_m sets the sampling (the checks' 5 mm).
+ *  - Reentrant (no static state; wt_host_job_check_reach, a wrapper for the
+ *    controller process, is not). The start configuration of a named
+ *    configuration (wt_plan_config_seed) uses the job's torch.
+ *  - Per sample the quantities a cost needs are computed here but not
+ *    returned one by one; a caller that needs them (limit distance, σ_min per
+ *    sample) should add an optional per-sample callback to wt_plan_opts
+ *    rather than re-deriving the rates (q' = J⁺ d(pose)/ds, q'' by central
+ *    differences, voltages by RNEA of the true model).
  */
 #ifndef WT_HOST_PLAN_H
 #define WT_HOST_PLAN_H
@@ -57,6 +76,14 @@ extern "C" {
 
 #define WT_PLAN_MAX_WIN 16
 
+/* The torch pose the planner checks at arc length s_m (seam point pt), as
+ * wt_torch_target_at_f32 gives it at ṡ = 1, s̈ = 0: T, and v, w as d/ds (the
+ * rates are derived from them, so they must be the pose's exact
+ * derivatives). 0, or nonzero: the pose cannot be evaluated there (refused,
+ * kind "seam"). */
+typedef int (*wt_plan_target_fn)(void *user, const wt_host_job *hj, double s_m, const wt_seam_point_f32 *pt,
+                                 wt_torch_target_f32 *out);
+
 typedef struct {
     double step_m;            /* sampling along the seam, > 0 (default 0.005, at most length/100) */
     double plane_tol_m;       /* untracked coordinates: allowed deviation (default 5e-4 m) */
@@ -68,6 +95,9 @@ typedef struct {
     const float *q_start;     /* seed of the start configuration (NULL: home) */
     int reach_only;           /* 1: reach and joint limits only (no rates, voltages, singularity) */
     double orient_tol_rad;    /* torch angles a position-only robot cannot hold: default 5° */
+    wt_plan_target_fn target; /* NULL: the job's torch (hj->job.torch); else this pose, e.g. a spin
+                                 planner's profile about the torch axis (issue 18) */
+    void *target_user;
 } wt_plan_opts;
 
 void wt_plan_opts_default(wt_plan_opts *o);

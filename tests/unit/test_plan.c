@@ -323,6 +323,74 @@ static void test_weave(void **state)
     assert_true(res.joint >= 0);
 }
 
+/* opts.target (another planner's pose, e.g. a spin about the torch axis):
+ * the job's own pose through the hook plans exactly as without it; the torch
+ * spun by 90 deg about its axis starts the ur5 with the tool's x axis turned
+ * by 90 deg (FK of the start solution, independently); a pose that cannot
+ * be evaluated is refused as "seam". */
+static int own_target(void *user, const wt_host_job *hj, double s_m, const wt_seam_point_f32 *pt, wt_torch_target_f32 *out)
+{
+    (void)user;
+    (void)s_m;
+    return wt_torch_target_at_f32(pt, &hj->job.torch, 1.0f, 0.0f, NULL, out) == WT_OK ? 0 : -1;
+}
+static int spun_target(void *user, const wt_host_job *hj, double s_m, const wt_seam_point_f32 *pt, wt_torch_target_f32 *out)
+{
+    if (own_target(user, hj, s_m, pt, out)) return -1;
+    /* columns x, y -> y, -x: a constant spin of +90 deg about the tool z (the rates are unchanged) */
+    for (int r = 0; r < 3; ++r) {
+        const float x = out->T[4 * r + 0], y = out->T[4 * r + 1];
+        out->T[4 * r + 0] = y;
+        out->T[4 * r + 1] = -x;
+    }
+    return 0;
+}
+static int bad_target(void *user, const wt_host_job *hj, double s_m, const wt_seam_point_f32 *pt, wt_torch_target_f32 *out)
+{
+    return s_m > 0.02 ? -1 : own_target(user, hj, s_m, pt, out);
+}
+
+static void test_target_hook(void **state)
+{
+    (void)state;
+    wt_robot_desc d;
+    wt_test_preset("ur5", &d);
+    wt_job_args a;
+    memset(&a, 0, sizeof a);
+    a.seam_spec = "line A=0,0,0 B=0.05,0,0";
+    a.speed_m_s = 0.01;
+    char err[600];
+    wt_plan_opts o;
+    wt_plan_opts_default(&o);
+    wt_plan_result r0, r1, r2;
+    float q0[WT_MAX_JOINTS], q2[WT_MAX_JOINTS];
+    assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &r0), 0);
+    memcpy(q0, g_hj.job.q_start, sizeof q0);
+    o.target = own_target;
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &r1), 0);
+    assert_true(r1.min_manip == r0.min_manip && r1.qd_peak_frac == r0.qd_peak_frac && r1.u_peak_frac == r0.u_peak_frac);
+    assert_memory_equal(g_hj.job.q_start, q0, sizeof q0);
+    o.target = spun_target;
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &r2), 0);
+    memcpy(q2, g_hj.job.q_start, sizeof q2);
+    double T0[16], T2[16], qa[WT_MAX_JOINTS], qb[WT_MAX_JOINTS];
+    for (int j = 0; j < 6; ++j) { qa[j] = q0[j]; qb[j] = q2[j]; }
+    wt_ref_fk(&d.robot, qa, T0);
+    wt_ref_fk(&d.robot, qb, T2);
+    /* same TCP and torch axis; x2 = y0 */
+    for (int k = 0; k < 3; ++k) {
+        assert_float_equal(T2[4 * k + 3], T0[4 * k + 3], 1e-4);
+        assert_float_equal(T2[4 * k + 2], T0[4 * k + 2], 1e-3);
+        assert_float_equal(T2[4 * k + 0], T0[4 * k + 1], 1e-3);
+    }
+    o.target = bad_target;
+    assert_int_equal(wt_plan_check(&g_hj, &d, &o, &r2), -1);
+    assert_string_equal(r2.kind, "seam");
+    assert_true(r2.s_m > 0.02 && r2.s_m < 0.03);
+    wt_host_job_free(&g_hj);
+}
+
 /* Named configurations: every combination the UR5 has at the saddle's start
  * is found, and is what it says; the planner then welds from it. */
 static void test_config(void **state)
@@ -431,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_auto_windows),
         cmocka_unit_test(test_weave),
+        cmocka_unit_test(test_target_hook),
         cmocka_unit_test(test_config),
         cmocka_unit_test(test_reason_units),
     };
