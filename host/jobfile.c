@@ -82,13 +82,20 @@ static const krow keys[] = {
     { "run", "realtime", "--realtime", K_FLAG, 0, 0, 0, NULL, NULL, "true or false" },
     { "run", "json", "--json", K_FLAG, 0, 0, 0, NULL, NULL, "true or false" },
     { "run", "quiet", "--quiet", K_FLAG, 0, 0, 0, NULL, NULL, "true or false" },
+    /* the planner and the robust law (issue 11, docs/run.md) */
+    { "plan", "speed_limit", "--speed-limit", K_WORD, 0, 0, 0, "auto|off", NULL, "auto: slow where the arm cannot" },
+    { "plan", "singular", "--singular", K_WORD, 0, 0, 0, "refuse|warn", NULL, "near a singularity" },
+    { "plan", "q0", "--q0", K_STR, 0, 0, 0, NULL, "start", "joint values \"q1,...,qn\" (rad | m)" },
+    { "plan", "config", "--config", K_STR, 0, 0, 0, NULL, "start", "\"elbow=up|down,wrist=noflip|flip\"" },
+    { "run", "dob", "--dob", K_STR, 0, 0, 0, NULL, NULL, "the disturbance observer's rate in 1/s, or \"off\"" },
+    { "run", "plant", "--plant", K_STR, 0, 0, 0, NULL, NULL, "the simulated arm's model errors (\"mass=1.3 ...\")" },
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 
 /* options that replace a group when given on the command line */
 static const struct { const char *option, *group; } cli_groups[] = {
     { "--robot", "robot" }, { "--robot-file", "robot" }, { "--seam", "seam" }, { "--seam-file", "seam" },
-    { "--torch", "torch" }, { "--weave", "weave" },
+    { "--torch", "torch" }, { "--weave", "weave" }, { "--q0", "start" }, { "--config", "start" },
 };
 
 /* ------------------------------------------------------------ helpers */
@@ -376,7 +383,7 @@ int wt_jobfile_argv(int argc, char **argv, int *out_argc, char ***out_argv, char
                     if (!dup) cand[nc++] = keys[r].section;
                 }
                 suggest(e->section, cand, nc, sug, sizeof sug);
-                snprintf(err, errlen, "%s:%d: [%s]: unknown section%s (sections: robot seam placement torch weave travel run)",
+                snprintf(err, errlen, "%s:%d: [%s]: unknown section%s (sections: robot seam placement torch weave travel run plan)",
                          path, e->line, e->section, sug);
                 goto fail;
             }

@@ -89,6 +89,30 @@ static void test_toml_translation(void **state)
     assert_null(strstr(out, "zigzag"));
 }
 
+/* The planner's and the law's keys (issue 11): [plan] and [run] rows; the
+ * command line's --config replaces the file's q0 (one start). */
+static void test_plan_keys(void **state)
+{
+    (void)state;
+    const char *p = write_file("job_plan.toml", "[robot]\npreset = \"ur5\"\n[seam]\nspec = \"arc R=0.05\"\n"
+                                                "[plan]\nspeed_limit = \"auto\"\nsingular = \"warn\"\nq0 = \"0,-1.57,1.57,-1.57,-1.57,0\"\n"
+                                                "[run]\ndob = \"off\"\nplant = \"mass=1.3 kt=0.9\"\n");
+    char out[2048], err[600];
+    assert_int_equal(merged(p, NULL, 0, out, sizeof out, err, sizeof err), 0);
+    assert_string_equal(out, "run|--robot|ur5|--seam|arc R=0.05|--speed-limit|auto|--singular|warn|--q0|0,-1.57,1.57,-1.57,-1.57,0|"
+                             "--dob|off|--plant|mass=1.3 kt=0.9");
+    const char *cli[] = { "--config", "wrist=flip" };
+    assert_int_equal(merged(p, cli, 2, out, sizeof out, err, sizeof err), 0);
+    assert_null(strstr(out, "--q0"));
+    assert_non_null(strstr(out, "--config|wrist=flip"));
+    p = write_file("job_plan2.toml", "[robot]\npreset = \"ur5\"\n[seam]\nspec = \"arc\"\n[plan]\nspeed_limit = \"sometimes\"\n");
+    assert_int_equal(merged(p, NULL, 0, out, sizeof out, err, sizeof err), -1);
+    assert_non_null(strstr(err, "speed_limit"));
+    p = write_file("job_plan3.toml", "[robot]\npreset = \"ur5\"\n[seam]\nspec = \"arc\"\n[plan]\nq0 = \"0,0,0,0,0,0\"\n"
+                                     "config = \"wrist=flip\"\n");
+    assert_int_equal(merged(p, NULL, 0, out, sizeof out, err, sizeof err), -1);
+}
+
 static void test_ini_and_seam_file(void **state)
 {
     (void)state;
@@ -145,6 +169,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_toml_translation),
+        cmocka_unit_test(test_plan_keys),
         cmocka_unit_test(test_ini_and_seam_file),
         cmocka_unit_test(test_refusals),
     };
