@@ -21,7 +21,7 @@ static void help(FILE *f)
             "                      [--lockstep | --realtime] [--lcm-url URL] [--can-if IF]\n"
             "                      [--job SPEC ...] [--speed V] [--model-ee-mass on|off]\n"
             "                      [--heartbeat-timeout S] [--abort-error M] [--start-tol M]\n"
-            "                      [--start-tol-rad R]\n"
+            "                      [--start-tol-rad R] [--dob RATE|off]\n"
             "                      [--deadline-n N] [--record FILE] [--stats FILE] [--verbose]\n\n"
             "The controller (firmware/wt_ctl.h) as a process: what is flashed to the drive\n"
             "controller, built for the host, talking to the world through a HAL back end.\n"
@@ -45,6 +45,8 @@ static void help(FILE *f)
                "  --abort-error M    tracking error that aborts the weld, m (default 0.002)\n"
                "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
                "  --start-tol-rad R  ... and within R in orientation (6 axes), rad (default 0.001)\n"
+               "  --dob RATE|off     the control law's disturbance observer, ω_d in 1/s (default 80;\n"
+               "                     off: the paper's computed torque alone; docs/dynamics.md §4.1)\n"
                "  --deadline-n N     overruns of the cycle's 1-period budget in a row that latch FAULT\n"
                "                     (default 10; the overruns are counted either way)\n"
                "  --record FILE      write every cycle's telemetry (binary, host/runrec.h) to FILE\n"
@@ -104,6 +106,13 @@ static int value_opt(ctrl_args *c, const char *a, const char *v)
     } else if (!strcmp(a, "--job")) {
         if (c->njobs == WT_CTRL_JOB_SLOTS) { cli_err("ctrl", "--job: at most %d jobs", WT_CTRL_JOB_SLOTS); return WT_EXIT_USAGE; }
         c->jobs[c->njobs++] = v;
+    } else if (!strcmp(a, "--dob")) {
+        double x;
+        if (!strcmp(v, "off")) c->ca.dob_per_s = -1.0;
+        else if (cli_parse_num(v, &x) || !(x >= 0 && x <= 500)) {
+            cli_err("ctrl", "--dob '%s': expected off or a rate in [0, 500] 1/s", v);
+            return WT_EXIT_USAGE;
+        } else c->ca.dob_per_s = x > 0 ? x : -1.0; /* ctlcfg: 0 the default, < 0 off */
     } else if (!strcmp(a, "--model-ee-mass")) {
         if (strcmp(v, "on") && strcmp(v, "off")) { cli_err("ctrl", "--model-ee-mass '%s': expected on or off", v); return WT_EXIT_USAGE; }
         c->ca.model_ee = !strcmp(v, "on");
@@ -121,7 +130,7 @@ static int parse_args(ctrl_args *c, int argc, char **argv)
     static const char *const with_value[] = { "--hal", "--robot", "--robot-file", "--rate", "--lcm-url",
                                               "--can-if", "--job", "--speed", "--model-ee-mass",
                                               "--heartbeat-timeout", "--abort-error", "--start-tol", "--start-tol-rad",
-                                              "--deadline-n", "--record", "--stats", NULL };
+                                              "--deadline-n", "--record", "--stats", "--dob", NULL };
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(stdout); return -1; }

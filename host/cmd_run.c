@@ -276,7 +276,5 @@ static int cmd_run_args(int argc, char **argv)
         if (o.plant.any) o.plant_desc = &plant_d;
     }
     if (o.q0_spec && o.config_spec) return usage(&d, &o, "give one of --q0 and --config");
-    if (o.dob_per_s >= 0 && !o.transport->inject)
-        return usage(&d, &o, "--dob: only with --transport inproc for now (the controller process keeps its default)");
     return wt_run(&d, &o);
 }

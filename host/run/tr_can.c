@@ -286,6 +286,11 @@ static void child_argv(can_t *t, const wt_run_opts *o, const char *exe, const ch
     if (o->abort_err_m > 0) { cv[k++] = "--abort-error"; cv[k++] = bufs[4]; }
     if (o->start_tol_m > 0) { cv[k++] = "--start-tol"; cv[k++] = bufs[5]; }
     if (o->start_tol_rad > 0) { cv[k++] = "--start-tol-rad"; cv[k++] = bufs[6]; }
+    if (o->dob_per_s >= 0) { /* --dob: the law's observer, as in process */
+        snprintf(bufs[7], 32, "%.9g", o->dob_per_s);
+        cv[k++] = "--dob";
+        cv[k++] = o->dob_per_s > 0 ? bufs[7] : "off";
+    }
     cv[k] = NULL;
 }
 

@@ -213,6 +213,11 @@ static void child_argv(lcm_t *t, const wt_run_opts *o, const char **sim_argv, co
     if (o->abort_err_m > 0) { ctl_argv[k++] = "--abort-error"; ctl_argv[k++] = bufs[3]; }
     if (o->start_tol_m > 0) { ctl_argv[k++] = "--start-tol"; ctl_argv[k++] = bufs[4]; }
     if (o->start_tol_rad > 0) { ctl_argv[k++] = "--start-tol-rad"; ctl_argv[k++] = bufs[5]; }
+    if (o->dob_per_s >= 0) { /* --dob: the law's observer, as in process */
+        snprintf(bufs[7], 32, "%.9g", o->dob_per_s);
+        ctl_argv[k++] = "--dob";
+        ctl_argv[k++] = o->dob_per_s > 0 ? bufs[7] : "off";
+    }
     ctl_argv[k] = NULL;
 }
 

@@ -93,4 +93,8 @@ json_check $tmp/unsettled.json "d['status']=='aborted' and ' mm' in d['reason'] 
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=0,0,120@1
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=1,2@1
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=0,0,2@1 --transport lcm
+# the controller process takes the observer's rate too (run passes --dob on; tests/lcm/test_transport.sh)
+expect_exit 2 "$WELDTRACK" ctrl --hal lcm --robot rtt --dob fast
+expect_err "--dob 'fast'" "$WELDTRACK" ctrl --hal lcm --robot rtt --dob fast
+expect_exit 2 "$WELDTRACK" ctrl --hal lcm --robot rtt --dob 900
 finish

@@ -262,6 +262,11 @@ TIGHT=(--robot rtt --seam "helix R=0.05 b=0.01 turns=2" --abort-error 0.00002 --
 "$W" run "${TIGHT[@]}" --transport lcm --json --quiet > "$T/tight.json" 2> "$T/tight.err"
 json_check "$T/tight.json" "d['status'] in ('aborted', 'fault') and 'mrad off its reference' in d['reason'] and '0.020 mm' in d['reason'] and '--abort-error' in d['reason']" \
   "a following error over LCM names the joint, mrad, the 0.020 mm limit and the option"
+# --dob reaches the controller process: the paper's law alone cannot settle ir16 (its friction)
+"$W" run --robot-file robots/ir16.robot --seam "line A=0,-0.15,0 B=0,0.15,0" --dob off --transport lcm --json --quiet \
+  > "$T/dob.json" 2> "$T/dob.err"
+json_check "$T/dob.json" "d['status']=='aborted' and 'did not settle' in d['reason'] and ' mm' in d['reason'] and 'mrad' in d['reason'] and '--start-tol' in d['reason'] and d['pos_err_rms_m'] is None" \
+  "ir16 with --dob off over LCM: not settled, the residual and the tolerance in mm / mrad, the options named"
 no_leftovers "reasons"
 
 echo "$((checks - fails)) passed, $fails failed"
