@@ -129,6 +129,17 @@ $(BUILD)/bin/weldtrack: $(BUILD)/obj/rel/host/main.o $(HOST_EXTRA_OBJS) $(LIBS_r
 
 ALL_TARGETS += $(BUILD)/bin/weldtrack
 
+# The version `weldtrack --version` prints: VERSION (the release) and git
+# describe, in $(BUILD)/gen/version.h, rewritten only when it changes.
+WT_VERSION := $(strip $(shell cat VERSION 2>/dev/null || echo unknown))$(shell git describe --always --dirty 2>/dev/null | sed 's/^/ (git /;s/$$/)/')
+$(BUILD)/gen/version.h: FORCE
+	@mkdir -p $(@D)
+	@printf '#define WT_VERSION "%s"\n' '$(WT_VERSION)' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+$(BUILD)/obj/rel/host/main.o $(BUILD)/obj/asan/host/main.o: $(BUILD)/gen/version.h
+FORCE: # (no file of that name: always out of date)
+
+
 # ---------------------------------------------------------------- unit tests
 UNIT_NAMES := $(notdir $(basename $(UNIT_C) $(UNIT_CXX)))
 UNIT_BINS_rel  := $(addprefix $(BUILD)/tests/,$(UNIT_NAMES))
@@ -240,5 +251,9 @@ help:
 	@echo "make install PREFIX=/usr/local [DESTDIR=]   the command, the firmware library + headers + pkg-config, completion"
 	@echo "make uninstall PREFIX=…  remove what install put there"
 	@echo "make embed-test          docs/embedding.md's example: built from an installed prefix, a weld in a few thousand cycles"
+	@echo "make fuzz-test           the libFuzzer targets: seed corpora replayed + 30 s each (FUZZ_SECONDS); fuzz-build builds them"
+	@echo "make fuzz                the same, 1800 s per target (FUZZ_LONG_SECONDS); fuzz-seeds regenerates the binary seeds"
+	@echo "make analyze             cppcheck on firmware/ and hal/: no findings"
+	@echo "make coverage            firmware/ line coverage of the unit tests (gcovr), at least COV_MIN (90) %"
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

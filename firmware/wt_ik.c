@@ -12,6 +12,18 @@
 /* Damping of the Gauss–Newton retry at a stall, relative to max diag(JᵀJ). */
 #define GN_MU 1e-7f
 
+#define NEWTON_HANDOVER 1000 /* newton(): not converging by plain steps; LM takes over (not a wt_status) */
+/* Newton's steps stay within this fraction of max_step (0.1 rad, 1 cm by
+ * default; a tracking step at 1 kHz is ~1e-3 rad): a larger undamped step is
+ * the weak direction of a near-singular J, which damping handles better. */
+#define NEWTON_STEP_FRAC 0.1f
+
+/* min/max of finite floats without libm calls (fminf/fmaxf are library
+ * functions on the Cortex-M4F) */
+static inline float min_f(float a, float b) { return a < b ? a : b; }
+static inline float max_f(float a, float b) { return a > b ? a : b; }
+static inline float clamp_f(float x, float lo, float hi) { return x < lo ? lo : x > hi ? hi : x; }
+
 
 
 void wt_ik_default_config(wt_ik_config *cfg)
@@ -33,6 +45,44 @@ void wt_ik_default_config(wt_ik_config *cfg)
     cfg->dls.max_iter = 500;
     cfg->dls.restarts = 16;
     cfg->dls.respect_limits = 1;
+    cfg->dls.newton = 0;
+    cfg->dls.wrap_turns = 1;
+    cfg->dls.bound = NULL;
+    cfg->dls.kin.n = 0;
+    cfg->dls.ikx_kind = 0;
+    cfg->dls.ur.ok = 0;
+}
+
+wt_status wt_ik_config_bind(wt_ik_config *cfg, const wt_robot *r)
+{
+    if (!cfg || !r) return WT_E_ARG;
+    cfg->dls.bound = NULL;
+    cfg->dls.kin.n = 0;
+    cfg->dls.ikx_kind = 0;
+    cfg->dls.ur.ok = 0;
+    const wt_status st = wt_kin_model_init_f32(&cfg->dls.kin, r);
+    if (st != WT_OK) return st;
+    /* a closed-form class, recognised from the structure (the builders fit
+     * and verify the model); none is an answer too */
+    if (wt_ikx_rtt_cfg_init(r, &cfg->dls.ikx.rtt) == WT_OK) {
+        cfg->dls.ikx_kind = 1;
+        /* the solve's parameters (newton_closed uses them as they are) */
+        cfg->dls.ikx.rtt.tol_m = cfg->dls.tol_pos_m;
+        cfg->dls.ikx.rtt.max_iter = cfg->dls.max_iter <= WT_IKX_MAX_ITER ? cfg->dls.max_iter : WT_IKX_MAX_ITER;
+        cfg->dls.ikx.rtt.max_step_rad = NEWTON_STEP_FRAC * cfg->dls.max_step_rad;
+    } else if (wt_ikx_rr_cfg_init(r, &cfg->dls.ikx.rr) == WT_OK) {
+        cfg->dls.ikx_kind = 2;
+    } else if (wt_ikx_pp_cfg_init(r, &cfg->dls.ikx.pp) == WT_OK) {
+        cfg->dls.ikx_kind = 3;
+    }
+    (void)wt_ik_ur_init(r, &cfg->dls.ur); /* ur.ok says whether it is of that family */
+    for (int j = 0; j < WT_MAX_JOINTS; ++j) {
+        const float lo = j < r->n ? r->j[j].q_min : 0.0f, hi = j < r->n ? r->j[j].q_max : 0.0f;
+        cfg->dls.at_lo[j] = lo + 4.0f * FLT_EPSILON * (1.0f + fabsf(lo)); /* = at_lo() below */
+        cfg->dls.at_hi[j] = hi - 4.0f * FLT_EPSILON * (1.0f + fabsf(hi));
+    }
+    cfg->dls.bound = r;
+    return WT_OK;
 }
 
 void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
@@ -40,6 +90,8 @@ void wt_ik_tracking_config(wt_ik_config *cfg, int max_iter)
     if (!cfg) return;
     wt_ik_default_config(cfg);
     cfg->dls.restarts = 0;
+    cfg->dls.newton = 1;
+    cfg->dls.wrap_turns = 0;
     cfg->dls.max_iter = max_iter < 1 ? 1 : max_iter > WT_IK_MAX_ITER ? WT_IK_MAX_ITER : max_iter;
 }
 
@@ -55,19 +107,29 @@ static wt_status check_common(const wt_robot *r, const float T[16], const float 
     for (int k = 0; k < r->task_dim; ++k)
         if (r->task_rows[k] > 5) return WT_E_ARG;
     if (trace_cap < 0 || (trace_cap > 0 && !trace)) return WT_E_ARG;
-    for (int i = 0; i < 16; ++i)
-        if (!isfinite(T[i])) return WT_E_NONFINITE;
-    for (int i = 0; i < r->n; ++i)
-        if (!isfinite(q0[i])) return WT_E_NONFINITE;
+    if (!wt_all_finite_f32(T, 16) || !wt_all_finite_f32(q0, r->n)) return WT_E_NONFINITE;
     return WT_OK;
 }
 
-/* Position error p* − p and rotation error log(R* Rᵀ) (world axes). */
-static void pose_error(const float Tt[16], const float T[16], float dp[3], float rv[3])
+/* 1 if a task row is an orientation row. */
+static int task_orient(const wt_robot *r)
+{
+    for (int k = 0; k < r->task_dim; ++k)
+        if (r->task_rows[k] >= 3) return 1;
+    return 0;
+}
+
+/* Position error p* − p and (orient) rotation error log(R* Rᵀ) (world
+ * axes; 0 when the task has no orientation row). */
+static void pose_error(const float Tt[16], const float T[16], int orient, float dp[3], float rv[3])
 {
     dp[0] = Tt[3] - T[3];
     dp[1] = Tt[7] - T[7];
     dp[2] = Tt[11] - T[11];
+    if (!orient) {
+        rv[0] = rv[1] = rv[2] = 0.0f;
+        return;
+    }
     float E[16];
     for (int a = 0; a < 3; ++a) {
         for (int b = 0; b < 3; ++b) {
@@ -114,7 +176,7 @@ static void finish_result(const wt_robot *r, const float Tt[16], const float q[]
         res->in_limits = 0;
         return;
     }
-    pose_error(Tt, T, dp, rv);
+    pose_error(Tt, T, task_orient(r), dp, rv);
     task_norms(r, dp, rv, &res->err_pos_m, &res->err_rot_rad);
     res->p_m[0] = T[3];
     res->p_m[1] = T[7];
@@ -134,7 +196,7 @@ wt_status wt_ik_task_error_f32(const wt_robot *r, const float T_target[16], cons
     float T[16], dp[3], rv[3];
     const wt_status st = wt_fk_f32(r, q, T);
     if (st != WT_OK) return st;
-    pose_error(T_target, T, dp, rv);
+    pose_error(T_target, T, task_orient(r), dp, rv);
     task_norms(r, dp, rv, err_pos_m, err_rot_rad);
     if (p_m) { p_m[0] = T[3]; p_m[1] = T[7]; p_m[2] = T[11]; }
     return WT_OK;
@@ -235,19 +297,48 @@ wt_status wt_ik_paper_f32(const wt_robot *r, const wt_ik_paper_config *cfg, cons
 typedef struct {
     float e[6];       /* weighted task error */
     float p[3];       /* TCP position (for accurate decreases of the position rows) */
-    float J[36];      /* weighted task Jacobian, m×n */
     float c;          /* |e|² */
     float ep, er;     /* position / rotation error norms */
+    float J[36];      /* weighted task Jacobian, m×n (last: eval_copy leaves it) */
 } lm_eval;
 
-static wt_status lm_evaluate(const wt_robot *r, const float Tt[16], float w, const float q[], lm_eval *ev,
-                             int want_J)
+/* Copy an evaluation without its Jacobian (what the results and the
+ * decrease need; the 36 floats of J are not copied every accepted step). */
+static inline void eval_copy(lm_eval *dst, const lm_eval *src)
 {
-    float J6[36], T[16], dp[3], rv[3];
-    const int n = r->n, m = r->task_dim;
-    wt_status st = want_J ? wt_jacobian_f32(r, q, J6, T) : wt_fk_f32(r, q, T);
+    for (int k = 0; k < 6; ++k) dst->e[k] = src->e[k];
+    dst->p[0] = src->p[0];
+    dst->p[1] = src->p[1];
+    dst->p[2] = src->p[2];
+    dst->c = src->c;
+    dst->ep = src->ep;
+    dst->er = src->er;
+}
+
+/* Everything one solve needs. */
+typedef struct {
+    const wt_robot *r;
+    const wt_kin_model_f32 *kin; /* the robot's precomputed chain */
+    const wt_ik_dls_config *cfg;
+    const float *Tt;
+    int orient;                  /* the task has orientation rows */
+    float lo[NJ], hi[NJ];
+    unsigned wraps;              /* bit j: revolute joint j with a range >= 2π (see wrap_into) */
+    float (*trace)[NJ];
+    int trace_cap, trace_len;
+    int iters; /* used so far, all attempts */
+} lm_ctx;
+
+/* The error at q (FK), keeping the frames for lm_eval_jac. */
+static wt_status lm_eval_fk(const lm_ctx *cx, const float q[], lm_eval *ev, float R[][9], float o[][3])
+{
+    const wt_robot *r = cx->r;
+    float T[16], dp[3], rv[3];
+    const int m = r->task_dim;
+    const float w = cx->cfg->rot_weight_m;
+    const wt_status st = wt_kin_frames_f32(cx->kin, q, R, o, T);
     if (st != WT_OK) return st;
-    pose_error(Tt, T, dp, rv);
+    pose_error(cx->Tt, T, cx->orient, dp, rv);
     task_norms(r, dp, rv, &ev->ep, &ev->er);
     ev->p[0] = T[3];
     ev->p[1] = T[7];
@@ -255,14 +346,48 @@ static wt_status lm_evaluate(const wt_robot *r, const float Tt[16], float w, con
     float c = 0.0f;
     for (int k = 0; k < m; ++k) {
         const int row = r->task_rows[k];
-        const float s = row < 3 ? 1.0f : w;
         ev->e[k] = row < 3 ? dp[row] : w * rv[row - 3];
         c += ev->e[k] * ev->e[k];
-        if (want_J)
-            for (int j = 0; j < n; ++j) ev->J[k * n + j] = s * J6[row * n + j];
     }
     ev->c = c;
     return WT_OK;
+}
+
+/* The weighted task Jacobian at the point lm_eval_fk evaluated (its frames). */
+static void lm_eval_jac(const lm_ctx *cx, lm_eval *ev, const float R[][9], const float o[][3])
+{
+    const wt_robot *r = cx->r;
+    const int n = r->n, m = r->task_dim;
+    const float w = cx->cfg->rot_weight_m;
+    float J6[36];
+    wt_kin_jacobian_from_frames_f32(cx->kin, R, o, ev->p, J6);
+    for (int k = 0; k < m; ++k) {
+        const int row = r->task_rows[k];
+        const float s = row < 3 ? 1.0f : w;
+        for (int j = 0; j < n; ++j) ev->J[k * n + j] = s * J6[row * n + j];
+    }
+}
+
+/* Error (and, want_J, the weighted task Jacobian) at q. */
+static wt_status lm_evaluate(const lm_ctx *cx, const float q[], lm_eval *ev, int want_J)
+{
+    float R[NJ + 1][9], o[NJ + 1][3];
+    const wt_status st = lm_eval_fk(cx, q, ev, R, o);
+    if (st != WT_OK) return st;
+    if (want_J) lm_eval_jac(cx, ev, (const float(*)[9])R, (const float(*)[3])o);
+    return WT_OK;
+}
+
+/* The diagnostic fields of res from an evaluation at q. */
+static void result_from_eval(const wt_robot *r, const float q[], const lm_eval *ev, wt_ik_result *res)
+{
+    for (int i = 0; i < NJ; ++i) res->q[i] = i < r->n ? q[i] : 0.0f;
+    res->err_pos_m = ev->ep;
+    res->err_rot_rad = ev->er;
+    res->p_m[0] = ev->p[0];
+    res->p_m[1] = ev->p[1];
+    res->p_m[2] = ev->p[2];
+    /* (res->in_limits: the caller's, with the at-limit flags) */
 }
 
 /* H = JᵀJ, g = Jᵀe */
@@ -270,10 +395,11 @@ static void lm_normal(const lm_eval *ev, int m, int n, float H[36], float g[6], 
 {
     *dmax = 0.0f;
     for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
+        for (int j = 0; j <= i; ++j) {
             float s = 0.0f;
             for (int k = 0; k < m; ++k) s += ev->J[k * n + i] * ev->J[k * n + j];
             H[i * n + j] = s;
+            H[j * n + i] = s;
         }
         float s = 0.0f;
         for (int k = 0; k < m; ++k) s += ev->J[k * n + i] * ev->e[k];
@@ -307,6 +433,19 @@ static wt_status lm_solve_free(const float H[36], const float g[6], int n, unsig
     return WT_OK;
 }
 
+/* A revolute joint whose range spans a full turn (the ur5's ±2π) never
+ * stops at a limit: the same pose is a turn away inside the range. A step
+ * that carries it past a limit lands there (q ∓ 2π), so the solver does not
+ * stall against the limit (the cold solves from random seeds: 62 % → 97 %
+ * converged without restarts, kdl_bench). */
+static float wrap_into(float q, float lo, float hi)
+{
+    const float turn = 6.28318531f;
+    if (q > hi) q -= turn;
+    else if (q < lo) q += turn;
+    return clamp_f(q, lo, hi); /* (a turn's rounding) */
+}
+
 static int at_lo(float q, float lo) { return q <= lo + 4.0f * FLT_EPSILON * (1.0f + fabsf(lo)); }
 static int at_hi(float q, float hi) { return q >= hi - 4.0f * FLT_EPSILON * (1.0f + fabsf(hi)); }
 
@@ -314,7 +453,7 @@ static int at_hi(float q, float hi) { return q >= hi - 4.0f * FLT_EPSILON * (1.0
  * would push outward are frozen (*blocked) and the step re-solved, at most
  * n + 1 solves. */
 static wt_status lm_step(const float H[36], const float g[6], int n, float mu, const float q[], const float lo[],
-                         const float hi[], float d[6], unsigned *blocked)
+                         const float hi[], unsigned wraps, float d[6], unsigned *blocked)
 {
     unsigned free_mask = (1u << n) - 1u;
     *blocked = 0;
@@ -323,7 +462,7 @@ static wt_status lm_step(const float H[36], const float g[6], int n, float mu, c
         if (st != WT_OK) return st;
         unsigned newly = 0;
         for (int j = 0; j < n; ++j)
-            if ((free_mask & (1u << j)) &&
+            if ((free_mask & (1u << j)) && !(wraps & (1u << j)) &&
                 ((d[j] < 0.0f && at_lo(q[j], lo[j])) || (d[j] > 0.0f && at_hi(q[j], hi[j]))))
                 newly |= 1u << j;
         if (!newly) break;
@@ -332,17 +471,6 @@ static wt_status lm_step(const float H[36], const float g[6], int n, float mu, c
     }
     return WT_OK;
 }
-
-/* Everything one LM attempt needs. */
-typedef struct {
-    const wt_robot *r;
-    const wt_ik_dls_config *cfg;
-    const float *Tt;
-    float lo[NJ], hi[NJ];
-    float (*trace)[NJ];
-    int trace_cap, trace_len;
-    int iters; /* used so far, all attempts */
-} lm_ctx;
 
 /* Cost decrease |e|² − |e'|², summed per row as (e − e')(e + e') so that a
  * small improvement next to a large residual that cannot change (a row held
@@ -371,6 +499,7 @@ static void smallest_eigvec(const float H[36], int n, float v[6])
     for (int sweep = 0; sweep < 12; ++sweep) {
         float off = 0.0f, diag = 0.0f;
         for (int p = 0; p < n; ++p) {
+            /* cppcheck-suppress uninitvar ; M is written above for every index < n*n, the only ones read */
             diag += M[p * n + p] * M[p * n + p];
             for (int q = p + 1; q < n; ++q) off += M[p * n + q] * M[p * n + q];
         }
@@ -429,7 +558,7 @@ static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const 
     smallest_eigvec(H, n, dirs[n]);
     size[n] = FLT_MAX;
     for (int i = 0; i < n; ++i)
-        if (fabsf(dirs[n][i]) > 0.0f) size[n] = fminf(size[n], probe_size(r, cx->cfg, cx->lo, cx->hi, i) / fabsf(dirs[n][i]));
+        if (fabsf(dirs[n][i]) > 0.0f) size[n] = min_f(size[n], probe_size(r, cx->cfg, cx->lo, cx->hi, i) / fabsf(dirs[n][i]));
     float best = 1e-3f * ev->c;
     int found = 0;
     for (int k = 0; k <= n; ++k) {
@@ -437,9 +566,9 @@ static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const 
         for (int sgn = -1; sgn <= 1; sgn += 2) {
             float qp[NJ] = { 0.0f };
             for (int i = 0; i < n; ++i)
-                qp[i] = fminf(fmaxf(q[i] + (float)sgn * size[k] * dirs[k][i], cx->lo[i]), cx->hi[i]);
+                qp[i] = clamp_f(q[i] + (float)sgn * size[k] * dirs[k][i], cx->lo[i], cx->hi[i]);
             lm_eval t;
-            if (lm_evaluate(r, cx->Tt, cx->cfg->rot_weight_m, qp, &t, 0) != WT_OK) continue;
+            if (lm_evaluate(cx, qp, &t, 0) != WT_OK) continue;
             const float dec = lm_decrease(r, ev, &t);
             if (dec > best) {
                 best = dec;
@@ -454,19 +583,26 @@ static int lm_probe(const lm_ctx *cx, const float q[], const lm_eval *ev, const 
 /* One Levenberg–Marquardt run from q (projected into the limits by the
  * caller) until convergence, a classified stall, or cx->iters reaches
  * cfg->max_iter. q is updated to the best point; *cost_out its |e|². */
-static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *blocked_out)
+/* An attempt that has restarts left gives up when crawling: its cost not
+ * halved over the last LM_CRAWL_ITERS iterations (a valley along a
+ * near-singular configuration, where LM creeps at the damping's pace) —
+ * another seed converges in ~15. The restart budget then fits inside
+ * max_iter (kdl_bench: 99.6 % → 100 % with restarts). */
+#define LM_CRAWL_ITERS 40
+
+static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float mu_rel, int may_quit, lm_eval *ev_out,
+                            uint8_t *blocked_out)
 {
     const wt_robot *r = cx->r;
     const wt_ik_dls_config *cfg = cx->cfg;
     const int n = r->n, m = r->task_dim;
-    const float w = cfg->rot_weight_m;
     const float *lo = cx->lo, *hi = cx->hi;
     lm_eval ev, trial;
-    wt_status st = lm_evaluate(r, cx->Tt, w, q, &ev, 1);
+    wt_status st = lm_evaluate(cx, q, &ev, 1);
     if (st != WT_OK) return st;
     float H[36], g[6], dmax;
     lm_normal(&ev, m, n, H, g, &dmax);
-    float mu = cfg->lambda0 * dmax, nu = 2.0f;
+    float mu = mu_rel * dmax, nu = 2.0f;
     unsigned blocked = 0; /* joints held by a limit in the last step */
     int probes_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, gn_tried = 0;
     wt_status out = WT_E_MAXITER;
@@ -475,17 +611,27 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
         out = WT_OK;
         goto done;
     }
+    int checkpoint = cx->iters;
+    float c_checkpoint = ev.c;
     while (cx->iters < cfg->max_iter) {
+        if (may_quit && cx->iters - checkpoint >= LM_CRAWL_ITERS) {
+            if (!(ev.c < 0.5f * c_checkpoint)) {
+                out = blocked ? WT_E_LIMIT : WT_E_UNREACHABLE; /* classified as a stall */
+                goto done;
+            }
+            checkpoint = cx->iters;
+            c_checkpoint = ev.c;
+        }
         ++cx->iters;
         float d[6] = { 0.0f };
         int stationary = 0;
         blocked = 0;
         if (!(dmax > 0.0f)) {
             stationary = 1;
-        } else if (lm_step(H, g, n, mu, q, lo, hi, d, &blocked) != WT_OK) {
+        } else if (lm_step(H, g, n, mu, q, lo, hi, cx->wraps, d, &blocked) != WT_OK) {
             /* H_F + μI not numerically positive definite: damp more */
             mu *= nu;
-            nu = fminf(nu * 2.0f, 1e6f);
+            nu = min_f(nu * 2.0f, 1e6f);
             if (!(mu < 1e30f)) stationary = 1;
             else continue;
         }
@@ -500,6 +646,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
             }
             for (int j = 0; j < n; ++j) {
                 const float sj = alpha * d[j];
+                if (cx->wraps & (1u << j)) continue; /* crosses its limit by a turn instead */
                 if (sj > 0.0f && q[j] + sj > hi[j]) {
                     alpha = (hi[j] - q[j]) / d[j];
                     hit = j;
@@ -514,13 +661,13 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
             for (int j = 0; j < n; ++j) {
                 s[j] = alpha * d[j];
                 if (fabsf(s[j]) > 4.0f * FLT_EPSILON * (1.0f + fabsf(q[j]))) tiny = 0;
-                qn[j] = fminf(fmaxf(q[j] + s[j], lo[j]), hi[j]);
+                qn[j] = (cx->wraps & (1u << j)) ? wrap_into(q[j] + s[j], lo[j], hi[j]) : clamp_f(q[j] + s[j], lo[j], hi[j]);
             }
             if (hit >= 0) qn[hit] = d[hit] > 0.0f ? hi[hit] : lo[hit];
             if (tiny) {
                 stationary = 1;
             } else {
-                st = lm_evaluate(r, cx->Tt, w, qn, &trial, 1);
+                st = lm_evaluate(cx, qn, &trial, 1);
                 if (st != WT_OK) { out = st; goto done; }
                 /* model decrease of |e − J s|²: 2 gᵀs − sᵀHs */
                 float gs = 0.0f, sHs = 0.0f;
@@ -532,7 +679,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
                 if (dec > 0.0f) {
                     const float rho = pred > 0.0f ? dec / pred : 1.0f;
                     const float t = 2.0f * rho - 1.0f;
-                    mu *= fmaxf(1.0f / 3.0f, 1.0f - t * t * t);
+                    mu *= max_f(1.0f / 3.0f, 1.0f - t * t * t);
                     nu = 2.0f;
                     for (int j = 0; j < n; ++j) q[j] = qn[j];
                     ev = trial;
@@ -542,7 +689,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
                     if (lm_converged(&ev, cfg)) { out = WT_OK; goto done; }
                 } else {
                     mu *= nu;
-                    nu = fminf(nu * 2.0f, 1e6f);
+                    nu = min_f(nu * 2.0f, 1e6f);
                     if (!(mu < 1e30f)) stationary = 1;
                 }
             }
@@ -562,7 +709,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
         float qp[NJ] = { 0.0f };
         if (probes_left > 0 && (--probes_left, lm_probe(cx, q, &ev, H, qp))) {
             for (int j = 0; j < n; ++j) q[j] = qp[j];
-            st = lm_evaluate(r, cx->Tt, w, q, &ev, 1);
+            st = lm_evaluate(cx, q, &ev, 1);
             if (st != WT_OK) { out = st; goto done; }
             lm_normal(&ev, m, n, H, g, &dmax);
             mu = cfg->lambda0 * dmax;
@@ -578,7 +725,7 @@ static wt_status lm_attempt(lm_ctx *cx, float q[NJ], float *cost_out, uint8_t *b
         goto done;
     }
 done:
-    *cost_out = ev.c;
+    *ev_out = ev;
     *blocked_out = (uint8_t)blocked;
     return out;
 }
@@ -603,41 +750,287 @@ static void restart_seed(const wt_robot *r, int k, float q[NJ])
     }
 }
 
-wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const float T_target[16],
-                        const float q0[], wt_ik_result *res, float trace[][WT_MAX_JOINTS], int trace_cap)
+
+
+/* Plain Newton steps from q — the warm start of a tracking solve, where the
+ * predictor is already close: FK at the seed (converged: no Jacobian at
+ * all), then per step the task Jacobian from the same frames and one solve
+ * (LU when square, else least squares / minimum norm), no damping, no gain
+ * ratio. The first step that meets a singular J, exceeds NEWTON_STEP_FRAC of the step cap, would
+ * leave the limits or does not lower the error hands over to LM (q, *ev the
+ * best point; the tried step counted); so does one that lowers |e|² by less
+ * than 4× (kept: progress too slow for Newton's region). Returns WT_OK, WT_E_MAXITER (the
+ * cycle's cap) or NEWTON_HANDOVER. */
+static int newton(lm_ctx *cx, float q[NJ], lm_eval *ev_out)
 {
-    wt_status st = check_common(r, T_target, q0, res, trace, trace_cap);
-    if (st != WT_OK) return st;
+    const wt_robot *r = cx->r;
+    const wt_ik_dls_config *cfg = cx->cfg;
+    const int n = r->n, m = r->task_dim;
+    float R[2][NJ + 1][9], o[2][NJ + 1][3];
+    lm_eval evs[2];
+    int cur = 0, out = WT_E_MAXITER;
+    if (lm_eval_fk(cx, q, &evs[0], R[0], o[0]) != WT_OK) return NEWTON_HANDOVER;
+    if (lm_converged(&evs[0], cfg)) {
+        out = WT_OK;
+        goto done;
+    }
+    while (cx->iters < cfg->max_iter) {
+        lm_eval *ev = &evs[cur], *trial = &evs[1 - cur];
+        lm_eval_jac(cx, ev, (const float(*)[9])R[cur], (const float(*)[3])o[cur]);
+        ++cx->iters;
+        /* J d = e: LU in place when square (J is not needed afterwards), else
+         * least squares / minimum norm (J and e are finite: FK of a finite q) */
+        float d[6];
+        if (m == n) {
+            uint8_t piv[NJ];
+            if (wt_lu_factor_f32(ev->J, n, piv, 0.0f) != WT_OK) { out = NEWTON_HANDOVER; break; }
+            wt_lu_subst_f32(ev->J, n, piv, ev->e, d);
+        } else if (wt_dls_solve_f32(ev->J, m, n, ev->e, 0.0f, d) != WT_OK) {
+            out = NEWTON_HANDOVER;
+            break;
+        }
+        float qn[NJ] = { 0.0f };
+        int ok = 1;
+        for (int j = 0; j < n; ++j) {
+            const float cap = NEWTON_STEP_FRAC * (r->j[j].type == WT_JOINT_REVOLUTE ? cfg->max_step_rad : cfg->max_step_m);
+            qn[j] = q[j] + d[j];
+            if (!(fabsf(d[j]) <= cap) || qn[j] < cx->lo[j] || qn[j] > cx->hi[j]) ok = 0;
+        }
+        if (!ok || lm_eval_fk(cx, qn, trial, R[1 - cur], o[1 - cur]) != WT_OK || !(trial->c < ev->c)) {
+            out = NEWTON_HANDOVER;
+            break;
+        }
+        const int slow = !(trial->c <= 0.25f * ev->c); /* near a solution Newton's error drops quadratically */
+        cur = 1 - cur;
+        for (int j = 0; j < n; ++j) q[j] = qn[j];
+        write_trace(cx->trace, cx->trace_cap, &cx->trace_len, q, n);
+        if (lm_converged(trial, cfg)) { out = WT_OK; break; }
+        if (slow) { out = NEWTON_HANDOVER; break; } /* far from one, or near a singularity: LM from this better point */
+    }
+done:
+    eval_copy(ev_out, &evs[cur]);
+    return out;
+}
+
+/* a == b for finite floats (no -Wfloat-equal: neither is less) */
+static inline int same_f(float a, float b) { return !(a < b) && !(a > b); }
+
+/* The closed-form Newton of the bound robot's class (wt_ikx.h) from q, with
+ * the solve's tolerance and cap (the class's fitted model is the robot's
+ * chain to float rounding; its step is clamped to NEWTON_STEP_FRAC of
+ * max_step). Returns WT_OK / WT_E_MAXITER with q the solution / last
+ * iterate and *ev its error (position rows; the classes have no
+ * orientation row), or NEWTON_HANDOVER (q unchanged). */
+static int newton_closed(lm_ctx *cx, float q[NJ], lm_eval *ev)
+{
+    const wt_robot *r = cx->r;
+    const wt_ik_dls_config *cfg = cx->cfg;
+    const float *Tt = cx->Tt;
+    float qk[3] = { q[0], q[1], r->n > 2 ? q[2] : 0.0f }, p[3] = { 0.0f, 0.0f, 0.0f };
+    int it = 0;
+    wt_status st;
+    const int left = cfg->max_iter - cx->iters;
+    if (left < 1 || left > WT_IKX_MAX_ITER) return NEWTON_HANDOVER;
+    if (cfg->ikx_kind == 1) {
+        /* the bound cfg carries the solve's parameters (wt_ik_config_bind);
+         * a copy only if they were changed since */
+        const wt_ikx_rtt_cfg *c = &cfg->ikx.rtt;
+        wt_ikx_rtt_cfg cc;
+        if (!same_f(c->tol_m, cfg->tol_pos_m) || c->max_iter != left ||
+            !same_f(c->max_step_rad, NEWTON_STEP_FRAC * cfg->max_step_rad)) {
+            cc = *c;
+            cc.tol_m = cfg->tol_pos_m;
+            cc.max_iter = left;
+            cc.max_step_rad = NEWTON_STEP_FRAC * cfg->max_step_rad;
+            c = &cc;
+        }
+        const float t[3] = { Tt[3], Tt[7], Tt[11] };
+        float e[3] = { 0.0f, 0.0f, 0.0f }; /* the kernel's residual at its q: p = t − e, no FK again */
+        st = wt_ikx_rtt_solve_f32(c, t, qk, &it, e);
+        for (int i = 0; i < 3; ++i) p[i] = t[i] - e[i];
+    } else {
+        const uint8_t *rows = cfg->ikx_kind == 2 ? cfg->ikx.rr.rows : cfg->ikx.pp.rows;
+        const float t[2] = { Tt[4 * rows[0] + 3], Tt[4 * rows[1] + 3] };
+        float e[2] = { 0.0f, 0.0f };
+        if (cfg->ikx_kind == 2) {
+            wt_ikx_rr_cfg c = cfg->ikx.rr;
+            c.tol_m = cfg->tol_pos_m;
+            c.max_iter = left;
+            c.max_step_rad = NEWTON_STEP_FRAC * cfg->max_step_rad;
+            st = wt_ikx_rr_solve_f32(&c, t, qk, &it, e);
+        } else {
+            wt_ikx_pp_cfg c = cfg->ikx.pp;
+            c.tol_m = cfg->tol_pos_m;
+            c.max_iter = left;
+            st = wt_ikx_pp_solve_f32(&c, t, qk, &it, e);
+        }
+        /* the task rows measured; the third position row is not tracked */
+        p[0] = Tt[3];
+        p[1] = Tt[7];
+        p[2] = Tt[11];
+        p[rows[0]] = t[0] - e[0];
+        p[rows[1]] = t[1] - e[1];
+    }
+    if (st != WT_OK && st != WT_E_MAXITER) return NEWTON_HANDOVER; /* limit, singular, unreachable: LM decides */
+    for (int j = 0; j < r->n; ++j)
+        if (qk[j] < cx->lo[j] || qk[j] > cx->hi[j]) return NEWTON_HANDOVER;
+    cx->iters += it;
+    for (int j = 0; j < r->n; ++j) q[j] = qk[j];
+    if (it > 0) write_trace(cx->trace, cx->trace_cap, &cx->trace_len, q, r->n);
+    float sp = 0.0f;
+    ev->c = 0.0f;
+    for (int k = 0; k < r->task_dim; ++k) {
+        const int row = r->task_rows[k];
+        ev->e[k] = Tt[4 * row + 3] - p[row];
+        sp += ev->e[k] * ev->e[k];
+    }
+    ev->c = sp;
+    ev->ep = sqrtf(sp);
+    ev->er = 0.0f;
+    ev->p[0] = p[0];
+    ev->p[1] = p[1];
+    ev->p[2] = p[2];
+    return st;
+}
+
+/* A cold solve of a UR-family arm (wt_ik_ur.h): its closed-form answers,
+ * each joint moved by whole turns to the value nearest the seed's inside
+ * the limits (an answer with a joint that fits nowhere is dropped), tried
+ * nearest first, each polished by newton() (float answers near a
+ * singularity are off by up to ~1e-4; Newton also verifies them). Returns
+ * WT_OK with q, *ev the solution, or NEWTON_HANDOVER (q unchanged). */
+static int closed_ur(lm_ctx *cx, const wt_ik_ur *ur, float q[NJ], lm_eval *ev)
+{
+    float sol[8][6], cand[8][6], dist[8];
+    int order[8], nc = 0;
+    const int m = wt_ik_ur_solve_f32(ur, cx->kin, cx->Tt, q, sol);
+    for (int i = 0; i < m; ++i) {
+        float d2 = 0.0f;
+        int ok = 1;
+        for (int j = 0; j < 6 && ok; ++j) {
+            const float v = sol[i][j];
+            const float k0 = roundf((q[j] - v) * 0.159154943f);
+            float best = 0.0f, bd = FLT_MAX;
+            for (int dk = -1; dk <= 1; ++dk) {
+                const float x = v + (k0 + (float)dk) * 6.28318531f;
+                if (x < cx->lo[j] || x > cx->hi[j]) continue;
+                if (fabsf(x - q[j]) < bd) {
+                    bd = fabsf(x - q[j]);
+                    best = x;
+                }
+            }
+            if (!(bd < FLT_MAX)) ok = 0;
+            cand[nc][j] = best;
+            d2 += bd * bd;
+        }
+        if (!ok) continue;
+        dist[nc] = d2;
+        int at = nc++;
+        while (at > 0 && dist[order[at - 1]] > d2) {
+            order[at] = order[at - 1];
+            --at;
+        }
+        order[at] = nc - 1;
+    }
+    for (int c = 0; c < nc; ++c) {
+        if (cx->iters >= cx->cfg->max_iter) break;
+        float qq[NJ] = { 0.0f };
+        for (int j = 0; j < 6; ++j) qq[j] = cand[order[c]][j];
+        write_trace(cx->trace, cx->trace_cap, &cx->trace_len, qq, 6); /* the closed form's jump: an iterate */
+        if (newton(cx, qq, ev) == WT_OK) {
+            for (int j = 0; j < 6; ++j) q[j] = qq[j];
+            return WT_OK;
+        }
+    }
+    return NEWTON_HANDOVER;
+}
+
+static wt_status dls_check(const wt_ik_dls_config *cfg)
+{
     if (!cfg || !finite_pos(cfg->tol_pos_m) || !finite_pos(cfg->tol_rot_rad) || !finite_pos(cfg->rot_weight_m) ||
         !finite_pos(cfg->lambda0) || !finite_pos(cfg->max_step_rad) || !finite_pos(cfg->max_step_m) ||
         !isfinite(cfg->probe_rad) || cfg->probe_rad < 0.0f || !isfinite(cfg->probe_m) || cfg->probe_m < 0.0f ||
         cfg->max_iter < 1 || cfg->max_iter > WT_IK_MAX_ITER || cfg->restarts < 0 || cfg->restarts > WT_IK_MAX_ITER)
         return WT_E_ARG;
+    return WT_OK;
+}
+
+wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const float T_target[16],
+                        const float q0[], wt_ik_result *res, float trace[][WT_MAX_JOINTS], int trace_cap)
+{
+    wt_status st = check_common(r, T_target, q0, res, trace, trace_cap);
+    if (st != WT_OK) return st;
+    if (dls_check(cfg) != WT_OK) return WT_E_ARG;
     const int n = r->n;
     lm_ctx cx;
+    wt_kin_model_f32 kin_local;
+    if (cfg->bound == r && cfg->kin.n == r->n) {
+        cx.kin = &cfg->kin; /* precomputed by wt_ik_config_bind */
+    } else {
+        if (wt_kin_model_init_f32(&kin_local, r) != WT_OK) return WT_E_ARG;
+        cx.kin = &kin_local;
+    }
     cx.r = r;
     cx.cfg = cfg;
     cx.Tt = T_target;
+    cx.orient = task_orient(r);
     cx.trace = trace;
     cx.trace_cap = trace_cap;
     cx.trace_len = 0;
     cx.iters = 0;
+    cx.wraps = 0u;
     for (int j = 0; j < n; ++j) {
         cx.lo[j] = cfg->respect_limits ? r->j[j].q_min : -FLT_MAX;
         cx.hi[j] = cfg->respect_limits ? r->j[j].q_max : FLT_MAX;
+        if (cfg->wrap_turns && cfg->respect_limits && r->j[j].type == WT_JOINT_REVOLUTE &&
+            r->j[j].q_max - r->j[j].q_min >= 6.28318531f)
+            cx.wraps |= 1u << j;
     }
-    float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f }, best_c = FLT_MAX;
+    float q[NJ] = { 0.0f }, best_q[NJ] = { 0.0f };
+    lm_eval best_ev, ev;
+    for (int k = 0; k < 6; ++k) best_ev.e[k] = 0.0f; /* (written by the first attempt) */
+    best_ev.c = best_ev.ep = best_ev.er = FLT_MAX;
+    best_ev.p[0] = best_ev.p[1] = best_ev.p[2] = 0.0f;
+    eval_copy(&ev, &best_ev);
     wt_status best_st = WT_E_MAXITER;
-    for (int j = 0; j < n; ++j) q[j] = q0[j];
+    for (int j = 0; j < n; ++j) q[j] = clamp_f(q0[j], cx.lo[j], cx.hi[j]); /* project into the limits */
     int k = 0, bounces_left = cfg->probe_rad > 0.0f || cfg->probe_m > 0.0f ? 2 : 0, first = 1;
+    /* the first attempt's initial damping; after Newton's steps (it was
+     * making progress undamped) LM starts 1000× lighter */
+    float mu_rel = cfg->lambda0;
+    if (cfg->newton) {
+        const int it0 = cx.iters;
+        int ns = NEWTON_HANDOVER;
+        if (cfg->ikx_kind && cx.kin == &cfg->kin) ns = newton_closed(&cx, q, &ev);
+        if (ns == NEWTON_HANDOVER) ns = newton(&cx, q, &ev);
+        if (ns != NEWTON_HANDOVER) {
+            best_st = (wt_status)ns;
+            eval_copy(&best_ev, &ev);
+            for (int j = 0; j < n; ++j) best_q[j] = q[j];
+            goto out;
+        }
+        if (cx.iters > it0 + 1) mu_rel = 1e-3f * cfg->lambda0;
+    } else if (r->task_dim == 6) {
+        /* a cold solve of a UR-family arm: the closed form first */
+        wt_ik_ur ur_local;
+        const wt_ik_ur *ur = NULL;
+        if (cx.kin == &cfg->kin) ur = cfg->ur.ok ? &cfg->ur : NULL;
+        else if (wt_ik_ur_recognise(r, &ur_local) == WT_OK) ur = &ur_local;
+        if (ur && closed_ur(&cx, ur, q, &ev) == WT_OK) {
+            best_st = WT_OK;
+            eval_copy(&best_ev, &ev);
+            for (int j = 0; j < n; ++j) best_q[j] = q[j];
+            goto out;
+        }
+    }
     for (;;) {
-        for (int j = 0; j < n; ++j) q[j] = fminf(fmaxf(q[j], cx.lo[j]), cx.hi[j]); /* project into the limits */
-        float c = FLT_MAX;
+        for (int j = 0; j < n; ++j) q[j] = clamp_f(q[j], cx.lo[j], cx.hi[j]); /* project into the limits */
         uint8_t blocked = 0;
-        st = lm_attempt(&cx, q, &c, &blocked);
+        st = lm_attempt(&cx, q, mu_rel, k < cfg->restarts, &ev, &blocked);
+        mu_rel = cfg->lambda0;
         if (st == WT_E_ARG || st == WT_E_NONFINITE) return st; /* cannot happen for checked input */
-        if (first || st == WT_OK || (best_st != WT_OK && c < best_c)) {
-            best_c = c;
+        if (first || st == WT_OK || (best_st != WT_OK && ev.c < best_ev.c)) {
+            eval_copy(&best_ev, &ev);
             best_st = st;
             for (int j = 0; j < n; ++j) best_q[j] = q[j];
         }
@@ -660,14 +1053,27 @@ wt_status wt_ik_dls_f32(const wt_robot *r, const wt_ik_dls_config *cfg, const fl
         ++k;
         restart_seed(r, k, q);
     }
-    finish_result(r, T_target, best_q, res);
+out:
+    result_from_eval(r, best_q, &best_ev, res);
     res->iterations = cx.iters;
     res->trace_len = cx.trace_len;
-    res->err_task = sqrtf(best_c);
-    res->at_limit = 0;
-    if (cfg->respect_limits)
-        for (int j = 0; j < n; ++j)
-            if (at_lo(best_q[j], cx.lo[j]) || at_hi(best_q[j], cx.hi[j])) res->at_limit |= (uint8_t)(1u << j);
+    res->err_task = sqrtf(best_ev.c);
+    /* in_limits (q_min <= q <= q_max) and the at-limit flags in one pass; a
+     * bound robot's thresholds were computed at bind */
+    unsigned at = 0u;
+    int in = 1;
+    const int pre = cfg->respect_limits && cx.kin == &cfg->kin;
+    for (int j = 0; j < n; ++j) {
+        const float v = best_q[j];
+        in &= v >= r->j[j].q_min && v <= r->j[j].q_max;
+        if (pre) {
+            if (v <= cfg->at_lo[j] || v >= cfg->at_hi[j]) at |= 1u << j;
+        } else if (cfg->respect_limits && (at_lo(v, cx.lo[j]) || at_hi(v, cx.hi[j]))) {
+            at |= 1u << j;
+        }
+    }
+    res->in_limits = (uint8_t)in;
+    res->at_limit = (uint8_t)at;
     return best_st;
 }
 
@@ -710,19 +1116,15 @@ wt_status wt_ik_path_predict(const wt_ik_path *p, float dt_s, float q_pred[])
         return WT_OK;
     }
     const float ratio = dt_s / p->dt_last_s; /* (t_l − t_{l−1}) / (t_{l−1} − t_{l−2}) */
-    for (int i = 0; i < p->n; ++i) {
-        q_pred[i] = p->q1[i] + (p->q1[i] - p->q2[i]) * ratio;
-        if (!isfinite(q_pred[i])) return WT_E_RANGE;
-    }
-    return WT_OK;
+    for (int i = 0; i < p->n; ++i) q_pred[i] = p->q1[i] + (p->q1[i] - p->q2[i]) * ratio;
+    return wt_all_finite_f32(q_pred, p->n) ? WT_OK : WT_E_RANGE;
 }
 
 wt_status wt_ik_path_push(wt_ik_path *p, float dt_s, const float q[])
 {
     if (!p || !q || p->n < 1 || p->n > NJ || p->count < 1) return WT_E_ARG;
     if (!dt_ok(dt_s)) return isfinite(dt_s) ? WT_E_ARG : WT_E_NONFINITE;
-    for (int i = 0; i < p->n; ++i)
-        if (!isfinite(q[i])) return WT_E_NONFINITE;
+    if (!wt_all_finite_f32(q, p->n)) return WT_E_NONFINITE;
     for (int i = 0; i < p->n; ++i) {
         p->q2[i] = p->q1[i];
         p->q1[i] = q[i];
@@ -761,8 +1163,9 @@ wt_status wt_ik_path_solve_f32(const wt_robot *r, const wt_ik_config *cfg, const
     }
     const int n = r->n;
     wt_ik_path path;
-    wt_ik_config along = *cfg; /* after point 0: no restarts (they could jump to another branch) */
+    wt_ik_config along = *cfg; /* after point 0: no restarts, no turn jumps (they would break continuity) */
     along.dls.restarts = 0;
+    along.dls.wrap_turns = 0;
     for (int l = 0; l < count; ++l) {
         float (*tr)[NJ] = trace_cap > 0 ? traces + (long)l * trace_cap : NULL;
         wt_status st;

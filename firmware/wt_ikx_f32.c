@@ -3,6 +3,9 @@
 #include "wt_ikx.h"
 
 #include <math.h>
+#include <stddef.h>
+
+#include "wt_linalg.h" /* wt_sincos_f32: no libm in the per-cycle path */
 
 #define PI_F 3.14159265358979f
 #define TWO_PI_F 6.28318530717959f
@@ -11,8 +14,9 @@
 
 static float wrap_pi(float a)
 {
-    a = remainderf(a, TWO_PI_F); /* [−π, π] */
+    if (!(a >= -3.0f * PI_F && a < 3.0f * PI_F)) a = remainderf(a, TWO_PI_F); /* far: the library, [−π, π] */
     if (a >= PI_F) a -= TWO_PI_F;
+    else if (a < -PI_F) a += TWO_PI_F;
     return a;
 }
 
@@ -37,6 +41,11 @@ static int iter_ok(int max_iter) { return max_iter >= 1 && max_iter <= WT_IKX_MA
 
 wt_status wt_ikx_rtt_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q[3], int *iters)
 {
+    return wt_ikx_rtt_solve_f32(c, target, q, iters, NULL);
+}
+
+wt_status wt_ikx_rtt_solve_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q[3], int *iters, float err[3])
+{
     if (iters) *iters = 0;
     if (!c || !target || !q || !iter_ok(c->max_iter) || !(c->tol_m > 0.0f) || !(c->sing_m > 0.0f) ||
         !(c->max_step_rad > 0.0f))
@@ -54,19 +63,24 @@ wt_status wt_ikx_rtt_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q
     float dlo, dhi;
     if (rlo >= 0.0f) { dlo = rlo; dhi = rhi; }
     else if (rhi <= 0.0f) { dlo = -rhi; dhi = -rlo; }
-    else { dlo = 0.0f; dhi = fmaxf(-rlo, rhi); }
+    else { dlo = 0.0f; dhi = -rlo > rhi ? -rlo : rhi; }
     const float r2 = L[0] * L[0] + L[1] * L[1];
     if (L[2] < c->q_min[1] || L[2] > c->q_max[1] || r2 < dlo * dlo || r2 > dhi * dhi) return WT_E_UNREACHABLE;
     float q1 = wrap_pi(q[0]), q2 = q[1], q3 = q[2];
     const float tol2 = c->tol_m * c->tol_m;
     for (int it = 0; it <= c->max_iter; ++it) {
-        const float s = sinf(q1), co = cosf(q1), rho = q3 + c->rho0_m;
+        float s, co;
+        wt_sincos_f32_inline(q1, &s, &co);
+        const float rho = q3 + c->rho0_m;
         const float ex = L[0] + rho * s, ey = L[1] - rho * co, ez = L[2] - q2;
         q[0] = q1;
         q[1] = q2;
         q[2] = q3;
         if (iters) *iters = it;
-        if (ex * ex + ey * ey + ez * ez <= tol2) {
+        const int done = ex * ex + ey * ey + ez * ez <= tol2;
+        if ((done || it == c->max_iter) && err) /* the residual in the world: R·(local residual) */
+            for (int i = 0; i < 3; ++i) err[i] = c->R[3 * i] * ex + c->R[3 * i + 1] * ey + c->R[3 * i + 2] * ez;
+        if (done) {
             for (int j = 0; j < 3; ++j)
                 if (!in_limits(q[j], c->q_min[j], c->q_max[j], j == 0)) return WT_E_LIMIT;
             return WT_OK;
@@ -85,6 +99,11 @@ wt_status wt_ikx_rtt_f32(const wt_ikx_rtt_cfg *c, const float target[3], float q
 
 wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2], int *iters)
 {
+    return wt_ikx_rr_solve_f32(c, target, q, iters, NULL);
+}
+
+wt_status wt_ikx_rr_solve_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2], int *iters, float err[2])
+{
     if (iters) *iters = 0;
     if (!c || !target || !q || !iter_ok(c->max_iter) || !(c->tol_m > 0.0f) || !(c->sing > 0.0f) ||
         !(c->max_step_rad > 0.0f) || !(c->l1_m > 0.0f) || !(c->l2_m > 0.0f))
@@ -99,13 +118,19 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2
     float q1 = wrap_pi(q[0]), q2 = wrap_pi(q[1]);
     const float tol2 = c->tol_m * c->tol_m;
     for (int it = 0; it <= c->max_iter; ++it) {
-        const float s1 = sinf(q1), c1 = cosf(q1);
-        const float th = q1 + q2 + c->a2_rad, s12 = sinf(th), c12 = cosf(th);
+        float s1, c1, s12, c12;
+        wt_sincos_f32_inline(q1, &s1, &c1);
+        wt_sincos_f32_inline(q1 + q2 + c->a2_rad, &s12, &c12);
         const float ex = X - (c->l1_m * c1 + c->l2_m * c12), ey = Y - (c->l1_m * s1 + c->l2_m * s12);
         q[0] = q1;
         q[1] = q2;
         if (iters) *iters = it;
-        if (ex * ex + ey * ey <= tol2) {
+        const int done = ex * ex + ey * ey <= tol2;
+        if ((done || it == c->max_iter) && err) { /* in the task rows: M·(local residual) */
+            err[0] = c->M[0] * ex + c->M[1] * ey;
+            err[1] = c->M[2] * ex + c->M[3] * ey;
+        }
+        if (done) {
             for (int j = 0; j < 2; ++j)
                 if (!in_limits(q[j], c->q_min[j], c->q_max[j], 1)) return WT_E_LIMIT;
             return WT_OK;
@@ -116,7 +141,7 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2
         const float u12 = c12 * ex + s12 * ey, u1 = c1 * ex + s1 * ey;
         float dq1 = u12 / (c->l1_m * sn);
         float dq2 = -u1 / (c->l2_m * sn) - dq1;
-        const float big = fmaxf(fabsf(dq1), fabsf(dq2));
+        const float big = fabsf(dq1) > fabsf(dq2) ? fabsf(dq1) : fabsf(dq2);
         if (big > c->max_step_rad) { /* shortened, direction kept */
             const float f = c->max_step_rad / big;
             dq1 *= f;
@@ -130,6 +155,11 @@ wt_status wt_ikx_rr_f32(const wt_ikx_rr_cfg *c, const float target[2], float q[2
 
 wt_status wt_ikx_pp_f32(const wt_ikx_pp_cfg *c, const float target[2], float q[2], int *iters)
 {
+    return wt_ikx_pp_solve_f32(c, target, q, iters, NULL);
+}
+
+wt_status wt_ikx_pp_solve_f32(const wt_ikx_pp_cfg *c, const float target[2], float q[2], int *iters, float err[2])
+{
     if (iters) *iters = 0;
     if (!c || !target || !q || !iter_ok(c->max_iter) || !(c->tol_m > 0.0f)) return WT_E_ARG;
     wt_status st = WT_OK;
@@ -142,6 +172,10 @@ wt_status wt_ikx_pp_f32(const wt_ikx_pp_cfg *c, const float target[2], float q[2
         q[0] = q1;
         q[1] = q2;
         if (iters) *iters = it;
+        if (err) {
+            err[0] = ex;
+            err[1] = ey;
+        }
         if (ex * ex + ey * ey <= tol2) {
             for (int j = 0; j < 2; ++j)
                 if (!in_limits(q[j], c->q_min[j], c->q_max[j], 0)) return WT_E_UNREACHABLE;

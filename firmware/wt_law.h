@@ -49,7 +49,8 @@
  * Friction at reversals (fric_learn > 0, with coulomb_ref): the Coulomb
  * term is τc_j + f̂_j at sign σ_j of the reference rate; f̂_j, the plant's
  * Coulomb friction beyond the model's, is learned from the jump of the
- * observer's torque (M̂ δ̂)_j across each reversal of σ_j (measured from
+ * observer's torque (M̂ δ̂)_j across each reversal of σ_j (δ̂ low-passed
+ * once more at ω_d/2 against the encoder noise it carries; measured from
  * σ_j's entry into its band to fric_window_s after it left on the other
  * side, the joint sliding at >= fric_min_rate_frac·vel_max), a fraction
  * fric_learn per reversal, moved out of δ̂ so the torque does not jump
@@ -117,6 +118,7 @@
 #include <stdint.h>
 #include "wt_drive.h"
 #include "wt_dyn.h"
+#include "wt_dyn_closed.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -143,6 +145,12 @@ typedef struct {
     float a_m_s2[3];
     float wd_rad_s2[3];
 } wt_cart_ref;
+
+/* Fill a Cartesian reference from a pose T (world <- tool, row-major 4×4)
+ * and its rates: v, a (m/s, m/s²), w, dw (rad/s, rad/s²), world axes (e.g. a
+ * torch target of wt_torch.h). O(1). */
+void wt_cart_ref_set(wt_cart_ref *ref, const float T[16], const float v[3], const float a[3], const float w[3],
+                     const float dw[3]);
 
 /* What the Cartesian law reports besides q̈_cmd. */
 typedef struct {
@@ -214,12 +222,18 @@ typedef struct {
     wt_law_params p;
     uint8_t n, task_dim, task_rows[6];
     wt_dyn_model_f32 model;                 /* the controller's model */
+    wt_dyn_closed_model_f32 closed;         /* the paper's small robots (rr, rtt, pp, recognised by
+                                               structure): closed-form M, c, G and the TCP from the
+                                               chain's frames instead of the RNEA; kind 0: the RNEA */
     wt_drive_cfg drive[WT_MAX_JOINTS];
     wt_drive_cfg drive_nc[WT_MAX_JOINTS];   /* the same without Coulomb (coulomb_ref) */
     float band_ref[WT_MAX_JOINTS];          /* coulomb_ref ramp per joint, rad/s | m/s */
     float dob_max[WT_MAX_JOINTS];           /* bound of |δ̂| per joint, rad/s² | m/s² */
     float fric_max[WT_MAX_JOINTS];          /* bound of |f̂| per joint, N·m | N */
     float fric_min_rate[WT_MAX_JOINTS];     /* sliding rate a learning window needs, rad/s | m/s */
+    float inv_band_ref[WT_MAX_JOINTS];      /* 1/band_ref */
+    wt_drive_prep dprep[WT_MAX_JOINTS];     /* drive[] folded once (wt_drive_prep_init) */
+    wt_drive_prep dprep_nc[WT_MAX_JOINTS];  /* drive_nc[] folded */
     uint32_t magic;                         /* set by init */
 } wt_law_cfg;
 
@@ -243,7 +257,12 @@ typedef struct {
     int8_t fric_dir[WT_MAX_JOINTS];         /* the last direction σ = ±1 reached (0: none yet) */
     uint8_t fric_pending[WT_MAX_JOINTS];    /* a window is open */
     uint8_t fric_band[WT_MAX_JOINTS];       /* σ_j is inside its band, fric_tau0 taken on entry */
-    float dob_T, dob_g;                     /* the filter gain for the last period seen */
+    float dob_avg[WT_MAX_JOINTS];           /* δ̂ low-passed at ω_d/2: what the reversal learning reads */
+    float dob_T, dob_g, dob_avg_g, dob_inv_T; /* the filter gains for the last period seen */
+    float fric_acc_s;                       /* time since the learning's last bookkeeping (every 4 ms) */
+    float dob_aint[WT_MAX_JOINTS];          /* ∫ q̈_ff dt since the observer's last update (at most 1 kHz) */
+    uint8_t dob_sat[WT_MAX_JOINTS];         /* a joint saturated since then */
+    float dob_acc_s;                        /* time since then */
     wt_status last;
 } wt_law_state;
 

@@ -116,6 +116,16 @@ static int wants_json(int argc, char **argv)
     return 0;
 }
 
+/* A usage error found before run parses its arguments (host/main.c: the
+ * commands table's conventions): on stderr, and with --json the refusal object. */
+int cmd_run_refuse(int argc, char **argv, const char *why)
+{
+    wt_run_opts o;
+    wt_run_opts_default(&o);
+    o.json = wants_json(argc, argv);
+    return usage(NULL, &o, "%s", why);
+}
+
 int cmd_run(int argc, char **argv)
 {
     if (!cad_has_opt(argc, argv, "--job")) return cmd_run_args(argc, argv);
@@ -255,8 +265,10 @@ static int cmd_run_args(int argc, char **argv)
     if (o.lcm_remote && (strcmp(o.transport->name, "lcm") || !o.lcm_url))
         return usage(NULL, &o, "--remote needs --transport lcm and --lcm-url URL (the network the controller is on)");
     wt_robot_desc d;
-    if (cli_load_robot("run", name, file, &d)) {
-        wt_run_print_refusal(NULL, &o, "refused", "the robot could not be loaded (see stderr)", NAN);
+    char why[512];
+    if (cli_load_robot_why(name, file, &d, why, sizeof why)) { /* the summary's reason names the file and key */
+        cli_err("run", "%s", why);
+        wt_run_print_refusal(NULL, &o, "refused", why, NAN);
         return WT_EXIT_USAGE;
     }
     o.robot_arg = name ? name : file;

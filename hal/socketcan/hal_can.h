@@ -45,7 +45,8 @@
  *    saturation, CommLost (an E2E watchdog tripped), progress;
  *  - Fault (EMCY) for every fault, abort and refusal of the controller
  *    (a new reason/state pair; not for the supervisor's own stop commands),
- *    for an E2E trip and a bus fault, and Code 0 when FAULT is left; queued
+ *    for an E2E trip and a bus fault, and Code 0 when FAULT is left and once
+ *    at start (so receivers know its E2E sequence before a fault); queued
  *    (8) and at least 10 ms of wall time apart (the DBC's GenMsgDelayTime,
  *    a bus-load bound). Detail: the DBC's comment on Fault.Detail.
  *
@@ -104,6 +105,12 @@ typedef struct {
  * with a message in err. */
 int hal_can_open(const hal_can_cfg *cfg, hal_t *hal, void **state, char *err, size_t errlen);
 void hal_can_close(void *state);
+
+/* The resolution the bus gives a robot of n_joints joints (1..6): one step
+ * of its voltage command (V) and of its measured current (A), from the
+ * DBC's scaling. The controller's encoder check allows for their rounding
+ * (wt_ctl_cfg.enc_res_u_V / enc_res_i_A). -EINVAL for n outside 1..6. */
+int hal_can_resolution(int n_joints, float *u_V, float *i_A);
 
 #ifdef __cplusplus
 }

@@ -159,23 +159,30 @@ static void cycle_times(const wt_run_log *L, wt_run_summary *s)
     free(cyc);
 }
 
-/* The travel speed between the ramps: from the first to the last weld
- * cycle at the programmed speed, the time below it (time-scaling: run
- * --speed-limit auto) and the lowest speed. Not measured (NaN) when the
- * weld never reached its speed (or in force mode, which has no time law). */
+/* The travel speed between the ramps: from the end of the start ramp (the
+ * first weld cycle counted, see below) to the start of the stop ramp (the
+ * last cycle at the programmed speed; a weld slowed until its end: where
+ * the setpoint's final descent begins), the time below the programmed
+ * speed (time-scaling: run --speed-limit auto) and the lowest speed. Not
+ * measured (NaN) without weld cycles past the start ramp (or in force mode,
+ * which has no time law). */
 static void speed_stats(const wt_host_job *hj, const wt_run_log *L, double period_s, wt_run_summary *s)
 {
     const double v = hj->job.travel.v_m_s;
     if (hj->job.force_mode) return;
-    size_t first = L->n, last = 0;
+    size_t first = L->n, last = 0, last_cruise = L->n, descent = L->n;
+    double prev = -1.0;
     for (size_t i = 0; i < L->n; ++i) {
         const wt_ctl_telemetry *tm = &L->v[i].tm;
-        if (tm->phase == WT_PH_WELD && tm->state == WT_CTL_TRACKING && tm->speed_set_m_s >= 0.999 * v) {
-            if (first == L->n) first = i;
-            last = i;
-        }
+        if (!L->v[i].weld) continue;
+        if (first == L->n) first = i;
+        last = i;
+        if (tm->speed_set_m_s >= 0.999 * v) last_cruise = i;
+        if (descent == L->n || tm->speed_set_m_s > prev) descent = i; /* a rise ends any descent */
+        prev = tm->speed_set_m_s;
     }
     if (first == L->n) return;
+    last = last_cruise != L->n ? last_cruise : descent;
     double below = 0, vmin = INFINITY;
     for (size_t i = first; i <= last; ++i) {
         const double sp = L->v[i].tm.speed_set_m_s;
@@ -194,8 +201,11 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     sums_t a;
     memset(&a, 0, sizeof a);
     a.t_weld0 = a.t_weld1 = -1;
-    /* the start ramp ends when the setpoint first reaches cruise speed */
+    /* the start ramp ends when the setpoint first reaches cruise speed, or
+     * where it first stops rising short of it (a time law slowed from
+     * within its ramp: run --speed-limit auto) */
     int past_ramp = 0;
+    double set_prev = -1.0;
     for (size_t i = 0; i < L->n; ++i) {
         wt_run_rec *rec = &L->v[i];
         const wt_ctl_telemetry *tm = &rec->tm;
@@ -204,7 +214,9 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
             if (a.t_weld0 < 0) a.t_weld0 = tm->t_s;
             a.t_weld1 = tm->t_s;
         }
-        if (welding && !force && tm->speed_set_m_s >= 0.999 * v_set) past_ramp = 1;
+        if (welding && !force && (tm->speed_set_m_s >= 0.999 * v_set || (set_prev > 0.0 && tm->speed_set_m_s < set_prev)))
+            past_ramp = 1;
+        if (welding) set_prev = tm->speed_set_m_s;
         if (welding && force && tm->t_s - a.t_weld0 > 0.5) past_ramp = 1; /* force settled: 10/|λ| */
         rec->weld = (uint8_t)(welding && past_ramp);
         rec->cruise = (uint8_t)(rec->weld && fabs(tm->speed_set_m_s - v_set) <= 1e-3 * v_set);

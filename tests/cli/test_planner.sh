@@ -37,23 +37,29 @@ run_rc 0 planar_tilt --robot rr_planar --seam "line A=0,0,0 B=0.1,0.05,0.0004"
 json_check $tmp/planar_tilt.json "d['status']=='completed' and 3.9e-4 < d['pos_err_max_m'] < 4.2e-4" "rr_planar, a line rising 0.4 mm: welds, the error (every dimension) says 0.4 mm"
 
 # 2. a speed beyond the joint limits: refused naming the point, the joint and the feasible speed
-run_rc 1 fast "${SADDLE[@]}" --speed 0.05
-json_check $tmp/fast.json "d['status']=='refused' and d['joint']=='wrist_3' and 0.036 < d['max_feasible_speed_m_s'] < 0.038 and 0.05 < d['s_m'] < 0.1 and 'highest feasible speed' in d['reason'] and $NOTHING" "ur5 saddle at 50 mm/s: wrist_3 named, 37 mm/s feasible"
+run_rc 1 fast "${SADDLE[@]}" --speed 0.06
+json_check $tmp/fast.json "d['status']=='refused' and d['joint']=='wrist_3' and 0.052 < d['max_feasible_speed_m_s'] < 0.0545 and 0.15 < d['s_m'] < 0.25 and 'highest feasible speed' in d['reason'] and $NOTHING" "ur5 saddle at 60 mm/s: wrist_3 named, 53 mm/s feasible"
 run_rc 1 faster "${SADDLE[@]}" --speed 0.5
 json_check $tmp/faster.json "d['status']=='refused' and 0 < d['s_m'] <= $(python3 -c "import json; print(json.load(open('$tmp/fast.json'))['s_m'])") and 'a ramp' in d['reason'] and abs(d['max_feasible_speed_m_s'] - $(python3 -c "import json; print(json.load(open('$tmp/fast.json'))['max_feasible_speed_m_s'])")) < 1e-4" "ur5 saddle at 0.5 m/s: already in the start ramp (at rest at s = 0), the same feasible speed"
 # ... and the feasible speed holds: welded without a velocity fault
-run_rc 0 feasible "${SADDLE[@]}" --speed 0.036
-json_check $tmp/feasible.json "d['status']=='completed' and d['faults']==[] and d['pos_err_max_m'] < 2e-4" "ur5 saddle at 36 mm/s: welded"
+run_rc 0 feasible "${SADDLE[@]}" --speed 0.052
+json_check $tmp/feasible.json "d['status']=='completed' and d['faults']==[] and d['pos_err_max_m'] < 2e-4" "ur5 saddle at 52 mm/s: welded"
 
 # 3. the auto time-scaling run: slowed where it must, by how much, and where
-run_rc 0 auto "${SADDLE[@]}" --speed 0.05 --speed-limit auto
-json_check $tmp/auto.json "d['status']=='completed' and d['faults']==[] and 0.5 < d['speed_scaled_s'] < 3 and 0.035 < d['speed_min_m_s'] < 0.0372 and d['joint']=='wrist_3' and 'slowed' in d['reason'] and d['pos_err_max_m'] < 2e-4" "ur5 saddle at 50 mm/s, --speed-limit auto: welded, slowed to ~36 mm/s"
+run_rc 0 auto "${SADDLE[@]}" --speed 0.06 --speed-limit auto
+json_check $tmp/auto.json "d['status']=='completed' and d['faults']==[] and 0.3 < d['speed_scaled_s'] < 2 and 0.051 < d['speed_min_m_s'] < 0.0533 and d['joint']=='wrist_3' and 'slowed' in d['reason'] and d['pos_err_max_m'] < 2e-4" "ur5 saddle at 60 mm/s, --speed-limit auto: welded, slowed to ~52 mm/s"
+# slowed from within the start ramp (0.1 m/s is never reached before the stretch): still measured
+run_rc 0 auto_ramp "${SADDLE[@]}" --speed 0.1 --speed-limit auto
+json_check $tmp/auto_ramp.json "d['status']=='completed' and d['pos_err_max_m'] < 2e-4 and d['speed_scaled_s'] > 1 and 0.051 < d['speed_min_m_s'] < 0.0533" "ur5 saddle at 0.1 m/s, --speed-limit auto: the weld measured, slowed"
 run_rc 0 noscale --robot rtt --seam "helix R=0.05 b=0.01 turns=1" --speed-limit auto --duration 8
 json_check $tmp/noscale.json "d['speed_scaled_s']==0 and abs(d['speed_min_m_s']-0.01) < 2e-5 and d['max_feasible_speed_m_s'] is None" "a feasible seam is not slowed"
 expect_exit 2 "$WELDTRACK" run "${SADDLE[@]}" --speed-limit sometimes
-# a weave given in metres where mm were meant: refused before anything moves, the weave named
-run_rc 1 weave_m "${SADDLE[@]}" --weave "zigzag amp=2 freq=1"
-json_check $tmp/weave_m.json "d['status']=='refused' and 'the weave (zigzag, amplitude 2 m, 1 Hz)' in d['reason'] and 'amp=0.002' in d['reason'] and d['joint'] is not None and d['max_feasible_speed_m_s'] is None and $NOTHING" "weave amp=2 (m): refused, the weave named"
+# a weave given in metres where mm were meant: a usage error (the weave range table, wt_weave.h);
+# one inside the table that the arm cannot do at any travel speed: refused, the weave named
+expect_exit 2 "$WELDTRACK" run "${SADDLE[@]}" --weave "zigzag amp=2 freq=1"
+expect_err "amp=2" "$WELDTRACK" run "${SADDLE[@]}" --weave "zigzag amp=2 freq=1"
+run_rc 1 weave_big "${SADDLE[@]}" --weave "sine amp=0.05 freq=20"
+json_check $tmp/weave_big.json "d['status']=='refused' and 'the weave (sine, amplitude 0.05 m, 20 Hz)' in d['reason'] and d['joint'] is not None and d['max_feasible_speed_m_s'] is None and $NOTHING" "a 50 mm, 20 Hz weave: refused, the weave named"
 
 # 4. a singular seam: refused with its manipulability; --singular warn welds and says so
 SING=(--robot ur5 --seam "arc R=0.05 normal=0,1,0" --torch "work=-60" --speed 0.008)

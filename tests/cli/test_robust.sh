@@ -51,8 +51,13 @@ declare -A PLANT=(
 # joint's LONGEST possible reach (firmware/wt_ctl_sup.c: rtt's phi1 2 m where
 # the arm works at 0.67 m, so 1.0 mrad), which the default 2 mm trips; these
 # runs allow 5 mm (10 mm without the torch) there. The weld's bounds asserted
-# are the same.
-declare -A ABORT=([all]="--abort-error 0.005")
+# are the same. Every error at once also needs a faster observer: with the
+# default ω_d = 80/s the ur5 saddle (started in the branch the UR closed-form
+# IK picks) peaks at 0.218 mm as all six joints break away at the weld's
+# start against 3x the model's Coulomb friction; ω_d = 120/s (stable for
+# true/model inertia >= 0.5 with one period of delay, scripts/dob_stability.py)
+# holds 0.150 mm.
+declare -A ABORT=([all]="--abort-error 0.005 --dob 120")
 for c in mass_up mass_down payload friction kt encoder all; do
   # shellcheck disable=SC2086
   run_rc 0 "helix_$c" "${HELIX[@]}" --plant "${PLANT[$c]}" ${ABORT[$c]:-}
@@ -75,7 +80,7 @@ EOF
 run_rc 1 helix_payload_paper "${HELIX[@]}" --plant "payload=3" --dob off
 json_check "$tmp/helix_payload_paper.json" "d['status']=='aborted' and d['weld_time_s']==0 and any('did not settle' in f or 'phi1' in f for f in d['faults'])" "the paper's law, 3 kg payload: not settled (or lagging in the approach), no arc"
 run_rc 1 saddle_friction_paper "${SADDLE[@]}" --plant "friction=2 stiction=1.5" --dob off
-json_check "$tmp/saddle_friction_paper.json" "d['status']=='aborted' and any('did not settle' in f for f in d['faults'])" "the paper's law, friction x2: not settled"
+json_check "$tmp/saddle_friction_paper.json" "d['status']=='aborted' and d['weld_time_s']==0 and any('did not settle' in f or 'off its reference' in f for f in d['faults'])" "the paper's law, friction x2: not settled (or lagging in the approach), no arc"
 # the robust law without the torch in its model: the observer carries its weight
 run_rc 0 helix_no_torch "${HELIX[@]}" --model-ee-mass off --duration 15 --abort-error 0.01
 json_check "$tmp/helix_no_torch.json" "d['status']=='stopped' and d['faults']==[] and d['pos_err_rms_m'] <= 5e-5" "robust law, torch left out of the model: still within 0.05 mm"

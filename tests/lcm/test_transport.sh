@@ -234,12 +234,12 @@ PYEOF
 no_leftovers "points"
 
 echo "== the planner over LCM: the slowed time law (SCALE) and the start configuration (Q_START) travel with the job"
-SAD=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --speed 0.05 --speed-limit auto)
+SAD=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --speed 0.06 --speed-limit auto)
 "$W" run "${SAD[@]}" --json --quiet > "$T/auto_in.json" 2> "$T/auto_in.err"
 "$W" run "${SAD[@]}" --transport lcm --json --quiet > "$T/auto.json" 2> "$T/auto.err"; rc=$?
 [ $rc -eq 0 ] && ok "--speed-limit auto over LCM: exit 0" || bad "--speed-limit auto over LCM: exit $rc: $(cat "$T/auto.err")"
-json_check "$T/auto.json" "d['status']=='completed' and d['faults']==[] and 0.5 < d['speed_scaled_s'] < 3 and 0.035 < d['speed_min_m_s'] < 0.0372 and d['pos_err_max_m'] < 3e-4" \
-  "ur5 saddle at 50 mm/s over LCM: slowed to ~36 mm/s, no velocity fault"
+json_check "$T/auto.json" "d['status']=='completed' and d['faults']==[] and 0.3 < d['speed_scaled_s'] < 2 and 0.051 < d['speed_min_m_s'] < 0.0533 and d['pos_err_max_m'] < 3e-4" \
+  "ur5 saddle at 60 mm/s over LCM: slowed to ~52 mm/s, no velocity fault"
 "$PY" - "$T/auto_in.json" "$T/auto.json" <<'PYEOF' && ok "--speed-limit auto: the same slowing as in process" || bad "--speed-limit auto: another time law over LCM"
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])

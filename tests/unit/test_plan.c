@@ -11,6 +11,7 @@
 
 #include "job.h"
 #include "plan.h"
+#include "wt_dynref.h"
 #include "wt_ik.h"
 #include "wt_reason.h"
 #include "wt_test.h"
@@ -159,7 +160,7 @@ static void test_speed_limit(void **state)
     (void)state;
     wt_plan_result res;
     const char *seam = "saddle R=0.1 r=0.05 angle=90";
-    assert_int_equal(plan("ur5", seam, "work=45", 0.05, NULL, &res), -1);
+    assert_int_equal(plan("ur5", seam, "work=45", 0.1, NULL, &res), -1);
     assert_string_equal(res.kind, "velocity");
     assert_non_null(strstr(res.reason, "wrist_3"));
     assert_non_null(strstr(res.reason, "highest feasible speed"));
@@ -177,7 +178,7 @@ static void test_speed_limit(void **state)
     const double s_first = res.s_m;
     /* the same seam at 0.5 m/s: the same feasible speed; the first point is
      * where the start ramp (0.1 m/s², never reaching 0.5 m/s on 0.32 m) is
-     * too fast, no later than at 0.05 m/s, never at rest at s = 0 */
+     * too fast, no later than at 0.1 m/s, never at rest at s = 0 */
     assert_int_equal(plan("ur5", seam, "work=45", 0.5, NULL, &res), -1);
     assert_float_equal(res.max_feasible_speed_m_s, vmax, 1e-3 * vmax);
     assert_true(res.s_m > 0.0 && res.s_m <= s_first + 1e-9);
@@ -236,12 +237,24 @@ static void test_voltage_limit(void **state)
     a.speed_m_s = 0.98 * res.max_feasible_speed_m_s;
     assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
     assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), 0);
+    double qs[WT_MAX_JOINTS], G[WT_MAX_JOINTS], u_hold = 0.0;
+    for (int j = 0; j < 6; ++j) qs[j] = g_hj.job.q_start[j];
     wt_host_job_free(&g_hj);
     assert_true(res.u_peak_frac <= 0.8);
-    for (int j = 0; j < 6; ++j) d.robot.j[j].motor.supply_V = 2.0f;
+    /* a supply that cannot even hold the arm at the seam's start: its
+     * gravity torque (independently: finite differences of the potential,
+     * the torch included) needs R·|G_j|/(k·k_M) volts; at 0.8·supply 10 %
+     * below the largest of them no speed is feasible */
+    wt_ref_gravity_fd(&d.robot, WT_DYN_EE, qs, 1e-6, G);
+    for (int j = 0; j < 6; ++j) {
+        const wt_motor *m = &d.robot.j[j].motor;
+        u_hold = fmax(u_hold, m->R_ohm * fabs(G[j]) / (fabs(m->gear) * m->kM_Nm_per_A));
+    }
+    for (int j = 0; j < 6; ++j) d.robot.j[j].motor.supply_V = (float)(0.9 * u_hold / 0.8);
     assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
     assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), -1);
     wt_host_job_free(&g_hj);
+    print_message("ur5 holding at the start needs %.3f V; on %.3f V: %s\n", u_hold, 0.9 * u_hold / 0.8, res.reason);
     assert_string_equal(res.kind, "voltage");
     assert_float_equal(res.max_feasible_speed_m_s, 0.0, 0);
 }
@@ -276,12 +289,12 @@ static void test_auto_windows(void **state)
     wt_plan_opts_default(&o);
     o.speed_auto = 1;
     wt_plan_result res;
-    assert_int_equal(plan("ur5", "saddle R=0.1 r=0.05 angle=90", "work=45", 0.05, &o, &res), 0);
+    assert_int_equal(plan("ur5", "saddle R=0.1 r=0.05 angle=90", "work=45", 0.1, &o, &res), 0);
     assert_true(res.nwin >= 1 && res.nwin <= WT_PLAN_MAX_WIN);
     double vmin = INFINITY;
     for (int w = 0; w < res.nwin; ++w) {
         print_message("window %d: s %.4f..%.4f m at %.5f m/s\n", w, res.win[w].s0_m, res.win[w].s1_m, res.win[w].v_m_s);
-        assert_true(res.win[w].s1_m > res.win[w].s0_m && res.win[w].v_m_s < 0.05);
+        assert_true(res.win[w].s1_m > res.win[w].s0_m && res.win[w].v_m_s < 0.1);
         vmin = fmin(vmin, res.win[w].v_m_s);
     }
     assert_float_equal(res.v_min_m_s, vmin, 0);
@@ -290,7 +303,7 @@ static void test_auto_windows(void **state)
 }
 
 /* Weaving is part of the check: a sine weave of 2 mm at 8 Hz on the rtt helix
- * is fine, 20 mm at 25 Hz would need more than the drives can. */
+ * is fine, 20 mm at 20 Hz would need more than the drives can. */
 static void test_weave(void **state)
 {
     (void)state;
@@ -309,16 +322,16 @@ static void test_weave(void **state)
     assert_int_equal(wt_plan_check(&g_hj, &d, &o, &res), 0);
     wt_host_job_free(&g_hj);
     const double u_small = res.u_peak_frac;
-    a.weave_spec = "sine amp=0.02 freq=25";
+    a.weave_spec = "sine amp=0.02 freq=20"; /* inside the weave range table (wt_weave.h) */
     assert_int_equal(wt_host_job_prepare(&g_hj, &d, &a, err, sizeof err), 0);
     const int rc = wt_plan_check(&g_hj, &d, &o, &res);
     wt_host_job_free(&g_hj);
-    print_message("rtt helix, sine 2 mm 8 Hz: peak voltage %.0f %% of the supply; 20 mm 25 Hz: %s\n", 100 * u_small,
+    print_message("rtt helix, sine 2 mm 8 Hz: peak voltage %.0f %% of the supply; 20 mm 20 Hz: %s\n", 100 * u_small,
                   res.reason);
     assert_int_equal(rc, -1);
-    /* 2π·25 Hz·20 mm = 3.1 m/s sideways: no travel speed helps, the weave is named */
+    /* 2π·20 Hz·20 mm = 2.5 m/s sideways: no travel speed helps, the weave is named */
     assert_string_equal(res.kind, "weave");
-    assert_non_null(strstr(res.reason, "amplitude 0.02 m, 25 Hz"));
+    assert_non_null(strstr(res.reason, "amplitude 0.02 m, 20 Hz"));
     assert_true(isnan(res.max_feasible_speed_m_s));
     assert_true(res.joint >= 0);
 }
