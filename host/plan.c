@@ -11,6 +11,7 @@
 #include "wt_ik.h"
 #include "wt_kin.h"
 #include "wt_linalg.h"
+#include "wt_torch_spin.h"
 
 void wt_plan_opts_default(wt_plan_opts *o)
 {
@@ -40,7 +41,11 @@ static int refuse(wt_plan_result *res, const char *kind, int joint, double s, co
 static int refuse(wt_plan_result *res, const char *kind, int joint, double s, const char *fmt, ...)
 {
     res->ok = 0;
-    if (!(res->min_manip < INFINITY)) res->min_manip = NAN;
+    /* the minimum manipulability only where the whole seam was judged (a
+     * refusal after the scan: speeds, voltages, the weave, a singularity) */
+    if (!(res->min_manip < INFINITY) || (strcmp(kind, "velocity") && strcmp(kind, "voltage") && strcmp(kind, "weave") &&
+                                         strcmp(kind, "singular")))
+        res->min_manip = NAN;
     res->kind = kind;
     res->joint = joint;
     res->s_m = s;
@@ -382,7 +387,8 @@ int wt_plan_check(wt_host_job *hj, const wt_robot_desc *d, const wt_plan_opts *o
             wt_torch_target_f32 tg;
             if (wt_seam_eval_f32(&hj->seam, (float)s, &pt) != WT_OK ||
                 (o->target ? o->target(o->target_user, hj, s, &pt, &tg) != 0
-                           : wt_torch_target_at_f32(&pt, &hj->job.torch, 1.0f, 0.0f, NULL, &tg) != WT_OK))
+                           : (wt_torch_target_at_f32(&pt, &hj->job.torch, 1.0f, 0.0f, NULL, &tg) != WT_OK ||
+                              (r->task_dim == 6 && wt_torch_spin_apply_f32(&hj->job.spin, (float)s, 1.0f, 0.0f, &tg, NULL) != WT_OK))))
                 return refuse(res, "seam", -1, s, "the seam cannot be evaluated at s = %.4f m", s);
             for (int a = 0; a < 3; ++a) S->p[a] = tg.T[4 * a + 3];
             wt_ik_result ir;

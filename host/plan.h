@@ -44,9 +44,12 @@
  *
  * Using it from another planner (a spin planner, issue 18):
  *  - wt_plan_check reads hj->seam, hj->length_m, hj->job (travel, torch,
- *    weave, overlap_m), hj->torch_seam; it writes hj->job.q_start /
+ *    spin, weave, overlap_m), hj->torch_seam; it writes hj->job.q_start /
  *    has_q_start (the start solution it found) and nothing else of hj. The
  *    caller puts res->scale into hj->job.scale if it wants the slowing.
+ *  - The spin planner (host/spinplan.h, issue 18) plans hj->job.spin first;
+ *    this planner then checks the turned torch, seeded with the spin
+ *    planner's start branch (hj->job.q_start).
  *  - opts.target replaces the torch pose checked at every sample (the job's
  *    torch by default): a candidate spin profile is verified with the same
  *    reach, limits, speeds, voltages and manipulability — and the highest
@@ -95,8 +98,8 @@ typedef struct {
     const float *q_start;     /* seed of the start configuration (NULL: home) */
     int reach_only;           /* 1: reach and joint limits only (no rates, voltages, singularity) */
     double orient_tol_rad;    /* torch angles a position-only robot cannot hold: default 5° */
-    wt_plan_target_fn target; /* NULL: the job's torch (hj->job.torch); else this pose, e.g. a spin
-                                 planner's profile about the torch axis (issue 18) */
+    wt_plan_target_fn target; /* NULL: the job's torch (hj->job.torch) turned by its spin profile
+                                 (hj->job.spin, six axes: wt_torch_spin.h); else this pose */
     void *target_user;
 } wt_plan_opts;
 

@@ -94,6 +94,10 @@ typedef struct {
     double v_true[3];
     double force_true_N;     /* normal force (simulator) */
     double err_pos_m, err_rot_rad;
+    double err_axis_rad;     /* 6 axes: angle between the desired and the true torch axis (tool z) */
+    double limit_margin_rad; /* true joints: smallest revolute distance to a limit (+inf: none) */
+    double manip;            /* true joints: |det J| (6×6 pose task, m³; else NaN) */
+    double spin_rad;         /* the job's spin profile ψ at the setpoint's s (wt_run_summarise) */
     uint8_t weld;            /* in the weld phase, after the start ramp */
     uint8_t cruise;          /* at cruise speed */
 } wt_run_rec;
@@ -116,6 +120,10 @@ typedef struct {
     double deadline_misses;
     double force_err_rms_N, force_err_max_N;
     double weld_time_s, sim_time_s, wall_s, length_m;
+    /* issue 18: the spin range of the job's profile (deg; 0/0 spin=fixed), the torch-axis
+     * error against the truth, the true joints' limit margin (weld) */
+    double spin_min_deg, spin_max_deg, axis_err_rms_rad, axis_err_max_rad;
+    double min_limit_margin_rad;
     uint64_t cycles;         /* records (0 when nothing ran) */
     char faults[WT_RUN_MAX_FAULTS][384];
     int nfaults;
@@ -124,7 +132,8 @@ typedef struct {
     char joint[WT_NAME_MAX];     /* the joint a refusal names (robot-file name) */
     double s_m;                  /* the arc length it names */
     double max_feasible_speed_m_s; /* the highest speed the seam allows (a speed refusal or slowing) */
-    double min_manipulability;   /* min σ_min(J_task) along the seam (planned) */
+    double min_manipulability;   /* min σ_min(J_task): of the true joints in the weld (six axes), else
+                                    along the planned seam (the planner's; a refusal's) */
     double speed_scaled_s;       /* time the travel ran below the programmed speed between the ramps */
     double speed_min_m_s;        /* the lowest travel speed between the ramps */
     double seam_err_rms_m, seam_err_max_m; /* the true TCP against the actual seam (the workpiece moved) */
@@ -158,6 +167,8 @@ int wt_run_log_push(wt_run_log *L, const wt_run_rec *r);
 void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, double period_s,
                       wt_run_summary *s);
 void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_opts *o, FILE *f);
+/* The range of the job's spin profile ψ(s) over the travelled length (deg). */
+void wt_run_spin_range(const wt_host_job *hj, double *lo_deg, double *hi_deg);
 /* A record of a cycle from its telemetry and the true joint state:
  * truth (forward kinematics of q, q̇) and the errors against the setpoint. */
 void wt_run_rec_make(const wt_robot *r, const wt_ctl_telemetry *tm, const double q[], const double qd[],

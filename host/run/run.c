@@ -143,7 +143,7 @@ static void plan_into(const wt_robot_desc *d, const wt_plan_result *pr, wt_run_s
     if (pr->joint >= 0 && pr->joint < d->robot.n) snprintf(s->joint, sizeof s->joint, "%s", d->joint_name[pr->joint]);
     s->s_m = pr->s_m;
     s->max_feasible_speed_m_s = pr->max_feasible_speed_m_s;
-    s->min_manipulability = pr->min_manip;
+    if (!(s->min_manipulability >= 0)) s->min_manipulability = pr->min_manip; /* measured in the weld wins */
 }
 
 /* The planner's options from the command line; the start configuration
@@ -179,6 +179,14 @@ static int plan_opts(const wt_robot_desc *d, const wt_run_opts *o, wt_host_job *
         po->q_start = q0;
     }
     return 0;
+}
+
+/* The planner on the job as the spin planner left it: a turned torch
+ * starts from its arm branch (hj->job.q_start). 0 or -1 (wt_plan_check). */
+static int plan_turned(wt_host_job *hj, const wt_robot_desc *d, wt_plan_opts *po, wt_plan_result *pr)
+{
+    if (wt_spin_active_f32(&hj->job.spin) && hj->job.has_q_start) po->q_start = hj->job.q_start;
+    return wt_plan_check(hj, d, po, pr);
 }
 
 /* Never "completed" for a weld that was off the actual seam: beyond the
@@ -230,7 +238,10 @@ int wt_run(const wt_robot_desc *d, const wt_run_opts *o)
         else if (prc > 0) {
             snprintf(msg, sizeof msg, "refused before anything moved: %s", err);
             rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);
-        } else if (wt_plan_check(hj, d, &po, &pr) != 0 &&
+        } else if (wt_host_job_plan_spin(hj, r, po.q_start, err, sizeof err)) { /* spin=free | DEG (host/spinplan.h) */
+            snprintf(msg, sizeof msg, "refused before anything moved: %s cannot weld this seam: %s", d->name, err);
+            rc = refuse(d, o, WT_EXIT_FAIL, msg, hj);
+        } else if (plan_turned(hj, d, &po, &pr) != 0 &&
                    !(o->transport->reach_by_controller && (!strcmp(pr.kind, "reach") || !strcmp(pr.kind, "joint-limit") ||
                                                           !strcmp(pr.kind, "corner")))) {
             /* (a transport whose controller checks the reach itself refuses an

@@ -10,6 +10,7 @@
 #include "job_sim.h"
 #include "json.h"
 #include "run.h"
+#include "spinplan.h"
 #include "transport.h"
 #include "wt_kin.h"
 #include "wt_linalg.h"
@@ -23,7 +24,8 @@ void wt_run_summary_init(wt_run_summary *s)
                              &s->force_err_rms_N, &s->force_err_max_N, &s->weld_time_s, &s->sim_time_s,
                              &s->wall_s, &s->length_m, &s->s_m, &s->max_feasible_speed_m_s,
                              &s->min_manipulability, &s->speed_scaled_s, &s->speed_min_m_s, &s->seam_err_rms_m,
-                             &s->seam_err_max_m };
+                             &s->seam_err_max_m, &s->spin_min_deg, &s->spin_max_deg, &s->axis_err_rms_rad,
+                             &s->axis_err_max_rad, &s->min_limit_margin_rad };
     for (size_t i = 0; i < sizeof nan_fields / sizeof nan_fields[0]; ++i) *nan_fields[i] = NAN;
 }
 
@@ -66,6 +68,9 @@ static void rec_errors(const wt_robot *r, wt_run_rec *rec)
         double rv[3];
         wt_rotvec_from_tf_f64(E, rv);
         rec->err_rot_rad = wt_norm3_f64(rv);
+        /* the torch axis: E's z column against z (angle from atan2, good near 0) */
+        const double c = E[10], sn = sqrt(E[2] * E[2] + E[6] * E[6]);
+        rec->err_axis_rad = atan2(sn, c);
     }
 }
 
@@ -75,6 +80,10 @@ void wt_run_rec_make(const wt_robot *r, const wt_ctl_telemetry *tm, const double
     memset(rec, 0, sizeof *rec);
     rec->tm = *tm;
     rec->force_true_N = normal_force_N;
+    rec->limit_margin_rad = wt_spinplan_margin(r, q);
+    /* σ_min of the task Jacobian at the true joints (what the law damps, and
+     * the planner's measure, host/plan.h); other robots: the planner's */
+    rec->manip = r->task_dim == 6 && r->n == 6 ? wt_spinplan_sigma_min(r, q) : NAN;
     double J[36], T[16];
     if (wt_jacobian_f64(r, q, J, T) == WT_OK) {
         const int n = r->n;
@@ -105,7 +114,7 @@ static double pct(const double *v, size_t n, double p)
 
 /* Sums over the measured cycles. */
 typedef struct {
-    double se, emax, so, omax, sv, sf, fmax, sat, iters;
+    double se, emax, so, omax, sv, sf, fmax, sat, iters, sa, amax, margin, manip;
     size_t nw, nc, nf, ni;
     int imax;
     double t_weld0, t_weld1;
@@ -119,6 +128,10 @@ static void add_weld_cycle(sums_t *a, const wt_run_rec *rec, double v_set, int f
     if (rec->err_pos_m > a->emax) a->emax = rec->err_pos_m;
     a->so += rec->err_rot_rad * rec->err_rot_rad;
     if (rec->err_rot_rad > a->omax) a->omax = rec->err_rot_rad;
+    a->sa += rec->err_axis_rad * rec->err_axis_rad;
+    if (rec->err_axis_rad > a->amax) a->amax = rec->err_axis_rad;
+    if (rec->limit_margin_rad < a->margin) a->margin = rec->limit_margin_rad;
+    if (rec->manip < a->manip) a->manip = rec->manip;
     a->iters += tm->ik_iter;
     ++a->ni;
     if (tm->ik_iter > a->imax) a->imax = tm->ik_iter;
@@ -201,6 +214,7 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     sums_t a;
     memset(&a, 0, sizeof a);
     a.t_weld0 = a.t_weld1 = -1;
+    a.margin = a.manip = INFINITY;
     /* the start ramp ends when the setpoint first reaches cruise speed, or
      * where it first stops rising short of it (a time law slowed from
      * within its ramp: run --speed-limit auto) */
@@ -219,6 +233,8 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
         if (welding) set_prev = tm->speed_set_m_s;
         if (welding && force && tm->t_s - a.t_weld0 > 0.5) past_ramp = 1; /* force settled: 10/|λ| */
         rec->weld = (uint8_t)(welding && past_ramp);
+        float psi = 0.0f;
+        rec->spin_rad = wt_spin_eval_f32(&hj->job.spin, tm->s_m, &psi, NULL, NULL) == WT_OK ? psi : NAN;
         rec->cruise = (uint8_t)(rec->weld && fabs(tm->speed_set_m_s - v_set) <= 1e-3 * v_set);
         if (tm->state == WT_CTL_TRACKING || tm->state == WT_CTL_STOPPING || tm->state == WT_CTL_QUICK_STOP)
             if (tm->sat_now) a.sat += 1;
@@ -242,6 +258,13 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     }
     s->length_m = hj->length_m;
     s->has_ori = r->task_dim == 6;
+    if (s->has_ori) {
+        s->axis_err_rms_rad = rms(a.sa, a.nw);
+        s->axis_err_max_rad = a.nw ? a.amax : NAN;
+        s->min_manipulability = a.nw && isfinite(a.manip) ? a.manip : NAN;
+        wt_run_spin_range(hj, &s->spin_min_deg, &s->spin_max_deg);
+    }
+    s->min_limit_margin_rad = a.nw && isfinite(a.margin) ? a.margin : NAN;
     s->force_mode = force;
     cycle_times(L, s);
 }
@@ -318,6 +341,25 @@ void wt_run_seam_errors(const wt_host_job *hj, const wt_inject inj[], int ninj, 
     s->seam_err_max_m = n ? emax : NAN;
 }
 
+void wt_run_spin_range(const wt_host_job *hj, double *lo_deg, double *hi_deg)
+{
+    /* the job's profile over the travelled length, at 1 mm */
+    const double L = hj->length_m + (wt_seam_is_closed_f32(&hj->seam) ? hj->job.overlap_m : 0.0);
+    const long n = (long)ceil(L / 0.001);
+    double lo = INFINITY, hi = -INFINITY;
+    for (long k = 0; k <= n; ++k) {
+        float psi = 0.0f;
+        if (wt_spin_eval_f32(&hj->job.spin, (float)(k < n ? k * 0.001 : L), &psi, NULL, NULL) != WT_OK) {
+            lo = hi = NAN;
+            break;
+        }
+        lo = fmin(lo, psi);
+        hi = fmax(hi, psi);
+    }
+    *lo_deg = lo * 180.0 / M_PI;
+    *hi_deg = hi * 180.0 / M_PI;
+}
+
 /* ------------------------------------------------------------------ printing */
 
 static const char *transport_name(const wt_run_opts *o) { return (o->transport ? o->transport : wt_transports[0])->name; }
@@ -348,6 +390,10 @@ static void json_summary(const wt_run_summary *s, const wt_robot_desc *d, const 
         { "s_m", s->s_m, 1 },                     { "max_feasible_speed_m_s", s->max_feasible_speed_m_s, 1 },
         { "min_manipulability", s->min_manipulability, 1 },
         { "speed_scaled_s", s->speed_scaled_s, 1 }, { "speed_min_m_s", s->speed_min_m_s, 1 },
+        /* issue 18: always present, null when not measured (no pose task, no weld) */
+        { "spin_min_deg", s->spin_min_deg, 1 },   { "spin_max_deg", s->spin_max_deg, 1 },
+        { "axis_err_rms_rad", s->axis_err_rms_rad, 1 }, { "axis_err_max_rad", s->axis_err_max_rad, 1 },
+        { "min_limit_margin_rad", s->min_limit_margin_rad, 1 },
     };
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; ++i) {
         if (!nums[i].when) continue;
@@ -396,13 +442,18 @@ void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_
     if (s->has_ori) {
         fprintf(f, "  %-34s %s mrad\n", "orientation error RMS", val(a, sizeof a, s->ori_err_rms_rad, 1e3, 12, 4));
         fprintf(f, "  %-34s %s mrad\n", "orientation error max", val(a, sizeof a, s->ori_err_max_rad, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s mrad\n", "torch-axis error RMS", val(a, sizeof a, s->axis_err_rms_rad, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s mrad\n", "torch-axis error max", val(a, sizeof a, s->axis_err_max_rad, 1e3, 12, 4));
+        fprintf(f, "  %-34s %s / %s deg\n", "spin min / max", val(a, sizeof a, s->spin_min_deg, 1, 8, 1),
+                val(b, sizeof b, s->spin_max_deg, 1, 0, 1));
     }
     fprintf(f, "  %-34s %s mm\n", "seam error RMS (actual seam)", val(a, sizeof a, s->seam_err_rms_m, 1e3, 12, 4));
     fprintf(f, "  %-34s %s mm\n", "seam error max (actual seam)", val(a, sizeof a, s->seam_err_max_m, 1e3, 12, 4));
+    fprintf(f, "  %-34s %s rad\n", "min joint-limit margin", val(a, sizeof a, s->min_limit_margin_rad, 1, 12, 4));
     fprintf(f, "  %-34s %s %%\n", "travel speed error (RMS, cruise)", val(a, sizeof a, s->speed_err_rel, 100, 12, 4));
     fprintf(f, "  %-34s %s s\n", "time below the programmed speed", val(a, sizeof a, s->speed_scaled_s, 1, 12, 3));
     fprintf(f, "  %-34s %s mm/s\n", "lowest travel speed", val(a, sizeof a, s->speed_min_m_s, 1e3, 12, 3));
-    fprintf(f, "  %-34s %s\n", "min manipulability (planned)", val(a, sizeof a, s->min_manipulability, 1, 12, 4));
+    fprintf(f, "  %-34s %s\n", "min manipulability (σ_min of J)", val(a, sizeof a, s->min_manipulability, 1, 12, 4));
     if (s->force_mode) {
         fprintf(f, "  %-34s %s N\n", "normal force error RMS", val(a, sizeof a, s->force_err_rms_N, 1, 12, 4));
         fprintf(f, "  %-34s %s N\n", "normal force error max", val(a, sizeof a, s->force_err_max_N, 1, 12, 4));

@@ -94,7 +94,7 @@ json_check $tmp/force_moved.json "d['status']=='completed' and d['seam_err_max_m
 run_rc 0 still --robot rtt --seam "helix R=0.05 b=0.01 turns=1" --duration 6
 json_check $tmp/still.json "d['seam_err_rms_m']==d['pos_err_rms_m'] and d['seam_err_max_m']==d['pos_err_max_m']" "nothing moved: the seam error is the position error"
 # an abort: the reason carries its numbers with their units, the tolerance and what to change
-run_rc 1 unsettled --robot-file "$(dirname "$0")/../../robots/ir16.robot" --seam "line A=0,-0.15,0 B=0,0.15,0" --dob off
+run_rc 1 unsettled --robot-file "$(dirname "$0")/../../robots/ir16.robot" --seam "line A=0,-0.15,0 B=0,0.15,0" --dob off --torch spin=fixed
 json_check $tmp/unsettled.json "d['status']=='aborted' and ' mm' in d['reason'] and 'mrad' in d['reason'] and 'tolerance' in d['reason'] and '--start-tol' in d['reason'] and d['pos_err_rms_m'] is None" "not settled: residual and tolerance in mm / mrad, the options named"
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=0,0,120@1
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=1,2@1

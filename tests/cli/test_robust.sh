@@ -91,9 +91,10 @@ run_rc 0 ir_line "${IR[@]}" --seam "line A=0,-0.15,0 B=0,0.15,0"
 json_check "$tmp/ir_line.json" "$BOUNDS and d['ori_err_max_rad'] < 2e-3" "ir16 line"
 run_rc 0 ir_arc "${IR[@]}" --seam "arc R=0.1 sweep=180"
 json_check "$tmp/ir_arc.json" "$BOUNDS and d['ori_err_max_rad'] < 2e-3" "ir16 arc"
-run_rc 0 ir_saddle "${IR[@]}" --seam "saddle R=0.1 r=0.05 angle=90 origin=1.1,0,0.35 rot=0,0,-135"
+# (spin=fixed: the spin planner of issue 18 finds no continuous spin from this start, s = 5 mm)
+run_rc 0 ir_saddle "${IR[@]}" --seam "saddle R=0.1 r=0.05 angle=90 origin=1.1,0,0.35 rot=0,0,-135" --torch spin=fixed
 json_check "$tmp/ir_saddle.json" "$BOUNDS and d['ori_err_max_rad'] < 2e-3" "ir16 saddle"
-run_rc 1 ir_line_paper "${IR[@]}" --seam "line A=0,-0.15,0 B=0,0.15,0" --dob off
+run_rc 1 ir_line_paper "${IR[@]}" --seam "line A=0,-0.15,0 B=0,0.15,0" --dob off --torch spin=fixed
 json_check "$tmp/ir_line_paper.json" "d['status']=='aborted' and any('did not settle' in f for f in d['faults'])" "ir16 with the paper's law: its friction stops the start settle"
 
 # usage: a plant the simulator cannot be built with is refused before the run
