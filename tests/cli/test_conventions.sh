@@ -123,18 +123,19 @@ jobrun() { # $1: the [travel] line, $2: the [torch] line; prints the run's deter
     "$2" "$1" > "$tmp/u.toml"
   "$W" run --job "$tmp/u.toml" --json 2>/dev/null | python3 -c "import json,sys; d=json.load(sys.stdin); print(d['status'], d.get('reason'), d['weld_time_s'], d['pos_err_rms_m'], d['pos_err_max_m'], d['speed_err_rel'], d['cycles'])"
 }
-jobrun 'speed = 0.01' 'work = 30' > "$tmp/j_si"
-jobrun 'speed = 0.012' 'work = 30' > "$tmp/j_other"
+# (work = 3: rtt carries its torch as mounted, angles beyond 5 degrees are refused, host/plan.h)
+jobrun 'speed = 0.01' 'work = 3' > "$tmp/j_si"
+jobrun 'speed = 0.012' 'work = 3' > "$tmp/j_other"
 check "a job's speed changes the run (so the next checks can fail)" test "$(cat "$tmp/j_si")" != "$(cat "$tmp/j_other")"
 for v in '"10mm/s"' '"60cm/min"' '"0.6m/min"'; do
-  jobrun "speed = $v" 'work = "30deg"' > "$tmp/j_u"
-  check "job file speed = $v, work = \"30deg\" == 0.01, 30" cmp -s "$tmp/j_si" "$tmp/j_u"
+  jobrun "speed = $v" 'work = "3deg"' > "$tmp/j_u"
+  check "job file speed = $v, work = \"3deg\" == 0.01, 3" cmp -s "$tmp/j_si" "$tmp/j_u"
 done
 jobrun 'speed = "10deg"' 'work = 30' > "$tmp/j_e"
 check "job file speed = \"10deg\" names the key and the unit" grep -q "u.toml:8: \[travel\] speed: '10deg': 'deg' is not a unit of speed" "$tmp/j_e"
 jobrun 'speed = 0.01' 'work = "2rad"' > "$tmp/j_e"
 check "job file work = \"2rad\" is 114.6 degrees: out of range" grep -q "u.toml:6: \[torch\] work: 114.59.*: must be in (-85, 85)" "$tmp/j_e"
-printf '[robot]\npreset = rtt\n[seam]\nspec = helix R=0.05 b=0.01 turns=1\n[torch]\nwork = 30\n[travel]\nspeed = 10mm/s\n[run]\nduration = 3\nquiet = true\n' > "$tmp/u.ini"
+printf '[robot]\npreset = rtt\n[seam]\nspec = helix R=0.05 b=0.01 turns=1\n[torch]\nwork = 3\n[travel]\nspeed = 10mm/s\n[run]\nduration = 3\nquiet = true\n' > "$tmp/u.ini"
 "$W" run --job "$tmp/u.ini" --json 2>/dev/null | python3 -c "import json,sys; d=json.load(sys.stdin); print(d['status'], d.get('reason'), d['weld_time_s'], d['pos_err_rms_m'], d['pos_err_max_m'], d['speed_err_rel'], d['cycles'])" > "$tmp/j_ini"
 check "INI job file speed = 10mm/s == 0.01" cmp -s "$tmp/j_si" "$tmp/j_ini"
 printf '[robot]\npreset = rtt\n[seam]\nspec = helix R=0.05 b=0.01 turns=1\n[travel]\nspeed = 0x1p-7\n' > "$tmp/hex.ini"

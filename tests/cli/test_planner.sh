@@ -99,6 +99,10 @@ json_check $tmp/unsettled.json "d['status']=='aborted' and ' mm' in d['reason'] 
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=0,0,120@1
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=1,2@1
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam helix --inject rot=0,0,2@1 --transport lcm
+# the command line's conventions (host/commands.def) hold for these options too
+expect_exit 0 "$WELDTRACK" run --robot rtt --seam "line A=0,0,0 B=0.05,0,0" --speed-limit=auto --dob=off --duration 1 --quiet
+expect_exit 2 "$WELDTRACK" run --robot rtt --seam "line A=0,0,0 B=0.05,0,0" --dob 80 --dob 60 --duration 1 --quiet
+expect_exit 2 "$WELDTRACK" run --robot ur5 --seam "line A=0,0,0 B=0.05,0,0" --config wrist=flip --config elbow=up --duration 1 --quiet
 # the controller process takes the observer's rate too (run passes --dob on; tests/lcm/test_transport.sh)
 expect_exit 2 "$WELDTRACK" ctrl --hal lcm --robot rtt --dob fast
 expect_err "--dob 'fast'" "$WELDTRACK" ctrl --hal lcm --robot rtt --dob fast
