@@ -271,6 +271,8 @@ typedef struct wt_job {
                                      solve (up to ~500 DLS iterations inside one cycle) */
     wt_corr_cfg seamtrack;       /* seam tracking with a seam sensor (seamtrack.enabled; wt_ctl_seam.c):
                                      the HAL's read_seam_feature must exist. Position-controlled jobs. */
+    wt_travel_scale_f32 scale;    /* speed scaling: where the planner slowed the time law (host/plan.h,
+                                     wt_travel.h); n = 0: none */
     wt_spin_profile_f32 spin;     /* the torch's spin ψ(s) about its axis (wt_torch_spin.h; the host's
                                      spin planner); all zero: none (tool x along the travel) */
 } wt_job;

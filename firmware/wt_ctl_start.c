@@ -25,7 +25,8 @@ static void start_job(wt_ctl *c, const wt_job *job)
         return;
     }
     wt_travel_f32 tr;
-    if (!job->force_mode && wt_travel_plan_seam_f32(&tr, &job->travel, job->seam, job->overlap_m) != WT_OK) {
+    if (!job->force_mode && (wt_travel_plan_seam_f32(&tr, &job->travel, job->seam, job->overlap_m) != WT_OK ||
+                             wt_travel_set_scale_f32(&tr, &job->scale) != WT_OK)) {
         refuse(c, WT_R_BAD_JOB, 0.0f);
         return;
     }
@@ -89,6 +90,7 @@ static void start_job(wt_ctl *c, const wt_job *job)
     c->sdd_m_s2 = 0.0f;
     c->st.length_m = job->force_mode ? wt_seam_length_f32(job->seam) : tr.length_m;
     c->state = WT_CTL_TRACKING;
+    wt_law_dob_reset(&c->law_state); /* the disturbance observer learns from this motion on */
     wt_ctl_set_reason(c, WT_R_NONE, -1, 0.0f);
     wt_ctl_set_phase(c, WT_PH_APPROACH);
 }

@@ -24,9 +24,39 @@
  *    controller's model (wt_dyn_inverse). `model_ee = 0` builds that model
  *    without the torch and payload (the paper's point is that they matter).
  * 3. Voltage (eq. 21/27 corrected, wt_drive.h): u = R_a/(k k_M)(τ + τ_f(q̇_p)) +
- *    k k_ω q̇_p, saturated at ± supply, flagged per joint. None of these laws
- *    integrates, so saturation cannot wind anything up; the state counts
+ *    k k_ω q̇_p, saturated at ± supply, flagged per joint; the state counts
  *    saturated steps and time per joint.
+ *
+ * Disturbance rejection (docs/dynamics.md §4.1). A real arm is not its model
+ * (masses, payload, friction, k_M). With dob_per_s = ω_d > 0 the torque of
+ * law 2 is computed for q̈_cmd − δ̂ instead of q̈_cmd, where δ̂ estimates the
+ * joint acceleration the model does not explain:
+ *     r = (q̇ − q̇_prev)/dt − a_prev,   δ̂ ← δ̂ + (1 − e^(−ω_d dt)) (r − δ̂)
+ * (a_prev: the acceleration the last torque was computed for), i.e. the
+ * nominal-model disturbance observer δ̂ = ω_d/(s + ω_d) δ. The plant
+ * q̈ = a + δ then accelerates at q̈_cmd − (δ̂ − δ), so per task row
+ *     ë + (λ1+λ2) ė + λ1λ2 e = −s/(s + ω_d) · δ_task
+ * — closed-loop poles −λ1, −λ2, −ω_d; a constant disturbance leaves no
+ * steady error (without the observer it leaves δ/(λ1λ2)). On a perfect model
+ * δ = 0, so δ̂ stays 0 and the error is C1 e^(−λ1 t) + C2 e^(−λ2 t) as
+ * before: the observer's input is the model's residual, not the tracking
+ * error (an integral of e would add a third mode to every transient).
+ * Anti-windup: a joint whose voltage saturated in the last step keeps its δ̂
+ * (conditional integration), and |δ̂_j| <= dob_max_per_s·vel_max_j. Default
+ * ω_d = 80/s: the loop (delay d <= 1, L/R ~ 1.5 ms, the 60 Hz velocity
+ * observer) stays stable for a true/modelled inertia ratio 0.4..9
+ * (scripts/dob_stability.py).
+ * Friction at reversals (fric_learn > 0, with coulomb_ref): the Coulomb
+ * term is τc_j + f̂_j at sign σ_j of the reference rate; f̂_j, the plant's
+ * Coulomb friction beyond the model's, is learned from the jump of the
+ * observer's torque (M̂ δ̂)_j across each reversal of σ_j (δ̂ low-passed
+ * once more at ω_d/2 against the encoder noise it carries; measured from
+ * σ_j's entry into its band to fric_window_s after it left on the other
+ * side, the joint sliding at >= fric_min_rate_frac·vel_max), a fraction
+ * fric_learn per reversal, moved out of δ̂ so the torque does not jump
+ * (δ̂ += M̂⁻¹ e_j Δf̂ σ_j). Then the next reversal flips the whole friction at
+ * once instead of waiting 1/ω_d for the observer. σ is the smooth reference
+ * rate, so nothing switches on measurement noise: no chatter.
  *
  * Delay. The voltage computed from the state sampled at t acts from
  * t + d·dt to t + (d+1)·dt (d = delay_periods, 1 for a sample–compute–write
@@ -66,7 +96,14 @@
  * period. The bench fails above 10 000 / 42 000.
  * Stack: ≈ 2.0 KiB deepest (the step's 1.1 KiB frame — a wt_dyn_ws_f32 and
  * the 6×6 Jacobian — plus the law, σ_min and the eigen-solver; -fstack-usage
- * on the M4F). sizeof(wt_law_cfg) = 740 B, sizeof(wt_law_state) = 88 B.
+ * on the M4F). sizeof(wt_law_cfg) = 1 060 B, sizeof(wt_law_state) = 268 B (the
+ * disturbance observer and the reversal learning: 180 B).
+ *
+ * The observer costs O(n) per step (≈ 5 flops a joint, one expf when the
+ * period changes). Reversal learning costs one inertial RNEA pass (≈ 70 n
+ * multiplies) when σ_j enters its band and, a window after the reversal,
+ * n passes and an n×n Cholesky solve (≈ 2 600 multiplies for n = 6): only
+ * in the cycles where a joint reverses, never more than once per joint.
  *
  * Errors (the step never returns a voltage it did not compute: on any error
  * every u is 0 V and flagged saturated, and the fault is counted):
@@ -151,6 +188,16 @@ typedef struct {
     uint8_t coulomb_ref; /* 1: the Coulomb compensation follows the REFERENCE joint rate
                             (see "Friction feed-forward" below); 0: the predicted measured rate */
     float band_ref_frac; /* coulomb_ref: ramp half-width as a fraction of each joint's vel_max, > 0 */
+    float dob_per_s;     /* disturbance observer: ω_d of its double pole, 1/s, >= 0 (0: off;
+                            see "Disturbance rejection" below), < 0.5/dt at run time */
+    float dob_max_per_s; /* bound of |δ̂_j| as a multiple of joint j's vel_max, 1/s, > 0 */
+    float fric_learn;    /* reversal learning gain κ in [0, 1] (0: off); needs coulomb_ref and the
+                            observer ("Friction at reversals" below) */
+    float fric_window_s; /* its measurement window after a reversal, (0, 10] s */
+    float fric_max_ratio; /* bound of the learned |f̂_j| as a multiple of the model's Coulomb τc_j,
+                            [0, 100] (a joint without modelled Coulomb friction learns none) */
+    float fric_min_rate_frac; /* a window counts only if the joint then slides at >= this fraction of
+                            its vel_max, [0, 1) (a creeping joint may still stick) */
 } wt_law_params;
 
 /* Friction feed-forward (coulomb_ref = 1). Near a velocity reversal, or on
@@ -166,7 +213,9 @@ typedef struct {
  *
  * λ1 = 15/s, λ2 = 25/s, σ_damp = 0.02, damp_max = 0.05, model_ee = 1,
  * qd_band = 0.01, delay_periods = 1, Cartesian, coulomb_ref = 0,
- * band_ref_frac = 1e-3. */
+ * band_ref_frac = 1e-3; dob_per_s = 80, dob_max_per_s = 100, fric_learn =
+ * 0.5, fric_window_s = 0.2, fric_max_ratio = 3, fric_min_rate_frac = 0.002
+ * (the observer on: dob_per_s = 0 gives the paper's law alone). */
 void wt_law_params_default(wt_law_params *p);
 
 typedef struct {
@@ -179,6 +228,9 @@ typedef struct {
     wt_drive_cfg drive[WT_MAX_JOINTS];
     wt_drive_cfg drive_nc[WT_MAX_JOINTS];   /* the same without Coulomb (coulomb_ref) */
     float band_ref[WT_MAX_JOINTS];          /* coulomb_ref ramp per joint, rad/s | m/s */
+    float dob_max[WT_MAX_JOINTS];           /* bound of |δ̂| per joint, rad/s² | m/s² */
+    float fric_max[WT_MAX_JOINTS];          /* bound of |f̂| per joint, N·m | N */
+    float fric_min_rate[WT_MAX_JOINTS];     /* sliding rate a learning window needs, rad/s | m/s */
     float inv_band_ref[WT_MAX_JOINTS];      /* 1/band_ref */
     wt_drive_prep dprep[WT_MAX_JOINTS];     /* drive[] folded once (wt_drive_prep_init) */
     wt_drive_prep dprep_nc[WT_MAX_JOINTS];  /* drive_nc[] folded */
@@ -192,6 +244,25 @@ typedef struct {
     uint32_t sat_steps[WT_MAX_JOINTS];      /* steps with joint j's voltage clamped */
     float sat_time_s[WT_MAX_JOINTS];        /* time joint j spent saturated */
     float qdd_prev[WT_MAX_JOINTS];          /* last q̈_cmd (delay compensation) */
+    /* disturbance observer (dob_per_s > 0) */
+    float dob_qd[WT_MAX_JOINTS];            /* the joint rate of the last step */
+    float dob_d[WT_MAX_JOINTS];             /* δ̂: the disturbance as a joint acceleration */
+    float qff_prev[WT_MAX_JOINTS];          /* last acceleration the torque was computed for */
+    uint8_t sat_prev[WT_MAX_JOINTS];        /* last step's saturation flags (anti-windup) */
+    uint8_t dob_live;                       /* 0: the next step (re)starts the observer */
+    /* reversal learning (fric_learn > 0) */
+    float fric_f[WT_MAX_JOINTS];            /* f̂: learned Coulomb mismatch, N·m | N (added to τc) */
+    float fric_tau0[WT_MAX_JOINTS];         /* (M̂ δ̂)_j as σ_j entered its band, N·m | N */
+    float fric_t[WT_MAX_JOINTS];            /* time since it */
+    int8_t fric_dir[WT_MAX_JOINTS];         /* the last direction σ = ±1 reached (0: none yet) */
+    uint8_t fric_pending[WT_MAX_JOINTS];    /* a window is open */
+    uint8_t fric_band[WT_MAX_JOINTS];       /* σ_j is inside its band, fric_tau0 taken on entry */
+    float dob_avg[WT_MAX_JOINTS];           /* δ̂ low-passed at ω_d/2: what the reversal learning reads */
+    float dob_T, dob_g, dob_avg_g, dob_inv_T; /* the filter gains for the last period seen */
+    float fric_acc_s;                       /* time since the learning's last bookkeeping (every 4 ms) */
+    float dob_aint[WT_MAX_JOINTS];          /* ∫ q̈_ff dt since the observer's last update (at most 1 kHz) */
+    uint8_t dob_sat[WT_MAX_JOINTS];         /* a joint saturated since then */
+    float dob_acc_s;                        /* time since then */
     wt_status last;
 } wt_law_state;
 
@@ -206,6 +277,7 @@ typedef struct {
     float tau[WT_MAX_JOINTS];               /* N·m | N */
     float u_V[WT_MAX_JOINTS];
     uint8_t saturated[WT_MAX_JOINTS];
+    float dob_qdd[WT_MAX_JOINTS];           /* δ̂ used this step (0 with the observer off), rad/s² | m/s² */
     wt_track_info info;                     /* Cartesian mode; joint mode: e = q* − q */
 } wt_law_out;
 
@@ -213,8 +285,13 @@ typedef struct {
  * (gear != 0), gains positive and finite. WT_E_ARG otherwise. */
 wt_status wt_law_cfg_init(wt_law_cfg *c, const wt_robot *r, const wt_law_params *p);
 
-/* Zero the counters. */
+/* Zero the counters (and restart the disturbance observer). */
 void wt_law_state_init(wt_law_state *s);
+
+/* Restart the disturbance observer: δ̂ = 0, its rate estimate taken from the
+ * next step's q̇. Call it when a motion begins (brakes released), since the
+ * observer learns nothing while the law is not stepped. */
+void wt_law_dob_reset(wt_law_state *s);
 
 /* One control period: state (q, q̇) measured now, reference for now, dt the
  * period (s, > 0). Laws 1–3 with one wt_dyn_prepare and one RNEA pass. */

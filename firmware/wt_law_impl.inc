@@ -199,3 +199,30 @@ static void WT_SFX(ctrl_track_joint)(real l1, real l2, int n, const real q[], co
     const real kd = l1 + l2, kp = l1 * l2;
     for (int i = 0; i < n; ++i) qdd[i] = qdd_ref[i] + kd * (qd_ref[i] - qd[i]) + kp * (q_ref[i] - q[i]);
 }
+
+/* Disturbance observer (wt_law.h, "Disturbance rejection"), per joint: the
+ * acceleration the model did not explain over the last update interval T,
+ * low-passed,
+ *     r = (q̇ − q̇_prev − ∫a)/T,   d ← d + g (r − d),   g = 1 − e^(−ω T)
+ * (∫a: the acceleration the torques were computed for, integrated over T),
+ * i.e. the nominal-model DOB d = ω/(s + ω) · (s q̇ − a). A joint whose
+ * voltage saturated in the interval keeps d (conditional integration: the
+ * drive did not deliver what was asked, so the shortfall is no disturbance).
+ * |d| is clamped to dmax. d is low-passed once more into avg (gain g2: what
+ * the reversal learning reads). qd_prev becomes qd. O(n). */
+static inline void WT_SFX(ctrl_dob)(int n, real g, real g2, real inv_T, const real qd[], const real a_int[],
+                                    const uint8_t frozen[], const real dmax[], real qd_prev[], real d[], real avg[])
+{
+    for (int i = 0; i < n; ++i) {
+        const real r = (qd[i] - qd_prev[i] - a_int[i]) * inv_T;
+        qd_prev[i] = qd[i];
+        real di = d[i];
+        if (!frozen[i]) {
+            di += g * (r - di);
+            if (di > dmax[i]) di = dmax[i];
+            if (di < -dmax[i]) di = -dmax[i];
+            d[i] = di;
+        }
+        avg[i] += g2 * (di - avg[i]);
+    }
+}

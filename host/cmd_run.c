@@ -24,6 +24,8 @@ static void help(FILE *f)
             "                     [--model-ee-mass on|off] [--force N] [--rate HZ] [--abort-error M]\n"
             "                     [--start-tol M] [--start-tol-rad R] [--inject KIND[=V]@T ...] [--lcm-url URL [--remote]]\n"
             "                     [--sensor \"laser key=value ...\"] [--workpiece \"key=value ...\"] [--json] [--quiet]\n"
+            "                     [--plant SPEC] [--dob RATE|off] [--speed-limit auto|off]\n"
+            "                     [--singular refuse|warn] [--q0 Q | --config SPEC]\n"
             "                     [--can-if IF] [--realtime] [--can-dir DIR] [--can-inject SPEC ...]\n\n"
             "The main job: the controller (firmware/wt_ctl.h) welds the seam on the simulated\n"
             "arm (sim/), in lockstep, and reports the tracking quality.\n\n"
@@ -67,16 +69,29 @@ static void help(FILE *f)
             "  --start-tol M      the torch has reached the start pose within M, m (default 0.00025)\n"
             "  --start-tol-rad R  ... and within R in orientation (6 axes), rad (default 0.001)\n"
             "  --inject KIND@T    a disturbance at simulated time T s (repeatable, in process):\n"
-            "                     payload=KG (the carried mass changes), offset=dx,dy,dz (the workpiece\n"
-            "                     moves, force mode), dropout=J|all (joint J's encoder freezes, or every\n"
-            "                     sensor frame stops), jump=J,COUNTS (joint J's count jumps by COUNTS),\n"
-            "                     sensor_dropout (the seam sensor falls silent),\n"
-            "                     stop, quickstop (supervisor commands)\n"
+            "                     payload=KG (the carried mass changes), offset=dx,dy,dz (m) and\n"
+            "                     rot=rx,ry,rz (degrees, about the seam's origin): the workpiece moves (every\n"
+            "                     seam; the summary's seam_err_* measure against the moved seam),\n"
+            "                     dropout=J|all (joint J's encoder freezes, or every sensor frame stops),\n"
+            "                     jump=J,COUNTS (joint J's count jumps by COUNTS), sensor_dropout (the seam\n"
+            "                     sensor falls silent), stop, quickstop (supervisor commands)\n"
             "  --sensor SPEC      seam tracking with a laser line sensor on the torch (in process):\n"
             "                     \"laser lookahead=M rate=HZ latency=S noise=M outliers=FRAC fov=M points=N\"\n"
             "                     (docs/seam-tracking.md); the summary adds the error to the ACTUAL seam\n"
             "  --workpiece SPEC   the actual part: \"offset=dx,dy,dz rot=rx,ry,rz bow=A bow_lat=A wave=A,LAMBDA\"\n"
             "                     (m; rot in degrees), or the seam file's workpiece lines\n"
+            "  --speed-limit M    off (default): a speed the arm cannot do along the seam is refused, naming\n"
+            "                     the first point, the joint and the highest feasible speed; auto: the time\n"
+            "                     law slows down there instead (the summary: speed_scaled_s, speed_min_m_s)\n"
+            "  --singular M       refuse (default) or warn: a seam nearer a singularity than the law's\n"
+            "                     damping threshold (manipulability, σ_min of the task Jacobian, < 0.02)\n"
+            "  --q0 q1,...,qn     start from the joint solution nearest this configuration (rad | m)\n"
+            "  --config SPEC      six axes: start in elbow=up|down,wrist=noflip|flip (docs/run.md)\n"
+            "  --dob RATE|off     the control law's disturbance observer, ω_d in 1/s (default 80;\n"
+            "                     off: the paper's computed torque alone; docs/dynamics.md §4.1)\n"
+            "  --plant SPEC       the simulated arm differs from the controller's model (in process):\n"
+            "                     \"mass=F inertia=F friction=F coulomb=F viscous=F stiction=R kt=F\n"
+            "                     payload=KG noise=COUNTS\" (factors; per-link lists F1,...,Fn; docs/run.md)\n"
             "  --json             print the summary as one JSON object (on every outcome, refusals\n"
             "                     included; statistics that were not measured are null)\n"
             "  --quiet            no progress line\n\n"
@@ -157,7 +172,8 @@ static int cmd_run_args(int argc, char **argv)
                                                   "--torch", "--speed", "--transport", "--duration", "--out",
                                                   "--log", "--model-ee-mass", "--force", "--rate", "--abort-error",
                                                   "--start-tol", "--start-tol-rad", "--inject", "--lcm-url", "--can-if", "--can-dir",
-                                                  "--can-inject", "--accel", "--jerk", "--overlap", "--sensor", "--workpiece", NULL };
+                                                  "--can-inject", "--accel", "--jerk", "--overlap", "--sensor", "--workpiece",
+                                                  "--plant", "--dob", "--speed-limit", "--singular", "--q0", "--config", NULL };
         int known = 0;
         for (int k = 0; with_value[k]; ++k)
             if (!strcmp(a, with_value[k])) known = 1;
@@ -178,6 +194,28 @@ static int cmd_run_args(int argc, char **argv)
         else if (!strcmp(a, "--can-dir")) o.can_dir = v;
         else if (!strcmp(a, "--sensor")) o.sensor_spec = v;
         else if (!strcmp(a, "--workpiece")) o.workpiece_spec = v;
+        else if (!strcmp(a, "--speed-limit")) {
+            if (!strcmp(v, "auto")) o.speed_auto = 1;
+            else if (!strcmp(v, "off")) o.speed_auto = 0;
+            else return usage(NULL, &o, "--speed-limit '%s': expected auto (slow where the arm cannot) or off (refuse)", v);
+        }
+        else if (!strcmp(a, "--singular")) {
+            if (!strcmp(v, "warn")) o.singular_warn = 1;
+            else if (!strcmp(v, "refuse")) o.singular_warn = 0;
+            else return usage(NULL, &o, "--singular '%s': expected refuse or warn", v);
+        }
+        else if (!strcmp(a, "--q0")) o.q0_spec = v;
+        else if (!strcmp(a, "--config")) o.config_spec = v;
+        else if (!strcmp(a, "--dob")) {
+            if (!strcmp(v, "off")) o.dob_per_s = 0;
+            else if (cli_parse_num(v, &x) || !(x >= 0 && x <= 500))
+                return usage(NULL, &o, "--dob '%s': expected off or a rate in [0, 500] 1/s", v);
+            else o.dob_per_s = x;
+        }
+        else if (!strcmp(a, "--plant")) {
+            char err[320];
+            if (wt_plantspec_parse(v, &o.plant, err, sizeof err)) return usage(NULL, &o, "%s", err);
+        }
         else if (!strcmp(a, "--can-inject")) {
             if (o.n_can_inject == 6) return usage(NULL, &o, "--can-inject: at most 6");
             o.can_inject[o.n_can_inject++] = v;
@@ -254,5 +292,13 @@ static int cmd_run_args(int argc, char **argv)
         if (!supervisor_cmd && !o.transport->inject)
             return usage(&d, &o, "--inject %s: only with --transport inproc (the simulator is in this process)", injects[k]);
     }
+    static wt_robot_desc plant_d; /* the simulated arm with --plant's model errors */
+    if (o.plant.spec[0]) {
+        char err[320];
+        if (!o.transport->inject) return usage(&d, &o, "--plant: only with --transport inproc (the simulator is in this process)");
+        if (wt_plantspec_apply_robot(&o.plant, &d, &plant_d, err, sizeof err)) return usage(&d, &o, "%s", err);
+        if (o.plant.any) o.plant_desc = &plant_d;
+    }
+    if (o.q0_spec && o.config_spec) return usage(&d, &o, "give one of --q0 and --config");
     return wt_run(&d, &o);
 }

@@ -12,4 +12,6 @@ void wt_ctlcfg_build(const wt_ctlcfg_args *a, wt_ctl_cfg *cfg)
     if (a->start_tol_m > 0) cfg->start_tol_m = (float)a->start_tol_m;
     if (a->start_tol_rad > 0) cfg->start_tol_rad = (float)a->start_tol_rad;
     if (a->deadline_n > 0) cfg->deadline_n = (uint16_t)a->deadline_n;
+    if (a->dob_per_s > 0) cfg->law.dob_per_s = (float)a->dob_per_s;
+    if (a->dob_per_s < 0) cfg->law.dob_per_s = 0.0f;
 }

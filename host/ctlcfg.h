@@ -17,6 +17,8 @@ typedef struct {
     double start_tol_m;      /* 0: the default */
     double start_tol_rad;    /* 0: the default */
     long deadline_n;         /* overruns in a row that latch FAULT; 0: the default */
+    double dob_per_s;        /* the law's disturbance observer ω_d, 1/s; 0: the default; < 0: off
+                                (the paper's computed torque alone) */
 } wt_ctlcfg_args;
 
 /* wt_ctl_default_cfg, then the options: period 1/rate, deadline one period. */

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "job_sim.h"
 #include "json.h"
 #include "run.h"
 #include "spinplan.h"
@@ -21,11 +22,11 @@ void wt_run_summary_init(wt_run_summary *s)
                              &s->speed_err_rel, &s->sat_time_s, &s->ik_iter_mean, &s->ik_iter_max,
                              &s->cycle_us_p50, &s->cycle_us_p99, &s->cycle_us_max, &s->deadline_misses,
                              &s->force_err_rms_N, &s->force_err_max_N, &s->weld_time_s, &s->sim_time_s,
-                             &s->wall_s, &s->length_m, &s->seam_err_rms_m, &s->seam_err_max_m,
-                             &s->seam_err_converge_s, &s->correction_max_m, &s->sensor_profiles,
+                             &s->wall_s, &s->length_m, &s->s_m, &s->max_feasible_speed_m_s,
+                             &s->min_manipulability, &s->speed_scaled_s, &s->speed_min_m_s, &s->seam_err_rms_m,
+                             &s->seam_err_max_m, &s->seam_err_converge_s, &s->correction_max_m, &s->sensor_profiles,
                              &s->sensor_features, &s->sensor_rejected, &s->sensor_dropped, &s->spin_min_deg,
-                             &s->spin_max_deg, &s->axis_err_rms_rad, &s->axis_err_max_rad, &s->min_limit_margin_rad,
-                             &s->min_manipulability };
+                             &s->spin_max_deg, &s->axis_err_rms_rad, &s->axis_err_max_rad, &s->min_limit_margin_rad };
     for (size_t i = 0; i < sizeof nan_fields / sizeof nan_fields[0]; ++i) *nan_fields[i] = NAN;
 }
 
@@ -42,16 +43,15 @@ int wt_run_log_push(wt_run_log *L, const wt_run_rec *r)
     return 0;
 }
 
-/* Errors of one record against its setpoint (the true TCP). */
+/* Errors of one record against its setpoint (the true TCP), in every
+ * position dimension, tracked or not: a planar robot's reference carries
+ * the seam's z, so a torch out of its seam's plane shows here. */
 static void rec_errors(const wt_robot *r, wt_run_rec *rec)
 {
     double e2 = 0;
-    for (int k = 0; k < r->task_dim; ++k) {
-        const int row = r->task_rows[k];
-        if (row < 3) {
-            const double e = rec->p_true[row] - rec->tm.p_des_m[row];
-            e2 += e * e;
-        }
+    for (int k = 0; k < 3; ++k) {
+        const double e = rec->p_true[k] - rec->tm.p_des_m[k];
+        e2 += e * e;
     }
     rec->err_pos_m = sqrt(e2);
     rec->err_rot_rad = 0;
@@ -82,7 +82,9 @@ void wt_run_rec_make(const wt_robot *r, const wt_ctl_telemetry *tm, const double
     rec->tm = *tm;
     rec->force_true_N = normal_force_N;
     rec->limit_margin_rad = wt_spinplan_margin(r, q);
-    rec->manip = r->task_dim == 6 && r->n == 6 ? wt_spinplan_manip(r, q) : NAN;
+    /* σ_min of the task Jacobian at the true joints (what the law damps, and
+     * the planner's measure, host/plan.h); other robots: the planner's */
+    rec->manip = r->task_dim == 6 && r->n == 6 ? wt_spinplan_sigma_min(r, q) : NAN;
     double J[36], T[16];
     if (wt_jacobian_f64(r, q, J, T) == WT_OK) {
         const int n = r->n;
@@ -171,6 +173,40 @@ static void cycle_times(const wt_run_log *L, wt_run_summary *s)
     free(cyc);
 }
 
+/* The travel speed between the ramps: from the end of the start ramp (the
+ * first weld cycle counted, see below) to the start of the stop ramp (the
+ * last cycle at the programmed speed; a weld slowed until its end: where
+ * the setpoint's final descent begins), the time below the programmed
+ * speed (time-scaling: run --speed-limit auto) and the lowest speed. Not
+ * measured (NaN) without weld cycles past the start ramp (or in force mode,
+ * which has no time law). */
+static void speed_stats(const wt_host_job *hj, const wt_run_log *L, double period_s, wt_run_summary *s)
+{
+    const double v = hj->job.travel.v_m_s;
+    if (hj->job.force_mode) return;
+    size_t first = L->n, last = 0, last_cruise = L->n, descent = L->n;
+    double prev = -1.0;
+    for (size_t i = 0; i < L->n; ++i) {
+        const wt_ctl_telemetry *tm = &L->v[i].tm;
+        if (!L->v[i].weld) continue;
+        if (first == L->n) first = i;
+        last = i;
+        if (tm->speed_set_m_s >= 0.999 * v) last_cruise = i;
+        if (descent == L->n || tm->speed_set_m_s > prev) descent = i; /* a rise ends any descent */
+        prev = tm->speed_set_m_s;
+    }
+    if (first == L->n) return;
+    last = last_cruise != L->n ? last_cruise : descent;
+    double below = 0, vmin = INFINITY;
+    for (size_t i = first; i <= last; ++i) {
+        const double sp = L->v[i].tm.speed_set_m_s;
+        if (sp < 0.999 * v) below += period_s;
+        if (sp < vmin) vmin = sp;
+    }
+    s->speed_scaled_s = below;
+    s->speed_min_m_s = vmin;
+}
+
 void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log *L, double period_s,
                       wt_run_summary *s)
 {
@@ -180,8 +216,11 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     memset(&a, 0, sizeof a);
     a.t_weld0 = a.t_weld1 = -1;
     a.margin = a.manip = INFINITY;
-    /* the start ramp ends when the setpoint first reaches cruise speed */
+    /* the start ramp ends when the setpoint first reaches cruise speed, or
+     * where it first stops rising short of it (a time law slowed from
+     * within its ramp: run --speed-limit auto) */
     int past_ramp = 0;
+    double set_prev = -1.0;
     for (size_t i = 0; i < L->n; ++i) {
         wt_run_rec *rec = &L->v[i];
         const wt_ctl_telemetry *tm = &rec->tm;
@@ -190,7 +229,9 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
             if (a.t_weld0 < 0) a.t_weld0 = tm->t_s;
             a.t_weld1 = tm->t_s;
         }
-        if (welding && !force && tm->speed_set_m_s >= 0.999 * v_set) past_ramp = 1;
+        if (welding && !force && (tm->speed_set_m_s >= 0.999 * v_set || (set_prev > 0.0 && tm->speed_set_m_s < set_prev)))
+            past_ramp = 1;
+        if (welding) set_prev = tm->speed_set_m_s;
         if (welding && force && tm->t_s - a.t_weld0 > 0.5) past_ramp = 1; /* force settled: 10/|λ| */
         rec->weld = (uint8_t)(welding && past_ramp);
         float psi = 0.0f;
@@ -209,6 +250,7 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     s->ik_iter_max = a.ni ? a.imax : NAN;
     s->force_err_rms_N = rms(a.sf, a.nf);
     s->force_err_max_N = a.nf ? a.fmax : NAN;
+    speed_stats(hj, L, period_s, s);
     s->cycles = L->n;
     if (L->n) {
         s->sat_time_s = a.sat * period_s;
@@ -226,6 +268,79 @@ void wt_run_summarise(const wt_robot *r, const wt_host_job *hj, const wt_run_log
     s->min_limit_margin_rad = a.nw && isfinite(a.margin) ? a.margin : NAN;
     s->force_mode = force;
     cycle_times(L, s);
+}
+
+/* The workpiece's rigid motion M (world <- world) after the offset= and rot=
+ * injections up to time t: an offset translates it, a rotation turns it
+ * about its own (moved) placement origin. */
+void wt_run_wp_motion(const wt_host_job *hj, const wt_inject inj[], int ninj, double t, double M[16])
+{
+    wt_tf_identity_f64(M);
+    int done[WT_RUN_MAX_INJECT] = { 0 };
+    for (int step = 0; step < ninj; ++step) {
+        /* the earliest not yet applied, in time order */
+        int b = -1;
+        for (int k = 0; k < ninj; ++k)
+            if (!done[k] && (inj[k].kind == WT_INJ_OFFSET || inj[k].kind == WT_INJ_ROT) && inj[k].t_s <= t &&
+                (b < 0 || inj[k].t_s < inj[b].t_s))
+                b = k;
+        if (b < 0) break;
+        done[b] = 1;
+        double D[16], z[3] = { 0, 0, 0 };
+        if (inj[b].kind == WT_INJ_OFFSET) {
+            wt_tf_from_pose_f64(inj[b].v, z, D);
+        } else {
+            /* about o = M·c, c the seam's placement origin: D = T(o) R T(−o) */
+            double o[3];
+            for (int a = 0; a < 3; ++a)
+                o[a] = M[4 * a] * hj->seam.pw[0] + M[4 * a + 1] * hj->seam.pw[1] + M[4 * a + 2] * hj->seam.pw[2] + M[4 * a + 3];
+            wt_tf_from_pose_f64(z, inj[b].v, D);
+            for (int a = 0; a < 3; ++a) D[4 * a + 3] = o[a] - (D[4 * a] * o[0] + D[4 * a + 1] * o[1] + D[4 * a + 2] * o[2]);
+        }
+        double N[16];
+        wt_tf_mul_f64(D, M, N);
+        memcpy(M, N, sizeof N);
+    }
+}
+
+void wt_run_seam_errors(const wt_host_job *hj, const wt_inject inj[], int ninj, const wt_run_log *L, wt_run_summary *s)
+{
+    if (isfinite(s->seam_err_rms_m)) return; /* measured against the simulated actual part (host/seamtrack.h) */
+    double se = 0, emax = 0;
+    size_t n = 0;
+    double M[16];
+    double t_last = -1;
+    for (size_t i = 0; i < L->n; ++i) {
+        const wt_run_rec *rec = &L->v[i];
+        if (!rec->weld) continue;
+        if (rec->tm.t_s != t_last) wt_run_wp_motion(hj, inj, ninj, rec->tm.t_s, M);
+        t_last = rec->tm.t_s;
+        double e2 = 0;
+        if (hj->job.force_mode) {
+            /* along a contact edge the reference is the edge itself: the
+             * distance of the TCP from the moved edge, |f|/|∇f| at M⁻¹ p
+             * (the tool-tip radius included, as in pos_err) */
+            double Mi[16], pl[3], f, g[2];
+            wt_tf_inv_f64(M, Mi);
+            for (int a = 0; a < 3; ++a)
+                pl[a] = Mi[4 * a] * rec->p_true[0] + Mi[4 * a + 1] * rec->p_true[1] + Mi[4 * a + 2] * rec->p_true[2] + Mi[4 * a + 3];
+            if (wt_host_job_edge(pl[0], pl[1], (void *)hj, &f, g) != 0 || !(hypot(g[0], g[1]) > 0)) continue;
+            e2 = f * f / (g[0] * g[0] + g[1] * g[1]);
+        } else {
+            /* the controller's reference point carried along with the part */
+            for (int a = 0; a < 3; ++a) {
+                const double pa = M[4 * a] * rec->tm.p_des_m[0] + M[4 * a + 1] * rec->tm.p_des_m[1] +
+                                  M[4 * a + 2] * rec->tm.p_des_m[2] + M[4 * a + 3];
+                const double e = rec->p_true[a] - pa;
+                e2 += e * e;
+            }
+        }
+        se += e2;
+        if (e2 > emax * emax) emax = sqrt(e2);
+        ++n;
+    }
+    s->seam_err_rms_m = rms(se, n);
+    s->seam_err_max_m = n ? emax : NAN;
 }
 
 void wt_run_spin_range(const wt_host_job *hj, double *lo_deg, double *hi_deg)
@@ -277,17 +392,22 @@ static void json_summary(const wt_run_summary *s, const wt_robot_desc *d, const 
         { "seam_err_converge_s", s->seam_err_converge_s, 1 }, { "correction_max_m", s->correction_max_m, 1 },
         { "sensor_profiles", s->sensor_profiles, 1 }, { "sensor_features", s->sensor_features, 1 },
         { "sensor_rejected", s->sensor_rejected, 1 }, { "sensor_dropped", s->sensor_dropped, 1 },
+        { "s_m", s->s_m, 1 },                     { "max_feasible_speed_m_s", s->max_feasible_speed_m_s, 1 },
+        { "min_manipulability", s->min_manipulability, 1 },
+        { "speed_scaled_s", s->speed_scaled_s, 1 }, { "speed_min_m_s", s->speed_min_m_s, 1 },
         /* issue 18: always present, null when not measured (no pose task, no weld) */
         { "spin_min_deg", s->spin_min_deg, 1 },   { "spin_max_deg", s->spin_max_deg, 1 },
         { "axis_err_rms_rad", s->axis_err_rms_rad, 1 }, { "axis_err_max_rad", s->axis_err_max_rad, 1 },
         { "min_limit_margin_rad", s->min_limit_margin_rad, 1 },
-        { "min_manipulability", s->min_manipulability, 1 },
     };
     for (size_t i = 0; i < sizeof nums / sizeof nums[0]; ++i) {
         if (!nums[i].when) continue;
         jw_key(&w, nums[i].k);
         jw_num(&w, nums[i].v); /* NaN: null */
     }
+    jw_key(&w, "joint");
+    if (s->joint[0]) jw_str(&w, s->joint);
+    else jw_null(&w);
     jw_key(&w, "faults"); jw_arr(&w);
     for (int i = 0; i < s->nfaults; ++i) jw_str(&w, s->faults[i]);
     jw_end(&w);
@@ -331,10 +451,14 @@ void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_
         fprintf(f, "  %-34s %s mrad\n", "torch-axis error max", val(a, sizeof a, s->axis_err_max_rad, 1e3, 12, 4));
         fprintf(f, "  %-34s %s / %s deg\n", "spin min / max", val(a, sizeof a, s->spin_min_deg, 1, 8, 1),
                 val(b, sizeof b, s->spin_max_deg, 1, 0, 1));
-        fprintf(f, "  %-34s %s\n", "min manipulability |det J| (m^3)", val(a, sizeof a, s->min_manipulability, 1, 12, 6));
     }
+    fprintf(f, "  %-34s %s mm\n", "seam error RMS (actual seam)", val(a, sizeof a, s->seam_err_rms_m, 1e3, 12, 4));
+    fprintf(f, "  %-34s %s mm\n", "seam error max (actual seam)", val(a, sizeof a, s->seam_err_max_m, 1e3, 12, 4));
     fprintf(f, "  %-34s %s rad\n", "min joint-limit margin", val(a, sizeof a, s->min_limit_margin_rad, 1, 12, 4));
     fprintf(f, "  %-34s %s %%\n", "travel speed error (RMS, cruise)", val(a, sizeof a, s->speed_err_rel, 100, 12, 4));
+    fprintf(f, "  %-34s %s s\n", "time below the programmed speed", val(a, sizeof a, s->speed_scaled_s, 1, 12, 3));
+    fprintf(f, "  %-34s %s mm/s\n", "lowest travel speed", val(a, sizeof a, s->speed_min_m_s, 1e3, 12, 3));
+    fprintf(f, "  %-34s %s\n", "min manipulability (σ_min of J)", val(a, sizeof a, s->min_manipulability, 1, 12, 4));
     if (s->force_mode) {
         fprintf(f, "  %-34s %s N\n", "normal force error RMS", val(a, sizeof a, s->force_err_rms_N, 1, 12, 4));
         fprintf(f, "  %-34s %s N\n", "normal force error max", val(a, sizeof a, s->force_err_max_N, 1, 12, 4));

@@ -15,6 +15,7 @@
 #include "seamtrack.h"
 #include "sim.h"
 #include "transport.h"
+#include "wt_linalg.h"
 #include "wt_reason.h"
 
 typedef struct {
@@ -46,8 +47,10 @@ static int ip_open(wt_sup *s, void **out)
     wt_sim_config_default(&sc);
     sc.period_s = 1.0 / o->rate_hz;
     sc.dt_s = sc.period_s >= 1e-3 ? 1e-4 : sc.period_s / 2;
+    wt_plantspec_apply_sim(&o->plant, &sc); /* --plant: stiction, encoder noise */
     char err[512];
-    if (wt_sim_create(d, &sc, &t->sim, err, sizeof err) < 0) {
+    /* --plant: the simulated arm is the perturbed copy of the robot */
+    if (wt_sim_create(o->plant_desc ? o->plant_desc : d, &sc, &t->sim, err, sizeof err) < 0) {
         wt_sup_error(s, "simulator: %s", err);
         return -1;
     }
@@ -68,7 +71,9 @@ static int ip_open(wt_sup *s, void **out)
         wt_sup_error(s, "seam tracking: the extractor refused its configuration");
         return -1;
     }
-    const wt_ctlcfg_args a = { o->rate_hz, o->model_ee, 0, o->abort_err_m, o->start_tol_m, o->start_tol_rad, 0 };
+    /* --dob: < 0 the default, 0 off, > 0 the rate (ctlcfg: 0 the default, < 0 off) */
+    const double dob = o->dob_per_s < 0 ? 0.0 : o->dob_per_s == 0 ? -1.0 : o->dob_per_s;
+    const wt_ctlcfg_args a = { o->rate_hz, o->model_ee, 0, o->abort_err_m, o->start_tol_m, o->start_tol_rad, 0, dob };
     wt_ctl_cfg cfg;
     wt_ctlcfg_build(&a, &cfg);
     if (wt_ctl_init(&t->ctl, t->r, &cfg) != WT_OK) {
@@ -106,7 +111,12 @@ static int ip_poll(void *vt, wt_sup_status *st)
     st->state = cs->state;
     st->phase = cs->phase;
     st->reason = cs->reason;
-    wt_reason_text(cs->reason, cs->reason_joint, (double)cs->reason_value, st->reason_text, sizeof st->reason_text);
+    {
+        const wt_robot_desc *d = wt_sup_robot(t->sup);
+        const int j = cs->reason_joint;
+        wt_reason_text_units(cs, &t->ctl.cfg, t->r, j >= 0 && j < t->r->n ? d->joint_name[j] : NULL, st->reason_text,
+                             sizeof st->reason_text);
+    }
     st->t_s = cs->t_s;
     st->s_m = cs->s_m;
     st->length_m = cs->length_m;
@@ -133,8 +143,20 @@ static int ip_inject(void *vt, const wt_inject *in)
         wt_inertial pl = t->r->payload;
         pl.mass_kg = (float)in->v[0];
         rc = wt_sim_set_payload(t->sim, &pl);
-    } else if (in->kind == WT_INJ_OFFSET) {
-        rc = wt_sim_offset_workpiece(t->sim, in->v);
+    } else if (in->kind == WT_INJ_OFFSET || in->kind == WT_INJ_ROT) {
+        /* the workpiece moves. In force mode the simulator's contact edge moves
+         * with it; the other seams have no part in the simulator: the summary
+         * carries the seam along (wt_run_seam_errors) */
+        const wt_host_job *hj = wt_sup_job(t->sup);
+        if (hj->job.force_mode) {
+            const wt_run_opts *o = wt_sup_opts(t->sup);
+            double M0[16], M1[16], Mi[16], D[16];
+            wt_run_wp_motion(hj, o->inject, o->ninject, in->t_s - 1e-9, M0);
+            wt_run_wp_motion(hj, o->inject, o->ninject, in->t_s, M1);
+            wt_tf_inv_f64(M0, Mi);
+            wt_tf_mul_f64(M1, Mi, D);
+            rc = wt_sim_move_workpiece(t->sim, D);
+        }
     } else if (in->kind == WT_INJ_DROPOUT) {
         rc = wt_sim_set_encoder_dropout(t->sim, (uint32_t)in->v[0], 0);
     } else if (in->kind == WT_INJ_FREEZE) {

@@ -56,7 +56,11 @@
  *                   window_m, max_corr_m, max_dev_m, max_rate_m_s,
  *                   lost_after_m, watchdog_s, min_quality, seek_speed_m_s
  *                   (firmware/wt_corr.h's wt_corr_cfg)
- * A section with fields (3..7) is decoded by its row table in wt_jobmsg.c:
+ *   11  SCALE       the time law's slowed stretches (wt_travel.h,              when n > 0
+ *                   host/plan.h): u8 n (0..WT_TRAVEL_MAX_WIN); then for each
+ *                   of the WT_TRAVEL_MAX_WIN windows f32 t0_s, ramp_s, hold_s,
+ *                   rate (the firmware checks the n used at START)
+ * A section with fields (3..7, 11) is decoded by its row table in wt_jobmsg.c:
  * one row per field {type, offset in wt_job, min, max}; the decoder checks
  * every value (finite, within [min, max]) and refuses the job naming the
  * section and the field.
@@ -113,7 +117,8 @@ typedef enum {
     WT_JOBSEC_Q_START = 7,
     WT_JOBSEC_POINTS = 8,
     WT_JOBSEC_SPIN = 9,
-    WT_JOBSEC_SEAMTRACK = 10
+    WT_JOBSEC_SEAMTRACK = 10,
+    WT_JOBSEC_SCALE = 11
 } wt_jobsec;
 
 #define WT_JOBSEC_REQUIRED 0x01u

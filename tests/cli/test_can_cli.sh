@@ -46,16 +46,17 @@ expect_out 'can: the drives of `weldtrack ctrl --hal can` on a CAN bus' "$WELDTR
 expect_exit 2 "$WELDTRACK" run --robot rtt --seam "$H" --realtime
 expect_err "need --transport can" "$WELDTRACK" run --robot rtt --seam "$H" --can-if vcan0
 # every option of the in-process run is taken over CAN (the job travels whole): past the
-# checks these fail only because the bus is not there
+# checks these fail only because the bus is not there (rtt carries its torch as mounted:
+# a torch angle within the planner's 5 degrees, host/plan.h)
 tmpd=$(mktemp -d); trap 'rm -rf "$tmpd"' EXIT
 printf '# a seam file\ncurve shape=circle\n  R=0.05\n' > "$tmpd/c.seam"
-for a in "--weave sine amp=0.002 freq=2" "--torch work=10" "--out $tmpd/out" "--log $tmpd/bus.log"; do
+for a in "--weave sine amp=0.002 freq=2" "--torch travel=3" "--out $tmpd/out" "--log $tmpd/bus.log"; do
   # shellcheck disable=SC2086
   expect_exit 1 "$WELDTRACK" run --robot rtt --seam "$H" --transport can --can-if wtnonexist0 --quiet ${a%% *} "${a#* }"
 done
 expect_exit 1 "$WELDTRACK" run --robot rr_planar --seam-file "$tmpd/c.seam" --transport can --can-if wtnonexist0 --quiet
 expect_exit 1 "$WELDTRACK" run --robot pp_gantry --seam "curve shape=ellipse a=0.1 b=0.07" --force 40 --transport can --can-if wtnonexist0 --quiet
-expect_err "wtnonexist0: " "$WELDTRACK" run --robot rtt --seam "$H" --transport can --can-if wtnonexist0 --torch work=10 --quiet
+expect_err "wtnonexist0: " "$WELDTRACK" run --robot rtt --seam "$H" --transport can --can-if wtnonexist0 --torch travel=3 --quiet
 expect_exit 1 "$WELDTRACK" run --robot rtt --seam "$H" --transport can --can-if wtnonexist0 --quiet
 expect_err "scripts/vcan-run.sh" "$WELDTRACK" run --robot rtt --seam "$H" --transport can --can-if wtnonexist0 --quiet
 expect_exit 1 "$WELDTRACK" run --robot rtt --seam "$H origin=3,0,0" --transport can --quiet

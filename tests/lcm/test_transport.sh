@@ -20,6 +20,9 @@
 #    REJECTED, the heartbeat watchdog, CLEAR_FAULT; real-time mode
 #  - the simulator's idle timeout and SIGTERM; the controller's SIGTERM
 #  - force mode over LCM (the --workpiece edge), --seam-file, --out
+#  - the planner's --speed-limit auto (the job's SCALE section) and --config
+#    (Q_START) over LCM, the slowing the same as in process; reasons with
+#    units over LCM
 #  - after every case: no weldtrack process left over (the processes of this
 #    script carry an environment marker, so other runs on the machine do not
 #    count)
@@ -229,6 +232,42 @@ print("   length in process %.9f m, over LCM %.9f m; RMS %.4f / %.4f mm" % (a["l
 sys.exit(0 if abs(a["length_m"] - b["length_m"]) < 1e-9 else 1)
 PYEOF
 no_leftovers "points"
+
+echo "== the planner over LCM: the slowed time law (SCALE) and the start configuration (Q_START) travel with the job"
+SAD=(--robot ur5 --seam "saddle R=0.1 r=0.05 angle=90" --torch "work=45" --speed 0.06 --speed-limit auto)
+"$W" run "${SAD[@]}" --json --quiet > "$T/auto_in.json" 2> "$T/auto_in.err"
+"$W" run "${SAD[@]}" --transport lcm --json --quiet > "$T/auto.json" 2> "$T/auto.err"; rc=$?
+[ $rc -eq 0 ] && ok "--speed-limit auto over LCM: exit 0" || bad "--speed-limit auto over LCM: exit $rc: $(cat "$T/auto.err")"
+json_check "$T/auto.json" "d['status']=='completed' and d['faults']==[] and 0.3 < d['speed_scaled_s'] < 2 and 0.051 < d['speed_min_m_s'] < 0.0533 and d['pos_err_max_m'] < 3e-4" \
+  "ur5 saddle at 60 mm/s over LCM: slowed to ~52 mm/s, no velocity fault"
+"$PY" - "$T/auto_in.json" "$T/auto.json" <<'PYEOF' && ok "--speed-limit auto: the same slowing as in process" || bad "--speed-limit auto: another time law over LCM"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("   slowed %.3f s to %.2f mm/s in process, %.3f s to %.2f mm/s over LCM" % (a["speed_scaled_s"], 1e3 * a["speed_min_m_s"], b["speed_scaled_s"], 1e3 * b["speed_min_m_s"]))
+sys.exit(0 if abs(a["speed_scaled_s"] - b["speed_scaled_s"]) < 0.02 and abs(a["speed_min_m_s"] - b["speed_min_m_s"]) < 2e-4 else 1)
+PYEOF
+"$W" run --robot ur5 --seam "line A=0,0,0 B=0.03,0,0" --config elbow=down,wrist=flip --transport lcm --json --quiet \
+  --out "$T/config" > "$T/config.json" 2> "$T/config.err"; rc=$?
+[ $rc -eq 0 ] && ok "--config over LCM: exit 0" || bad "--config over LCM: exit $rc: $(cat "$T/config.err")"
+json_check "$T/config.json" "d['status']=='completed' and d['faults']==[] and d['pos_err_max_m'] < 1e-4" "ur5 from elbow=down,wrist=flip over LCM: welded"
+# wrist=flip: joint 5 welds with the sign opposite to the robot file's home (-90 deg)
+"$PY" -c 'import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["phase"] == "weld"]
+sys.exit(0 if rows and all(float(r["q4"]) > 0.5 for r in rows) else 1)' "$T/config/run.csv" \
+  && ok "--config over LCM: the controller welded in the flipped wrist (q5 > 0 throughout)" || bad "--config over LCM: not the flipped wrist"
+no_leftovers "planner"
+
+echo "== reasons with units over LCM, as in process (the supervisor knows the controller's options)"
+TIGHT=(--robot rtt --seam "helix R=0.05 b=0.01 turns=2" --abort-error 0.00002 --duration 2)
+"$W" run "${TIGHT[@]}" --transport lcm --json --quiet > "$T/tight.json" 2> "$T/tight.err"
+json_check "$T/tight.json" "d['status'] in ('aborted', 'fault') and 'mrad off its reference' in d['reason'] and '0.020 mm' in d['reason'] and '--abort-error' in d['reason']" \
+  "a following error over LCM names the joint, mrad, the 0.020 mm limit and the option"
+# --dob reaches the controller process: the paper's law alone cannot settle ir16 (its friction)
+"$W" run --robot-file robots/ir16.robot --seam "line A=0,-0.15,0 B=0,0.15,0" --dob off --torch spin=fixed --transport lcm --json --quiet \
+  > "$T/dob.json" 2> "$T/dob.err"
+json_check "$T/dob.json" "d['status']=='aborted' and 'did not settle' in d['reason'] and ' mm' in d['reason'] and 'mrad' in d['reason'] and '--start-tol' in d['reason'] and d['pos_err_rms_m'] is None" \
+  "ir16 with --dob off over LCM: not settled, the residual and the tolerance in mm / mrad, the options named"
+no_leftovers "reasons"
 
 echo "$((checks - fails)) passed, $fails failed"
 [ $fails -eq 0 ]

@@ -406,8 +406,11 @@ static void test_velocity_limit(void **state)
     (void)state;
     fx_t *x = &FX;
     setup_rtt(x);
-    /* the following-error limits out of the way: the speed check is what trips */
+    /* the following-error limits out of the way: the speed check is what trips
+     * (and the current range: the disturbance observer answers the runaway
+     * with −25 V within 3 cycles, which against its back-EMF draws 55 A) */
     x->cfg.err_abort_m = 1.0f;
+    x->cfg.current_max_A = 1e3f;
     assert_int_equal(wt_ctl_init(&x->c, &x->d.robot, &x->cfg), WT_OK);
     to_weld(x);
     /* the plant suddenly moves joint 1 at twice its limit (a runaway) */
