@@ -60,9 +60,9 @@ EOF
 echo "  the fit-up error along the nominal seam (independent model): RMS $WANT_RMS m, max $WANT_MAX m"
 
 # ---- the ur5 line fillet: without and with the sensor
-run_json blind 0 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.01 --workpiece "$PART"
+run_json blind 1 --robot ur5 --seam "$LINE" --torch "work=45" --speed 0.01 --workpiece "$PART"
 say blind
-json_check blind "d['status'] == 'completed'" "completed (the controller does not know the part is off)"
+json_check blind "d['status'] == 'off-seam' and 'actual seam' in d['reason']" "off-seam, exit 1: the weld followed the program, the part was elsewhere (issue 11's honest summary)"
 json_check blind "abs(d['seam_err_rms_m'] - $WANT_RMS) < 0.03 * $WANT_RMS" "without a sensor the error is the fit-up error (RMS)"
 json_check blind "abs(d['seam_err_max_m'] - $WANT_MAX) < 0.02 * $WANT_MAX" "... and its max"
 json_check blind "d['pos_err_rms_m'] < 2e-5" "the nominal path itself is followed"
