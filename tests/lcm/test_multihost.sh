@@ -137,6 +137,9 @@ for m in ctl sim sup log; do
   tx=$(on $m cat /sys/class/net/eth0/statistics/tx_packets); rx=$(on $m cat /sys/class/net/eth0/statistics/rx_packets)
   echo "   $m eth0: $tx packets sent, $rx received"
   case $m in log) [ "$rx" -gt 60000 ] && ok "$m received the run ($rx packets)" || bad "$m eth0 received $rx";;
+             # the supervisor sends heartbeats (10 Hz) and commands: at least half the heartbeats of the run's wall time
+             sup) min_tx=$(python3 -c "import json; print(int(5 * json.load(open('$T/helix.json'))['wall_time_s']))")
+                  [ "$tx" -ge "$min_tx" ] && [ "$rx" -gt 500 ] && ok "$m sent (>= $min_tx: 5 a second) and received over its eth0" || bad "$m eth0: tx $tx (want >= $min_tx) rx $rx";;
              *) [ "$tx" -gt 500 ] && [ "$rx" -gt 500 ] && ok "$m sent and received over its eth0" || bad "$m eth0: tx $tx rx $rx";; esac
 done
 
