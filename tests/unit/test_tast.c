@@ -635,6 +635,76 @@ static void test_process_sequence(void **st)
     assert_true(r.s_end < 0.1 + 0.01 * 0.06);
 }
 
+/* Without a process section the step mirrors the bare arc bit; an abort
+ * turns the arc off at once; a non-finite weave sample invalidates its
+ * cycle; a cycle too noisy for max_se is measured but not valid. */
+static void test_process_bare(void **st)
+{
+    (void)st;
+    wt_job_process jp;
+    wt_job_process_default(&jp, 8.0f / 60.0f, 22.0f);
+    jp.arc = 0;
+    wt_proc p;
+    assert_int_equal(wt_proc_start(&p, &jp), WT_OK);
+    assert_int_equal(wt_proc_strike(&p), WT_OK);
+    wt_proc_out o;
+    hal_process_meas m = {0, 1, 250.0f, 22.0f, 0, 1};
+    wt_proc_step(&p, 0.001f, &m, NULL, 0.0f, 1, &o);
+    assert_int_equal(o.cmd.mode, HAL_PROC_WELD);
+    assert_true(o.travel && !o.fault && o.corr_m[0] == 0.0f);
+    assert_true(fabsf(wt_proc_current_rms(&p) - 250.0f) < 1e-3f);
+    wt_proc_step(&p, 0.001f, NULL, NULL, 0.0f, 0, &o);
+    assert_int_equal(o.cmd.mode, HAL_PROC_OFF);
+    assert_int_equal(wt_proc_end(&p), WT_OK);
+    /* sequenced: abort in the weld */
+    jp.arc = 1;
+    assert_int_equal(wt_proc_start(&p, &jp), WT_OK);
+    assert_true(wt_proc_current_rms(&p) == 0.0f);
+    assert_int_equal(wt_proc_strike(&p), WT_OK);
+    for (int i = 0; i < 20; i++) wt_proc_step(&p, 0.001f, &m, NULL, 0.0f, 0, &o);
+    assert_int_equal(o.step, WT_ARC_WELDING);
+    wt_proc_abort(&p);
+    wt_proc_step(&p, 0.001f, &m, NULL, 0.0f, 0, &o);
+    assert_int_equal(o.cmd.mode, HAL_PROC_OFF);
+    assert_int_equal(o.step, WT_ARC_DONE);
+    jp.seq.voltage_V = 99.0f;
+    assert_int_equal(wt_proc_start(&p, &jp), WT_E_ARG);
+    jp.seq.voltage_V = 22.0f;
+    jp.tast = 1;
+    jp.tast_cfg.window = 2.0f;
+    assert_int_equal(wt_proc_start(&p, &jp), WT_E_ARG);
+
+    /* the estimator: a NaN weave sample, then a too-strict max_se */
+    joint_t j = fillet(45);
+    wt_tast_cfg tc;
+    cfg_for(&j, &tc, 0.0015f, 0.0f);
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass) tc.max_se_m = 1e-9f;
+        wt_tast t;
+        assert_int_equal(wt_tast_start(&t, &tc), WT_OK);
+        wt_weave_cfg_f32 w = weave(0.0015f, 2.0f);
+        int seen = 0, valid = 0;
+        uint64_t sd = 5;
+        for (int k = 0; k < 4000; k++) {
+            wt_weave_offset_f32 off;
+            assert_int_equal(wt_weave_eval_f32(&w, (float)(k * DT), 0, 0, 0, 0, &off), WT_OK);
+            double E[2] = {0, 0}, pp[2] = {off.c[1], 0};
+            sd = sd * 6364136223846793005ull + 1442695040888963407ull;
+            double noise = ((double)(sd >> 11) * 0x1.0p-53 - 0.5) * 20.0;
+            wt_tast_in in = {(float)(I0 + S * (ctwd(&j, pp, E) - C0) + noise), off.c[1], off.phase, 0.0f, {0, 0}};
+            if (!pass && k == 2700) in.phase = NAN; /* in the 6th cycle */
+            wt_tast_meas me;
+            if (wt_tast_sample(&t, &in, &me)) {
+                seen++;
+                valid += me.valid;
+                if (!pass && seen == 6) assert_false(me.valid);
+            }
+        }
+        assert_int_equal(seen, 7);
+        assert_int_equal(valid, pass ? 0 : 4); /* 2 learning, 1 NaN */
+    }
+}
+
 /* The weave module's other patterns: zigzag with side dwells (the usual
  * TAST weave: the windows fill with dwell samples), trapezoid. */
 static void test_closed_loop_shapes(void **st)
@@ -689,6 +759,7 @@ int main(void)
         cmocka_unit_test(test_corr_path),
         cmocka_unit_test(test_closed_loop_drift), cmocka_unit_test(test_closed_loop_shapes),
         cmocka_unit_test(test_no_windows),       cmocka_unit_test(test_process_sequence),
+        cmocka_unit_test(test_process_bare),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
