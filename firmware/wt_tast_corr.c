@@ -5,7 +5,8 @@
 
 void wt_tast_corr_cfg_default(wt_tast_corr_cfg *c)
 {
-    c->gain = 0.4f;
+    c->gain_lat = 0.4f;
+    c->gain_h = 0.4f;
     c->beta = 0.1f;
     c->max_slope = 0.05f;
     c->min_quality = 0.2f;
@@ -16,11 +17,12 @@ void wt_tast_corr_cfg_default(wt_tast_corr_cfg *c)
 wt_status wt_tast_corr_start(wt_tast_corr *k, const wt_tast_corr_cfg *c)
 {
     if (!k || !c) return WT_E_ARG;
-    if (!isfinite(c->gain) || !isfinite(c->min_quality) || !isfinite(c->max_corr_m) || !isfinite(c->max_rate_m_s) ||
-        !isfinite(c->beta) || !isfinite(c->max_slope))
+    if (!isfinite(c->gain_lat) || !isfinite(c->gain_h) || !isfinite(c->min_quality) || !isfinite(c->max_corr_m) ||
+        !isfinite(c->max_rate_m_s) || !isfinite(c->beta) || !isfinite(c->max_slope))
         return WT_E_NONFINITE;
     if (c->beta < 0.0f || c->beta > 1.0f || c->max_slope < 0.0f || c->max_slope > 0.2f) return WT_E_ARG;
-    if (!(c->gain > 0.0f) || c->gain > 1.0f || c->min_quality < 0.0f || c->min_quality >= 1.0f ||
+    if (!(c->gain_lat > 0.0f) || c->gain_lat > 1.0f || !(c->gain_h > 0.0f) || c->gain_h > 1.0f ||
+        c->min_quality < 0.0f || c->min_quality >= 1.0f ||
         !(c->max_corr_m > 0.0f) || c->max_corr_m > 0.05f || !(c->max_rate_m_s > 0.0f))
         return WT_E_ARG;
     k->cfg = *c;
@@ -42,7 +44,7 @@ void wt_tast_corr_measure(wt_tast_corr *k, const wt_tast_meas *m)
         k->n_ignored++;
         return;
     }
-    const float w = k->cfg.gain * m->quality;
+    const float w[2] = {k->cfg.gain_lat * m->quality, k->cfg.gain_h * m->quality};
     if (!k->have) { /* the first: from zero (the torch started on the seam), no slope yet */
         k->s_last_m = m->s_m;
         k->have = 1;
@@ -51,7 +53,7 @@ void wt_tast_corr_measure(wt_tast_corr *k, const wt_tast_meas *m)
     for (int i = 0; i < 2; i++) {
         const float pred = k->e_m[i] + k->slope[i] * ds;
         const float r = m->e_m[i] - pred;
-        k->e_m[i] = pred + w * r;
+        k->e_m[i] = pred + w[i] * r;
         if (ds > 1e-4f) k->slope[i] = clampf(k->slope[i] + k->cfg.beta * m->quality * r / ds, k->cfg.max_slope);
     }
     k->s_last_m = m->s_m;

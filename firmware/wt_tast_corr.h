@@ -12,7 +12,8 @@
  * What it does: per weave cycle an α-β tracker along the seam: the offset
  * e and its slope de/ds, predicted to the measurement's arc length s_m,
  * corrected by the residual r weighted by the quality q
- * (e += gain·q·r, de/ds += beta·q·r/Δs, |de/ds| <= max_slope), so a seam
+ * (e += gain·q·r per axis — gain_lat along us, gain_h along ns, the
+ * `--tast` keys — de/ds += beta·q·r/Δs, |de/ds| <= max_slope), so a seam
  * that drifts steadily is followed without lag (a first-order filter lags a
  * ramp by (1 − gain)/gain cycles). Per control cycle the target is the
  * tracker predicted to the torch's arc length, clamped to
@@ -35,7 +36,7 @@ extern "C" {
 #endif
 
 typedef struct {
-    float gain;            /* α per cycle, (0, 1] (0.4) */
+    float gain_lat, gain_h; /* α per cycle, lateral (us) and height (ns), (0, 1] (0.4 each) */
     float beta;            /* β per cycle, [0, 1] (0.1; 0: a first-order filter) */
     float max_slope;       /* |de/ds| bound, [0, 0.2] (0.05 = 50 mm per m) */
     float min_quality;     /* measurements below are ignored, [0, 1) (0.2) */

@@ -349,7 +349,10 @@ static void test_cfg_check(void **st)
     wt_tast_corr_cfg kc;
     wt_tast_corr k;
     wt_tast_corr_cfg_default(&kc);
-    kc.gain = 1.5f;
+    kc.gain_lat = 1.5f;
+    assert_int_equal(wt_tast_corr_start(&k, &kc), WT_E_ARG);
+    wt_tast_corr_cfg_default(&kc);
+    kc.gain_h = 0.0f;
     assert_int_equal(wt_tast_corr_start(&k, &kc), WT_E_ARG);
 }
 
