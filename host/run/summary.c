@@ -463,10 +463,8 @@ void wt_run_print(const wt_run_summary *s, const wt_robot_desc *d, const wt_run_
         fprintf(f, "  %-34s %s N\n", "normal force error RMS", val(a, sizeof a, s->force_err_rms_N, 1, 12, 4));
         fprintf(f, "  %-34s %s N\n", "normal force error max", val(a, sizeof a, s->force_err_max_N, 1, 12, 4));
     }
-    if (isfinite(s->seam_err_rms_m) || isfinite(s->sensor_profiles)) {
-        fprintf(f, "  %-34s %s mm\n", "error to the ACTUAL seam RMS", val(a, sizeof a, s->seam_err_rms_m, 1e3, 12, 4));
-        fprintf(f, "  %-34s %s mm\n", "error to the ACTUAL seam max", val(a, sizeof a, s->seam_err_max_m, 1e3, 12, 4));
-        fprintf(f, "  %-34s %s s\n", "... within 0.2 mm after", val(a, sizeof a, s->seam_err_converge_s, 1, 12, 3));
+    if (isfinite(s->sensor_profiles) || isfinite(s->seam_err_converge_s)) { /* the seam errors are above */
+        fprintf(f, "  %-34s %s s\n", "seam error within 0.2 mm after", val(a, sizeof a, s->seam_err_converge_s, 1, 12, 3));
         fprintf(f, "  %-34s %s mm\n", "seam correction max", val(a, sizeof a, s->correction_max_m, 1e3, 12, 4));
         fprintf(f, "  %-34s %s / %s / %s / %s\n", "sensor profiles/features/rej/drop",
                 val(a, sizeof a, s->sensor_profiles, 1, 6, 0), val(b, sizeof b, s->sensor_features, 1, 0, 0),
