@@ -509,6 +509,7 @@ wt_status WT_SFX(wt_dyn_mass)(const model_t *m, const real q[], real M[])
             for (int c = 0; c < 3; ++c) ac[c] = z[c];
         }
         real f[3], nm[3];
+        /* cppcheck-suppress uninitvar ; Cm[0..n-1] are written by the tip-to-base loop above, the only ones read */
         for (int c = 0; c < 3; ++c) f[c] = Cm[j] * ac[c];
         WT_SFX(dyn_cross_add)(al, Ch[j], f);
         WT_SFX(dyn_symv)(CI[j], al, nm);

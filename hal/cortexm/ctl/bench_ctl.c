@@ -322,11 +322,17 @@ static void stack_paint(void)
     const volatile uint32_t *top = (const volatile uint32_t *)__builtin_frame_address(0) - 64;
     while (p < top) *p++ = STACK_PAINT;
 }
+/* the stack's words by index from _sstack: one region the linker script
+ * bounds by two symbols (as addresses: no pointer arithmetic across objects) */
+static long stack_words(void) { return (long)(((uintptr_t)&_estack - (uintptr_t)&_sstack) / sizeof(uint32_t)); }
 static long stack_used(void)
 {
-    const volatile uint32_t *p = &_sstack;
-    while (p < &_estack && *p == STACK_PAINT) ++p;
-    return (long)((const char *)&_estack - (const char *)p);
+    const volatile uint32_t *p = (const volatile uint32_t *)(uintptr_t)&_sstack; /* the region's start */
+    const long n = stack_words();
+    long i = 0;
+    /* cppcheck-suppress objectIndex ; _sstack is the linker script's stack bottom, the region runs to _estack */
+    while (i < n && p[i] == STACK_PAINT) ++i;
+    return (n - i) * (long)sizeof(uint32_t);
 }
 
 int main(void)
@@ -369,7 +375,7 @@ int main(void)
     for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; ++i)
         if (BENCH_RUNS & (1u << i)) run(&runs[i]);
     {
-        const long used = stack_used(), size = (long)((const char *)&_estack - (const char *)&_sstack);
+        const long used = stack_used(), size = stack_words() * (long)sizeof(uint32_t);
         line("  stack: ", used, " bytes used (high-water mark)");
         line(" of ", size, "\n");
         if (used >= size) { /* the paint's last word is gone: it overflowed into .bss */
