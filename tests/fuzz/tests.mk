@@ -56,7 +56,7 @@ $(FUZZ_DIR)/obj/%.o: %.cpp $(BUILD)/gen/presets.c
 	$(FUZZ_CXX) -std=c++17 -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(CAD_CXXFLAGS) $(INC) \
 	  -DWT_SRC_DIR=\"$(CURDIR)\" -MMD -MP -c $< -o $@
 
-FUZZ_HOST := host/units.c host/robotfile.c host/textfile.c host/seamspec.c host/seam_points.c host/paths.c host/json.c \
+FUZZ_HOST := host/units.c host/robotfile.c host/textfile.c host/seamspec.c host/seam_points.c host/paths.c host/json.c host/wpspec.c host/kvlist.c host/cli.c \
              $(BUILD)/gen/presets.c
 FUZZ_COMMON := $(call fuzz_obj,$(FW_SRC) $(FUZZ_HOST))
 FUZZ_OBJS_robot  := $(FUZZ_COMMON)
