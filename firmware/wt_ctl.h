@@ -104,8 +104,9 @@
  *    T (res_u + R res_i) / (2 kw gear), to the same sum, and one current
  *    step's share k_i res_i to the threshold: a slowly varying voltage or
  *    current rounds the same way for many periods, so its error adds up
- *    (measured on the ur5 saddle over CAN FD: a wrist joint tripped at 102 %
- *    of the exact-path threshold without it).
+ *    (the ur5 saddle at 45° tripped "encoder implausible" on joint 5 over CAN
+ *    FD in the HIL suite without it; test_ctl_round, rounding in process as
+ *    the bus does: 1.08 of the threshold without, 0.50 with, 0.17 exact).
  *    Cost: ~15 flops per joint, no dynamics (measured on the M4F: +160
  *    instructions a cycle for rtt, +320 for the ur5; the whole supervision
  *    +320 / +560 on the p50 of 18 800 / 46 800). It needs currents (HAL_SENS_CURRENT) and two

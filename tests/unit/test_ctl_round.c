@@ -6,8 +6,8 @@
  * current in 20 mA steps (can/weldtrack.dbc). A slowly varying voltage or
  * current rounds the same way for many periods, so the rounding adds up in
  * the check's leaky sum: the ur5 saddle with its torch at 45 degrees tripped
- * "encoder implausible" (wrist joint, 102 % of the threshold) over CAN FD in
- * the HIL suite. Here the same rounding is applied between the controller and
+ * "encoder implausible" on joint 5 (a wrist joint) over CAN FD in the HIL
+ * suite. Here the same rounding is applied between the controller and
  * the simulated arm (a HAL wrapper), and:
  *  - exact path, no allowance: the nominal margin (reference);
  *  - rounded path, no allowance: the rounding shows in the residual (the
